@@ -1,0 +1,18 @@
+<?xml version="1.0"?>
+<!-- Malformed: link "arm" has a negative mass. -->
+<robot name="negative_mass">
+  <link name="base"/>
+  <joint name="j1" type="revolute">
+    <parent link="base"/>
+    <child link="arm"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/>
+  </joint>
+  <link name="arm">
+    <inertial>
+      <origin xyz="0.1 0 0"/>
+      <mass value="-2.0"/>
+      <inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/>
+    </inertial>
+  </link>
+</robot>

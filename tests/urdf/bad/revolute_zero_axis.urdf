@@ -1,0 +1,19 @@
+<?xml version="1.0"?>
+<!-- Malformed: the revolute joint's axis is the zero vector, which has no direction (it cannot
+     be normalized). urdfdom accepts it; rea must reject it. -->
+<robot name="revolute_zero_axis">
+  <link name="base"/>
+  <joint name="j1" type="revolute">
+    <parent link="base"/>
+    <child link="arm"/>
+    <axis xyz="0 0 0"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/>
+  </joint>
+  <link name="arm">
+    <inertial>
+      <origin xyz="0.1 0 0"/>
+      <mass value="1"/>
+      <inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/>
+    </inertial>
+  </link>
+</robot>
