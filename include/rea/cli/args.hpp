@@ -1,0 +1,40 @@
+// Command-line parsing shared by the thin apps: --key=value or --key value, every key checked
+// against the app's list so a typo is an error, not a silently ignored option.
+#pragma once
+
+#include <functional>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace rea::cli {
+
+class ArgError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class Args {
+ public:
+  Args(int argc, char** argv, const std::vector<std::string>& allowed);
+
+  bool has(const std::string& key) const { return values_.count(key) > 0; }
+  std::string required(const std::string& key) const;
+  std::string value(const std::string& key, const std::string& fallback) const;
+  double number(const std::string& key) const;
+  /// Comma-separated strings; an empty value gives an empty list.
+  std::vector<std::string> list(const std::string& key) const;
+  /// Comma-separated numbers, each checked; `fallback` when the key is absent.
+  std::vector<double> numbers(const std::string& key, const std::vector<double>& fallback = {}) const;
+
+ private:
+  std::map<std::string, std::string> values_;
+};
+
+/// Parses arguments and runs `body`; prints usage for --help, reports ArgError with the usage
+/// (exit 2) and any other exception as "error: ..." (exit 1). Never lets an exception escape.
+int runMain(int argc, char** argv, const char* usage, const std::vector<std::string>& allowed,
+            const std::function<int(const Args&)>& body);
+
+}  // namespace rea::cli
