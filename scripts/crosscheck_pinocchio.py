@@ -348,7 +348,8 @@ def check_bad_model(exe, urdf):
     except subprocess.TimeoutExpired:
         row["note"] = "timed out"
         return row
-    msg = (p.stderr.strip().splitlines() or [""])[-1][:90]
+    msg = (p.stderr.strip().splitlines() or [""])[-1]
+    msg = msg.replace(urdf + ": ", "").replace(exe + ": ", "")[:90]
     if p.returncode > 0:
         row["ok"] = True
         row["note"] = "rejected (exit %d): %s" % (p.returncode, msg)
