@@ -1,0 +1,129 @@
+#include "rea/io/external_loads.hpp"
+
+#include "rea/io/xml.hpp"
+#include "text_util.hpp"
+
+namespace rea::io {
+
+using namespace detail;
+
+namespace {
+
+std::string textOf(const XmlElement& el, const char* childName) {
+  const XmlElement* c = el.child(childName);
+  return c ? c->trimmedText() : std::string();
+}
+
+}  // namespace
+
+ExternalLoads readExternalLoads(const std::string& path) {
+  const auto root = readXmlFile(path);
+  const XmlElement* el = root->name == "ExternalLoads" ? root.get() : root->child("ExternalLoads");
+  if (!el)
+    throw InputError(path + ":" + std::to_string(root->line) + ": expected an <ExternalLoads> "
+                     "element (inside <OpenSimDocument>), found <" + root->name + ">");
+  ExternalLoads loads;
+  loads.name = el->attribute("name");
+  loads.datafile = textOf(*el, "datafile");
+  const XmlElement* objects = el->child("objects");
+  if (!objects)
+    throw InputError(path + ":" + std::to_string(el->line) + ": <ExternalLoads> has no <objects>");
+  for (const auto& child : objects->children) {
+    if (child->name != "ExternalForce") continue;
+    const XmlElement& f = *child;
+    const std::string where = path + ":" + std::to_string(f.line) + ": ExternalForce \"" +
+                              f.attribute("name") + "\": ";
+    ExternalForceSpec s;
+    s.name = f.attribute("name");
+    s.appliedToBody = textOf(f, "applied_to_body");
+    if (const auto v = textOf(f, "force_expressed_in_body"); !v.empty()) s.forceExpressedInBody = v;
+    if (const auto v = textOf(f, "point_expressed_in_body"); !v.empty()) s.pointExpressedInBody = v;
+    s.forceIdentifier = textOf(f, "force_identifier");
+    s.pointIdentifier = textOf(f, "point_identifier");
+    s.torqueIdentifier = textOf(f, "torque_identifier");
+    s.dataSourceName = textOf(f, "data_source_name");
+    const std::string disabled = toLower(textOf(f, "isDisabled"));
+    const std::string applies = toLower(textOf(f, "appliesForce"));
+    if (!disabled.empty() && disabled != "true" && disabled != "false")
+      throw InputError(where + "isDisabled must be true or false, found " + quote(disabled));
+    if (!applies.empty() && applies != "true" && applies != "false")
+      throw InputError(where + "appliesForce must be true or false, found " + quote(applies));
+    s.disabled = disabled == "true" || applies == "false";
+    if (s.appliedToBody.empty())
+      throw InputError(where + "<applied_to_body> is missing or empty (expected a body name)");
+    if (s.forceIdentifier.empty())
+      throw InputError(where + "<force_identifier> is missing or empty (expected a column "
+                       "prefix such as ground_force_v)");
+    loads.forces.push_back(std::move(s));
+  }
+  if (loads.forces.empty())
+    throw InputError(path + ":" + std::to_string(objects->line) +
+                     ": <objects> holds no <ExternalForce>");
+  return loads;
+}
+
+const AppliedForce& GroundReactions::onBody(const std::string& body) const {
+  for (const auto& f : forces)
+    if (f.body == body) return f;
+  std::string have;
+  for (const auto& f : forces) have += (have.empty() ? "" : ", ") + f.body;
+  throw InputError("GroundReactions: no load is applied to body \"" + body + "\" (loads act on: " +
+                   have + ")");
+}
+
+Eigen::Matrix3Xd GroundReactions::totalForce() const {
+  Eigen::Matrix3Xd sum = Eigen::Matrix3Xd::Zero(3, numSamples());
+  for (const auto& f : forces) sum += f.force;
+  return sum;
+}
+
+GroundReactions groundReactionsFrom(const ExternalLoads& loads, const Storage& st,
+                                    const std::string& source) {
+  GroundReactions gr;
+  gr.times = st.time;
+  const Eigen::Index n = st.time.size();
+  for (const auto& s : loads.forces) {
+    if (s.disabled) continue;
+    const std::string who = "ExternalForce \"" + s.name + "\" (" + s.appliedToBody + ")";
+    for (const auto* frame : {&s.forceExpressedInBody, &s.pointExpressedInBody})
+      if (*frame != "ground")
+        throw InputError(who + ": expressed in body \"" + *frame + "\"; only ground is "
+                         "supported by rea::io (transform with the model first)");
+    auto columns = [&](const std::string& prefix, const char* what) {
+      Eigen::Matrix3Xd m(3, n);
+      std::string missing;
+      for (int k = 0; k < 3; ++k) {
+        const std::string label = prefix + "xyz"[k];
+        const int c = st.columnIndex(label);
+        if (c < 0) missing += (missing.empty() ? "" : ", ") + label;
+        else m.row(k) = st.data.col(c).transpose();
+      }
+      if (!missing.empty())
+        throw InputError(source + ": " + who + " " + what + " identifier \"" + prefix +
+                         "\" needs column(s) " + missing + ", which the file does not have");
+      return m;
+    };
+    AppliedForce af;
+    af.name = s.name;
+    af.body = s.appliedToBody;
+    af.force = columns(s.forceIdentifier, "force");
+    if (s.pointIdentifier.empty())
+      throw InputError(source + ": " + who + " has no point_identifier; rea::io needs the point "
+                       "of application (centre of pressure) columns");
+    af.point = columns(s.pointIdentifier, "point");
+    af.torque = s.torqueIdentifier.empty() ? Eigen::Matrix3Xd::Zero(3, n)
+                                           : columns(s.torqueIdentifier, "torque");
+    gr.forces.push_back(std::move(af));
+  }
+  if (gr.forces.empty()) throw InputError(source + ": every ExternalForce is disabled");
+  return gr;
+}
+
+GroundReactions loadGroundReactions(const std::string& external_loads_xml,
+                                    const std::string& mot_path, Warnings* warnings) {
+  const ExternalLoads loads = readExternalLoads(external_loads_xml);
+  const Storage st = readStorage(mot_path, warnings);
+  return groundReactionsFrom(loads, st, mot_path + " (mapped by " + external_loads_xml + ")");
+}
+
+}  // namespace rea::io
