@@ -1,0 +1,127 @@
+// rea_model: writes the full-body gait model (URDF) and its marker set (YAML) for one subject.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <stdexcept>
+#include <string>
+
+#include "rea/model/full_body_generator.hpp"
+
+namespace {
+
+constexpr int kBadInput = 2;
+constexpr int kIoError = 1;
+
+const char* kUsage =
+    "usage: rea_model --height M --mass KG --sex male|female --back 1bjm|2bjm-d|2bjm-i\n"
+    "                 --out FILE.urdf [--markers FILE.yaml] [--name NAME]\n"
+    "Writes the enhanced-REA full-body model (de Leva 1996 anthropometry, OpenSim joint\n"
+    "geometry) for one subject, and optionally its 41-marker set.\n";
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+std::map<std::string, std::string> parseFlags(int argc, char** argv) {
+  static const char* kKnown[] = {"--height", "--mass", "--sex", "--back", "--out", "--markers", "--name"};
+  std::map<std::string, std::string> flags;
+  for (int i = 1; i < argc; ++i) {
+    const std::string flag = argv[i];
+    if (flag == "--help" || flag == "-h") throw UsageError("");
+    bool known = false;
+    for (const char* k : kKnown) known = known || flag == k;
+    if (!known) throw UsageError("unknown argument '" + flag + "'");
+    if (i + 1 >= argc) throw UsageError(flag + " needs a value");
+    if (flags.count(flag)) throw UsageError(flag + " given twice");
+    flags[flag] = argv[++i];
+  }
+  for (const char* required : {"--height", "--mass", "--sex", "--back", "--out"}) {
+    if (!flags.count(required)) throw UsageError(std::string("missing ") + required);
+  }
+  return flags;
+}
+
+double parseNumber(const std::string& flag, const std::string& text) {
+  std::size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size()) throw UsageError(flag + " '" + text + "' is not a number");
+  return v;
+}
+
+// Writes FILE.tmp and renames it over FILE, so a reader never sees a half-written file.
+void writeAtomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.flush();
+    if (!out) throw std::runtime_error("cannot write " + tmp);
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error("cannot rename " + tmp + " to " + path + ": " + ec.message());
+  }
+}
+
+void printSummary(const rea::model::FullBodyDescription& d, const std::string& out_path) {
+  int massive = 0, dof = 0, mimic = 0;
+  double mass = 0.0;
+  for (const auto& link : d.links) {
+    massive += link.massive ? 1 : 0;
+    mass += link.mass;
+  }
+  for (const auto& joint : d.joints) (joint.mimic.empty() ? dof : mimic) += 1;
+  std::cout << "rea_model: wrote " << out_path << " (" << d.subject.name << ")\n"
+            << "  links: " << d.links.size() << " (" << massive << " with mass)\n"
+            << "  joints: " << d.joints.size() << ", independent DOF: " << dof;
+  if (mimic > 0) std::cout << " (+" << mimic << " mimic)";
+  std::cout << "\n  total mass: " << mass << " kg\n"
+            << "  markers: " << d.markers.size() << "\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  namespace m = rea::model;
+  std::map<std::string, std::string> flags;
+  m::FullBodyDescription description;
+  try {
+    flags = parseFlags(argc, argv);
+    m::SubjectSpec spec;
+    spec.height_m = parseNumber("--height", flags["--height"]);
+    spec.mass_kg = parseNumber("--mass", flags["--mass"]);
+    spec.sex = m::parseSex(flags["--sex"]);
+    spec.back = m::parseBackModel(flags["--back"]);
+    if (flags.count("--name")) spec.name = flags["--name"];
+    description = m::describeFullBody(spec);
+  } catch (const UsageError& e) {
+    if (e.what()[0] != '\0') std::cerr << "rea_model: " << e.what() << "\n";
+    std::cerr << kUsage;
+    return kBadInput;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "rea_model: " << e.what() << "\n";
+    return kBadInput;
+  }
+  try {
+    const std::string out_path = flags["--out"];
+    writeAtomically(out_path, m::toUrdf(description));
+    if (flags.count("--markers")) {
+      const std::string model_file = std::filesystem::path(out_path).filename().string();
+      writeAtomically(flags["--markers"], m::toMarkerSetYaml(description, model_file));
+    }
+    printSummary(description, out_path);
+  } catch (const std::exception& e) {
+    std::cerr << "rea_model: " << e.what() << "\n";
+    return kIoError;
+  }
+  return 0;
+}
