@@ -76,7 +76,7 @@ if(REA_BUILD_TESTS)
     target_link_libraries(${test_name} PRIVATE ${lib} GTest::gtest GTest::gtest_main)
     target_include_directories(${test_name} PRIVATE ${CMAKE_SOURCE_DIR}/tests)
     target_compile_definitions(${test_name} PRIVATE
-      REA_BINARY_DIR="${CMAKE_BINARY_DIR}")
+      REA_BINARY_DIR="${CMAKE_BINARY_DIR}" REA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
     gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60
       PROPERTIES ENVIRONMENT "REA_SHARED_DIR=${CMAKE_SOURCE_DIR}/../shared")
   endforeach()

@@ -45,7 +45,7 @@ XmlIndex indexXml(const std::string& xml, const std::string& source) {
   TiXmlDocument doc;
   doc.Parse(xml.c_str());
   if (doc.Error())
-    throw ModelError(source + ": line " + std::to_string(doc.ErrorRow()) +
+    throw ModelError(source + (doc.ErrorRow() > 0 ? ": line " + std::to_string(doc.ErrorRow()) : "") +
                      ": not well-formed XML (" + doc.ErrorDesc() + ")");
   const TiXmlElement* robot = doc.RootElement();
   if (!robot || std::string(robot->Value()) != "robot")

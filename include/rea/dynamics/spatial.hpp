@@ -76,20 +76,27 @@ inline Vec6<S> actForce(const Se3<S>& X, const Vec6<S>& f) {
 }
 
 /// Spatial inertia given in the child frame, expressed about the parent origin in parent axes.
-/// With y = R h: Ibar' = R Ibar Rᵀ − m[p]×² − [p]×[y]× − [y]×[p]× (parallel-axis theorem,
-/// written without dividing by m so that massless links stay exact).
+/// With y = R h, the parallel-axis theorem gives Ibar' = R Ibar Rᵀ − m[p]×² − [p]×[y]× − [y]×[p]×;
+/// using [a]×[b]× = b aᵀ − (a·b) 1 this is
+///   R Ibar Rᵀ + (m|p|² + 2 p·y) 1 − m p pᵀ − p yᵀ − y pᵀ,
+/// which needs no division by m (massless links stay exact) and no 3x3 products but one.
 template <class S>
 inline SpatialInertia<S> actInertia(const Se3<S>& X, const SpatialInertia<S>& I) {
   SpatialInertia<S> out;
   out.m = I.m;
   const Vec3<S> y = X.R * I.h;
   out.h = y + I.m * X.p;
-  const Mat3<S> P = skew(X.p);
-  const Mat3<S> Y = skew(y);
-  const Mat3<S> PY = P * Y;
-  out.I.noalias() = X.R * I.I * X.R.transpose();
-  out.I -= I.m * (P * P);
-  out.I -= PY + PY.transpose();
+  const Mat3<S> RI = X.R * I.I;
+  const Vec3<S>& p = X.p;
+  const S diag = I.m * p.squaredNorm() + S(2) * p.dot(y);
+  const Vec3<S> mp_y = I.m * p + y;  // m p pᵀ + y pᵀ = (m p + y) pᵀ
+  for (int c = 0; c < 3; ++c)
+    for (int r = c; r < 3; ++r) {
+      S v = RI.row(r).dot(X.R.row(c)) - mp_y[r] * p[c] - p[r] * y[c];
+      if (r == c) v += diag;
+      out.I(r, c) = v;
+      out.I(c, r) = v;
+    }
   return out;
 }
 
