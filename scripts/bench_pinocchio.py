@@ -8,9 +8,16 @@ evaluated at one seeded random state. Each figure is the median over R batches o
 a batch of N calls divided by N, measured with time.perf_counter_ns. These are Python-side
 timings: each includes the cost of one Python -> C++ call (argument conversion, returning a
 numpy view). To estimate that cost the script also times an empty Python loop and a loop
-calling trivial Pinocchio functions. With --rea-dynamics, rea's own in-process figures
-(`--bench N`: crba_us, bias_us) for the same state are added. Prints JSON.
+calling trivial Pinocchio functions. With --cpp, the same calls are also timed from C++: a
+small program is compiled (g++, about 2 minutes the first time, then cached) against the
+headers and libraries that the pip wheel ships, and run on the same state. With
+--rea-dynamics, rea's own in-process figures (`--bench N`: crba_us, bias_us) for the same
+state are added. Prints JSON.
 """
+
+import hashlib
+import shutil
+import tempfile
 
 import argparse
 import json
@@ -55,6 +62,88 @@ def per_call_us_loop(loop, calls, repeats):
             "max_us": max(samples)}
 
 
+CPP_SOURCE = r"""
+// Times pinocchio::crba and pinocchio::nonLinearEffects from C++ (bench_pinocchio.py --cpp).
+// argv: urdf calls repeats q_1..q_nq v_1..v_nv gx gy gz
+#include <pinocchio/parsers/urdf.hpp>
+#include <pinocchio/algorithm/crba.hpp>
+#include <pinocchio/algorithm/rnea.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <vector>
+
+template <class F> static double median_us(F f, int calls, int repeats) {
+  f();
+  std::vector<double> t;
+  for (int r = 0; r < repeats; ++r) {
+    auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < calls; ++i) f();
+    auto t1 = std::chrono::steady_clock::now();
+    t.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count() / calls);
+  }
+  std::sort(t.begin(), t.end());
+  return t[t.size() / 2];
+}
+
+int main(int argc, char** argv) {
+  pinocchio::Model m;
+  pinocchio::urdf::buildModel(argv[1], m);
+  pinocchio::Data d(m);
+  int calls = std::atoi(argv[2]), repeats = std::atoi(argv[3]);
+  if (argc != 4 + m.nq + m.nv + 3) { std::fprintf(stderr, "bad argument count\n"); return 2; }
+  Eigen::VectorXd q(m.nq), v(m.nv);
+  int k = 4;
+  for (int i = 0; i < m.nq; ++i) q[i] = std::atof(argv[k++]);
+  for (int i = 0; i < m.nv; ++i) v[i] = std::atof(argv[k++]);
+  for (int i = 0; i < 3; ++i) m.gravity.linear()[i] = std::atof(argv[k++]);
+  double tc = median_us([&] { pinocchio::crba(m, d, q); }, calls, repeats);
+  double tn = median_us([&] { pinocchio::nonLinearEffects(m, d, q, v); }, calls, repeats);
+  double tb = median_us([&] { pinocchio::crba(m, d, q); pinocchio::nonLinearEffects(m, d, q, v); },
+                        calls, repeats);
+  std::printf("{\"crba_us\": %.4f, \"nonLinearEffects_us\": %.4f, \"both_us\": %.4f}\n", tc, tn, tb);
+  return 0;
+}
+"""
+
+
+def cpp_bench_binary():
+    """Compile (once, cached) the C++ timing program against the pip wheel of Pinocchio."""
+    import importlib.metadata as md
+    prefix = str(md.distribution("pin").locate_file("cmeel.prefix"))
+    eigen = next((d for d in ("/usr/include/eigen3", os.path.join(prefix, "include", "eigen3"))
+                  if os.path.isdir(os.path.join(d, "Eigen"))), None)
+    cxx = shutil.which("g++") or shutil.which("c++")
+    if not (os.path.isdir(os.path.join(prefix, "include", "pinocchio")) and eigen and cxx):
+        raise RuntimeError("needs g++, Eigen headers (libeigen3-dev) and the pin wheel's headers")
+    flags = ["-O3", "-DNDEBUG", "-std=c++17", "-DPINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION",
+             "-DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS", "-DBOOST_MPL_LIMIT_LIST_SIZE=30",
+             "-DBOOST_MPL_LIMIT_VECTOR_SIZE=30", "-DBOOST_FUSION_INVOKE_MAX_ARITY=12",
+             "-DPINOCCHIO_WITH_URDFDOM", "-I" + os.path.join(prefix, "include"), "-I" + eigen]
+    key = hashlib.sha1((CPP_SOURCE + pin.__version__ + prefix + " ".join(flags)).encode())
+    cache = os.path.join(os.environ.get("XDG_CACHE_HOME", os.path.expanduser("~/.cache")),
+                         "rea-bench-pinocchio")
+    exe = os.path.join(cache, "bench_pinocchio_cpp-" + key.hexdigest()[:12])
+    if os.path.exists(exe):
+        return exe
+    os.makedirs(cache, exist_ok=True)
+    with tempfile.TemporaryDirectory() as tmp:
+        src = os.path.join(tmp, "bench.cpp")
+        with open(src, "w") as f:
+            f.write(CPP_SOURCE)
+        lib = os.path.join(prefix, "lib")
+        # No -march=native: Eigen's alignment must match the prebuilt libpinocchio.
+        cmd = [cxx] + flags + [src, "-o", exe + ".tmp", "-L" + lib, "-lpinocchio_parsers",
+                                "-lpinocchio_default", "-Wl,-rpath," + lib]
+        sys.stderr.write("bench_pinocchio: compiling the C++ timing program (once)...\n")
+        r = subprocess.run(cmd, capture_output=True, text=True)
+        if r.returncode != 0:
+            raise RuntimeError("compiling failed: " + r.stderr[-600:])
+        os.replace(exe + ".tmp", exe)
+    return exe
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--urdf", required=True)
@@ -62,6 +151,8 @@ def main():
     p.add_argument("--repeats", type=int, default=15, help="batches (default 15)")
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--gravity", default="0,-9.81,0")
+    p.add_argument("--cpp", action="store_true",
+                   help="also time the same calls from C++ (compiles a small program once)")
     p.add_argument("--rea-dynamics", metavar="PATH",
                    help="also run `rea_dynamics --bench CALLS` on the same state")
     a = p.parse_args()
@@ -123,11 +214,28 @@ def main():
     # The cheapest Pinocchio call that still converts a Model and returns a vector.
     ov = out["overhead"]["pinocchio_neutral"]["median_us"]
     out["estimate_cpp_us"] = {
-        "note": "Python figure minus the pinocchio.neutral call cost; rough (neutral does a "
-                "little work of its own, and crba returns a view with no copy)",
+        "note": "Python figure minus the pinocchio.neutral call cost: an upper bound on the "
+                "C++ time (the Python crba also fills M's lower triangle); --cpp measures it",
         "crba": max(0.0, out["crba"]["median_us"] - ov),
         "nonLinearEffects": max(0.0, out["nonLinearEffects"]["median_us"] - ov),
     }
+    if a.cpp:
+        try:
+            exe = cpp_bench_binary()
+            g = [float(x) for x in a.gravity.split(",")]
+            r = subprocess.run([exe, a.urdf, str(N), str(R)] + [repr(float(x)) for x in q]
+                               + [repr(float(x)) for x in v] + [repr(x) for x in g],
+                               capture_output=True, text=True)
+            if r.returncode != 0:
+                raise RuntimeError("exit %d: %s" % (r.returncode, r.stderr.strip()[-300:]))
+            out["cpp"] = json.loads(r.stdout)
+            out["python_call_overhead_us"] = {
+                "crba": out["crba"]["median_us"] - out["cpp"]["crba_us"],
+                "nonLinearEffects": (out["nonLinearEffects"]["median_us"]
+                                     - out["cpp"]["nonLinearEffects_us"]),
+            }
+        except Exception as e:  # noqa: BLE001 - reported in the JSON
+            out["cpp"] = {"error": str(e)}
     if a.rea_dynamics:
         cmd = [a.rea_dynamics, "--urdf", a.urdf, "--gravity=" + a.gravity,
                "--q=" + ",".join(repr(float(x)) for x in angles),
