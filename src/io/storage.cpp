@@ -2,6 +2,7 @@
 
 #include "text_util.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -181,6 +182,13 @@ void writeStorage(const std::string& path, const Storage& st, int digits) {
     if (l.empty() || l.find_first_of(" \t\r\n") != std::string::npos)
       throw InputError("writeStorage(" + path + "): label " + quote(l) +
                        " is empty or contains white space");
+  if (!st.time.allFinite())
+    throw InputError("writeStorage(" + path + "): time column has non-finite values");
+  for (Eigen::Index r = 0; r < st.data.rows(); ++r)
+    for (Eigen::Index c = 0; c < st.data.cols(); ++c)
+      if (std::isinf(st.data(r, c)))
+        throw InputError("writeStorage(" + path + "): row " + std::to_string(r) + " column " +
+                         quote(st.labels[c]) + " is infinite (readers cannot parse it)");
   std::FILE* out = std::fopen(path.c_str(), "wb");
   if (!out) throw InputError(path + ": cannot open file for writing");
   std::string name = st.name;
