@@ -49,10 +49,6 @@ namespace {
 
 constexpr int kIntel = 84, kDec = 85, kMips = 86;
 
-const char* processorName(int p) {
-  return p == kIntel ? "Intel" : p == kDec ? "DEC" : p == kMips ? "MIPS" : "unknown";
-}
-
 std::string upper(std::string s) {
   for (auto& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
   return s;
@@ -744,7 +740,6 @@ C3dFile readC3d(const std::string& path, Warnings* warnings, const C3dReadOption
     }
   }
   if (options.computeForcePlates) computeForcePlates(file, pv, lengthScale, options, warnings);
-  (void)processorName;
   return file;
 }
 
