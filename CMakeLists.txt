@@ -93,3 +93,10 @@ if(REA_BUILD_BENCH)
     endforeach()
   endif()
 endif()
+
+# The independent cross-check against Pinocchio (pip), through the rea_dynamics command.
+if(REA_BUILD_TESTS)
+  add_test(NAME crosscheck_pinocchio
+           COMMAND ${CMAKE_SOURCE_DIR}/scripts/run-crosscheck.sh $<TARGET_FILE:rea_dynamics>)
+  set_tests_properties(crosscheck_pinocchio PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+endif()

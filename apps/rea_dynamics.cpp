@@ -15,12 +15,12 @@ namespace {
 
 const char* kUsage =
     "usage: rea_dynamics --urdf FILE [--gravity=gx,gy,gz] [--q=v,...] [--qd=v,...]\n"
-    "                    [--coordinates=name,...] [--bench N]\n"
+    "                    [--coordinates=name,...] [--bench N] [--summary]\n"
     "  Prints JSON: coordinates, mass_matrix, bias (generalized forces at zero acceleration)\n"
     "  and root_rows (A, b with root residual = A qdd + b) when the model has a 6-DOF root.\n"
     "  --q/--qd are joint values in the order of --coordinates (default: the model's order);\n"
     "  gravity defaults to 0,-9.81,0 (Y up). --bench N adds crba_us and bias_us, the median\n"
-    "  time per call over N calls.\n";
+    "  time per call over N calls. --summary prints a readable digest instead of JSON.\n";
 
 using rea::VecX;
 using rea::cli::ArgError;
@@ -95,6 +95,23 @@ double medianMicroseconds(int calls, F&& f) {
   return means[means.size() / 2];
 }
 
+/// A readable digest: size, mass, centre of mass, what the root must carry at this state.
+void printSummary(const rea::model::Model& model, rea::dynamics::Data<double>& data,
+                  const VecX<double>& q, const VecX<double>& qd, const rea::Vec3<double>& g) {
+  rea::dynamics::forwardKinematics(model, model.parameters, data, q);
+  const rea::Vec3<double> com = rea::dynamics::centerOfMass(model, model.parameters, data);
+  std::printf("model %s: %d coordinates, %zu couplings, mass %.3f kg\n", model.name.c_str(),
+              model.nv(), model.couplings.size(), model.totalMass());
+  std::printf("centre of mass in the world: %.4f %.4f %.4f m\n", com.x(), com.y(), com.z());
+  if (!model.hasSixDofRoot()) return;
+  rea::dynamics::rootRows(model, model.parameters, data, q, qd, g, {});
+  const rea::Vec6<double> W = rea::dynamics::rootWrench(data, rea::Vec6<double>(data.root_b));
+  const rea::Vec3<double> moment_at_com = W.head<3>() - com.cross(rea::Vec3<double>(W.tail<3>()));
+  std::printf("root load needed at zero acceleration (the residual the REA eliminates):\n");
+  std::printf("  force %.3f %.3f %.3f N, moment about the COM %.4f %.4f %.4f N m\n", W[3], W[4],
+              W[5], moment_at_com.x(), moment_at_com.y(), moment_at_com.z());
+}
+
 int run(const rea::cli::Args& args) {
   const rea::model::Model model = rea::model::loadUrdfFile(args.required("urdf"));
   const std::vector<int> order = coordinateOrder(model, args);
@@ -105,6 +122,7 @@ int run(const rea::cli::Args& args) {
   const rea::Vec3<double> gravity(g[0], g[1], g[2]);
 
   rea::dynamics::Data<double> data(model);
+  if (args.has("summary")) printSummary(model, data, q, qd, gravity);
   rea::dynamics::crba(model, model.parameters, data, q);
   rea::dynamics::bias(model, model.parameters, data, q, qd, gravity);
 
@@ -123,14 +141,19 @@ int run(const rea::cli::Args& args) {
     out << "],\n    \"A\": " << jsonMatrix(data.root_A, root, order)
         << ",\n    \"b\": " << jsonVector(data.root_b, root) << "}";
   }
-  if (args.has("bench")) {
-    const int calls = int(args.number("bench"));
+  if (args.has("bench") || args.has("summary")) {
+    const int calls = args.has("bench") ? int(args.number("bench")) : 20000;
     if (calls < 1) throw ArgError("--bench needs a positive number of calls");
     const double crba_us = medianMicroseconds(
         calls, [&] { rea::dynamics::crba(model, model.parameters, data, q); });
     const double bias_us = medianMicroseconds(
         calls, [&] { rea::dynamics::bias(model, model.parameters, data, q, qd, gravity); });
     out << ",\n  \"crba_us\": " << number(crba_us) << ",\n  \"bias_us\": " << number(bias_us);
+    if (args.has("summary")) {
+      std::printf("mass matrix %dx%d in %.2f us, bias in %.2f us (median of %d calls)\n",
+                  model.nv(), model.nv(), crba_us, bias_us, calls);
+      return 0;
+    }
   }
   out << "\n}\n";
   std::cout << out.str();
@@ -141,5 +164,5 @@ int run(const rea::cli::Args& args) {
 
 int main(int argc, char** argv) {
   return rea::cli::runMain(argc, argv, kUsage,
-                           {"urdf", "gravity", "q", "qd", "coordinates", "bench"}, run);
+                           {"urdf", "gravity", "q", "qd", "coordinates", "bench", "summary"}, run);
 }

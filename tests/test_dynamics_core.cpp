@@ -40,11 +40,18 @@ double relErr(const MatX<double>& a, const MatX<double>& b) {
   return (a - b).cwiseAbs().maxCoeff() / std::max(1.0, b.cwiseAbs().maxCoeff());
 }
 
-class Core : public ::testing::TestWithParam<std::tuple<unsigned, bool>> {
+/// A test model: a random tree ("random:SEED" or "random:SEED:root6") or a shipped model file.
+Model namedModel(const std::string& name) {
+  if (name.rfind("random:", 0) == 0)
+    return randomModel(unsigned(std::stoul(name.substr(7))), name.find(":root6") != std::string::npos);
+  return rea::model::loadUrdfFile(std::string(REA_SOURCE_DIR) + "/" + name);
+}
+
+class Core : public ::testing::TestWithParam<std::string> {
  protected:
   void SetUp() override {
-    model = randomModel(std::get<0>(GetParam()), std::get<1>(GetParam()));
-    rng.seed(1000 + std::get<0>(GetParam()));
+    model = namedModel(GetParam());
+    rng.seed(1000 + unsigned(GetParam().size()));
     q = randomVector(model.nv(), rng);
     qd = randomVector(model.nv(), rng);
     qdd = randomVector(model.nv(), rng);
@@ -149,8 +156,11 @@ TEST_P(Core, ExternalWrenchMapsThroughTheJacobianTranspose) {
 }
 
 INSTANTIATE_TEST_SUITE_P(RandomTrees, Core,
-                         ::testing::Combine(::testing::Values(1u, 2u, 3u, 4u),
-                                            ::testing::Bool()));
+                         ::testing::Values("random:1", "random:2", "random:3:root6",
+                                           "random:4:root6", "random:5:root6"));
+INSTANTIATE_TEST_SUITE_P(FullBodyModels, Core,
+                         ::testing::Values("models/rea_1bjm.urdf", "models/rea_2bjm_d.urdf",
+                                           "models/rea_2bjm_i.urdf"));
 
 /// Classical RK4 on q̈ = M⁻¹(−bias): the state is [q; q̇].
 void rk4Step(const Model& model, Data<double>& d, VecX<double>& q, VecX<double>& qd, double dt,
@@ -205,22 +215,26 @@ TEST(Conservation, MomentumIsConservedWithoutGravity) {
 TEST(RootRows, EqualTheWholeBodyNewtonEulerBalance) {
   // Root residual wrench = dh/dt − gravity wrench − external wrenches, with dh/dt from central
   // differences of the momentum along q(t) = q + t q̇ + t²/2 q̈.
-  for (unsigned seed : {11u, 12u, 13u}) {
-    const Model model = randomModel(seed, true);
-    ASSERT_TRUE(model.hasSixDofRoot());
-    std::mt19937 rng(seed);
+  unsigned seed = 10;
+  for (const std::string name : {"random:11:root6", "random:12:root6", "random:13:root6",
+                                 "models/rea_1bjm.urdf", "models/rea_2bjm_i.urdf"}) {
+    const Model model = namedModel(name);
+    ASSERT_TRUE(model.hasSixDofRoot()) << name;
+    std::mt19937 rng(++seed);
     const int n = model.nv();
     const VecX<double> q = randomVector(n, rng, 0.5), qd = randomVector(n, rng), qdd = randomVector(n, rng);
     Data<double> d(model);
     rea::dynamics::forwardKinematics(model, model.parameters, d, q);
+    // Ground reactions under the feet for the full-body models, on leaf bodies otherwise.
+    const bool feet = model.links.count("calcn_r") > 0;
     std::vector<rea::dynamics::ExternalWrench<double>> ext(2);
-    ext[0].body = n - 1;
+    ext[0].body = feet ? model.link("calcn_r").body : n - 1;
     ext[0].force = Vec3<double>(10, 300, -20);
-    ext[0].point = rea::dynamics::pointPosition(d, n - 1, Vec3<double>(0.1, -0.05, 0.02));
+    ext[0].point = rea::dynamics::pointPosition(d, ext[0].body, Vec3<double>(0.1, -0.05, 0.02));
     ext[0].moment = Vec3<double>(0, 4, 1);
-    ext[1].body = n - 3;
+    ext[1].body = feet ? model.link("calcn_l").body : n - 3;
     ext[1].force = Vec3<double>(-5, 200, 15);
-    ext[1].point = rea::dynamics::pointPosition(d, n - 3, Vec3<double>(0.0, 0.0, 0.1));
+    ext[1].point = rea::dynamics::pointPosition(d, ext[1].body, Vec3<double>(0.0, 0.0, 0.1));
 
     rea::dynamics::rootRows(model, model.parameters, d, q, qd, kGravity, ext);
     const Vec6<double> residual = d.root_A * qdd + d.root_b;
@@ -241,7 +255,7 @@ TEST(RootRows, EqualTheWholeBodyNewtonEulerBalance) {
       applied.head<3>() += w.moment + w.point.cross(w.force);
       applied.tail<3>() += w.force;
     }
-    EXPECT_LT((W - (hdot - applied)).norm(), 1e-6 * hdot.norm()) << "seed " << seed;
+    EXPECT_LT((W - (hdot - applied)).norm(), 1e-6 * hdot.norm()) << name;
     // And the rows are the first six rows of the full equations of motion.
     rea::dynamics::inverseDynamics(model, model.parameters, d, q, qd, qdd, kGravity, ext);
     EXPECT_LT((residual - d.tau.head<6>()).norm(), 1e-10 * d.tau.head<6>().norm());

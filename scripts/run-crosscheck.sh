@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# ctest entry for the Pinocchio cross-check: compares rea_dynamics with Pinocchio on the shipped
+# models, the hand-written test URDFs and the humanoid/arm robots of example-robot-data.
+# Without Pinocchio it skips (exit 77), except in CI, where that is a failure.
+#   scripts/run-crosscheck.sh PATH/TO/rea_dynamics
+set -euo pipefail
+cd "$(dirname "$0")/.."
+py="${PYTHON:-python3}"
+if ! "$py" -c "import pinocchio, numpy" >/dev/null 2>&1; then
+  if [ "${CI:-}" = "true" ]; then
+    echo "run-crosscheck: pinocchio is not importable (run scripts/install-test-deps.sh)" >&2
+    exit 1
+  fi
+  echo "run-crosscheck: pinocchio not installed; skipped" >&2
+  exit 77
+fi
+args=(--rea-dynamics "$1" --test-models --example-robots --lagrange)
+for f in models/*.urdf; do args+=(--urdf "$f"); done
+exec "$py" scripts/crosscheck_pinocchio.py "${args[@]}"
