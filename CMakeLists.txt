@@ -46,9 +46,12 @@ rea_module(cli)
 rea_module(model yaml-cpp ${urdfdom_LIBRARIES} tinyxml console_bridge)
 target_include_directories(rea_lib_model PUBLIC ${urdfdom_INCLUDE_DIRS})
 rea_module(dynamics rea_lib_model Ceres::ceres)
+rea_module(config yaml-cpp)
+rea_module(prep rea_lib_io rea_lib_config rea_lib_dynamics rea_lib_model Ceres::ceres)
 
 add_library(rea INTERFACE)
-target_link_libraries(rea INTERFACE rea_lib_cli rea_lib_io rea_lib_model rea_lib_dynamics)
+target_link_libraries(rea INTERFACE rea_lib_cli rea_lib_io rea_lib_model rea_lib_dynamics
+                      rea_lib_config rea_lib_prep)
 target_compile_definitions(rea INTERFACE REA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # Thin command-line programs: one per file in apps/.
