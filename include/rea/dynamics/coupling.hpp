@@ -36,6 +36,9 @@ class CoordinateReduction {
   int nReduced() const { return int(independent_.size()); }
   /// Full-model index of each reduced coordinate.
   const std::vector<int>& independent() const { return independent_; }
+  /// The reduced coordinate that full coordinate i follows, and the factor it follows it with.
+  int reducedIndexOf(int i) const { return reduced_of_[i]; }
+  double factorOf(int i) const { return factor_[i]; }
 
   template <class S>
   void expandPositions(const VecX<S>& q_reduced, VecX<S>& q) const {
