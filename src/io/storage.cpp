@@ -1,5 +1,7 @@
 #include "rea/io/storage.hpp"
 
+#include "rea/io/atomic_file.hpp"
+
 #include "text_util.hpp"
 
 #include <algorithm>
@@ -189,8 +191,8 @@ void writeStorage(const std::string& path, const Storage& st, int digits) {
       if (std::isinf(st.data(r, c)))
         throw InputError("writeStorage(" + path + "): row " + std::to_string(r) + " column " +
                          quote(st.labels[c]) + " is infinite (readers cannot parse it)");
-  std::FILE* out = std::fopen(path.c_str(), "wb");
-  if (!out) throw InputError(path + ": cannot open file for writing");
+  AtomicFile file(path);  // whole file or none
+  std::FILE* out = file.stream();
   std::string name = st.name;
   if (name.empty()) {
     const auto slash = path.find_last_of('/');
@@ -218,8 +220,7 @@ void writeStorage(const std::string& path, const Storage& st, int digits) {
     }
     std::fprintf(out, "\n");
   }
-  const bool ok = std::ferror(out) == 0;
-  if (std::fclose(out) != 0 || !ok) throw InputError(path + ": write error");
+  file.commit();
 }
 
 }  // namespace rea::io

@@ -1,5 +1,7 @@
 #include "rea/io/trc.hpp"
 
+#include "rea/io/atomic_file.hpp"
+
 #include "text_util.hpp"
 
 #include <cmath>
@@ -186,8 +188,8 @@ void writeTrc(const std::string& path, const MarkerTable& table, int decimals) {
       throw InputError("writeTrc(" + path + "): frame " + std::to_string(f) + " has " +
                        std::to_string(table.frames[f].cols()) + " markers, names list " +
                        std::to_string(M));
-  std::FILE* out = std::fopen(path.c_str(), "wb");
-  if (!out) throw InputError(path + ": cannot open file for writing");
+  AtomicFile file(path);  // whole file or none
+  std::FILE* out = file.stream();
   std::string fileName = path.substr(path.find_last_of('/') == std::string::npos
                                          ? 0 : path.find_last_of('/') + 1);
   std::fprintf(out, "PathFileType\t4\t(X/Y/Z)\t%s\n", fileName.c_str());
@@ -212,8 +214,7 @@ void writeTrc(const std::string& path, const MarkerTable& table, int decimals) {
     }
     std::fprintf(out, "\n");
   }
-  const bool ok = std::ferror(out) == 0;
-  if (std::fclose(out) != 0 || !ok) throw InputError(path + ": write error");
+  file.commit();
 }
 
 }  // namespace rea::io
