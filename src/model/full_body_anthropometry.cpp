@@ -128,25 +128,47 @@ Eigen::Vector3d footCom() { return {0.1167, 0.0262, -0.0024}; }
 double talusFootMassFraction() { return 0.1 / (0.1 + 1.25 + 0.2166); }
 }  // namespace opensim
 
+namespace {
+
+// Scale factors of one limb from its segment lengths (m).
+LimbScales limbScales(double thigh_m, double shank_m, double upper_arm_m, double forearm_m,
+                      double foot_m) {
+  LimbScales l{};
+  l.thigh_m = thigh_m;
+  l.shank_m = shank_m;
+  l.upper_arm_m = upper_arm_m;
+  l.forearm_m = forearm_m;
+  l.foot_m = foot_m;
+  l.thigh = thigh_m / opensim::kneeR().norm();
+  l.shank = shank_m / opensim::ankleR().norm();
+  l.upper_arm = upper_arm_m / opensim::elbowR().norm();
+  l.forearm = forearm_m / opensim::wristInUlnaR().norm();
+  // The generic model has no heel-to-toe-tip landmark pair (its Toe.Tip marker sits near the
+  // MTP joint), so its foot is taken to be the de Leva male foot of a 1.80 m stature.
+  const double opensim_foot_m = kMale.foot.length_mm * opensim::kReferenceHeight / kMale.stature_mm;
+  l.foot = foot_m / opensim_foot_m;
+  return l;
+}
+
+LimbScales measuredLimb(const LimbScales& nominal, const SideMeasurements& m) {
+  return limbScales(m.thigh_m.value_or(nominal.thigh_m), m.shank_m.value_or(nominal.shank_m),
+                    m.upper_arm_m.value_or(nominal.upper_arm_m), m.forearm_m.value_or(nominal.forearm_m),
+                    m.foot_m.value_or(nominal.foot_m));
+}
+
+}  // namespace
+
 SubjectScales subjectScales(const SubjectSpec& subject) {
   const DeLevaTable& t = deLevaTable(subject.sex);
   SubjectScales s{};
   s.height_scale = subject.height_m / opensim::kReferenceHeight;
   s.metres_per_ref_mm = subject.height_m / t.stature_mm;
-  s.thigh_m = t.thigh.length_mm * s.metres_per_ref_mm;
-  s.shank_m = t.shank.length_mm * s.metres_per_ref_mm;
-  s.upper_arm_m = t.upper_arm.length_mm * s.metres_per_ref_mm;
-  s.forearm_m = t.forearm.length_mm * s.metres_per_ref_mm;
-  s.foot_m = t.foot.length_mm * s.metres_per_ref_mm;
-  s.thigh = s.thigh_m / opensim::kneeR().norm();
-  s.shank = s.shank_m / opensim::ankleR().norm();
-  s.upper_arm = s.upper_arm_m / opensim::elbowR().norm();
-  s.forearm = s.forearm_m / opensim::wristInUlnaR().norm();
-  // The generic model has no heel-to-toe-tip landmark pair (its Toe.Tip marker sits near the
-  // MTP joint), so its foot is taken to be the de Leva male foot of a 1.80 m stature.
-  const double opensim_foot_m =
-      kMale.foot.length_mm * opensim::kReferenceHeight / kMale.stature_mm;
-  s.foot = s.foot_m / opensim_foot_m;
+  const double k = s.metres_per_ref_mm;
+  const LimbScales nominal = limbScales(t.thigh.length_mm * k, t.shank.length_mm * k,
+                                        t.upper_arm.length_mm * k, t.forearm.length_mm * k,
+                                        t.foot.length_mm * k);
+  s.right = measuredLimb(nominal, subject.measured.right);
+  s.left = measuredLimb(nominal, subject.measured.left);
   return s;
 }
 

@@ -98,14 +98,21 @@ Eigen::Vector3d footCom();         ///< calcn + toes composite, calcn frame
 double talusFootMassFraction();    ///< talus / (talus + calcn + toes)
 }  // namespace opensim
 
-/// Per-segment scale factors of the subject relative to the OpenSim generic model, and the
-/// de Leva lengths (m) they were derived from.
+/// Per-limb scale factors relative to the OpenSim generic model, and the segment lengths (m)
+/// they were derived from (de Leva lengths scaled to height, or measured ones).
+struct LimbScales {
+  double thigh, shank, upper_arm, forearm, foot;
+  double thigh_m, shank_m, upper_arm_m, forearm_m, foot_m;
+};
+
+/// Per-segment scale factors of the subject relative to the OpenSim generic model.
 struct SubjectScales {
   double height_scale;  ///< height / 1.80 m: pelvis, torso, talus/calcn offsets
   double metres_per_ref_mm;  ///< height / de Leva stature / 1000: de Leva mm -> subject m
-  double thigh, shank, upper_arm, forearm, foot;  ///< de Leva length / OpenSim length
-  double thigh_m, shank_m, upper_arm_m, forearm_m, foot_m;
+  LimbScales right, left;
+  const LimbScales& limb(bool right_side) const { return right_side ? right : left; }
 };
+/// Height-based scales with the subject's measured lengths applied per side.
 SubjectScales subjectScales(const SubjectSpec& subject);
 
 /// Mirror of a right-side vector for the left side (z negated).

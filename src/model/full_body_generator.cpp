@@ -63,14 +63,14 @@ Vector3d longYInertia(double m, double r_sag, double r_trans, double r_long) {
   return {m * r_sag * r_sag, m * r_long * r_long, m * r_trans * r_trans};
 }
 
-Vector3d rowInertia(const Context& c, const DeLevaRow& row, double mass) {
-  const double L = row.length_mm * c.s.metres_per_ref_mm;
+// Radii of gyration are % of the segment's own length L (m): measured or height-based.
+Vector3d rowInertia(const DeLevaRow& row, double mass, double L) {
   return longYInertia(mass, row.r_sag_pct / 100.0 * L, row.r_trans_pct / 100.0 * L,
                       row.r_long_pct / 100.0 * L);
 }
 
-Vector3d axialInertia(const Context& c, const AxialSegment& a, double mass) {
-  const double k = c.s.metres_per_ref_mm;
+// `k` converts reference-subject mm to subject m (height-based unless a measured length gives it).
+Vector3d axialInertia(const AxialSegment& a, double mass, double k) {
   return longYInertia(mass, a.r_sag_mm * k, a.r_trans_mm * k, a.r_long_mm * k);
 }
 
@@ -146,7 +146,7 @@ void addPelvisBody(Context& c, const AxialSegment& lpt) {
   const double mass = segmentMass(c, lpt.mass_pct);
   const Vector3d com(hs * os::pelvisCom().x(), midh.y() + lpt.cm_mm * c.s.metres_per_ref_mm, 0.0);
   // Pelvis is inserted right after its joint so links stay in parent-before-child order.
-  c.d.links.push_back({"pelvis", true, mass, com, axialInertia(c, lpt, mass)});
+  c.d.links.push_back({"pelvis", true, mass, com, axialInertia(lpt, mass, c.s.metres_per_ref_mm)});
   addLandmark(c, "midh", "pelvis", midh);
   addLandmark(c, "lumbar", "pelvis", hs * os::lumbar());
 }
@@ -156,6 +156,7 @@ void addPelvisBody(Context& c, const AxialSegment& lpt) {
 void addFoot(Context& c, Side side) {
   const std::string sx = suffix(side);
   const SubjectScales& s = c.s;
+  const detail::LimbScales& l = s.limb(side == Side::Right);
   const double foot_mass = segmentMass(c, c.t.foot.mass_pct);
   const double talus_mass = foot_mass * os::talusFootMassFraction();
   const double calcn_mass = foot_mass - talus_mass;
@@ -169,16 +170,16 @@ void addFoot(Context& c, Side side) {
            sidedAxis(side, os::subtalarAxisR()), -90 * kDeg, 90 * kDeg);
   addLandmark(c, "subtalar" + sx, "talus" + sx, subtalar);
 
-  const Vector3d heel = sided(side, s.foot * os::heelR());
-  const Vector3d toe_tip = heel + s.foot_m * Vector3d::UnitX();
+  const Vector3d heel = sided(side, l.foot * os::heelR());
+  const Vector3d toe_tip = heel + l.foot_m * Vector3d::UnitX();
   const DeLevaRow& f = c.t.foot;
-  const double L = s.foot_m;
+  const double L = l.foot_m;
   // Foot long axis is X: Ixx from r_long, Iyy from r_trans, Izz from r_sag (de Leva mapping).
   const Vector3d inertia(calcn_mass * std::pow(f.r_long_pct / 100.0 * L, 2),
                          calcn_mass * std::pow(f.r_trans_pct / 100.0 * L, 2),
                          calcn_mass * std::pow(f.r_sag_pct / 100.0 * L, 2));
   addBody(c, "calcn" + sx, calcn_mass,
-          axialCom(heel, toe_tip, f.cm_pct / 100.0, sided(side, s.foot * os::footCom())), inertia);
+          axialCom(heel, toe_tip, f.cm_pct / 100.0, sided(side, l.foot * os::footCom())), inertia);
   addLandmark(c, "heel" + sx, "calcn" + sx, heel);
   addLandmark(c, "toe_tip" + sx, "calcn" + sx, toe_tip);
 }
@@ -186,8 +187,11 @@ void addFoot(Context& c, Side side) {
 void addLeg(Context& c, Side side) {
   const std::string sx = suffix(side);
   const SubjectScales& s = c.s;
+  const detail::LimbScales& l = s.limb(side == Side::Right);
   const double sign = side == Side::Right ? 1.0 : -1.0;
-  const Vector3d hip = sided(side, s.height_scale * os::hipR());
+  const SubjectMeasurements& measured = c.d.subject.measured;
+  const Vector3d hip = (side == Side::Right ? measured.right.hip : measured.left.hip)
+                           .value_or(sided(side, s.height_scale * os::hipR()));
   // Joint ranges here and below: typical OpenSim gait2392/Hamner coordinate ranges (URDF
   // limits only; nothing in the pipeline enforces them).
   addRevoluteTriple(c, "hip" + sx, "pelvis", "femur" + sx, hip,
@@ -196,21 +200,21 @@ void addLeg(Context& c, Side side) {
                       {"hip_rotation" + sx, "rotation", sign * Vector3d::UnitY(), -40, 40, ""}}});
   addLandmark(c, "hip" + sx, "pelvis", hip);
 
-  const Vector3d knee = sided(side, s.thigh * os::kneeR());
+  const Vector3d knee = sided(side, l.thigh * os::kneeR());
   const double femur_mass = segmentMass(c, c.t.thigh.mass_pct);
   addBody(c, "femur" + sx, femur_mass,
-          axialCom(Vector3d::Zero(), knee, c.t.thigh.cm_pct / 100.0, sided(side, s.thigh * os::femurCom())),
-          rowInertia(c, c.t.thigh, femur_mass));
+          axialCom(Vector3d::Zero(), knee, c.t.thigh.cm_pct / 100.0, sided(side, l.thigh * os::femurCom())),
+          rowInertia(c.t.thigh, femur_mass, l.thigh_m));
   // Knee: pin about Z, tibia origin at its knee_angle = 0 location (spline translation ignored).
   addJoint(c, "knee_angle" + sx, GeneratedJointType::Revolute, "femur" + sx, "tibia" + sx, knee,
            Vector3d::UnitZ(), -120 * kDeg, 10 * kDeg);
   addLandmark(c, "knee" + sx, "femur" + sx, knee);
 
-  const Vector3d ankle = sided(side, s.shank * os::ankleR());
+  const Vector3d ankle = sided(side, l.shank * os::ankleR());
   const double tibia_mass = segmentMass(c, c.t.shank.mass_pct);
   addBody(c, "tibia" + sx, tibia_mass,
-          axialCom(Vector3d::Zero(), ankle, c.t.shank.cm_pct / 100.0, sided(side, s.shank * os::tibiaCom())),
-          rowInertia(c, c.t.shank, tibia_mass));
+          axialCom(Vector3d::Zero(), ankle, c.t.shank.cm_pct / 100.0, sided(side, l.shank * os::tibiaCom())),
+          rowInertia(c.t.shank, tibia_mass, l.shank_m));
   addJoint(c, "ankle_angle" + sx, GeneratedJointType::Revolute, "tibia" + sx, "talus" + sx, ankle,
            sidedAxis(side, os::ankleAxisR()), -90 * kDeg, 90 * kDeg);
   addLandmark(c, "ankle" + sx, "tibia" + sx, ankle);
@@ -238,18 +242,18 @@ void addTrunk(Context& c, const detail::TrunkComposites& tc) {
   addRevoluteTriple(c, "lumbar", "pelvis", split ? "lower_torso" : "torso", lumbar, backDofs("lumbar", ""));
   if (!split) {
     const double m = segmentMass(c, tc.torso.mass_pct);
-    addBody(c, "torso", m, {com_x, above_midh(tc.torso.cm_mm), 0.0}, axialInertia(c, tc.torso, m));
+    addBody(c, "torso", m, {com_x, above_midh(tc.torso.cm_mm), 0.0}, axialInertia(tc.torso, m, c.s.metres_per_ref_mm));
   } else {
     const double m_low = segmentMass(c, tc.lower_torso.mass_pct);
     addBody(c, "lower_torso", m_low, {com_x, above_midh(tc.lower_torso.cm_mm), 0.0},
-            axialInertia(c, tc.lower_torso, m_low));
+            axialInertia(tc.lower_torso, m_low, c.s.metres_per_ref_mm));
     c.torso_offset = Vector3d(0.0, above_midh(tc.xyph_mm), 0.0);
     const bool dependent = c.d.subject.back == BackModel::TwoJointDependent;
     addRevoluteTriple(c, "thoracic", "lower_torso", "torso", c.torso_offset,
                       backDofs("thoracic", dependent ? "lumbar" : ""));
     const double m_up = segmentMass(c, tc.upper_torso.mass_pct);
     addBody(c, "torso", m_up, {com_x, above_midh(tc.upper_torso.cm_mm) - c.torso_offset.y(), 0.0},
-            axialInertia(c, tc.upper_torso, m_up));
+            axialInertia(tc.upper_torso, m_up, c.s.metres_per_ref_mm));
     addLandmark(c, "thoracic", "lower_torso", c.torso_offset);
   }
   // Vertex above the shoulder joint centres' x (used for the head markers).
@@ -263,6 +267,7 @@ void addTrunk(Context& c, const detail::TrunkComposites& tc) {
 void addArm(Context& c, Side side) {
   const std::string sx = suffix(side);
   const SubjectScales& s = c.s;
+  const detail::LimbScales& l = s.limb(side == Side::Right);
   const double sign = side == Side::Right ? 1.0 : -1.0;
   const Vector3d shoulder = sided(side, s.height_scale * os::shoulderR()) - c.torso_offset;
   addRevoluteTriple(c, "arm" + sx, "torso", "humerus" + sx, shoulder,
@@ -271,25 +276,25 @@ void addArm(Context& c, Side side) {
                       {"arm_rot" + sx, "rot", sign * Vector3d::UnitY(), -90, 90, ""}}});
   addLandmark(c, "shoulder" + sx, "torso", shoulder);
 
-  const Vector3d elbow = sided(side, s.upper_arm * os::elbowR());
+  const Vector3d elbow = sided(side, l.upper_arm * os::elbowR());
   const double humerus_mass = segmentMass(c, c.t.upper_arm.mass_pct);
   addBody(c, "humerus" + sx, humerus_mass,
           axialCom(Vector3d::Zero(), elbow, c.t.upper_arm.cm_pct / 100.0,
-                   sided(side, s.upper_arm * os::humerusCom())),
-          rowInertia(c, c.t.upper_arm, humerus_mass));
+                   sided(side, l.upper_arm * os::humerusCom())),
+          rowInertia(c.t.upper_arm, humerus_mass, l.upper_arm_m));
   addJoint(c, "elbow_flex" + sx, GeneratedJointType::Revolute, "humerus" + sx, "ulna" + sx, elbow,
            sidedAxis(side, os::elbowAxisR()), 0 * kDeg, 150 * kDeg);
   addLandmark(c, "elbow" + sx, "humerus" + sx, elbow);
 
-  const Vector3d wrist = sided(side, s.forearm * os::wristInUlnaR());
+  const Vector3d wrist = sided(side, l.forearm * os::wristInUlnaR());
   const AxialSegment fh = detail::forearmHandComposite(c.t);
   const double ulna_mass = segmentMass(c, fh.mass_pct);
   addBody(c, "ulna" + sx, ulna_mass,
           axialCom(Vector3d::Zero(), wrist, fh.cm_mm / c.t.forearm.length_mm,
-                   sided(side, s.forearm * os::forearmHandCom())),
-          axialInertia(c, fh, ulna_mass));
+                   sided(side, l.forearm * os::forearmHandCom())),
+          axialInertia(fh, ulna_mass, l.forearm_m / c.t.forearm.length_mm));
   addLandmark(c, "wrist" + sx, "ulna" + sx, wrist);
-  addLandmark(c, "radioulnar" + sx, "ulna" + sx, sided(side, s.forearm * os::radioulnarR()));
+  addLandmark(c, "radioulnar" + sx, "ulna" + sx, sided(side, l.forearm * os::radioulnarR()));
 }
 
 bool validName(const std::string& name) {
@@ -299,6 +304,54 @@ bool validName(const std::string& name) {
     if (!ok) return false;
   }
   return true;
+}
+
+// A measured length must lie within 0.5-2x of its height-based value; a hip centre within
+// 0.1 m of the height-based one, on its own side of the sagittal plane.
+void validateMeasured(const SubjectSpec& subject, Side side) {
+  const SideMeasurements& m = side == Side::Right ? subject.measured.right : subject.measured.left;
+  SubjectSpec plain = subject;
+  plain.measured = {};
+  const detail::LimbScales nominal = detail::subjectScales(plain).right;
+  const std::string sx = suffix(side);
+  auto check = [&](const char* field, const std::optional<double>& v, double nominal_m) {
+    if (v && !(std::isfinite(*v) && *v >= 0.5 * nominal_m && *v <= 2.0 * nominal_m)) {
+      std::ostringstream msg;
+      msg << "measured." << field << sx << " = " << *v << " m is implausible for height "
+          << subject.height_m << " m (expected " << 0.5 * nominal_m << "-" << 2.0 * nominal_m << " m)";
+      throw std::invalid_argument(msg.str());
+    }
+  };
+  check("thigh_m", m.thigh_m, nominal.thigh_m);
+  check("shank_m", m.shank_m, nominal.shank_m);
+  check("foot_m", m.foot_m, nominal.foot_m);
+  check("upper_arm_m", m.upper_arm_m, nominal.upper_arm_m);
+  check("forearm_m", m.forearm_m, nominal.forearm_m);
+  if (!m.hip) return;
+  const Vector3d expected = sided(side, subject.height_m / os::kReferenceHeight * os::hipR());
+  const bool own_side = (side == Side::Right) ? m.hip->z() > 0.0 : m.hip->z() < 0.0;
+  if (!m.hip->allFinite() || !own_side || (*m.hip - expected).norm() > 0.1) {
+    std::ostringstream msg;
+    msg << "measured.hip" << sx << " = (" << m.hip->transpose() << ") m is not a plausible hip centre in "
+        << "the pelvis frame (height-based: " << expected.transpose() << ")";
+    throw std::invalid_argument(msg.str());
+  }
+}
+
+std::map<std::string, double> segmentLengths(const SubjectScales& s) {
+  std::map<std::string, double> out;
+  for (const bool right : {true, false}) {
+    const detail::LimbScales& l = s.limb(right);
+    const std::string sx = right ? "_r" : "_l";
+    const std::map<std::string, double> side{{"thigh", l.thigh_m}, {"shank", l.shank_m},
+                                             {"upper_arm", l.upper_arm_m}, {"forearm", l.forearm_m},
+                                             {"foot", l.foot_m}};
+    for (const auto& [name, value] : side) {
+      out[name + sx] = value;
+      if (right) out[name] = value;
+    }
+  }
+  return out;
 }
 
 void validate(const SubjectSpec& subject) {
@@ -316,6 +369,8 @@ void validate(const SubjectSpec& subject) {
     throw std::invalid_argument("name '" + subject.name +
                                 "' may contain only letters, digits, '_', '-' and '.'");
   }
+  validateMeasured(subject, Side::Right);
+  validateMeasured(subject, Side::Left);
 }
 
 }  // namespace
@@ -336,8 +391,7 @@ FullBodyDescription describeFullBody(const SubjectSpec& subject) {
   addTrunk(c, tc);
   addArm(c, Side::Right);
   addArm(c, Side::Left);
-  d.segment_lengths = {{"thigh", s.thigh_m}, {"shank", s.shank_m}, {"upper_arm", s.upper_arm_m},
-                       {"forearm", s.forearm_m}, {"foot", s.foot_m}};
+  d.segment_lengths = segmentLengths(s);
   detail::addMarkers(d, s, c.torso_offset);
   return d;
 }

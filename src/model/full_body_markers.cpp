@@ -68,29 +68,34 @@ const std::vector<MarkerDef>& markerDefs() {
 }
 
 // Our segment scale divided by subject02's, both relative to the generic model.
-double rescale(const std::string& body, const SubjectScales& s) {
+double rescale(const std::string& body, const SubjectScales& s, bool right) {
+  const LimbScales& l = s.limb(right);
   if (body == "pelvis") return s.height_scale / kS2Pelvis;
   if (body == "torso") return s.height_scale / kS2Torso;
-  if (body == "femur") return s.thigh / kS2Femur;
-  if (body == "tibia") return s.shank / kS2Tibia;
-  if (body == "calcn") return s.foot / kS2Calcn;
-  if (body == "humerus") return s.upper_arm / kS2Humerus;
-  return s.forearm / kS2Ulna;  // ulna
+  if (body == "femur") return l.thigh / kS2Femur;
+  if (body == "tibia") return l.shank / kS2Tibia;
+  if (body == "calcn") return l.foot / kS2Calcn;
+  if (body == "humerus") return l.upper_arm / kS2Humerus;
+  return l.forearm / kS2Ulna;  // ulna
 }
 
 void addScaledMarkers(FullBodyDescription& d, const SubjectScales& s, const Vector3d& torso_offset) {
   for (const MarkerDef& m : markerDefs()) {
     const std::string body(m.body);
-    Vector3d p = rescale(body, s) * m.s2_right;
-    if (body == "torso") p -= torso_offset;  // 1BJM torso frame -> torso (upper) frame
+    auto place = [&](bool right) {
+      Vector3d p = rescale(body, s, right) * m.s2_right;
+      if (body == "torso") p -= torso_offset;  // 1BJM torso frame -> torso (upper) frame
+      return p;
+    };
     if (!m.sided) {
-      d.markers.push_back({m.name, body, p, m.group, m.static_only});
+      d.markers.push_back({m.name, body, place(true), m.group, m.static_only});
       continue;
     }
     const bool limb = body != "pelvis" && body != "torso";
-    d.markers.push_back({std::string("R.") + m.name, limb ? body + "_r" : body, p, m.group, m.static_only});
-    d.markers.push_back(
-        {std::string("L.") + m.name, limb ? body + "_l" : body, mirrorZ(p), m.group, m.static_only});
+    d.markers.push_back({std::string("R.") + m.name, limb ? body + "_r" : body, place(true), m.group,
+                         m.static_only});
+    d.markers.push_back({std::string("L.") + m.name, limb ? body + "_l" : body, mirrorZ(place(false)),
+                         m.group, m.static_only});
   }
 }
 

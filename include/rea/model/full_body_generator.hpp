@@ -11,6 +11,7 @@
 // URDF and YAML writers only format it.
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,12 +27,30 @@ enum class BackModel {
   TwoJointIndependent,  ///< 2BJM-I: lumbar + thoracic, both free, 32 DOF.
 };
 
+/// Subject-specific dimensions of one side, measured in a static trial (rea_scale). Each value
+/// that is set replaces the height-based one; lengths are between the de Leva endpoints (m).
+/// Masses keep the de Leva fractions; radii of gyration follow the measured lengths.
+struct SideMeasurements {
+  std::optional<double> thigh_m;      ///< HJC -> KJC
+  std::optional<double> shank_m;      ///< KJC -> AJC
+  std::optional<double> foot_m;       ///< heel -> toe tip
+  std::optional<double> upper_arm_m;  ///< SJC -> EJC
+  std::optional<double> forearm_m;    ///< EJC -> WJC
+  std::optional<Eigen::Vector3d> hip;  ///< hip joint centre in the pelvis frame (this side's z sign)
+};
+
+struct SubjectMeasurements {
+  SideMeasurements right;
+  SideMeasurements left;
+};
+
 struct SubjectSpec {
   double height_m = 1.70;
   double mass_kg = 69.0;
   Sex sex = Sex::Male;
   BackModel back = BackModel::OneJoint;
   std::string name;  ///< URDF robot name; empty gives a default from the back model.
+  SubjectMeasurements measured;  ///< optional overrides of the height-based scaling
 };
 
 enum class GeneratedJointType { Revolute, Prismatic };
@@ -76,12 +95,15 @@ struct FullBodyDescription {
   std::vector<GeneratedJoint> joints;  ///< Parents before children.
   std::vector<GeneratedMarker> markers;
   std::map<std::string, Landmark> landmarks;
-  /// Segment lengths used for scaling (m): thigh, shank, upper_arm, forearm, foot.
+  /// Segment lengths used for scaling (m): thigh, shank, upper_arm, forearm, foot (right
+  /// side), and the same with _r / _l for each side.
   std::map<std::string, double> segment_lengths;
 };
 
 /// Builds the model for one subject. Throws std::invalid_argument naming the field when the
-/// height (0.5-2.5 m), mass (10-250 kg) or name is not plausible.
+/// height (0.5-2.5 m), mass (10-250 kg), name or a measured dimension (a length within 0.5-2x
+/// of its height-based value, a hip centre within 0.1 m of it on the correct side) is not
+/// plausible.
 FullBodyDescription describeFullBody(const SubjectSpec& subject);
 
 /// URDF text of a description (urdfdom-compatible; massless links carry no <inertial>).
