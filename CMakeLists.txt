@@ -103,3 +103,9 @@ if(REA_BUILD_TESTS)
            COMMAND ${CMAKE_SOURCE_DIR}/scripts/run-crosscheck.sh $<TARGET_FILE:rea_dynamics>)
   set_tests_properties(crosscheck_pinocchio PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 endif()
+
+# The Jet instantiations: GCC's default inlining budget leaves Eigen's 8/32-wide derivative
+# loops as calls inside every Jet operation; a larger budget inlines them.
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/dynamics/instantiate.cpp PROPERTIES
+  COMPILE_OPTIONS "--param=max-inline-insns-single=1200;--param=max-inline-insns-auto=200;--param=inline-unit-growth=400"
+  COMPILE_DEFINITIONS "EIGEN_STRONG_INLINE=__attribute__((always_inline)) inline")
