@@ -1,0 +1,32 @@
+// Marker-table checks and repairs done before any fitting: what is missing, what is unknown.
+#pragma once
+
+#include "rea/io/error.hpp"
+#include "rea/io/marker_table.hpp"
+
+#include <string>
+#include <vector>
+
+namespace rea::prep {
+
+using io::Warnings;
+
+/// Removes markers that are missing (NaN) in every frame, with one warning naming them
+/// (`where` says which data, e.g. the file). Returns the names removed.
+std::vector<std::string> dropMissingMarkers(io::MarkerTable& markers, const std::string& where,
+                                            Warnings* warnings = nullptr);
+
+/// One warning per marker with missing frames: how many, and the first few gap intervals.
+void reportGaps(const io::MarkerTable& markers, const std::string& where,
+                Warnings* warnings = nullptr);
+
+/// Compares trial markers with the names a marker set knows. Unknown trial markers and known
+/// markers absent from the trial each give one warning listing them; no marker in common
+/// throws io::InputError.
+void checkMarkerNames(const io::MarkerTable& markers, const std::vector<std::string>& known,
+                      Warnings* warnings = nullptr);
+
+/// Keeps the frames with start - slack <= t <= end + slack (slack 1e-4 s).
+io::MarkerTable cropMarkers(const io::MarkerTable& markers, double start, double end);
+
+}  // namespace rea::prep
