@@ -1,0 +1,89 @@
+// Trial: one dynamic trial, conditioned and cut to the analysed window.
+//
+// Config schema (the `trial:` node of a run config; relative paths are relative to the file):
+//
+//   trial:
+//     markers: walk.trc | walk.c3d          # required
+//     forces:                               # optional; either
+//       mot: walk_grf.mot                   #   an OpenSim .mot/.sto
+//       external_loads: walk_grf.xml        #   and its ExternalLoads XML (body mapping)
+//     # or forces: {c3d: walk.c3d, c3d_plates: {1: calcn_r, 2: calcn_l}}
+//     #   (plate number, 1-based -> body; c3d defaults to the markers file)
+//     lab_frame: {up: Y, forward: X}        # default; signed axes, e.g. {up: Z, forward: -Y}
+//     filter: {markers_hz: 6, forces_hz: 6, order: 4}  # 0/absent = no filtering; order is
+//                                           # the zero-lag order (even), see prep/filter.hpp
+//     cop_threshold_n: 20                   # vertical force below this = unloaded (default 20)
+//     events: {min_contact_s: 0.05, min_gap_s: 0.02}   # optional, defaults shown
+//     window: {start: 0.618, end: 1.853}    # explicit, s
+//     # or window: {gait_cycle: right | left | first | <body>, require_force_data: true}
+//     # absent: the whole overlap of marker and force data
+//
+// Order of work: read -> drop markers missing throughout (warning) -> check that marker and
+// force times overlap -> rotate lab to model frame (X forward, Y up, Z right) -> loaded flags
+// and gait events from the unfiltered vertical force -> filter markers, forces, torques, COP
+// (COP only while loaded) -> mask unloaded samples (force/torque 0, COP held) -> select the
+// window -> crop -> report marker gaps inside the window. Filtering happens before cropping so
+// the window's ends are not filter transients.
+//
+// Errors: config problems throw config::ConfigError ("run.yaml:12: trial.filter.markers_hz:
+// ..."), data problems io::InputError naming the file; repairs are described in *warnings.
+#pragma once
+
+#include "rea/config/config.hpp"
+#include "rea/io/error.hpp"
+#include "rea/io/external_loads.hpp"
+#include "rea/io/marker_table.hpp"
+#include "rea/prep/events.hpp"
+#include "rea/prep/loads.hpp"
+
+#include <Eigen/Core>
+
+#include <string>
+#include <vector>
+
+namespace rea::prep {
+
+/// Settings of a trial, as parsed from config (each `*Where` is the config location used in
+/// messages about that setting).
+struct TrialSettings {
+  std::string markersFile, forcesFile;  ///< for messages
+  Eigen::Matrix3d labToModel = Eigen::Matrix3d::Identity();
+  int filterOrder = 4;
+  double markersHz = 0, forcesHz = 0;  ///< 0: no filtering
+  std::string markersHzWhere = "filter.markers_hz", forcesHzWhere = "filter.forces_hz";
+  double copThreshold = 20;
+  EventOptions events;
+  enum class WindowKind { Whole, Explicit, GaitCycle } windowKind = WindowKind::Whole;
+  double windowStart = 0, windowEnd = 0;
+  std::string gaitFoot = "first";
+  bool requireForceData = true;
+  std::string windowWhere = "window";
+};
+
+struct Trial {
+  io::MarkerTable markers;     ///< model frame, filtered, cropped to the window
+  io::GroundReactions loads;   ///< model frame, filtered, masked (no NaN), cropped
+  LoadedFlags loaded;          ///< per load and sample of loads.times
+  std::vector<FootEvents> events;  ///< over the whole trial
+  Window window;
+  TrialSettings settings;
+  bool hasForces() const { return !loads.forces.empty(); }
+};
+
+/// Reads and conditions the trial the `trial:` config node describes.
+Trial loadTrial(const config::ConfigNode& trial_node, io::Warnings* warnings = nullptr);
+
+/// Parses the settings part of a `trial:` node (not the file paths).
+TrialSettings parseTrialSettings(const config::ConfigNode& trial_node);
+
+/// Conditions already-read data (lab frame) by `settings`; `loads` may have no forces.
+Trial conditionTrial(io::MarkerTable markers, io::GroundReactions loads,
+                     const TrialSettings& settings, io::Warnings* warnings = nullptr);
+
+/// Ground reactions from C3D force plates: plate (1-based) -> body; times of the analog
+/// samples from the first point frame. Throws io::InputError for a plate the file lacks.
+io::GroundReactions groundReactionsFromC3d(const std::string& c3d_path,
+                                           const std::vector<std::pair<int, std::string>>& plates,
+                                           io::Warnings* warnings = nullptr);
+
+}  // namespace rea::prep

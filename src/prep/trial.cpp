@@ -1,0 +1,306 @@
+#include "rea/prep/trial.hpp"
+
+#include "rea/io/c3d.hpp"
+#include "rea/io/trc.hpp"
+#include "rea/prep/filter.hpp"
+#include "rea/prep/frames.hpp"
+#include "rea/prep/markers.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace rea::prep {
+namespace {
+
+using config::ConfigError;
+using config::ConfigNode;
+
+constexpr double kSlack = 1e-4;  // s; rounded time columns
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
+std::string range(double a, double b) { return num(a) + "-" + num(b) + " s"; }
+
+std::string extensionOf(const std::string& path) {
+  const auto dot = path.find_last_of('.');
+  std::string ext = dot == std::string::npos ? "" : path.substr(dot + 1);
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+void parseLabFrame(const ConfigNode& node, TrialSettings& s) {
+  if (!node.present()) return;
+  node.rejectUnknownKeys({"up", "forward"});
+  const ConfigNode up = node["up"], forward = node["forward"];
+  for (const ConfigNode& axis : {up, forward}) {
+    try {
+      axisVector(axis.string());
+    } catch (const std::invalid_argument& e) {
+      axis.fail(e.what());
+    }
+  }
+  try {
+    s.labToModel = labToModel(up.string(), forward.string());
+  } catch (const std::invalid_argument& e) {
+    node.fail(e.what());
+  }
+}
+
+void parseFilter(const ConfigNode& node, TrialSettings& s) {
+  if (!node.present()) return;
+  node.rejectUnknownKeys({"markers_hz", "forces_hz", "order"});
+  if (node.has("markers_hz")) {
+    s.markersHz = node["markers_hz"].nonNegative();
+    s.markersHzWhere = node["markers_hz"].where();
+  }
+  if (node.has("forces_hz")) {
+    s.forcesHz = node["forces_hz"].nonNegative();
+    s.forcesHzWhere = node["forces_hz"].where();
+  }
+  if (node.has("order")) {
+    const ConfigNode order = node["order"];
+    s.filterOrder = order.integer();
+    if (s.filterOrder < 2 || s.filterOrder > 16 || s.filterOrder % 2)
+      order.fail("expected an even zero-lag filter order 2..16, got " + order.string());
+  }
+}
+
+void parseWindow(const ConfigNode& node, TrialSettings& s) {
+  if (!node.present()) return;
+  s.windowWhere = node.where();
+  node.rejectUnknownKeys({"start", "end", "gait_cycle", "require_force_data"});
+  const bool explicitWindow = node.has("start") || node.has("end");
+  if (explicitWindow == node.has("gait_cycle"))
+    node.fail("expected either {start, end} or {gait_cycle: right|left|first}");
+  if (explicitWindow) {
+    s.windowKind = TrialSettings::WindowKind::Explicit;
+    s.windowStart = node["start"].number();
+    s.windowEnd = node["end"].number();
+    if (!(s.windowEnd > s.windowStart))
+      node["end"].fail("window end " + num(s.windowEnd) + " s must be after its start " +
+                       num(s.windowStart) + " s");
+    return;
+  }
+  s.windowKind = TrialSettings::WindowKind::GaitCycle;
+  s.gaitFoot = node["gait_cycle"].string();
+  s.requireForceData = node.get("require_force_data", true);
+}
+
+std::vector<std::pair<int, std::string>> parsePlates(const ConfigNode& node) {
+  std::vector<std::pair<int, std::string>> plates;
+  for (const auto& [key, body] : node.entries()) {
+    char* end = nullptr;
+    const long plate = std::strtol(key.c_str(), &end, 10);
+    if (key.empty() || *end || plate < 1 || plate > 1000)
+      body.fail("expected a force-plate number (1, 2, ...) as key, got '" + key + "'");
+    plates.emplace_back(static_cast<int>(plate), body.string());
+  }
+  if (plates.empty()) node.fail("expected at least one plate: body entry");
+  return plates;
+}
+
+io::GroundReactions readForces(const ConfigNode& node, const std::string& markers_path,
+                               TrialSettings& s, io::Warnings* warnings) {
+  node.rejectUnknownKeys({"mot", "external_loads", "c3d", "c3d_plates"});
+  if (node.has("c3d_plates")) {
+    if (node.has("mot") || node.has("external_loads"))
+      node.fail("expected either {mot, external_loads} or {c3d_plates}, not both");
+    std::string c3d = markers_path;
+    if (node.has("c3d")) c3d = node["c3d"].path();
+    else if (extensionOf(c3d) != "c3d")
+      node.fail("c3d_plates needs forces.c3d when the markers are not a C3D file");
+    s.forcesFile = c3d;
+    return groundReactionsFromC3d(c3d, parsePlates(node["c3d_plates"]), warnings);
+  }
+  const std::string mot = node["mot"].path();
+  s.forcesFile = mot;
+  return io::loadGroundReactions(node["external_loads"].path(), mot, warnings);
+}
+
+// Samples [first, last] of `times` covering [start, end] (bracketing, so interpolation works).
+std::pair<int, int> coveringSamples(const Eigen::VectorXd& times, double start, double end) {
+  int first = 0, last = static_cast<int>(times.size()) - 1;
+  while (first + 1 <= last && times[first + 1] <= start + kSlack) ++first;
+  while (last - 1 >= first && times[last - 1] >= end - kSlack) --last;
+  return {first, last};
+}
+
+void cropLoads(Trial& trial, double start, double end) {
+  if (trial.loads.numSamples() == 0) return;
+  const auto [a, b] = coveringSamples(trial.loads.times, start, end);
+  const int n = b - a + 1;
+  trial.loads.times = trial.loads.times.segment(a, n).eval();
+  for (auto& load : trial.loads.forces) {
+    load.force = load.force.middleCols(a, n).eval();
+    load.point = load.point.middleCols(a, n).eval();
+    load.torque = load.torque.middleCols(a, n).eval();
+  }
+  for (auto& flags : trial.loaded) flags = std::vector<bool>(flags.begin() + a, flags.begin() + b + 1);
+}
+
+void checkInside(const std::string& where, const char* data, double a, double b, double lo,
+                 double hi) {
+  if (a < lo - kSlack || b > hi + kSlack)
+    throw ConfigError(where + ": window " + range(a, b) + " lies outside the " + data + " " +
+                      range(lo, hi));
+}
+
+Window chooseWindow(const Trial& t, const TrialSettings& s, double mA, double mB) {
+  const bool forces = t.hasForces();
+  const double fA = forces ? t.loads.times[0] : mA;
+  const double fB = forces ? t.loads.times[t.loads.numSamples() - 1] : mB;
+  using Kind = TrialSettings::WindowKind;
+  if (s.windowKind == Kind::Whole)
+    return {std::max(mA, fA), std::min(mB, fB), "whole trial"};
+  if (s.windowKind == Kind::Explicit) {
+    checkInside(s.windowWhere, ("marker data of " + s.markersFile).c_str(), s.windowStart,
+                s.windowEnd, mA, mB);
+    if (forces)
+      checkInside(s.windowWhere, ("force data of " + s.forcesFile).c_str(), s.windowStart,
+                  s.windowEnd, fA, fB);
+    return {s.windowStart, s.windowEnd, "window " + range(s.windowStart, s.windowEnd)};
+  }
+  if (!forces) throw ConfigError(s.windowWhere + ": gait_cycle needs force data (trial.forces)");
+  try {
+    return selectGaitCycle(t.events, t.loads,
+                           {s.gaitFoot, mA, mB, fA, fB, s.requireForceData});
+  } catch (const io::InputError& e) {
+    throw io::InputError(s.windowWhere + ": " + e.what());
+  }
+}
+
+void filterAll(Trial& t, const TrialSettings& s, io::Warnings* warnings) {
+  if (s.markersHz > 0) {
+    const double rate = t.markers.rate;
+    if (!(s.markersHz < rate / 2))
+      throw ConfigError(s.markersHzWhere + ": cutoff " + num(s.markersHz) +
+                        " Hz must be below the Nyquist frequency " + num(rate / 2) +
+                        " Hz of the markers (" + num(rate) + " Hz, " + s.markersFile + ")");
+    filterMarkers(t.markers, s.filterOrder, s.markersHz, warnings);
+  }
+  if (s.forcesHz > 0 && t.hasForces()) {
+    double rate = 0;
+    try {
+      rate = uniformRate(t.loads.times, s.forcesFile);
+    } catch (const std::invalid_argument& e) {
+      throw io::InputError(std::string(e.what()) + " (cannot filter)");
+    }
+    if (!(s.forcesHz < rate / 2))
+      throw ConfigError(s.forcesHzWhere + ": cutoff " + num(s.forcesHz) +
+                        " Hz must be below the Nyquist frequency " + num(rate / 2) +
+                        " Hz of the forces (" + num(rate) + " Hz, " + s.forcesFile + ")");
+    filterGroundReactions(t.loads, s.filterOrder, s.forcesHz, t.loaded, warnings);
+  }
+}
+
+void warnNanForces(const io::GroundReactions& loads, const std::string& file,
+                   io::Warnings* warnings) {
+  for (const auto& load : loads.forces) {
+    int bad = 0;
+    for (int s = 0; s < loads.numSamples(); ++s) bad += load.force.col(s).allFinite() ? 0 : 1;
+    if (bad && warnings)
+      warnings->push_back(file + ": load " + load.name + " has " + std::to_string(bad) +
+                          " samples with missing (NaN) force, treated as unloaded (zero force)");
+  }
+}
+
+}  // namespace
+
+TrialSettings parseTrialSettings(const ConfigNode& node) {
+  node.rejectUnknownKeys(
+      {"markers", "forces", "lab_frame", "filter", "cop_threshold_n", "events", "window"});
+  TrialSettings s;
+  parseLabFrame(node.optional("lab_frame"), s);
+  parseFilter(node.optional("filter"), s);
+  if (node.has("cop_threshold_n")) s.copThreshold = node["cop_threshold_n"].nonNegative();
+  s.events.threshold_n = s.copThreshold;
+  const ConfigNode events = node.optional("events");
+  events.rejectUnknownKeys({"min_contact_s", "min_gap_s"});
+  if (events.has("min_contact_s")) s.events.minContact_s = events["min_contact_s"].nonNegative();
+  if (events.has("min_gap_s")) s.events.minGap_s = events["min_gap_s"].nonNegative();
+  parseWindow(node.optional("window"), s);
+  return s;
+}
+
+io::GroundReactions groundReactionsFromC3d(const std::string& path,
+                                           const std::vector<std::pair<int, std::string>>& plates,
+                                           io::Warnings* warnings) {
+  const io::C3dFile c3d = io::readC3d(path, warnings);
+  if (c3d.forcePlates.empty() || !(c3d.analogRate > 0))
+    throw io::InputError(path + ": no force platforms (FORCE_PLATFORM:USED is 0 or no analogs)");
+  io::GroundReactions out;
+  const double t0 = c3d.points.times.size() ? c3d.points.times[0]
+                                            : (c3d.firstFrame - 1) / c3d.points.rate;
+  const Eigen::Index n = c3d.forcePlates[0].force.cols();
+  out.times = Eigen::VectorXd::LinSpaced(n, 0.0, static_cast<double>(n - 1)) / c3d.analogRate;
+  out.times.array() += t0;
+  for (const auto& [plate, body] : plates) {
+    if (plate > static_cast<int>(c3d.forcePlates.size()))
+      throw io::InputError(path + ": force plate " + std::to_string(plate) +
+                           " requested, the file has " + std::to_string(c3d.forcePlates.size()));
+    const io::ForcePlateData& p = c3d.forcePlates[plate - 1];
+    out.forces.push_back({"plate" + std::to_string(plate), body, p.force, p.cop, p.freeMoment});
+  }
+  return out;
+}
+
+Trial conditionTrial(io::MarkerTable markers, io::GroundReactions loads,
+                     const TrialSettings& s, io::Warnings* warnings) {
+  if (markers.numFrames() < 2)
+    throw io::InputError(s.markersFile + ": fewer than two marker frames");
+  dropMissingMarkers(markers, s.markersFile, warnings);
+  if (markers.numMarkers() == 0) throw io::InputError(s.markersFile + ": no marker is ever seen");
+  const double mA = markers.times[0], mB = markers.times[markers.numFrames() - 1];
+  Trial t;
+  t.settings = s;
+  if (!loads.forces.empty()) {
+    const double fA = loads.times[0], fB = loads.times[loads.numSamples() - 1];
+    if (std::max(mA, fA) >= std::min(mB, fB))
+      throw io::InputError("marker data " + s.markersFile + " (" + range(mA, mB) +
+                           ") and force data " + s.forcesFile + " (" + range(fA, fB) +
+                           ") do not overlap in time");
+    warnNanForces(loads, s.forcesFile, warnings);
+  }
+  rotateMarkers(markers, s.labToModel);
+  rotateGroundReactions(loads, s.labToModel);
+  t.markers = std::move(markers);
+  t.loads = std::move(loads);
+  // Events and loaded flags from the unfiltered force: filtering smears contact edges.
+  t.loaded = loadedSamples(t.loads, s.copThreshold, 1);
+  t.events = detectGaitEvents(t.loads, s.events);
+  filterAll(t, s, warnings);
+  maskUnloaded(t.loads, t.loaded, warnings);
+  t.window = chooseWindow(t, s, mA, mB);
+  t.markers = cropMarkers(t.markers, t.window.start, t.window.end);
+  if (t.markers.numFrames() < 2)
+    throw ConfigError(s.windowWhere + ": window " + range(t.window.start, t.window.end) +
+                      " holds fewer than two marker frames");
+  cropLoads(t, t.window.start, t.window.end);
+  const std::string inWindow = s.markersFile + " (" + range(t.window.start, t.window.end) + ")";
+  dropMissingMarkers(t.markers, inWindow, warnings);
+  reportGaps(t.markers, inWindow, warnings);
+  return t;
+}
+
+Trial loadTrial(const ConfigNode& node, io::Warnings* warnings) {
+  TrialSettings s = parseTrialSettings(node);
+  const ConfigNode markersNode = node["markers"];
+  s.markersFile = markersNode.path();
+  const std::string ext = extensionOf(s.markersFile);
+  io::MarkerTable markers;
+  if (ext == "trc") markers = io::readTrc(s.markersFile, warnings);
+  else if (ext == "c3d") markers = io::readC3d(s.markersFile, warnings).points;
+  else markersNode.fail("expected a .trc or .c3d file, got '" + markersNode.string() + "'");
+  io::GroundReactions loads;
+  if (node.has("forces")) loads = readForces(node["forces"], s.markersFile, s, warnings);
+  return conditionTrial(std::move(markers), std::move(loads), s, warnings);
+}
+
+}  // namespace rea::prep
