@@ -1,5 +1,7 @@
 #include "rea/prep/frames.hpp"
 
+#include <Eigen/Geometry>
+
 #include <cctype>
 #include <stdexcept>
 

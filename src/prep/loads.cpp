@@ -103,9 +103,10 @@ io::GroundReactions resampleGroundReactions(const io::GroundReactions& loads,
   if (times.size() > 1 && newStep > oldStep * 1.0001 && S > 1) {
     const double nyquist = 0.5 / newStep;
     if (!(filtered_below_hz > 0 && filtered_below_hz < nyquist)) {
-      const double cutoff = 0.8 * nyquist;
+      // Half the new Nyquist, 8th order: content near Nyquist is attenuated ~200-fold.
+      const double cutoff = 0.5 * nyquist;
       try {
-        filterGroundReactions(source, 4, cutoff);
+        filterGroundReactions(source, 8, cutoff);
       } catch (const std::invalid_argument& e) {
         throw io::InputError(std::string("resampling ground reactions: ") + e.what());
       }
@@ -138,7 +139,8 @@ LoadedFlags resampleLoaded(const LoadedFlags& loaded, const Eigen::VectorXd& fro
         continue;
       }
       const Eigen::Index i = bracket(from, to[j]);
-      r[j] = flags[i] || flags[i + 1];
+      const double w = (to[j] - from[i]) / (from[i + 1] - from[i]);
+      r[j] = w <= 0 ? flags[i] : w >= 1 ? flags[i + 1] : (flags[i] || flags[i + 1]);
     }
     out.push_back(std::move(r));
   }

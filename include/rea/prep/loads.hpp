@@ -32,15 +32,15 @@ void maskUnloaded(io::GroundReactions& loads, const LoadedFlags& loaded,
 /// Linear interpolation of every load onto `times` (which must lie inside the data: error
 /// otherwise, with 1e-4 s of slack for rounded time columns). Anti-aliasing: if `times` is
 /// coarser than the data and the data were not low-passed below the new Nyquist frequency
-/// (filtered_below_hz <= 0 or >= it), a copy is first low-passed at 0.8 x the new Nyquist
-/// (4th-order zero lag) and a warning says so. Throws io::InputError.
+/// (filtered_below_hz <= 0 or >= it), a copy is first low-passed at 0.5 x the new Nyquist
+/// (8th-order zero lag) and a warning says so. Throws io::InputError.
 io::GroundReactions resampleGroundReactions(const io::GroundReactions& loads,
                                             const Eigen::VectorXd& times,
                                             double filtered_below_hz,
                                             Warnings* warnings = nullptr);
 
-/// Loaded flags on a new grid: loaded if either bracketing source sample is loaded (the
-/// interpolated force is non-zero there).
+/// Loaded flags on a new grid: at a source sample its flag, between samples loaded if either
+/// neighbour is (the interpolated force is non-zero there).
 LoadedFlags resampleLoaded(const LoadedFlags& loaded, const Eigen::VectorXd& from,
                            const Eigen::VectorXd& to);
 
