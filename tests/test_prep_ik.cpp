@@ -9,7 +9,9 @@
 #include "rea/dynamics/coupling.hpp"
 #include "rea/model/marker_set.hpp"
 #include "rea/model/urdf_loader.hpp"
+#include "rea/io/storage.hpp"
 #include "rea/prep/ik.hpp"
+#include "rea/prep/ik_run.hpp"
 
 namespace {
 
@@ -145,6 +147,52 @@ TEST(RigidFit, RecoversAKnownTransformAndRejectsCollinearPoints) {
   EXPECT_NEAR(fit.R.determinant(), 1.0, 1e-12);
   const std::vector<Vec3<double>> line = {{0, 0, 0}, {0.1, 0, 0}, {0.2, 0, 0}};
   EXPECT_FALSE(rea::prep::fitRigidBody(line, line).ok);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(IkSequence, StatisticsOutputsAndFreeBodyBestCase) {
+  const Subject s = load("1bjm");
+  rea::prep::IkOptions opt;
+  opt.joint_limits = false;
+  const rea::prep::FrameIk ik(s.model, s.markers, s.names, {}, opt);
+  rea::io::MarkerTable table;
+  table.names = s.names;
+  table.rate = 60.0;
+  const VecX<double> a = randomPose(s.model, 11), b = randomPose(s.model, 12);
+  std::mt19937 rng(2);
+  std::normal_distribution<double> noise(0.0, 0.003);
+  for (int f = 0; f < 6; ++f) {
+    Eigen::Matrix3Xd frame = markersAt(s, a + (b - a) * f / 5.0);
+    for (int k = 0; k < frame.cols(); ++k) frame.col(k) += Vec3<double>(noise(rng), noise(rng), noise(rng));
+    table.frames.push_back(frame);
+  }
+  table.times = Eigen::VectorXd::LinSpaced(6, 0.0, 5.0 / 60.0);
+  const rea::prep::IkSequence seq = rea::prep::solveSequence(ik, table);
+  ASSERT_EQ(seq.q.rows(), 6);
+  // Group statistics: "all" covers every sample; "leg" is the union of its four groups.
+  const auto all = rea::prep::groupStats(seq, "all");
+  EXPECT_EQ(all.samples, 6 * int(seq.markers.size()));
+  int leg = 0;
+  for (const std::string g : {"pelvis", "thigh", "shank", "foot"}) leg += rea::prep::groupStats(seq, g).samples;
+  EXPECT_EQ(rea::prep::groupStats(seq, "leg").samples, leg);
+  EXPECT_GE(all.max, all.worst_frame_rms);
+  EXPECT_GE(all.worst_frame_rms, all.rms);
+  // The free-body fit of a foot cluster can only do better than the whole-model fit.
+  const std::vector<std::string> hindfoot = {"R.Heel", "R.Midfoot.Sup", "R.Midfoot.Lat"};
+  const auto best = rea::prep::statsOf(rea::prep::freeBodyErrors(ik, table, hindfoot));
+  EXPECT_LE(best.rms, rea::prep::markerStats(seq, hindfoot).rms + 1e-12);
+  EXPECT_GT(best.rms, 0.0);
+  // The .mot round trip: degrees for rotational coordinates.
+  const std::string mot = std::string(REA_BINARY_DIR) + "/test_ik_sequence.mot";
+  rea::prep::writeIkMot(seq, mot);
+  const rea::io::Storage back = rea::io::readStorage(mot);
+  EXPECT_TRUE(back.inDegrees);
+  const int knee = s.model.jointIndex("knee_angle_r");
+  EXPECT_NEAR(back.column("knee_angle_r")[3], seq.q(3, knee) * 180.0 / M_PI, 1e-8);
+  EXPECT_NEAR(back.column("pelvis_tx")[3], seq.q(3, 0), 1e-10);
 }
 
 }  // namespace

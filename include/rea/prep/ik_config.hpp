@@ -1,0 +1,57 @@
+// rea_ik's run: the `ik:` section of a run config, the trial it reads, and the report.
+//
+//   ik:
+//     model: subject.urdf                 # required (rea_scale's output, or models/...)
+//     marker_set: subject_markers.yaml    # required
+//     weights: {default: 1, groups: {foot: 20}, markers: {R.Heel: 50}}   # optional
+//     joint_limits: true                  # default true
+//     best_case:                          # marker clusters fitted as free rigid bodies
+//       right_foot: [R.Heel, R.Midfoot.Sup, R.Midfoot.Lat, R.Toe.Tip]
+//       left_foot: [L.Heel, L.Midfoot.Sup, L.Midfoot.Lat, L.Toe.Tip]
+//     output:
+//       dir: out/walking                  # required; created if missing
+//       name: walk1                       # file stem (default: ik)
+//   trial: {...}                          # see rea/prep/trial.hpp
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "rea/config/config.hpp"
+#include "rea/prep/ik.hpp"
+#include "rea/prep/ik_run.hpp"
+#include "rea/prep/trial.hpp"
+
+namespace rea::prep {
+
+struct IkRunConfig {
+  std::string model_path, marker_set_path;
+  MarkerWeights weights;
+  IkOptions options;
+  std::map<std::string, std::vector<std::string>> best_case;
+  std::string output_dir, output_name = "ik";
+};
+
+IkRunConfig parseIkConfig(const config::ConfigNode& ik_node);
+
+/// One cluster's free-body best case beside the IK result for the same markers.
+struct BestCaseRow {
+  std::string name;
+  ErrorStats best, ik;
+};
+
+struct IkRunResult {
+  IkSequence sequence;
+  std::vector<BestCaseRow> best_case;
+  double seconds = 0.0;  // wall time of the IK solve
+  std::vector<std::string> warnings;
+};
+
+/// Loads model, marker set and trial, solves IK over the trial window, computes best cases.
+IkRunResult runIk(const IkRunConfig& cfg, const Trial& trial);
+
+/// The text report: per-segment RMS / max / worst-frame RMS table (mm), best cases, warnings.
+std::string formatIkReport(const IkRunConfig& cfg, const Trial& trial, const IkRunResult& r);
+
+}  // namespace rea::prep

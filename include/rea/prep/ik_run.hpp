@@ -1,0 +1,59 @@
+// Inverse kinematics over a whole trial, its error statistics per segment group, the free-body
+// best case for marker clusters, and the files a biomechanist opens afterwards (.mot for the
+// OpenSim GUI, per-frame marker errors as CSV, model markers as .trc, a text report).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "rea/io/marker_table.hpp"
+#include "rea/prep/ik.hpp"
+
+namespace rea::prep {
+
+struct IkSequence {
+  std::vector<std::string> coordinates;   // model coordinate names
+  std::vector<bool> rotational;           // revolute coordinates (degrees in .mot)
+  Eigen::VectorXd times;
+  Eigen::MatrixXd q;                      // frames x coordinates (rad, m)
+  std::vector<std::string> markers;       // tracked markers
+  std::vector<std::string> groups;        // their segment groups
+  Eigen::MatrixXd errors;                 // frames x markers, m (NaN: missing)
+  Eigen::MatrixXd model_markers;          // frames x 3·markers, m (lab frame)
+  int unconverged_frames = 0;
+};
+
+/// Solves every frame, warm-starting from the previous one (the first from scratch).
+IkSequence solveSequence(const FrameIk& ik, const io::MarkerTable& table);
+
+/// RMS and maximum marker distance error of one set of markers over a trial.
+struct ErrorStats {
+  double rms = 0.0;             // over all present (frame, marker) samples, m
+  double max = 0.0;             // largest single marker error, m
+  double worst_frame_rms = 0.0; // largest per-frame RMS, m
+  int samples = 0;
+};
+
+/// Segment groups of the report, in order: pelvis, thigh, shank, foot, arm, trunk,
+/// leg (= pelvis + thigh + shank + foot), all.
+std::vector<std::string> reportGroups();
+/// Statistics of the markers in `group` ("leg" and "all" are unions); samples = 0 if none.
+ErrorStats groupStats(const IkSequence& seq, const std::string& group);
+/// Statistics of the named markers.
+ErrorStats markerStats(const IkSequence& seq, const std::vector<std::string>& names);
+
+/// Per-frame errors (frames x names) when the named markers of one body are fitted as an
+/// isolated free rigid body to the measurements (Söderkvist & Wedin), using the marker set's
+/// offsets as the body-fixed geometry: the best any model could track them.
+Eigen::MatrixXd freeBodyErrors(const FrameIk& ik, const io::MarkerTable& table,
+                               const std::vector<std::string>& names);
+ErrorStats statsOf(const Eigen::MatrixXd& errors);
+
+/// Writes q as an OpenSim .mot (rotational coordinates in degrees), atomically.
+void writeIkMot(const IkSequence& seq, const std::string& path);
+/// Writes per-frame marker errors (mm) as CSV: time, one column per marker, frame RMS, max.
+void writeIkErrorsCsv(const IkSequence& seq, const std::string& path);
+/// Writes the model's marker trajectories as .trc (mm), atomically.
+void writeModelMarkersTrc(const IkSequence& seq, double rate, const std::string& path);
+
+}  // namespace rea::prep
