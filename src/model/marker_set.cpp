@@ -24,6 +24,17 @@ void MarkerSet::checkAgainst(const Model& model) const {
 
 namespace {
 
+/// The report group of a marker whose set names none, from its body's OpenSim-style name.
+std::string groupOfBody(const std::string& body) {
+  const std::pair<const char*, const char*> prefixes[] = {
+      {"pelvis", "pelvis"}, {"femur", "thigh"}, {"tibia", "shank"}, {"talus", "foot"},
+      {"calcn", "foot"},    {"toes", "foot"},   {"humerus", "arm"}, {"ulna", "arm"},
+      {"radius", "arm"},    {"hand", "arm"},    {"torso", "trunk"}, {"lower_torso", "trunk"}};
+  for (const auto& [prefix, group] : prefixes)
+    if (body.rfind(prefix, 0) == 0) return group;
+  return "";
+}
+
 std::string at(const std::string& file, const YAML::Node& node) {
   const YAML::Mark mark = node.Mark();
   return mark.line >= 0 ? file + ":" + std::to_string(mark.line + 1) : file;
@@ -47,7 +58,7 @@ MarkerDef parseMarker(const std::string& file, const std::string& name, const YA
     }
     if (!std::isfinite(m.offset[k])) throw ModelError(where + ": offset is not finite");
   }
-  if (n["group"]) m.group = n["group"].as<std::string>();
+  m.group = n["group"] ? n["group"].as<std::string>() : groupOfBody(m.body);
   if (n["static_only"]) {
     try {
       m.static_only = n["static_only"].as<bool>();

@@ -14,7 +14,8 @@ struct MarkerDef {
   std::string name;
   std::string body;        // URDF link name (may be a link merged into a body)
   Vec3<double> offset = Vec3<double>::Zero();  // m, in the link frame
-  std::string group;       // segment group for reports: pelvis, thigh, shank, foot, arm, trunk
+  std::string group;       // report group: pelvis, thigh, shank, foot, arm, trunk (inferred
+                           // from the body name when the file gives none)
   bool static_only = false;  // present only in the static trial (e.g. medial knee markers)
 };
 
