@@ -1,0 +1,189 @@
+// Static calibration (rea_scale): from a static standing trial, the subject's joint centres,
+// segment lengths and mass; a full-body model generated for those dimensions (de Leva 1996
+// masses and inertias); and each marker's offset in its body, from a weighted least-squares
+// pose fit of that model to the averaged static frame.
+//
+// Which markers define which landmark comes from the config (ScaleConfig), so a trial with
+// another lab's marker names works given a marker-set file and a config. All geometry is done
+// in the model's world convention (X forward, Y up, Z right); the lab frame of the trial is
+// rotated into it first (LabFrame).
+//
+// Joint centres:
+//  * hip: a published regression from the pelvis markers (hipCentreHarrington2007, or
+//    hipCentreBell1990) in the pelvis anatomical frame (pelvisAnatomicalFrame);
+//  * knee, ankle, wrist: midpoint of the lateral and medial markers (or the lateral marker
+//    moved medially by half a configured width);
+//  * elbow: midpoint with a medial marker, else the lateral marker moved by half the elbow
+//    width towards the shoulder-wrist centre line (without a width: onto that line);
+//  * shoulder: the acromion marker plus a configured offset in the pelvis anatomical axes.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "rea/config/config.hpp"
+#include "rea/model/full_body_generator.hpp"
+#include "rea/model/marker_set.hpp"
+
+namespace rea::prep {
+
+/// Raised for invalid scale input that is not a config error (e.g. a degenerate pelvis).
+class ScaleError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A marker name from the config and where it was given ("file:line: key.path"), so a marker
+/// missing from the trial is reported against the config line that named it.
+struct MarkerField {
+  std::string marker;
+  std::string where;
+  bool given() const { return !marker.empty(); }
+};
+
+/// Lateral/medial marker pair of a joint; either medial or width_m must be given (elbow: may
+/// have neither, see the file comment). Without a medial marker the knee, ankle and wrist
+/// centres lie half the width medial of the lateral marker along the pelvis Z axis.
+struct JointMarkers {
+  MarkerField lateral;
+  MarkerField medial;
+  std::optional<double> width_m;  ///< joint width between the marker centres
+};
+
+enum class HipRegression { Harrington2007, Bell1990 };
+
+struct SideLandmarks {
+  JointMarkers knee, ankle, elbow, wrist;
+  MarkerField heel, toe;
+  MarkerField acromion;
+  /// Shoulder centre minus acromion marker, in the pelvis anatomical axes (anterior, superior,
+  /// lateral), m. Default: OpenSim Hamner subject02, acromial_r joint minus R.Acromium marker
+  /// in the torso frame (anthropometry.md §3 and §4), rounded to the millimetre.
+  Eigen::Vector3d shoulder_offset{0.036, -0.053, 0.022};
+};
+
+struct ScaleLandmarks {
+  MarkerField right_asis, left_asis;
+  MarkerField sacrum;                 ///< or both PSIS
+  MarkerField right_psis, left_psis;  ///< their midpoint replaces the sacrum marker
+  HipRegression hip_regression = HipRegression::Harrington2007;
+  SideLandmarks right, left;
+  MarkerField head_top;
+};
+
+/// Rotation from the lab frame of the trial into the model world (X forward, Y up, Z right).
+struct LabFrame {
+  std::string up = "Y";       ///< X, Y, Z, -X, -Y, -Z
+  std::string forward = "X";
+  Eigen::Matrix3d worldFromLab() const;  ///< throws ScaleError if not orthogonal
+};
+
+/// Subject mass from force plates: mean of the summed vertical force columns / g over the
+/// averaged time range.
+struct ForcePlateMass {
+  std::string file;                   ///< .mot/.sto
+  std::vector<std::string> vertical;  ///< column labels of the vertical forces (N, up positive)
+  double g = 9.80665;
+  std::string where;
+};
+
+struct ScaleConfig {
+  std::string source;  ///< config file
+  std::string static_trial;
+  std::string marker_set;
+  model::SubjectSpec subject;          ///< height, sex, back model, name (mass below)
+  std::optional<double> mass_kg;       ///< given in the config, else force plates
+  std::optional<ForcePlateMass> force_plates;
+  LabFrame lab;
+  double start_s = -1e300, end_s = 1e300;  ///< time range to average
+  ScaleLandmarks landmarks;
+  /// Pose-fit weights: markers (default, per group, per marker) and the virtual joint-centre
+  /// markers (hip, knee, knee epicondyles, ankle, elbow, wrist), which fix the skeleton.
+  double marker_weight = 1.0;
+  std::map<std::string, double> group_weights, marker_weights;
+  double joint_centre_weight = 100.0;
+  std::string output_urdf, output_markers, output_report;
+  /// OpenSim values to print beside the measured ones (key: measurement name, see
+  /// ScaleResult::lengths), and where they come from.
+  std::map<std::string, double> reference;
+  std::string reference_source;
+};
+
+/// Parses the `scale:` section of a run config. Unknown keys, missing fields and bad values
+/// throw config::ConfigError naming file:line and the field.
+ScaleConfig parseScaleConfig(const config::ConfigNode& root);
+ScaleConfig loadScaleConfig(const std::string& path);
+
+// ------------------------------------------------------------------ landmarks (pure geometry)
+
+/// Pelvis anatomical frame (ISB-like): origin at the ASIS midpoint, Z from left to right ASIS,
+/// X anterior (from the sacrum/mid-PSIS towards the ASIS midpoint, orthogonal to Z), Y = Z x X.
+struct PelvisFrame {
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  ///< columns: X, Y, Z axes in the parent frame
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  double width = 0.0;  ///< |R.ASIS - L.ASIS|, m
+  double depth = 0.0;  ///< |ASIS midpoint - sacrum (mid-PSIS)|, m
+  Eigen::Vector3d toParent(const Eigen::Vector3d& local) const { return origin + R * local; }
+};
+PelvisFrame pelvisAnatomicalFrame(const Eigen::Vector3d& right_asis, const Eigen::Vector3d& left_asis,
+                                  const Eigen::Vector3d& sacrum);
+
+/// Hip joint centre in the pelvis anatomical frame (m; X anterior, Y superior, Z right), from
+/// Harrington ME, Zavatsky AB, Lawson SEM, Yuan Z, Theologis TN (2007), "Prediction of the hip
+/// joint centre in adults, children, and patients with cerebral palsy based on magnetic
+/// resonance imaging", J Biomech 40(3):595-602, the pelvis width (PW) and depth (PD) equations
+/// (mm): x = -0.24 PD - 9.9, y = -0.30 PW - 10.9, z = +-(0.33 PW + 7.3), + for the right hip.
+Eigen::Vector3d hipCentreHarrington2007(double pelvis_width_m, double pelvis_depth_m, bool right);
+
+/// Hip joint centre as above from Bell AL, Pedersen DR, Brand RA (1990), "A comparison of the
+/// accuracy of several hip center location prediction methods", J Biomech 23(6):617-621:
+/// x = -0.19 PW, y = -0.30 PW, z = +-0.36 PW.
+Eigen::Vector3d hipCentreBell1990(double pelvis_width_m, bool right);
+
+/// Landmarks of the averaged static frame, model world coordinates (m).
+struct StaticLandmarks {
+  std::map<std::string, Eigen::Vector3d> points;  ///< hip_r, knee_r, ankle_r, heel_r, toe_r, shoulder_r, elbow_r, wrist_r, ..., head_top
+  std::map<std::string, double> widths;           ///< knee_r, ankle_r, elbow_r, wrist_r, ...
+  PelvisFrame pelvis;
+  std::vector<std::string> notes;  ///< how each was obtained, for the report
+};
+
+// ------------------------------------------------------------------------------- calibration
+
+struct MarkerResidual {
+  std::string name;
+  double before = 0.0;  ///< m: scaled model with prior offsets, fitted pose
+  double after = 0.0;   ///< m: RMS over the static frames, calibrated model and offsets
+  bool virtual_marker = false;  ///< a joint-centre target of the pose fit
+};
+
+struct ScaleResult {
+  double mass_kg = 0.0;
+  std::string mass_source;
+  StaticLandmarks landmarks;
+  /// thigh_r, shank_r, foot_r, upper_arm_r, forearm_r (and _l), pelvis_width, pelvis_depth,
+  /// hip_separation, trunk_height, knee_width_r, ankle_width_r, ... (m)
+  std::map<std::string, double> lengths;
+  model::FullBodyDescription description;  ///< the subject's model
+  std::string urdf;
+  model::MarkerSet markers;  ///< calibrated marker set
+  std::vector<MarkerResidual> residuals;
+  std::vector<std::string> moved, kept;  ///< marker names: offsets re-measured / priors kept
+  int frames_averaged = 0;
+  int frames_refit = 0;
+  std::vector<std::string> warnings;
+};
+
+/// Runs the whole calibration. Throws config::ConfigError (naming the field) for a landmark
+/// marker the trial lacks, ScaleError / io::InputError / model::ModelError for bad input.
+ScaleResult calibrate(const ScaleConfig& config);
+
+/// The human-readable report (mass and source, landmarks, lengths vs reference, residuals,
+/// markers moved / kept).
+std::string formatReport(const ScaleConfig& config, const ScaleResult& result);
+
+}  // namespace rea::prep

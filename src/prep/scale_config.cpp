@@ -1,0 +1,193 @@
+// The `scale:` section of a run config (see ScaleConfig), validated with file:line errors.
+#include <stdexcept>
+
+#include "rea/prep/scale.hpp"
+
+namespace rea::prep {
+
+namespace {
+
+using config::ConfigNode;
+
+MarkerField markerField(const ConfigNode& parent, const std::string& key) {
+  const ConfigNode n = parent.optional(key);
+  if (!n.present()) return {};
+  return {n.string(), n.where()};
+}
+
+MarkerField requiredMarker(const ConfigNode& parent, const std::string& key) {
+  const ConfigNode n = parent[key];
+  return {n.string(), n.where()};
+}
+
+JointMarkers jointMarkers(const ConfigNode& n, bool needs_medial_or_width) {
+  n.rejectUnknownKeys({"lateral", "medial", "width_m"});
+  JointMarkers j;
+  j.lateral = requiredMarker(n, "lateral");
+  j.medial = markerField(n, "medial");
+  if (n.has("width_m")) j.width_m = n["width_m"].positive();
+  if (needs_medial_or_width && !j.medial.given() && !j.width_m)
+    n.fail("needs 'medial' (a marker) or 'width_m' (the joint width)");
+  return j;
+}
+
+void parseSide(const ConfigNode& lm, const std::string& sx, SideLandmarks& side) {
+  side.knee = jointMarkers(lm["knee" + sx], true);
+  side.ankle = jointMarkers(lm["ankle" + sx], true);
+  const ConfigNode foot = lm["foot" + sx];
+  foot.rejectUnknownKeys({"heel", "toe"});
+  side.heel = requiredMarker(foot, "heel");
+  side.toe = requiredMarker(foot, "toe");
+  if (lm.has("shoulder" + sx)) {
+    const ConfigNode sh = lm["shoulder" + sx];
+    sh.rejectUnknownKeys({"acromion", "offset_m"});
+    side.acromion = requiredMarker(sh, "acromion");
+    if (sh.has("offset_m")) {
+      const std::vector<double> v = sh["offset_m"].numbers(3);
+      side.shoulder_offset = Eigen::Vector3d(v[0], v[1], v[2]);
+    }
+  }
+  if (lm.has("elbow" + sx)) side.elbow = jointMarkers(lm["elbow" + sx], false);
+  if (lm.has("wrist" + sx)) side.wrist = jointMarkers(lm["wrist" + sx], true);
+}
+
+ScaleLandmarks parseLandmarks(const ConfigNode& lm) {
+  lm.rejectUnknownKeys({"pelvis", "hip_regression", "knee_r", "knee_l", "ankle_r", "ankle_l", "foot_r",
+                        "foot_l", "shoulder_r", "shoulder_l", "elbow_r", "elbow_l", "wrist_r", "wrist_l",
+                        "head"});
+  ScaleLandmarks out;
+  const ConfigNode pelvis = lm["pelvis"];
+  pelvis.rejectUnknownKeys({"right_asis", "left_asis", "sacrum", "right_psis", "left_psis"});
+  out.right_asis = requiredMarker(pelvis, "right_asis");
+  out.left_asis = requiredMarker(pelvis, "left_asis");
+  out.sacrum = markerField(pelvis, "sacrum");
+  out.right_psis = markerField(pelvis, "right_psis");
+  out.left_psis = markerField(pelvis, "left_psis");
+  const bool psis = out.right_psis.given() && out.left_psis.given();
+  if (out.sacrum.given() == psis || out.right_psis.given() != out.left_psis.given())
+    pelvis.fail("needs either 'sacrum' or both 'right_psis' and 'left_psis'");
+  if (lm.has("hip_regression")) {
+    const ConfigNode h = lm["hip_regression"];
+    const std::string name = h.string();
+    if (name == "harrington2007") out.hip_regression = HipRegression::Harrington2007;
+    else if (name == "bell1990") out.hip_regression = HipRegression::Bell1990;
+    else h.fail("expected harrington2007 or bell1990, got '" + name + "'");
+  }
+  parseSide(lm, "_r", out.right);
+  parseSide(lm, "_l", out.left);
+  if (lm.has("head")) {
+    const ConfigNode head = lm["head"];
+    head.rejectUnknownKeys({"top"});
+    out.head_top = requiredMarker(head, "top");
+  }
+  return out;
+}
+
+void parseSubject(const ConfigNode& n, ScaleConfig& c) {
+  n.rejectUnknownKeys({"mass_kg", "height_m", "sex", "name"});
+  c.subject.height_m = n["height_m"].positive();
+  const ConfigNode mass = n["mass_kg"];
+  if (mass.isScalar() && mass.string() == "force_plates") {
+    c.mass_kg.reset();
+  } else {
+    c.mass_kg = mass.positive();
+  }
+  try {
+    c.subject.sex = model::parseSex(n["sex"].string());
+  } catch (const std::invalid_argument& e) {
+    n["sex"].fail(e.what());
+  }
+  if (n.has("name")) c.subject.name = n["name"].string();
+}
+
+ForcePlateMass parseForces(const ConfigNode& n) {
+  n.rejectUnknownKeys({"file", "vertical", "g"});
+  ForcePlateMass f;
+  f.file = n["file"].path();
+  f.vertical = n["vertical"].strings();
+  if (f.vertical.empty()) n["vertical"].fail("expected at least one column label");
+  f.g = n.get<double>("g", f.g);
+  if (!(f.g > 0.0)) n["g"].fail("expected a positive number");
+  f.where = n.where();
+  return f;
+}
+
+void parseFit(const ConfigNode& n, ScaleConfig& c) {
+  n.rejectUnknownKeys({"marker_weight", "joint_centre_weight", "groups", "markers"});
+  if (n.has("marker_weight")) c.marker_weight = n["marker_weight"].nonNegative();
+  if (n.has("joint_centre_weight")) c.joint_centre_weight = n["joint_centre_weight"].nonNegative();
+  for (const auto& [k, v] : n.optional("groups").entries()) c.group_weights[k] = v.nonNegative();
+  for (const auto& [k, v] : n.optional("markers").entries()) c.marker_weights[k] = v.nonNegative();
+}
+
+void parseReference(const ConfigNode& n, ScaleConfig& c) {
+  static const std::vector<std::string> kKeys = {
+      "source", "thigh_r", "thigh_l", "shank_r", "shank_l", "foot_r", "foot_l", "upper_arm_r",
+      "upper_arm_l", "forearm_r", "forearm_l", "knee_width_r", "knee_width_l", "ankle_width_r",
+      "ankle_width_l", "pelvis_width", "pelvis_depth", "hip_separation", "trunk_height", "mass_kg"};
+  n.rejectUnknownKeys(kKeys);
+  for (const auto& [k, v] : n.entries()) {
+    if (k == "source") c.reference_source = v.string();
+    else c.reference[k] = v.positive();
+  }
+}
+
+void parseFrames(const ConfigNode& n, ScaleConfig& c) {
+  n.rejectUnknownKeys({"start", "end"});
+  if (n.has("start")) c.start_s = n["start"].number();
+  if (n.has("end")) c.end_s = n["end"].number();
+  if (c.end_s < c.start_s) n["end"].fail("end is before start");
+}
+
+void parseOutput(const ConfigNode& n, ScaleConfig& c) {
+  n.rejectUnknownKeys({"urdf", "markers", "report"});
+  c.output_urdf = n["urdf"].path();
+  c.output_markers = n["markers"].path();
+  c.output_report = n["report"].path();
+}
+
+}  // namespace
+
+ScaleConfig parseScaleConfig(const ConfigNode& root) {
+  const ConfigNode s = root["scale"];
+  s.rejectUnknownKeys({"static_trial", "marker_set", "subject", "forces", "back_model", "lab_frame", "frames",
+                       "landmarks", "fit", "output", "reference"});
+  ScaleConfig c;
+  c.source = root.file();
+  c.static_trial = s["static_trial"].path();
+  c.marker_set = s["marker_set"].path();
+  parseSubject(s["subject"], c);
+  if (s.has("forces")) c.force_plates = parseForces(s["forces"]);
+  if (!c.mass_kg && !c.force_plates)
+    s["subject"]["mass_kg"].fail("'force_plates' needs a 'forces' section (file, vertical columns)");
+  if (s.has("back_model")) {
+    try {
+      c.subject.back = model::parseBackModel(s["back_model"].string());
+    } catch (const std::invalid_argument& e) {
+      s["back_model"].fail(e.what());
+    }
+  }
+  if (s.has("lab_frame")) {
+    const ConfigNode lab = s["lab_frame"];
+    lab.rejectUnknownKeys({"up", "forward"});
+    c.lab.up = lab.get("up", "Y");
+    c.lab.forward = lab.get("forward", "X");
+    try {
+      c.lab.worldFromLab();
+    } catch (const ScaleError& e) {
+      lab.fail(e.what());
+    }
+  }
+  if (s.has("frames")) parseFrames(s["frames"], c);
+  c.landmarks = parseLandmarks(s["landmarks"]);
+  if (s.has("fit")) parseFit(s["fit"], c);
+  parseOutput(s["output"], c);
+  if (s.has("reference")) parseReference(s["reference"], c);
+  return c;
+}
+
+ScaleConfig loadScaleConfig(const std::string& path) {
+  return parseScaleConfig(config::ConfigNode::load(path));
+}
+
+}  // namespace rea::prep

@@ -1,0 +1,121 @@
+// The static-calibration report: plain text a person reads beside the outputs.
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "rea/prep/scale.hpp"
+
+namespace rea::prep {
+
+namespace {
+
+std::string fixed(double v, int decimals) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+std::string vec(const Eigen::Vector3d& p) {
+  return "(" + fixed(p.x(), 4) + ", " + fixed(p.y(), 4) + ", " + fixed(p.z(), 4) + ")";
+}
+
+double rms(const std::vector<MarkerResidual>& rs, bool after, bool virtual_markers) {
+  double sum = 0.0;
+  int n = 0;
+  for (const MarkerResidual& m : rs) {
+    const double e = after ? m.after : m.before;
+    if (m.virtual_marker != virtual_markers || !std::isfinite(e)) continue;
+    sum += e * e;
+    ++n;
+  }
+  return n ? std::sqrt(sum / n) : std::nan("");
+}
+
+void subjectSection(std::ostream& out, const ScaleConfig& c, const ScaleResult& r) {
+  double model_mass = 0.0;
+  for (const auto& l : r.description.links) model_mass += l.mass;
+  out << "subject\n"
+      << "  mass: " << fixed(r.mass_kg, 3) << " kg from " << r.mass_source << "\n"
+      << "  model total mass: " << fixed(model_mass, 9) << " kg (de Leva 1996 mass fractions)\n"
+      << "  height: " << fixed(c.subject.height_m, 3) << " m, sex: " << model::toString(c.subject.sex)
+      << ", back model: " << model::toString(c.subject.back) << "\n\n";
+}
+
+void landmarkSection(std::ostream& out, const ScaleResult& r) {
+  out << "landmarks (m, model world frame: X forward, Y up, Z right)\n";
+  for (const auto& [name, p] : r.landmarks.points) out << "  " << name << ": " << vec(p) << "\n";
+  for (const std::string& note : r.landmarks.notes) out << "  - " << note << "\n";
+  out << "\n";
+}
+
+void lengthSection(std::ostream& out, const ScaleConfig& c, const ScaleResult& r) {
+  out << "segment lengths and widths (m)";
+  if (!c.reference.empty()) out << "; reference: " << (c.reference_source.empty() ? "config" : c.reference_source);
+  out << "\n";
+  char line[160];
+  std::snprintf(line, sizeof line, "  %-16s %9s %10s %8s\n", "name", "measured", "reference", "ratio");
+  out << line;
+  for (const auto& [name, v] : r.lengths) {
+    const auto it = c.reference.find(name);
+    if (it == c.reference.end()) {
+      std::snprintf(line, sizeof line, "  %-16s %9.4f\n", name.c_str(), v);
+    } else {
+      std::snprintf(line, sizeof line, "  %-16s %9.4f %10.4f %8.3f\n", name.c_str(), v, it->second, v / it->second);
+    }
+    out << line;
+  }
+  out << "\n";
+}
+
+void residualSection(std::ostream& out, const ScaleResult& r) {
+  out << "pose fit residuals (mm)\n"
+      << "  before: scaled model with the prior offsets, pose fitted to the averaged static frame\n"
+      << "  after:  calibrated offsets, RMS over " << r.frames_refit << " static frames each fitted\n";
+  char line[160];
+  std::snprintf(line, sizeof line, "  %-18s %8s %8s\n", "marker", "before", "after");
+  out << line;
+  for (const MarkerResidual& m : r.residuals) {
+    if (m.virtual_marker) continue;
+    std::snprintf(line, sizeof line, "  %-18s %8.2f %8.2f\n", m.name.c_str(), 1000 * m.before, 1000 * m.after);
+    out << line;
+  }
+  std::snprintf(line, sizeof line, "  %-18s %8.2f %8.2f\n", "RMS (markers)", 1000 * rms(r.residuals, false, false),
+                1000 * rms(r.residuals, true, false));
+  out << line << "  joint-centre targets of the pose fit (model joint centre vs measured):\n";
+  for (const MarkerResidual& m : r.residuals) {
+    if (!m.virtual_marker) continue;
+    std::snprintf(line, sizeof line, "  %-18s %8.2f\n", m.name.c_str(), 1000 * m.before);
+    out << line;
+  }
+  out << "\n";
+}
+
+void listSection(std::ostream& out, const char* title, const std::vector<std::string>& names) {
+  out << title << " (" << names.size() << "):";
+  for (const std::string& n : names) out << " " << n;
+  out << "\n";
+}
+
+}  // namespace
+
+std::string formatReport(const ScaleConfig& c, const ScaleResult& r) {
+  std::ostringstream out;
+  out << "rea_scale: static calibration\n"
+      << "config: " << c.source << "\n"
+      << "static trial: " << c.static_trial << " (" << r.frames_averaged << " frames averaged)\n"
+      << "lab frame: up " << c.lab.up << ", forward " << c.lab.forward << "\n"
+      << "prior marker set: " << c.marker_set << "\n\n";
+  subjectSection(out, c, r);
+  landmarkSection(out, r);
+  lengthSection(out, c, r);
+  residualSection(out, r);
+  listSection(out, "markers moved (offset re-measured in the static pose)", r.moved);
+  listSection(out, "markers kept (not in the static trial: prior offsets)", r.kept);
+  if (!r.warnings.empty()) {
+    out << "\nwarnings:\n";
+    for (const std::string& w : r.warnings) out << "  " << w << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace rea::prep
