@@ -1,0 +1,72 @@
+// rea_scale: static calibration. Reads a config's `scale:` section, fits the subject's model to
+// the static trial, writes the URDF, the calibrated marker set and a report (each atomically).
+#include <filesystem>
+#include <iostream>
+#include <stdexcept>
+#include <string>
+
+#include "rea/cli/args.hpp"
+#include "rea/config/config.hpp"
+#include "rea/io/atomic_file.hpp"
+#include "rea/io/error.hpp"
+#include "rea/model/model.hpp"
+#include "rea/prep/scale.hpp"
+
+namespace {
+
+constexpr int kBadInput = 2;
+
+const char* kUsage =
+    "usage: rea_scale --config FILE.yaml\n"
+    "Static calibration from the config's `scale:` section: joint centres (hip by Harrington\n"
+    "et al. 2007), segment lengths, mass, a de Leva full-body model for them, and marker offsets\n"
+    "from a pose fit to the static trial. Writes scale.output.{urdf, markers, report}.\n";
+
+void ensureParent(const std::string& path) {
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  if (!parent.empty()) std::filesystem::create_directories(parent);
+}
+
+void writeText(const std::string& path, const std::string& text) {
+  ensureParent(path);
+  rea::io::AtomicFile file(path);
+  std::fputs(text.c_str(), file.stream());
+  file.commit();
+}
+
+int run(const rea::cli::Args& args) {
+  namespace prep = rea::prep;
+  prep::ScaleConfig config;
+  prep::ScaleResult result;
+  try {
+    config = prep::loadScaleConfig(args.required("config"));
+    result = prep::calibrate(config);
+  } catch (const rea::config::ConfigError& e) {
+    std::cerr << "rea_scale: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const rea::io::InputError& e) {
+    std::cerr << "rea_scale: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const rea::model::ModelError& e) {
+    std::cerr << "rea_scale: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const std::invalid_argument& e) {  // implausible subject dimensions
+    std::cerr << "rea_scale: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const prep::ScaleError& e) {
+    std::cerr << "rea_scale: " << e.what() << "\n";
+    return kBadInput;
+  }
+  const std::string report = prep::formatReport(config, result);
+  writeText(config.output_urdf, result.urdf);
+  ensureParent(config.output_markers);
+  rea::model::saveMarkerSet(result.markers, config.output_markers,
+                            "calibrated by rea_scale from " + config.static_trial);
+  writeText(config.output_report, report);
+  std::cout << report;
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return rea::cli::runMain(argc, argv, kUsage, {"config"}, run); }
