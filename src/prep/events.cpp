@@ -26,18 +26,22 @@ std::vector<Run> loadedRuns(const Eigen::VectorXd& t, const Eigen::VectorXd& f,
     if (!runs.empty() && runs.back().last == s - 1) runs.back().last = s;
     else runs.push_back({s, s});
   }
-  std::vector<Run> merged;  // bridge short dips
+  const int last = static_cast<int>(f.size()) - 1;
+  const double dt = last > 0 ? (t[last] - t[0]) / last : 0.0;
+  std::vector<Run> merged;  // bridge short dips (their unloaded duration: samples x dt)
   for (const Run& r : runs) {
-    if (!merged.empty() && t[r.first] - t[merged.back().last] <= o.minGap_s) {
+    if (!merged.empty() && t[r.first] - t[merged.back().last] - dt <= o.minGap_s + 1e-9) {
       merged.back().last = r.last;
     } else {
       merged.push_back(r);
     }
   }
+  // Too-short contacts are noise, unless cut short by the start or end of the data.
   std::vector<Run> kept;
-  const double dt = f.size() > 1 ? (t[f.size() - 1] - t[0]) / (f.size() - 1) : 0.0;
-  for (const Run& r : merged)
-    if (t[r.last] - t[r.first] + dt >= o.minContact_s) kept.push_back(r);
+  for (const Run& r : merged) {
+    const bool truncated = r.first == 0 || r.last == last;
+    if (truncated || t[r.last] - t[r.first] + dt >= o.minContact_s - 1e-9) kept.push_back(r);
+  }
   return kept;
 }
 

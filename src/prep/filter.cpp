@@ -138,11 +138,15 @@ double uniformRate(const Eigen::VectorXd& times, const std::string& what) {
   const Eigen::Index n = times.size();
   if (n < 2) throw std::invalid_argument(what + ": fewer than two samples, no sample rate");
   const double step = (times[n - 1] - times[0]) / static_cast<double>(n - 1);
+  // Time columns are often rounded (to 1 ms in subject02_running_grf.mot): accept deviations
+  // from the uniform grid of half a millisecond, or 1 % of a step.
+  const double tolerance = std::max(0.01 * step, 5.01e-4);
   for (Eigen::Index i = 1; i < n; ++i) {
-    const double d = times[i] - times[i - 1];
-    if (!(step > 0) || std::abs(d - step) > 0.01 * step + 1e-4) {
-      throw std::invalid_argument(what + ": samples are not uniformly spaced (step " + num(d) +
-                                  " s at t = " + num(times[i]) + " s, mean " + num(step) + " s)");
+    const double deviation = times[i] - (times[0] + static_cast<double>(i) * step);
+    if (!(step > 0) || !(times[i] > times[i - 1]) || std::abs(deviation) > tolerance) {
+      throw std::invalid_argument(what + ": samples are not uniformly spaced (t = " +
+                                  num(times[i]) + " s at sample " + std::to_string(i) +
+                                  ", mean step " + num(step) + " s)");
     }
   }
   return 1.0 / step;

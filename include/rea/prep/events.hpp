@@ -1,8 +1,8 @@
 // Gait events from vertical ground reaction force, and selection of the analysed window.
 //
 // A contact is a run of samples whose vertical force exceeds the threshold. Runs shorter than
-// minContact are noise and dropped; dips below the threshold shorter than minGap inside a
-// stance are bridged. Heel strike = first loaded sample of a contact, toe-off = last loaded
+// minContact are noise and dropped (except runs cut by the start or end of the data); dips
+// below the threshold of at most minGap inside a stance are bridged. Heel strike = first loaded sample of a contact, toe-off = last loaded
 // sample (sample times, so they agree with a threshold table to the sample). A contact that
 // touches the start or end of the force data is truncated: it has no heel strike or toe-off.
 #pragma once

@@ -76,7 +76,8 @@ void filterGroundReactions(io::GroundReactions& loads, int order, double cutoff_
                            Warnings* warnings = nullptr);
 
 /// Mean sample rate of a uniformly sampled time vector; throws std::invalid_argument naming
-/// `what` if the steps vary by more than 1 % or there are fewer than two samples.
+/// `what` if a time is off the uniform grid by more than max(1 % of a step, 0.5 ms: rounded
+/// time columns), times do not increase, or there are fewer than two samples.
 double uniformRate(const Eigen::VectorXd& times, const std::string& what);
 
 }  // namespace rea::prep

@@ -1,0 +1,327 @@
+// Gait events, cycle selection, Trial loading on synthetic data and the two shared trials.
+#include "rea/prep/events.hpp"
+#include "rea/prep/markers.hpp"
+#include "rea/prep/trial.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+
+namespace fs = std::filesystem;
+using namespace rea::prep;
+using rea::config::ConfigError;
+using rea::config::ConfigNode;
+
+namespace {
+
+// Path of a shared data file, or "" (the caller skips, or fails on CI).
+std::string shared(const std::string& rel) {
+  const char* dir = std::getenv("REA_SHARED_DIR");
+  const fs::path p = fs::path(dir ? dir : REA_SOURCE_DIR "/../shared") / "data" / rel;
+  return fs::exists(p) ? p.string() : "";
+}
+
+bool onCi() {
+  const char* ci = std::getenv("CI");
+  return ci && std::string(ci) == "true";
+}
+
+#define REQUIRE_SHARED(var, rel)                                        \
+  const std::string var = shared(rel);                                  \
+  if (var.empty()) {                                                    \
+    if (onCi()) FAIL() << "shared data file missing: " << (rel);        \
+    GTEST_SKIP() << "shared data file missing: " << (rel);              \
+  }
+
+// Right foot loaded in [a, b) intervals, left in [c, d), 100 Hz over 0..T.
+rea::io::GroundReactions twoFeet(double T, const std::vector<std::pair<double, double>>& right,
+                                 const std::vector<std::pair<double, double>>& left) {
+  const int n = static_cast<int>(std::round(T * 100)) + 1;
+  rea::io::GroundReactions g;
+  g.times = Eigen::VectorXd::LinSpaced(n, 0, T);
+  for (const auto& [body, intervals] : {std::make_pair("calcn_r", right),
+                                        std::make_pair("calcn_l", left)}) {
+    rea::io::AppliedForce f{body, body, Eigen::Matrix3Xd::Zero(3, n),
+                            Eigen::Matrix3Xd::Zero(3, n), Eigen::Matrix3Xd::Zero(3, n)};
+    for (int s = 0; s < n; ++s)
+      for (const auto& [a, b] : intervals)
+        if (g.times[s] >= a - 1e-9 && g.times[s] < b - 1e-9)
+          f.force(1, s) = 600 * std::sin(M_PI * (g.times[s] - a) / (b - a)) + 30;
+    g.forces.push_back(f);
+  }
+  return g;
+}
+
+rea::io::MarkerTable markersOver(double t0, double t1, double rate = 100) {
+  rea::io::MarkerTable m;
+  m.rate = rate;
+  m.names = {"A", "B", "Dead"};
+  const int n = static_cast<int>(std::round((t1 - t0) * rate)) + 1;
+  m.times = Eigen::VectorXd::LinSpaced(n, t0, t1);
+  for (int f = 0; f < n; ++f) {
+    Eigen::Matrix3Xd p(3, 3);
+    p << 1, 2, NAN, 0.9, 1.0, NAN, 0.1 * f / rate, -0.1, NAN;
+    m.frames.push_back(p);
+  }
+  return m;
+}
+
+std::string writeConfig(const std::string& name, const std::string& yaml) {
+  const fs::path dir = fs::path(REA_BINARY_DIR) / "test_prep_trial.d";
+  fs::create_directories(dir);
+  const fs::path p = dir / name;
+  std::ofstream(p) << yaml;
+  return p.string();
+}
+
+std::string errorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+bool anyContains(const rea::io::Warnings& w, const std::string& text) {
+  for (const auto& s : w)
+    if (s.find(text) != std::string::npos) return true;
+  return false;
+}
+
+}  // namespace
+
+TEST(GaitEvents, ContactsHeelStrikesToeOffs) {
+  auto g = twoFeet(3, {{0, 0.3}, {1.0, 1.6}, {2.0, 2.6}}, {{0.5, 1.1}, {1.5, 2.1}});
+  // A 20 ms noise spike and a 10 ms dip inside a stance.
+  g.forces[1].force(1, 280) = 100;
+  g.forces[1].force(1, 281) = 100;
+  g.forces[0].force(1, 130) = 5;
+  const auto ev = detectGaitEvents(g);
+  ASSERT_EQ(ev.size(), 2u);
+  ASSERT_EQ(ev[0].contacts.size(), 3u);
+  EXPECT_FALSE(ev[0].contacts[0].hasHeelStrike);  // starts with the data
+  EXPECT_EQ(ev[0].heelStrikes, (std::vector<double>{1.0, 2.0}));
+  ASSERT_EQ(ev[0].toeOffs.size(), 3u);
+  EXPECT_NEAR(ev[0].toeOffs[1], 1.59, 1e-9);
+  EXPECT_EQ(ev[1].contacts.size(), 2u);  // spike rejected
+  EXPECT_EQ(ev[1].heelStrikes, (std::vector<double>{0.5, 1.5}));
+}
+
+TEST(GaitEvents, CycleSelection) {
+  const auto g = twoFeet(3, {{0, 0.3}, {1.0, 1.6}, {2.0, 2.6}}, {{0.5, 1.1}, {1.5, 2.1}});
+  const auto ev = detectGaitEvents(g);
+  CycleRequest r{"right", 0, 3, 0, 3, true};
+  Window w = selectGaitCycle(ev, g, r);
+  EXPECT_EQ(w.start, 1.0);
+  EXPECT_EQ(w.end, 2.0);
+  r.foot = "left";
+  EXPECT_EQ(selectGaitCycle(ev, g, r).start, 0.5);
+  r.foot = "first";
+  EXPECT_EQ(selectGaitCycle(ev, g, r).start, 0.5);
+  r.markersEnd = 1.9;  // no right cycle inside the markers any more
+  r.foot = "right";
+  const std::string msg = errorOf([&] { selectGaitCycle(ev, g, r); });
+  EXPECT_NE(msg.find("outside the marker data"), std::string::npos) << msg;
+  r.foot = "calcn_x";
+  EXPECT_THROW(selectGaitCycle(ev, g, r), rea::io::InputError);
+  // A foot without any contact in the cycle (off the plates) disqualifies it.
+  const auto g2 = twoFeet(3, {{0, 0.3}, {1.0, 1.6}, {2.0, 2.6}}, {});
+  r = {"right", 0, 3, 0, 3, true};
+  EXPECT_THROW(selectGaitCycle(detectGaitEvents(g2), g2, r), rea::io::InputError);
+  r.requireForceData = false;
+  EXPECT_EQ(selectGaitCycle(detectGaitEvents(g2), g2, r).start, 1.0);
+}
+
+TEST(MarkerChecks, NamesAgainstAMarkerSet) {
+  const auto m = markersOver(0, 1);
+  rea::io::Warnings w;
+  checkMarkerNames(m, {"A", "B", "C"}, &w);
+  ASSERT_EQ(w.size(), 2u);
+  EXPECT_EQ(w[0], "trial markers not in the marker set, ignored: Dead");
+  EXPECT_EQ(w[1], "marker-set markers absent from the trial: C");
+  EXPECT_THROW(checkMarkerNames(m, {"X", "Y"}, &w), rea::io::InputError);
+}
+
+TEST(MarkerChecks, DropAndGapReport) {
+  auto m = markersOver(0, 1);
+  m.frames[10].col(0).setConstant(NAN);
+  m.frames[11].col(0).setConstant(NAN);
+  rea::io::Warnings w;
+  EXPECT_EQ(dropMissingMarkers(m, "t.trc", &w), (std::vector<std::string>{"Dead"}));
+  EXPECT_EQ(m.numMarkers(), 2);
+  reportGaps(m, "t.trc", &w);
+  ASSERT_EQ(w.size(), 2u);
+  EXPECT_EQ(w[1], "t.trc: marker A missing in 2 of 101 frames, 1 gap(s): 0.1-0.11 s "
+                  "(left missing, not interpolated)");
+}
+
+TEST(Trial, ConditionsSyntheticDataAndCropsToTheCycle) {
+  const auto g = twoFeet(3, {{0, 0.3}, {1.0, 1.6}, {2.0, 2.6}}, {{0.5, 1.1}, {1.5, 2.1}});
+  TrialSettings s = parseTrialSettings(ConfigNode::parse(
+      "{filter: {markers_hz: 6, forces_hz: 10}, window: {gait_cycle: right}}", "run.yaml"));
+  rea::io::Warnings w;
+  const Trial t = conditionTrial(markersOver(0, 3), g, s, &w);
+  EXPECT_EQ(t.window.start, 1.0);
+  EXPECT_EQ(t.window.end, 2.0);
+  EXPECT_NEAR(t.markers.times[0], 1.0, 1e-12);
+  EXPECT_NEAR(t.markers.times[t.markers.numFrames() - 1], 2.0, 1e-12);
+  EXPECT_EQ(t.markers.numMarkers(), 2);
+  EXPECT_TRUE(anyContains(w, "dropped: Dead"));
+  for (const auto& f : t.loads.forces)
+    EXPECT_TRUE(f.force.allFinite() && f.point.allFinite() && f.torque.allFinite());
+  EXPECT_EQ(t.loaded[0].size(), static_cast<std::size_t>(t.loads.numSamples()));
+}
+
+TEST(Trial, NonOverlappingTimesAndWindowsOutsideTheData) {
+  auto g = twoFeet(3, {{1.0, 1.6}}, {{0.5, 1.1}});
+  g.times.array() += 100;
+  TrialSettings s;
+  s.markersFile = "m.trc";
+  s.forcesFile = "f.mot";
+  std::string msg = errorOf([&] { conditionTrial(markersOver(0, 3), g, s); });
+  EXPECT_EQ(msg, "marker data m.trc (0-3 s) and force data f.mot (100-103 s) do not overlap in "
+                 "time");
+  s = parseTrialSettings(ConfigNode::parse("window: {start: 2, end: 4}\n", "run.yaml"));
+  s.markersFile = "m.trc";
+  msg = errorOf([&] { conditionTrial(markersOver(0, 3), {}, s); });
+  EXPECT_EQ(msg, "run.yaml:1: window: window 2-4 s lies outside the marker data of m.trc 0-3 s");
+  s = parseTrialSettings(ConfigNode::parse("window: {gait_cycle: left}\n", "run.yaml"));
+  EXPECT_THROW(conditionTrial(markersOver(0, 3), {}, s), ConfigError);  // no forces
+}
+
+TEST(Trial, ConfigErrorsNameTheField) {
+  auto settings = [](const std::string& yaml) {
+    return errorOf([&] { parseTrialSettings(ConfigNode::parse(yaml, "run.yaml")["trial"]); });
+  };
+  EXPECT_EQ(settings("trial:\n  filter: {markers_hz: six}\n"),
+            "run.yaml:2: trial.filter.markers_hz: expected a non-negative number, got 'six'");
+  EXPECT_EQ(settings("trial:\n  lab_frame: {up: Y, forward: -Y}\n"),
+            "run.yaml:2: trial.lab_frame: up 'Y' and forward '-Y' must be different "
+            "(orthogonal) axes");
+  EXPECT_EQ(settings("trial:\n  lab_frame: {up: W, forward: X}\n"),
+            "run.yaml:2: trial.lab_frame.up: expected an axis X, Y or Z with optional sign, "
+            "got 'W'");
+  EXPECT_EQ(settings("trial:\n  filter: {order: 3}\n"),
+            "run.yaml:2: trial.filter.order: expected an even zero-lag filter order 2..16, got 3");
+  EXPECT_NE(settings("trial:\n  windw: {start: 1, end: 2}\n").find("unknown key 'windw'"),
+            std::string::npos);
+  EXPECT_NE(settings("trial:\n  window: {start: 1}\n").find("missing required field 'end'"),
+            std::string::npos);
+  EXPECT_NE(settings("trial:\n  window: {start: 2, end: 1}\n").find("must be after"),
+            std::string::npos);
+  EXPECT_EQ(settings("trial:\n  lab_frame: {up: Z, forward: Y}\n"), "(no error)");
+}
+
+TEST(SharedTrials, WalkingEventsAndRightCycle) {
+  REQUIRE_SHARED(trc, "walking-subject01/subject01_walk1.trc");
+  REQUIRE_SHARED(mot, "walking-subject01/subject01_walk1_grf.mot");
+  REQUIRE_SHARED(xml, "walking-subject01/subject01_walk1_grf.xml");
+  const std::string cfg = writeConfig(
+      "walk.yaml", "trial:\n  markers: " + trc + "\n  forces: {mot: " + mot +
+                       ", external_loads: " + xml + "}\n" +
+                       "  filter: {markers_hz: 6, forces_hz: 6, order: 4}\n"
+                       "  window: {gait_cycle: right}\n");
+  rea::io::Warnings w;
+  const Trial t = loadTrial(ConfigNode::load(cfg)["trial"], &w);
+  const double sample = 1.0 / 600;
+  EXPECT_NEAR(t.window.start, 0.618, sample);
+  EXPECT_NEAR(t.window.end, 1.853, sample);
+  const auto find = [&](const std::string& body) -> const FootEvents& {
+    for (const auto& e : t.events)
+      if (e.body == body) return e;
+    throw std::runtime_error("no events for " + body);
+  };
+  const FootEvents& r = find("calcn_r");
+  const FootEvents& l = find("calcn_l");
+  // README: right 0-0.163, 0.618-1.408, 1.853-2.5 s; left 0-0.787, 1.247-2.017, 2.46-2.5 s.
+  ASSERT_EQ(r.contacts.size(), 3u);
+  ASSERT_EQ(l.contacts.size(), 3u);
+  const double rs[][2] = {{0, 0.163}, {0.618, 1.408}, {1.853, 2.5}};
+  const double ls[][2] = {{0, 0.787}, {1.247, 2.017}, {2.46, 2.5}};
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(r.contacts[k].start, rs[k][0], sample) << k;
+    EXPECT_NEAR(r.contacts[k].end, rs[k][1], sample) << k;
+    EXPECT_NEAR(l.contacts[k].start, ls[k][0], sample) << k;
+    EXPECT_NEAR(l.contacts[k].end, ls[k][1], sample) << k;
+  }
+  EXPECT_EQ(r.heelStrikes.size(), 2u);
+  EXPECT_NEAR(t.markers.times[0], 0.618, 1.0 / 60);
+  EXPECT_LE(t.markers.times[t.markers.numFrames() - 1], 1.853 + 1e-4);
+  EXPECT_EQ(t.markers.numMarkers(), 41);
+  for (const auto& f : t.loads.forces)
+    EXPECT_TRUE(f.force.allFinite() && f.point.allFinite() && f.torque.allFinite());
+  EXPECT_LE(t.loads.times[0], t.window.start);
+  EXPECT_GE(t.loads.times[t.loads.numSamples() - 1], t.window.end);
+  // Resampled onto the marker frames, the loads stay finite and the body weight is plausible.
+  const auto r60 = resampleGroundReactions(t.loads, t.markers.times, 6);
+  const double meanFy = r60.totalForce().row(1).mean();
+  EXPECT_NEAR(meanFy / 9.81, 72.9, 3.0);
+}
+
+TEST(SharedTrials, RunningEventsCycleAndDroppedBicep) {
+  REQUIRE_SHARED(trc, "running-subject02/subject02_running.trc");
+  REQUIRE_SHARED(mot, "running-subject02/subject02_running_grf.mot");
+  REQUIRE_SHARED(xml, "running-subject02/External_Loads.xml");
+  const std::string base = "trial:\n  markers: " + trc + "\n  forces: {mot: " + mot +
+                           ", external_loads: " + xml + "}\n";
+  rea::io::Warnings w;
+  const Trial t = loadTrial(
+      ConfigNode::load(writeConfig("run.yaml", base +
+                                                   "  filter: {markers_hz: 8, forces_hz: 12}\n"
+                                                   "  window: {gait_cycle: right}\n"))["trial"],
+      &w);
+  const double sample = 1.0 / 60;
+  EXPECT_NEAR(t.window.start, 0.400, sample);
+  EXPECT_NEAR(t.window.end, 1.117, sample);
+  const FootEvents& r = t.events[0].body == "calcn_r" ? t.events[0] : t.events[1];
+  const FootEvents& l = t.events[0].body == "calcn_r" ? t.events[1] : t.events[0];
+  ASSERT_GE(r.heelStrikes.size(), 3u);
+  EXPECT_NEAR(r.heelStrikes[0], 0.400, sample);
+  EXPECT_NEAR(r.heelStrikes[1], 1.117, sample);
+  EXPECT_NEAR(r.heelStrikes[2], 1.783, sample);
+  EXPECT_EQ(r.contacts.size(), 14u);
+  EXPECT_EQ(l.contacts.size(), 15u);
+  for (const auto& c : r.contacts) {
+    EXPECT_GE(c.end - c.start + sample, 0.2) << c.start;
+    EXPECT_LE(c.end - c.start + sample, 0.27) << c.start;
+  }
+  EXPECT_EQ(t.markers.markerIndex("L.Bicep"), -1);
+  EXPECT_EQ(t.markers.numMarkers(), 40);
+  EXPECT_TRUE(anyContains(w, "dropped: L.Bicep")) << ::testing::PrintToString(w);
+  EXPECT_TRUE(anyContains(w, "901"));  // the wrong header repaired by the reader
+  for (const auto& f : t.loads.forces) {
+    EXPECT_TRUE(f.force.allFinite() && f.point.allFinite() && f.torque.allFinite());
+    EXPECT_GE(f.force.row(1).minCoeff(), 0.0);  // negative vertical forces are unloaded
+  }
+  // 'first' picks the earliest complete cycle of either foot: left 0.083 -> 0.767 s.
+  const Trial first = loadTrial(
+      ConfigNode::load(writeConfig("run_first.yaml", base + "  window: {gait_cycle: first}\n"))
+          ["trial"]);
+  EXPECT_NEAR(first.window.start, 0.083, sample);
+  EXPECT_NEAR(first.window.end, 0.767, sample);
+  // A force cutoff above the 30 Hz Nyquist frequency of these 60 Hz forces.
+  const std::string cfg = writeConfig("run_bad.yaml", base + "  filter: {forces_hz: 40}\n");
+  const std::string msg = errorOf([&] { loadTrial(ConfigNode::load(cfg)["trial"]); });
+  EXPECT_NE(msg.find(cfg + ":4: trial.filter.forces_hz: cutoff 40 Hz must be below the Nyquist "
+                           "frequency 30 Hz"),
+            std::string::npos)
+      << msg;
+  const std::string out = writeConfig("run_out.yaml", base + "  window: {start: 9, end: 11}\n");
+  const std::string msg2 = errorOf([&] { loadTrial(ConfigNode::load(out)["trial"]); });
+  EXPECT_NE(msg2.find("trial.window: window 9-11 s lies outside the marker data"),
+            std::string::npos)
+      << msg2;
+}
+
+TEST(SharedTrials, MissingFilesAndWrongExtensions) {
+  const std::string cfg = writeConfig("bad_ext.yaml", "trial:\n  markers: walk.csv\n");
+  EXPECT_EQ(errorOf([&] { loadTrial(ConfigNode::load(cfg)["trial"]); }),
+            cfg + ":2: trial.markers: expected a .trc or .c3d file, got 'walk.csv'");
+  const std::string cfg2 = writeConfig("missing.yaml", "trial:\n  markers: nothere.trc\n");
+  EXPECT_THROW(loadTrial(ConfigNode::load(cfg2)["trial"]), rea::io::InputError);
+}
