@@ -325,3 +325,27 @@ TEST(SharedTrials, MissingFilesAndWrongExtensions) {
   const std::string cfg2 = writeConfig("missing.yaml", "trial:\n  markers: nothere.trc\n");
   EXPECT_THROW(loadTrial(ConfigNode::load(cfg2)["trial"]), rea::io::InputError);
 }
+
+TEST(Trial, C3dMarkersAndForcePlates) {
+  const std::string c3d = std::string(REA_SOURCE_DIR) + "/tests/fixtures/c3d/float_intel.c3d";
+  const std::string cfg = writeConfig(
+      "c3d.yaml", "trial:\n  markers: " + c3d +
+                      "\n  forces: {c3d_plates: {1: calcn_r, 2: calcn_l}}\n"
+                      "  lab_frame: {up: Z, forward: X}\n");
+  rea::io::Warnings w;
+  const Trial t = loadTrial(ConfigNode::load(cfg)["trial"], &w);
+  ASSERT_EQ(t.loads.forces.size(), 2u);
+  EXPECT_EQ(t.loads.forces[0].body, "calcn_r");
+  EXPECT_EQ(t.loads.forces[1].name, "plate2");
+  EXPECT_EQ(t.markers.numFrames(), 6);
+  EXPECT_NEAR(t.loads.times[1] - t.loads.times[0], 1.0 / 200, 1e-12);
+  for (const auto& f : t.loads.forces)
+    EXPECT_TRUE(f.force.allFinite() && f.point.allFinite() && f.torque.allFinite());
+  const std::string bad = writeConfig(
+      "c3d_bad.yaml", "trial:\n  markers: " + c3d + "\n  forces: {c3d_plates: {9: calcn_r}}\n");
+  const std::string msg = errorOf([&] { loadTrial(ConfigNode::load(bad)["trial"]); });
+  EXPECT_NE(msg.find("force plate 9 requested, the file has 4"), std::string::npos) << msg;
+  const std::string bad2 = writeConfig(
+      "c3d_bad2.yaml", "trial:\n  markers: " + c3d + "\n  forces: {c3d_plates: {one: calcn_r}}\n");
+  EXPECT_THROW(loadTrial(ConfigNode::load(bad2)["trial"]), ConfigError);
+}
