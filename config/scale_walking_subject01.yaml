@@ -24,7 +24,7 @@ scale:
     wrist_r: {lateral: R.Wrist.Lat, medial: R.Wrist.Med}
     wrist_l: {lateral: L.Wrist.Lat, medial: L.Wrist.Med}
     head: {top: Top.Head}
-  fit: {marker_weight: 1.0, joint_centre_weight: 100.0}
+  fit: {marker_weight: 1.0, joint_centre_weight: 100.0, foot_landmark_weight: 10.0}
   output:
     urdf: ../out/scale/subject01.urdf
     markers: ../out/scale/subject01_markers.yaml

@@ -17,6 +17,7 @@ namespace {
 
 using Eigen::Vector3d;
 constexpr const char* kJointCentreGroup = "joint_centre";
+constexpr const char* kFootLandmarkGroup = "foot_landmark";
 
 io::MarkerTable readStatic(const std::string& path, io::Warnings* warnings) {
   std::string ext = std::filesystem::path(path).extension().string();
@@ -93,8 +94,9 @@ model::SubjectMeasurements measuredDimensions(const ScaleResult& r, const Pelvis
 }
 
 // The pose-fit targets: the prior dynamic markers plus virtual joint-centre markers fixed in
-// the model (hip, knee, knee epicondyles, ankle, shoulder, elbow, wrist), measured positions
-// appended to the averaged frame.
+// the model (hip, knee, knee epicondyles, ankle, heel, toe tip, shoulder, elbow, wrist), their
+// measured positions appended to the averaged frame. With these the skeleton's pose follows
+// the measured joint centres, whatever the prior offsets.
 struct FitTargets {
   model::MarkerSet set;
   std::vector<std::string> names;
@@ -110,14 +112,21 @@ FitTargets fitTargets(const model::MarkerSet& prior_set, const model::FullBodyDe
   t.names = table.names;
   std::vector<Vector3d> measured;
   auto add = [&](const std::string& name, const std::string& body, const Vector3d& local, const Vector3d& world) {
-    t.set.markers.push_back({"@" + name, body, local, kJointCentreGroup, false});
+    const bool foot = name.rfind("heel", 0) == 0 || name.rfind("toe", 0) == 0;
+    t.set.markers.push_back({"@" + name, body, local, foot ? kFootLandmarkGroup : kJointCentreGroup, false});
     t.names.push_back("@" + name);
     measured.push_back(world);
   };
-  for (const std::string key : {"hip_r", "hip_l", "knee_r", "knee_l", "ankle_r", "ankle_l", "shoulder_r",
-                                "shoulder_l", "elbow_r", "elbow_l", "wrist_r", "wrist_l"}) {
-    if (!lm.points.count(key) || !d.landmarks.count(key)) continue;
-    const model::Landmark& l = d.landmarks.at(key);
+  // measured landmark -> model landmark
+  static const std::vector<std::pair<std::string, std::string>> kTargets = {
+      {"hip_r", "hip_r"},       {"hip_l", "hip_l"},           {"knee_r", "knee_r"},     {"knee_l", "knee_l"},
+      {"ankle_r", "ankle_r"},   {"ankle_l", "ankle_l"},       {"heel_r", "heel_r"},     {"heel_l", "heel_l"},
+      {"toe_r", "toe_tip_r"},   {"toe_l", "toe_tip_l"},       {"shoulder_r", "shoulder_r"},
+      {"shoulder_l", "shoulder_l"}, {"elbow_r", "elbow_r"}, {"elbow_l", "elbow_l"}, {"wrist_r", "wrist_r"},
+      {"wrist_l", "wrist_l"}};
+  for (const auto& [key, model_key] : kTargets) {
+    if (!lm.points.count(key) || !d.landmarks.count(model_key)) continue;
+    const model::Landmark& l = d.landmarks.at(model_key);
     add(key, l.body, l.position, lm.points.at(key));
   }
   for (const std::string sx : {"_r", "_l"}) {
@@ -138,6 +147,7 @@ MarkerWeights fitWeights(const ScaleConfig& c) {
   w.default_weight = c.marker_weight;
   w.groups = c.group_weights;
   w.groups[kJointCentreGroup] = c.joint_centre_weight;
+  w.groups[kFootLandmarkGroup] = c.foot_landmark_weight;
   w.markers = c.marker_weights;
   return w;
 }
@@ -235,7 +245,7 @@ ScaleResult calibrate(const ScaleConfig& c) {
   const std::map<std::string, double> after = refitResiduals(model, c, table, avg.frames, q, r);
   for (size_t k = 0; k < ik.markers().size(); ++k) {
     const IkMarker& m = ik.markers()[k];
-    const bool virt = m.group == kJointCentreGroup;
+    const bool virt = m.group == kJointCentreGroup || m.group == kFootLandmarkGroup;
     const auto it = after.find(m.name);
     r.residuals.push_back({m.name, fit.errors[k], it != after.end() ? it->second : std::nan(""), virt});
   }

@@ -113,9 +113,10 @@ ForcePlateMass parseForces(const ConfigNode& n) {
 }
 
 void parseFit(const ConfigNode& n, ScaleConfig& c) {
-  n.rejectUnknownKeys({"marker_weight", "joint_centre_weight", "groups", "markers"});
+  n.rejectUnknownKeys({"marker_weight", "joint_centre_weight", "foot_landmark_weight", "groups", "markers"});
   if (n.has("marker_weight")) c.marker_weight = n["marker_weight"].nonNegative();
   if (n.has("joint_centre_weight")) c.joint_centre_weight = n["joint_centre_weight"].nonNegative();
+  if (n.has("foot_landmark_weight")) c.foot_landmark_weight = n["foot_landmark_weight"].nonNegative();
   for (const auto& [k, v] : n.optional("groups").entries()) c.group_weights[k] = v.nonNegative();
   for (const auto& [k, v] : n.optional("markers").entries()) c.marker_weights[k] = v.nonNegative();
 }

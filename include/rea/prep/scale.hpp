@@ -102,10 +102,14 @@ struct ScaleConfig {
   double start_s = -1e300, end_s = 1e300;  ///< time range to average
   ScaleLandmarks landmarks;
   /// Pose-fit weights: markers (default, per group, per marker) and the virtual joint-centre
-  /// markers (hip, knee, knee epicondyles, ankle, elbow, wrist), which fix the skeleton.
+  /// markers (hip, knee, knee epicondyles, ankle, heel, toe tip, shoulder, elbow, wrist), which
+  /// fix the skeleton.
   double marker_weight = 1.0;
   std::map<std::string, double> group_weights, marker_weights;
   double joint_centre_weight = 100.0;
+  /// Weight of the heel and toe-tip targets (the model's foot landmarks at the heel and toe
+  /// markers); lower by default because the generic foot shape only approximates the subject's.
+  double foot_landmark_weight = 10.0;
   std::string output_urdf, output_markers, output_report;
   /// OpenSim values to print beside the measured ones (key: measurement name, see
   /// ScaleResult::lengths), and where they come from.
