@@ -1,0 +1,23 @@
+# Inverse kinematics of OpenSim example subject02 (Hamner et al. 2010), treadmill running, one
+# gait cycle from the second right heel strike, with the model rea_scale calibrated from the
+# static trial. L.Bicep is missing throughout and is dropped with a warning.
+# Run: rea_scale --config config/scale_running_subject02.yaml
+#      rea_ik --config config/ik_running_subject02.yaml
+ik:
+  model: ../out/scale/subject02.urdf
+  marker_set: ../out/scale/subject02_markers.yaml
+  weights: {default: 1, groups: {foot: 20, pelvis: 5}}
+  joint_limits: true
+  best_case:
+    right_foot: [R.Heel, R.Midfoot.Sup, R.Midfoot.Lat, R.Toe.Tip]
+    left_foot: [L.Heel, L.Midfoot.Sup, L.Midfoot.Lat, L.Toe.Tip]
+  output: {dir: ../out/ik, name: subject02_running}
+trial:
+  markers: ../../shared/data/running-subject02/subject02_running.trc
+  forces:
+    mot: ../../shared/data/running-subject02/subject02_running_grf.mot
+    external_loads: ../../shared/data/running-subject02/External_Loads.xml
+  lab_frame: {up: Y, forward: X}
+  filter: {markers_hz: 8, forces_hz: 8, order: 4}
+  cop_threshold_n: 20
+  window: {start: 1.117, end: 1.783}

@@ -1,0 +1,22 @@
+# Inverse kinematics of OpenSim example subject01, treadmill walking, one gait cycle (right heel
+# strike to right heel strike), with the model rea_scale calibrated from the static trial.
+# Run: rea_scale --config config/scale_walking_subject01.yaml
+#      rea_ik --config config/ik_walking_subject01.yaml
+ik:
+  model: ../out/scale/subject01.urdf
+  marker_set: ../out/scale/subject01_markers.yaml
+  weights: {default: 1, groups: {foot: 20, pelvis: 5}}
+  joint_limits: true
+  best_case:
+    right_foot: [R.Heel, R.Midfoot.Sup, R.Midfoot.Lat, R.Toe.Tip]
+    left_foot: [L.Heel, L.Midfoot.Sup, L.Midfoot.Lat, L.Toe.Tip]
+  output: {dir: ../out/ik, name: subject01_walk1}
+trial:
+  markers: ../../shared/data/walking-subject01/subject01_walk1.trc
+  forces:
+    mot: ../../shared/data/walking-subject01/subject01_walk1_grf.mot
+    external_loads: ../../shared/data/walking-subject01/subject01_walk1_grf.xml
+  lab_frame: {up: Y, forward: X}
+  filter: {markers_hz: 6, forces_hz: 6, order: 4}
+  cop_threshold_n: 20
+  window: {gait_cycle: right}
