@@ -37,6 +37,10 @@ int run(const rea::cli::Args& args) {
   rea::prep::writeIkMot(result.sequence, stem + ".mot");
   rea::prep::writeIkErrorsCsv(result.sequence, stem + "_errors.csv");
   rea::prep::writeModelMarkersTrc(result.sequence, trial.markers.rate, stem + "_markers.trc");
+  if (!cfg.refine_markers.empty())
+    rea::model::saveMarkerSet(result.marker_set, stem + "_markers_refined.yaml",
+                              "marker set with offsets of " + std::to_string(cfg.refine_markers.size()) +
+                                  " markers re-estimated by rea_ik from " + trial.settings.markersFile);
   const std::string report = rea::prep::formatIkReport(cfg, trial, result);
   writeText(stem + "_report.txt", report);
   std::cout << report << "wrote " << stem << "{.mot,_errors.csv,_markers.trc,_report.txt}\n";

@@ -7,6 +7,15 @@ ik:
   marker_set: ../out/scale/subject01_markers.yaml
   weights: {default: 1, groups: {foot: 20, pelvis: 5}}
   joint_limits: true
+  # The static trial is a T-pose: abducted arms lift and retract the scapulae, so the acromion
+  # markers' static placement on the rigid torso (and the shoulder centres derived from them)
+  # does not hold with the arms down. Their offsets, the arm markers' and the head markers'
+  # (the head is rigid on the torso) are re-estimated from this trial; the report shows the
+  # errors before and after.
+  refine_offsets:
+    markers: [R.Acromium, L.Acromium, R.Bicep, L.Bicep, R.Elbow, L.Elbow, R.Wrist.Med, L.Wrist.Med,
+              R.Wrist.Lat, L.Wrist.Lat, R.Temple, L.Temple, Top.Head]
+    iterations: 3
   best_case:
     right_foot: [R.Heel, R.Midfoot.Sup, R.Midfoot.Lat, R.Toe.Tip]
     left_foot: [L.Heel, L.Midfoot.Sup, L.Midfoot.Lat, L.Toe.Tip]

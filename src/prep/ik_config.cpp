@@ -35,7 +35,8 @@ std::string fmt(const char* f, double a, double b, double c) {
 }  // namespace
 
 IkRunConfig parseIkConfig(const config::ConfigNode& n) {
-  n.rejectUnknownKeys({"model", "marker_set", "weights", "joint_limits", "best_case", "output"});
+  n.rejectUnknownKeys(
+      {"model", "marker_set", "weights", "joint_limits", "best_case", "refine_offsets", "output"});
   IkRunConfig c;
   c.model_path = n["model"].path();
   c.marker_set_path = n["marker_set"].path();
@@ -45,6 +46,12 @@ IkRunConfig parseIkConfig(const config::ConfigNode& n) {
     c.best_case[name] = list.strings();
     if (c.best_case[name].size() < 3) list.fail("a free-body cluster needs at least 3 markers");
   }
+  if (const config::ConfigNode r = n.optional("refine_offsets"); r.present()) {
+    r.rejectUnknownKeys({"markers", "iterations"});
+    c.refine_markers = r["markers"].strings();
+    c.refine_iterations = r.get<int>("iterations", 3);
+    if (c.refine_iterations < 1) r["iterations"].fail("expected at least 1");
+  }
   const config::ConfigNode out = n["output"];
   out.rejectUnknownKeys({"dir", "name"});
   c.output_dir = out["dir"].path();
@@ -52,19 +59,38 @@ IkRunConfig parseIkConfig(const config::ConfigNode& n) {
   return c;
 }
 
+double forcePlateMass(const io::GroundReactions& loads, double g) {
+  if (loads.forces.empty() || loads.numSamples() == 0) return 0.0;
+  return loads.totalForce().row(1).mean() / g;  // model frame: Y up
+}
+
 IkRunResult runIk(const IkRunConfig& cfg, const Trial& trial) {
   IkRunResult r;
   const model::Model model = model::loadUrdfFile(cfg.model_path);
-  const model::MarkerSet set = model::loadMarkerSet(cfg.marker_set_path);
+  r.model_mass = model.totalMass();
+  r.force_plate_mass = forcePlateMass(trial.loads);
+  model::MarkerSet set = model::loadMarkerSet(cfg.marker_set_path);
   set.checkAgainst(model);
+  for (const auto& name : cfg.refine_markers)
+    if (set.find(name) < 0)
+      throw model::ModelError(cfg.marker_set_path + ": refine_offsets names marker '" + name +
+                              "', which the marker set does not list");
   std::vector<std::string> known;
   for (const auto& m : set.markers)
     if (!m.static_only) known.push_back(m.name);
   checkMarkerNames(trial.markers, known, &r.warnings);
-  const FrameIk ik(model, set, trial.markers.names, cfg.weights, cfg.options);
   const auto t0 = std::chrono::steady_clock::now();
-  r.sequence = solveSequence(ik, trial.markers);
+  r.sequence = solveSequence(FrameIk(model, set, trial.markers.names, cfg.weights, cfg.options),
+                             trial.markers);
+  r.static_offsets = r.sequence;
+  for (int it = 0; it < (cfg.refine_markers.empty() ? 0 : cfg.refine_iterations); ++it) {
+    set = refineMarkerOffsets(model, set, r.sequence, trial.markers, cfg.refine_markers);
+    r.sequence = solveSequence(FrameIk(model, set, trial.markers.names, cfg.weights, cfg.options),
+                               trial.markers);
+  }
+  r.marker_set = set;
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const FrameIk ik(model, set, trial.markers.names, cfg.weights, cfg.options);
   for (const auto& [name, markers] : cfg.best_case) {
     BestCaseRow row;
     row.name = name;
@@ -78,6 +104,24 @@ IkRunResult runIk(const IkRunConfig& cfg, const Trial& trial) {
   return r;
 }
 
+namespace {
+
+std::string segmentTable(const IkSequence& seq) {
+  std::string s = "segment   RMS     max  worst-frame RMS  markers\n";
+  for (const std::string& g : reportGroups()) {
+    const ErrorStats e = groupStats(seq, g);
+    if (!e.samples) continue;
+    char line[160];
+    std::snprintf(line, sizeof line, "%-7s %6.1f %7.1f %16.1f  %d\n", g.c_str(), 1000 * e.rms,
+                  1000 * e.max, 1000 * e.worst_frame_rms,
+                  e.samples / std::max<int>(1, int(seq.q.rows())));
+    s += line;
+  }
+  return s;
+}
+
+}  // namespace
+
 std::string formatIkReport(const IkRunConfig& cfg, const Trial& trial, const IkRunResult& r) {
   std::string s = "rea_ik report\n\nmodel: " + cfg.model_path + "\nmarker set: " +
                   cfg.marker_set_path + "\nwindow: " +
@@ -85,18 +129,19 @@ std::string formatIkReport(const IkRunConfig& cfg, const Trial& trial, const IkR
                       double(r.sequence.q.rows())) +
                   "\nsolve time: " + fmt("%.2f s (%.2f ms per frame, %.0f frames unconverged)", r.seconds,
                                          1000.0 * r.seconds / std::max<double>(1, r.sequence.q.rows()),
-                                         r.sequence.unconverged_frames) +
-                  "\n\nmarker distance errors (mm)\n";
-  s += "segment   RMS     max  worst-frame RMS  markers\n";
-  for (const std::string& g : reportGroups()) {
-    const ErrorStats e = groupStats(r.sequence, g);
-    if (!e.samples) continue;
-    char line[160];
-    std::snprintf(line, sizeof line, "%-7s %6.1f %7.1f %16.1f  %d\n", g.c_str(), 1000 * e.rms,
-                  1000 * e.max, 1000 * e.worst_frame_rms,
-                  e.samples / std::max<int>(1, int(r.sequence.q.rows())));
-    s += line;
+                                         r.sequence.unconverged_frames) + "\n";
+  s += fmt("model mass: %.2f kg", r.model_mass, 0, 0);
+  if (r.force_plate_mass > 0)
+    s += fmt("; force plates over the window: %.2f kg (%+.1f %%)", r.force_plate_mass,
+             100.0 * (r.model_mass - r.force_plate_mass) / r.force_plate_mass, 0);
+  s += "\n";
+  if (!cfg.refine_markers.empty()) {
+    s += "\nmarker distance errors with the static-trial offsets (mm)\n" + segmentTable(r.static_offsets);
+    s += "\nafter re-estimating from this trial the offsets of:";
+    for (const auto& m : cfg.refine_markers) s += " " + m;
+    s += "\n";
   }
+  s += "\nmarker distance errors (mm)\n" + segmentTable(r.sequence);
   if (!r.best_case.empty()) {
     s += "\nfree-body best case (Söderkvist & Wedin) vs IK, same markers (mm)\n";
     s += "cluster            best RMS  IK RMS  difference\n";

@@ -6,6 +6,7 @@
 #include "rea/io/atomic_file.hpp"
 #include "rea/io/storage.hpp"
 #include "rea/io/trc.hpp"
+#include "rea/dynamics/algorithms.hpp"
 
 namespace rea::prep {
 namespace {
@@ -124,6 +125,33 @@ Eigen::MatrixXd freeBodyErrors(const FrameIk& ik, const io::MarkerTable& table,
     for (size_t k = 0; k < which.size(); ++k) errors(f, which[k]) = fit.errors[k];
   }
   return errors;
+}
+
+model::MarkerSet refineMarkerOffsets(const model::Model& model, const model::MarkerSet& set,
+                                     const IkSequence& seq, const io::MarkerTable& table,
+                                     const std::vector<std::string>& names) {
+  model::MarkerSet out = set;
+  dynamics::Data<double> data(model);
+  for (const std::string& name : names) {
+    const int k = out.find(name), column = table.markerIndex(name);
+    if (k < 0) throw model::ModelError(set.source + ": no marker '" + name + "' to refine");
+    if (column < 0) continue;  // not measured in this trial: keep its offset
+    const model::LinkFrame& link = model.link(out.markers[k].body);
+    Vec3<double> sum = Vec3<double>::Zero();
+    int n = 0;
+    for (int f = 0; f < seq.q.rows(); ++f) {
+      const Vec3<double> x = table.frames[f].col(column);
+      if (!x.allFinite()) continue;
+      dynamics::forwardKinematics(model, model.parameters, data, VecX<double>(seq.q.row(f).transpose()));
+      const Se3<double>& X = data.oMi[link.body];
+      sum += X.R.transpose() * (x - X.p);
+      ++n;
+    }
+    if (n == 0) continue;
+    // Body frame -> link frame (identity unless the link was merged into its body).
+    out.markers[k].offset = link.pose_in_body.R.transpose() * (sum / n - link.pose_in_body.p);
+  }
+  return out;
 }
 
 void writeIkMot(const IkSequence& seq, const std::string& path) {

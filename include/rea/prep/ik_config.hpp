@@ -8,6 +8,9 @@
 //     best_case:                          # marker clusters fitted as free rigid bodies
 //       right_foot: [R.Heel, R.Midfoot.Sup, R.Midfoot.Lat, R.Toe.Tip]
 //       left_foot: [L.Heel, L.Midfoot.Sup, L.Midfoot.Lat, L.Toe.Tip]
+//     refine_offsets:                     # optional: markers whose static placement does not
+//       markers: [R.Acromium, L.Acromium] #   hold in motion get offsets re-estimated from
+//       iterations: 3                     #   this trial (alternating with IK)
 //     output:
 //       dir: out/walking                  # required; created if missing
 //       name: walk1                       # file stem (default: ik)
@@ -30,6 +33,8 @@ struct IkRunConfig {
   MarkerWeights weights;
   IkOptions options;
   std::map<std::string, std::vector<std::string>> best_case;
+  std::vector<std::string> refine_markers;
+  int refine_iterations = 3;
   std::string output_dir, output_name = "ik";
 };
 
@@ -43,10 +48,18 @@ struct BestCaseRow {
 
 struct IkRunResult {
   IkSequence sequence;
+  IkSequence static_offsets;        // the first pass, before refine_offsets (if any)
+  model::MarkerSet marker_set;      // the marker set of `sequence` (refined if asked)
   std::vector<BestCaseRow> best_case;
   double seconds = 0.0;  // wall time of the IK solve
+  double model_mass = 0.0;
+  double force_plate_mass = 0.0;  // mean vertical ground reaction over the window / g (0: none)
   std::vector<std::string> warnings;
 };
+
+/// Mean total vertical ground reaction over the loads' samples divided by g: the subject's mass
+/// when the window is a whole gait cycle (no net change of vertical momentum). 0 without loads.
+double forcePlateMass(const io::GroundReactions& loads, double g = 9.80665);
 
 /// Loads model, marker set and trial, solves IK over the trial window, computes best cases.
 IkRunResult runIk(const IkRunConfig& cfg, const Trial& trial);

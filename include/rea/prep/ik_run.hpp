@@ -49,6 +49,14 @@ Eigen::MatrixXd freeBodyErrors(const FrameIk& ik, const io::MarkerTable& table,
                                const std::vector<std::string>& names);
 ErrorStats statsOf(const Eigen::MatrixXd& errors);
 
+/// Re-estimates the body-frame offsets of the named markers from a solved trial: with the body
+/// poses fixed, the least-squares offset is the mean over present frames of R_bᵀ (x − p_b).
+/// For markers whose static-trial placement does not represent the motion (acromion markers
+/// over a scapula that a T-pose static trial elevates). Throws ModelError for unknown names.
+model::MarkerSet refineMarkerOffsets(const model::Model& model, const model::MarkerSet& set,
+                                     const IkSequence& seq, const io::MarkerTable& table,
+                                     const std::vector<std::string>& names);
+
 /// Writes q as an OpenSim .mot (rotational coordinates in degrees), atomically.
 void writeIkMot(const IkSequence& seq, const std::string& path);
 /// Writes per-frame marker errors (mm) as CSV: time, one column per marker, frame RMS, max.

@@ -1,0 +1,87 @@
+// The whole marker pipeline on both shared trials: static calibration (rea_scale's library),
+// then inverse kinematics over one gait cycle with the shipped run configs. Targets: better
+// than OpenSim 4.6's IK on the same cycles (all-marker RMS 21.6 mm walking, 24.6 mm running),
+// every frame within OpenSim's best-practice limits (RMS < 20 mm, max < 40 mm), each foot within
+// 2 mm of its free-body best case, model mass within 2 % of the force-plate mass.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "rea/prep/ik_config.hpp"
+#include "rea/prep/scale.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace rea;
+
+std::string sharedDir() {
+  const char* env = std::getenv("REA_SHARED_DIR");
+  return env ? std::string(env) : std::string(REA_SOURCE_DIR) + "/../shared";
+}
+
+struct Case {
+  const char* scale_config;
+  const char* ik_config;
+  const char* static_trial;  // under shared/
+  const char* name;
+  double opensim_all_rms;    // mm, shared/data/README.md
+};
+
+void runCase(const Case& c) {
+  const std::string trial = sharedDir() + "/" + c.static_trial;
+  if (!fs::exists(trial)) {
+    if (const char* ci = std::getenv("CI"); ci && std::string(ci) == "true")
+      FAIL() << "shared data file missing under CI: " << trial;
+    GTEST_SKIP() << "shared data not present: " << trial;
+  }
+  // Static calibration into the build tree.
+  prep::ScaleConfig sc = prep::loadScaleConfig(std::string(REA_SOURCE_DIR) + "/config/" + c.scale_config);
+  sc.static_trial = trial;
+  const prep::ScaleResult scaled = prep::calibrate(sc);
+  const std::string dir = std::string(REA_BINARY_DIR) + "/ik_data_" + c.name;
+  fs::create_directories(dir);
+  {
+    std::FILE* f = std::fopen((dir + "/model.urdf").c_str(), "w");
+    ASSERT_TRUE(f);
+    std::fputs(scaled.urdf.c_str(), f);
+    std::fclose(f);
+  }
+  model::saveMarkerSet(scaled.markers, dir + "/markers.yaml");
+
+  const config::ConfigNode root =
+      config::ConfigNode::load(std::string(REA_SOURCE_DIR) + "/config/" + c.ik_config);
+  prep::IkRunConfig cfg = prep::parseIkConfig(root["ik"]);
+  cfg.model_path = dir + "/model.urdf";
+  cfg.marker_set_path = dir + "/markers.yaml";
+  const prep::Trial t = prep::loadTrial(root["trial"]);
+  const prep::IkRunResult r = prep::runIk(cfg, t);
+
+  const prep::ErrorStats all = prep::groupStats(r.sequence, "all");
+  EXPECT_LT(1000 * all.rms, c.opensim_all_rms) << c.name;
+  EXPECT_LT(all.worst_frame_rms, 0.020) << c.name << ": worst frame RMS";
+  EXPECT_LT(all.max, 0.040) << c.name << ": largest marker error";
+  EXPECT_EQ(r.sequence.unconverged_frames, 0);
+  ASSERT_EQ(r.best_case.size(), 2u);
+  for (const prep::BestCaseRow& b : r.best_case) {
+    EXPECT_GT(b.best.rms, 0.0);
+    EXPECT_LT(b.ik.rms - b.best.rms, 0.002) << c.name << " " << b.name;
+  }
+  ASSERT_GT(r.force_plate_mass, 0.0);
+  EXPECT_NEAR(r.model_mass / r.force_plate_mass, 1.0, 0.02) << c.name;
+  // Refining the T-pose-affected offsets must help, never hurt.
+  EXPECT_LT(all.rms, prep::groupStats(r.static_offsets, "all").rms);
+}
+
+TEST(IkSharedData, WalkingSubject01OneGaitCycle) {
+  runCase({"scale_walking_subject01.yaml", "ik_walking_subject01.yaml",
+           "data/walking-subject01/subject01_static.trc", "walking", 21.6});
+}
+
+TEST(IkSharedData, RunningSubject02OneGaitCycle) {
+  runCase({"scale_running_subject02.yaml", "ik_running_subject02.yaml",
+           "data/running-subject02/subject02_static.trc", "running", 24.6});
+}
+
+}  // namespace
