@@ -17,9 +17,11 @@ ik:
     markers: [R.Acromium, L.Acromium, R.Bicep, L.Bicep, R.Elbow, L.Elbow, R.Wrist.Med, L.Wrist.Med,
               R.Wrist.Lat, L.Wrist.Lat, R.Temple, L.Temple, Top.Head]
     iterations: 3
-  best_case:
-    right_foot: [R.Heel, R.Midfoot.Sup, R.Midfoot.Lat, R.Toe.Tip]
-    left_foot: [L.Heel, L.Midfoot.Sup, L.Midfoot.Lat, L.Toe.Tip]
+  best_case:                       # free-body reference (paper: REA hindfoot within 1 mm of it)
+    right_hindfoot: [R.Heel, R.Midfoot.Sup, R.Midfoot.Lat]
+    left_hindfoot: [L.Heel, L.Midfoot.Sup, L.Midfoot.Lat]
+    right_foot: [R.Heel, R.Midfoot.Sup, R.Midfoot.Lat, R.Toe.Tip, R.Toe.Lat, R.Toe.Med]
+    left_foot: [L.Heel, L.Midfoot.Sup, L.Midfoot.Lat, L.Toe.Tip, L.Toe.Lat, L.Toe.Med]
   output: {dir: ../out/ik, name: subject02_running}
 trial:
   markers: ../../shared/data/running-subject02/subject02_running.trc

@@ -63,11 +63,15 @@ void runCase(const Case& c) {
   EXPECT_LT(all.worst_frame_rms, 0.020) << c.name << ": worst frame RMS";
   EXPECT_LT(all.max, 0.040) << c.name << ": largest marker error";
   EXPECT_EQ(r.sequence.unconverged_frames, 0);
-  ASSERT_EQ(r.best_case.size(), 2u);
+  int feet = 0;
   for (const prep::BestCaseRow& b : r.best_case) {
     EXPECT_GT(b.best.rms, 0.0);
+    EXPECT_GE(b.ik.rms, b.best.rms - 1e-12) << "a free body cannot do worse than the model";
+    if (b.name.size() < 5 || b.name.compare(b.name.size() - 5, 5, "_foot") != 0) continue;
+    ++feet;  // whole-foot clusters (all foot markers): the IK target
     EXPECT_LT(b.ik.rms - b.best.rms, 0.002) << c.name << " " << b.name;
   }
+  EXPECT_EQ(feet, 2);
   ASSERT_GT(r.force_plate_mass, 0.0);
   EXPECT_NEAR(r.model_mass / r.force_plate_mass, 1.0, 0.02) << c.name;
   // Refining the T-pose-affected offsets must help, never hurt.
