@@ -10,16 +10,12 @@
 
 #include "rea/prep/ik_config.hpp"
 #include "rea/prep/scale.hpp"
+#include "test_io_util.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using namespace rea;
-
-std::string sharedDir() {
-  const char* env = std::getenv("REA_SHARED_DIR");
-  return env ? std::string(env) : std::string(REA_SOURCE_DIR) + "/../shared";
-}
 
 struct Case {
   const char* scale_config;
@@ -30,12 +26,7 @@ struct Case {
 };
 
 void runCase(const Case& c) {
-  const std::string trial = sharedDir() + "/" + c.static_trial;
-  if (!fs::exists(trial)) {
-    if (const char* ci = std::getenv("CI"); ci && std::string(ci) == "true")
-      FAIL() << "shared data file missing under CI: " << trial;
-    GTEST_SKIP() << "shared data not present: " << trial;
-  }
+  REA_REQUIRE_SHARED(trial, c.static_trial);
   // Static calibration into the build tree.
   prep::ScaleConfig sc = prep::loadScaleConfig(std::string(REA_SOURCE_DIR) + "/config/" + c.scale_config);
   sc.static_trial = trial;
