@@ -6,7 +6,9 @@
 ik:
   model: ../out/scale/subject02.urdf
   marker_set: ../out/scale/subject02_markers.yaml
-  weights: {default: 1, groups: {foot: 20, pelvis: 5}}
+  # Lower body over upper body, as the REA papers weight markers; skin-mounted thigh markers
+  # (largest soft-tissue motion) below the shank, pelvis and feet.
+  weights: {default: 1, groups: {foot: 10, pelvis: 5, shank: 3, thigh: 1.5, arm: 0.5, trunk: 0.5}}
   joint_limits: true
   # The static trial is a T-pose: abducted arms lift and retract the scapulae, so the acromion
   # markers' static placement on the rigid torso (and the shoulder centres derived from them)
