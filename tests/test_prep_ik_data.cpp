@@ -1,12 +1,13 @@
 // The whole marker pipeline on both shared trials: static calibration (rea_scale's library),
 // then inverse kinematics over one gait cycle with the shipped run configs. Targets: better
-// than OpenSim 4.6's IK on the same cycles (all-marker RMS 21.6 mm walking, 24.6 mm running),
+// than OpenSim 4.6's IK on the same cycles in every segment group it reports,
 // every frame within OpenSim's best-practice limits (RMS < 20 mm, max < 40 mm), each foot within
 // 2 mm of its free-body best case, model mass within 2 % of the force-plate mass.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 
 #include "rea/prep/ik_config.hpp"
 #include "rea/prep/scale.hpp"
@@ -22,7 +23,7 @@ struct Case {
   const char* ik_config;
   const char* static_trial;  // under shared/
   const char* name;
-  double opensim_all_rms;    // mm, shared/data/README.md
+  std::map<std::string, double> opensim_rms;  // mm per segment group, OpenSim 4.6 IK (data notes)
 };
 
 void runCase(const Case& c) {
@@ -50,7 +51,8 @@ void runCase(const Case& c) {
   const prep::IkRunResult r = prep::runIk(cfg, t);
 
   const prep::ErrorStats all = prep::groupStats(r.sequence, "all");
-  EXPECT_LT(1000 * all.rms, c.opensim_all_rms) << c.name;
+  for (const auto& [group, opensim] : c.opensim_rms)
+    EXPECT_LT(1000 * prep::groupStats(r.sequence, group).rms, opensim) << c.name << " " << group;
   EXPECT_LT(all.worst_frame_rms, 0.020) << c.name << ": worst frame RMS";
   EXPECT_LT(all.max, 0.040) << c.name << ": largest marker error";
   EXPECT_EQ(r.sequence.unconverged_frames, 0);
@@ -71,12 +73,16 @@ void runCase(const Case& c) {
 
 TEST(IkSharedData, WalkingSubject01OneGaitCycle) {
   runCase({"scale_walking_subject01.yaml", "ik_walking_subject01.yaml",
-           "data/walking-subject01/subject01_static.trc", "walking", 21.6});
+           "data/walking-subject01/subject01_static.trc", "walking",
+           {{"pelvis", 7.8}, {"thigh", 18.2}, {"shank", 9.4}, {"foot", 8.3}, {"trunk", 52.3},
+            {"leg", 11.4}, {"all", 21.6}}});
 }
 
 TEST(IkSharedData, RunningSubject02OneGaitCycle) {
   runCase({"scale_running_subject02.yaml", "ik_running_subject02.yaml",
-           "data/running-subject02/subject02_static.trc", "running", 24.6});
+           "data/running-subject02/subject02_static.trc", "running",
+           {{"pelvis", 15.4}, {"thigh", 18.3}, {"shank", 10.4}, {"foot", 8.7}, {"arm", 41.8},
+            {"trunk", 44.4}, {"leg", 12.6}, {"all", 24.6}}});
 }
 
 }  // namespace
