@@ -31,3 +31,13 @@ scale:
     urdf: ../out/demo/synthetic/subject.urdf
     markers: ../out/demo/synthetic/subject_markers.yaml
     report: ../out/demo/synthetic/subject_scale.txt
+  # The generating model's values (out/demo/subject_1bjm.urdf): thigh = hip-to-knee joint
+  # distance, shank = knee-to-ankle (talocrural) joint distance, hip separation = distance of
+  # the hip joints; printed beside the measured ones in the report.
+  reference:
+    source: generating model (rea_model, male 1.70 m 69 kg)
+    thigh_r: 0.4123
+    thigh_l: 0.4123
+    shank_r: 0.4299
+    shank_l: 0.4299
+    hip_separation: 0.1577
