@@ -30,7 +30,7 @@ echo "== static calibration (rea_scale --config config/scale_synthetic.yaml)"
 build/rea_scale --config config/scale_synthetic.yaml >"$syn/rea_scale.log"
 echo "segment lengths (m): measured, generating model's, ratio"
 grep -E '^  (thigh|shank)_[rl] |^  hip_separation ' "$syn/rea_scale.log"
-grep -E '^  RMS \(markers\)' "$syn/rea_scale.log" | awk '{printf "static marker RMS: prior offsets %s mm (averaged frame), calibrated %s mm (each frame;\n  1 mm noise per axis alone gives about 1.7 mm)\n", $3, $4}'
+grep -E '^  RMS \(markers\)' "$syn/rea_scale.log" | awk '{printf "static marker RMS: prior offsets %s mm (averaged frame), calibrated %s mm (each frame;\n  1 mm noise per axis gives about 1.5 mm after the fit)\n", $3, $4}'
 echo "report: $syn/subject_scale.txt"
 
 echo
