@@ -261,6 +261,17 @@ TEST(SharedTrials, WalkingEventsAndRightCycle) {
   const auto r60 = resampleGroundReactions(t.loads, t.markers.times, 6);
   const double meanFy = r60.totalForce().row(1).mean();
   EXPECT_NEAR(meanFy / 9.81, 72.9, 3.0);
+  // The same through the config: resample_forces puts the loads on the marker frames.
+  const std::string cfg2 = writeConfig(
+      "walk_resampled.yaml", "trial:\n  markers: " + trc + "\n  forces: {mot: " + mot +
+                                 ", external_loads: " + xml + "}\n" +
+                                 "  filter: {markers_hz: 6, forces_hz: 6, order: 4}\n"
+                                 "  window: {gait_cycle: right}\n  resample_forces: markers\n");
+  const Trial tr = loadTrial(ConfigNode::load(cfg2)["trial"], &w);
+  ASSERT_EQ(tr.loads.numSamples(), tr.markers.numFrames());
+  EXPECT_LT((tr.loads.times - tr.markers.times).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_NEAR(tr.loads.totalForce().row(1).mean(), meanFy, 1e-9 * std::abs(meanFy));
+  ASSERT_EQ(tr.loaded.size(), tr.loads.forces.size());
 }
 
 TEST(SharedTrials, RunningEventsCycleAndDroppedBicep) {

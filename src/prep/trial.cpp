@@ -215,7 +215,8 @@ void warnNanForces(const io::GroundReactions& loads, const std::string& file,
 
 TrialSettings parseTrialSettings(const ConfigNode& node) {
   node.rejectUnknownKeys(
-      {"markers", "forces", "lab_frame", "filter", "cop_threshold_n", "events", "window"});
+      {"markers", "forces", "lab_frame", "filter", "cop_threshold_n", "events", "window",
+       "resample_forces"});
   TrialSettings s;
   parseLabFrame(node.optional("lab_frame"), s);
   parseFilter(node.optional("filter"), s);
@@ -226,6 +227,12 @@ TrialSettings parseTrialSettings(const ConfigNode& node) {
   if (events.has("min_contact_s")) s.events.minContact_s = events["min_contact_s"].nonNegative();
   if (events.has("min_gap_s")) s.events.minGap_s = events["min_gap_s"].nonNegative();
   parseWindow(node.optional("window"), s);
+  if (node.has("resample_forces")) {
+    const std::string to = node["resample_forces"].string();
+    if (to != "markers" && to != "none")
+      node["resample_forces"].fail("expected 'markers' or 'none', got '" + to + "'");
+    s.resampleForcesToMarkers = to == "markers";
+  }
   return s;
 }
 
@@ -282,7 +289,13 @@ Trial conditionTrial(io::MarkerTable markers, io::GroundReactions loads,
   if (t.markers.numFrames() < 2)
     throw ConfigError(s.windowWhere + ": window " + range(t.window.start, t.window.end) +
                       " holds fewer than two marker frames");
-  cropLoads(t, t.window.start, t.window.end);
+  if (s.resampleForcesToMarkers && t.hasForces()) {
+    // Onto the cropped marker frames, which lie inside the force data's range.
+    t.loaded = resampleLoaded(t.loaded, t.loads.times, t.markers.times);
+    t.loads = resampleGroundReactions(t.loads, t.markers.times, s.forcesHz, warnings);
+  } else {
+    cropLoads(t, t.window.start, t.window.end);
+  }
   const std::string inWindow = s.markersFile + " (" + range(t.window.start, t.window.end) + ")";
   dropMissingMarkers(t.markers, inWindow, warnings);
   reportGaps(t.markers, inWindow, warnings);

@@ -17,6 +17,8 @@
 //     window: {start: 0.618, end: 1.853}    # explicit, s
 //     # or window: {gait_cycle: right | left | first | <body>, require_force_data: true}
 //     # absent: the whole overlap of marker and force data
+//     resample_forces: markers              # optional: loads onto the marker frames (after
+//                                           # filtering; default: keep the force rate)
 //
 // Order of work: read -> drop markers missing throughout (warning) -> check that marker and
 // force times overlap -> rotate lab to model frame (X forward, Y up, Z right) -> loaded flags
@@ -58,6 +60,7 @@ struct TrialSettings {
   std::string gaitFoot = "first";
   bool requireForceData = true;
   std::string windowWhere = "window";
+  bool resampleForcesToMarkers = false;
 };
 
 struct Trial {
