@@ -181,7 +181,8 @@ class Builder {
     if (!I.allFinite())
       throw ModelError(where("link", link.name) + ": <inertia> has non-finite entries");
     const double min_eig = Eigen::SelfAdjointEigenSolver<Mat3<double>>(I).eigenvalues()(0);
-    if (min_eig < -1e-9 * std::max(1.0, I.trace()))
+    // Relative tolerance: CAD-exported inertias are often PSD only to rounding.
+    if (min_eig < -1e-6 * std::max(I.trace(), 1e-12))
       throw ModelError(where("link", link.name) +
                        ": <inertia> must be positive semi-definite (smallest eigenvalue " +
                        std::to_string(min_eig) + ")");
