@@ -122,3 +122,34 @@ TEST(UrdfLoad, CoordinatesFollowTheFileOrder) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(UrdfLoad, PlacementsStayExactAtGimbalLock) {
+  // Origins with pitch at ±90° (as in many robot URDFs), alone and composed through fixed joints.
+  const std::string urdf = R"(<robot name="lock">
+    <link name="a"/>
+    <link name="b"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+    <link name="c"/>
+    <link name="d"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+    <joint name="j1" type="revolute"><parent link="a"/><child link="b"/>
+      <origin xyz="0.1 0 0.2" rpy="-1.57079632679 -1.57079632679 0"/><axis xyz="0 0 1"/>
+      <limit lower="-1" upper="1" effort="0" velocity="0"/></joint>
+    <joint name="f" type="fixed"><parent link="b"/><child link="c"/>
+      <origin xyz="0 0 0.1" rpy="1.57079632679 0 1.57079632679"/></joint>
+    <joint name="j2" type="revolute"><parent link="c"/><child link="d"/>
+      <origin xyz="0.05 0 0" rpy="0.3 1.5707963 -0.2"/><axis xyz="0 0 1"/>
+      <limit lower="-1" upper="1" effort="0" velocity="0"/></joint>
+  </robot>)";
+  const Model m = rea::model::loadUrdfString(urdf, "lock.urdf");
+  ASSERT_EQ(m.nv(), 2);
+  using rea::Mat3;
+  const Mat3<double> R1 = rea::rpyToMatrix(Vec3<double>(-1.57079632679, -1.57079632679, 0));
+  const Mat3<double> Rf = rea::rpyToMatrix(Vec3<double>(1.57079632679, 0, 1.57079632679));
+  const Mat3<double> R2 = Rf * rea::rpyToMatrix(Vec3<double>(0.3, 1.5707963, -0.2));
+  EXPECT_LT((m.parameters.joints[0].X.R - R1).norm(), 1e-12);
+  EXPECT_LT((m.parameters.joints[1].X.R - R2).norm(), 1e-12);
+  EXPECT_LT((m.parameters.joints[1].X.p - Vec3<double>(0, 0, 0.1) - Rf * Vec3<double>(0.05, 0, 0)).norm(), 1e-15);
+}
+
+}  // namespace

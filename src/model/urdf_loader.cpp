@@ -74,9 +74,14 @@ Se3<double> toSe3(const urdf::Pose& pose) {
   return X;
 }
 
+/// Roll and pitch from the last row, then the yaw that makes Rz(yaw) Ry(pitch) Rx(roll) = R.
+/// Fitting yaw to what roll and pitch leave keeps R exact near pitch = ±90° (URDFs with
+/// rpy="-1.5708 -1.5708 0" are common), where reading yaw off R directly amplifies rounding.
 Vec3<double> matrixToRpy(const Mat3<double>& R) {
-  const double pitch = std::atan2(-R(2, 0), std::hypot(R(0, 0), R(1, 0)));
-  return Vec3<double>(std::atan2(R(2, 1), R(2, 2)), pitch, std::atan2(R(1, 0), R(0, 0)));
+  const double roll = std::atan2(R(2, 1), R(2, 2));
+  const double pitch = std::atan2(-R(2, 0), std::hypot(R(2, 1), R(2, 2)));
+  const Mat3<double> M = R * rpyToMatrix(Vec3<double>(roll, pitch, 0.0)).transpose();
+  return Vec3<double>(roll, pitch, std::atan2(M(1, 0), M(0, 0)));
 }
 
 AxisKind classifyAxis(const Vec3<double>& a) {
