@@ -114,6 +114,7 @@ void printSummary(const rea::model::Model& model, rea::dynamics::Data<double>& d
 
 int run(const rea::cli::Args& args) {
   const rea::model::Model model = rea::model::loadUrdfFile(args.required("urdf"));
+  for (const std::string& w : model.warnings) std::cerr << "rea_dynamics: warning: " << w << "\n";
   const std::vector<int> order = coordinateOrder(model, args);
   const VecX<double> q = stateArgument(args, "q", order);
   const VecX<double> qd = stateArgument(args, "qd", order);

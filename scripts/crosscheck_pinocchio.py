@@ -247,9 +247,10 @@ def rea_dynamics_fn(exe, urdf, coordinates):
             raise ReaError("coordinates differ from Pinocchio's: missing %s, extra %s"
                            % (missing, extra))
         perm = [names.index(c) for c in coordinates]
-        M = np.asarray(out["mass_matrix"], float)
-        b = np.asarray(out["bias"], float)
         n = len(names)
+        M = np.asarray(out["mass_matrix"], float).reshape(n, n) if n == 0 else \
+            np.asarray(out["mass_matrix"], float)
+        b = np.asarray(out["bias"], float)
         if M.shape != (n, n) or b.shape != (n,):
             raise ReaError("mass_matrix %s / bias %s do not match %d coordinates"
                            % (M.shape, b.shape, n))

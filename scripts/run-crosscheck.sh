@@ -16,4 +16,10 @@ if ! "$py" -c "import pinocchio, numpy" >/dev/null 2>&1; then
 fi
 args=(--rea-dynamics "$1" --test-models --example-robots --lagrange)
 for f in models/*.urdf; do args+=(--urdf "$f"); done
-exec "$py" scripts/crosscheck_pinocchio.py "${args[@]}"
+"$py" scripts/crosscheck_pinocchio.py "${args[@]}"
+# Then every URDF example-robot-data ships (humanoids, arms, quadrupeds, mobile manipulators:
+# up to 101 DOF, mimic joints, junk inertias on tiny links, pitch = -90 deg origins), 3 states each.
+robots=$("$py" -c "import sys; sys.path.insert(0, 'scripts'); import crosscheck_pinocchio as c; print(c.example_robots_dir())")
+all=(--rea-dynamics "$1" --states 3 --no-bad)
+while IFS= read -r f; do all+=(--urdf "$f"); done < <(find "$robots" -name '*.urdf' | sort)
+exec "$py" scripts/crosscheck_pinocchio.py "${all[@]}"

@@ -187,10 +187,12 @@ class Builder {
       throw ModelError(where("link", link.name) + ": <inertia> has non-finite entries");
     const double min_eig = Eigen::SelfAdjointEigenSolver<Mat3<double>>(I).eigenvalues()(0);
     // Relative tolerance: CAD-exported inertias are often PSD only to rounding.
+    // Physically impossible, but common on tiny links of robot URDFs and accepted by other
+    // tools: load it as given and say so.
     if (min_eig < -1e-6 * std::max(I.trace(), 1e-12))
-      throw ModelError(where("link", link.name) +
-                       ": <inertia> must be positive semi-definite (smallest eigenvalue " +
-                       std::to_string(min_eig) + ")");
+      model_.warnings.push_back(where("link", link.name) +
+                                ": <inertia> is not positive semi-definite (smallest eigenvalue " +
+                                std::to_string(min_eig) + "); used as given");
     if (body < 0) return;  // mass fixed to the world does not move
     // Inertial frame -> body frame, then about the body origin.
     const Se3<double> X = compose(pose_in_body, toSe3(in.origin));
@@ -220,16 +222,33 @@ class Builder {
       c.offset = uj->mimic->offset;
       for (int k = 0; k < model_.nv(); ++k)
         if (model_.joints[k].name == uj->mimic->joint_name) c.independent = k;
-      if (c.independent < 0 || c.independent == i)
-        throw ModelError(where("joint", uj->name) + ": <mimic joint='" + uj->mimic->joint_name +
-                         "'> must name another movable joint");
+      if (c.independent < 0 || c.independent == i) {
+        // As other URDF tools do, a mimic tag that names no other movable joint is ignored.
+        model_.warnings.push_back(where("joint", uj->name) + ": <mimic joint='" +
+                                  uj->mimic->joint_name +
+                                  "'> names no other movable joint; the joint stays independent");
+        continue;
+      }
       model_.couplings.push_back(c);
     }
-    for (const Coupling& c : model_.couplings)
-      for (const Coupling& d : model_.couplings)
-        if (c.independent == d.dependent)
-          throw ModelError(where("joint", model_.joints[c.dependent].name) +
-                           ": mimics a joint that itself mimics another (chains unsupported)");
+    resolveCouplingChains();
+  }
+
+  /// A mimics B mimics C becomes A mimics C (multipliers and offsets composed).
+  void resolveCouplingChains() {
+    for (size_t pass = 0; pass <= model_.couplings.size(); ++pass) {
+      bool changed = false;
+      for (Coupling& c : model_.couplings)
+        for (const Coupling& d : model_.couplings)
+          if (c.independent == d.dependent) {
+            c.offset += c.multiplier * d.offset;
+            c.multiplier *= d.multiplier;
+            c.independent = d.independent;
+            changed = true;
+          }
+      if (!changed) return;
+    }
+    throw ModelError(source_ + ": <mimic> tags form a cycle");
   }
 
   const urdf::ModelInterface& urdf_;

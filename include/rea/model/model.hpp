@@ -166,6 +166,7 @@ struct Model {
   Parameters<double> parameters;
   std::vector<Coupling> couplings;
   std::map<std::string, LinkFrame> links;
+  std::vector<std::string> warnings;  // what was accepted but is suspect (load messages)
 
   int nv() const { return int(joints.size()); }
   /// Index of the movable joint with this URDF name; throws ModelError naming it otherwise.
