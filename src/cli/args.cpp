@@ -85,8 +85,10 @@ int runMain(int argc, char** argv, const char* usage, const std::vector<std::str
     std::cerr << prog << ": " << e.what() << "\n" << usage;
     return 2;
   } catch (const std::exception& e) {
+    // Everything the library throws names bad input (file, line or field): exit 2 as for
+    // bad arguments, so scripts can tell input problems from crashes.
     std::cerr << prog << ": error: " << e.what() << "\n";
-    return 1;
+    return 2;
   }
 }
 

@@ -33,7 +33,7 @@ class Args {
 };
 
 /// Parses arguments and runs `body`; prints usage for --help, reports ArgError with the usage
-/// (exit 2) and any other exception as "error: ..." (exit 1). Never lets an exception escape.
+/// and any other exception as "error: ..." (both exit 2). Never lets an exception escape.
 int runMain(int argc, char** argv, const char* usage, const std::vector<std::string>& allowed,
             const std::function<int(const Args&)>& body);
 
