@@ -12,6 +12,7 @@
 #include "rea/io/error.hpp"
 #include "rea/model/marker_set.hpp"
 #include "rea/model/urdf_loader.hpp"
+#include "rea/prep/scale.hpp"
 #include "rea/prep/synthetic.hpp"
 
 namespace {
@@ -21,6 +22,7 @@ constexpr int kBadInput = 2;
 const char* kUsage =
     "usage: rea_synth --urdf FILE --markers FILE.yaml --out DIR [--noise-mm 1.0] [--seed N]\n"
     "                 [--cycles 2] [--soft-tissue-mm 0] [--static-frames 100] [--keep-markers]\n"
+    "                 [--landmarks-from SCALE.yaml]\n"
     "  Writes DIR/static.trc (standing, arms slightly abducted, every marker), DIR/walk.trc\n"
     "  (a periodic gait of cycle 1.1 s at 1.3 m/s, static-only markers left out; 100 Hz, mm)\n"
     "  and DIR/walk_truth.mot (the walking trial's true coordinates, degrees). --noise-mm is\n"
@@ -28,8 +30,10 @@ const char* kUsage =
     "  low-frequency artefact of that amplitude to each walking marker and axis.\n"
     "  The subject's markers are the given set with the knee/ankle pairs and pelvis markers\n"
     "  moved so that rea_scale's landmark rules find the model's own joints (see\n"
-    "  rea::prep::alignLandmarks); --keep-markers uses the set as given. The set used is\n"
-    "  written as DIR/markers.yaml.\n";
+    "  rea::prep::alignLandmarks); --keep-markers uses the set as given. The rules are the\n"
+    "  project's marker names unless --landmarks-from names a rea_scale config, whose\n"
+    "  landmarks (marker names, knee/ankle widths, sacrum or PSIS) are used instead. The set\n"
+    "  used is written as DIR/markers.yaml.\n";
 
 using rea::cli::ArgError;
 
@@ -66,12 +70,20 @@ int run(const rea::cli::Args& args) {
     const rea::model::Model model = rea::model::loadUrdfFile(urdf);
     set = rea::model::loadMarkerSet(markers);
     set.checkAgainst(model);
-    if (!args.has("keep-markers")) set = rea::prep::alignLandmarks(model, set, {}, &moved);
+    if (!args.has("keep-markers")) {
+      rea::prep::LandmarkRules rules;
+      if (args.has("landmarks-from"))
+        rules = rea::prep::landmarkRules(rea::prep::loadScaleConfig(args.required("landmarks-from")).landmarks);
+      set = rea::prep::alignLandmarks(model, set, rules, &moved);
+    }
     trials = rea::prep::generateSyntheticTrials(model, set, o);
   } catch (const rea::model::ModelError& e) {
     std::cerr << "rea_synth: " << e.what() << "\n";
     return kBadInput;
   } catch (const std::invalid_argument& e) {
+    std::cerr << "rea_synth: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const rea::config::ConfigError& e) {
     std::cerr << "rea_synth: " << e.what() << "\n";
     return kBadInput;
   }
@@ -103,6 +115,6 @@ int run(const rea::cli::Args& args) {
 int main(int argc, char** argv) {
   return rea::cli::runMain(argc, argv, kUsage,
                            {"urdf", "markers", "out", "noise-mm", "seed", "cycles",
-                            "soft-tissue-mm", "static-frames", "keep-markers"},
+                            "soft-tissue-mm", "static-frames", "keep-markers", "landmarks-from"},
                            run);
 }

@@ -180,6 +180,13 @@ model::MarkerSet alignLandmarks(const model::Model& model, const model::MarkerSe
   for (const LandmarkRules::Pair& pair : rules.pairs) {
     const int a = out.find(pair.lateral), b = out.find(pair.medial);
     const int j = findJoint(model, pair.joint);
+    if (pair.medial.empty() && a >= 0 && j >= 0 && pair.width_m > 0) {
+      const auto [body_a, pa] = inBody(a);
+      if (body_a != model.joints[j].parent) continue;
+      const double side = endsWith(pair.joint, "_l") ? -1.0 : 1.0;
+      setInBody(a, model.parameters.joints[j].X.p + side * 0.5 * pair.width_m * Vec3<double>::UnitZ());
+      continue;
+    }
     if (a < 0 || b < 0 || j < 0) continue;
     const auto [body_a, pa] = inBody(a);
     const auto [body_b, pb] = inBody(b);
@@ -197,14 +204,27 @@ model::MarkerSet alignLandmarks(const model::Model& model, const model::MarkerSe
     out.markers[t].offset = heel + length * Vec3<double>::UnitX();
   }
 
-  const int ra = out.find(rules.right_asis), la = out.find(rules.left_asis), sa = out.find(rules.sacrum);
+  const int ra = out.find(rules.right_asis), la = out.find(rules.left_asis);
+  // The sacrum marker, or both PSIS markers (their midpoint stands for it).
+  std::vector<int> back;
+  if (!rules.sacrum.empty()) back = {out.find(rules.sacrum)};
+  else back = {out.find(rules.right_psis), out.find(rules.left_psis)};
+  const bool have_back = std::all_of(back.begin(), back.end(), [](int k) { return k >= 0; });
   const int hr = findJoint(model, rules.right_hip_joint), hl = findJoint(model, rules.left_hip_joint);
-  if (ra >= 0 && la >= 0 && sa >= 0 && hr >= 0 && hl >= 0) {
+  if (ra >= 0 && la >= 0 && have_back && hr >= 0 && hl >= 0) {
     const int body = model.joints[hr].parent;
     auto [b_ra, p_ra] = inBody(ra);
     auto [b_la, p_la] = inBody(la);
-    auto [b_sa, p_sa] = inBody(sa);
-    if (b_ra == body && b_la == body && b_sa == body && model.joints[hl].parent == body) {
+    bool same_body = b_ra == body && b_la == body && model.joints[hl].parent == body;
+    std::vector<Vec3<double>> p_back;
+    Vec3<double> p_sa = Vec3<double>::Zero();
+    for (int k : back) {
+      const auto [b, p] = inBody(k);
+      same_body = same_body && b == body;
+      p_back.push_back(p);
+      p_sa += p / double(back.size());
+    }
+    if (same_body) {
       const Vec3<double> hip_r = model.parameters.joints[hr].X.p, hip_l = model.parameters.joints[hl].X.p;
       // Harrington: hip z = +-(0.33 PW + 7.3 mm) in the pelvis frame, so PW follows from the
       // hip separation; the other two equations are met by translating all three markers.
@@ -218,7 +238,7 @@ model::MarkerSet alignLandmarks(const model::Model& model, const model::MarkerSe
       const Vec3<double> shift = 0.5 * (hip_r + hip_l) - predicted;
       setInBody(ra, p_ra + shift);
       setInBody(la, p_la + shift);
-      setInBody(sa, p_sa + shift);
+      for (size_t k = 0; k < back.size(); ++k) setInBody(back[k], p_back[k] + shift);
     }
   }
   if (moved_mm)
@@ -227,6 +247,26 @@ model::MarkerSet alignLandmarks(const model::Model& model, const model::MarkerSe
       if (d > 1e-9) moved_mm->push_back({out.markers[k].name, 1000.0 * d});
     }
   return out;
+}
+
+LandmarkRules landmarkRules(const ScaleLandmarks& lm) {
+  if (lm.hip_regression != HipRegression::Harrington2007)
+    throw std::invalid_argument("landmark alignment inverts Harrington et al. 2007 only (hip_regression: harrington2007)");
+  LandmarkRules r;
+  r.right_asis = lm.right_asis.marker;
+  r.left_asis = lm.left_asis.marker;
+  r.sacrum = lm.sacrum.marker;
+  r.right_psis = lm.right_psis.marker;
+  r.left_psis = lm.left_psis.marker;
+  r.pairs.clear();
+  for (const auto& [side, sx] : {std::pair<const SideLandmarks*, std::string>{&lm.right, "_r"}, {&lm.left, "_l"}}) {
+    for (const auto& [joint, name] : {std::pair<const JointMarkers*, std::string>{&side->knee, "knee_angle"},
+                                      {&side->ankle, "ankle_angle"}})
+      r.pairs.push_back({joint->lateral.marker, joint->medial.marker, name + sx,
+                         joint->medial.given() ? 0.0 : joint->width_m.value_or(0.0)});
+  }
+  r.feet = {{lm.right.heel.marker, lm.right.toe.marker}, {lm.left.heel.marker, lm.left.toe.marker}};
+  return r;
 }
 
 SyntheticTrials generateSyntheticTrials(const model::Model& model, const model::MarkerSet& set,

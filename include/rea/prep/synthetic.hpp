@@ -102,19 +102,32 @@ Eigen::Matrix3Xd markerPositions(const model::Model& model, const model::MarkerS
 /// the full-body model's joints by default).
 struct LandmarkRules {
   std::string right_asis = "R.ASIS", left_asis = "L.ASIS", sacrum = "V.Sacral";
+  /// Used when `sacrum` is empty: the midpoint of the two PSIS markers stands for the sacrum.
+  std::string right_psis, left_psis;
   std::string right_hip_joint = "hip_flexion_r", left_hip_joint = "hip_flexion_l";
   struct Pair {
     std::string lateral, medial, joint;  ///< markers whose midpoint is the joint's origin
+    /// Without a medial marker (medial empty): the lateral marker lies half this width lateral
+    /// (body +Z for a joint named *_r, -Z for *_l) of the joint's origin.
+    double width_m = 0.0;
   };
-  std::vector<Pair> pairs = {{"R.Knee.Lat", "R.Knee.Med", "knee_angle_r"},
-                             {"L.Knee.Lat", "L.Knee.Med", "knee_angle_l"},
-                             {"R.Ankle.Lat", "R.Ankle.Med", "ankle_angle_r"},
-                             {"L.Ankle.Lat", "L.Ankle.Med", "ankle_angle_l"}};
+  std::vector<Pair> pairs = {{"R.Knee.Lat", "R.Knee.Med", "knee_angle_r", 0.0},
+                             {"L.Knee.Lat", "L.Knee.Med", "knee_angle_l", 0.0},
+                             {"R.Ankle.Lat", "R.Ankle.Med", "ankle_angle_r", 0.0},
+                             {"L.Ankle.Lat", "L.Ankle.Med", "ankle_angle_l", 0.0}};
   struct Foot {
     std::string heel, toe;  ///< rea_scale's foot landmarks: the model's toe tip = heel + length * X
   };
   std::vector<Foot> feet = {{"R.Heel", "R.Toe.Tip"}, {"L.Heel", "L.Toe.Tip"}};
 };
+
+struct ScaleLandmarks;
+
+/// The rules a `scale:` config's landmarks imply (its marker names; knee and ankle pairs or
+/// lateral markers with width_m; sacrum or PSIS), for alignLandmarks. Throws
+/// std::invalid_argument for a hip regression other than Harrington et al. 2007, the one
+/// alignLandmarks inverts.
+LandmarkRules landmarkRules(const ScaleLandmarks& landmarks);
 
 /// The synthetic subject's own marker set: `set` with the landmark markers moved so that
 /// rea_scale's rules find this model's joints exactly. The generic marker set follows OpenSim's
@@ -122,12 +135,13 @@ struct LandmarkRules {
 /// whose pelvis markers put Harrington's hip centres about 30 mm anterior of the model's hips;
 /// a subject generated with those markers could not be recovered by any calibration. Moves:
 ///  * each lateral/medial pair rigidly, so its midpoint is the joint's origin (knee, ankle);
+///    a lateral marker without a medial one to half its width lateral of the joint's origin;
 ///  * each toe marker onto the line through the heel marker along its body's X axis (keeping
 ///    its distance from the heel), since rea_scale models the toe tip there: the generic
 ///    Toe.Tip marker sits 9 mm above that line, which would tilt the calibrated foot by 3 deg;
 ///  * the ASIS markers apart or together (about their midpoint) until Harrington et al. 2007
-///    gives the model's hip separation, then all three pelvis markers together until it gives
-///    the model's hip centres.
+///    gives the model's hip separation, then all pelvis markers (ASIS and sacrum or both PSIS)
+///    together until it gives the model's hip centres.
 /// Markers or joints a rule names that the set or model lacks leave that rule unapplied.
 /// `moved_mm` receives, per moved marker, how far it moved.
 model::MarkerSet alignLandmarks(const model::Model& model, const model::MarkerSet& set,
