@@ -137,6 +137,33 @@ TEST(GaitEvents, CycleSelection) {
   EXPECT_EQ(selectGaitCycle(detectGaitEvents(g2), g2, r).start, 1.0);
 }
 
+TEST(GaitEvents, OvergroundPlatesPoolHeelStrikesPerFoot) {
+  // One plate per stance, as in an overground walkway: plates 1 and 3 under the right foot,
+  // 2 and 4 under the left; no plate sees two heel strikes.
+  const auto a = twoFeet(3, {{1.0, 1.6}}, {{0.5, 1.1}});
+  const auto b = twoFeet(3, {{2.0, 2.6}}, {{1.5, 2.1}});
+  rea::io::GroundReactions g = a;
+  g.forces = {a.forces[0], a.forces[1], b.forces[0], b.forces[1]};
+  for (int i = 0; i < 4; ++i) g.forces[i].name = "plate" + std::to_string(i + 1);
+  const auto ev = detectGaitEvents(g);
+  ASSERT_EQ(ev.size(), 4u);
+  for (const auto& e : ev) EXPECT_EQ(e.heelStrikes.size(), 1u) << e.load;
+  CycleRequest r{"right", 0, 3, 0, 3, true};
+  const Window w = selectGaitCycle(ev, g, r);
+  EXPECT_EQ(w.start, 1.0);
+  EXPECT_EQ(w.end, 2.0);
+  r.foot = "left";
+  EXPECT_EQ(selectGaitCycle(ev, g, r).start, 0.5);
+  EXPECT_EQ(selectGaitCycle(ev, g, r).end, 1.5);
+  // A plate nobody steps on does not disqualify the cycle: the left foot is on plate 2.
+  rea::io::GroundReactions extra = g;
+  extra.forces.push_back(a.forces[1]);
+  extra.forces.back().force.setZero();
+  extra.forces.back().name = "plate5";
+  r.foot = "right";
+  EXPECT_EQ(selectGaitCycle(detectGaitEvents(extra), extra, r).start, 1.0);
+}
+
 TEST(MarkerChecks, NamesAgainstAMarkerSet) {
   const auto m = markersOver(0, 1);
   rea::io::Warnings w;

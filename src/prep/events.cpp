@@ -62,10 +62,14 @@ std::string cycleProblem(double a, double b, const std::vector<FootEvents>& even
   if (a < r.forcesStart - slack || b > r.forcesEnd + slack) return "outside the force data";
   if (!r.requireForceData) return "";
   for (std::size_t i = 0; i < events.size(); ++i) {
-    const auto& c = events[i].contacts;
-    const bool touches = std::any_of(c.begin(), c.end(), [&](const Contact& k) {
-      return k.end >= a && k.start <= b;
-    });
+    // Any load on this body will do (overground: one plate per stance of a foot).
+    bool touches = false;
+    for (const FootEvents& e : events) {
+      if (e.body != events[i].body) continue;
+      touches = touches || std::any_of(e.contacts.begin(), e.contacts.end(), [&](const Contact& k) {
+                  return k.end >= a && k.start <= b;
+                });
+    }
     if (!touches) return "no force data for " + events[i].body + " contacts in it";
     for (int s = 0; s < loads.numSamples(); ++s) {
       if (loads.times[s] >= a && loads.times[s] <= b && !loads.forces[i].force.col(s).allFinite())
@@ -110,11 +114,19 @@ Window selectGaitCycle(const std::vector<FootEvents>& events, const io::GroundRe
   bool any = false;
   Window best;
   std::string rejected;
+  std::vector<std::string> done;  // bodies whose loads were pooled already
   for (const FootEvents& e : events) {
     if (!footMatches(e.body, request.foot)) continue;
     any = true;
-    for (std::size_t k = 0; k + 1 < e.heelStrikes.size(); ++k) {
-      const double a = e.heelStrikes[k], b = e.heelStrikes[k + 1];
+    if (std::find(done.begin(), done.end(), e.body) != done.end()) continue;
+    done.push_back(e.body);
+    // Heel strikes of every load on this body: several plates may each see one stance.
+    std::vector<double> strikes;
+    for (const FootEvents& o : events)
+      if (o.body == e.body) strikes.insert(strikes.end(), o.heelStrikes.begin(), o.heelStrikes.end());
+    std::sort(strikes.begin(), strikes.end());
+    for (std::size_t k = 0; k + 1 < strikes.size(); ++k) {
+      const double a = strikes[k], b = strikes[k + 1];
       const std::string problem = cycleProblem(a, b, events, loads, request);
       if (!problem.empty()) {
         if (rejected.size() < 400) rejected += "; " + num(a) + "-" + num(b) + " s: " + problem;

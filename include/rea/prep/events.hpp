@@ -54,8 +54,10 @@ struct CycleRequest {
   bool requireForceData = true;
 };
 
-/// First heel strike -> next heel strike of the same foot satisfying the request. Throws
-/// io::InputError listing what was found if there is none.
+/// First heel strike -> next heel strike of the same foot satisfying the request. The heel
+/// strikes of all loads acting on one body are pooled (overground walkways: each plate sees one
+/// stance), and a foot counts as measured in a cycle when any load on its body has a contact in
+/// it. Throws io::InputError listing what was found if there is none.
 Window selectGaitCycle(const std::vector<FootEvents>& events, const io::GroundReactions& loads,
                        const CycleRequest& request);
 
