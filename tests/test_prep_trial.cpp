@@ -376,6 +376,8 @@ TEST(Trial, C3dMarkersAndForcePlates) {
   EXPECT_EQ(t.loads.forces[0].body, "calcn_r");
   EXPECT_EQ(t.loads.forces[1].name, "plate2");
   EXPECT_EQ(t.markers.numFrames(), 6);
+  // "Subj:RHEE" etc.: the subject prefix goes, as in rea_scale, so marker-set names match.
+  EXPECT_EQ(t.markers.names, (std::vector<std::string>{"RHEE", "LHEE", "SACR"}));
   EXPECT_NEAR(t.loads.times[1] - t.loads.times[0], 1.0 / 200, 1e-12);
   for (const auto& f : t.loads.forces)
     EXPECT_TRUE(f.force.allFinite() && f.point.allFinite() && f.torque.allFinite());

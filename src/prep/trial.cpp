@@ -211,6 +211,24 @@ void warnNanForces(const io::GroundReactions& loads, const std::string& file,
   }
 }
 
+// C3D points with the subject prefix of their labels ("Lab2:LASI") removed, as rea_scale
+// reads the static trial, so marker-set names match; kept when two labels would then clash.
+io::MarkerTable c3dMarkers(const std::string& path, io::Warnings* warnings) {
+  io::MarkerTable t = io::readC3d(path, warnings).points;
+  std::vector<std::string> bare;
+  for (const std::string& name : t.names) bare.push_back(io::withoutSubjectPrefix(name));
+  std::vector<std::string> sorted = bare;
+  std::sort(sorted.begin(), sorted.end());
+  if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) {
+    if (warnings)
+      warnings->push_back(path + ": marker labels keep their subject prefixes (without them two "
+                                 "labels would be the same)");
+    return t;
+  }
+  t.names = bare;
+  return t;
+}
+
 }  // namespace
 
 TrialSettings parseTrialSettings(const ConfigNode& node) {
@@ -309,7 +327,7 @@ Trial loadTrial(const ConfigNode& node, io::Warnings* warnings) {
   const std::string ext = extensionOf(s.markersFile);
   io::MarkerTable markers;
   if (ext == "trc") markers = io::readTrc(s.markersFile, warnings);
-  else if (ext == "c3d") markers = io::readC3d(s.markersFile, warnings).points;
+  else if (ext == "c3d") markers = c3dMarkers(s.markersFile, warnings);
   else markersNode.fail("expected a .trc or .c3d file, got '" + markersNode.string() + "'");
   io::GroundReactions loads;
   if (node.has("forces")) loads = readForces(node["forces"], s.markersFile, s, warnings);
