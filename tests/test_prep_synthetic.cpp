@@ -294,3 +294,28 @@ TEST(Synthetic, ScaleAndIkRecoverTheGeneratingModelAndItsMotion) {
 }
 
 }  // namespace
+
+namespace {
+
+// rea_synth --landmarks-from: another lab's rules (lateral markers with widths, PSIS).
+TEST(Synthetic, AlignLandmarksByAScaleConfigsRules) {
+  const Subject& s = paperSubject();
+  const prep::LandmarkRules rules =
+      prep::landmarkRules(prep::loadScaleConfig(kSource + "/config/scale_lab2.yaml").landmarks);
+  EXPECT_EQ(rules.right_psis, "RPSI");
+  EXPECT_TRUE(rules.sacrum.empty());
+  const model::MarkerSet set = prep::alignLandmarks(s.model, model::loadMarkerSet(kSource + "/models/pig_markers.yaml"), rules);
+  auto offset = [&](const char* name) { return set.markers[set.find(name)].offset; };
+  auto joint = [&](const char* name) { return s.model.parameters.joints[s.model.jointIndex(name)].xyz; };
+  EXPECT_LT((offset("RKNE") - (joint("knee_angle_r") + Vec3<double>(0, 0, 0.05))).norm(), 1e-12);
+  EXPECT_LT((offset("LANK") - (joint("ankle_angle_l") - Vec3<double>(0, 0, 0.035))).norm(), 1e-12);
+  // Harrington from the moved ASIS and the PSIS midpoint gives the model's hips.
+  const prep::PelvisFrame pf =
+      prep::pelvisAnatomicalFrame(offset("RASI"), offset("LASI"), 0.5 * (offset("RPSI") + offset("LPSI")));
+  for (const bool right : {true, false}) {
+    const Vec3<double> hip = pf.toParent(prep::hipCentreHarrington2007(pf.width, pf.depth, right));
+    EXPECT_LT((hip - joint(right ? "hip_flexion_r" : "hip_flexion_l")).norm(), 1e-9) << right;
+  }
+}
+
+}  // namespace
