@@ -13,27 +13,11 @@
 #include <variant>
 #include <vector>
 
+#include "support/shared_data.hpp"
+
 namespace rea_io_test {
 
 namespace fs = std::filesystem;
-
-inline std::string sharedDir() {
-  const char* env = std::getenv("REA_SHARED_DIR");
-  return env ? std::string(env) : std::string(REA_BINARY_DIR) + "/../../shared";
-}
-
-inline bool inCi() {
-  const char* ci = std::getenv("CI");
-  return ci && std::string(ci) == "true";
-}
-
-/// Path of a file under the shared data directory; FAIL under CI=true when missing, else skip.
-#define REA_REQUIRE_SHARED(var, rel)                                                   \
-  const std::string var = rea_io_test::sharedDir() + "/" + (rel);                      \
-  if (!std::filesystem::exists(var)) {                                                 \
-    if (rea_io_test::inCi()) FAIL() << "shared data file missing under CI: " << var;   \
-    GTEST_SKIP() << "shared data file not present: " << var;                           \
-  }
 
 inline std::string fixtureDir() {
   return fs::path(__FILE__).parent_path().string() + "/fixtures/c3d";

@@ -11,7 +11,7 @@
 
 #include "rea/prep/ik_config.hpp"
 #include "rea/prep/scale.hpp"
-#include "test_io_util.hpp"
+#include "support/shared_data.hpp"
 
 namespace {
 

@@ -10,30 +10,14 @@
 
 #include "rea/config/config.hpp"
 #include "rea/prep/scale.hpp"
+#include "support/shared_data.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using namespace rea;
 
-std::string sharedDir() {
-  const char* env = std::getenv("REA_SHARED_DIR");
-  return env ? std::string(env) : std::string(REA_SOURCE_DIR) + "/../shared";
-}
-
-bool inCi() {
-  const char* ci = std::getenv("CI");
-  return ci && std::string(ci) == "true";
-}
-
-#define REQUIRE_SHARED(rel)                                                         \
-  do {                                                                              \
-    const std::string p_ = sharedDir() + "/" + (rel);                               \
-    if (!fs::exists(p_)) {                                                          \
-      if (inCi()) FAIL() << "shared data file missing under CI: " << p_;            \
-      GTEST_SKIP() << "shared data file not present: " << p_;                       \
-    }                                                                               \
-  } while (0)
+using rea::test::sharedDir;
 
 // The project's config with the static trial taken from REA_SHARED_DIR.
 prep::ScaleConfig projectConfig(const std::string& config_name, const std::string& trial) {
@@ -77,13 +61,13 @@ void checkSubject(const OpenSimSubject& s) {
 }
 
 TEST(ScaleSharedData, WalkingSubject01) {
-  REQUIRE_SHARED("data/walking-subject01/subject01_static.trc");
+  REA_REQUIRE_SHARED(shared_file_, "data/walking-subject01/subject01_static.trc");
   checkSubject({"scale_walking_subject01.yaml", "data/walking-subject01/subject01_static.trc", 72.6,
                 std::hypot(0.0052, 0.4541), 0.4251});
 }
 
 TEST(ScaleSharedData, RunningSubject02) {
-  REQUIRE_SHARED("data/running-subject02/subject02_static.trc");
+  REA_REQUIRE_SHARED(shared_file_, "data/running-subject02/subject02_static.trc");
   checkSubject({"scale_running_subject02.yaml", "data/running-subject02/subject02_static.trc", 65.9,
                 std::hypot(0.0048, 0.4186), 0.4771});
 }
@@ -154,7 +138,7 @@ TEST(ScaleConfigErrors, BadValues) {
 }
 
 TEST(ScaleConfigErrors, LandmarkMarkerAbsentFromTrial) {
-  REQUIRE_SHARED("data/walking-subject01/subject01_static.trc");
+  REA_REQUIRE_SHARED(shared_file_, "data/walking-subject01/subject01_static.trc");
   const std::string dir = (fs::temp_directory_path() / "rea_scale_bad").string();
   fs::create_directories(dir);
   std::string text = replaced(kGood, "static.trc", sharedDir() + "/data/walking-subject01/subject01_static.trc");

@@ -11,31 +11,14 @@
 #include <fstream>
 #include <functional>
 
+#include "support/shared_data.hpp"
+
 namespace fs = std::filesystem;
 using namespace rea::prep;
 using rea::config::ConfigError;
 using rea::config::ConfigNode;
 
 namespace {
-
-// Path of a shared data file, or "" (the caller skips, or fails on CI).
-std::string shared(const std::string& rel) {
-  const char* dir = std::getenv("REA_SHARED_DIR");
-  const fs::path p = fs::path(dir ? dir : REA_SOURCE_DIR "/../shared") / "data" / rel;
-  return fs::exists(p) ? p.string() : "";
-}
-
-bool onCi() {
-  const char* ci = std::getenv("CI");
-  return ci && std::string(ci) == "true";
-}
-
-#define REQUIRE_SHARED(var, rel)                                        \
-  const std::string var = shared(rel);                                  \
-  if (var.empty()) {                                                    \
-    if (onCi()) FAIL() << "shared data file missing: " << (rel);        \
-    GTEST_SKIP() << "shared data file missing: " << (rel);              \
-  }
 
 // Right foot loaded in [a, b) intervals, left in [c, d), 100 Hz over 0..T.
 rea::io::GroundReactions twoFeet(double T, const std::vector<std::pair<double, double>>& right,
@@ -245,9 +228,9 @@ TEST(Trial, ConfigErrorsNameTheField) {
 }
 
 TEST(SharedTrials, WalkingEventsAndRightCycle) {
-  REQUIRE_SHARED(trc, "walking-subject01/subject01_walk1.trc");
-  REQUIRE_SHARED(mot, "walking-subject01/subject01_walk1_grf.mot");
-  REQUIRE_SHARED(xml, "walking-subject01/subject01_walk1_grf.xml");
+  REA_REQUIRE_SHARED(trc, "data/walking-subject01/subject01_walk1.trc");
+  REA_REQUIRE_SHARED(mot, "data/walking-subject01/subject01_walk1_grf.mot");
+  REA_REQUIRE_SHARED(xml, "data/walking-subject01/subject01_walk1_grf.xml");
   const std::string cfg = writeConfig(
       "walk.yaml", "trial:\n  markers: " + trc + "\n  forces: {mot: " + mot +
                        ", external_loads: " + xml + "}\n" +
@@ -302,9 +285,9 @@ TEST(SharedTrials, WalkingEventsAndRightCycle) {
 }
 
 TEST(SharedTrials, RunningEventsCycleAndDroppedBicep) {
-  REQUIRE_SHARED(trc, "running-subject02/subject02_running.trc");
-  REQUIRE_SHARED(mot, "running-subject02/subject02_running_grf.mot");
-  REQUIRE_SHARED(xml, "running-subject02/External_Loads.xml");
+  REA_REQUIRE_SHARED(trc, "data/running-subject02/subject02_running.trc");
+  REA_REQUIRE_SHARED(mot, "data/running-subject02/subject02_running_grf.mot");
+  REA_REQUIRE_SHARED(xml, "data/running-subject02/External_Loads.xml");
   const std::string base = "trial:\n  markers: " + trc + "\n  forces: {mot: " + mot +
                            ", external_loads: " + xml + "}\n";
   rea::io::Warnings w;
