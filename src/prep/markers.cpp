@@ -1,7 +1,11 @@
 #include "rea/prep/markers.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
+
+#include "rea/io/c3d.hpp"
+#include "rea/io/trc.hpp"
 
 namespace rea::prep {
 namespace {
@@ -19,6 +23,34 @@ std::string num(double v) {
 }
 
 }  // namespace
+
+std::string lowerExtension(const std::string& path) {
+  const auto dot = path.find_last_of('.');
+  const auto slash = path.find_last_of('/');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+  std::string ext = path.substr(dot + 1);
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+io::MarkerTable readMarkerFile(const std::string& path, Warnings* warnings) {
+  const std::string ext = lowerExtension(path);
+  if (ext == "trc") return io::readTrc(path, warnings);
+  if (ext != "c3d") throw io::InputError(path + ": expected a .trc or .c3d marker file");
+  io::MarkerTable t = io::readC3d(path, warnings).points;
+  std::vector<std::string> bare;
+  for (const std::string& name : t.names) bare.push_back(io::withoutSubjectPrefix(name));
+  std::vector<std::string> sorted = bare;
+  std::sort(sorted.begin(), sorted.end());
+  if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) {
+    if (warnings)
+      warnings->push_back(path + ": marker labels keep their subject prefixes (without them two "
+                                 "labels would be the same)");
+    return t;
+  }
+  t.names = bare;
+  return t;
+}
 
 std::vector<std::string> dropMissingMarkers(io::MarkerTable& markers, const std::string& where,
                                             Warnings* warnings) {

@@ -4,11 +4,10 @@
 #include <sstream>
 
 #include "rea/dynamics/algorithms.hpp"
-#include "rea/io/c3d.hpp"
 #include "rea/io/storage.hpp"
-#include "rea/io/trc.hpp"
 #include "rea/model/urdf_loader.hpp"
 #include "rea/prep/ik.hpp"
+#include "rea/prep/markers.hpp"
 #include "scale_detail.hpp"
 
 namespace rea::prep {
@@ -18,15 +17,6 @@ namespace {
 using Eigen::Vector3d;
 constexpr const char* kJointCentreGroup = "joint_centre";
 constexpr const char* kFootLandmarkGroup = "foot_landmark";
-
-io::MarkerTable readStatic(const std::string& path, io::Warnings* warnings) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
-  if (ext != ".c3d") return io::readTrc(path, warnings);
-  io::MarkerTable t = io::readC3d(path, warnings).points;
-  for (std::string& name : t.names) name = io::withoutSubjectPrefix(name);
-  return t;
-}
 
 void rotateToWorld(io::MarkerTable& table, const Eigen::Matrix3d& R) {
   for (Eigen::Matrix3Xd& f : table.frames) f = R * f;
@@ -216,7 +206,7 @@ void subjectMass(const ScaleConfig& c, const io::MarkerTable& table, const std::
 
 ScaleResult calibrate(const ScaleConfig& c) {
   ScaleResult r;
-  io::MarkerTable table = readStatic(c.static_trial, &r.warnings);
+  io::MarkerTable table = readMarkerFile(c.static_trial, &r.warnings);
   rotateToWorld(table, c.lab.worldFromLab());
   const detail::AveragedFrame avg = detail::averageFrames(table, c.start_s, c.end_s);
   r.frames_averaged = int(avg.frames.size());

@@ -28,13 +28,6 @@ std::string num(double v) {
 
 std::string range(double a, double b) { return num(a) + "-" + num(b) + " s"; }
 
-std::string extensionOf(const std::string& path) {
-  const auto dot = path.find_last_of('.');
-  std::string ext = dot == std::string::npos ? "" : path.substr(dot + 1);
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext;
-}
-
 void parseLabFrame(const ConfigNode& node, TrialSettings& s) {
   if (!node.present()) return;
   node.rejectUnknownKeys({"up", "forward"});
@@ -114,7 +107,7 @@ io::GroundReactions readForces(const ConfigNode& node, const std::string& marker
       node.fail("expected either {mot, external_loads} or {c3d_plates}, not both");
     std::string c3d = markers_path;
     if (node.has("c3d")) c3d = node["c3d"].path();
-    else if (extensionOf(c3d) != "c3d")
+    else if (lowerExtension(c3d) != "c3d")
       node.fail("c3d_plates needs forces.c3d when the markers are not a C3D file");
     s.forcesFile = c3d;
     return groundReactionsFromC3d(c3d, parsePlates(node["c3d_plates"]), warnings);
@@ -209,24 +202,6 @@ void warnNanForces(const io::GroundReactions& loads, const std::string& file,
       warnings->push_back(file + ": load " + load.name + " has " + std::to_string(bad) +
                           " samples with missing (NaN) force, treated as unloaded (zero force)");
   }
-}
-
-// C3D points with the subject prefix of their labels ("Lab2:LASI") removed, as rea_scale
-// reads the static trial, so marker-set names match; kept when two labels would then clash.
-io::MarkerTable c3dMarkers(const std::string& path, io::Warnings* warnings) {
-  io::MarkerTable t = io::readC3d(path, warnings).points;
-  std::vector<std::string> bare;
-  for (const std::string& name : t.names) bare.push_back(io::withoutSubjectPrefix(name));
-  std::vector<std::string> sorted = bare;
-  std::sort(sorted.begin(), sorted.end());
-  if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) {
-    if (warnings)
-      warnings->push_back(path + ": marker labels keep their subject prefixes (without them two "
-                                 "labels would be the same)");
-    return t;
-  }
-  t.names = bare;
-  return t;
 }
 
 }  // namespace
@@ -324,11 +299,10 @@ Trial loadTrial(const ConfigNode& node, io::Warnings* warnings) {
   TrialSettings s = parseTrialSettings(node);
   const ConfigNode markersNode = node["markers"];
   s.markersFile = markersNode.path();
-  const std::string ext = extensionOf(s.markersFile);
-  io::MarkerTable markers;
-  if (ext == "trc") markers = io::readTrc(s.markersFile, warnings);
-  else if (ext == "c3d") markers = c3dMarkers(s.markersFile, warnings);
-  else markersNode.fail("expected a .trc or .c3d file, got '" + markersNode.string() + "'");
+  const std::string ext = lowerExtension(s.markersFile);
+  if (ext != "trc" && ext != "c3d")
+    markersNode.fail("expected a .trc or .c3d file, got '" + markersNode.string() + "'");
+  io::MarkerTable markers = readMarkerFile(s.markersFile, warnings);
   io::GroundReactions loads;
   if (node.has("forces")) loads = readForces(node["forces"], s.markersFile, s, warnings);
   return conditionTrial(std::move(markers), std::move(loads), s, warnings);

@@ -11,6 +11,14 @@ namespace rea::prep {
 
 using io::Warnings;
 
+/// Lower-case file extension without the dot ("Walk.C3D" -> "c3d"), "" if none.
+std::string lowerExtension(const std::string& path);
+
+/// Marker trajectories from a .trc or .c3d file. C3D labels lose their subject prefix
+/// ("Lab2:LASI" -> "LASI", so marker-set names match) unless two labels would then clash
+/// (warning). Any other extension throws io::InputError.
+io::MarkerTable readMarkerFile(const std::string& path, Warnings* warnings = nullptr);
+
 /// Removes markers that are missing (NaN) in every frame, with one warning naming them
 /// (`where` says which data, e.g. the file). Returns the names removed.
 std::vector<std::string> dropMissingMarkers(io::MarkerTable& markers, const std::string& where,
