@@ -38,9 +38,9 @@ class MarkerResiduals : public ceres::CostFunction {
   }
 
   bool Evaluate(double const* const* x, double* residuals, double** jacobians) const override {
-    VecX<double> q_reduced = base_;
-    for (size_t j = 0; j < free_.size(); ++j) q_reduced[free_[j]] = x[0][j];
-    reduction_.expandPositions(q_reduced, q_);
+    q_reduced_ = base_;  // members: no allocation per evaluation
+    for (size_t j = 0; j < free_.size(); ++j) q_reduced_[free_[j]] = x[0][j];
+    reduction_.expandPositions(q_reduced_, q_);
     dynamics::forwardKinematics(model_, model_.parameters, data_, q_);
     const int k = int(free_.size());
     for (size_t m = 0; m < markers_.size(); ++m) {
@@ -69,7 +69,7 @@ class MarkerResiduals : public ceres::CostFunction {
   VecX<double> base_;
   std::vector<int> free_;
   mutable dynamics::Data<double> data_;
-  mutable VecX<double> q_;
+  mutable VecX<double> q_reduced_, q_;
   mutable Eigen::Matrix<double, 3, Eigen::Dynamic> J_;
   std::vector<int> column_of_;
 };
@@ -171,19 +171,18 @@ IkFrameResult FrameIk::solveFromScratch(const Eigen::Matrix3Xd& frame, VecX<doub
     std::vector<int> root = {0, 1, 2, 3, 4, 5};
     VecX<double> best_q = q;
     double best = std::numeric_limits<double>::infinity();
-    for (int turn = 0; turn < 4; ++turn) {
+    Vec3<double> centroid = Vec3<double>::Zero();
+    int n = 0;
+    for (const IkMarker& m : markers_)
+      if (m.body == 5 && present(frame, m.trial_index)) {
+        centroid += frame.col(m.trial_index);
+        ++n;
+      }
+    for (int turn = 0; turn < 4 && n >= 3; ++turn) {
       VecX<double> trial = VecX<double>::Zero(model_.nv());
       for (int j = 3; j < 6; ++j)
         if (model_.joints[j].axis_kind == model::AxisKind::Y) trial[j] = turn * M_PI / 2;
-      Vec3<double> centroid = Vec3<double>::Zero();
-      int n = 0;
-      for (const IkMarker& m : markers_)
-        if (m.body == 5 && present(frame, m.trial_index)) {
-          centroid += frame.col(m.trial_index);
-          ++n;
-        }
-      if (n < 3) break;
-      for (int j = 0; j < 3; ++j) trial[j] = (model_.joints[j].axis.dot(centroid / n));
+      for (int j = 0; j < 3; ++j) trial[j] = model_.joints[j].axis.dot(centroid / n);
       const IkFrameResult r = solveSubset(frame, trial, root, true);
       if (r.weighted_cost < best) {
         best = r.weighted_cost;

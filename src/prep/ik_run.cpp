@@ -130,27 +130,34 @@ Eigen::MatrixXd freeBodyErrors(const FrameIk& ik, const io::MarkerTable& table,
 model::MarkerSet refineMarkerOffsets(const model::Model& model, const model::MarkerSet& set,
                                      const IkSequence& seq, const io::MarkerTable& table,
                                      const std::vector<std::string>& names) {
-  model::MarkerSet out = set;
-  dynamics::Data<double> data(model);
-  for (const std::string& name : names) {
-    const int k = out.find(name), column = table.markerIndex(name);
-    if (k < 0) throw model::ModelError(set.source + ": no marker '" + name + "' to refine");
-    if (column < 0) continue;  // not measured in this trial: keep its offset
-    const model::LinkFrame& link = model.link(out.markers[k].body);
+  struct Refined {
+    int k, column;
+    const model::LinkFrame* link;
     Vec3<double> sum = Vec3<double>::Zero();
     int n = 0;
-    for (int f = 0; f < seq.q.rows(); ++f) {
-      const Vec3<double> x = table.frames[f].col(column);
+  };
+  std::vector<Refined> todo;
+  for (const std::string& name : names) {
+    const int k = set.find(name), column = table.markerIndex(name);
+    if (k < 0) throw model::ModelError(set.source + ": no marker '" + name + "' to refine");
+    if (column >= 0) todo.push_back({k, column, &model.link(set.markers[k].body)});
+  }  // markers this trial does not measure keep their offsets
+  dynamics::Data<double> data(model);
+  for (int f = 0; f < seq.q.rows(); ++f) {
+    dynamics::forwardKinematics(model, model.parameters, data, VecX<double>(seq.q.row(f).transpose()));
+    for (Refined& r : todo) {
+      const Vec3<double> x = table.frames[f].col(r.column);
       if (!x.allFinite()) continue;
-      dynamics::forwardKinematics(model, model.parameters, data, VecX<double>(seq.q.row(f).transpose()));
-      const Se3<double>& X = data.oMi[link.body];
-      sum += X.R.transpose() * (x - X.p);
-      ++n;
+      const Se3<double>& X = data.oMi[r.link->body];
+      r.sum += X.R.transpose() * (x - X.p);
+      ++r.n;
     }
-    if (n == 0) continue;
-    // Body frame -> link frame (identity unless the link was merged into its body).
-    out.markers[k].offset = link.pose_in_body.R.transpose() * (sum / n - link.pose_in_body.p);
   }
+  model::MarkerSet out = set;
+  for (const Refined& r : todo)
+    if (r.n > 0)  // body frame -> link frame (identity unless the link was merged)
+      out.markers[r.k].offset =
+          r.link->pose_in_body.R.transpose() * (r.sum / r.n - r.link->pose_in_body.p);
   return out;
 }
 
