@@ -187,3 +187,82 @@ TEST(TrcRealData, RunningSubject02LBicepMissing) {
   REA_REQUIRE_SHARED(stat, "data/running-subject02/subject02_static.trc");
   EXPECT_GT(readTrc(stat).numFrames(), 0);
 }
+
+namespace {
+
+// The body of smallTrc() (line 4 on) under another exporter's header lines 1-3.
+std::string withHeader(const std::string& line1, const std::string& line2,
+                       const std::string& line3) {
+  const std::string s = smallTrc();
+  std::size_t body = 0;
+  for (int i = 0; i < 3; ++i) body = s.find('\n', body) + 1;
+  return line1 + "\n" + line2 + "\n" + line3 + "\n" + s.substr(body);
+}
+
+void expectSmallTable(const MarkerTable& t) {
+  ASSERT_EQ(t.numMarkers(), 2);
+  ASSERT_EQ(t.numFrames(), 3);
+  EXPECT_DOUBLE_EQ(t.rate, 60.0);
+  EXPECT_DOUBLE_EQ(t.frames[0](2, 1), 6e-3);
+  EXPECT_DOUBLE_EQ(t.times[2], 2.0 / 60.0);
+}
+
+}  // namespace
+
+TEST(TrcOtherExporters, SpacesAfterPathFileTypeAndInHeaderLines) {
+  TempDir tmp;
+  Warnings w;
+  const std::string p = tmp.write(
+      "spaces.trc",
+      withHeader("PathFileType  4  (X/Y/Z)  spaces.trc",
+                 "DataRate   CameraRate NumFrames  NumMarkers Units OrigDataRate",
+                 "60 60    3 2   mm 60"));
+  expectSmallTable(readTrc(p, &w));
+  EXPECT_TRUE(w.empty());
+}
+
+TEST(TrcOtherExporters, EmptyCellsOnlyInTheValueLineAreIgnored) {
+  TempDir tmp;
+  Warnings w;
+  // Double tabs between values and trailing tabs, keys single-tabbed: the tab positions
+  // disagree, so the non-empty cells pair in order.
+  const std::string p = tmp.write(
+      "tabs.trc",
+      withHeader("PathFileType\t4\t(X/Y/Z)\ttabs.trc",
+                 "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\t\t",
+                 "60\t\t60\t3\t\t2\tmm\t\t\t"));
+  expectSmallTable(readTrc(p, &w));
+  EXPECT_TRUE(w.empty()) << w.front();
+}
+
+TEST(TrcOtherExporters, SameTabLayoutKeepsAnEmptyValueInItsColumn) {
+  TempDir tmp;
+  Warnings w;
+  // CameraRate left empty in a consistent tab layout: NumFrames must still read 3, not shift.
+  const std::string p = tmp.write(
+      "empty.trc", withHeader("PathFileType\t4\t(X/Y/Z)\tempty.trc",
+                              "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits",
+                              "60\t\t3\t2\tmm"));
+  expectSmallTable(readTrc(p, &w));
+  EXPECT_TRUE(w.empty()) << w.front();
+}
+
+TEST(TrcOtherExporters, RefusalsQuoteWhatWasFound) {
+  TempDir tmp;
+  std::string p = tmp.write("nokey.trc", withHeader("PathFileType 4 (X/Y/Z) x",
+                                                    "DataRate CameraRate NumFrames Units",
+                                                    "60 60 3 mm"));
+  EXPECT_INPUT_ERROR(readTrc(p), p + ":3:", "NumMarkers is missing", "NumFrames = \"3\"",
+                     "Units = \"mm\"");
+  p = tmp.write("first.trc", withHeader("PathFile Type 4", "DataRate NumFrames NumMarkers Units",
+                                        "60 3 2 mm"));
+  EXPECT_INPUT_ERROR(readTrc(p), p + ":1:", "\"PathFileType\"", "found \"PathFile Type 4\"");
+  std::string s = smallTrc();
+  s.replace(s.find("Frame#"), 6, "Frame");
+  p = tmp.write("names.trc", s);
+  EXPECT_INPUT_ERROR(readTrc(p), p + ":4:", "found \"Frame\tTime\tA");
+  p = tmp.write("time.trc", smallTrc("mm", 3, 2,
+                                     "1\t0\t1\t2\t3\t4\t5\t6\n2\t0.5\t1\t2\t3\t4\t5\t6\n"
+                                     "3\t0.4\t1\t2\t3\t4\t5\t6\n"));
+  EXPECT_INPUT_ERROR(readTrc(p), p + ":9:", "Time 0.4", "does not increase");
+}

@@ -4,6 +4,7 @@
 
 #include "text_util.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -25,6 +26,43 @@ double unitToMetres(const std::string& path, std::size_t line, const std::string
                    " is not a known length unit (expected mm, cm or m)");
 }
 
+std::vector<std::string> withoutTrailingBlanks(std::vector<std::string> cells) {
+  while (!cells.empty() && isBlank(cells.back())) cells.pop_back();
+  return cells;
+}
+
+// Pairs header keys (line 2) with values (line 3). When both lines have the same tab layout,
+// cells pair by position, so an empty value stays empty; otherwise (spaces, double tabs in one
+// line only) the non-empty tokens pair in order, as OpenSim's reader does.
+std::map<std::string, std::string> headerFields(const std::string& keyLine,
+                                                const std::string& valueLine) {
+  std::vector<std::string> keys = withoutTrailingBlanks(splitTabs(keyLine));
+  std::vector<std::string> values = withoutTrailingBlanks(splitTabs(valueLine));
+  const bool spacedKey = std::any_of(keys.begin(), keys.end(), [](const std::string& k) {
+    return splitWhitespace(k).size() > 1;
+  });
+  if (keys.size() != values.size() || spacedKey) {
+    keys = splitWhitespace(keyLine);
+    values = splitWhitespace(valueLine);
+  }
+  std::map<std::string, std::string> header;
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    const std::string k = trim(keys[i]);
+    if (k.empty()) continue;
+    header[k] = i < values.size() ? trim(values[i]) : std::string();
+  }
+  return header;
+}
+
+// "DataRate = 60, Units = (empty), ..." for messages about header lines 2 and 3.
+std::string describeFields(const std::map<std::string, std::string>& header) {
+  if (header.empty()) return "no field names on line 2";
+  std::string out;
+  for (const auto& [key, value] : header)
+    out += (out.empty() ? "" : ", ") + key + " = " + (value.empty() ? "(empty)" : quote(value));
+  return out;
+}
+
 }  // namespace
 
 MarkerTable readTrc(const std::string& path, Warnings* warnings) {
@@ -33,24 +71,18 @@ MarkerTable readTrc(const std::string& path, Warnings* warnings) {
     throw InputError(path + ": truncated TRC file: expected at least 5 header lines "
                      "(PathFileType, keys, values, marker names, X/Y/Z labels), found " +
                      std::to_string(lines.size()));
-  if (trim(splitTabs(lines[0])[0]) != "PathFileType")
-    throw InputError(at(path, 1) + "expected a TRC header starting with \"PathFileType\", found " +
-                     quote(lines[0]));
+  const auto firstTokens = splitWhitespace(lines[0]);
+  if (firstTokens.empty() || firstTokens[0] != "PathFileType")
+    throw InputError(at(path, 1) + "expected the TRC header line to begin with the word "
+                     "\"PathFileType\", found " + quote(lines[0]));
 
-  // Lines 2 and 3: header keys and their values.
-  const auto keys = splitTabs(lines[1]);
-  const auto values = splitTabs(lines[2]);
-  std::map<std::string, std::string> header;
-  for (std::size_t i = 0; i < keys.size(); ++i) {
-    const std::string k = trim(keys[i]);
-    if (k.empty()) continue;
-    header[k] = i < values.size() ? trim(values[i]) : std::string();
-  }
+  // Lines 2 and 3: header keys and their values, matched by name.
+  const std::map<std::string, std::string> header = headerFields(lines[1], lines[2]);
   auto field = [&](const std::string& key) -> const std::string& {
     auto it = header.find(key);
     if (it == header.end() || it->second.empty())
       throw InputError(at(path, 3) + "header field " + key + " is missing (line 2 must name it, "
-                       "line 3 must give its value)");
+                       "line 3 must give its value); found " + describeFields(header));
     return it->second;
   };
   auto numberField = [&](const std::string& key) {
@@ -68,9 +100,12 @@ MarkerTable readTrc(const std::string& path, Warnings* warnings) {
   const double scale = unitToMetres(path, 3, units);
 
   // Line 4: Frame#, Time, then marker names (each followed by two empty cells).
-  const auto nameCells = splitTabs(lines[3]);
+  // Names are tab-separated (they may contain spaces); a line without tabs is split on spaces.
+  const auto nameCells = lines[3].find('\t') == std::string::npos ? splitWhitespace(lines[3])
+                                                                    : splitTabs(lines[3]);
   if (nameCells.size() < 2 || trim(nameCells[0]) != "Frame#" || trim(nameCells[1]) != "Time")
-    throw InputError(at(path, 4) + "expected the column header \"Frame#<tab>Time<tab>names...\"");
+    throw InputError(at(path, 4) + "expected the column header \"Frame#<tab>Time<tab>names...\", "
+                     "found " + quote(lines[3]));
   MarkerTable table;
   table.rate = rate;
   table.sourceUnits = trim(units);
@@ -79,7 +114,8 @@ MarkerTable readTrc(const std::string& path, Warnings* warnings) {
     if (!n.empty()) table.names.push_back(n);
   }
   const int M = table.numMarkers();
-  if (M == 0) throw InputError(at(path, 4) + "no marker names found");
+  if (M == 0) throw InputError(at(path, 4) + "no marker names after Frame# and Time, found " +
+                               quote(lines[3]));
   if (static_cast<double>(M) != headerMarkers && warnings)
     warnings->push_back(path + ": header says NumMarkers = " + field("NumMarkers") + " but line 4 "
                         "names " + std::to_string(M) + " markers; using the " +
@@ -88,7 +124,7 @@ MarkerTable readTrc(const std::string& path, Warnings* warnings) {
   // Data rows: skip blank lines between the X/Y/Z line and the data and at the end.
   std::vector<double> fileTimes;
   std::vector<long> frameNumbers;
-  std::vector<int> timeDecimals;
+  std::vector<std::size_t> rowLines;
   const std::size_t expectedCells = 2 + 3 * static_cast<std::size_t>(M);
   for (std::size_t li = 5; li < lines.size(); ++li) {
     const std::string& line = lines[li];
@@ -137,6 +173,7 @@ MarkerTable readTrc(const std::string& path, Warnings* warnings) {
                        " does not increase (previous row has " +
                        std::to_string(frameNumbers.back()) + ")");
     frameNumbers.push_back(*frame);
+    rowLines.push_back(lineNo);
     fileTimes.push_back(*time);
     table.frames.push_back(std::move(pos));
   }
@@ -163,8 +200,10 @@ MarkerTable readTrc(const std::string& path, Warnings* warnings) {
   if (!agrees) {
     for (int f = 0; f < F; ++f) {
       if (f > 0 && !(fileTimes[f] > fileTimes[f - 1]))
-        throw InputError(path + ": Time column does not increase at data row " +
-                         std::to_string(f + 1) + " (and does not match Frame#/DataRate either)");
+        throw InputError(at(path, rowLines[f]) + "Time " + std::to_string(fileTimes[f]) +
+                         " does not increase (previous row has " +
+                         std::to_string(fileTimes[f - 1]) +
+                         ") and Frame#/DataRate do not give the times either");
       table.times[f] = fileTimes[f];
     }
     if (warnings)
