@@ -45,6 +45,8 @@ rea_module(io)
 rea_module(cli)
 rea_module(model yaml-cpp ${urdfdom_LIBRARIES} tinyxml console_bridge)
 target_include_directories(rea_lib_model PUBLIC ${urdfdom_INCLUDE_DIRS})
+# saveUrdf writes through io::AtomicFile.
+target_link_libraries(rea_lib_model PUBLIC rea_lib_io)
 rea_module(dynamics rea_lib_model Ceres::ceres)
 rea_module(config yaml-cpp)
 rea_module(prep rea_lib_io rea_lib_config rea_lib_dynamics rea_lib_model Ceres::ceres)
@@ -83,6 +85,8 @@ if(REA_BUILD_TESTS)
     gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60
       PROPERTIES ENVIRONMENT "REA_SHARED_DIR=${CMAKE_SOURCE_DIR}/../shared")
   endforeach()
+  # The URDF writer's test checks the written model's dynamics, one module up.
+  target_link_libraries(test_model_urdf_writer PRIVATE rea_lib_dynamics)
 endif()
 
 if(REA_BUILD_BENCH)
