@@ -52,7 +52,10 @@ TEST(Lab2, ScaleAndIkRecoverTheSubject) {
   sc.output_markers = (out / "subject_markers.yaml").string();
   sc.output_report = (out / "subject_scale.txt").string();
   const prep::ScaleResult r = prep::calibrate(sc);
-  EXPECT_TRUE(r.warnings.empty()) << r.warnings.front();
+  // The only warnings: heel to a Plug-in-Gait toe marker (on the metatarsal head, not the toe
+  // tip) is far shorter than de Leva's foot, which the plausibility check reports.
+  ASSERT_EQ(r.warnings.size(), 2u) << r.warnings.front();
+  for (const std::string& w : r.warnings) EXPECT_EQ(w.rfind("foot_", 0), 0u) << w;
   EXPECT_EQ(r.frames_averaged, 50);
   EXPECT_EQ(r.moved.size(), 22u);  // every marker found in the static C3D despite the prefixes
   const model::Model truth = truthModel();

@@ -1,11 +1,17 @@
 // Static calibration: trial -> landmarks -> subject model -> pose fit -> marker offsets.
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <set>
 #include <sstream>
+
+#include <Eigen/Geometry>
 
 #include "rea/dynamics/algorithms.hpp"
 #include "rea/io/storage.hpp"
 #include "rea/model/urdf_loader.hpp"
+#include "rea/prep/heading.hpp"
 #include "rea/prep/ik.hpp"
 #include "rea/prep/markers.hpp"
 #include "scale_detail.hpp"
@@ -202,15 +208,180 @@ void subjectMass(const ScaleConfig& c, const io::MarkerTable& table, const std::
   r.mass_source = s.str();
 }
 
+std::string mm(double metres) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f mm", 1000.0 * metres);
+  return buf;
+}
+
+// A static trial read, rotated into the model world and averaged over its frames.
+struct StaticTrial {
+  io::MarkerTable table;
+  detail::AveragedFrame avg;
+  double heading_deg = 0.0;  ///< as recorded, before turning to face forward
+};
+
+// The heading rule (rea/prep/heading.hpp) on a static trial: a subject facing more than 45 deg
+// away from the configured forward axis is turned about the vertical to face it. Nothing
+// rea_scale computes depends on the heading, but the pose fit's pelvis_rotation is limited.
+void faceForward(StaticTrial& s, const ScaleConfig& c, const std::string& path, std::vector<std::string>& warnings) {
+  const detail::LandmarkInput in{s.table, s.avg.mean, path};
+  const ScaleLandmarks& lm = c.landmarks;
+  const Vector3d sacrum =
+      lm.sacrum.given() ? in.point(lm.sacrum) : Vector3d(0.5 * (in.point(lm.right_psis) + in.point(lm.left_psis)));
+  const PelvisFrame pelvis = pelvisAnatomicalFrame(in.point(lm.right_asis), in.point(lm.left_asis), sacrum);
+  const Eigen::Matrix3d lab = c.lab.worldFromLab();
+  s.heading_deg = headingDeg(pelvis.R.col(0));
+  const std::string up = upWarning("static trial " + path + ": the pelvis superior axis", pelvis.R.col(1), lab);
+  if (!up.empty()) warnings.push_back(up);
+  const std::string w = headingWarning("static trial " + path, pelvis.R.col(0), lab);
+  if (w.empty()) return;
+  warnings.push_back(w + "; rea_scale turns this static trial about the vertical to face forward (the "
+                         "calibration does not depend on the heading), rea_ik only warns");
+  const Eigen::Matrix3d turn = Eigen::AngleAxisd(-s.heading_deg * M_PI / 180.0, Vector3d::UnitY()).toRotationMatrix();
+  rotateToWorld(s.table, turn);
+  s.avg.mean = turn * s.avg.mean;
+}
+
+StaticTrial readStatic(const std::string& path, const ScaleConfig& c, double start, double end,
+                       const std::string& where, std::vector<std::string>& warnings) {
+  StaticTrial s;
+  s.table = readMarkerFile(path, &warnings);
+  rotateToWorld(s.table, c.lab.worldFromLab());
+  s.avg = detail::averageFrames(s.table, start, end, where, path);
+  faceForward(s, c, path, warnings);
+  return s;
+}
+
+// Markers that move over the averaged frames: a walking trial used as the static, or a
+// subject who shifted; averaging them shortens segments.
+void warnStaticMotion(const StaticTrial& s, const std::string& path, const std::string& where, double warn_mm,
+                      ScaleResult& r) {
+  const std::vector<double> motion = detail::staticMotion(s.table, s.avg);
+  std::vector<std::pair<double, std::string>> moving;
+  for (int m = 0; m < s.table.numMarkers(); ++m) {
+    if (!std::isfinite(motion[m])) continue;
+    r.static_motion_mm[s.table.names[m]] = 1000.0 * motion[m];
+    if (1000.0 * motion[m] > warn_mm) moving.emplace_back(motion[m], s.table.names[m]);
+  }
+  if (moving.empty()) return;
+  std::sort(moving.rbegin(), moving.rend());
+  std::ostringstream w;
+  w << path << ": " << moving.size() << " of " << s.table.numMarkers() << " markers move more than " << warn_mm
+    << " mm RMS over the " << s.avg.frames.size() << " averaged frames (";
+  for (size_t k = 0; k < moving.size() && k < 5; ++k) w << (k ? ", " : "") << moving[k].second << " " << mm(moving[k].first);
+  w << (moving.size() > 5 ? ", ..." : "") << "): this is not a still standing pose, and averaging a moving subject "
+    << "shortens segments; choose a still stretch with " << where << " (frames: {start, end}, s)";
+  r.warnings.push_back(w.str());
+}
+
+std::set<std::string> landmarkMarkers(const ScaleLandmarks& lm) {
+  std::set<std::string> out;
+  auto add = [&](const MarkerField& f) {
+    if (f.given()) out.insert(f.marker);
+  };
+  for (const MarkerField* f : {&lm.right_asis, &lm.left_asis, &lm.sacrum, &lm.right_psis, &lm.left_psis, &lm.head_top})
+    add(*f);
+  for (const SideLandmarks* s : {&lm.right, &lm.left}) {
+    for (const MarkerField* f : {&s->hip_centre, &s->shoulder_centre, &s->heel, &s->toe, &s->acromion}) add(*f);
+    for (const JointMarkers* j : {&s->knee, &s->ankle, &s->elbow, &s->wrist})
+      for (const MarkerField* f : {&j->centre, &j->lateral, &j->medial}) add(*f);
+  }
+  return out;
+}
+
+// Static markers that neither the landmarks nor the marker set use: ignored, so said.
+void listUnusedMarkers(const io::MarkerTable& table, const model::MarkerSet& set, const ScaleConfig& c,
+                       ScaleResult& r) {
+  const std::set<std::string> used = landmarkMarkers(c.landmarks);
+  for (const std::string& name : table.names)
+    if (!used.count(name) && set.find(name) < 0) r.unused_markers.push_back(name);
+  if (r.unused_markers.empty()) return;
+  std::string w = c.static_trial + ": " + std::to_string(r.unused_markers.size()) +
+                  " static markers are neither landmarks nor in the marker set " + c.marker_set + ", ignored:";
+  for (const std::string& n : r.unused_markers) w += " " + n;
+  r.warnings.push_back(w);
+}
+
+void checkPlausibility(const ScaleConfig& c, ScaleResult& r) {
+  r.plausibility = detail::plausibilityChecks(c.subject, r.lengths, c.plausible_fraction);
+  for (const PlausibilityCheck& p : r.plausibility) {
+    if (p.plausible) continue;
+    char buf[320];
+    if (p.width) {
+      std::snprintf(buf, sizeof buf,
+                    "%s = %.3f m puts the joint centre %.3f m from its lateral marker, more than %.0f %% of the "
+                    "generic model's segment for a %.2f m subject (width bound %.3f m): check the landmark markers "
+                    "(an elbow with only a lateral marker needs 'medial' or 'width_m')",
+                    p.name.c_str(), p.measured, 0.5 * p.measured, 100.0 * c.plausible_fraction, c.subject.height_m,
+                    p.generic);
+      r.warnings.push_back(buf);
+      continue;
+    }
+    std::snprintf(buf, sizeof buf,
+                  "%s = %.3f m is %+.0f %% from %.3f m, the generic model's for a %.2f m subject (beyond +-%.0f %%): "
+                  "check the landmark markers that define it",
+                  p.name.c_str(), p.measured, 100.0 * (p.measured / p.generic - 1.0), p.generic, c.subject.height_m,
+                  100.0 * c.plausible_fraction);
+    r.warnings.push_back(buf);
+  }
+}
+
+// Pose fit of the model to one averaged static frame: markers with their prior offsets plus
+// the joint-centre targets measured in that frame.
+VecX<double> fitStaticPose(const model::Model& model, const ScaleConfig& c, const model::MarkerSet& prior_set,
+                           const model::FullBodyDescription& d, const StaticLandmarks& lm, const StaticTrial& s,
+                           std::vector<double>* errors, std::vector<IkMarker>* fitted) {
+  const FitTargets targets = fitTargets(prior_set, d, lm, s.table, s.avg.mean);
+  const FrameIk ik(model, targets.set, targets.names, fitWeights(c));
+  VecX<double> q = VecX<double>::Zero(model.nv());
+  const IkFrameResult fit = ik.solveFromScratch(targets.frame, q);
+  if (errors) *errors = fit.errors;
+  if (fitted) *fitted = ik.markers();
+  return q;
+}
+
+// Marker offsets from the placement static (the model from the dimensions static), and how
+// far each moved on its segment from the dimensions static's offsets.
+void placeMarkers(const model::Model& model, const ScaleConfig& c, const model::MarkerSet& prior_set,
+                  const StaticTrial& p, VecX<double>& q, std::vector<double>& errors, std::vector<IkMarker>& fitted,
+                  ScaleResult& r) {
+  const model::MarkerSet from_dimensions = r.markers;
+  const detail::LandmarkInput in{p.table, p.avg.mean, c.placement_trial};
+  const StaticLandmarks lm = detail::computeLandmarks(in, c.landmarks);
+  q = fitStaticPose(model, c, prior_set, r.description, lm, p, &errors, &fitted);
+  const std::vector<std::string> measured_before = r.moved;
+  r.markers = prior_set;
+  r.markers.model = from_dimensions.model;
+  r.moved.clear();
+  r.kept.clear();
+  moveOffsets(model, q, p.table, p.avg.mean, r);
+  for (const std::string& name : r.moved) {
+    if (std::find(measured_before.begin(), measured_before.end(), name) == measured_before.end()) continue;
+    const model::MarkerDef& now = r.markers.markers[r.markers.find(name)];
+    const model::MarkerDef& before = from_dimensions.markers[from_dimensions.find(name)];
+    const double shift = (now.offset - before.offset).norm();
+    r.placement_shifts.push_back({name, now.body, shift});
+    if (1000.0 * shift > c.placement_warn_mm)
+      r.warnings.push_back("marker " + name + " moved " + mm(shift) + " on " + now.body + " between the static " +
+                           c.static_trial + " and the placement static " + c.placement_trial +
+                           " (re-applied?); its offset is taken from the placement static");
+  }
+  r.placement_frames = int(p.avg.frames.size());
+}
+
 }  // namespace
 
 ScaleResult calibrate(const ScaleConfig& c) {
   ScaleResult r;
-  io::MarkerTable table = readMarkerFile(c.static_trial, &r.warnings);
-  rotateToWorld(table, c.lab.worldFromLab());
-  const detail::AveragedFrame avg = detail::averageFrames(table, c.start_s, c.end_s);
+  const StaticTrial dims = readStatic(c.static_trial, c, c.start_s, c.end_s, c.frames_where, r.warnings);
+  r.heading_deg = dims.heading_deg;
+  const io::MarkerTable& table = dims.table;
+  const detail::AveragedFrame& avg = dims.avg;
   r.frames_averaged = int(avg.frames.size());
+  warnStaticMotion(dims, c.static_trial, c.frames_where, c.static_motion_warn_mm, r);
   const model::MarkerSet prior_set = model::loadMarkerSet(c.marker_set);
+  listUnusedMarkers(table, prior_set, c, r);
   subjectMass(c, table, avg.frames, r);
 
   model::SubjectSpec spec = c.subject;
@@ -218,26 +389,36 @@ ScaleResult calibrate(const ScaleConfig& c) {
   const detail::LandmarkInput in{table, avg.mean, c.static_trial};
   r.landmarks = detail::computeLandmarks(in, c.landmarks);
   r.lengths = detail::segmentLengths(r.landmarks);
+  checkPlausibility(c, r);
   spec.measured = measuredDimensions(r, priorPelvisFrame(prior_set, c.landmarks));
   r.description = model::describeFullBody(spec);
   r.urdf = model::toUrdf(r.description);
   const model::Model model = model::loadUrdfString(r.urdf, spec.name.empty() ? "<scaled model>" : spec.name);
   prior_set.checkAgainst(model);
 
-  const FitTargets targets = fitTargets(prior_set, r.description, r.landmarks, table, avg.mean);
-  const FrameIk ik(model, targets.set, targets.names, fitWeights(c));
-  VecX<double> q = VecX<double>::Zero(model.nv());
-  const IkFrameResult fit = ik.solveFromScratch(targets.frame, q);
+  std::vector<double> errors;
+  std::vector<IkMarker> fitted;
+  VecX<double> q = fitStaticPose(model, c, prior_set, r.description, r.landmarks, dims, &errors, &fitted);
 
   r.markers = prior_set;
   r.markers.model = std::filesystem::path(c.output_urdf).filename().string();
   moveOffsets(model, q, table, avg.mean, r);
-  const std::map<std::string, double> after = refitResiduals(model, c, table, avg.frames, q, r);
-  for (size_t k = 0; k < ik.markers().size(); ++k) {
-    const IkMarker& m = ik.markers()[k];
+  const StaticTrial* placement = &dims;
+  StaticTrial second;
+  if (!c.placement_trial.empty()) {
+    second = readStatic(c.placement_trial, c, c.placement_start_s, c.placement_end_s,
+                        c.placement_frames_where, r.warnings);
+    warnStaticMotion(second, c.placement_trial, c.placement_frames_where, c.static_motion_warn_mm, r);
+    placeMarkers(model, c, prior_set, second, q, errors, fitted, r);
+    placement = &second;
+  }
+  const std::map<std::string, double> after =
+      refitResiduals(model, c, placement->table, placement->avg.frames, q, r);
+  for (size_t k = 0; k < fitted.size(); ++k) {
+    const IkMarker& m = fitted[k];
     const bool virt = m.group == kJointCentreGroup || m.group == kFootLandmarkGroup;
     const auto it = after.find(m.name);
-    r.residuals.push_back({m.name, fit.errors[k], it != after.end() ? it->second : std::nan(""), virt});
+    r.residuals.push_back({m.name, errors[k], it != after.end() ? it->second : std::nan(""), virt});
   }
   return r;
 }

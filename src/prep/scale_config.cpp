@@ -20,15 +20,24 @@ MarkerField requiredMarker(const ConfigNode& parent, const std::string& key) {
   return {n.string(), n.where()};
 }
 
+// {marker: R_KJC} (the centre itself), or {lateral, medial | width_m}; with a centre marker the
+// lateral/medial pair is optional and only gives the width.
 JointMarkers jointMarkers(const ConfigNode& n, bool needs_medial_or_width) {
-  n.rejectUnknownKeys({"lateral", "medial", "width_m"});
+  n.rejectUnknownKeys({"marker", "lateral", "medial", "width_m"});
   JointMarkers j;
-  j.lateral = requiredMarker(n, "lateral");
+  j.centre = markerField(n, "marker");
+  j.lateral = j.centre.given() ? markerField(n, "lateral") : requiredMarker(n, "lateral");
   j.medial = markerField(n, "medial");
   if (n.has("width_m")) j.width_m = n["width_m"].positive();
-  if (needs_medial_or_width && !j.medial.given() && !j.width_m)
-    n.fail("needs 'medial' (a marker) or 'width_m' (the joint width)");
+  if (j.medial.given() && !j.lateral.given()) n.fail("'medial' needs a 'lateral' marker too");
+  if (needs_medial_or_width && !j.centre.given() && !j.medial.given() && !j.width_m)
+    n.fail("needs 'marker' (the joint centre), 'medial' (a marker) or 'width_m' (the joint width)");
   return j;
+}
+
+void finishSide(const ConfigNode& lm, const std::string& sx, SideLandmarks& side) {
+  if (lm.has("elbow" + sx)) side.elbow = jointMarkers(lm["elbow" + sx], false);
+  if (lm.has("wrist" + sx)) side.wrist = jointMarkers(lm["wrist" + sx], true);
 }
 
 void parseSide(const ConfigNode& lm, const std::string& sx, SideLandmarks& side) {
@@ -38,21 +47,29 @@ void parseSide(const ConfigNode& lm, const std::string& sx, SideLandmarks& side)
   foot.rejectUnknownKeys({"heel", "toe"});
   side.heel = requiredMarker(foot, "heel");
   side.toe = requiredMarker(foot, "toe");
+  if (lm.has("hip" + sx)) {
+    const ConfigNode hip = lm["hip" + sx];
+    hip.rejectUnknownKeys({"marker"});
+    side.hip_centre = requiredMarker(hip, "marker");
+  }
   if (lm.has("shoulder" + sx)) {
     const ConfigNode sh = lm["shoulder" + sx];
-    sh.rejectUnknownKeys({"acromion", "offset_m"});
+    sh.rejectUnknownKeys({"marker", "acromion", "offset_m"});
+    side.shoulder_centre = markerField(sh, "marker");
+    if (side.shoulder_centre.given() == sh.has("acromion"))
+      sh.fail("expected either 'marker' (the shoulder centre) or 'acromion' (+ optional offset_m)");
+    if (side.shoulder_centre.given()) return finishSide(lm, sx, side);
     side.acromion = requiredMarker(sh, "acromion");
     if (sh.has("offset_m")) {
       const std::vector<double> v = sh["offset_m"].numbers(3);
       side.shoulder_offset = Eigen::Vector3d(v[0], v[1], v[2]);
     }
   }
-  if (lm.has("elbow" + sx)) side.elbow = jointMarkers(lm["elbow" + sx], false);
-  if (lm.has("wrist" + sx)) side.wrist = jointMarkers(lm["wrist" + sx], true);
+  finishSide(lm, sx, side);
 }
 
 ScaleLandmarks parseLandmarks(const ConfigNode& lm) {
-  lm.rejectUnknownKeys({"pelvis", "hip_regression", "knee_r", "knee_l", "ankle_r", "ankle_l", "foot_r",
+  lm.rejectUnknownKeys({"pelvis", "hip_regression", "hip_r", "hip_l", "knee_r", "knee_l", "ankle_r", "ankle_l", "foot_r",
                         "foot_l", "shoulder_r", "shoulder_l", "elbow_r", "elbow_l", "wrist_r", "wrist_l",
                         "head"});
   ScaleLandmarks out;
@@ -133,11 +150,22 @@ void parseReference(const ConfigNode& n, ScaleConfig& c) {
   }
 }
 
-void parseFrames(const ConfigNode& n, ScaleConfig& c) {
+void parseFrames(const ConfigNode& n, double& start, double& end, std::string& where) {
   n.rejectUnknownKeys({"start", "end"});
-  if (n.has("start")) c.start_s = n["start"].number();
-  if (n.has("end")) c.end_s = n["end"].number();
-  if (c.end_s < c.start_s) n["end"].fail("end is before start");
+  if (n.has("start")) start = n["start"].number();
+  if (n.has("end")) end = n["end"].number();
+  if (end < start) n["end"].fail("end is before start");
+  where = n.where();
+}
+
+void parseWarnings(const ConfigNode& n, ScaleConfig& c) {
+  n.rejectUnknownKeys({"placement_shift_mm", "static_motion_mm", "implausible_fraction"});
+  if (n.has("placement_shift_mm")) c.placement_warn_mm = n["placement_shift_mm"].positive();
+  if (n.has("static_motion_mm")) c.static_motion_warn_mm = n["static_motion_mm"].positive();
+  if (n.has("implausible_fraction")) {
+    c.plausible_fraction = n["implausible_fraction"].positive();
+    if (c.plausible_fraction >= 1.0) n["implausible_fraction"].fail("expected a fraction below 1");
+  }
 }
 
 void parseOutput(const ConfigNode& n, ScaleConfig& c) {
@@ -152,10 +180,21 @@ void parseOutput(const ConfigNode& n, ScaleConfig& c) {
 ScaleConfig parseScaleConfig(const ConfigNode& root) {
   const ConfigNode s = root["scale"];
   s.rejectUnknownKeys({"static_trial", "marker_set", "subject", "forces", "back_model", "lab_frame", "frames",
-                       "landmarks", "fit", "output", "reference"});
+                       "placement_trial", "placement_frames", "warnings", "landmarks", "fit", "output",
+                       "reference"});
   ScaleConfig c;
   c.source = root.file();
   c.static_trial = s["static_trial"].path();
+  c.frames_where = s["static_trial"].where();
+  if (s.has("placement_trial")) {
+    c.placement_trial = s["placement_trial"].path();
+    c.placement_frames_where = s["placement_trial"].where();
+  }
+  if (s.has("placement_frames")) {
+    if (c.placement_trial.empty()) s["placement_frames"].fail("needs 'placement_trial'");
+    parseFrames(s["placement_frames"], c.placement_start_s, c.placement_end_s, c.placement_frames_where);
+  }
+  if (s.has("warnings")) parseWarnings(s["warnings"], c);
   c.marker_set = s["marker_set"].path();
   parseSubject(s["subject"], c);
   if (s.has("forces")) c.force_plates = parseForces(s["forces"]);
@@ -179,7 +218,7 @@ ScaleConfig parseScaleConfig(const ConfigNode& root) {
       lab.fail(e.what());
     }
   }
-  if (s.has("frames")) parseFrames(s["frames"], c);
+  if (s.has("frames")) parseFrames(s["frames"], c.start_s, c.end_s, c.frames_where);
   c.landmarks = parseLandmarks(s["landmarks"]);
   if (s.has("fit")) parseFit(s["fit"], c);
   parseOutput(s["output"], c);

@@ -18,7 +18,19 @@ struct AveragedFrame {
   Eigen::Matrix3Xd mean;
   std::vector<int> frames;
 };
-AveragedFrame averageFrames(const io::MarkerTable& table, double start_s, double end_s);
+/// Throws ConfigError at `where` (the frames setting) naming the data's time range when no
+/// frame lies in [start, end].
+AveragedFrame averageFrames(const io::MarkerTable& table, double start_s, double end_s,
+                            const std::string& where, const std::string& trial);
+
+/// RMS distance of each marker from its mean over the averaged frames (m; NaN if never seen).
+std::vector<double> staticMotion(const io::MarkerTable& table, const AveragedFrame& avg);
+
+/// Measured lengths against the generic model's for the subject's height (de Leva), and joint
+/// widths against their bound (see PlausibilityCheck).
+std::vector<PlausibilityCheck> plausibilityChecks(const model::SubjectSpec& subject,
+                                                  const std::map<std::string, double>& lengths,
+                                                  double fraction);
 
 /// What the landmark computation reads: the trial (names) and its averaged frame in world
 /// coordinates.

@@ -75,7 +75,8 @@ Eigen::Vector3d hipCentreBell1990(double pelvis_width_m, bool right) {
 
 namespace detail {
 
-AveragedFrame averageFrames(const io::MarkerTable& table, double start_s, double end_s) {
+AveragedFrame averageFrames(const io::MarkerTable& table, double start_s, double end_s,
+                            const std::string& where, const std::string& trial) {
   AveragedFrame out;
   out.mean = Eigen::Matrix3Xd::Zero(3, table.numMarkers());
   Eigen::VectorXi count = Eigen::VectorXi::Zero(table.numMarkers());
@@ -88,10 +89,32 @@ AveragedFrame averageFrames(const io::MarkerTable& table, double start_s, double
       ++count[m];
     }
   }
-  if (out.frames.empty()) throw ScaleError("no static frame lies in the configured time range");
+  if (out.frames.empty()) {
+    std::ostringstream msg;
+    msg << where << ": no frame of " << trial << " lies in the configured time range " << start_s << " - "
+        << end_s << " s; the trial holds " << table.numFrames() << " frames at "
+        << (table.numFrames() ? table.times[0] : 0.0) << " - "
+        << (table.numFrames() ? table.times[table.numFrames() - 1] : 0.0) << " s";
+    throw config::ConfigError(msg.str());
+  }
   for (int m = 0; m < table.numMarkers(); ++m)
     out.mean.col(m) = count[m] > 0 ? Eigen::Vector3d(out.mean.col(m) / count[m])
                                    : Eigen::Vector3d::Constant(std::nan(""));
+  return out;
+}
+
+std::vector<double> staticMotion(const io::MarkerTable& table, const AveragedFrame& avg) {
+  std::vector<double> out(table.numMarkers(), std::nan(""));
+  for (int m = 0; m < table.numMarkers(); ++m) {
+    double sum = 0.0;
+    int n = 0;
+    for (int f : avg.frames) {
+      if (table.missing(f, m)) continue;
+      sum += (table.frames[f].col(m) - avg.mean.col(m)).squaredNorm();
+      ++n;
+    }
+    if (n > 0) out[m] = std::sqrt(sum / n);
+  }
   return out;
 }
 
@@ -106,11 +129,26 @@ Eigen::Vector3d LandmarkInput::point(const MarkerField& field) const {
 
 namespace {
 
+// A joint centre given as a marker; the lateral/medial pair or width_m, if given, set the width.
+void centreMarker(const LandmarkInput& in, const JointMarkers& j, const std::string& key, StaticLandmarks& out) {
+  out.points[key] = in.point(j.centre);
+  std::string note = key + ": marker " + j.centre.marker + " (a joint-centre marker)";
+  if (j.lateral.given() && j.medial.given()) {
+    out.widths[key] = (in.point(j.lateral) - in.point(j.medial)).norm();
+    note += "; width from " + j.lateral.marker + " and " + j.medial.marker;
+  } else if (j.width_m) {
+    out.widths[key] = *j.width_m;
+    note += "; width as configured";
+  }
+  out.notes.push_back(note);
+}
+
 // Centre and width of a joint from its lateral marker and the medial marker or the width;
 // `lateral_dir` points from the body's midline out through this side.
 void jointCentre(const LandmarkInput& in, const JointMarkers& j, const std::string& joint, const std::string& sx,
                  const Eigen::Vector3d& lateral_dir, StaticLandmarks& out) {
   const std::string key = joint + sx;
+  if (j.centre.given()) return centreMarker(in, j, key, out);
   const Eigen::Vector3d lat = in.point(j.lateral);
   if (j.medial.given()) {
     const Eigen::Vector3d med = in.point(j.medial);
@@ -131,26 +169,35 @@ void jointCentre(const LandmarkInput& in, const JointMarkers& j, const std::stri
 
 void hipCentres(const LandmarkInput& in, const ScaleLandmarks& lm, StaticLandmarks& out) {
   const PelvisFrame& p = out.pelvis;
+  bool regression = false;
   for (const bool right : {true, false}) {
+    const MarkerField& marker = (right ? lm.right : lm.left).hip_centre;
+    const std::string key = right ? "hip_r" : "hip_l";
+    if (marker.given()) {
+      out.points[key] = in.point(marker);
+      out.notes.push_back(key + ": marker " + marker.marker + " (a joint-centre marker)");
+      continue;
+    }
+    regression = true;
     const Eigen::Vector3d local = lm.hip_regression == HipRegression::Harrington2007
                                       ? hipCentreHarrington2007(p.width, p.depth, right)
                                       : hipCentreBell1990(p.width, right);
-    out.points[right ? "hip_r" : "hip_l"] = p.toParent(local);
+    out.points[key] = p.toParent(local);
   }
-  out.notes.push_back(std::string("hip_r, hip_l: ") +
+  if (!regression) return;
+  out.notes.push_back(std::string("hip centres without a marker: ") +
                       (lm.hip_regression == HipRegression::Harrington2007
                            ? "Harrington et al. 2007 (pelvis width and depth)"
                            : "Bell et al. 1990 (pelvis width)") +
                       " in the pelvis frame from " + lm.right_asis.marker + ", " + lm.left_asis.marker + ", " +
                       (lm.sacrum.given() ? lm.sacrum.marker : lm.right_psis.marker + " + " + lm.left_psis.marker));
-  (void)in;
 }
 
 // Elbow without a medial marker: the lateral marker moved by half the elbow width towards the
 // shoulder-wrist centre line, perpendicular to it; without a width, the marker's foot on that
 // line (a straight arm in the static pose: holds for arms down and for a T-pose alike).
 void elbowCentre(const LandmarkInput& in, const JointMarkers& j, const std::string& sx, StaticLandmarks& out) {
-  if (j.medial.given()) return jointCentre(in, j, "elbow", sx, Eigen::Vector3d::Zero(), out);
+  if (j.medial.given() || j.centre.given()) return jointCentre(in, j, "elbow", sx, Eigen::Vector3d::Zero(), out);
   if (!out.points.count("shoulder" + sx) || !out.points.count("wrist" + sx))
     throw config::ConfigError(j.lateral.where + ": an elbow without a medial marker needs shoulder" + sx +
                               " and wrist" + sx + " landmarks");
@@ -174,14 +221,17 @@ void sideLandmarks(const LandmarkInput& in, const SideLandmarks& s, bool right, 
   jointCentre(in, s.ankle, "ankle", sx, lateral, out);
   out.points["heel" + sx] = in.point(s.heel);
   out.points["toe" + sx] = in.point(s.toe);
-  if (s.acromion.given()) {
+  if (s.shoulder_centre.given()) {
+    out.points["shoulder" + sx] = in.point(s.shoulder_centre);
+    out.notes.push_back("shoulder" + sx + ": marker " + s.shoulder_centre.marker + " (a joint-centre marker)");
+  } else if (s.acromion.given()) {
     const Eigen::Vector3d off(s.shoulder_offset.x(), s.shoulder_offset.y(), sign * s.shoulder_offset.z());
     out.points["shoulder" + sx] = in.point(s.acromion) + out.pelvis.R * off;
     out.notes.push_back("shoulder" + sx + ": " + s.acromion.marker + " + " + fmt(s.shoulder_offset) +
                         " m (anterior, superior, lateral; pelvis axes)");
   }
-  if (s.wrist.lateral.given()) jointCentre(in, s.wrist, "wrist", sx, lateral, out);
-  if (s.elbow.lateral.given()) elbowCentre(in, s.elbow, sx, out);
+  if (s.wrist.lateral.given() || s.wrist.centre.given()) jointCentre(in, s.wrist, "wrist", sx, lateral, out);
+  if (s.elbow.lateral.given() || s.elbow.centre.given()) elbowCentre(in, s.elbow, sx, out);
 }
 
 }  // namespace

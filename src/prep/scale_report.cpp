@@ -90,6 +90,46 @@ void residualSection(std::ostream& out, const ScaleResult& r) {
   out << "\n";
 }
 
+void plausibilitySection(std::ostream& out, const ScaleConfig& c, const ScaleResult& r) {
+  const std::string pct = fixed(100.0 * c.plausible_fraction, 0) + " %";
+  out << "plausibility for a " << fixed(c.subject.height_m, 2) << " m subject: lengths against de Leva's (flagged "
+      << "beyond +-" << pct << "), widths against twice " << pct << " of the segment the joint closes (m)\n";
+  char line[160];
+  for (const PlausibilityCheck& p : r.plausibility) {
+    if (p.width)
+      std::snprintf(line, sizeof line, "  %-16s %9.4f  bound %9.4f%s\n", p.name.c_str(), p.measured, p.generic,
+                    p.plausible ? "" : "  IMPLAUSIBLE");
+    else
+      std::snprintf(line, sizeof line, "  %-16s %9.4f  generic %7.4f %+7.1f %%%s\n", p.name.c_str(), p.measured,
+                    p.generic, 100.0 * (p.measured / p.generic - 1.0), p.plausible ? "" : "  IMPLAUSIBLE");
+    out << line;
+  }
+  out << "\n";
+}
+
+void placementSection(std::ostream& out, const ScaleConfig& c, const ScaleResult& r) {
+  if (c.placement_trial.empty()) return;
+  out << "marker placement from " << c.placement_trial << " (" << r.placement_frames
+      << " frames averaged); shift of each marker on its segment since " << c.static_trial << " (mm)\n";
+  char line[160];
+  for (const PlacementShift& p : r.placement_shifts) {
+    std::snprintf(line, sizeof line, "  %-18s %-12s %8.1f%s\n", p.name.c_str(), p.body.c_str(), 1000 * p.shift_m,
+                  1000 * p.shift_m > c.placement_warn_mm ? "  moved" : "");
+    out << line;
+  }
+  out << "\n";
+}
+
+void stillnessLine(std::ostream& out, const ScaleResult& r) {
+  double worst = 0.0;
+  std::string which;
+  for (const auto& [name, v] : r.static_motion_mm)
+    if (v > worst) worst = v, which = name;
+  out << "static stillness: largest RMS marker motion over the averaged frames " << fixed(worst, 1) << " mm ("
+      << which << ")\nsubject heading in the static trial: " << fixed(r.heading_deg, 0)
+      << " deg from the configured forward axis (pelvis anterior axis)\n\n";
+}
+
 void listSection(std::ostream& out, const char* title, const std::vector<std::string>& names) {
   out << title << " (" << names.size() << "):";
   for (const std::string& n : names) out << " " << n;
@@ -106,11 +146,15 @@ std::string formatReport(const ScaleConfig& c, const ScaleResult& r) {
       << "lab frame: up " << c.lab.up << ", forward " << c.lab.forward << "\n"
       << "prior marker set: " << c.marker_set << "\n\n";
   subjectSection(out, c, r);
+  stillnessLine(out, r);
   landmarkSection(out, r);
   lengthSection(out, c, r);
+  plausibilitySection(out, c, r);
+  placementSection(out, c, r);
   residualSection(out, r);
   listSection(out, "markers moved (offset re-measured in the static pose)", r.moved);
   listSection(out, "markers kept (not in the static trial: prior offsets)", r.kept);
+  listSection(out, "static markers not used (neither landmarks nor in the marker set)", r.unused_markers);
   if (!r.warnings.empty()) {
     out << "\nwarnings:\n";
     for (const std::string& w : r.warnings) out << "  " << w << "\n";

@@ -49,6 +49,9 @@ struct MarkerField {
 /// have neither, see the file comment). Without a medial marker the knee, ankle and wrist
 /// centres lie half the width medial of the lateral marker along the pelvis Z axis.
 struct JointMarkers {
+  /// A marker that is the joint centre itself (a lab's exported R_KJC, from a functional
+  /// calibration): replaces the midpoint; lateral/medial then only give the width, if present.
+  MarkerField centre;
   MarkerField lateral;
   MarkerField medial;
   std::optional<double> width_m;  ///< joint width between the marker centres
@@ -57,6 +60,8 @@ struct JointMarkers {
 enum class HipRegression { Harrington2007, Bell1990 };
 
 struct SideLandmarks {
+  MarkerField hip_centre;       ///< a hip-centre marker, replacing the regression for this side
+  MarkerField shoulder_centre;  ///< a shoulder-centre marker, replacing acromion + offset
   JointMarkers knee, ankle, elbow, wrist;
   MarkerField heel, toe;
   MarkerField acromion;
@@ -100,6 +105,15 @@ struct ScaleConfig {
   std::optional<ForcePlateMass> force_plates;
   LabFrame lab;
   double start_s = -1e300, end_s = 1e300;  ///< time range to average
+  std::string frames_where;                ///< config location of `frames` (or `static_trial`)
+  /// A second static trial for marker placement (OpenSim's marker placer): the dimensions come
+  /// from static_trial, the pose fit and the marker offsets from this one. Empty: the same.
+  std::string placement_trial;
+  double placement_start_s = -1e300, placement_end_s = 1e300;
+  std::string placement_frames_where;
+  double placement_warn_mm = 10.0;  ///< marker moved on its segment between the two statics
+  double static_motion_warn_mm = 5.0;  ///< RMS marker motion over the averaged frames
+  double plausible_fraction = 0.30;    ///< lengths/widths beyond +-30 % of the generic model
   ScaleLandmarks landmarks;
   /// Pose-fit weights: markers (default, per group, per marker) and the virtual joint-centre
   /// markers (hip, knee, knee epicondyles, ankle, heel, toe tip, shoulder, elbow, wrist), which
@@ -165,6 +179,24 @@ struct MarkerResidual {
   bool virtual_marker = false;  ///< a joint-centre target of the pose fit
 };
 
+/// How far a marker's calibrated offset moved on its segment between the dimensions static
+/// and the placement static (both pose fits with the same model).
+struct PlacementShift {
+  std::string name;
+  std::string body;
+  double shift_m = 0.0;
+};
+
+/// A measured length beside the generic model's (de Leva) value for the subject's height, or a
+/// joint width beside its bound (twice `fraction` of the generic length of the segment the joint
+/// closes: a joint centre that far from its lateral marker is misplaced).
+struct PlausibilityCheck {
+  std::string name;
+  double measured = 0.0, generic = 0.0;  ///< generic: the length, or the width's upper bound
+  bool plausible = true;
+  bool width = false;
+};
+
 struct ScaleResult {
   double mass_kg = 0.0;
   std::string mass_source;
@@ -177,6 +209,12 @@ struct ScaleResult {
   model::MarkerSet markers;  ///< calibrated marker set
   std::vector<MarkerResidual> residuals;
   std::vector<std::string> moved, kept;  ///< marker names: offsets re-measured / priors kept
+  std::vector<std::string> unused_markers;  ///< static markers neither landmarks nor in the set
+  std::vector<PlacementShift> placement_shifts;  ///< empty without a placement trial
+  std::vector<PlausibilityCheck> plausibility;
+  double heading_deg = 0.0;  ///< subject heading in the static trial, from the configured forward
+  int placement_frames = 0;
+  std::map<std::string, double> static_motion_mm;  ///< RMS motion per marker, averaged frames
   int frames_averaged = 0;
   int frames_refit = 0;
   std::vector<std::string> warnings;
