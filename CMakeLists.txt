@@ -21,6 +21,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(tinyxml2 REQUIRED)
 
 # The library, one static library per module (src/<module>/ mirrors include/rea/<module>/), so
 # a module builds and tests without the ones above it. `rea` links them all.
@@ -41,9 +42,9 @@ function(rea_module name)
   target_link_libraries(rea_lib_${name} ${scope} Eigen3::Eigen ${ARGN})
 endfunction()
 
-rea_module(io)
+rea_module(io tinyxml2::tinyxml2)
 rea_module(cli)
-rea_module(model yaml-cpp ${urdfdom_LIBRARIES} tinyxml console_bridge)
+rea_module(model yaml-cpp ${urdfdom_LIBRARIES} tinyxml console_bridge tinyxml2::tinyxml2)
 target_include_directories(rea_lib_model PUBLIC ${urdfdom_INCLUDE_DIRS})
 # saveUrdf writes through io::AtomicFile.
 target_link_libraries(rea_lib_model PUBLIC rea_lib_io)

@@ -45,7 +45,7 @@ TEST(UrdfErrors, ZeroAxis) {
 }
 
 TEST(UrdfErrors, NegativeMass) {
-  expectMentions(errorOf("negative_mass.urdf"), {"link 'arm'", "line", "<mass value>", ">= 0"});
+  expectMentions(errorOf("negative_mass.urdf"), {"link 'arm'", "line", "<mass>", "value=\"-2.0\"", "from 0"});
 }
 
 /// The joined load warnings of a file that must load.

@@ -13,6 +13,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "rea/io/error.hpp"
+
 #include <cstddef>
 #include <initializer_list>
 #include <memory>
@@ -25,10 +27,11 @@
 namespace rea::config {
 
 /// Thrown for any unreadable, malformed or invalid configuration; the message starts with
-/// "file:line: key.path: ".
+/// "file:line: key.path: ". Control bytes in the message are escaped.
 class ConfigError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit ConfigError(const std::string& what)
+      : std::runtime_error(io::escapeControlBytes(what)) {}
 };
 
 class ConfigNode {

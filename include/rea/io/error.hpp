@@ -7,16 +7,36 @@
 // instead and described in a warning appended to the caller's Warnings vector (if one is given).
 #pragma once
 
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace rea::io {
 
-/// Thrown for any malformed, truncated or inconsistent input file.
+/// Control bytes (other than newline and tab) as \xHH, so a NUL or an escape sequence taken
+/// from a file cannot cut a message short or rewrite the terminal.
+inline std::string escapeControlBytes(const std::string& s) {
+  std::string out;
+  out.reserve(s.size());
+  for (const char c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    if ((u < 0x20 && c != '\n' && c != '\t') || u == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", u);
+      out += buf;
+    } else {
+      out.push_back(c);
+    }
+  }
+  return out;
+}
+
+/// Thrown for any malformed, truncated or inconsistent input file. Control bytes in the
+/// message are escaped.
 class InputError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit InputError(const std::string& what) : std::runtime_error(escapeControlBytes(what)) {}
 };
 
 /// Human-readable descriptions of the repairs a reader made; callers print or log them.

@@ -9,14 +9,16 @@
 #include <vector>
 
 #include "rea/dynamics/spatial.hpp"
+#include "rea/io/error.hpp"
 
 namespace rea::model {
 
 /// Raised for malformed or unsupported model input; the message names the file, the element
-/// and what was expected.
+/// and what was expected. Control bytes in the message are escaped.
 class ModelError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit ModelError(const std::string& what)
+      : std::runtime_error(io::escapeControlBytes(what)) {}
 };
 
 enum class JointType { Revolute, Prismatic };
