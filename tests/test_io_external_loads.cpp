@@ -1,5 +1,6 @@
 #include "rea/io/external_loads.hpp"
 #include "rea/io/xml.hpp"
+#include "rea/io/xml_limits.hpp"
 
 #include "test_io_util.hpp"
 
@@ -75,13 +76,24 @@ TEST(Xml, ParsesElementsTextAttributesEntities) {
 }
 
 TEST(Xml, MalformedInputNamesSourceAndLine) {
-  EXPECT_INPUT_ERROR(parseXml("<a>\n<b>\n</a>", "f.xml"), "f.xml:3:", "</a> closes <b>");
-  EXPECT_INPUT_ERROR(parseXml("<a>\n<b>", "f.xml"), "f.xml:2:", "not closed");
+  // tinyxml2 reports the line where the unclosed element starts.
+  EXPECT_INPUT_ERROR(parseXml("<a>\n<b>\n</a>", "f.xml"), "f.xml:2:", "not closed", "name=b");
+  EXPECT_INPUT_ERROR(parseXml("<a>\n<b>", "f.xml"), "f.xml:2:", "not closed", "name=b");
   EXPECT_INPUT_ERROR(parseXml("<a>&bogus;</a>", "f.xml"), "unknown entity");
   EXPECT_INPUT_ERROR(parseXml("<a x=1/>", "f.xml"), "quoted");
   EXPECT_INPUT_ERROR(parseXml("", "f.xml"), "root element");
   EXPECT_INPUT_ERROR(parseXml("<a/><b/>", "f.xml"), "after the root");
   EXPECT_INPUT_ERROR(parseXml("<a><!-- x </a>", "f.xml"), "unterminated comment");
+}
+
+TEST(Xml, HostileInputIsRefusedBeforeParsing) {
+  std::string deep = "<ExternalLoads>";
+  for (int i = 0; i < 100000; ++i) deep += "<x>";
+  EXPECT_INPUT_ERROR(parseXml(deep, "deep.xml"), "deep.xml: byte", "nested more than 64 deep");
+  EXPECT_INPUT_ERROR(parseXml("<!DOCTYPE a [<!ENTITY e \"x\">]>\n<a>&e;</a>", "ent.xml"),
+                     "ent.xml: byte 0 (line 1)", "entities are not accepted");
+  const std::string big = "<a>" + std::string(rea::io::XmlLimits{}.max_bytes, ' ') + "</a>";
+  EXPECT_INPUT_ERROR(parseXml(big, "big.xml"), "big.xml:", "more than the limit of 16777216 bytes");
 }
 
 TEST(ExternalLoadsRead, ForcesIdentifiersAndDatafile) {

@@ -1,7 +1,8 @@
-// A minimal XML reader, enough for OpenSim setup files such as ExternalLoads: elements,
-// attributes, text, comments, CDATA, the XML declaration and the five predefined entities
-// (plus numeric character references). No DTDs, namespaces or validation. It exists so that
-// rea_lib_io depends on Eigen only; the files it reads are small and machine-written.
+// XML for OpenSim setup files such as ExternalLoads, read with tinyxml2 (Debian's, maintained)
+// into a small owned tree: elements, attributes, text, comments, CDATA, the XML declaration and
+// the five predefined entities (plus numeric character references). Before parsing, the text
+// is checked against XmlLimits (size, nesting depth, no DOCTYPE declarations); unknown
+// entities are refused. No namespaces or validation.
 #pragma once
 
 #include "rea/io/error.hpp"
