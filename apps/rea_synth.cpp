@@ -14,6 +14,7 @@
 #include "rea/model/urdf_loader.hpp"
 #include "rea/prep/scale.hpp"
 #include "rea/prep/synthetic.hpp"
+#include "rea/prep/synthetic_rea.hpp"
 
 namespace {
 
@@ -33,7 +34,19 @@ const char* kUsage =
     "  rea::prep::alignLandmarks); --keep-markers uses the set as given. The rules are the\n"
     "  project's marker names unless --landmarks-from names a rea_scale config, whose\n"
     "  landmarks (marker names, knee/ankle widths, sacrum or PSIS) are used instead. The set\n"
-    "  used is written as DIR/markers.yaml.\n";
+    "  used is written as DIR/markers.yaml.\n"
+    "\n"
+    "       rea_synth --urdf FILE --markers FILE.yaml --rea DIR [--perturb-seed N] [--noise-mm 1.0]\n"
+    "                 [--seed N] [--keep-markers] [--landmarks-from SCALE.yaml]\n"
+    "  The REA's synthetic subject (rea/prep/synthetic_rea.hpp) instead: a true model (the\n"
+    "  URDF's masses, principal inertias +-5 %, centres of mass +-3 mm, hip/knee/ankle/subtalar\n"
+    "  origins +-3 mm and +-3 deg; --perturb-seed) and two walking trials with ground\n"
+    "  reactions consistent with it: walk_calib (1.3 m/s, cycle 1.1 s, noise seed --seed) and\n"
+    "  walk_track (1.2 m/s, 1.15 s, seed + 1), each from 0.1 s before a right heel strike\n"
+    "  for 1.6 cycles. Writes DIR/<trial>.trc (100 Hz, mm), <trial>_grf.mot (1000 Hz, OpenSim\n"
+    "  columns, right foot ground_*, left 1_ground_*), <trial>_grf.xml (ExternalLoads: calcn_r,\n"
+    "  calcn_l, in ground), <trial>_truth.mot, true_model.urdf, truth_parameters.csv and\n"
+    "  markers.yaml, and prints each trial's largest COP offset and root residual.\n";
 
 using rea::cli::ArgError;
 
@@ -42,6 +55,73 @@ double nonNegative(const rea::cli::Args& args, const std::string& key, double fa
   const double v = args.number(key);
   if (v < 0) throw ArgError("--" + key + " must not be negative");
   return v;
+}
+
+std::uint64_t seedArg(const rea::cli::Args& args, const std::string& key, std::uint64_t fallback) {
+  if (!args.has(key)) return fallback;
+  const double s = args.number(key);
+  if (s < 0 || s != std::floor(s) || s > 9.0e15) throw ArgError("--" + key + " must be a whole number >= 0");
+  return static_cast<std::uint64_t>(s);
+}
+
+rea::model::MarkerSet subjectMarkers(const rea::cli::Args& args, const rea::model::Model& model,
+                                     const std::string& markers) {
+  rea::model::MarkerSet set = rea::model::loadMarkerSet(markers);
+  set.checkAgainst(model);
+  if (args.has("keep-markers")) return set;
+  rea::prep::LandmarkRules rules;
+  if (args.has("landmarks-from"))
+    rules = rea::prep::landmarkRules(rea::prep::loadScaleConfig(args.required("landmarks-from")).landmarks);
+  return rea::prep::alignLandmarks(model, set, rules);
+}
+
+/// --rea DIR: the true model and the two trials with consistent ground reactions.
+int runRea(const rea::cli::Args& args, const rea::prep::SyntheticOptions& o) {
+  const std::string urdf = args.required("urdf"), markers = args.required("markers"),
+                    dir = args.required("rea");
+  rea::prep::PerturbationOptions perturb;
+  perturb.seed = seedArg(args, "perturb-seed", perturb.seed);
+  rea::model::Model nominal, truth;
+  rea::model::MarkerSet set;
+  std::vector<rea::prep::ReaTrial> trials;
+  try {
+    nominal = rea::model::loadUrdfFile(urdf);
+    set = subjectMarkers(args, nominal, markers);
+    truth = nominal;
+    truth.parameters = rea::prep::perturbParameters(nominal, perturb);
+    rea::prep::ReaTrialOptions calib, track;
+    calib.name = "walk_calib";
+    calib.noise_mm = track.noise_mm = o.noise_mm;
+    calib.seed = o.seed;
+    track.name = "walk_track";
+    track.speed_m_s = 1.2;
+    track.period_s = 1.15;
+    track.seed = o.seed + 1;
+    trials = {rea::prep::generateReaTrial(truth, set, calib), rea::prep::generateReaTrial(truth, set, track)};
+  } catch (const std::exception& e) {  // model, marker set, scale config or dynamics refused
+    std::cerr << "rea_synth: " << e.what() << "\n";
+    return kBadInput;
+  }
+  try {
+    rea::prep::writeReaSubject(nominal, truth.parameters, trials, dir);
+    rea::model::saveMarkerSet(set, dir + "/markers.yaml",
+                              "the REA synthetic subject's markers (rea_synth --rea, from " + markers + ")");
+  } catch (const std::exception& e) {
+    std::cerr << "rea_synth: " << e.what() << "\n";
+    return kBadInput;
+  }
+  std::printf("true model: mass %.3f kg (nominal %.3f kg), perturbation seed %llu\n",
+              truth.totalMass(), nominal.totalMass(), static_cast<unsigned long long>(perturb.seed));
+  for (const rea::prep::ReaTrial& t : trials)
+    std::printf("%s: %d marker frames, %d force samples, right heel strikes at %.3f and %.3f s; "
+                "largest COP offset %.1f mm, largest root residual with the loads %.2e N/N m\n",
+                t.name.c_str(), t.markers.numFrames(), t.loads.numSamples(), t.heel_strike_s,
+                t.heel_strike_s + t.period_s, 1000 * t.max_cop_offset_m, t.max_root_residual);
+  std::printf("noise %.2f mm per axis (seeds %llu, %llu)\n", o.noise_mm,
+              static_cast<unsigned long long>(o.seed), static_cast<unsigned long long>(o.seed + 1));
+  std::printf("wrote %s/{walk_calib,walk_track}{.trc,_grf.mot,_grf.xml,_truth.mot}, true_model.urdf, "
+              "truth_parameters.csv, markers.yaml\n", dir.c_str());
+  return 0;
 }
 
 int run(const rea::cli::Args& args) {
@@ -60,6 +140,7 @@ int run(const rea::cli::Args& args) {
     if (n < 1 || n != std::floor(n) || n > 100000) throw ArgError("--static-frames must be a whole number in 1..100000");
     o.static_frames = int(n);
   }
+  if (args.has("rea")) return runRea(args, o);
   const std::string urdf = args.required("urdf"), markers = args.required("markers"),
                     out = args.required("out");
 
@@ -115,6 +196,7 @@ int run(const rea::cli::Args& args) {
 int main(int argc, char** argv) {
   return rea::cli::runMain(argc, argv, kUsage,
                            {"urdf", "markers", "out", "noise-mm", "seed", "cycles",
-                            "soft-tissue-mm", "static-frames", "keep-markers", "landmarks-from"},
+                            "soft-tissue-mm", "static-frames", "keep-markers", "landmarks-from", "rea",
+                            "perturb-seed"},
                            run);
 }

@@ -32,13 +32,20 @@ int findJoint(const model::Model& model, const std::string& name) {
   return -1;
 }
 
-double evaluate(const GaitSeries& s, double phi) {
-  double v = s.mean;
+/// Value and first and second derivatives with respect to time of a series at phase
+/// phi = t / period (the derivatives carry the chain-rule factors 1/period, 1/period^2).
+Eigen::Vector3d evaluate(const GaitSeries& s, double phi, double period) {
+  double v = s.mean, dv = 0.0, ddv = 0.0;
   for (size_t k = 0; 2 * k + 1 < s.cos_sin.size(); ++k) {
-    const double w = 2.0 * kPi * double(k + 1) * phi;
-    v += s.cos_sin[2 * k] * std::cos(w) + s.cos_sin[2 * k + 1] * std::sin(w);
+    const double omega = 2.0 * kPi * double(k + 1);
+    const double w = omega * phi, a = s.cos_sin[2 * k], b = s.cos_sin[2 * k + 1];
+    const double c = std::cos(w), sn = std::sin(w);
+    v += a * c + b * sn;
+    dv += omega * (b * c - a * sn);
+    ddv -= omega * omega * (a * c + b * sn);
   }
-  return s.angle ? v * kDeg : v;
+  const double unit = s.angle ? kDeg : 1.0;
+  return Eigen::Vector3d(v * unit, dv * unit / period, ddv * unit / (period * period));
 }
 
 void applyCouplings(const model::Model& model, Eigen::VectorXd& q) {
@@ -142,23 +149,43 @@ Eigen::VectorXd standingPose(const model::Model& model, const model::MarkerSet& 
   return q;
 }
 
-Eigen::VectorXd gaitPose(const model::Model& model, double t, const SyntheticOptions& o,
-                         double standing_height) {
-  Eigen::VectorXd q = Eigen::VectorXd::Zero(model.nv());
+GaitState gaitState(const model::Model& model, double t, const SyntheticOptions& o,
+                    double standing_height) {
+  GaitState g;
+  g.q = Eigen::VectorXd::Zero(model.nv());
+  g.qd = Eigen::VectorXd::Zero(model.nv());
+  g.qdd = Eigen::VectorXd::Zero(model.nv());
+  auto put = [&](int i, const Eigen::Vector3d& v) {
+    g.q[i] = v[0];
+    g.qd[i] = v[1];
+    g.qdd[i] = v[2];
+  };
   const double phi = t / o.period_s;
   for (const GaitSeries& s : gaitSeries()) {
     const int i = findJoint(model, s.coordinate);
-    if (i >= 0) q[i] = evaluate(s, phi);
+    if (i >= 0) put(i, evaluate(s, phi, o.period_s));
     if (endsWith(s.coordinate, "_r")) {
       const std::string left = s.coordinate.substr(0, s.coordinate.size() - 2) + "_l";
       const int j = findJoint(model, left);
-      if (j >= 0) q[j] = evaluate(s, phi + 0.5);
+      if (j >= 0) put(j, evaluate(s, phi + 0.5, o.period_s));
     }
   }
-  if (const int i = findJoint(model, "pelvis_tx"); i >= 0) q[i] += o.start_x_m + o.speed_m_s * t;
-  if (const int i = findJoint(model, "pelvis_ty"); i >= 0) q[i] += standing_height;
-  applyCouplings(model, q);
-  return q;
+  if (const int i = findJoint(model, "pelvis_tx"); i >= 0) {
+    g.q[i] += o.start_x_m + o.speed_m_s * t;
+    g.qd[i] += o.speed_m_s;
+  }
+  if (const int i = findJoint(model, "pelvis_ty"); i >= 0) g.q[i] += standing_height;
+  applyCouplings(model, g.q);
+  for (const model::Coupling& c : model.couplings) {  // the offset drops out of the rates
+    g.qd[c.dependent] = c.multiplier * g.qd[c.independent];
+    g.qdd[c.dependent] = c.multiplier * g.qdd[c.independent];
+  }
+  return g;
+}
+
+Eigen::VectorXd gaitPose(const model::Model& model, double t, const SyntheticOptions& o,
+                         double standing_height) {
+  return gaitState(model, t, o, standing_height).q;
 }
 
 model::MarkerSet alignLandmarks(const model::Model& model, const model::MarkerSet& set,

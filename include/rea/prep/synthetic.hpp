@@ -94,6 +94,15 @@ Eigen::VectorXd standingPose(const model::Model& model, const model::MarkerSet& 
 Eigen::VectorXd gaitPose(const model::Model& model, double t, const SyntheticOptions& options,
                          double standing_height);
 
+/// The gait's coordinates, rates and accelerations at time t: analytic time derivatives of the
+/// series gaitPose evaluates (q equals gaitPose's). Periodic in t with period_s except
+/// pelvis_tx, which advances speed_m_s * period_s per cycle.
+struct GaitState {
+  Eigen::VectorXd q, qd, qdd;
+};
+GaitState gaitState(const model::Model& model, double t, const SyntheticOptions& options,
+                    double standing_height);
+
 /// Noise-free world positions (3 x markers) of the named markers at pose q.
 Eigen::Matrix3Xd markerPositions(const model::Model& model, const model::MarkerSet& set,
                                  const std::vector<int>& markers, const Eigen::VectorXd& q);
