@@ -146,3 +146,46 @@ TEST(ZeroLag, UniformRate) {
   t << 0, 0.1, 0.3, 0.4;
   EXPECT_THROW(uniformRate(t, "x"), std::invalid_argument);
 }
+
+// Every zero-lag order the config accepts, at the rates labs record markers and plates with,
+// at a gait cutoff: -3 dB at the cutoff, a step settles at its final value, DC passes exactly.
+// (The single transfer-function form gave 0.877 at the cutoff and a step settling at 0.87 for
+// order 8 at 6 Hz / 2000 Hz.)
+TEST(ZeroLag, EveryAcceptedOrderIsAccurateAtLabRates) {
+  for (double rate : {100.0, 200.0, 500.0, 1000.0, 2000.0}) {
+    for (int order = 2; order <= 16; order += 2) {
+      const double fc = 6.0;
+      const ZeroLagLowpass f(order, fc, rate);
+      const int n = int(40 * rate / fc);  // 40 periods of the cutoff
+      const Eigen::VectorXd y = f.filtfilt(sine(fc, rate, n));
+      EXPECT_NEAR(component(y, fc, rate, n / 4, 3 * n / 4).first, std::sqrt(0.5), 2e-3)
+          << "order " << order << " at " << rate << " Hz";
+      Eigen::VectorXd step = Eigen::VectorXd::Zero(n);
+      step.tail(n / 2).setOnes();
+      const Eigen::VectorXd s = f.filtfilt(step);
+      EXPECT_NEAR(s[n - 1 - n / 8], 1.0, 1e-6) << "order " << order << " at " << rate << " Hz";
+      EXPECT_NEAR(s[n / 8], 0.0, 1e-6) << "order " << order << " at " << rate << " Hz";
+      const Eigen::VectorXd dc = f.filtfilt(Eigen::VectorXd::Constant(n, 3.5));
+      EXPECT_LT((dc.array() - 3.5).abs().maxCoeff(), 1e-9) << "order " << order << " at " << rate;
+    }
+  }
+}
+
+TEST(Butterworth, SectionsEqualTheTransferFunctionWhereThatIsAccurate) {
+  // Low order, moderate cutoff: both forms must give the same response to a sine.
+  const FilterCoefficients c = butterworthLowpass(3, 10, 100);
+  const std::vector<Biquad> sos = butterworthSections(3, 10, 100);
+  ASSERT_EQ(sos.size(), 2u);
+  const Eigen::VectorXd x = sine(7, 100, 400);
+  Eigen::VectorXd y = x;
+  for (const Biquad& q : sos) {
+    double z0 = 0, z1 = 0;
+    for (Eigen::Index i = 0; i < y.size(); ++i) {
+      const double v = q.b0 * y[i] + z0;
+      z0 = q.b1 * y[i] - q.a1 * v + z1;
+      z1 = q.b2 * y[i] - q.a2 * v;
+      y[i] = v;
+    }
+  }
+  EXPECT_LT((y - lfilter(c, x)).cwiseAbs().maxCoeff(), 1e-12);
+}

@@ -1,5 +1,6 @@
 #include "rea/prep/filter.hpp"
 
+#include <array>
 #include <cmath>
 #include <complex>
 #include <stdexcept>
@@ -40,18 +41,66 @@ Eigen::VectorXd runFilter(const FilterCoefficients& c, const Eigen::VectorXd& x,
   return y;
 }
 
-// State of DF2T after a long constant input of 1 (so a padded signal starts without a step).
-Eigen::VectorXd steadyState(const FilterCoefficients& c) {
-  const Eigen::Index n = c.a.size() - 1;
-  const double gain = c.b.sum() / c.a.sum();
-  Eigen::VectorXd z = Eigen::VectorXd::Zero(n);
-  for (Eigen::Index k = n - 1; k >= 0; --k) {
-    z[k] = c.b[k + 1] - c.a[k + 1] * gain + (k + 1 < n ? z[k + 1] : 0.0);
+// One second-order section in direct form II transposed; z holds its two state values.
+double stepSection(const Biquad& q, double x, double* z) {
+  const double y = q.b0 * x + z[0];
+  z[0] = q.b1 * x - q.a1 * y + z[1];
+  z[1] = q.b2 * x - q.a2 * y;
+  return y;
+}
+
+// State of a unit-DC-gain section after a long constant input of 1.
+std::array<double, 2> sectionSteadyState(const Biquad& q) {
+  const double z1 = q.b2 - q.a2;
+  return {q.b1 - q.a1 + z1, z1};
+}
+
+// The cascade over x, every section's state started at its steady state for the value x0.
+Eigen::VectorXd runSections(const std::vector<Biquad>& sections, const Eigen::VectorXd& x, double x0) {
+  std::vector<std::array<double, 2>> z;
+  for (const Biquad& q : sections) {
+    const auto ss = sectionSteadyState(q);
+    z.push_back({ss[0] * x0, ss[1] * x0});
   }
-  return z;
+  Eigen::VectorXd y(x.size());
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    double v = x[i];
+    for (std::size_t k = 0; k < sections.size(); ++k) v = stepSection(sections[k], v, z[k].data());
+    y[i] = v;
+  }
+  return y;
 }
 
 }  // namespace
+
+std::vector<Biquad> butterworthSections(int order, double cutoff_hz, double rate_hz) {
+  if (order < 1 || order > 8)
+    throw std::invalid_argument("Butterworth order must be 1..8, got " + std::to_string(order));
+  checkCutoff(cutoff_hz, rate_hz);
+  const double warped = std::tan(kPi * cutoff_hz / rate_hz);
+  std::vector<Biquad> out;
+  // Conjugate pole pairs of the analog prototype, each mapped by the bilinear transform to a
+  // section with a double zero at z = -1, scaled to unit gain at DC.
+  for (int k = 0; k < order / 2; ++k) {
+    const double angle = kPi / 2 + kPi * (2 * k + 1) / (2.0 * order);
+    const std::complex<double> s = warped * std::polar(1.0, angle);
+    const std::complex<double> p = (1.0 + s) / (1.0 - s);
+    Biquad q;
+    q.a1 = -2.0 * p.real();
+    q.a2 = std::norm(p);
+    const double g = (1.0 + q.a1 + q.a2) / 4.0;
+    q.b0 = g, q.b1 = 2.0 * g, q.b2 = g;
+    out.push_back(q);
+  }
+  if (order % 2) {  // the real pole s = -warped: a first-order section
+    const double p = (1.0 - warped) / (1.0 + warped);
+    Biquad q;
+    q.a1 = -p;
+    q.b0 = q.b1 = (1.0 - p) / 2.0;
+    out.push_back(q);
+  }
+  return out;
+}
 
 FilterCoefficients butterworthLowpass(int order, double cutoff_hz, double rate_hz) {
   if (order < 1 || order > 8)
@@ -95,7 +144,7 @@ ZeroLagLowpass::ZeroLagLowpass(int order, double cutoff_hz, double rate_hz, bool
     const double C = std::pow(std::sqrt(2.0) - 1.0, 1.0 / (2.0 * n));
     design_hz = std::atan(std::tan(kPi * cutoff_hz / rate_hz) / C) * rate_hz / kPi;
   }
-  c_ = butterworthLowpass(n, design_hz, rate_hz);
+  sections_ = butterworthSections(n, design_hz, rate_hz);
   // Reflect about one cutoff period (the filter's memory), at least 3 state lengths.
   pad_ = std::max(3 * (n + 1), static_cast<int>(std::ceil(rate_hz / cutoff_hz)));
 }
@@ -111,9 +160,8 @@ Eigen::VectorXd ZeroLagLowpass::filtfilt(const Eigen::VectorXd& x) const {
     ext[n + p + i] = 2 * x[n - 1] - x[n - 2 - i];
   }
   ext.segment(p, n) = x;
-  const Eigen::VectorXd zi = steadyState(c_);
-  Eigen::VectorXd y = runFilter(c_, ext, zi * ext[0]).reverse();
-  y = runFilter(c_, y, zi * y[0]).reverse();
+  Eigen::VectorXd y = runSections(sections_, ext, ext[0]).reverse();
+  y = runSections(sections_, y, y[0]).reverse();
   return y.segment(p, n);
 }
 

@@ -35,8 +35,19 @@ struct FilterCoefficients {
 
 /// Digital Butterworth low-pass of the given single-pass order (1..8) by the bilinear transform
 /// with pre-warping; -3 dB at cutoff_hz. Throws std::invalid_argument unless
-/// 0 < cutoff_hz < rate_hz / 2.
+/// 0 < cutoff_hz < rate_hz / 2. The single polynomial is for inspection and low orders only:
+/// at gait cutoffs and lab rates (6 Hz at 2000 Hz, order 8) its poles crowd at z = 1 and
+/// rounding moves them (gain 0.877 at the cutoff); filtering uses butterworthSections.
 FilterCoefficients butterworthLowpass(int order, double cutoff_hz, double rate_hz);
+
+/// One second-order section b(z)/a(z), a0 = 1 (a first-order one has b2 = a2 = 0).
+struct Biquad {
+  double b0 = 0, b1 = 0, b2 = 0, a1 = 0, a2 = 0;
+};
+
+/// The same Butterworth as cascaded sections (one per conjugate pole pair, plus a first-order
+/// one for odd orders), each with unit DC gain: accurate at every order 1..8 and every rate.
+std::vector<Biquad> butterworthSections(int order, double cutoff_hz, double rate_hz);
 
 /// One causal pass (direct form II transposed), state started at zero.
 Eigen::VectorXd lfilter(const FilterCoefficients& c, const Eigen::VectorXd& x);
@@ -49,7 +60,8 @@ class ZeroLagLowpass {
   ZeroLagLowpass(int order, double cutoff_hz, double rate_hz, bool correct = true);
   /// Samples of reflection at each end (and the shortest run that gets filtered, plus one).
   int padLength() const { return pad_; }
-  const FilterCoefficients& coefficients() const { return c_; }
+  /// The single-pass design, as second-order sections.
+  const std::vector<Biquad>& sections() const { return sections_; }
   /// Filters one signal with no NaN (throws std::invalid_argument if shorter than pad + 1).
   Eigen::VectorXd filtfilt(const Eigen::VectorXd& x) const;
   /// Filters each finite run of x; gaps stay NaN. Returns the number of runs left unfiltered
@@ -57,7 +69,7 @@ class ZeroLagLowpass {
   int filterRuns(Eigen::Ref<Eigen::VectorXd> x) const;
 
  private:
-  FilterCoefficients c_;
+  std::vector<Biquad> sections_;
   int pad_ = 0;
 };
 
