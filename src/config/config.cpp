@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 namespace rea::config {
@@ -58,6 +59,46 @@ std::string joinList(const std::vector<std::string>& items) {
   return out;
 }
 
+constexpr std::size_t kMaxConfigBytes = 1u << 20;
+constexpr std::size_t kMaxConfigNodes = 100000;
+
+/// yaml-cpp keeps both entries of a repeated key (lookups see the first); aliases share nodes,
+/// so a walk counts visits to stop an alias bomb. Iterative, so depth costs no stack.
+void rejectDuplicateKeys(const YAML::Node& root, const std::string& name) {
+  std::vector<YAML::Node> todo{root};
+  std::size_t visited = 0;
+  while (!todo.empty()) {
+    const YAML::Node node = todo.back();
+    todo.pop_back();
+    if (++visited > kMaxConfigNodes)
+      throw ConfigError(name + ": more than " + std::to_string(kMaxConfigNodes) +
+                        " values (aliases expanding?); a run config is far smaller");
+    if (node.IsSequence())
+      for (const auto& element : node) todo.push_back(element);
+    if (!node.IsMap()) continue;
+    std::map<std::string, int> seen;
+    for (auto it = node.begin(); it != node.end(); ++it) {
+      todo.push_back(it->second);
+      if (!it->first.IsScalar()) continue;
+      const int line = lineOf(it->first, 0);
+      const auto [prev, fresh] = seen.emplace(it->first.Scalar(), line);
+      if (!fresh)
+        throw ConfigError(name + ":" + std::to_string(line) + ": key '" + it->first.Scalar() +
+                          "' appears twice in one map (first on line " +
+                          std::to_string(prev->second) + "); keep one");
+    }
+  }
+}
+
+/// Config text is typed by hand: a control byte (a NUL, an escape) is never meant, and a NUL
+/// would cut a file name short in the OS.
+bool hasControlByte(const std::string& s) {
+  return std::any_of(s.begin(), s.end(), [](char c) {
+    const auto u = static_cast<unsigned char>(c);
+    return (u < 0x20 && c != '\t') || u == 0x7f;
+  });
+}
+
 }  // namespace
 
 ConfigNode::ConfigNode(std::shared_ptr<const Source> source, YAML::Node node,
@@ -66,6 +107,11 @@ ConfigNode::ConfigNode(std::shared_ptr<const Source> source, YAML::Node node,
       line_(line) {}
 
 ConfigNode ConfigNode::load(const std::string& file) {
+  std::error_code ec;
+  const auto bytes = std::filesystem::file_size(file, ec);
+  if (!ec && bytes > kMaxConfigBytes)
+    throw ConfigError(file + ": " + std::to_string(bytes) + " bytes, more than the limit of " +
+                      std::to_string(kMaxConfigBytes) + " for a run config");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw ConfigError(file + ": cannot open config file");
   std::stringstream text;
@@ -77,8 +123,12 @@ ConfigNode ConfigNode::load(const std::string& file) {
 ConfigNode ConfigNode::parse(const std::string& text, const std::string& name,
                              const std::string& base_dir) {
   auto source = std::make_shared<const Source>(Source{name, base_dir});
+  if (text.size() > kMaxConfigBytes)
+    throw ConfigError(name + ": " + std::to_string(text.size()) + " bytes, more than the limit of " +
+                      std::to_string(kMaxConfigBytes) + " for a run config");
   try {
     YAML::Node root = YAML::Load(text);
+    rejectDuplicateKeys(root, name);
     return ConfigNode(source, root, "", lineOf(root, 1));
   } catch (const YAML::Exception& e) {
     std::string message = name + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " +
@@ -209,11 +259,16 @@ bool ConfigNode::boolean() const {
   return value;
 }
 
-std::string ConfigNode::string() const { return scalarOrFail("a string"); }
+std::string ConfigNode::string() const {
+  const std::string text = scalarOrFail("a string");
+  if (hasControlByte(text)) fail("expected text without control bytes, got '" + text + "'");
+  return text;
+}
 
 std::string ConfigNode::path() const {
   const std::string text = scalarOrFail("a file path");
   if (text.empty()) failExpected("a file path");
+  if (hasControlByte(text)) fail("expected a file path without control bytes, got '" + text + "'");
   std::filesystem::path p(text);
   if (p.is_absolute()) return p.lexically_normal().string();
   return (std::filesystem::path(baseDir()) / p).lexically_normal().string();
