@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
@@ -289,6 +290,45 @@ double lengthScaleOf(const std::string& unitsIn, double fallback, const std::str
   return s;
 }
 
+// The spec's ORIGIN (types 2, 4) points from the transducer to the surface centre, so z < 0.
+// Some systems (Qualisys) store the vector the other way round; ezc3d and Visual3D then negate
+// all three components, and so do we, saying so.
+void flipOrigin(ForcePlateData& fp, const ParamView& pv, int pl, Warnings* warnings) {
+  const Eigen::Vector3d stored = fp.origin;
+  fp.origin = -stored;
+  fp.originFlipped = true;
+  if (!warnings) return;
+  char buf[320];
+  std::snprintf(buf, sizeof buf, "platform %d stores (%.4g, %.4g, %.4g) m with z > 0; using (%.4g, %.4g, %.4g) m "
+                "(the spec's z < 0: the surface lies above the transducer), as ezc3d and Visual3D do",
+                pl + 1, stored.x(), stored.y(), stored.z(), fp.origin.x(), fp.origin.y(), fp.origin.z());
+  warnings->push_back(pv.where("FORCE_PLATFORM", "ORIGIN") + buf);
+}
+
+// EVENT:CONTEXTS/LABELS/TIMES (TIMES: 2 x USED, minutes then seconds from the first sample of
+// the capture, the time base of `points.times`).
+void readEvents(C3dFile& file, const ParamView& pv) {
+  const auto times = pv.numbers("EVENT", "TIMES");
+  const auto labels = pv.strings("EVENT", "LABELS");
+  const auto contexts = pv.strings("EVENT", "CONTEXTS");
+  const auto usedV = pv.numbers("EVENT", "USED");
+  const std::size_t used = usedV.empty() ? labels.size() : static_cast<std::size_t>(std::max(0.0, usedV[0]));
+  if (used == 0) return;
+  if (times.size() < 2 * used || labels.size() < used)
+    throw InputError(pv.where("EVENT", "TIMES") + "EVENT:USED = " + std::to_string(used) + " needs " +
+                     std::to_string(2 * used) + " TIMES values and " + std::to_string(used) + " LABELS; found " +
+                     std::to_string(times.size()) + " and " + std::to_string(labels.size()));
+  const auto subjects = pv.strings("EVENT", "SUBJECTS");
+  for (std::size_t e = 0; e < used; ++e) {
+    C3dEvent ev;
+    ev.label = labels[e];
+    ev.context = e < contexts.size() ? contexts[e] : std::string();
+    ev.subject = e < subjects.size() ? subjects[e] : std::string();
+    ev.time = 60.0 * times[2 * e] + times[2 * e + 1];
+    file.events.push_back(ev);
+  }
+}
+
 void computeForcePlates(C3dFile& file, const ParamView& pv, double lengthScale,
                         const C3dReadOptions& opt, Warnings* warnings) {
   const C3dParameter* usedP = pv.get("FORCE_PLATFORM", "USED");
@@ -348,6 +388,7 @@ void computeForcePlates(C3dFile& file, const ParamView& pv, double lengthScale,
       throw InputError(pv.where("FORCE_PLATFORM", "ORIGIN") + "expected 3 values for platform " +
                        std::to_string(pl + 1) + ", found " + std::to_string(origin.size()) +
                        " in all");
+    if ((fp.type == 2 || fp.type == 4) && fp.origin.z() > 0) flipOrigin(fp, pv, pl, warnings);
     // Plate axes from the corners.
     const Eigen::Vector3d x = fp.corners.col(0) - fp.corners.col(1);
     const Eigen::Vector3d yt = fp.corners.col(0) - fp.corners.col(3);
@@ -740,6 +781,7 @@ C3dFile readC3d(const std::string& path, Warnings* warnings, const C3dReadOption
     }
   }
   if (options.computeForcePlates) computeForcePlates(file, pv, lengthScale, options, warnings);
+  readEvents(file, pv);
   return file;
 }
 

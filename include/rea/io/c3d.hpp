@@ -57,7 +57,9 @@ struct C3dGroup {
 /// coordinates, corner 1 in the +x+y quadrant of the plate, then counter-clockwise about the
 /// plate's z axis, which points down into the plate): x = c1 - c2, y from c1 - c4, z = x X y.
 /// FORCE_PLATFORM:ORIGIN (types 2 and 4) is the geometric centre of the working surface relative
-/// to the transducer origin, in plate axes (z is negative for a surface above the sensor).
+/// to the transducer origin, in plate axes (z is negative for a surface above the sensor). An
+/// ORIGIN with z > 0 (the vector stored the other way round, as Qualisys writes it) is negated,
+/// all three components, as ezc3d and Visual3D do, with a warning; `originFlipped` says so.
 /// The channels are the load the plate exerts on the subject (Fz < 0 in plate axes while the
 /// subject stands on a z-down plate), so `force` in the lab is R * F with no sign change.
 ///  type 1: Fx Fy Fz Px Py Tz, COP (Px, Py) relative to the surface centre, free moment Tz;
@@ -73,7 +75,8 @@ struct ForcePlateData {
   int type = 0;
   std::vector<int> channels;                 ///< 0-based analog channel indices
   Eigen::Matrix<double, 3, 4> corners;       ///< lab coordinates, m
-  Eigen::Vector3d origin = Eigen::Vector3d::Zero();  ///< FORCE_PLATFORM:ORIGIN, m (as stored)
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();  ///< FORCE_PLATFORM:ORIGIN, m (z <= 0 for types 2, 4)
+  bool originFlipped = false;  ///< ORIGIN was stored with z > 0 and negated
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  ///< columns: plate axes in the lab
   Eigen::Vector3d transducerOrigin = Eigen::Vector3d::Zero();  ///< lab coordinates, m
   Eigen::Matrix<double, 6, 6> calMatrix = Eigen::Matrix<double, 6, 6>::Identity();  ///< type 4
@@ -82,6 +85,14 @@ struct ForcePlateData {
   Eigen::Matrix3Xd freeMoment;  ///< N m, lab frame (along the plate normal)
   Eigen::Matrix3Xd localForce;  ///< N, plate axes
   Eigen::Matrix3Xd localMoment; ///< N m about the transducer origin, plate axes
+};
+
+/// One entry of the EVENT group (events a lab marked: "Foot Strike", "Foot Off", ...).
+struct C3dEvent {
+  std::string label;    ///< EVENT:LABELS, e.g. "Foot Strike"
+  std::string context;  ///< EVENT:CONTEXTS, e.g. "Right", "Left", "General"
+  std::string subject;  ///< EVENT:SUBJECTS (may be empty)
+  double time = 0.0;    ///< s, 60 x minutes + seconds of EVENT:TIMES; same base as points.times
 };
 
 struct C3dFile {
@@ -99,6 +110,7 @@ struct C3dFile {
   Eigen::MatrixXd analogs;         ///< channels x samples, scaled to ANALOG:UNITS
   std::vector<C3dGroup> groups;
   std::vector<ForcePlateData> forcePlates;
+  std::vector<C3dEvent> events;    ///< EVENT group, in file order
 
   bool floatStorage() const { return pointScale < 0; }
   int numFrames() const { return points.numFrames(); }
