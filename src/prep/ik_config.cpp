@@ -64,13 +64,39 @@ double forcePlateMass(const io::GroundReactions& loads, double g) {
   return loads.totalForce().row(1).mean() / g;  // model frame: Y up
 }
 
+namespace {
+
+// Loads on bodies the model does not have are configuration errors (a typo like calcn_left).
+void checkLoadBodies(const model::Model& model, const Trial& trial, const std::string& model_path) {
+  for (const io::AppliedForce& load : trial.loads.forces) {
+    if (model.links.count(load.body)) continue;
+    std::string feet;
+    for (const auto& [name, link] : model.links)
+      if (name.rfind("calcn", 0) == 0 || name.rfind("toes", 0) == 0) feet += (feet.empty() ? "" : ", ") + name;
+    throw config::ConfigError(trial.settings.forcesWhere + ": " + load.name + " acts on body '" + load.body +
+                              "', which the model " + model_path + " does not have (its feet: " + feet + ")");
+  }
+}
+
+// Force-plate mass, plate-foot assignment and lab axes, checked against the markers.
+void checkTrial(const Trial& trial, const model::MarkerSet& set, IkRunResult& r) {
+  const std::vector<FootTrack> feet = footTracks(set, trial.markers.names);
+  r.plate_mass = plateMass(trial, feet);
+  r.force_plate_mass = r.plate_mass.mass_kg;
+  for (const std::vector<std::string>& ws : {r.plate_mass.warnings, checkPlateFeet(trial, feet), checkLabAxes(trial, set)})
+    r.warnings.insert(r.warnings.end(), ws.begin(), ws.end());
+}
+
+}  // namespace
+
 IkRunResult runIk(const IkRunConfig& cfg, const Trial& trial) {
   IkRunResult r;
   const model::Model model = model::loadUrdfFile(cfg.model_path);
   r.model_mass = model.totalMass();
-  r.force_plate_mass = forcePlateMass(trial.loads);
+  checkLoadBodies(model, trial, cfg.model_path);
   model::MarkerSet set = model::loadMarkerSet(cfg.marker_set_path);
   set.checkAgainst(model);
+  checkTrial(trial, set, r);
   for (const auto& name : cfg.refine_markers)
     if (set.find(name) < 0)
       throw model::ModelError(cfg.marker_set_path + ": refine_offsets names marker '" + name +
@@ -89,6 +115,7 @@ IkRunResult runIk(const IkRunConfig& cfg, const Trial& trial) {
                                trial.markers);
   }
   r.marker_set = set;
+  r.raw = trial.rawMarkers.numFrames() ? errorsAgainst(r.sequence, trial.rawMarkers) : r.sequence;
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const FrameIk ik(model, set, trial.markers.names, cfg.weights, cfg.options);
   for (const auto& [name, markers] : cfg.best_case) {
@@ -120,6 +147,20 @@ std::string segmentTable(const IkSequence& seq) {
   return s;
 }
 
+// The headline against the markers as in the file; with a marker filter, the errors against the
+// filtered markers (what IK fitted) follow, labelled.
+std::string rawAndFiltered(const Trial& trial, const IkRunResult& r) {
+  if (!(trial.settings.markersHz > 0))
+    return "\nmarker distance errors (mm; markers not filtered: the raw markers of " + trial.settings.markersFile +
+           " are the IK targets)\n" + segmentTable(r.raw);
+  char hz[32];
+  std::snprintf(hz, sizeof hz, "%g Hz", trial.settings.markersHz);
+  return "\nmarker distance errors against the raw markers of " + trial.settings.markersFile +
+         " (headline, as OpenSim reports) (mm)\n" + segmentTable(r.raw) +
+         "\nmarker distance errors against the filtered markers (low-passed at " + hz +
+         ", the IK targets) (mm)\n" + segmentTable(r.sequence);
+}
+
 }  // namespace
 
 std::string formatIkReport(const IkRunConfig& cfg, const Trial& trial, const IkRunResult& r) {
@@ -131,17 +172,24 @@ std::string formatIkReport(const IkRunConfig& cfg, const Trial& trial, const IkR
                                          1000.0 * r.seconds / std::max<double>(1, r.sequence.q.rows()),
                                          r.sequence.unconverged_frames) + "\n";
   s += fmt("model mass: %.2f kg", r.model_mass, 0, 0);
-  if (r.force_plate_mass > 0)
+  if (r.force_plate_mass > 0) {
     s += fmt("; force plates over the window: %.2f kg (%+.1f %%)", r.force_plate_mass,
              100.0 * (r.model_mass - r.force_plate_mass) / r.force_plate_mass, 0);
+    s += fmt("\n  from %.0f of %.0f force samples (%.0f %%): those where every foot the markers put on the ground "
+             "is on a plate",
+             r.plate_mass.samples_used, r.plate_mass.samples_total,
+             100.0 * r.plate_mass.samples_used / std::max(1, r.plate_mass.samples_total));
+    for (const auto& [a, b] : r.plate_mass.excluded) s += fmt("\n  left out: %.3f - %.3f s (a stance off the plates)", a, b, 0);
+  }
   s += "\n";
   if (!cfg.refine_markers.empty()) {
-    s += "\nmarker distance errors with the static-trial offsets (mm)\n" + segmentTable(r.static_offsets);
+    s += "\nmarker distance errors with the static-trial offsets, against the IK targets (mm)\n" +
+         segmentTable(r.static_offsets);
     s += "\nafter re-estimating from this trial the offsets of:";
     for (const auto& m : cfg.refine_markers) s += " " + m;
     s += "\n";
   }
-  s += "\nmarker distance errors (mm)\n" + segmentTable(r.sequence);
+  s += rawAndFiltered(trial, r);
   if (!r.best_case.empty()) {
     s += "\nfree-body best case (Söderkvist & Wedin) vs IK, same markers (mm)\n";
     s += "cluster            best RMS  IK RMS  difference\n";

@@ -72,6 +72,21 @@ IkSequence solveSequence(const FrameIk& ik, const io::MarkerTable& table) {
   return seq;
 }
 
+IkSequence errorsAgainst(const IkSequence& seq, const io::MarkerTable& table) {
+  if (table.numFrames() != seq.errors.rows())
+    throw model::ModelError("IK errors: " + std::to_string(table.numFrames()) + " reference frames for " +
+                            std::to_string(seq.errors.rows()) + " solved frames");
+  IkSequence out = seq;
+  for (size_t m = 0; m < seq.markers.size(); ++m) {
+    const int column = table.markerIndex(seq.markers[m]);
+    for (int f = 0; f < table.numFrames(); ++f) {
+      const Vec3<double> model_marker = seq.model_markers.block<1, 3>(f, 3 * long(m)).transpose();
+      out.errors(f, long(m)) = column < 0 ? kNaN : (model_marker - table.frames[f].col(column)).norm();
+    }
+  }
+  return out;
+}
+
 std::vector<std::string> reportGroups() {
   return {"pelvis", "thigh", "shank", "foot", "arm", "trunk", "leg", "all"};
 }

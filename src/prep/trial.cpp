@@ -5,6 +5,7 @@
 #include "rea/prep/filter.hpp"
 #include "rea/prep/frames.hpp"
 #include "rea/prep/markers.hpp"
+#include "rea/prep/trial_checks.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -68,7 +69,7 @@ void parseFilter(const ConfigNode& node, TrialSettings& s) {
 void parseWindow(const ConfigNode& node, TrialSettings& s) {
   if (!node.present()) return;
   s.windowWhere = node.where();
-  node.rejectUnknownKeys({"start", "end", "gait_cycle", "require_force_data"});
+  node.rejectUnknownKeys({"start", "end", "gait_cycle", "require_force_data", "events"});
   const bool explicitWindow = node.has("start") || node.has("end");
   if (explicitWindow == node.has("gait_cycle"))
     node.fail("expected either {start, end} or {gait_cycle: right|left|first}");
@@ -84,6 +85,15 @@ void parseWindow(const ConfigNode& node, TrialSettings& s) {
   s.windowKind = TrialSettings::WindowKind::GaitCycle;
   s.gaitFoot = node["gait_cycle"].string();
   s.requireForceData = node.get("require_force_data", true);
+  if (node.has("events")) {
+    const std::string from = node["events"].string();
+    if (from != "c3d" && from != "forces")
+      node["events"].fail("expected 'c3d' (the C3D file's EVENT group) or 'forces' (from the plates), got '" +
+                          from + "'");
+    s.labEvents = from == "c3d";
+    if (s.labEvents && s.gaitFoot != "right" && s.gaitFoot != "left" && s.gaitFoot != "first")
+      node["gait_cycle"].fail("with events: c3d, expected right, left or first");
+  }
 }
 
 std::vector<std::pair<int, std::string>> parsePlates(const ConfigNode& node) {
@@ -99,9 +109,32 @@ std::vector<std::pair<int, std::string>> parsePlates(const ConfigNode& node) {
   return plates;
 }
 
+// c3d_plates: auto: every plate of the file, body "auto" until conditionTrial assigns its
+// contacts to the feet named in forces.feet.
+io::GroundReactions autoPlates(const ConfigNode& node, const std::string& c3d, TrialSettings& s,
+                               io::Warnings* warnings) {
+  const ConfigNode plates = node["c3d_plates"];
+  if (plates.string() != "auto") plates.fail("expected a map of plate: body, or 'auto', got '" + plates.string() + "'");
+  const ConfigNode feet = node["feet"];
+  for (const auto& [body, markers] : feet.entries()) s.autoFeet.emplace_back(body, markers.strings());
+  if (s.autoFeet.empty()) feet.fail("expected body: [markers] entries, one per foot");
+  io::C3dReadOptions options;
+  options.computeForcePlates = false;
+  std::vector<std::pair<int, std::string>> all;
+  const io::C3dFile file = io::readC3d(c3d, nullptr, options);
+  const io::C3dParameter* used = file.parameter("FORCE_PLATFORM", "USED");
+  const int count = used && !used->numbers.empty() ? static_cast<int>(used->numbers[0]) : 0;
+  for (int p = 1; p <= count; ++p) all.emplace_back(p, "auto");
+  if (all.empty()) plates.fail(c3d + " has no force plates (FORCE_PLATFORM:USED)");
+  return groundReactionsFromC3d(c3d, all, warnings);
+}
+
 io::GroundReactions readForces(const ConfigNode& node, const std::string& markers_path,
                                TrialSettings& s, io::Warnings* warnings) {
-  node.rejectUnknownKeys({"mot", "external_loads", "c3d", "c3d_plates"});
+  node.rejectUnknownKeys({"mot", "external_loads", "c3d", "c3d_plates", "feet"});
+  s.forcesWhere = node.where();
+  if (node.has("feet") && !(node.has("c3d_plates") && node["c3d_plates"].isScalar()))
+    node["feet"].fail("'feet' goes with c3d_plates: auto");
   if (node.has("c3d_plates")) {
     if (node.has("mot") || node.has("external_loads"))
       node.fail("expected either {mot, external_loads} or {c3d_plates}, not both");
@@ -110,6 +143,8 @@ io::GroundReactions readForces(const ConfigNode& node, const std::string& marker
     else if (lowerExtension(c3d) != "c3d")
       node.fail("c3d_plates needs forces.c3d when the markers are not a C3D file");
     s.forcesFile = c3d;
+    s.forcesWhere = node["c3d_plates"].where();
+    if (node["c3d_plates"].isScalar()) return autoPlates(node, c3d, s, warnings);
     return groundReactionsFromC3d(c3d, parsePlates(node["c3d_plates"]), warnings);
   }
   const std::string mot = node["mot"].path();
@@ -160,7 +195,14 @@ Window chooseWindow(const Trial& t, const TrialSettings& s, double mA, double mB
                   s.windowEnd, fA, fB);
     return {s.windowStart, s.windowEnd, "window " + range(s.windowStart, s.windowEnd)};
   }
-  if (!forces) throw ConfigError(s.windowWhere + ": gait_cycle needs force data (trial.forces)");
+  if (s.labEvents) {
+    try {
+      return cycleFromLabEvents(t.labEvents, s.gaitFoot, std::max(mA, fA), std::min(mB, fB));
+    } catch (const io::InputError& e) {
+      throw io::InputError(s.windowWhere + ": " + e.what());
+    }
+  }
+  if (!forces) throw ConfigError(s.windowWhere + ": gait_cycle needs force data (trial.forces) or events: c3d");
   try {
     return selectGaitCycle(t.events, t.loads,
                            {s.gaitFoot, mA, mB, fA, fB, s.requireForceData});
@@ -204,7 +246,74 @@ void warnNanForces(const io::GroundReactions& loads, const std::string& file,
   }
 }
 
+// The columns of `table` named `names`, in that order (the raw copy of a filtered table).
+io::MarkerTable sameMarkers(io::MarkerTable table, const std::vector<std::string>& names) {
+  std::vector<int> columns;
+  for (const std::string& n : names) columns.push_back(table.markerIndex(n));
+  for (Eigen::Matrix3Xd& f : table.frames) {
+    Eigen::Matrix3Xd kept(3, long(columns.size()));
+    for (size_t k = 0; k < columns.size(); ++k) kept.col(long(k)) = f.col(columns[k]);
+    f = kept;
+  }
+  table.names = names;
+  return table;
+}
+
+bool isFootStrike(const std::string& label) {
+  std::string l;
+  for (char c : label) l.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
+  return l == "foot strike" || l == "heel strike" || l == "foot_strike" || l == "heel_strike";
+}
+
+bool sideMatches(const std::string& context, const std::string& foot) {
+  std::string c;
+  for (char ch : context) c.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(ch))));
+  return foot == "first" ? (c == "right" || c == "left") : c == foot;
+}
+
+io::GroundReactions assignAutoPlates(const io::GroundReactions& loads, const io::MarkerTable& markers,
+                                     const TrialSettings& s) {
+  std::vector<FootTrack> feet;
+  for (const auto& [body, names] : s.autoFeet) {
+    FootTrack foot{body, {}};
+    for (const std::string& n : names) {
+      const int c = markers.markerIndex(n);
+      if (c < 0) throw ConfigError(s.forcesWhere + ": feet." + body + " names marker '" + n + "', which " +
+                                   s.markersFile + " does not have");
+      foot.columns.push_back(c);
+    }
+    feet.push_back(foot);
+  }
+  try {
+    return assignPlatesToFeet(loads, markers, feet, s.events);
+  } catch (const io::InputError& e) {
+    throw io::InputError(s.forcesFile + ": " + e.what());
+  }
+}
+
 }  // namespace
+
+Window cycleFromLabEvents(const std::vector<io::C3dEvent>& events, const std::string& foot, double start,
+                          double end) {
+  std::vector<std::pair<double, std::string>> strikes;  // time, side
+  std::string found;
+  for (const io::C3dEvent& e : events) {
+    found += (found.empty() ? "" : ", ") + e.context + " " + e.label + " " + num(e.time) + " s";
+    if (isFootStrike(e.label) && sideMatches(e.context, foot)) strikes.emplace_back(e.time, e.context);
+  }
+  std::sort(strikes.begin(), strikes.end());
+  for (size_t a = 0; a < strikes.size(); ++a) {
+    if (strikes[a].first < start - kSlack) continue;
+    for (size_t b = a + 1; b < strikes.size(); ++b) {
+      if (strikes[b].second != strikes[a].second) continue;
+      if (strikes[b].first > end + kSlack) break;
+      return {strikes[a].first, strikes[b].first,
+              strikes[a].second + " gait cycle " + range(strikes[a].first, strikes[b].first) + " (C3D events)"};
+    }
+  }
+  throw io::InputError("gait cycle from the C3D events: no two " + foot + " foot strikes inside the data " +
+                       range(start, end) + "; events found: " + (found.empty() ? "none" : found));
+}
 
 TrialSettings parseTrialSettings(const ConfigNode& node) {
   node.rejectUnknownKeys(
@@ -252,7 +361,8 @@ io::GroundReactions groundReactionsFromC3d(const std::string& path,
 }
 
 Trial conditionTrial(io::MarkerTable markers, io::GroundReactions loads,
-                     const TrialSettings& s, io::Warnings* warnings) {
+                     const TrialSettings& s, io::Warnings* warnings,
+                     const std::vector<io::C3dEvent>& lab_events) {
   if (markers.numFrames() < 2)
     throw io::InputError(s.markersFile + ": fewer than two marker frames");
   dropMissingMarkers(markers, s.markersFile, warnings);
@@ -260,6 +370,7 @@ Trial conditionTrial(io::MarkerTable markers, io::GroundReactions loads,
   const double mA = markers.times[0], mB = markers.times[markers.numFrames() - 1];
   Trial t;
   t.settings = s;
+  t.labEvents = lab_events;
   if (!loads.forces.empty()) {
     const double fA = loads.times[0], fB = loads.times[loads.numSamples() - 1];
     if (std::max(mA, fA) >= std::min(mB, fB))
@@ -270,11 +381,13 @@ Trial conditionTrial(io::MarkerTable markers, io::GroundReactions loads,
   }
   rotateMarkers(markers, s.labToModel);
   rotateGroundReactions(loads, s.labToModel);
+  if (!s.autoFeet.empty()) loads = assignAutoPlates(loads, markers, s);
   t.markers = std::move(markers);
   t.loads = std::move(loads);
   // Events and loaded flags from the unfiltered force: filtering smears contact edges.
   t.loaded = loadedSamples(t.loads, s.copThreshold, 1);
   t.events = detectGaitEvents(t.loads, s.events);
+  const io::MarkerTable raw = t.markers;
   filterAll(t, s, warnings);
   maskUnloaded(t.loads, t.loaded, warnings);
   t.window = chooseWindow(t, s, mA, mB);
@@ -292,6 +405,7 @@ Trial conditionTrial(io::MarkerTable markers, io::GroundReactions loads,
   const std::string inWindow = s.markersFile + " (" + range(t.window.start, t.window.end) + ")";
   dropMissingMarkers(t.markers, inWindow, warnings);
   reportGaps(t.markers, inWindow, warnings);
+  t.rawMarkers = sameMarkers(cropMarkers(raw, t.window.start, t.window.end), t.markers.names);
   return t;
 }
 
@@ -305,7 +419,14 @@ Trial loadTrial(const ConfigNode& node, io::Warnings* warnings) {
   io::MarkerTable markers = readMarkerFile(s.markersFile, warnings);
   io::GroundReactions loads;
   if (node.has("forces")) loads = readForces(node["forces"], s.markersFile, s, warnings);
-  return conditionTrial(std::move(markers), std::move(loads), s, warnings);
+  std::vector<io::C3dEvent> labEvents;
+  if (s.labEvents) {
+    if (ext != "c3d") node["window"]["events"].fail("events: c3d needs a .c3d markers file, got " + s.markersFile);
+    io::C3dReadOptions options;
+    options.computeForcePlates = false;
+    labEvents = io::readC3d(s.markersFile, nullptr, options).events;
+  }
+  return conditionTrial(std::move(markers), std::move(loads), s, warnings, labEvents);
 }
 
 }  // namespace rea::prep

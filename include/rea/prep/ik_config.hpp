@@ -25,6 +25,7 @@
 #include "rea/prep/ik.hpp"
 #include "rea/prep/ik_run.hpp"
 #include "rea/prep/trial.hpp"
+#include "rea/prep/trial_checks.hpp"
 
 namespace rea::prep {
 
@@ -47,13 +48,17 @@ struct BestCaseRow {
 };
 
 struct IkRunResult {
-  IkSequence sequence;
+  IkSequence sequence;              // errors against the filtered markers (the IK targets)
+  IkSequence raw;                   // the same solution, errors against the unfiltered markers
   IkSequence static_offsets;        // the first pass, before refine_offsets (if any)
   model::MarkerSet marker_set;      // the marker set of `sequence` (refined if asked)
   std::vector<BestCaseRow> best_case;
   double seconds = 0.0;  // wall time of the IK solve
   double model_mass = 0.0;
-  double force_plate_mass = 0.0;  // mean vertical ground reaction over the window / g (0: none)
+  /// Mean vertical ground reaction / g over the window's samples where every foot the markers
+  /// put on the ground is on a plate (plate_mass says which); 0 without loads.
+  double force_plate_mass = 0.0;
+  PlateMass plate_mass;
   std::vector<std::string> warnings;
 };
 

@@ -26,6 +26,10 @@ struct IkSequence {
 /// Solves every frame, warm-starting from the previous one (the first from scratch).
 IkSequence solveSequence(const FrameIk& ik, const io::MarkerTable& table);
 
+/// `seq` with its marker errors measured against `table` instead (the same frames; markers
+/// matched by name; NaN where the table lacks or misses a marker): e.g. the unfiltered markers.
+IkSequence errorsAgainst(const IkSequence& seq, const io::MarkerTable& table);
+
 /// RMS and maximum marker distance error of one set of markers over a trial.
 struct ErrorStats {
   double rms = 0.0;             // over all present (frame, marker) samples, m

@@ -9,6 +9,8 @@
 //       external_loads: walk_grf.xml        #   and its ExternalLoads XML (body mapping)
 //     # or forces: {c3d: walk.c3d, c3d_plates: {1: calcn_r, 2: calcn_l}}
 //     #   (plate number, 1-based -> body; c3d defaults to the markers file)
+//     # or forces: {c3d_plates: auto, feet: {calcn_r: [RHEE, RTOE], calcn_l: [LHEE, LTOE]}}
+//     #   (each contact of each plate goes to the foot whose markers are over its COP)
 //     lab_frame: {up: Y, forward: X}        # default; signed axes, e.g. {up: Z, forward: -Y}
 //     filter: {markers_hz: 6, forces_hz: 6, order: 4}  # 0/absent = no filtering; order is
 //                                           # the zero-lag order (even), see prep/filter.hpp
@@ -16,6 +18,8 @@
 //     events: {min_contact_s: 0.05, min_gap_s: 0.02}   # optional, defaults shown
 //     window: {start: 0.618, end: 1.853}    # explicit, s
 //     # or window: {gait_cycle: right | left | first | <body>, require_force_data: true}
+//     # or window: {gait_cycle: right, events: c3d}: the cycle between two "Foot Strike" events
+//     #   of that side (EVENT:CONTEXTS Right/Left) in the C3D markers file; no plates needed
 //     # absent: the whole overlap of marker and force data
 //     resample_forces: markers              # optional: loads onto the marker frames (after
 //                                           # filtering; default: keep the force rate)
@@ -32,6 +36,7 @@
 #pragma once
 
 #include "rea/config/config.hpp"
+#include "rea/io/c3d.hpp"
 #include "rea/io/error.hpp"
 #include "rea/io/external_loads.hpp"
 #include "rea/io/marker_table.hpp"
@@ -49,6 +54,9 @@ namespace rea::prep {
 /// messages about that setting).
 struct TrialSettings {
   std::string markersFile, forcesFile;  ///< for messages
+  std::string forcesWhere = "trial.forces";  ///< config location of the force-plate bodies
+  /// c3d_plates: auto: body -> its markers, to find the foot over each contact.
+  std::vector<std::pair<std::string, std::vector<std::string>>> autoFeet;
   Eigen::Matrix3d labToModel = Eigen::Matrix3d::Identity();
   int filterOrder = 4;
   double markersHz = 0, forcesHz = 0;  ///< 0: no filtering
@@ -60,14 +68,19 @@ struct TrialSettings {
   std::string gaitFoot = "first";
   bool requireForceData = true;
   std::string windowWhere = "window";
+  bool labEvents = false;  ///< gait cycle from the C3D file's EVENT group (window.events: c3d)
   bool resampleForcesToMarkers = false;
 };
 
 struct Trial {
   io::MarkerTable markers;     ///< model frame, filtered, cropped to the window
+  /// The same frames and markers as `markers`, unfiltered (as in the file, model frame): what
+  /// IK errors are reported against (OpenSim reports against the file's markers).
+  io::MarkerTable rawMarkers;
   io::GroundReactions loads;   ///< model frame, filtered, masked (no NaN), cropped
   LoadedFlags loaded;          ///< per load and sample of loads.times
   std::vector<FootEvents> events;  ///< over the whole trial
+  std::vector<io::C3dEvent> labEvents;  ///< the C3D EVENT group, when the window uses it
   Window window;
   TrialSettings settings;
   bool hasForces() const { return !loads.forces.empty(); }
@@ -81,7 +94,14 @@ TrialSettings parseTrialSettings(const config::ConfigNode& trial_node);
 
 /// Conditions already-read data (lab frame) by `settings`; `loads` may have no forces.
 Trial conditionTrial(io::MarkerTable markers, io::GroundReactions loads,
-                     const TrialSettings& settings, io::Warnings* warnings = nullptr);
+                     const TrialSettings& settings, io::Warnings* warnings = nullptr,
+                     const std::vector<io::C3dEvent>& lab_events = {});
+
+/// The first `foot` (right, left, first) gait cycle between two foot-strike events ("Foot
+/// Strike" or "Heel Strike" labels, context Right/Left) inside [start, end]; io::InputError
+/// listing the events found otherwise.
+Window cycleFromLabEvents(const std::vector<io::C3dEvent>& events, const std::string& foot,
+                          double start, double end);
 
 /// Ground reactions from C3D force plates: plate (1-based) -> body; times of the analog
 /// samples from the first point frame. Throws io::InputError for a plate the file lacks.
