@@ -33,7 +33,23 @@ std::string lowerExtension(const std::string& path) {
   return ext;
 }
 
+namespace {
+io::MarkerTable readMarkerFileAsIs(const std::string& path, Warnings* warnings);
+}  // namespace
+
 io::MarkerTable readMarkerFile(const std::string& path, Warnings* warnings) {
+  return readMarkerFile(path, warnings, io::PlausibleRanges{});
+}
+
+io::MarkerTable readMarkerFile(const std::string& path, Warnings* warnings,
+                               const io::PlausibleRanges& ranges) {
+  io::MarkerTable t = readMarkerFileAsIs(path, warnings);
+  io::maskImplausibleMarkers(t, ranges, path, warnings);
+  return t;
+}
+
+namespace {
+io::MarkerTable readMarkerFileAsIs(const std::string& path, Warnings* warnings) {
   const std::string ext = lowerExtension(path);
   if (ext == "trc") return io::readTrc(path, warnings);
   if (ext != "c3d") throw io::InputError(path + ": expected a .trc or .c3d marker file");
@@ -51,6 +67,7 @@ io::MarkerTable readMarkerFile(const std::string& path, Warnings* warnings) {
   t.names = bare;
   return t;
 }
+}  // namespace
 
 std::vector<std::string> dropMissingMarkers(io::MarkerTable& markers, const std::string& where,
                                             Warnings* warnings) {

@@ -5,6 +5,7 @@
 #include "rea/prep/filter.hpp"
 #include "rea/prep/frames.hpp"
 #include "rea/prep/markers.hpp"
+#include "rea/prep/plausibility.hpp"
 #include "rea/prep/trial_checks.hpp"
 
 #include <algorithm>
@@ -318,7 +319,7 @@ Window cycleFromLabEvents(const std::vector<io::C3dEvent>& events, const std::st
 TrialSettings parseTrialSettings(const ConfigNode& node) {
   node.rejectUnknownKeys(
       {"markers", "forces", "lab_frame", "filter", "cop_threshold_n", "events", "window",
-       "resample_forces"});
+       "resample_forces", "plausibility"});
   TrialSettings s;
   parseLabFrame(node.optional("lab_frame"), s);
   parseFilter(node.optional("filter"), s);
@@ -329,6 +330,7 @@ TrialSettings parseTrialSettings(const ConfigNode& node) {
   if (events.has("min_contact_s")) s.events.minContact_s = events["min_contact_s"].nonNegative();
   if (events.has("min_gap_s")) s.events.minGap_s = events["min_gap_s"].nonNegative();
   parseWindow(node.optional("window"), s);
+  s.plausible = parsePlausibility(node.optional("plausibility"));
   if (node.has("resample_forces")) {
     const std::string to = node["resample_forces"].string();
     if (to != "markers" && to != "none")
@@ -416,9 +418,10 @@ Trial loadTrial(const ConfigNode& node, io::Warnings* warnings) {
   const std::string ext = lowerExtension(s.markersFile);
   if (ext != "trc" && ext != "c3d")
     markersNode.fail("expected a .trc or .c3d file, got '" + markersNode.string() + "'");
-  io::MarkerTable markers = readMarkerFile(s.markersFile, warnings);
+  io::MarkerTable markers = readMarkerFile(s.markersFile, warnings, s.plausible);
   io::GroundReactions loads;
   if (node.has("forces")) loads = readForces(node["forces"], s.markersFile, s, warnings);
+  if (node.has("forces")) io::checkPlausibleLoads(loads, s.plausible, s.forcesFile);
   std::vector<io::C3dEvent> labEvents;
   if (s.labEvents) {
     if (ext != "c3d") node["window"]["events"].fail("events: c3d needs a .c3d markers file, got " + s.markersFile);

@@ -3,6 +3,7 @@
 
 #include "rea/io/error.hpp"
 #include "rea/io/marker_table.hpp"
+#include "rea/io/plausibility.hpp"
 
 #include <string>
 #include <vector>
@@ -18,6 +19,10 @@ std::string lowerExtension(const std::string& path);
 /// ("Lab2:LASI" -> "LASI", so marker-set names match) unless two labels would then clash
 /// (warning). Any other extension throws io::InputError.
 io::MarkerTable readMarkerFile(const std::string& path, Warnings* warnings = nullptr);
+/// Same, masking coordinates beyond `ranges` as missing with a warning (the overload above
+/// uses the default ranges).
+io::MarkerTable readMarkerFile(const std::string& path, Warnings* warnings,
+                               const io::PlausibleRanges& ranges);
 
 /// Removes markers that are missing (NaN) in every frame, with one warning naming them
 /// (`where` says which data, e.g. the file). Returns the names removed.

@@ -40,6 +40,7 @@
 #include "rea/io/error.hpp"
 #include "rea/io/external_loads.hpp"
 #include "rea/io/marker_table.hpp"
+#include "rea/io/plausibility.hpp"
 #include "rea/prep/events.hpp"
 #include "rea/prep/loads.hpp"
 
@@ -70,6 +71,7 @@ struct TrialSettings {
   std::string windowWhere = "window";
   bool labEvents = false;  ///< gait cycle from the C3D file's EVENT group (window.events: c3d)
   bool resampleForcesToMarkers = false;
+  io::PlausibleRanges plausible;  ///< plausibility: beyond it markers are masked, loads refused
 };
 
 struct Trial {
