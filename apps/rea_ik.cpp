@@ -1,13 +1,18 @@
 // rea_ik: inverse kinematics of one trial from a YAML run config (see rea/prep/ik_config.hpp and
 // rea/prep/trial.hpp for the schema). Writes <name>_ik.mot, <name>_ik_errors.csv,
-// <name>_ik_markers.trc and <name>_ik_report.txt into output.dir, each whole or not at all.
+// <name>_ik_markers.trc and <name>_ik_report.txt into output.dir, as one set (io::OutputSet):
+// all of them replace the previous run's, or none do.
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 
 #include "rea/cli/args.hpp"
 #include "rea/io/atomic_file.hpp"
+#include "rea/io/output_set.hpp"
+#include "rea/model/urdf_loader.hpp"
 #include "rea/prep/ik_config.hpp"
+#include "rea/prep/undetermined.hpp"
 
 namespace {
 
@@ -23,27 +28,68 @@ void writeText(const std::string& path, const std::string& text) {
   f.commit();
 }
 
+/// IK that ran into NaN or inf (from input no lab produces) must not be written as a result.
+void requireFiniteCoordinates(const rea::prep::IkSequence& seq, const std::string& markers_file) {
+  for (Eigen::Index f = 0; f < seq.q.rows(); ++f)
+    for (Eigen::Index c = 0; c < seq.q.cols(); ++c)
+      if (!std::isfinite(seq.q(f, c)))
+        throw rea::io::InputError(
+            markers_file + ": frame " + std::to_string(f) + " (t = " + std::to_string(seq.times[f]) +
+            " s): inverse kinematics gave a non-finite " + seq.coordinates[size_t(c)] +
+            "; the markers of that frame are not usable (nothing was written)");
+}
+
+/// Writes undetermined coordinates as NaN (so no tool plots them as motion) and says so.
+void markUndetermined(rea::prep::IkRunResult& result, const rea::prep::IkRunConfig& cfg,
+                      const rea::prep::Trial& trial) {
+  const rea::model::Model model = rea::model::loadUrdfFile(cfg.model_path);
+  const std::vector<int> lost = rea::prep::undeterminedCoordinates(model, result.marker_set, trial.markers);
+  if (lost.empty()) return;
+  std::string names;
+  for (int j : lost) {
+    names += (names.empty() ? "" : ", ") + model.joints[size_t(j)].name;
+    for (auto* seq : {&result.sequence, &result.raw}) seq->q.col(j).setConstant(NAN);
+  }
+  result.warnings.push_back(trial.settings.markersFile + ": coordinates undetermined (no marker "
+                            "of the segments they move is present in the window): " + names +
+                            "; written as NaN in the .mot");
+}
+
 int run(const rea::cli::Args& args) {
   const rea::config::ConfigNode root = rea::config::ConfigNode::load(args.required("config"));
   root.rejectUnknownKeys({"ik", "trial"});
   const rea::prep::IkRunConfig cfg = rea::prep::parseIkConfig(root["ik"]);
+  try {
+    rea::io::checkOutputName(cfg.output_name + "_ik_markers_refined.yaml");
+  } catch (const rea::io::InputError& e) {
+    const rea::config::ConfigNode at = root["ik"].optional("output").optional("name");
+    (at.present() ? at : root["ik"]).fail(e.what());
+  }
   rea::io::Warnings warnings;
   const rea::prep::Trial trial = rea::prep::loadTrial(root["trial"], &warnings);
   rea::prep::IkRunResult result = rea::prep::runIk(cfg, trial);
   result.warnings.insert(result.warnings.begin(), warnings.begin(), warnings.end());
 
-  std::filesystem::create_directories(cfg.output_dir);
-  const std::string stem = cfg.output_dir + "/" + cfg.output_name + "_ik";
-  rea::prep::writeIkMot(result.sequence, stem + ".mot");
-  rea::prep::writeIkErrorsCsv(result.sequence, stem + "_errors.csv");
-  rea::prep::writeModelMarkersTrc(result.sequence, trial.markers.rate, stem + "_markers.trc");
+  requireFiniteCoordinates(result.sequence, trial.settings.markersFile);
+  markUndetermined(result, cfg, trial);
+  // One result set: all of it replaces the previous run's outputs, or none of it does.
+  rea::io::OutputSet out(cfg.output_dir);
+  const std::string name = cfg.output_name + "_ik";
+  const auto stem = [&](const std::string& suffix) { return out.add(name + suffix); };
+  rea::prep::writeIkMot(result.sequence, stem(".mot"));
+  rea::prep::writeIkErrorsCsv(result.sequence, stem("_errors.csv"));
+  rea::prep::writeModelMarkersTrc(result.sequence, trial.markers.rate, stem("_markers.trc"));
   if (!cfg.refine_markers.empty())
-    rea::model::saveMarkerSet(result.marker_set, stem + "_markers_refined.yaml",
+    rea::model::saveMarkerSet(result.marker_set, stem("_markers_refined.yaml"),
                               "marker set with offsets of " + std::to_string(cfg.refine_markers.size()) +
                                   " markers re-estimated by rea_ik from " + trial.settings.markersFile);
   const std::string report = rea::prep::formatIkReport(cfg, trial, result);
-  writeText(stem + "_report.txt", report);
-  std::cout << report << "wrote " << stem << "{.mot,_errors.csv,_markers.trc,_report.txt}\n";
+  writeText(stem("_report.txt"), report);
+  if (cfg.refine_markers.empty()) out.remove(name + "_markers_refined.yaml");
+  out.commit();
+  std::cout << report << "wrote " << out.names().size() << " files into " << out.dir() << ":";
+  for (const std::string& n : out.names()) std::cout << " " << n;
+  std::cout << "\n";
   return 0;
 }
 

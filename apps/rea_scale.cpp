@@ -1,7 +1,10 @@
 // rea_scale: static calibration. Reads a config's `scale:` section, fits the subject's model to
-// the static trial, writes the URDF, the calibrated marker set and a report (each atomically).
+// the static trial, writes the URDF, the calibrated marker set and a report as one result set
+// (io::OutputSet: all replace the previous run's, or none do).
 #include <filesystem>
 #include <iostream>
+#include <map>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
@@ -9,6 +12,7 @@
 #include "rea/config/config.hpp"
 #include "rea/io/atomic_file.hpp"
 #include "rea/io/error.hpp"
+#include "rea/io/output_set.hpp"
 #include "rea/model/model.hpp"
 #include "rea/prep/scale.hpp"
 
@@ -26,6 +30,24 @@ void ensureParent(const std::string& path) {
   const std::filesystem::path parent = std::filesystem::path(path).parent_path();
   if (!parent.empty()) std::filesystem::create_directories(parent);
 }
+
+/// The outputs as result sets, one per output directory (one set when, as usual, the three
+/// outputs share a directory): each set replaces the previous one whole or not at all.
+class Outputs {
+ public:
+  std::string stage(const std::string& path) {
+    const std::filesystem::path p(path);
+    auto& set = sets_[p.parent_path().string()];
+    if (!set) set = std::make_unique<rea::io::OutputSet>(p.parent_path().string());
+    return set->add(p.filename().string());
+  }
+  void commit() {
+    for (auto& [dir, set] : sets_) set->commit();
+  }
+
+ private:
+  std::map<std::string, std::unique_ptr<rea::io::OutputSet>> sets_;
+};
 
 void writeText(const std::string& path, const std::string& text) {
   ensureParent(path);
@@ -58,11 +80,12 @@ int run(const rea::cli::Args& args) {
     return kBadInput;
   }
   const std::string report = prep::formatReport(config, result);
-  writeText(config.output_urdf, result.urdf);
-  ensureParent(config.output_markers);
-  rea::model::saveMarkerSet(result.markers, config.output_markers,
+  Outputs out;
+  writeText(out.stage(config.output_urdf), result.urdf);
+  rea::model::saveMarkerSet(result.markers, out.stage(config.output_markers),
                             "calibrated by rea_scale from " + config.static_trial);
-  writeText(config.output_report, report);
+  writeText(out.stage(config.output_report), report);
+  out.commit();
   std::cout << report;
   return 0;
 }
