@@ -14,6 +14,24 @@ std::string textOf(const XmlElement& el, const char* childName) {
   return c ? c->trimmedText() : std::string();
 }
 
+/// Two enabled forces reading the same force (or torque) columns would apply one load twice.
+void rejectSharedColumns(const ExternalLoads& loads, const ExternalForceSpec& s, int line,
+                         const std::vector<int>& lines, const std::string& path) {
+  if (s.disabled) return;
+  for (std::size_t k = 0; k < loads.forces.size(); ++k) {
+    const ExternalForceSpec& o = loads.forces[k];
+    if (o.disabled) continue;
+    const bool force = o.forceIdentifier == s.forceIdentifier;
+    const bool torque = !s.torqueIdentifier.empty() && o.torqueIdentifier == s.torqueIdentifier;
+    if (force || torque)
+      throw InputError(path + ":" + std::to_string(line) + ": ExternalForce \"" + s.name +
+                       "\" reads the same " + (force ? "force" : "torque") + " columns (" +
+                       (force ? s.forceIdentifier : s.torqueIdentifier) + ") as \"" + o.name +
+                       "\" on line " + std::to_string(lines[k]) +
+                       ": the load would be applied twice (expected one ExternalForce per load)");
+  }
+}
+
 }  // namespace
 
 ExternalLoads readExternalLoads(const std::string& path) {
@@ -23,6 +41,7 @@ ExternalLoads readExternalLoads(const std::string& path) {
     throw InputError(path + ":" + std::to_string(root->line) + ": expected an <ExternalLoads> "
                      "element (inside <OpenSimDocument>), found <" + root->name + ">");
   ExternalLoads loads;
+  std::vector<int> lines;  // of each ExternalForce kept, for messages
   loads.name = el->attribute("name");
   loads.datafile = textOf(*el, "datafile");
   const XmlElement* objects = el->child("objects");
@@ -54,6 +73,8 @@ ExternalLoads readExternalLoads(const std::string& path) {
     if (s.forceIdentifier.empty())
       throw InputError(where + "<force_identifier> is missing or empty (expected a column "
                        "prefix such as ground_force_v)");
+    rejectSharedColumns(loads, s, f.line, lines, path);
+    lines.push_back(f.line);
     loads.forces.push_back(std::move(s));
   }
   if (loads.forces.empty())

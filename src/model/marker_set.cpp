@@ -40,6 +40,16 @@ std::string at(const std::string& file, const YAML::Node& node) {
   return mark.line >= 0 ? file + ":" + std::to_string(mark.line + 1) : file;
 }
 
+/// The segment groups the IK weights and reports use; any other name would be silently ignored.
+std::string knownGroup(const std::string& where, const YAML::Node& group) {
+  const char* known[] = {"pelvis", "thigh", "shank", "foot", "arm", "trunk"};
+  const std::string g = group.IsScalar() ? group.Scalar() : std::string("(not a name)");
+  for (const char* k : known)
+    if (g == k) return g;
+  throw ModelError(where + ": group '" + g + "' is not one the tools know (expected pelvis, "
+                   "thigh, shank, foot, arm or trunk)");
+}
+
 MarkerDef parseMarker(const std::string& file, const std::string& name, const YAML::Node& n) {
   const std::string where = at(file, n) + ": marker '" + name + "'";
   if (!n.IsMap()) throw ModelError(where + ": expected a map {body, offset, ...}");
@@ -58,7 +68,7 @@ MarkerDef parseMarker(const std::string& file, const std::string& name, const YA
     }
     if (!std::isfinite(m.offset[k])) throw ModelError(where + ": offset is not finite");
   }
-  m.group = n["group"] ? n["group"].as<std::string>() : groupOfBody(m.body);
+  m.group = n["group"] ? knownGroup(where, n["group"]) : groupOfBody(m.body);
   if (n["static_only"]) {
     try {
       m.static_only = n["static_only"].as<bool>();
@@ -86,7 +96,8 @@ MarkerSet loadMarkerSet(const std::string& path) {
     throw ModelError(path + ": expected a top-level map with a 'markers' map");
   if (root["model"]) set.model = root["model"].as<std::string>();
   for (const auto& kv : root["markers"]) {
-    const std::string name = kv.first.as<std::string>();
+    if (!kv.first.IsScalar()) throw ModelError(at(path, kv.first) + ": expected a marker name as key");
+    const std::string name = kv.first.Scalar();
     if (set.find(name) >= 0) throw ModelError(at(path, kv.first) + ": marker '" + name + "' is listed twice");
     set.markers.push_back(parseMarker(path, name, kv.second));
   }

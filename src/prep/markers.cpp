@@ -1,6 +1,7 @@
 #include "rea/prep/markers.hpp"
 
 #include <algorithm>
+#include <map>
 #include <cctype>
 #include <cstdio>
 
@@ -35,6 +36,18 @@ std::string lowerExtension(const std::string& path) {
 
 namespace {
 io::MarkerTable readMarkerFileAsIs(const std::string& path, Warnings* warnings);
+
+/// Which of two same-named markers a marker set means cannot be known.
+void rejectDuplicateNames(const io::MarkerTable& t, const std::string& path) {
+  std::map<std::string, int> first;
+  for (int m = 0; m < t.numMarkers(); ++m) {
+    const auto [it, fresh] = first.emplace(t.names[m], m);
+    if (!fresh)
+      throw io::InputError(path + ": marker name '" + t.names[m] + "' appears twice (markers " +
+                           std::to_string(it->second + 1) + " and " + std::to_string(m + 1) +
+                           " of the file); rename one in the capture software");
+  }
+}
 }  // namespace
 
 io::MarkerTable readMarkerFile(const std::string& path, Warnings* warnings) {
@@ -44,6 +57,7 @@ io::MarkerTable readMarkerFile(const std::string& path, Warnings* warnings) {
 io::MarkerTable readMarkerFile(const std::string& path, Warnings* warnings,
                                const io::PlausibleRanges& ranges) {
   io::MarkerTable t = readMarkerFileAsIs(path, warnings);
+  rejectDuplicateNames(t, path);
   io::maskImplausibleMarkers(t, ranges, path, warnings);
   return t;
 }
