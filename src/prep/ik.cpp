@@ -134,7 +134,9 @@ IkFrameResult FrameIk::solveSubset(const Eigen::Matrix3Xd& frame, VecX<double>& 
       }
     }
   ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
+  // 29 unknowns, ~120 residuals: the normal equations (LM-damped) are well conditioned and
+  // cheaper than QR of the Jacobian (bench/bench_ik.cpp).
+  so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
   so.max_num_iterations = options_.max_iterations;
   so.function_tolerance = options_.function_tolerance;
   so.gradient_tolerance = options_.gradient_tolerance;

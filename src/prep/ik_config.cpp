@@ -111,8 +111,10 @@ IkRunResult runIk(const IkRunConfig& cfg, const Trial& trial) {
   r.static_offsets = r.sequence;
   for (int it = 0; it < (cfg.refine_markers.empty() ? 0 : cfg.refine_iterations); ++it) {
     set = refineMarkerOffsets(model, set, r.sequence, trial.markers, cfg.refine_markers);
+    // Each pass starts every frame from the previous pass's solution: no heading search, and
+    // offsets change little between passes (bench/bench_ik.cpp: 1.38 -> 1.06 ms per frame).
     r.sequence = solveSequence(FrameIk(model, set, trial.markers.names, cfg.weights, cfg.options),
-                               trial.markers);
+                               trial.markers, &r.sequence);
   }
   r.marker_set = set;
   r.raw = trial.rawMarkers.numFrames() ? errorsAgainst(r.sequence, trial.rawMarkers) : r.sequence;

@@ -45,6 +45,10 @@ ErrorStats statsOfColumns(const Eigen::MatrixXd& errors, const std::vector<int>&
 }  // namespace
 
 IkSequence solveSequence(const FrameIk& ik, const io::MarkerTable& table) {
+  return solveSequence(ik, table, nullptr);
+}
+
+IkSequence solveSequence(const FrameIk& ik, const io::MarkerTable& table, const IkSequence* warm) {
   IkSequence seq;
   const model::Model& model = ik.model();
   for (const model::Joint& j : model.joints) {
@@ -60,9 +64,12 @@ IkSequence solveSequence(const FrameIk& ik, const io::MarkerTable& table) {
   seq.q.resize(frames, model.nv());
   seq.errors.resize(frames, nm);
   seq.model_markers.resize(frames, 3 * nm);
+  const bool warm_start = warm && warm->q.rows() == frames && warm->q.cols() == model.nv();
   VecX<double> q;
   for (int f = 0; f < frames; ++f) {
-    const IkFrameResult r = f == 0 ? ik.solveFromScratch(table.frames[f], q) : ik.solve(table.frames[f], q);
+    if (warm_start) q = warm->q.row(f).transpose();
+    const IkFrameResult r = f == 0 && !warm_start ? ik.solveFromScratch(table.frames[f], q)
+                                                  : ik.solve(table.frames[f], q);
     seq.unconverged_frames += !r.converged;
     seq.q.row(f) = q.transpose();
     for (int m = 0; m < nm; ++m) seq.errors(f, m) = r.errors[m];

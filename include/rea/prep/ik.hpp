@@ -28,9 +28,12 @@ struct MarkerWeights {
 struct IkOptions {
   bool joint_limits = true;
   int max_iterations = 200;
-  double function_tolerance = 1e-12;
+  // 1e-9 relative: below any marker's measurement error by orders of magnitude; 1e-12 spent
+  // about a third of the iterations on real data's (non-zero residual, linearly converging)
+  // last digits (bench/bench_ik.cpp).
+  double function_tolerance = 1e-9;
   double gradient_tolerance = 1e-12;
-  double parameter_tolerance = 1e-12;
+  double parameter_tolerance = 1e-9;
 };
 
 /// One model marker tied to a column of the measured marker table.

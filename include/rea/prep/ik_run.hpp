@@ -26,6 +26,12 @@ struct IkSequence {
 /// Solves every frame, warm-starting from the previous one (the first from scratch).
 IkSequence solveSequence(const FrameIk& ik, const io::MarkerTable& table);
 
+/// The same, each frame warm-started from `warm`'s solution of that frame instead (a previous
+/// pass over the same table, e.g. before refining marker offsets): no heading search, and the
+/// start is already near the answer. Falls back to the overload above if `warm` is null or has
+/// another number of frames.
+IkSequence solveSequence(const FrameIk& ik, const io::MarkerTable& table, const IkSequence* warm);
+
 /// `seq` with its marker errors measured against `table` instead (the same frames; markers
 /// matched by name; NaN where the table lacks or misses a marker): e.g. the unfiltered markers.
 IkSequence errorsAgainst(const IkSequence& seq, const io::MarkerTable& table);
