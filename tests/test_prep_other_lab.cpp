@@ -206,6 +206,24 @@ TEST(OtherLabIk, ErrorsAreReportedAgainstRawAndFilteredMarkers) {
   EXPECT_LT(raw_at, filtered_at);  // raw is the headline
 }
 
+// Point 11: refinement passes start each frame from the previous pass; from a converged pass
+// over the same markers and offsets that must reproduce the solution.
+TEST(OtherLabIk, WarmStartedPassReproducesTheSolution) {
+  const model::Model model = model::loadUrdfFile(kSource + "/models/rea_1bjm.urdf");
+  const model::MarkerSet set = model::loadMarkerSet(kSource + "/models/rea_1bjm_markers.yaml");
+  prep::SyntheticOptions options;
+  options.cycles = 0.3;
+  options.soft_tissue_mm = 8.0;
+  const prep::SyntheticTrials trials = prep::generateSyntheticTrials(model, set, options);
+  const prep::FrameIk ik(model, set, trials.walk.names, {});
+  const prep::IkSequence cold = prep::solveSequence(ik, trials.walk);
+  const prep::IkSequence warm = prep::solveSequence(ik, trials.walk, &cold);
+  ASSERT_EQ(warm.q.rows(), cold.q.rows());
+  EXPECT_EQ(cold.unconverged_frames, 0);
+  EXPECT_LT((warm.q - cold.q).cwiseAbs().maxCoeff(), 1e-5);  // rad or m
+  EXPECT_LT((warm.errors - cold.errors).cwiseAbs().maxCoeff(), 1e-6);  // m
+}
+
 // ----------------------------------------------- point 5: force-plate mass over a walkway
 
 TEST(OtherLabPlates, MassLeavesOutAStanceWithNoPlate) {
