@@ -2,8 +2,10 @@
 // JSON, so the core can be cross-checked against any other rigid-body library.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -15,12 +17,20 @@ namespace {
 
 const char* kUsage =
     "usage: rea_dynamics --urdf FILE [--gravity=gx,gy,gz] [--q=v,...] [--qd=v,...]\n"
-    "                    [--coordinates=name,...] [--bench N] [--summary]\n"
+    "                    [--coordinates=name,...] [--bench N] [--summary] [--large-output]\n"
     "  Prints JSON: coordinates, mass_matrix, bias (generalized forces at zero acceleration)\n"
     "  and root_rows (A, b with root residual = A qdd + b) when the model has a 6-DOF root.\n"
     "  --q/--qd are joint values in the order of --coordinates (default: the model's order);\n"
     "  gravity defaults to 0,-9.81,0 (Y up). --bench N adds crba_us and bias_us, the median\n"
-    "  time per call over N calls. --summary prints a readable digest instead of JSON.\n";
+    "  time per call over N calls. --summary prints a readable digest instead of JSON, timing\n"
+    "  as many calls as fit in 0.5 s per quantity (at most 20000). JSON for more than 500\n"
+    "  coordinates (a 250,000-entry matrix) is refused unless --large-output is given.\n";
+
+// Above this the JSON matrix (n^2 numbers of ~22 bytes) stops being something to print by
+// default: 500 coordinates make 5.5 MB.
+constexpr int kMaxJsonCoordinates = 500;
+constexpr double kSummaryBudgetSeconds = 0.5;
+constexpr int kSummaryMaxCalls = 20000;
 
 using rea::VecX;
 using rea::cli::ArgError;
@@ -55,6 +65,24 @@ VecX<double> stateArgument(const rea::cli::Args& args, const std::string& key,
   return x;
 }
 
+/// A JSON string literal (URDF names may hold quotes, backslashes or control bytes).
+std::string jsonString(const std::string& s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned char>(c));
+      out += buf;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
 std::string number(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.17g", v);
@@ -79,20 +107,41 @@ std::string jsonVector(const V& v, const std::vector<int>& idx) {
   return s + "]";
 }
 
-/// Median over batches of the mean time per call, in microseconds.
+struct Timing {
+  double median_us = 0;
+  int calls = 0;
+};
+
+/// Median over batches of the mean time per call, in microseconds. Stops early once
+/// `budget_s` has been spent (after at least one call), so large models time fewer calls.
 template <class F>
-double medianMicroseconds(int calls, F&& f) {
+Timing medianMicroseconds(int calls, double budget_s, F&& f) {
   const int batches = std::min(calls, 21);
   const int per_batch = std::max(1, calls / batches);
   std::vector<double> means;
+  Timing t;
+  const auto start = std::chrono::steady_clock::now();
   for (int b = 0; b < batches; ++b) {
     const auto t0 = std::chrono::steady_clock::now();
     for (int k = 0; k < per_batch; ++k) f();
     const auto t1 = std::chrono::steady_clock::now();
     means.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count() / per_batch);
+    t.calls += per_batch;
+    if (std::chrono::duration<double>(t1 - start).count() > budget_s) break;
   }
   std::nth_element(means.begin(), means.begin() + means.size() / 2, means.end());
-  return means[means.size() / 2];
+  t.median_us = means[means.size() / 2];
+  return t;
+}
+
+/// Calls per batch so that 21 batches fill about the budget, from one timed call.
+template <class F>
+int callsForBudget(double budget_s, F&& f) {
+  const auto t0 = std::chrono::steady_clock::now();
+  f();
+  const double one = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double fit = budget_s / std::max(one, 1e-9);
+  return int(std::clamp(fit, 1.0, double(kSummaryMaxCalls)));
 }
 
 /// A readable digest: size, mass, centre of mass, what the root must carry at this state.
@@ -112,6 +161,20 @@ void printSummary(const rea::model::Model& model, rea::dynamics::Data<double>& d
               W[5], moment_at_com.x(), moment_at_com.y(), moment_at_com.z());
 }
 
+/// The digest, then the time per mass matrix and bias within the summary's time budget.
+int printSummaryAndTimes(const rea::model::Model& model, rea::dynamics::Data<double>& data,
+                         const VecX<double>& q, const VecX<double>& qd, const rea::Vec3<double>& g) {
+  printSummary(model, data, q, qd, g);
+  auto crba = [&] { rea::dynamics::crba(model, model.parameters, data, q); };
+  auto bias = [&] { rea::dynamics::bias(model, model.parameters, data, q, qd, g); };
+  const double half = kSummaryBudgetSeconds / 2;
+  const Timing tc = medianMicroseconds(callsForBudget(half, crba), half, crba);
+  const Timing tb = medianMicroseconds(callsForBudget(half, bias), half, bias);
+  std::printf("mass matrix %dx%d in %.2f us (median, %d calls), bias in %.2f us (%d calls)\n",
+              model.nv(), model.nv(), tc.median_us, tc.calls, tb.median_us, tb.calls);
+  return 0;
+}
+
 int run(const rea::cli::Args& args) {
   const rea::model::Model model = rea::model::loadUrdfFile(args.required("urdf"));
   for (const std::string& w : model.warnings) std::cerr << "rea_dynamics: warning: " << w << "\n";
@@ -122,39 +185,43 @@ int run(const rea::cli::Args& args) {
   if (g.size() != 3) throw ArgError("--gravity needs 3 values gx,gy,gz");
   const rea::Vec3<double> gravity(g[0], g[1], g[2]);
 
+  if (!args.has("summary") && !args.has("large-output") && model.nv() > kMaxJsonCoordinates)
+    throw ArgError("the model has " + std::to_string(model.nv()) + " coordinates: its mass matrix "
+                   "would print " + std::to_string((long long)model.nv() * model.nv()) +
+                   " numbers; use --summary for a digest, or --large-output to print it anyway");
   rea::dynamics::Data<double> data(model);
-  if (args.has("summary")) printSummary(model, data, q, qd, gravity);
+  if (args.has("summary")) return printSummaryAndTimes(model, data, q, qd, gravity);
   rea::dynamics::crba(model, model.parameters, data, q);
   rea::dynamics::bias(model, model.parameters, data, q, qd, gravity);
 
   std::vector<std::string> names;
   for (int i : order) names.push_back(model.joints[i].name);
   std::ostringstream out;
-  out << "{\n  \"model\": \"" << model.name << "\",\n  \"coordinates\": [";
-  for (size_t k = 0; k < names.size(); ++k) out << (k ? ", " : "") << '"' << names[k] << '"';
+  out << "{\n  \"model\": " << jsonString(model.name) << ",\n  \"coordinates\": [";
+  for (size_t k = 0; k < names.size(); ++k) out << (k ? ", " : "") << jsonString(names[k]);
   out << "],\n  \"mass_matrix\": " << jsonMatrix(data.M, order, order)
       << ",\n  \"bias\": " << jsonVector(data.bias, order);
   if (model.hasSixDofRoot()) {
     rea::dynamics::rootRows(model, model.parameters, data, q, qd, gravity, {});
     const std::vector<int> root = {0, 1, 2, 3, 4, 5};
     out << ",\n  \"root_rows\": {\"coordinates\": [";
-    for (int k = 0; k < 6; ++k) out << (k ? ", " : "") << '"' << model.joints[k].name << '"';
+    for (int k = 0; k < 6; ++k) out << (k ? ", " : "") << jsonString(model.joints[k].name);
     out << "],\n    \"A\": " << jsonMatrix(data.root_A, root, order)
         << ",\n    \"b\": " << jsonVector(data.root_b, root) << "}";
   }
-  if (args.has("bench") || args.has("summary")) {
-    const int calls = args.has("bench") ? int(args.number("bench")) : 20000;
-    if (calls < 1) throw ArgError("--bench needs a positive number of calls");
-    const double crba_us = medianMicroseconds(
-        calls, [&] { rea::dynamics::crba(model, model.parameters, data, q); });
-    const double bias_us = medianMicroseconds(
-        calls, [&] { rea::dynamics::bias(model, model.parameters, data, q, qd, gravity); });
-    out << ",\n  \"crba_us\": " << number(crba_us) << ",\n  \"bias_us\": " << number(bias_us);
-    if (args.has("summary")) {
-      std::printf("mass matrix %dx%d in %.2f us, bias in %.2f us (median of %d calls)\n",
-                  model.nv(), model.nv(), crba_us, bias_us, calls);
-      return 0;
-    }
+  if (args.has("bench")) {
+    const double n = args.number("bench");
+    if (!(n >= 1 && n <= 1e9) || n != std::floor(n))
+      throw ArgError("--bench needs a whole number of calls from 1 to 1e9");
+    const int calls = int(n);
+    const double unlimited = std::numeric_limits<double>::infinity();
+    const Timing crba = medianMicroseconds(
+        calls, unlimited, [&] { rea::dynamics::crba(model, model.parameters, data, q); });
+    const Timing bias = medianMicroseconds(calls, unlimited, [&] {
+      rea::dynamics::bias(model, model.parameters, data, q, qd, gravity);
+    });
+    out << ",\n  \"crba_us\": " << number(crba.median_us) << ",\n  \"bias_us\": "
+        << number(bias.median_us);
   }
   out << "\n}\n";
   std::cout << out.str();
@@ -165,5 +232,7 @@ int run(const rea::cli::Args& args) {
 
 int main(int argc, char** argv) {
   return rea::cli::runMain(argc, argv, kUsage,
-                           {"urdf", "gravity", "q", "qd", "coordinates", "bench", "summary"}, run);
+                           {"urdf", "gravity", "q", "qd", "coordinates", "bench", "summary",
+                            "large-output"},
+                           run);
 }
