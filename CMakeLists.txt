@@ -12,7 +12,15 @@ option(REA_WERROR "Treat warnings as errors (CI)" OFF)
 option(REA_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(REA_BUILD_BENCH "Build the Google Benchmark programs" ON)
 
+option(REA_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer (scripts/sanitize.sh)" OFF)
+option(REA_FUZZ "Build the libFuzzer targets in fuzz/ (clang; scripts/fuzz.sh)" OFF)
+
 add_compile_options(-Wall -Wextra)
+if(REA_SANITIZE OR REA_FUZZ)
+  # Every library and program instrumented, so the hostile-input tests run under the sanitizers.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 if(REA_WERROR)
   add_compile_options(-Werror)
 endif()
@@ -51,10 +59,17 @@ target_link_libraries(rea_lib_model PUBLIC rea_lib_io)
 rea_module(dynamics rea_lib_model Ceres::ceres)
 rea_module(config yaml-cpp)
 rea_module(prep rea_lib_io rea_lib_config rea_lib_dynamics rea_lib_model Ceres::ceres)
+find_package(Threads REQUIRED)
+rea_module(rea rea_lib_cli rea_lib_prep rea_lib_io rea_lib_config rea_lib_dynamics rea_lib_model Ceres::ceres
+           Threads::Threads)
+# CVODES (SUNDIALS 6, Debian's libsundials-dev ships the CMake package): the REA's second
+# integrator, private to rollout_cvodes.cpp.
+find_package(SUNDIALS 6 REQUIRED COMPONENTS cvodes nvecserial)
+target_link_libraries(rea_lib_rea PRIVATE SUNDIALS::cvodes SUNDIALS::nvecserial)
 
 add_library(rea INTERFACE)
 target_link_libraries(rea INTERFACE rea_lib_cli rea_lib_io rea_lib_model rea_lib_dynamics
-                      rea_lib_config rea_lib_prep)
+                      rea_lib_config rea_lib_prep rea_lib_rea)
 target_compile_definitions(rea INTERFACE REA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # Thin command-line programs: one per file in apps/.
@@ -111,6 +126,19 @@ endif()
 
 # The Jet instantiations: GCC's default inlining budget leaves Eigen's 8/32-wide derivative
 # loops as calls inside every Jet operation; a larger budget inlines them.
-set_source_files_properties(${CMAKE_SOURCE_DIR}/src/dynamics/instantiate.cpp PROPERTIES
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/dynamics/instantiate.cpp
+  ${CMAKE_SOURCE_DIR}/src/rea/closed_loop.cpp PROPERTIES
   COMPILE_OPTIONS "--param=max-inline-insns-single=1200;--param=max-inline-insns-auto=200;--param=inline-unit-growth=400"
   COMPILE_DEFINITIONS "EIGEN_STRONG_INLINE=__attribute__((always_inline)) inline")
+
+# Fuzz targets, one per reader (scripts/fuzz.sh builds and runs them with generated corpora).
+if(REA_FUZZ)
+  file(GLOB REA_FUZZERS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/fuzz/fuzz_*.cpp)
+  foreach(fuzz_src ${REA_FUZZERS})
+    get_filename_component(fuzz_name ${fuzz_src} NAME_WE)
+    add_executable(${fuzz_name} ${fuzz_src})
+    target_compile_options(${fuzz_name} PRIVATE -fsanitize=fuzzer)
+    target_link_options(${fuzz_name} PRIVATE -fsanitize=fuzzer)
+    target_link_libraries(${fuzz_name} PRIVATE rea_lib_io rea_lib_model rea_lib_config)
+  endforeach()
+endif()

@@ -104,6 +104,8 @@ struct Parameters {
   int size() const { return kPerJoint * int(joints.size()) + kPerBody * int(bodies.size()); }
   static int jointOffset(int joint) { return kPerJoint * joint; }
   int bodyOffset(int body) const { return kPerJoint * int(joints.size()) + kPerBody * body; }
+  /// bodyOffset for a model of n joints, without an instance.
+  static int bodyOffsetFor(int n, int body) { return kPerJoint * n + kPerBody * body; }
 
   template <class T>
   Parameters<T> cast() const {

@@ -1,0 +1,20 @@
+// rea_calibrate: the enhanced REA on a calibration trial, calibrating the model's joint and
+// inertial parameters (Mod 4) with Mods 1-3. Config: rea/rea/run.hpp; outputs: rea/rea/results.hpp.
+#include "rea/cli/args.hpp"
+#include "rea/rea/command.hpp"
+
+namespace {
+
+const char* kUsage =
+    "usage: rea_calibrate --config FILE.yaml [--mods 1234]\n"
+    "  Runs the residual elimination algorithm on the trial of the config's `trial:` section\n"
+    "  with the model of its `rea:` section; --mods picks the modifications (any of 1 marker\n"
+    "  weights, 2 tracked curves, 3 gains, 4 model parameters; 0 or none = the original REA) over\n"
+    "  the config's rea.mods. Writes summary.json, .mot, .trc, .sto, errors and a report, and\\n  the calibrated URDF, its marker set and the parameter table, into rea.output.dir.\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return rea::cli::runMain(argc, argv, kUsage, {"config", "mods"},
+                           [](const rea::cli::Args& a) { return rea::rea::runCommand(a, true); });
+}

@@ -1,0 +1,24 @@
+# The enhanced REA (Mods 1-4) on one gait cycle of OpenSim example subject01, treadmill walking
+# (right heel strike 0.618 s to 1.853 s), starting from rea_scale's model and rea_ik's result.
+# Run: rea_scale --config config/scale_walking_subject01.yaml
+#      rea_ik --config config/ik_walking_subject01.yaml
+#      rea_calibrate --config config/rea_walking_subject01.yaml            (--mods 0: original REA)
+rea:
+  model: ../out/scale/subject01.urdf
+  # rea_ik re-estimated the acromion, arm and head markers' offsets from this trial.
+  marker_set: ../out/ik/subject01_walk1_ik_markers_refined.yaml
+  initial_motion: ../out/ik/subject01_walk1_ik.mot
+  mods: 1234
+  integrator: {type: rk4, substeps: 2}
+  parameters: {hold_total_mass: true, total_mass_kg: 72.6}   # the scale setup's mass
+  solver: {max_iterations: 40}
+  output: {dir: ../out/rea/walking, name: subject01_walk1}
+trial:
+  markers: ../../shared/data/walking-subject01/subject01_walk1.trc
+  forces:
+    mot: ../../shared/data/walking-subject01/subject01_walk1_grf.mot
+    external_loads: ../../shared/data/walking-subject01/subject01_walk1_grf.xml
+  lab_frame: {up: Y, forward: X}
+  filter: {markers_hz: 6, forces_hz: 6, order: 4}
+  cop_threshold_n: 20
+  window: {gait_cycle: right}

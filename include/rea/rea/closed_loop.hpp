@@ -1,0 +1,119 @@
+// The REA's closed loop (paper Fig. 2): at time t, from the state (q, q̇), the tracked curves
+// (Eq. 3) and the gains (Eq. 4), the desired accelerations (Eq. 2) are corrected by residual
+// elimination (Eq. 1) with the trial's measured ground reactions applied to the feet, giving
+// the accelerations q̈ that the integrator integrates. Templated on the Scalar of the state and
+// the model parameters (double, ceres::Jet<double, 8>), so the same code gives the right-hand
+// side and its derivatives with respect to state and model parameters.
+//
+// Coordinates here are the reduced ones (dynamics::CoordinateReduction): for 2BJM-D the
+// thoracic joints follow the lumbar ones, q = G q_r with G constant, so the root rows become
+// A G q̈_r + b = 0 and everything else is unchanged.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <ceres/jet.h>
+
+#include "rea/dynamics/algorithms.hpp"
+#include "rea/dynamics/coupling.hpp"
+#include "rea/dynamics/data.hpp"
+#include "rea/io/external_loads.hpp"
+#include "rea/model/model.hpp"
+#include "rea/rea/curves.hpp"
+#include "rea/rea/elimination.hpp"
+#include "rea/rea/feedback.hpp"
+
+namespace rea::rea {
+
+using Jet8 = ceres::Jet<double, 8>;
+
+/// Measured ground reactions as applied loads: each load acts on one dynamics body, sampled at
+/// `times` (s from the window start) and linearly interpolated between samples.
+struct GroundLoads {
+  struct Track {
+    std::string name, link;
+    int body = -1;
+    Eigen::Matrix3Xd force, point, torque;
+  };
+  Eigen::VectorXd times;
+  std::vector<Track> tracks;
+
+  /// Loads of `reactions` (times shifted by −t0) on the bodies of `model`; throws
+  /// model::ModelError naming a body the model lacks.
+  static GroundLoads from(const io::GroundReactions& reactions, const model::Model& model,
+                          double t0);
+  /// Linear interpolation at t (clamped to the sampled range), into preallocated `out`.
+  template <class S>
+  void at(double t, dynamics::Wrenches<S>& out) const;
+};
+
+/// Everything fixed during one REA run that the right-hand side reads.
+struct ClosedLoopModel {
+  const model::Model* model = nullptr;
+  dynamics::CoordinateReduction reduction;
+  Vec3<double> gravity{0.0, -9.80665, 0.0};  ///< model frame: Y up
+  GroundLoads loads;
+
+  ClosedLoopModel(const model::Model& m, GroundLoads l)
+      : model(&m), reduction(m), loads(std::move(l)) {}
+  int n() const { return reduction.nReduced(); }
+};
+
+/// Preallocated workspace of one right-hand-side evaluation (nothing allocates per call).
+template <class S>
+struct ClosedLoopWork {
+  dynamics::Data<S> data;
+  VecX<S> q_full, v_full;
+  RootRows<S> A;        ///< root rows in reduced coordinates, 6 x n
+  Vec6<S> b;            ///< bias − external, root rows
+  Vec6<S> y;            ///< δq̈ = −Aᵀ y
+  dynamics::Wrenches<S> wrenches;
+
+  explicit ClosedLoopWork(const ClosedLoopModel& cl)
+      : data(*cl.model), q_full(cl.model->nv()), v_full(cl.model->nv()), A(6, cl.n()),
+        wrenches(cl.loads.tracks.size()) {}
+};
+
+/// The six root rows in reduced coordinates at time t (ground reactions applied): work.A = A G
+/// (6 x n), work.b = bias − external (root rows). What Jets differentiate: with A, b and their
+/// derivatives, the elimination's derivative follows in closed form (rolloutRk4WithSensitivities).
+template <class S>
+void reducedRootRows(const ClosedLoopModel& cl, const model::Parameters<S>& params, double t,
+                     const VecX<S>& q, const VecX<S>& v, ClosedLoopWork<S>& work);
+
+/// The closed-loop accelerations q̈ (reduced coordinates) at time t: Eq. 2 for q̈* from the
+/// reference `ref` (evaluated at t) and per-coordinate gains, then Eq. 1 with the ground
+/// reactions at t. On return work.A, work.b hold the root rows, so A q̈ + b is the residual
+/// that remains (rounding level), and work.data the kinematics at q.
+template <class S>
+void closedLoopAcceleration(const ClosedLoopModel& cl, const model::Parameters<S>& params,
+                            double t, const VecX<S>& q, const VecX<S>& v, const CurvePoint& ref,
+                            const Eigen::VectorXd& kp, const Eigen::VectorXd& kv,
+                            ClosedLoopWork<S>& work, VecX<S>& qdd);
+
+/// The pelvis residual load left by q̈ after closedLoopAcceleration: the wrench
+/// (dynamics::rootWrench) of A q̈ + b, as |force| (N) and |moment| (N·m).
+void residualLoad(const ClosedLoopWork<double>& work, const VecX<double>& qdd, double* force,
+                  double* moment);
+
+extern template void reducedRootRows<double>(const ClosedLoopModel&, const model::Parameters<double>&,
+                                             double, const VecX<double>&, const VecX<double>&,
+                                             ClosedLoopWork<double>&);
+extern template void reducedRootRows<Jet8>(const ClosedLoopModel&, const model::Parameters<Jet8>&,
+                                           double, const VecX<Jet8>&, const VecX<Jet8>&,
+                                           ClosedLoopWork<Jet8>&);
+extern template void closedLoopAcceleration<double>(const ClosedLoopModel&,
+                                                    const model::Parameters<double>&, double,
+                                                    const VecX<double>&, const VecX<double>&,
+                                                    const CurvePoint&, const Eigen::VectorXd&,
+                                                    const Eigen::VectorXd&,
+                                                    ClosedLoopWork<double>&, VecX<double>&);
+extern template void closedLoopAcceleration<Jet8>(const ClosedLoopModel&,
+                                                  const model::Parameters<Jet8>&, double,
+                                                  const VecX<Jet8>&, const VecX<Jet8>&,
+                                                  const CurvePoint&, const Eigen::VectorXd&,
+                                                  const Eigen::VectorXd&, ClosedLoopWork<Jet8>&,
+                                                  VecX<Jet8>&);
+
+}  // namespace rea::rea

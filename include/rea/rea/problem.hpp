@@ -1,0 +1,150 @@
+// The REA's optimization problem: weighted marker distance errors over the window, near-
+// periodicity and parameter deviation (paper, Methods), its exact Jacobian from the RK4
+// sensitivities, and the solve with Ceres.
+//
+// Residuals, in order:
+//   markers      √w_m (x_model − x_measured) per frame, tracked marker (w_m > 0) and axis, m;
+//                zero (and a zero Jacobian row) where the marker is missing
+//   periodicity  per rotational coordinate: √w_per · (d − tol · sign d) where |d| > tol,
+//                d = q(T) − q(0), tol = 5° (paper: "within five degrees"), else 0
+//   parameters   Mod 4: √w_dev · (π − π0) / half-width of the bound, per model parameter
+//
+// Ceres sees a compressed problem with the same Levenberg–Marquardt steps: the normal
+// equations H = JᵀJ and g = Jᵀr are formed here (frame by frame from the sensitivities, never
+// storing J), H = RᵀR, and the cost function returns r̃ = R⁻ᵀ g with Jacobian R plus one
+// residual e = √(‖r‖² − ‖r̃‖²) with a zero Jacobian row, so ½(‖r̃‖² + e²) = ½‖r‖² and
+// ½‖r̃ + RΔ‖² + ½e² = ½‖r + JΔ‖² for every step Δ. Cost-only evaluations return r̃ = 0, e = ‖r‖.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "rea/io/marker_table.hpp"
+#include "rea/model/marker_set.hpp"
+#include "rea/rea/closed_loop.hpp"
+#include "rea/rea/layout.hpp"
+#include "rea/rea/rollout.hpp"
+
+namespace rea::rea {
+
+/// One measured marker the REA compares with the model.
+struct TrackedMarker {
+  std::string name, group;  ///< group: pelvis, thigh, shank, foot, arm, trunk
+  std::string role;         ///< pelvis, thigh, shank, hindfoot, toe, arm, shoulder, trunk
+  int column = -1;          ///< column in the measured table
+  int body = -1;            ///< dynamics body
+  Vec3<double> offset = Vec3<double>::Zero();  ///< in the body frame
+  double weight = 1.0;      ///< 0: reported, not tracked
+};
+
+/// The weight role of a marker: its group, with the foot split into hindfoot and toe (names
+/// containing "Toe") and acromion/shoulder markers of the trunk as "shoulder".
+std::string markerRole(const model::MarkerDef& def);
+
+/// Marker weights by role (Mod 1) or by body half (original REA), overridable per marker.
+struct MarkerWeighting {
+  /// Paper, calibration step: hindfoot 100, toe 0, shoulders 10, pelvis 8, thigh 2.8,
+  /// shank 1.2, arms 3, trunk 0.2.
+  std::vector<std::pair<std::string, double>> roles = {
+      {"hindfoot", 100.0}, {"toe", 0.0},   {"shoulder", 10.0}, {"pelvis", 8.0},
+      {"thigh", 2.8},      {"shank", 1.2}, {"arm", 3.0},       {"trunk", 0.2}};
+  /// Remy & Thelen's original REA: lower-body markers 5, the rest 1.
+  double original_lower_body = 5.0, original_upper_body = 1.0;
+  std::vector<std::pair<std::string, double>> markers;  ///< per-marker overrides (both modes)
+
+  double weightOf(const model::MarkerDef& def, bool mod1) const;
+};
+
+/// Binds every non-static marker of `set` that the trial has (weight 0 ones too, for the
+/// report). Throws model::ModelError for a body the model lacks.
+std::vector<TrackedMarker> bindMarkers(const model::Model& model, const model::MarkerSet& set,
+                                       const std::vector<std::string>& trial_names,
+                                       const MarkerWeighting& weighting, bool mod1);
+
+struct CostWeights {
+  double periodicity = 1.0;                          ///< w_per, per rad²
+  double periodicity_tolerance_rad = 5.0 * M_PI / 180.0;  ///< paper: within five degrees
+  double parameter_deviation = 1e-3;                 ///< w_dev
+};
+
+class ReaProblem {
+ public:
+  /// `measured` holds the window's marker frames (model frame, metres) at `frame_times`
+  /// (seconds from the window start, the first 0).
+  ReaProblem(const ClosedLoopModel& cl, const DesignLayout& layout,
+             std::vector<TrackedMarker> markers, const io::MarkerTable& measured,
+             Eigen::VectorXd frame_times, IntegratorOptions integrator, CostWeights weights);
+
+  int numResiduals() const { return rows_markers_ + rows_periodicity_ + rows_parameters_; }
+  int numMarkerResiduals() const { return rows_markers_; }
+  const DesignLayout& layout() const { return layout_; }
+  const std::vector<TrackedMarker>& markers() const { return markers_; }
+  const Eigen::VectorXd& frameTimes() const { return times_; }
+  const ClosedLoopModel& closedLoop() const { return cl_; }
+  const IntegratorOptions& integrator() const { return integrator_; }
+
+  /// Residuals at p (the configured integrator). Throws DivergenceError.
+  Rollout residuals(const Eigen::VectorXd& p, Eigen::VectorXd& r) const;
+  /// Residuals with H = JᵀJ, g = Jᵀr (RK4 sensitivities; lower triangle of H filled too).
+  Rollout normalEquations(const Eigen::VectorXd& p, Eigen::VectorXd& r, Eigen::MatrixXd& H,
+                          Eigen::VectorXd& g) const;
+  /// The full Jacobian (tests and small problems).
+  Rollout jacobian(const Eigen::VectorXd& p, Eigen::VectorXd& r, Eigen::MatrixXd& J) const;
+
+  /// Model markers (3 x markers per frame, all bound markers) of a rollout.
+  std::vector<Eigen::Matrix3Xd> modelMarkers(const Rollout& rollout,
+                                             const model::Parameters<double>& params) const;
+  /// Marker distance errors (frames x markers, m, NaN where missing) of a rollout.
+  Eigen::MatrixXd markerErrors(const Rollout& rollout,
+                               const model::Parameters<double>& params) const;
+
+ private:
+  void otherResiduals(const Eigen::VectorXd& p, const Rollout& rollout, Eigen::VectorXd& r) const;
+  /// Frame f's marker rows' Jacobian factors: B (rows x (n + joint params)) and residual rows.
+  void frameRows(int f, const Eigen::VectorXd& q, const model::Parameters<double>& params,
+                 const std::vector<Jet8>& joint_seed_values, Eigen::MatrixXd& B,
+                 Eigen::VectorXd& r) const;
+
+  const ClosedLoopModel& cl_;
+  const DesignLayout& layout_;
+  std::vector<TrackedMarker> markers_;
+  std::vector<int> tracked_;            ///< indices of markers with weight > 0
+  std::vector<Eigen::Matrix3Xd> measured_;
+  Eigen::VectorXd times_;
+  IntegratorOptions integrator_;
+  CostWeights weights_;
+  std::vector<int> rotational_;         ///< reduced coordinates that are revolute
+  std::vector<int> joint_params_;       ///< design variables that move markers (joint origins)
+  int rows_markers_ = 0, rows_periodicity_ = 0, rows_parameters_ = 0;
+};
+
+struct SolveOptions {
+  int max_iterations = 50;
+  double function_tolerance = 1e-9;
+  double gradient_tolerance = 1e-10;
+  double parameter_tolerance = 1e-9;
+  int threads = 2;
+  bool progress = true;                 ///< one line per iteration on stderr
+};
+
+struct SolveSummary {
+  Eigen::VectorXd solution;
+  int iterations = 0;
+  std::string termination;              ///< Ceres's termination type and message
+  bool usable = false;
+  double initial_cost = 0.0, final_cost = 0.0;
+  double wall_time_s = 0.0;
+  double jacobian_time_s = 0.0;         ///< time spent forming H and g
+  int jacobian_evaluations = 0;
+  double ridge = 0.0;                   ///< largest ridge added to factor H (0: none)
+};
+
+/// Levenberg–Marquardt (Ceres, dense normal Cholesky on the compressed problem, parameter
+/// bounds from the layout) from p0. Throws DivergenceError if the loop diverges at p0.
+SolveSummary solve(const ReaProblem& problem, const Eigen::VectorXd& p0,
+                   const SolveOptions& options);
+
+}  // namespace rea::rea

@@ -1,0 +1,27 @@
+// What a REA run writes, as one set (io::OutputSet: whole or not at all) into output.dir:
+//   summary.json                 the run's figures (see formatSummaryJson)
+//   <name>_rea.mot               the REA's motion (OpenSim coordinates, degrees)
+//   <name>_rea_errors.csv        per-frame marker distance errors, mm
+//   <name>_rea_markers.trc       the model's markers
+//   <name>_residuals.sto         pelvis residual force and moment at every frame
+//   <name>_grf.sto               the ground reactions the REA applied, at every frame
+//   <name>_report.txt            per-segment errors of the REA beside the initial IK's
+// and, for rea_calibrate, <name>_calibrated.urdf, <name>_calibrated_markers.yaml and
+// <name>_parameters.csv (initial, calibrated, bounds, % of bound used).
+#pragma once
+
+#include <string>
+
+#include "rea/rea/run.hpp"
+
+namespace rea::rea {
+
+std::string formatSummaryJson(const RunConfig& cfg, const RunResult& r);
+std::string formatReport(const RunConfig& cfg, const RunResult& r);
+/// The parameter table: one row per Mod 4 variable.
+std::string formatParameterTable(const RunResult& r);
+
+/// Writes the set; `calibrated` adds the model files. Throws io::InputError.
+void writeResults(const RunConfig& cfg, const RunResult& r, bool calibrated);
+
+}  // namespace rea::rea

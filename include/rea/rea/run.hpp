@@ -1,0 +1,89 @@
+// One REA run (rea_calibrate, rea_track): the `rea:` section of a run config, the trial, the
+// initial curves from inverse kinematics, the solve, and everything the outputs are made of.
+//
+//   rea:
+//     model: subject.urdf                    # required: rea_scale's model, or a calibrated one
+//     marker_set: subject_markers.yaml       # required
+//     initial_motion: walk_ik.mot            # rea_ik's result for this trial (else IK here,
+//     ik_weights: {default: 1, groups: {foot: 10}}   #  with these weights)
+//     mods: 1234                             # 1 weights, 2 curves, 3 gains, 4 parameters;
+//                                            # none / 0 = the original REA (--mods overrides)
+//     integrator: {type: rk4, substeps: 2}   # or {type: cvodes, rtol: 1e-10, atol: 1e-12}
+//     weights:                               # Mod 1 roles (paper calibration weights) and
+//       roles: {hindfoot: 100, toe: 0, shoulder: 10, pelvis: 8, thigh: 2.8, shank: 1.2,
+//               arm: 3, trunk: 0.2}
+//       original: {lower_body: 5, upper_body: 1}   # without Mod 1 (Remy & Thelen 2009)
+//       markers: {R.Heel: 100}               # per-marker overrides, both modes
+//     gains: {fixed_kp: 100, fixed_kv: 20, initial_kp: 100, kp_bounds: [1, 10000]}
+//     parameters: {mass_fraction: 0.10, inertia_fraction: 0.10, com_mm: 5,
+//                  joint_position_mm: 5, joint_orientation_deg: 5, joints: [...],
+//                  hold_total_mass: false, total_mass_kg: 0}
+//     cost: {periodicity: 1, periodicity_tolerance_deg: 5, parameter_deviation: 0.001}
+//     solver: {max_iterations: 50, function_tolerance: 1e-9, gradient_tolerance: 1e-10,
+//              parameter_tolerance: 1e-9, threads: 2, progress: true}
+//     best_case: {right_hindfoot: [R.Heel, ...], left_hindfoot: [...]}
+//     output: {dir: out/rea/walk, name: walk}
+//   trial: {...}                             # rea/prep/trial.hpp
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "rea/config/config.hpp"
+#include "rea/io/storage.hpp"
+#include "rea/prep/ik.hpp"
+#include "rea/prep/ik_config.hpp"
+#include "rea/prep/ik_run.hpp"
+#include "rea/prep/trial.hpp"
+#include "rea/rea/layout.hpp"
+#include "rea/rea/problem.hpp"
+#include "rea/rea/rollout.hpp"
+
+namespace rea::rea {
+
+struct RunConfig {
+  std::string config_file;
+  std::string model_path, marker_set_path, initial_motion;
+  prep::MarkerWeights ik_weights;
+  ModSwitches mods;
+  IntegratorOptions integrator;
+  MarkerWeighting weighting;
+  GainOptions gains;
+  Mod4Options mod4;
+  CostWeights cost;
+  SolveOptions solver;
+  std::map<std::string, std::vector<std::string>> best_case;
+  std::string output_dir, output_name = "rea";
+};
+
+/// Parses the `rea:` node; throws config::ConfigError with file:line: key.path.
+RunConfig parseRunConfig(const config::ConfigNode& rea_node);
+
+struct RunResult {
+  std::string trial_name;
+  model::Model model;
+  model::MarkerSet marker_set;
+  prep::Trial trial;
+  Eigen::VectorXd p0, solution;
+  DesignPoint initial, final_point;
+  SolveSummary solve;
+  Rollout rollout;                 ///< at the solution
+  prep::IkSequence rea;            ///< the REA's motion, errors, model markers (frames)
+  prep::IkSequence ik;             ///< the initial inverse kinematics, same frames
+  std::vector<prep::BestCaseRow> best_case;
+  std::vector<TrackedMarker> markers;
+  std::string layout_summary;
+  std::vector<std::pair<std::string, int>> layout_counts;
+  std::vector<DesignVariable> variables;
+  io::Storage residuals;          ///< pelvis residual force and moment at every frame
+  io::Storage ground_reactions;   ///< the applied loads at every frame
+  double ik_seconds = 0.0;
+  std::vector<std::string> warnings;
+};
+
+/// Loads model, marker set, trial and initial motion, builds the problem and solves it.
+/// Throws DivergenceError (loop diverged at the start), io/model/config errors for input.
+RunResult runRea(const RunConfig& cfg, const config::ConfigNode& trial_node);
+
+}  // namespace rea::rea

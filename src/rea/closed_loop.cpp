@@ -1,0 +1,102 @@
+#include "rea/rea/closed_loop.hpp"
+
+#include <algorithm>
+
+namespace rea::rea {
+
+GroundLoads GroundLoads::from(const io::GroundReactions& reactions, const model::Model& model,
+                              double t0) {
+  GroundLoads out;
+  out.times = reactions.times.array() - t0;
+  for (const io::AppliedForce& f : reactions.forces) {
+    Track track;
+    track.name = f.name;
+    track.link = f.body;
+    track.body = model.link(f.body).body;
+    track.force = f.force;
+    track.point = f.point;
+    track.torque = f.torque.cols() == f.force.cols() ? f.torque
+                                                     : Eigen::Matrix3Xd::Zero(3, f.force.cols());
+    out.tracks.push_back(std::move(track));
+  }
+  return out;
+}
+
+template <class S>
+void GroundLoads::at(double t, dynamics::Wrenches<S>& out) const {
+  const int n = int(times.size());
+  int i = 0;
+  double w = 0.0;
+  if (n > 1 && t > times[0]) {
+    i = int(std::upper_bound(times.data(), times.data() + n, t) - times.data()) - 1;
+    i = std::min(i, n - 2);
+    w = std::min(1.0, (t - times[i]) / (times[i + 1] - times[i]));
+  }
+  const int j = std::min(i + 1, n - 1);
+  for (size_t k = 0; k < tracks.size(); ++k) {
+    const Track& tr = tracks[k];
+    dynamics::ExternalWrench<S>& e = out[k];
+    e.body = tr.body;
+    const Eigen::Vector3d f = (1 - w) * tr.force.col(i) + w * tr.force.col(j);
+    const Eigen::Vector3d p = (1 - w) * tr.point.col(i) + w * tr.point.col(j);
+    const Eigen::Vector3d m = (1 - w) * tr.torque.col(i) + w * tr.torque.col(j);
+    e.force = f.cast<S>();
+    e.point = p.cast<S>();
+    e.moment = m.cast<S>();
+  }
+}
+
+template <class S>
+void reducedRootRows(const ClosedLoopModel& cl, const model::Parameters<S>& params, double t,
+                     const VecX<S>& q, const VecX<S>& v, ClosedLoopWork<S>& work) {
+  const dynamics::CoordinateReduction& red = cl.reduction;
+  red.expandPositions(q, work.q_full);
+  red.expandVelocities(v, work.v_full);
+  cl.loads.at(t, work.wrenches);
+  dynamics::rootRows(*cl.model, params, work.data, work.q_full, work.v_full, cl.gravity,
+                     work.wrenches);
+  // A_r = A G: G has one entry per full coordinate.
+  work.A.setZero();
+  for (int i = 0; i < red.nFull(); ++i)
+    work.A.col(red.reducedIndexOf(i)) += red.factorOf(i) * work.data.root_A.col(i);
+  work.b = work.data.root_b;
+}
+
+template <class S>
+void closedLoopAcceleration(const ClosedLoopModel& cl, const model::Parameters<S>& params,
+                            double t, const VecX<S>& q, const VecX<S>& v, const CurvePoint& ref,
+                            const Eigen::VectorXd& kp, const Eigen::VectorXd& kv,
+                            ClosedLoopWork<S>& work, VecX<S>& qdd) {
+  reducedRootRows(cl, params, t, q, v, work);
+  desiredAccelerations(ref, q, v, kp, kv, qdd);           // Eq. 2
+  work.y = eliminateResiduals<S>(work.A, work.b, qdd);   // Eq. 1
+}
+
+void residualLoad(const ClosedLoopWork<double>& work, const VecX<double>& qdd, double* force,
+                  double* moment) {
+  const Vec6<double> r = work.A * qdd + work.b;
+  const Vec6<double> w = dynamics::rootWrench(work.data, r);
+  *moment = w.head<3>().norm();
+  *force = w.tail<3>().norm();
+}
+
+template void GroundLoads::at<double>(double, dynamics::Wrenches<double>&) const;
+template void GroundLoads::at<Jet8>(double, dynamics::Wrenches<Jet8>&) const;
+template void reducedRootRows<double>(const ClosedLoopModel&, const model::Parameters<double>&,
+                                      double, const VecX<double>&, const VecX<double>&,
+                                      ClosedLoopWork<double>&);
+template void reducedRootRows<Jet8>(const ClosedLoopModel&, const model::Parameters<Jet8>&, double,
+                                    const VecX<Jet8>&, const VecX<Jet8>&, ClosedLoopWork<Jet8>&);
+template void closedLoopAcceleration<double>(const ClosedLoopModel&,
+                                             const model::Parameters<double>&, double,
+                                             const VecX<double>&, const VecX<double>&,
+                                             const CurvePoint&, const Eigen::VectorXd&,
+                                             const Eigen::VectorXd&, ClosedLoopWork<double>&,
+                                             VecX<double>&);
+template void closedLoopAcceleration<Jet8>(const ClosedLoopModel&, const model::Parameters<Jet8>&,
+                                           double, const VecX<Jet8>&, const VecX<Jet8>&,
+                                           const CurvePoint&, const Eigen::VectorXd&,
+                                           const Eigen::VectorXd&, ClosedLoopWork<Jet8>&,
+                                           VecX<Jet8>&);
+
+}  // namespace rea::rea

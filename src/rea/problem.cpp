@@ -1,0 +1,486 @@
+#include "rea/rea/problem.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/QR>
+#include <ceres/ceres.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <thread>
+
+namespace rea::rea {
+
+namespace {
+
+bool contains(const std::string& s, const char* part) { return s.find(part) != std::string::npos; }
+
+bool present(const Eigen::Matrix3Xd& frame, int column) { return frame.col(column).allFinite(); }
+
+template <class Fn>
+void parallelFrames(int count, int threads, Fn fn) {
+  threads = std::max(1, std::min(threads, count));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t)
+    pool.emplace_back([&fn, t, count, threads] {
+      fn(t, int(long(count) * t / threads), int(long(count) * (t + 1) / threads));
+    });
+  fn(0, 0, int(long(count) / threads));
+  for (std::thread& th : pool) th.join();
+}
+
+}  // namespace
+
+std::string markerRole(const model::MarkerDef& def) {
+  if (def.group == "foot") return contains(def.name, "Toe") || contains(def.name, "toe") ? "toe" : "hindfoot";
+  if (def.group == "trunk" && (contains(def.name, "Acrom") || contains(def.name, "Shoulder") ||
+                               contains(def.name, "SHO")))
+    return "shoulder";
+  return def.group;
+}
+
+double MarkerWeighting::weightOf(const model::MarkerDef& def, bool mod1) const {
+  for (const auto& [name, w] : markers)
+    if (name == def.name) return w;
+  if (!mod1) {
+    const bool lower = def.group == "pelvis" || def.group == "thigh" || def.group == "shank" ||
+                       def.group == "foot";
+    return lower ? original_lower_body : original_upper_body;
+  }
+  const std::string role = markerRole(def);
+  for (const auto& [name, w] : roles)
+    if (name == role) return w;
+  return 1.0;
+}
+
+std::vector<TrackedMarker> bindMarkers(const model::Model& model, const model::MarkerSet& set,
+                                       const std::vector<std::string>& trial_names,
+                                       const MarkerWeighting& weighting, bool mod1) {
+  std::vector<TrackedMarker> out;
+  for (const model::MarkerDef& def : set.markers) {
+    if (def.static_only) continue;
+    int column = -1;
+    for (size_t k = 0; k < trial_names.size(); ++k)
+      if (trial_names[k] == def.name) column = int(k);
+    if (column < 0) continue;
+    const model::LinkFrame& link = model.link(def.body);
+    TrackedMarker m;
+    m.name = def.name;
+    m.group = def.group;
+    m.role = markerRole(def);
+    m.column = column;
+    m.body = link.body;
+    m.offset = link.pose_in_body.R * def.offset + link.pose_in_body.p;
+    m.weight = weighting.weightOf(def, mod1);
+    if (!(m.weight >= 0.0) || !std::isfinite(m.weight))
+      throw model::ModelError(set.source + ": marker '" + def.name + "': weight must be >= 0");
+    out.push_back(m);
+  }
+  return out;
+}
+
+ReaProblem::ReaProblem(const ClosedLoopModel& cl, const DesignLayout& layout,
+                       std::vector<TrackedMarker> markers, const io::MarkerTable& measured,
+                       Eigen::VectorXd frame_times, IntegratorOptions integrator,
+                       CostWeights weights)
+    : cl_(cl), layout_(layout), markers_(std::move(markers)), measured_(measured.frames),
+      times_(std::move(frame_times)), integrator_(integrator), weights_(weights) {
+  for (size_t k = 0; k < markers_.size(); ++k)
+    if (markers_[k].weight > 0.0) tracked_.push_back(int(k));
+  rows_markers_ = 3 * int(tracked_.size()) * int(times_.size());
+  const std::vector<int>& independent = cl.reduction.independent();
+  for (int j = 6; j < cl.n(); ++j)
+    if (cl.model->joints[independent[j]].type == model::JointType::Revolute) rotational_.push_back(j);
+  for (int j = 3; j < 6; ++j) rotational_.insert(rotational_.begin() + (j - 3), j);
+  rows_periodicity_ = weights_.periodicity > 0.0 ? int(rotational_.size()) : 0;
+  rows_parameters_ = weights_.parameter_deviation > 0.0 ? layout.paramCount() : 0;
+  for (int i = 0; i < layout.size(); ++i) {
+    const VarGroup g = layout.variables()[i].group;
+    if (g == VarGroup::JointPosition || g == VarGroup::JointOrientation) joint_params_.push_back(i);
+  }
+}
+
+void ReaProblem::otherResiduals(const Eigen::VectorXd& p, const Rollout& rollout,
+                                Eigen::VectorXd& r) const {
+  int row = rows_markers_;
+  const double sp = std::sqrt(weights_.periodicity), tol = weights_.periodicity_tolerance_rad;
+  const int last = int(rollout.q.rows()) - 1;
+  for (int i = 0; i < rows_periodicity_; ++i, ++row) {
+    const int j = rotational_[i];
+    const double d = rollout.q(last, j) - rollout.q(0, j);
+    r[row] = std::abs(d) > tol ? sp * (d - std::copysign(tol, d)) : 0.0;
+  }
+  const double sd = std::sqrt(weights_.parameter_deviation);
+  for (int k = 0; k < rows_parameters_; ++k, ++row) {
+    const DesignVariable& v = layout_.variables()[layout_.paramOffset() + k];
+    r[row] = sd * (p[layout_.paramOffset() + k] - v.initial) / (0.5 * (v.upper - v.lower));
+  }
+}
+
+std::vector<Eigen::Matrix3Xd> ReaProblem::modelMarkers(const Rollout& rollout,
+                                                       const model::Parameters<double>& params) const {
+  dynamics::Data<double> data(*cl_.model);
+  Eigen::VectorXd q_full;
+  std::vector<Eigen::Matrix3Xd> out(rollout.q.rows(), Eigen::Matrix3Xd(3, markers_.size()));
+  for (int f = 0; f < int(rollout.q.rows()); ++f) {
+    const Eigen::VectorXd q = rollout.q.row(f).transpose();
+    cl_.reduction.expandPositions(q, q_full);
+    dynamics::forwardKinematics(*cl_.model, params, data, q_full);
+    for (size_t k = 0; k < markers_.size(); ++k)
+      out[f].col(k) = dynamics::pointPosition(data, markers_[k].body, markers_[k].offset);
+  }
+  return out;
+}
+
+Eigen::MatrixXd ReaProblem::markerErrors(const Rollout& rollout,
+                                         const model::Parameters<double>& params) const {
+  const std::vector<Eigen::Matrix3Xd> model_markers = modelMarkers(rollout, params);
+  Eigen::MatrixXd e(model_markers.size(), markers_.size());
+  for (size_t f = 0; f < model_markers.size(); ++f)
+    for (size_t k = 0; k < markers_.size(); ++k)
+      e(f, k) = present(measured_[f], markers_[k].column)
+                    ? (model_markers[f].col(k) - measured_[f].col(markers_[k].column)).norm()
+                    : NAN;
+  return e;
+}
+
+Rollout ReaProblem::residuals(const Eigen::VectorXd& p, Eigen::VectorXd& r) const {
+  DesignPoint point;
+  layout_.scatter(p, point);
+  Rollout ro = rollout(cl_, point, times_, integrator_);
+  r.setZero(numResiduals());
+  const std::vector<Eigen::Matrix3Xd> mm = modelMarkers(ro, point.params);
+  int row = 0;
+  for (int f = 0; f < int(times_.size()); ++f)
+    for (int k : tracked_) {
+      const TrackedMarker& m = markers_[k];
+      if (present(measured_[f], m.column))
+        r.segment<3>(row) = std::sqrt(m.weight) * (mm[f].col(k) - measured_[f].col(m.column));
+      row += 3;
+    }
+  otherResiduals(p, ro, r);
+  return ro;
+}
+
+namespace {
+
+/// Per-thread workspace of the marker rows.
+struct FrameWork {
+  dynamics::Data<double> data;
+  dynamics::Data<Jet8> jdata;
+  Eigen::VectorXd q_full;
+  VecX<Jet8> jq;
+  Eigen::Matrix<double, 3, Eigen::Dynamic> Jp;
+  std::vector<Jet8> flat, pj;
+  model::Parameters<Jet8> jparams;
+  explicit FrameWork(const model::Model& m) : data(m), jdata(m), jq(m.nv()), Jp(3, m.nv()) {}
+};
+
+}  // namespace
+
+void ReaProblem::frameRows(int f, const Eigen::VectorXd& q, const model::Parameters<double>& params,
+                           const std::vector<Jet8>& p_jet, Eigen::MatrixXd& B,
+                           Eigen::VectorXd& r) const {
+  thread_local std::unique_ptr<FrameWork> w;
+  if (!w || w->data.M.rows() != cl_.model->nv()) w = std::make_unique<FrameWork>(*cl_.model);
+  const int n = cl_.n(), nj = int(joint_params_.size()), rows = 3 * int(tracked_.size());
+  const dynamics::CoordinateReduction& red = cl_.reduction;
+  B.setZero(rows, n + nj);
+  r.setZero(rows);
+  red.expandPositions(q, w->q_full);
+  dynamics::forwardKinematics(*cl_.model, params, w->data, w->q_full);
+  for (size_t t = 0; t < tracked_.size(); ++t) {
+    const TrackedMarker& m = markers_[tracked_[t]];
+    if (!present(measured_[f], m.column)) continue;
+    const double s = std::sqrt(m.weight);
+    const Vec3<double> x = dynamics::pointPosition(w->data, m.body, m.offset);
+    r.segment<3>(3 * t) = s * (x - measured_[f].col(m.column));
+    dynamics::pointJacobian(*cl_.model, w->data, m.body, x, w->Jp);
+    for (int i = 0; i < red.nFull(); ++i)
+      B.block<3, 1>(3 * t, red.reducedIndexOf(i)) += s * red.factorOf(i) * w->Jp.col(i);
+  }
+  if (nj == 0) return;
+  // Joint-origin parameters move the markers directly: Jets through forward kinematics.
+  const int np = layout_.paramCount(), p0 = layout_.paramOffset();
+  w->pj = p_jet;
+  for (int i = 0; i < red.nFull(); ++i) w->jq[i] = Jet8(w->q_full[i]);
+  for (int d0 = 0; d0 < nj; d0 += 8) {
+    for (int k = 0; k < np; ++k) w->pj[k].v.setZero();
+    for (int k = 0; k < 8 && d0 + k < nj; ++k) w->pj[joint_params_[d0 + k] - p0].v[k] = 1.0;
+    layout_.scatterParameters(w->pj.data(), w->flat, w->jparams);
+    dynamics::forwardKinematics(*cl_.model, w->jparams, w->jdata, w->jq);
+    for (size_t t = 0; t < tracked_.size(); ++t) {
+      const TrackedMarker& m = markers_[tracked_[t]];
+      if (!present(measured_[f], m.column)) continue;
+      const double s = std::sqrt(m.weight);
+      const Vec3<Jet8> local = m.offset.cast<Jet8>();
+      const Vec3<Jet8> x = dynamics::pointPosition(w->jdata, m.body, local);
+      for (int k = 0; k < 8 && d0 + k < nj; ++k)
+        for (int a = 0; a < 3; ++a) B(3 * t + a, n + d0 + k) = s * x[a].v[k];
+    }
+  }
+}
+
+Rollout ReaProblem::normalEquations(const Eigen::VectorXd& p, Eigen::VectorXd& r,
+                                    Eigen::MatrixXd& H, Eigen::VectorXd& g) const {
+  const int N = layout_.size(), n = cl_.n(), nj = int(joint_params_.size());
+  const int frames = int(times_.size()), rows = 3 * int(tracked_.size());
+  std::vector<Eigen::MatrixXd> Sq;
+  Rollout ro = rolloutRk4WithSensitivities(cl_, layout_, p, times_, integrator_, Sq);
+  DesignPoint point;
+  layout_.scatter(p, point);
+  std::vector<Jet8> p_jet(layout_.paramCount());
+  for (int k = 0; k < layout_.paramCount(); ++k) p_jet[k] = Jet8(p[layout_.paramOffset() + k]);
+  r.setZero(numResiduals());
+  const int threads = std::max(1, integrator_.threads);
+  std::vector<Eigen::MatrixXd> Hs(threads, Eigen::MatrixXd::Zero(N, N));
+  std::vector<Eigen::VectorXd> gs(threads, Eigen::VectorXd::Zero(N));
+  parallelFrames(frames, threads, [&](int t, int begin, int end) {
+    // Each frame's rows J_f = B_f Z_f, Z_f = [Sq_f; selection of the joint parameters]. B_f is
+    // compressed to its R factor first (rows -> n + nj), and the compressed rows of all of this
+    // thread's frames are stacked for one rank update.
+    const int k = std::min(rows, n + nj);
+    Eigen::MatrixXd W(k * (end - begin), N), B, R;
+    Eigen::VectorXd rf;
+    for (int f = begin; f < end; ++f) {
+      frameRows(f, ro.q.row(f).transpose(), point.params, p_jet, B, rf);
+      r.segment(3 * int(tracked_.size()) * f, rows) = rf;
+      const Eigen::VectorXd u = B.transpose() * rf;
+      gs[t].noalias() += Sq[f].transpose() * u.head(n);
+      for (int j = 0; j < nj; ++j) gs[t][joint_params_[j]] += u[n + j];
+      if (rows > n + nj) {
+        Eigen::HouseholderQR<Eigen::MatrixXd> qr(B);
+        R = qr.matrixQR().topRows(k).triangularView<Eigen::Upper>();
+      } else {
+        R = B;
+      }
+      auto Wf = W.middleRows(k * (f - begin), k);
+      Wf.noalias() = R.leftCols(n) * Sq[f];
+      for (int j = 0; j < nj; ++j) Wf.col(joint_params_[j]) += R.col(n + j);
+    }
+    Hs[t].selfadjointView<Eigen::Lower>().rankUpdate(W.transpose());
+  });
+  H = Hs[0];
+  g = gs[0];
+  for (int t = 1; t < threads; ++t) {
+    H += Hs[t];
+    g += gs[t];
+  }
+  otherResiduals(p, ro, r);
+  int row = rows_markers_;
+  const double sp = std::sqrt(weights_.periodicity);
+  const int last = frames - 1;
+  for (int i = 0; i < rows_periodicity_; ++i, ++row) {
+    if (r[row] == 0.0) continue;
+    const int j = rotational_[i];
+    const Eigen::VectorXd Jrow = sp * (Sq[last].row(j) - Sq[0].row(j)).transpose();
+    H.selfadjointView<Eigen::Lower>().rankUpdate(Jrow);
+    g += Jrow * r[row];
+  }
+  const double sd = std::sqrt(weights_.parameter_deviation);
+  for (int k = 0; k < rows_parameters_; ++k, ++row) {
+    const int c = layout_.paramOffset() + k;
+    const DesignVariable& v = layout_.variables()[c];
+    const double J = sd / (0.5 * (v.upper - v.lower));
+    H(c, c) += J * J;
+    g[c] += J * r[row];
+  }
+  H.triangularView<Eigen::StrictlyUpper>() = H.transpose();
+  return ro;
+}
+
+Rollout ReaProblem::jacobian(const Eigen::VectorXd& p, Eigen::VectorXd& r,
+                             Eigen::MatrixXd& J) const {
+  const int N = layout_.size(), n = cl_.n(), nj = int(joint_params_.size());
+  const int frames = int(times_.size()), rows = 3 * int(tracked_.size());
+  std::vector<Eigen::MatrixXd> Sq;
+  Rollout ro = rolloutRk4WithSensitivities(cl_, layout_, p, times_, integrator_, Sq);
+  DesignPoint point;
+  layout_.scatter(p, point);
+  std::vector<Jet8> p_jet(layout_.paramCount());
+  for (int k = 0; k < layout_.paramCount(); ++k) p_jet[k] = Jet8(p[layout_.paramOffset() + k]);
+  r.setZero(numResiduals());
+  J.setZero(numResiduals(), N);
+  Eigen::MatrixXd B;
+  Eigen::VectorXd rf;
+  for (int f = 0; f < frames; ++f) {
+    frameRows(f, ro.q.row(f).transpose(), point.params, p_jet, B, rf);
+    r.segment(rows * f, rows) = rf;
+    J.middleRows(rows * f, rows) = B.leftCols(n) * Sq[f];
+    for (int j = 0; j < nj; ++j) J.block(rows * f, joint_params_[j], rows, 1) += B.col(n + j);
+  }
+  otherResiduals(p, ro, r);
+  int row = rows_markers_;
+  const double sp = std::sqrt(weights_.periodicity);
+  for (int i = 0; i < rows_periodicity_; ++i, ++row)
+    if (r[row] != 0.0)
+      J.row(row) = sp * (Sq[frames - 1].row(rotational_[i]) - Sq[0].row(rotational_[i]));
+  const double sd = std::sqrt(weights_.parameter_deviation);
+  for (int k = 0; k < rows_parameters_; ++k, ++row) {
+    const DesignVariable& v = layout_.variables()[layout_.paramOffset() + k];
+    J(row, layout_.paramOffset() + k) = sd / (0.5 * (v.upper - v.lower));
+  }
+  return ro;
+}
+
+// ------------------------------------------------------------------------------ the solve
+
+namespace {
+
+double markerRmsMm(const ReaProblem& problem, const Eigen::VectorXd& r) {
+  // Unweighted distances from the weighted rows: |r_m| / √w_m.
+  const int frames = int(problem.frameTimes().size());
+  std::vector<double> w;
+  for (const TrackedMarker& m : problem.markers())
+    if (m.weight > 0.0) w.push_back(m.weight);
+  double sum = 0.0;
+  long count = 0;
+  int row = 0;
+  for (int f = 0; f < frames; ++f)
+    for (double wk : w) {
+      const double d2 = r.segment<3>(row).squaredNorm() / wk;
+      if (d2 > 0.0) {
+        sum += d2;
+        ++count;
+      }
+      row += 3;
+    }
+  return count ? 1000.0 * std::sqrt(sum / count) : 0.0;
+}
+
+class CompressedCost : public ceres::CostFunction {
+ public:
+  CompressedCost(const ReaProblem& problem, Eigen::VectorXd scale, SolveSummary& stats)
+      : problem_(problem), scale_(std::move(scale)), stats_(stats) {
+    const int N = problem.layout().size();
+    set_num_residuals(N + 1);
+    mutable_parameter_block_sizes()->push_back(N);
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    const int N = problem_.layout().size();
+    const Eigen::VectorXd p = Eigen::Map<const Eigen::VectorXd>(parameters[0], N).cwiseProduct(scale_);
+    Eigen::Map<Eigen::VectorXd> out(residuals, N + 1);
+    Eigen::VectorXd r;
+    try {
+      if (!jacobians || !jacobians[0]) {
+        problem_.residuals(p, r);
+        out.setZero();
+        out[N] = r.norm();
+        return std::isfinite(out[N]);
+      }
+      const auto start = std::chrono::steady_clock::now();
+      Eigen::MatrixXd H;
+      Eigen::VectorXd g;
+      problem_.normalEquations(p, r, H, g);
+      const Eigen::MatrixXd Hz = scale_.asDiagonal() * H * scale_.asDiagonal();
+      const Eigen::VectorXd gz = scale_.cwiseProduct(g);
+      Eigen::MatrixXd U;
+      if (!factor(Hz, U)) return false;
+      const Eigen::VectorXd rt = U.transpose().triangularView<Eigen::Lower>().solve(gz);
+      out.head(N) = rt;
+      out[N] = std::sqrt(std::max(0.0, r.squaredNorm() - rt.squaredNorm()));
+      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(
+          jacobians[0], N + 1, N);
+      J.topRows(N) = U;
+      J.row(N).setZero();
+      stats_.jacobian_time_s +=
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      ++stats_.jacobian_evaluations;
+      last_rms_mm = markerRmsMm(problem_, r);
+      return out.allFinite() && J.allFinite();
+    } catch (const DivergenceError&) {
+      return false;  // Ceres rejects the step and shrinks the trust region
+    }
+  }
+
+  mutable double last_rms_mm = 0.0;
+
+ private:
+  /// H = Uᵀ U; a ridge relative to H's diagonal is added only when H is singular to rounding.
+  bool factor(const Eigen::MatrixXd& H, Eigen::MatrixXd& U) const {
+    const double mean_diag = H.diagonal().mean();
+    for (double ridge : {0.0, 1e-14, 1e-12, 1e-10, 1e-8}) {
+      Eigen::MatrixXd A = H;
+      A.diagonal().array() += ridge * mean_diag + (ridge > 0 ? 1e-300 : 0.0);
+      Eigen::LLT<Eigen::MatrixXd> llt(A);
+      if (llt.info() != Eigen::Success) continue;
+      U = llt.matrixU();
+      if (!U.allFinite()) continue;
+      stats_.ridge = std::max(stats_.ridge, ridge);
+      return true;
+    }
+    return false;
+  }
+
+  const ReaProblem& problem_;
+  Eigen::VectorXd scale_;
+  SolveSummary& stats_;
+};
+
+class Progress : public ceres::IterationCallback {
+ public:
+  Progress(const CompressedCost& cost, bool print) : cost_(cost), print_(print) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    if (print_)
+      std::fprintf(stderr, "  iter %3d  cost %.6e  marker RMS %8.3f mm  |step| %.2e  %s  %6.2f s\n",
+                   s.iteration, s.cost, cost_.last_rms_mm, s.step_norm,
+                   s.step_is_successful ? "ok  " : "back", s.cumulative_time_in_seconds);
+    return ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  const CompressedCost& cost_;
+  bool print_;
+};
+
+}  // namespace
+
+SolveSummary solve(const ReaProblem& problem, const Eigen::VectorXd& p0,
+                   const SolveOptions& options) {
+  const DesignLayout& layout = problem.layout();
+  const int N = layout.size();
+  SolveSummary summary;
+  Eigen::VectorXd check;
+  problem.residuals(p0, check);  // a loop that diverges at the start is an error, not a step
+  Eigen::VectorXd scale(N), z(N);
+  for (int i = 0; i < N; ++i) {
+    scale[i] = layout.variables()[i].scale;
+    z[i] = p0[i] / scale[i];
+  }
+  auto* cost = new CompressedCost(problem, scale, summary);
+  ceres::Problem ceres_problem;
+  ceres_problem.AddResidualBlock(cost, nullptr, z.data());
+  for (int i = 0; i < N; ++i) {
+    const DesignVariable& v = layout.variables()[i];
+    if (v.lower > -1e299) ceres_problem.SetParameterLowerBound(z.data(), i, v.lower / scale[i]);
+    if (v.upper < 1e299) ceres_problem.SetParameterUpperBound(z.data(), i, v.upper / scale[i]);
+  }
+  ceres::Solver::Options o;
+  o.minimizer_type = ceres::TRUST_REGION;
+  o.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  o.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+  o.max_num_iterations = options.max_iterations;
+  o.function_tolerance = options.function_tolerance;
+  o.gradient_tolerance = options.gradient_tolerance;
+  o.parameter_tolerance = options.parameter_tolerance;
+  o.num_threads = options.threads;
+  o.minimizer_progress_to_stdout = false;
+  o.logging_type = ceres::SILENT;
+  Progress progress(*cost, options.progress);
+  o.callbacks.push_back(&progress);
+  ceres::Solver::Summary s;
+  const auto start = std::chrono::steady_clock::now();
+  ceres::Solve(o, &ceres_problem, &s);
+  summary.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  summary.solution = z.cwiseProduct(scale);
+  summary.iterations = int(s.iterations.size()) - 1;
+  summary.termination = std::string(ceres::TerminationTypeToString(s.termination_type)) + ": " + s.message;
+  summary.usable = s.IsSolutionUsable();
+  summary.initial_cost = s.initial_cost;
+  summary.final_cost = s.final_cost;
+  return summary;
+}
+
+}  // namespace rea::rea

@@ -1,0 +1,209 @@
+#include "rea/rea/results.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "rea/io/atomic_file.hpp"
+#include "rea/io/output_set.hpp"
+#include "rea/model/urdf_writer.hpp"
+
+namespace rea::rea {
+
+namespace {
+
+std::string num(double v, int digits = 6) {
+  if (!std::isfinite(v)) return "null";
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*g", digits, v);
+  return b;
+}
+
+std::string quoted(const std::string& s) {
+  std::string o = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') o += '\\';
+    if (static_cast<unsigned char>(c) < 0x20) {
+      char b[8];
+      std::snprintf(b, sizeof b, "\\u%04x", c);
+      o += b;
+      continue;
+    }
+    o += c;
+  }
+  return o + "\"";
+}
+
+std::vector<std::string> namesWithRole(const RunResult& r, const std::string& role) {
+  std::vector<std::string> out;
+  for (const TrackedMarker& m : r.markers)
+    if (m.role == role) out.push_back(m.name);
+  return out;
+}
+
+prep::ErrorStats statsOfGroup(const prep::IkSequence& s, const RunResult& r, const std::string& g) {
+  if (g == "hindfoot") return prep::markerStats(s, namesWithRole(r, "hindfoot"));
+  return prep::groupStats(s, g);
+}
+
+std::vector<std::string> summaryGroups() {
+  return {"pelvis", "thigh", "shank", "foot", "hindfoot", "arm", "trunk", "leg", "all"};
+}
+
+std::string rmsObject(const prep::IkSequence& s, const RunResult& r) {
+  std::ostringstream o;
+  o << "{";
+  bool first = true;
+  for (const std::string& g : summaryGroups()) {
+    const prep::ErrorStats st = statsOfGroup(s, r, g);
+    o << (first ? "" : ", ") << quoted(g) << ": " << (st.samples ? num(1000 * st.rms, 5) : "null");
+    first = false;
+  }
+  return o.str() + "}";
+}
+
+double bestCaseRms(const RunResult& r, const std::string& name) {
+  for (const prep::BestCaseRow& b : r.best_case)
+    if (b.name == name) return 1000 * b.best.rms;
+  return NAN;
+}
+
+}  // namespace
+
+std::string formatSummaryJson(const RunConfig& cfg, const RunResult& r) {
+  std::ostringstream o;
+  o << "{\n  \"trial\": " << quoted(r.trial_name) << ",\n";
+  o << "  \"mods\": " << quoted(cfg.mods.label()) << ",\n";
+  o << "  \"model\": " << quoted(r.model.name) << ",\n";
+  o << "  \"model_file\": " << quoted(cfg.model_path) << ",\n";
+  o << "  \"dof\": " << r.model.nv() << ",\n";
+  o << "  \"dof_independent\": " << r.initial.q0.size() << ",\n";
+  o << "  \"window_s\": [" << num(r.trial.markers.times[0], 8) << ", "
+    << num(r.trial.markers.times[r.trial.markers.numFrames() - 1], 8) << "],\n";
+  o << "  \"frames\": " << r.trial.markers.numFrames() << ",\n";
+  o << "  \"integrator\": " << quoted(cfg.integrator.kind == Integrator::Rk4 ? "rk4" : "cvodes") << ",\n";
+  o << "  \"design_variables\": " << r.variables.size() << ",\n";
+  o << "  \"design_variables_per_group\": {";
+  for (size_t i = 0; i < r.layout_counts.size(); ++i)
+    o << (i ? ", " : "") << quoted(r.layout_counts[i].first) << ": " << r.layout_counts[i].second;
+  o << "},\n";
+  o << "  \"iterations\": " << r.solve.iterations << ",\n";
+  o << "  \"termination\": " << quoted(r.solve.termination) << ",\n";
+  o << "  \"wall_time_s\": " << num(r.solve.wall_time_s, 4) << ",\n";
+  o << "  \"jacobian_s_per_iteration\": "
+    << num(r.solve.jacobian_evaluations ? r.solve.jacobian_time_s / r.solve.jacobian_evaluations : 0.0, 4)
+    << ",\n";
+  o << "  \"jacobian_share_of_wall_time\": "
+    << num(r.solve.wall_time_s > 0 ? r.solve.jacobian_time_s / r.solve.wall_time_s : 0.0, 3) << ",\n";
+  o << "  \"initial_cost\": " << num(r.solve.initial_cost, 8) << ",\n";
+  o << "  \"final_cost\": " << num(r.solve.final_cost, 8) << ",\n";
+  o << "  \"residual_max_force_N\": " << num(r.rollout.max_residual_force, 3) << ",\n";
+  o << "  \"residual_max_moment_Nm\": " << num(r.rollout.max_residual_moment, 3) << ",\n";
+  o << "  \"rms_mm\": " << rmsObject(r.rea, r) << ",\n";
+  o << "  \"max_mm\": " << num(1000 * prep::groupStats(r.rea, "all").max, 5) << ",\n";
+  o << "  \"ik_rms_mm\": " << rmsObject(r.ik, r) << ",\n";
+  o << "  \"hindfoot_best_case_rms_mm\": {\"right\": " << num(bestCaseRms(r, "right_hindfoot"), 5)
+    << ", \"left\": " << num(bestCaseRms(r, "left_hindfoot"), 5) << "},\n";
+  o << "  \"hindfoot_rms_mm\": {";
+  bool first = true;
+  for (const prep::BestCaseRow& b : r.best_case) {
+    o << (first ? "" : ", ") << quoted(b.name) << ": " << num(1000 * b.ik.rms, 5);
+    first = false;
+  }
+  o << "}\n}\n";
+  return o.str();
+}
+
+std::string formatReport(const RunConfig& cfg, const RunResult& r) {
+  std::ostringstream o;
+  char line[256];
+  o << "REA run, mods " << cfg.mods.label() << " on " << r.trial_name << " ("
+    << r.trial.window.description << ")\n";
+  o << "model " << cfg.model_path << " (" << r.model.nv() << " DOF)\n" << r.layout_summary;
+  o << "solver: " << r.solve.iterations << " iterations, " << r.solve.termination << "\n";
+  std::snprintf(line, sizeof line, "time: %.2f s (normal equations %.2f s in %d evaluations)\n",
+                r.solve.wall_time_s, r.solve.jacobian_time_s, r.solve.jacobian_evaluations);
+  o << line;
+  std::snprintf(line, sizeof line,
+                "pelvis residuals (every integrator stage and frame): max |F| %.3g N, max |M| %.3g N m\n\n",
+                r.rollout.max_residual_force, r.rollout.max_residual_moment);
+  o << line;
+  o << "marker distance errors (mm, against the conditioned markers the REA tracks)\n";
+  o << "segment      REA RMS   REA max    IK RMS    IK max\n";
+  for (const std::string& g : summaryGroups()) {
+    const prep::ErrorStats a = statsOfGroup(r.rea, r, g), b = statsOfGroup(r.ik, r, g);
+    if (!a.samples) continue;
+    std::snprintf(line, sizeof line, "%-10s %9.2f %9.2f %9.2f %9.2f\n", g.c_str(), 1000 * a.rms,
+                  1000 * a.max, 1000 * b.rms, 1000 * b.max);
+    o << line;
+  }
+  if (!r.best_case.empty()) {
+    o << "\nfree-body best case (cluster fitted as an isolated rigid body) vs REA, RMS mm\n";
+    for (const prep::BestCaseRow& b : r.best_case) {
+      std::snprintf(line, sizeof line, "%-16s best %7.2f  REA %7.2f  (+%.2f)\n", b.name.c_str(),
+                    1000 * b.best.rms, 1000 * b.ik.rms, 1000 * (b.ik.rms - b.best.rms));
+      o << line;
+    }
+  }
+  o << "\nper marker (RMS mm): REA / IK, weight\n";
+  for (size_t k = 0; k < r.markers.size(); ++k) {
+    const prep::ErrorStats a = prep::markerStats(r.rea, {r.markers[k].name});
+    const prep::ErrorStats b = prep::markerStats(r.ik, {r.markers[k].name});
+    std::snprintf(line, sizeof line, "  %-16s %7.2f / %7.2f  w %g\n", r.markers[k].name.c_str(),
+                  1000 * a.rms, 1000 * b.rms, r.markers[k].weight);
+    o << line;
+  }
+  for (const std::string& w : r.warnings) o << "warning: " << w << "\n";
+  return o.str();
+}
+
+std::string formatParameterTable(const RunResult& r) {
+  std::ostringstream o;
+  o << "variable,group,initial,calibrated,lower,upper,percent_of_bound_used\n";
+  for (size_t i = 0; i < r.variables.size(); ++i) {
+    const DesignVariable& v = r.variables[i];
+    if (v.group < VarGroup::Mass) continue;
+    const double half = 0.5 * (v.upper - v.lower), change = r.solution[i] - v.initial;
+    o << v.name << "," << groupName(v.group) << "," << num(v.initial, 10) << ","
+      << num(r.solution[i], 10) << "," << num(v.lower, 10) << "," << num(v.upper, 10) << ","
+      << num(half > 0 ? 100.0 * std::abs(change) / half : 0.0, 4) << "\n";
+  }
+  return o.str();
+}
+
+namespace {
+
+void writeText(const std::string& path, const std::string& text) {
+  io::AtomicFile f(path);
+  std::fputs(text.c_str(), f.stream());
+  f.commit();
+}
+
+}  // namespace
+
+void writeResults(const RunConfig& cfg, const RunResult& r, bool calibrated) {
+  io::OutputSet out(cfg.output_dir);
+  const std::string stem = cfg.output_name;
+  writeText(out.add("summary.json"), formatSummaryJson(cfg, r));
+  prep::writeIkMot(r.rea, out.add(stem + "_rea.mot"));
+  prep::writeIkErrorsCsv(r.rea, out.add(stem + "_rea_errors.csv"));
+  prep::writeModelMarkersTrc(r.rea, r.trial.markers.rate, out.add(stem + "_rea_markers.trc"));
+  io::writeStorage(out.add(stem + "_residuals.sto"), r.residuals);
+  io::writeStorage(out.add(stem + "_grf.sto"), r.ground_reactions);
+  writeText(out.add(stem + "_report.txt"), formatReport(cfg, r));
+  if (calibrated) {
+    const std::string urdf_name = stem + "_calibrated.urdf";
+    model::saveUrdf(r.model, r.final_point.params, out.add(urdf_name),
+                    "calibrated by rea_calibrate (mods " + cfg.mods.label() + ") on " + r.trial_name +
+                        " from " + cfg.model_path);
+    model::MarkerSet set = r.marker_set;
+    set.model = urdf_name;
+    model::saveMarkerSet(set, out.add(stem + "_calibrated_markers.yaml"),
+                         "marker set of " + urdf_name + " (offsets as given to rea_calibrate)");
+    writeText(out.add(stem + "_parameters.csv"), formatParameterTable(r));
+  }
+  out.commit();
+}
+
+}  // namespace rea::rea

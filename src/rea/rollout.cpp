@@ -1,0 +1,290 @@
+#include "rea/rea/rollout.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <thread>
+
+#include "rhs.hpp"
+
+namespace rea::rea {
+
+namespace {
+
+using detail::checkState;
+using detail::Rhs;
+
+struct StageArg {
+  double t = 0.0;
+  Eigen::VectorXd q, v;
+};
+
+/// RK4 over the frame times; `on_stage(t, q, v)` sees every stage argument in order.
+template <class OnStage>
+Rollout rk4Loop(const ClosedLoopModel& cl, const DesignPoint& point,
+                const Eigen::VectorXd& frame_times, int substeps, OnStage on_stage) {
+  const int n = cl.n(), frames = int(frame_times.size());
+  Rhs f(cl, point);
+  Rollout r;
+  r.times = frame_times;
+  r.q.resize(frames, n);
+  r.v.resize(frames, n);
+  Eigen::VectorXd q = point.q0, v = point.v0, qs(n), vs(n);
+  Eigen::VectorXd k1q(n), k1v(n), k2q(n), k2v(n), k3q(n), k3v(n), k4q(n), k4v(n);
+  checkState(cl, 0.0, q, v);
+  r.q.row(0) = q.transpose();
+  r.v.row(0) = v.transpose();
+  for (int fr = 0; fr + 1 < frames; ++fr) {
+    const double h = (frame_times[fr + 1] - frame_times[fr]) / substeps;
+    for (int s = 0; s < substeps; ++s) {
+      const double t = frame_times[fr] + s * h;
+      on_stage(t, q, v);
+      k1q = v;
+      k1v = f(t, q, v);
+      qs = q + 0.5 * h * k1q;
+      vs = v + 0.5 * h * k1v;
+      on_stage(t + 0.5 * h, qs, vs);
+      k2q = vs;
+      k2v = f(t + 0.5 * h, qs, vs);
+      qs = q + 0.5 * h * k2q;
+      vs = v + 0.5 * h * k2v;
+      on_stage(t + 0.5 * h, qs, vs);
+      k3q = vs;
+      k3v = f(t + 0.5 * h, qs, vs);
+      qs = q + h * k3q;
+      vs = v + h * k3v;
+      on_stage(t + h, qs, vs);
+      k4q = vs;
+      k4v = f(t + h, qs, vs);
+      q += (h / 6.0) * (k1q + 2.0 * k2q + 2.0 * k3q + k4q);
+      v += (h / 6.0) * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+      checkState(cl, t + h, q, v);
+    }
+    r.q.row(fr + 1) = q.transpose();
+    r.v.row(fr + 1) = v.transpose();
+  }
+  f(frame_times[frames - 1], q, v);  // the residual at the last frame (the others are stages)
+  r.max_residual_force = f.max_force;
+  r.max_residual_moment = f.max_moment;
+  r.stages = f.evaluations;
+  return r;
+}
+
+/// ∂q̈/∂(q, q̇, p) at one stage, in the compact form the propagation reads.
+struct StageDerivatives {
+  Eigen::MatrixXd Fx;   ///< n x 2n: [∂q̈/∂q, ∂q̈/∂q̇]
+  Eigen::MatrixXd P;    ///< n x n: Eq. 1's projector (curve columns: P e_j c_jk)
+  Eigen::MatrixXd C;    ///< n x 20: c_jk = φ_k + kv_j Φ1_k + kp_j Φ2_k
+  Eigen::MatrixXd Fg;   ///< n x gains: ∂q̈/∂kp_g
+  Eigen::MatrixXd Fpi;  ///< n x parameters: ∂q̈/∂π
+};
+
+/// Per-thread workspace of the stage derivatives.
+struct DerivativeWork {
+  ClosedLoopWork<double> dwork;
+  ClosedLoopWork<Jet8> jwork;
+  CurvePoint ref;
+  Eigen::VectorXd qdd;
+  VecX<Jet8> q, v, qdd_jet;
+  std::vector<Jet8> flat, pj;
+  model::Parameters<Jet8> params_plain, params_seeded;
+  Eigen::Matrix<double, Eigen::Dynamic, 6> Aplus;
+  RootRows<double> dA;
+  Vec6<double> db, u;
+  Eigen::VectorXd dstar;
+
+  DerivativeWork(const ClosedLoopModel& cl, const DesignLayout& layout, const Eigen::VectorXd& p)
+      : dwork(cl), jwork(cl), qdd(cl.n()), q(cl.n()), v(cl.n()), qdd_jet(cl.n()),
+        pj(layout.paramCount()), Aplus(cl.n(), 6), dA(6, cl.n()), dstar(cl.n()) {
+    const int n = cl.n();
+    ref.q.resize(n);
+    ref.v.resize(n);
+    ref.a.resize(n);
+    for (int k = 0; k < layout.paramCount(); ++k) pj[k] = Jet8(p[layout.paramOffset() + k]);
+    layout.scatterParameters(pj.data(), flat, params_plain);
+  }
+};
+
+void stageDerivatives(const ClosedLoopModel& cl, const DesignLayout& layout,
+                      const DesignPoint& point, const Eigen::VectorXd& p, const StageArg& arg,
+                      DerivativeWork& w, StageDerivatives& d) {
+  (void)p;
+  const int n = cl.n(), np = layout.paramCount(), G = layout.count(VarGroup::Gain);
+  point.curves.evaluate(arg.t, w.ref);
+  closedLoopAcceleration<double>(cl, point.params, arg.t, arg.q, arg.v, w.ref, point.kp,
+                                 point.kv, w.dwork, w.qdd);
+  const RootRows<double>& A = w.dwork.A;
+  rootNullProjector(A, d.P);
+  const Eigen::Matrix<double, 6, 6> AAt = A * A.transpose();
+  w.Aplus = A.transpose() * Eigen::LLT<Eigen::Matrix<double, 6, 6>>(AAt).solve(
+                                Eigen::Matrix<double, 6, 6>::Identity());
+  d.C.resize(n, kCurveTerms);
+  for (int j = 0; j < n; ++j)
+    for (int k = 0; k < kCurveTerms; ++k)
+      d.C(j, k) = w.ref.phi[k] + point.kv[j] * w.ref.Phi1[k] + point.kp[j] * w.ref.Phi2[k];
+  d.Fg.setZero(n, G);
+  if (G > 0) {
+    Eigen::VectorXd u = Eigen::VectorXd::Zero(n);
+    for (int g = 0; g < G; ++g) {
+      u.setZero();
+      for (int j = 0; j < n; ++j)
+        if (layout.gainGroups().group_of[j] == g)
+          u[j] = (w.ref.q[j] - arg.q[j]) + (w.ref.v[j] - arg.v[j]) / std::sqrt(point.kp[j]);
+      d.Fg.col(g).noalias() = d.P * u;
+    }
+  }
+  // Jets only through the root rows: with q̈ = q̈* − Aᵀy and A q̈ + b = 0 (Eq. 1),
+  //   dq̈ = P (dq̈* − dAᵀ y) − A⁺ (dA q̈ + db),
+  // where dq̈* = −kp dq − kv dq̇ (Eq. 2) and A⁺ = Aᵀ(AAᵀ)⁻¹. State directions 0..2n−1, then
+  // the model parameters.
+  d.Fx.resize(n, 2 * n);
+  d.Fpi.resize(n, np);
+  const int dirs = 2 * n + np;
+  for (int d0 = 0; d0 < dirs; d0 += 8) {
+    for (int j = 0; j < n; ++j) {
+      w.q[j] = Jet8(arg.q[j]);
+      w.v[j] = Jet8(arg.v[j]);
+    }
+    bool seeded_params = false;
+    for (int k = 0; k < 8 && d0 + k < dirs; ++k) {
+      const int dir = d0 + k;
+      if (dir < n) w.q[dir].v[k] = 1.0;
+      else if (dir < 2 * n) w.v[dir - n].v[k] = 1.0;
+      else seeded_params = true;
+    }
+    const model::Parameters<Jet8>* params = &w.params_plain;
+    if (seeded_params) {
+      for (int m = 0; m < np; ++m) w.pj[m].v.setZero();
+      for (int k = 0; k < 8 && d0 + k < dirs; ++k)
+        if (d0 + k >= 2 * n) w.pj[d0 + k - 2 * n].v[k] = 1.0;
+      layout.scatterParameters(w.pj.data(), w.flat, w.params_seeded);
+      params = &w.params_seeded;
+    }
+    reducedRootRows<Jet8>(cl, *params, arg.t, w.q, w.v, w.jwork);
+    for (int k = 0; k < 8 && d0 + k < dirs; ++k) {
+      const int dir = d0 + k;
+      for (int i = 0; i < 6; ++i) {
+        w.db[i] = w.jwork.b[i].v[k];
+        for (int j = 0; j < n; ++j) w.dA(i, j) = w.jwork.A(i, j).v[k];
+      }
+      w.u.noalias() = w.dA * w.qdd;
+      w.u += w.db;
+      w.dstar.noalias() = -w.dA.transpose() * w.dwork.y;
+      if (dir < n) w.dstar[dir] -= point.kp[dir];
+      else if (dir < 2 * n) w.dstar[dir - n] -= point.kv[dir - n];
+      auto col = dir < 2 * n ? d.Fx.col(dir) : d.Fpi.col(dir - 2 * n);
+      col.noalias() = d.P * w.dstar;
+      col.noalias() -= w.Aplus * w.u;
+    }
+  }
+}
+
+template <class Fn>
+void parallelFor(int count, int threads, Fn fn) {
+  threads = std::max(1, std::min(threads, count));
+  if (threads == 1) {
+    fn(0, 0, count);
+    return;
+  }
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t) {
+    const int begin = int(long(count) * t / threads), end = int(long(count) * (t + 1) / threads);
+    pool.emplace_back([&fn, t, begin, end] { fn(t, begin, end); });
+  }
+  for (std::thread& th : pool) th.join();
+}
+
+/// F_p restricted to columns [c0, c1) of the design vector, at one stage.
+void parameterColumns(const DesignLayout& layout, const StageDerivatives& d, int c0, int c1,
+                      Eigen::MatrixXd& Fp) {
+  const int oc = layout.offset(VarGroup::Curve), nc = layout.count(VarGroup::Curve);
+  const int og = layout.offset(VarGroup::Gain), ng = layout.count(VarGroup::Gain);
+  const int op = layout.paramOffset();
+  for (int c = c0; c < c1; ++c) {
+    auto col = Fp.col(c - c0);
+    if (c >= oc && c < oc + nc) {
+      const int j = (c - oc) / kCurveTerms, k = (c - oc) % kCurveTerms;
+      col = d.P.col(j) * d.C(j, k);
+    } else if (c >= og && c < og + ng) {
+      col = d.Fg.col(c - og);
+    } else if (c >= op) {
+      col = d.Fpi.col(c - op);
+    } else {
+      col.setZero();
+    }
+  }
+}
+
+}  // namespace
+
+Rollout rolloutRk4(const ClosedLoopModel& cl, const DesignPoint& point,
+                   const Eigen::VectorXd& frame_times, int substeps) {
+  return rk4Loop(cl, point, frame_times, substeps,
+                 [](double, const Eigen::VectorXd&, const Eigen::VectorXd&) {});
+}
+
+Rollout rollout(const ClosedLoopModel& cl, const DesignPoint& point,
+                const Eigen::VectorXd& frame_times, const IntegratorOptions& options) {
+  if (options.kind == Integrator::Cvodes) return rolloutCvodes(cl, point, frame_times, options);
+  return rolloutRk4(cl, point, frame_times, options.substeps);
+}
+
+Rollout rolloutRk4WithSensitivities(const ClosedLoopModel& cl, const DesignLayout& layout,
+                                    const Eigen::VectorXd& p, const Eigen::VectorXd& frame_times,
+                                    const IntegratorOptions& options,
+                                    std::vector<Eigen::MatrixXd>& Sq) {
+  const int n = cl.n(), N = layout.size(), frames = int(frame_times.size());
+  const int m = options.substeps;
+  DesignPoint point;
+  layout.scatter(p, point);
+  // 1. The nominal rollout, keeping every stage argument.
+  std::vector<StageArg> stages;
+  stages.reserve(size_t(4) * m * (frames - 1));
+  Rollout r = rk4Loop(cl, point, frame_times, m,
+                      [&](double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
+                        stages.push_back({t, q, v});
+                      });
+  // 2. Derivatives at every stage, in parallel over stages.
+  std::vector<StageDerivatives> D(stages.size());
+  parallelFor(int(stages.size()), options.threads, [&](int, int begin, int end) {
+    DerivativeWork w(cl, layout, p);
+    for (int s = begin; s < end; ++s) stageDerivatives(cl, layout, point, p, stages[s], w, D[s]);
+  });
+  // 3. Propagation of S through the RK4 stages, in parallel over column blocks.
+  Sq.assign(frames, Eigen::MatrixXd(n, N));
+  parallelFor(N, options.threads, [&](int, int c0, int c1) {
+    const int nb = c1 - c0;
+    Eigen::MatrixXd S = Eigen::MatrixXd::Zero(2 * n, nb), Sarg(2 * n, nb), K(2 * n, nb),
+                    acc(2 * n, nb), Fp(n, nb);
+    for (int c = c0; c < c1 && c < 2 * n; ++c) S(c, c - c0) = 1.0;
+    auto stageK = [&](int s, const Eigen::MatrixXd& arg) {
+      K.topRows(n) = arg.bottomRows(n);
+      parameterColumns(layout, D[s], c0, c1, Fp);
+      K.bottomRows(n).noalias() = D[s].Fx * arg;
+      K.bottomRows(n) += Fp;
+    };
+    Sq[0].middleCols(c0, nb) = S.topRows(n);
+    int s = 0;
+    for (int fr = 0; fr + 1 < frames; ++fr) {
+      const double h = (frame_times[fr + 1] - frame_times[fr]) / m;
+      for (int step = 0; step < m; ++step, s += 4) {
+        stageK(s, S);
+        acc = K;
+        Sarg = S + (0.5 * h) * K;
+        stageK(s + 1, Sarg);
+        acc += 2.0 * K;
+        Sarg = S + (0.5 * h) * K;
+        stageK(s + 2, Sarg);
+        acc += 2.0 * K;
+        Sarg = S + h * K;
+        stageK(s + 3, Sarg);
+        acc += K;
+        S += (h / 6.0) * acc;
+      }
+      Sq[fr + 1].middleCols(c0, nb) = S.topRows(n);
+    }
+  });
+  return r;
+}
+
+}  // namespace rea::rea

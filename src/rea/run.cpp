@@ -1,0 +1,339 @@
+#include "rea/rea/run.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+
+#include "rea/io/storage.hpp"
+#include "rea/model/urdf_loader.hpp"
+
+namespace rea::rea {
+
+namespace {
+
+using config::ConfigNode;
+
+std::vector<std::pair<std::string, double>> numberMap(const ConfigNode& node) {
+  std::vector<std::pair<std::string, double>> out;
+  for (const auto& [key, value] : node.entries()) out.emplace_back(key, value.nonNegative());
+  return out;
+}
+
+void parseWeights(const ConfigNode& node, MarkerWeighting& w) {
+  if (!node.present()) return;
+  node.rejectUnknownKeys({"roles", "original", "markers"});
+  const ConfigNode roles = node.optional("roles");
+  if (roles.present()) {
+    roles.rejectUnknownKeys({"hindfoot", "toe", "shoulder", "pelvis", "thigh", "shank", "arm", "trunk"});
+    for (const auto& [role, value] : numberMap(roles))
+      for (auto& entry : w.roles)
+        if (entry.first == role) entry.second = value;
+  }
+  const ConfigNode original = node.optional("original");
+  if (original.present()) {
+    original.rejectUnknownKeys({"lower_body", "upper_body"});
+    w.original_lower_body = original.get("lower_body", w.original_lower_body);
+    w.original_upper_body = original.get("upper_body", w.original_upper_body);
+  }
+  if (node.has("markers")) w.markers = numberMap(node["markers"]);
+}
+
+void parseIntegrator(const ConfigNode& node, IntegratorOptions& o) {
+  if (!node.present()) return;
+  node.rejectUnknownKeys({"type", "substeps", "rtol", "atol", "threads"});
+  const std::string type = node.get("type", "rk4");
+  if (type == "rk4") o.kind = Integrator::Rk4;
+  else if (type == "cvodes") o.kind = Integrator::Cvodes;
+  else node["type"].fail("expected rk4 or cvodes, got '" + type + "'");
+  if (node.has("substeps")) {
+    o.substeps = node["substeps"].integer();
+    if (o.substeps < 1 || o.substeps > 1000) node["substeps"].fail("expected a whole number in 1..1000");
+  }
+  if (node.has("rtol")) o.rtol = node["rtol"].positive();
+  if (node.has("atol")) o.atol = node["atol"].positive();
+}
+
+void parseParameters(const ConfigNode& node, Mod4Options& m) {
+  if (!node.present()) return;
+  node.rejectUnknownKeys({"mass_fraction", "inertia_fraction", "com_mm", "joint_position_mm",
+                          "joint_orientation_deg", "joints", "hold_total_mass", "total_mass_kg"});
+  if (node.has("mass_fraction")) m.mass_fraction = node["mass_fraction"].nonNegative();
+  if (node.has("inertia_fraction")) m.inertia_fraction = node["inertia_fraction"].nonNegative();
+  if (node.has("com_mm")) m.com_m = node["com_mm"].nonNegative() / 1000.0;
+  if (node.has("joint_position_mm")) m.joint_position_m = node["joint_position_mm"].nonNegative() / 1000.0;
+  if (node.has("joint_orientation_deg"))
+    m.joint_orientation_rad = node["joint_orientation_deg"].nonNegative() * M_PI / 180.0;
+  if (node.has("joints")) m.joints = node["joints"].strings();
+  m.hold_total_mass = node.get("hold_total_mass", m.hold_total_mass);
+  if (node.has("total_mass_kg")) m.total_mass_kg = node["total_mass_kg"].positive();
+}
+
+void parseSolver(const ConfigNode& node, SolveOptions& s) {
+  if (!node.present()) return;
+  node.rejectUnknownKeys({"max_iterations", "function_tolerance", "gradient_tolerance",
+                          "parameter_tolerance", "threads", "progress"});
+  if (node.has("max_iterations")) s.max_iterations = node["max_iterations"].integer();
+  if (s.max_iterations < 0) node["max_iterations"].fail("expected a whole number >= 0");
+  if (node.has("function_tolerance")) s.function_tolerance = node["function_tolerance"].positive();
+  if (node.has("gradient_tolerance")) s.gradient_tolerance = node["gradient_tolerance"].positive();
+  if (node.has("parameter_tolerance")) s.parameter_tolerance = node["parameter_tolerance"].positive();
+  if (node.has("threads")) s.threads = node["threads"].integer();
+  if (s.threads < 1) node["threads"].fail("expected a whole number >= 1");
+  s.progress = node.get("progress", s.progress);
+}
+
+}  // namespace
+
+RunConfig parseRunConfig(const ConfigNode& node) {
+  node.rejectUnknownKeys({"model", "marker_set", "initial_motion", "ik_weights", "mods",
+                          "integrator", "weights", "gains", "parameters", "cost", "solver",
+                          "best_case", "output"});
+  RunConfig c;
+  c.config_file = node.file();
+  c.model_path = node["model"].path();
+  c.marker_set_path = node["marker_set"].path();
+  if (node.has("initial_motion")) c.initial_motion = node["initial_motion"].path();
+  if (node.has("ik_weights")) {
+    const ConfigNode w = node["ik_weights"];
+    w.rejectUnknownKeys({"default", "groups", "markers"});
+    c.ik_weights.default_weight = w.get("default", 1.0);
+    for (const auto& [k, v] : numberMap(w.optional("groups"))) c.ik_weights.groups[k] = v;
+    for (const auto& [k, v] : numberMap(w.optional("markers"))) c.ik_weights.markers[k] = v;
+  }
+  if (node.has("mods")) {
+    try {
+      c.mods = ModSwitches::parse(node["mods"].string());
+    } catch (const std::invalid_argument& e) {
+      node["mods"].fail(e.what());
+    }
+  }
+  parseIntegrator(node.optional("integrator"), c.integrator);
+  parseWeights(node.optional("weights"), c.weighting);
+  if (node.has("gains")) {
+    const ConfigNode g = node["gains"];
+    g.rejectUnknownKeys({"fixed_kp", "fixed_kv", "initial_kp", "kp_bounds"});
+    c.gains.fixed_kp = g.get("fixed_kp", c.gains.fixed_kp);
+    c.gains.fixed_kv = g.get("fixed_kv", c.gains.fixed_kv);
+    c.gains.initial_kp = g.get("initial_kp", c.gains.initial_kp);
+    if (g.has("kp_bounds")) {
+      const std::vector<double> b = g["kp_bounds"].numbers(2);
+      if (!(b[0] > 0 && b[0] < b[1])) g["kp_bounds"].fail("expected [lower, upper] with 0 < lower < upper");
+      c.gains.lower_kp = b[0];
+      c.gains.upper_kp = b[1];
+    }
+  }
+  parseParameters(node.optional("parameters"), c.mod4);
+  if (node.has("cost")) {
+    const ConfigNode k = node["cost"];
+    k.rejectUnknownKeys({"periodicity", "periodicity_tolerance_deg", "parameter_deviation"});
+    if (k.has("periodicity")) c.cost.periodicity = k["periodicity"].nonNegative();
+    if (k.has("periodicity_tolerance_deg"))
+      c.cost.periodicity_tolerance_rad = k["periodicity_tolerance_deg"].nonNegative() * M_PI / 180.0;
+    if (k.has("parameter_deviation")) c.cost.parameter_deviation = k["parameter_deviation"].nonNegative();
+  }
+  parseSolver(node.optional("solver"), c.solver);
+  c.integrator.threads = c.solver.threads;
+  for (const auto& [name, list] : node.optional("best_case").entries()) c.best_case[name] = list.strings();
+  const ConfigNode out = node["output"];
+  out.rejectUnknownKeys({"dir", "name"});
+  c.output_dir = out["dir"].path();
+  c.output_name = out.get("name", c.output_name);
+  return c;
+}
+
+namespace {
+
+/// Full coordinates (frames x nv) of a .mot at the given times (linear interpolation).
+Eigen::MatrixXd motionAt(const std::string& path, const model::Model& model,
+                         const Eigen::VectorXd& times) {
+  const io::Storage s = io::readStorage(path);
+  Eigen::MatrixXd q(times.size(), model.nv());
+  for (int j = 0; j < model.nv(); ++j) {
+    const std::string& name = model.joints[j].name;
+    if (s.columnIndex(name) < 0)
+      throw io::InputError(path + ": no column '" + name + "' (the model's coordinate)");
+    Eigen::VectorXd c = s.column(name);
+    if (s.inDegrees && model.joints[j].type == model::JointType::Revolute) c *= M_PI / 180.0;
+    for (int f = 0; f < times.size(); ++f) {
+      const double t = times[f];
+      if (t < s.time[0] - 1e-6 || t > s.time[s.numRows() - 1] + 1e-6)
+        throw io::InputError(path + ": covers " + std::to_string(s.time[0]) + "-" +
+                             std::to_string(s.time[s.numRows() - 1]) + " s, the window needs " +
+                             std::to_string(t) + " s");
+      int i = int(std::upper_bound(s.time.data(), s.time.data() + s.numRows(), t) - s.time.data()) - 1;
+      i = std::clamp(i, 0, s.numRows() - 2);
+      const double w = std::clamp((t - s.time[i]) / (s.time[i + 1] - s.time[i]), 0.0, 1.0);
+      q(f, j) = (1 - w) * c[i] + w * c[i + 1];
+    }
+  }
+  return q;
+}
+
+prep::IkSequence sequenceFrom(const model::Model& model, const std::vector<TrackedMarker>& markers,
+                              const io::MarkerTable& table, const Eigen::MatrixXd& q_full) {
+  prep::IkSequence s;
+  s.coordinates = model.coordinateNames();
+  for (const model::Joint& j : model.joints) s.rotational.push_back(j.type == model::JointType::Revolute);
+  s.times = table.times;
+  s.q = q_full;
+  for (const TrackedMarker& m : markers) {
+    s.markers.push_back(m.name);
+    s.groups.push_back(m.group);
+  }
+  const int frames = table.numFrames(), M = int(markers.size());
+  s.errors.resize(frames, M);
+  s.model_markers.resize(frames, 3 * M);
+  dynamics::Data<double> data(model);
+  for (int f = 0; f < frames; ++f) {
+    const Eigen::VectorXd q = q_full.row(f).transpose();
+    dynamics::forwardKinematics(model, model.parameters, data, q);
+    for (int k = 0; k < M; ++k) {
+      const Vec3<double> x = dynamics::pointPosition(data, markers[k].body, markers[k].offset);
+      s.model_markers.block<1, 3>(f, 3 * k) = x.transpose();
+      const Eigen::Vector3d meas = table.frames[f].col(markers[k].column);
+      s.errors(f, k) = meas.allFinite() ? (x - meas).norm() : NAN;
+    }
+  }
+  return s;
+}
+
+/// Residual load (dynamics::rootWrench of A q̈ + b) and applied ground reactions at every frame.
+void frameLoads(const ClosedLoopModel& cl, const DesignPoint& point, const Eigen::VectorXd& times,
+                double t0, const Rollout& ro, io::Storage& residuals, io::Storage& loads) {
+  const int frames = int(times.size()), n = cl.n();
+  ClosedLoopWork<double> work(cl);
+  CurvePoint ref;
+  ref.q.resize(n);
+  ref.v.resize(n);
+  ref.a.resize(n);
+  Eigen::VectorXd qdd(n);
+  residuals = io::Storage();
+  residuals.name = "pelvis residual load";
+  residuals.labels = {"residual_force_x", "residual_force_y", "residual_force_z",
+                      "residual_moment_x", "residual_moment_y", "residual_moment_z"};
+  residuals.time = times.array() + t0;
+  residuals.data.resize(frames, 6);
+  loads = io::Storage();
+  loads.name = "ground reactions applied by the REA";
+  for (const GroundLoads::Track& tr : cl.loads.tracks)
+    for (const char* part : {"force_v", "point_p", "torque_"})
+      for (const char* axis : {"x", "y", "z"})
+        loads.labels.push_back(tr.name + "_" + part + axis);
+  loads.time = residuals.time;
+  loads.data.resize(frames, loads.labels.size());
+  dynamics::Wrenches<double> w(cl.loads.tracks.size());
+  for (int f = 0; f < frames; ++f) {
+    const Eigen::VectorXd q = ro.q.row(f).transpose(), v = ro.v.row(f).transpose();
+    point.curves.evaluate(times[f], ref);
+    closedLoopAcceleration<double>(cl, point.params, times[f], q, v, ref, point.kp, point.kv, work, qdd);
+    const Vec6<double> r = work.A * qdd + work.b;
+    const Vec6<double> wr = dynamics::rootWrench(work.data, r);
+    residuals.data.block<1, 3>(f, 0) = wr.tail<3>().transpose();
+    residuals.data.block<1, 3>(f, 3) = wr.head<3>().transpose();
+    cl.loads.at(times[f], w);
+    for (size_t k = 0; k < w.size(); ++k) {
+      loads.data.block<1, 3>(f, 9 * k) = w[k].force.transpose();
+      loads.data.block<1, 3>(f, 9 * k + 3) = w[k].point.transpose();
+      loads.data.block<1, 3>(f, 9 * k + 6) = w[k].moment.transpose();
+    }
+  }
+}
+
+/// Without configured clusters: each foot's hindfoot markers (the paper's best-case reference).
+std::map<std::string, std::vector<std::string>> hindfootClusters(const model::Model& model,
+                                                                  const std::vector<TrackedMarker>& markers) {
+  std::map<std::string, std::vector<std::string>> out;
+  for (const TrackedMarker& m : markers) {
+    if (m.role != "hindfoot") continue;
+    const std::string& link = model.joints[m.body].child_link;
+    const bool right = link.size() > 2 && link.compare(link.size() - 2, 2, "_r") == 0;
+    out[right ? "right_hindfoot" : "left_hindfoot"].push_back(m.name);
+  }
+  return out;
+}
+
+}  // namespace
+
+RunResult runRea(const RunConfig& cfg, const config::ConfigNode& trial_node) {
+  RunResult res;
+  res.model = model::loadUrdfFile(cfg.model_path);
+  if (!res.model.hasSixDofRoot())
+    throw model::ModelError(cfg.model_path + ": the REA needs a 6-DOF pelvis root (3 prismatic + 3 revolute joints first)");
+  res.marker_set = model::loadMarkerSet(cfg.marker_set_path);
+  res.marker_set.checkAgainst(res.model);
+  io::Warnings warnings;
+  res.trial = prep::loadTrial(trial_node, &warnings);
+  res.warnings.assign(warnings.begin(), warnings.end());
+  const prep::Trial& trial = res.trial;
+  res.trial_name = std::filesystem::path(trial.settings.markersFile).stem().string();
+  if (!trial.hasForces())
+    throw io::InputError(trial_node.where() + ": the REA needs the trial's ground reactions (trial.forces)");
+  const int frames = trial.markers.numFrames();
+  if (frames < 3) throw io::InputError(trial_node.where() + ": the window holds fewer than 3 marker frames");
+  const double t0 = trial.markers.times[0];
+  const Eigen::VectorXd frame_times = trial.markers.times.array() - t0;
+  const double T = frame_times[frames - 1];
+  if (trial.loads.times[0] > t0 + 1e-6 || trial.loads.times[trial.loads.numSamples() - 1] < t0 + T - 1e-6)
+    throw io::InputError(trial.settings.forcesFile + ": ground reactions do not cover the window");
+
+  const model::Model& model = res.model;
+  res.markers = bindMarkers(model, res.marker_set, trial.markers.names, cfg.weighting, cfg.mods.weights);
+  Eigen::MatrixXd q_ik;
+  const auto ik_start = std::chrono::steady_clock::now();
+  if (!cfg.initial_motion.empty()) {
+    q_ik = motionAt(cfg.initial_motion, model, trial.markers.times);
+  } else {
+    const prep::FrameIk ik(model, res.marker_set, trial.markers.names, cfg.ik_weights);
+    q_ik = prep::solveSequence(ik, trial.markers).q;
+  }
+  res.ik_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - ik_start).count();
+  res.ik = sequenceFrom(model, res.markers, trial.markers, q_ik);
+
+  ClosedLoopModel cl(model, GroundLoads::from(trial.loads, model, t0));
+  const dynamics::CoordinateReduction& red = cl.reduction;
+  Eigen::MatrixXd q_r(frames, red.nReduced());
+  for (int j = 0; j < red.nReduced(); ++j) q_r.col(j) = q_ik.col(red.independent()[j]);
+  res.initial.curves = fitCurves(frame_times, q_r, T);
+  res.initial.q0 = res.initial.curves.q0;
+  res.initial.v0 = res.initial.curves.v0;
+  res.initial.params = model.parameters;
+  std::vector<std::string> names;
+  for (int i : red.independent()) names.push_back(model.joints[i].name);
+  const DesignLayout layout(model, red, cfg.mods, paperGainGroups(names), cfg.gains, cfg.mod4,
+                            res.initial);
+  res.layout_summary = layout.summary();
+  res.layout_counts = layout.counts();
+  res.variables = layout.variables();
+  const ReaProblem problem(cl, layout, res.markers, trial.markers, frame_times, cfg.integrator,
+                           cfg.cost);
+  res.p0 = layout.initialVector();
+  res.solve = solve(problem, res.p0, cfg.solver);
+  res.solution = res.solve.solution;
+  layout.scatter(res.solution, res.final_point);
+  res.rollout = rollout(cl, res.final_point, frame_times, cfg.integrator);
+  Eigen::MatrixXd q_full(frames, model.nv());
+  Eigen::VectorXd qf;
+  for (int f = 0; f < frames; ++f) {
+    red.expandPositions(Eigen::VectorXd(res.rollout.q.row(f).transpose()), qf);
+    q_full.row(f) = qf.transpose();
+  }
+  frameLoads(cl, res.final_point, frame_times, t0, res.rollout, res.residuals, res.ground_reactions);
+  model::Model calibrated = model;
+  calibrated.parameters = res.final_point.params;
+  res.rea = sequenceFrom(calibrated, res.markers, trial.markers, q_full);
+  // Free-body best case of each configured cluster, beside the REA's error for it.
+  const auto clusters = cfg.best_case.empty() ? hindfootClusters(model, res.markers) : cfg.best_case;
+  if (!clusters.empty()) {
+    const prep::FrameIk ik(model, res.marker_set, trial.markers.names, cfg.ik_weights);
+    for (const auto& [name, list] : clusters) {
+      prep::BestCaseRow row;
+      row.name = name;
+      row.best = prep::statsOf(prep::freeBodyErrors(ik, trial.markers, list));
+      row.ik = prep::markerStats(res.rea, list);
+      res.best_case.push_back(row);
+    }
+  }
+  return res;
+}
+
+}  // namespace rea::rea
