@@ -14,6 +14,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <optional>
 #include <sstream>
 
@@ -76,8 +77,10 @@ class NumberCheck {
     const auto* l = joint.FirstChildElement("limit");
     const char* type = joint.Attribute("type");
     if (!l || !type || std::string(type) == "continuous") return;
-    const double lower = values(*l, who, "lower", 1, -1e6, 1e6, "").value_or(0.0);
-    const double upper = values(*l, who, "upper", 1, -1e6, 1e6, "").value_or(0.0);
+    // Any finite bound: robot URDFs write +-1e16 for "unbounded".
+    const double big = std::numeric_limits<double>::max();
+    const double lower = values(*l, who, "lower", 1, -big, big, "").value_or(0.0);
+    const double upper = values(*l, who, "upper", 1, -big, big, "").value_or(0.0);
     if (lower > upper)
       throw ModelError(at(*l, who) + ": <limit> lower " + std::to_string(lower) +
                        " is above upper " + std::to_string(upper) + " (expected lower <= upper)");
