@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# AddressSanitizer + UndefinedBehaviorSanitizer build of the whole project with clang (Debian's),
+# then the whole ctest suite on it, hostile-input tests included. Any sanitizer report fails
+# the test that triggered it. Installs clang and its runtime libraries when missing.
+#   scripts/sanitize.sh        (BUILD_DIR=dir to build elsewhere; default build-asan)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/install-deps.sh
+missing=()
+# libomp: SUNDIALS' CMake package asks for OpenMP, which clang finds only with it.
+for p in clang libclang-rt-14-dev libomp-14-dev; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "sanitize: installing ${missing[*]}" >&2
+  sudo_cmd=""
+  [ "$(id -u)" -eq 0 ] || sudo_cmd="sudo"
+  DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+build="${BUILD_DIR:-build-asan}"
+# Warnings are the GCC build's job (scripts/test.sh); clang's differ, so no -Werror here.
+CC=clang CXX=clang++ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DREA_SANITIZE=ON -DREA_WERROR=OFF -DREA_BUILD_BENCH=OFF >/dev/null
+nice -n 10 cmake --build "$build" -j "$(nproc)"
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
+export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
+ctest --test-dir "$build" --output-on-failure -j "$(nproc)" --timeout 1800
