@@ -13,12 +13,13 @@ cmake --build build -j "$(nproc)" --target bench_dynamics rea_dynamics >/dev/nul
 echo "== Google Benchmark (median of 5 repetitions), models/rea_1bjm.urdf"
 build/bench_dynamics --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \
   --benchmark_min_time=0.3 2>/dev/null | grep -E "_median" | awk '{printf "  %-26s %10s ns\n", $1, $2}'
-human=$(python3 -c "import sys; sys.path.insert(0, 'scripts'); import crosscheck_pinocchio as c; print(c.example_robots_dir() + '/human_description/robots/human.urdf')")
+py="$(scripts/test-python)"
+human=$("$py" -c "import sys; sys.path.insert(0, 'scripts'); import crosscheck_pinocchio as c; print(c.example_robots_dir() + '/human_description/robots/human.urdf')")
 echo "== rea vs Pinocchio (C++), median us per call, same URDF and state"
 printf "  %-16s %5s %9s %9s %7s %9s %9s %7s %7s\n" model dof rea_M pin_M ratio rea_bias pin_bias ratio sum
 for urdf in models/rea_1bjm.urdf "$human"; do
-  python3 scripts/bench_pinocchio.py --urdf "$urdf" --cpp --rea-dynamics build/rea_dynamics |
-    python3 -c "
+  "$py" scripts/bench_pinocchio.py --urdf "$urdf" --cpp --rea-dynamics build/rea_dynamics |
+    "$py" -c "
 import json, sys
 r = json.load(sys.stdin)
 c, d = r['cpp'], r['rea_dynamics']

@@ -1,14 +1,33 @@
 #!/usr/bin/env bash
 # Installs the Python packages that the Pinocchio cross-check and benchmark need
 # (scripts/crosscheck_pinocchio.py, scripts/bench_pinocchio.py): pin (Pinocchio), numpy and
-# example-robot-data. Idempotent and quiet: a package is installed only when it is missing.
-# PYTHON may name the interpreter (default: python3).
+# example-robot-data, into a virtual environment of the project's own (.venv-test, or
+# REA_VENV), so a Debian Python that refuses pip installs (PEP 668, externally managed) works
+# as well as any other. Creates the environment with PYTHON (default: python3 on PATH), installs
+# Debian's python3-venv first if that Python cannot make one. Idempotent: only what is missing
+# is installed. scripts/test-python prints the environment's interpreter for the scripts.
 set -euo pipefail
-py="${PYTHON:-python3}"
-if ! command -v "$py" >/dev/null 2>&1; then
-  echo "install-test-deps: '$py' not found; install Python 3 (with pip) first" >&2
+cd "$(dirname "$0")/.."
+base="${PYTHON:-python3}"
+venv="${REA_VENV:-$PWD/.venv-test}"
+if ! command -v "$base" >/dev/null 2>&1; then
+  echo "install-test-deps: '$base' not found; install Python 3 first (apt-get install python3)" >&2
   exit 1
 fi
+if [ ! -x "$venv/bin/python" ]; then
+  # Debian's python3 has venv without ensurepip unless python3-venv is installed.
+  if ! "$base" -c "import venv, ensurepip" >/dev/null 2>&1; then
+    echo "install-test-deps: installing python3-venv (Debian)" >&2
+    sudo_cmd=""
+    [ "$(id -u)" -eq 0 ] || sudo_cmd="sudo"
+    DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends python3-venv
+  fi
+  "$base" -m venv "$venv" || {
+    echo "install-test-deps: '$base -m venv $venv' failed" >&2
+    exit 1
+  }
+fi
+py="$venv/bin/python"
 # example-robot-data ships no importable module (its URDFs live under cmeel.prefix/share), so
 # it is checked for as an installed distribution instead.
 have_module() { "$py" -c "import $1" >/dev/null 2>&1; }
@@ -22,10 +41,9 @@ have_dist example-robot-data || missing+=(example-robot-data)
 if [ ${#missing[@]} -eq 0 ]; then
   exit 0
 fi
-echo "install-test-deps: installing ${missing[*]}" >&2
-if ! PIP_ROOT_USER_ACTION=ignore "$py" -m pip install --quiet --disable-pip-version-check \
-    "${missing[@]}"; then
-  echo "install-test-deps: 'pip install ${missing[*]}' failed" >&2
+echo "install-test-deps: installing ${missing[*]} into $venv" >&2
+if ! "$py" -m pip install --quiet --disable-pip-version-check "${missing[@]}"; then
+  echo "install-test-deps: 'pip install ${missing[*]}' into $venv failed" >&2
   exit 1
 fi
 have_module pinocchio && have_module numpy && have_dist example-robot-data || {

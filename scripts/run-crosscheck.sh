@@ -5,7 +5,7 @@
 #   scripts/run-crosscheck.sh PATH/TO/rea_dynamics
 set -euo pipefail
 cd "$(dirname "$0")/.."
-py="${PYTHON:-python3}"
+py="$(scripts/test-python)"
 if ! "$py" -c "import pinocchio, numpy" >/dev/null 2>&1; then
   if [ "${CI:-}" = "true" ]; then
     echo "run-crosscheck: pinocchio is not importable (run scripts/install-test-deps.sh)" >&2
