@@ -1,5 +1,6 @@
 // rea_ik: inverse kinematics of one trial from a YAML run config (see rea/prep/ik_config.hpp and
-// rea/prep/trial.hpp for the schema). Writes <name>_ik.mot, <name>_ik_errors.csv,
+// rea/prep/trial.hpp for the schema). Writes <name>_ik.mot, <name>_ik_errors.csv (against the
+// raw markers; with a marker filter also _errors_filtered.csv),
 // <name>_ik_markers.trc and <name>_ik_report.txt into output.dir, as one set (io::OutputSet):
 // all of them replace the previous run's, or none do.
 #include <cmath>
@@ -77,7 +78,9 @@ int run(const rea::cli::Args& args) {
   const std::string name = cfg.output_name + "_ik";
   const auto stem = [&](const std::string& suffix) { return out.add(name + suffix); };
   rea::prep::writeIkMot(result.sequence, stem(".mot"));
-  rea::prep::writeIkErrorsCsv(result.sequence, stem("_errors.csv"));
+  rea::prep::writeIkErrorsCsv(result.raw, stem("_errors.csv"));  // against the file's markers
+  if (trial.settings.markersHz > 0)
+    rea::prep::writeIkErrorsCsv(result.sequence, stem("_errors_filtered.csv"));
   rea::prep::writeModelMarkersTrc(result.sequence, trial.markers.rate, stem("_markers.trc"));
   if (!cfg.refine_markers.empty())
     rea::model::saveMarkerSet(result.marker_set, stem("_markers_refined.yaml"),
@@ -85,6 +88,7 @@ int run(const rea::cli::Args& args) {
                                   " markers re-estimated by rea_ik from " + trial.settings.markersFile);
   const std::string report = rea::prep::formatIkReport(cfg, trial, result);
   writeText(stem("_report.txt"), report);
+  if (trial.settings.markersHz <= 0) out.remove(name + "_errors_filtered.csv");
   if (cfg.refine_markers.empty()) out.remove(name + "_markers_refined.yaml");
   out.commit();
   std::cout << report << "wrote " << out.names().size() << " files into " << out.dir() << ":";
