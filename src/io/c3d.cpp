@@ -48,6 +48,10 @@ double decodeVaxFloat(const unsigned char b[4]) {
 
 namespace {
 
+/// A parameter or data number as an int. Out of int range or NaN (a corrupt file) gives -1,
+/// which every caller reports as invalid, instead of an undefined conversion.
+int asInt(double v) { return v >= -2147483648.0 && v <= 2147483647.0 ? static_cast<int>(v) : -1; }
+
 constexpr int kIntel = 84, kDec = 85, kMips = 86;
 
 std::string upper(std::string s) {
@@ -312,7 +316,7 @@ void readEvents(C3dFile& file, const ParamView& pv) {
   const auto labels = pv.strings("EVENT", "LABELS");
   const auto contexts = pv.strings("EVENT", "CONTEXTS");
   const auto usedV = pv.numbers("EVENT", "USED");
-  const std::size_t used = usedV.empty() ? labels.size() : static_cast<std::size_t>(std::max(0.0, usedV[0]));
+  const std::size_t used = usedV.empty() ? labels.size() : static_cast<std::size_t>(std::max(0, asInt(usedV[0])));
   if (used == 0) return;
   if (times.size() < 2 * used || labels.size() < used)
     throw InputError(pv.where("EVENT", "TIMES") + "EVENT:USED = " + std::to_string(used) + " needs " +
@@ -334,7 +338,7 @@ void computeForcePlates(C3dFile& file, const ParamView& pv, double lengthScale,
   const C3dParameter* usedP = pv.get("FORCE_PLATFORM", "USED");
   if (!usedP) return;
   const auto usedV = pv.numbers("FORCE_PLATFORM", "USED");
-  const int used = usedV.empty() ? 0 : static_cast<int>(usedV[0]);
+  const int used = usedV.empty() ? 0 : asInt(usedV[0]);
   if (used <= 0) return;
   const auto types = pv.numbers("FORCE_PLATFORM", "TYPE");
   const auto channel = pv.numbers("FORCE_PLATFORM", "CHANNEL");
@@ -359,7 +363,7 @@ void computeForcePlates(C3dFile& file, const ParamView& pv, double lengthScale,
   const Eigen::Index nS = file.analogs.cols();
   for (int pl = 0; pl < used; ++pl) {
     ForcePlateData fp;
-    fp.type = static_cast<int>(types[pl]);
+    fp.type = asInt(types[pl]);
     const std::string where = pv.path + ": force platform " + std::to_string(pl + 1) + " (type " +
                               std::to_string(fp.type) + "): ";
     if (fp.type < 1 || fp.type > 4)
@@ -371,7 +375,7 @@ void computeForcePlates(C3dFile& file, const ParamView& pv, double lengthScale,
                        " needs " + std::to_string(nch) + " channels per platform, the parameter "
                        "has " + std::to_string(perPlate));
     for (std::size_t k = 0; k < nch; ++k) {
-      const int c = static_cast<int>(channel[pl * perPlate + k]);
+      const int c = asInt(channel[pl * perPlate + k]);
       if (c < 1 || c > file.analogs.rows())
         throw InputError(pv.where("FORCE_PLATFORM", "CHANNEL") + "platform " +
                          std::to_string(pl + 1) + " channel " + std::to_string(k + 1) + " = " +
@@ -552,8 +556,8 @@ C3dFile readC3d(const std::string& path, Warnings* warnings, const C3dReadOption
 
   // POINT parameters complete or check the header.
   const auto pUsed = pv.numbers("POINT", "USED");
-  if (!pUsed.empty() && static_cast<int>(pUsed[0]) != hPoints && warnings)
-    warnings->push_back(path + ": POINT:USED = " + std::to_string(static_cast<int>(pUsed[0])) +
+  if (!pUsed.empty() && asInt(pUsed[0]) != hPoints && warnings)
+    warnings->push_back(path + ": POINT:USED = " + std::to_string(asInt(pUsed[0])) +
                         " but the header (word 2) says " + std::to_string(hPoints) +
                         " points; using the header");
   const auto pScale = pv.numbers("POINT", "SCALE");
@@ -574,7 +578,7 @@ C3dFile readC3d(const std::string& path, Warnings* warnings, const C3dReadOption
     b.fail(20, "frame rate is not positive in the header or POINT:RATE");
   if (dataStart == 0) {
     const auto ds = pv.numbers("POINT", "DATA_START");
-    if (!ds.empty()) dataStart = static_cast<int>(ds[0] < 0 ? ds[0] + 65536 : ds[0]);
+    if (!ds.empty()) dataStart = asInt(ds[0] < 0 ? ds[0] + 65536 : ds[0]);
   }
   if (dataStart < 2) b.fail(16, "data section pointer (header word 9) is " +
                                     std::to_string(dataStart) + " (expected a block number >= 2)");
@@ -584,7 +588,7 @@ C3dFile readC3d(const std::string& path, Warnings* warnings, const C3dReadOption
                   std::to_string(file.firstFrame));
   long paramFrames = -1;
   if (const auto pf = pv.numbers("POINT", "FRAMES"); !pf.empty())
-    paramFrames = static_cast<long>(pf[0] < 0 ? pf[0] + 65536 : pf[0]);
+    paramFrames = asInt(pf[0] < 0 ? pf[0] + 65536 : pf[0]);
   // Analog layout.
   int nAnalog = 0;
   if (hAnalogTotal > 0) {
@@ -595,8 +599,8 @@ C3dFile readC3d(const std::string& path, Warnings* warnings, const C3dReadOption
   }
   file.analogSamplesPerFrame = nAnalog > 0 ? hAnalogPerFrame : 0;
   const auto aUsed = pv.numbers("ANALOG", "USED");
-  if (!aUsed.empty() && static_cast<int>(aUsed[0]) != nAnalog && warnings)
-    warnings->push_back(path + ": ANALOG:USED = " + std::to_string(static_cast<int>(aUsed[0])) +
+  if (!aUsed.empty() && asInt(aUsed[0]) != nAnalog && warnings)
+    warnings->push_back(path + ": ANALOG:USED = " + std::to_string(asInt(aUsed[0])) +
                         " but the header implies " + std::to_string(nAnalog) +
                         " channels; using the header");
 
@@ -753,12 +757,12 @@ C3dFile readC3d(const std::string& path, Warnings* warnings, const C3dReadOption
         w = static_cast<std::int16_t>(b.u16raw(o + 6));
       }
       o += 4 * word;
-      if (w < 0 || !std::isfinite(xyz[0]) || !std::isfinite(xyz[1]) || !std::isfinite(xyz[2])) {
+      if (!(w >= 0) || !std::isfinite(xyz[0]) || !std::isfinite(xyz[1]) || !std::isfinite(xyz[2])) {
         pos.col(p).setConstant(nan);
         file.residuals(p, static_cast<Eigen::Index>(f)) = -1;
       } else {
         pos.col(p) << xyz[0] * lengthScale, xyz[1] * lengthScale, xyz[2] * lengthScale;
-        const int iw = static_cast<int>(w);
+        const int iw = asInt(std::min(w, 65535.0));  // a float residual word of any size
         file.residuals(p, static_cast<Eigen::Index>(f)) = (iw & 0xFF) * absScale;
       }
     }
