@@ -429,6 +429,22 @@ class Builder {
 
 }  // namespace
 
+namespace {
+
+/// urdfdom's links own their children through shared pointers, so joints that form a cycle
+/// keep each other alive after the model is dropped; clearing the child lists frees them.
+struct BreakLinkCycles {
+  urdf::ModelInterface& urdf;
+  ~BreakLinkCycles() {
+    for (auto& [name, link] : urdf.links_) {
+      link->child_links.clear();
+      link->child_joints.clear();
+    }
+  }
+};
+
+}  // namespace
+
 Model loadUrdfString(const std::string& xml, const std::string& source) {
   const XmlIndex index = indexXml(xml, source);
   urdf::ModelInterfaceSharedPtr urdf;
@@ -440,6 +456,7 @@ Model loadUrdfString(const std::string& xml, const std::string& source) {
       throw ModelError(source + ": invalid URDF: " + (why.empty() ? "parse failed" : why));
     }
   }
+  const BreakLinkCycles release{*urdf};
   if (!urdf->getRoot()) throw ModelError(source + ": URDF has no root link");
   return Builder(*urdf, index, source).build();
 }
