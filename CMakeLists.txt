@@ -130,7 +130,8 @@ endif()
 # The Jet instantiations: GCC's default inlining budget leaves Eigen's 8/32-wide derivative
 # loops as calls inside every Jet operation; a larger budget inlines them.
 set_source_files_properties(${CMAKE_SOURCE_DIR}/src/dynamics/instantiate.cpp
-  ${CMAKE_SOURCE_DIR}/src/rea/closed_loop.cpp PROPERTIES
+  ${CMAKE_SOURCE_DIR}/src/rea/closed_loop.cpp ${CMAKE_SOURCE_DIR}/src/rea/rollout.cpp
+  ${CMAKE_SOURCE_DIR}/src/rea/inertial_columns.cpp ${CMAKE_SOURCE_DIR}/src/rea/problem.cpp PROPERTIES
   COMPILE_OPTIONS "--param=max-inline-insns-single=1200;--param=max-inline-insns-auto=200;--param=inline-unit-growth=400"
   COMPILE_DEFINITIONS "EIGEN_STRONG_INLINE=__attribute__((always_inline)) inline")
 

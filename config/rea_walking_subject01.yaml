@@ -9,8 +9,8 @@ rea:
   marker_set: ../out/ik/subject01_walk1_ik_markers_refined.yaml
   initial_motion: ../out/ik/subject01_walk1_ik.mot
   mods: 1234
-  integrator: {type: rk4, substeps: 2}
-  parameters: {hold_total_mass: true, total_mass_kg: 72.6}   # the scale setup's mass
+  integrator: {type: rk4, substeps: 3}   # RK4 vs CVODES markers: 0.003 mm (step halving: 4th order)
+  parameters: {hold_total_mass: false}
   solver: {max_iterations: 40}
   output: {dir: ../out/rea/walking, name: subject01_walk1}
 trial:
@@ -22,3 +22,6 @@ trial:
   filter: {markers_hz: 6, forces_hz: 6, order: 4}
   cop_threshold_n: 20
   window: {gait_cycle: right}
+  # Loads on the marker frames (after the 6 Hz filter): every force sample is then an integrator
+  # step boundary, so RK4 integrates the piecewise-linear loads to its full order.
+  resample_forces: markers

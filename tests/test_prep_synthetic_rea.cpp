@@ -29,7 +29,7 @@ using namespace rea;
 
 const std::string kModels = std::string(REA_SOURCE_DIR) + "/models/";
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
-const Vec3<double> kGravity(0.0, -9.81, 0.0);
+const Vec3<double> kGravity(0.0, -9.80665, 0.0);
 
 struct Subject {
   model::Model nominal, truth;
@@ -235,7 +235,7 @@ TEST(SyntheticRea, ForcePlateMassIsTheTrueModelsMass) {
     ++n;
   }
   ASSERT_EQ(n, 1100);
-  const double plate_mass = sum / n / 9.81;
+  const double plate_mass = sum / n / 9.80665;
   EXPECT_NEAR(plate_mass / subject().truth.totalMass(), 1.0, 0.005);
   std::printf("force-plate mass %.3f kg, true model %.3f kg\n", plate_mass, subject().truth.totalMass());
   EXPECT_GT(std::abs(subject().truth.totalMass() - subject().nominal.totalMass()), 0.05);

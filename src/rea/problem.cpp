@@ -424,8 +424,8 @@ class Progress : public ceres::IterationCallback {
   Progress(const CompressedCost& cost, bool print) : cost_(cost), print_(print) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
     if (print_)
-      std::fprintf(stderr, "  iter %3d  cost %.6e  marker RMS %8.3f mm  |step| %.2e  %s  %6.2f s\n",
-                   s.iteration, s.cost, cost_.last_rms_mm, s.step_norm,
+      std::fprintf(stderr, "  iter %3d  cost %.6e  marker RMS %8.3f mm  |step| %.2e  radius %.1e  %s  %6.2f s\n",
+                   s.iteration, s.cost, cost_.last_rms_mm, s.step_norm, s.trust_region_radius,
                    s.step_is_successful ? "ok  " : "back", s.cumulative_time_in_seconds);
     return ceres::SOLVER_CONTINUE;
   }

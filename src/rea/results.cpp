@@ -83,14 +83,19 @@ std::string formatSummaryJson(const RunConfig& cfg, const RunResult& r) {
     << num(r.trial.markers.times[r.trial.markers.numFrames() - 1], 8) << "],\n";
   o << "  \"frames\": " << r.trial.markers.numFrames() << ",\n";
   o << "  \"integrator\": " << quoted(cfg.integrator.kind == Integrator::Rk4 ? "rk4" : "cvodes") << ",\n";
+  o << "  \"rk4_substeps\": " << cfg.integrator.substeps << ",\n";
+  o << "  \"rhs_evaluations\": " << r.rollout.stages << ",\n";
+  o << "  \"ik_time_s\": " << num(r.ik_seconds, 4) << ",\n";
   o << "  \"design_variables\": " << r.variables.size() << ",\n";
   o << "  \"design_variables_per_group\": {";
   for (size_t i = 0; i < r.layout_counts.size(); ++i)
     o << (i ? ", " : "") << quoted(r.layout_counts[i].first) << ": " << r.layout_counts[i].second;
   o << "},\n";
   o << "  \"iterations\": " << r.solve.iterations << ",\n";
+  o << "  \"warm_start_iterations\": " << r.warm_start.iterations << ",\n";
+  o << "  \"warm_start_time_s\": " << num(r.warm_start.wall_time_s, 4) << ",\n";
   o << "  \"termination\": " << quoted(r.solve.termination) << ",\n";
-  o << "  \"wall_time_s\": " << num(r.solve.wall_time_s, 4) << ",\n";
+  o << "  \"wall_time_s\": " << num(r.warm_start.wall_time_s + r.solve.wall_time_s, 4) << ",\n";
   o << "  \"jacobian_s_per_iteration\": "
     << num(r.solve.jacobian_evaluations ? r.solve.jacobian_time_s / r.solve.jacobian_evaluations : 0.0, 4)
     << ",\n";

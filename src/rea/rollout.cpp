@@ -5,6 +5,7 @@
 #include <sstream>
 #include <thread>
 
+#include "inertial_columns.hpp"
 #include "rhs.hpp"
 
 namespace rea::rea {
@@ -92,10 +93,17 @@ struct DerivativeWork {
   RootRows<double> dA;
   Vec6<double> db, u;
   Eigen::VectorXd dstar;
+  detail::InertialColumns inertial;
+  std::vector<int> jet_params;  ///< parameter variables that need Jets (joint origins)
 
   DerivativeWork(const ClosedLoopModel& cl, const DesignLayout& layout, const Eigen::VectorXd& p)
       : dwork(cl), jwork(cl), qdd(cl.n()), q(cl.n()), v(cl.n()), qdd_jet(cl.n()),
-        pj(layout.paramCount()), Aplus(cl.n(), 6), dA(6, cl.n()), dstar(cl.n()) {
+        pj(layout.paramCount()), Aplus(cl.n(), 6), dA(6, cl.n()), dstar(cl.n()),
+        inertial(cl, layout, p) {
+    std::vector<bool> done(layout.paramCount(), false);
+    for (int k : inertial.handled()) done[k] = true;
+    for (int k = 0; k < layout.paramCount(); ++k)
+      if (!done[k]) jet_params.push_back(k);
     const int n = cl.n();
     ref.q.resize(n);
     ref.v.resize(n);
@@ -136,10 +144,11 @@ void stageDerivatives(const ClosedLoopModel& cl, const DesignLayout& layout,
   // Jets only through the root rows: with q̈ = q̈* − Aᵀy and A q̈ + b = 0 (Eq. 1),
   //   dq̈ = P (dq̈* − dAᵀ y) − A⁺ (dA q̈ + db),
   // where dq̈* = −kp dq − kv dq̇ (Eq. 2) and A⁺ = Aᵀ(AAᵀ)⁻¹. State directions 0..2n−1, then
-  // the model parameters.
+  // the joint-origin parameters (inertial ones are linear: InertialColumns).
   d.Fx.resize(n, 2 * n);
   d.Fpi.resize(n, np);
-  const int dirs = 2 * n + np;
+  w.inertial.fill(point.params, arg.q, arg.v, w.qdd, w.dwork.y, d.P, w.Aplus, d.Fpi);
+  const int dirs = 2 * n + int(w.jet_params.size());
   for (int d0 = 0; d0 < dirs; d0 += 8) {
     for (int j = 0; j < n; ++j) {
       w.q[j] = Jet8(arg.q[j]);
@@ -156,7 +165,7 @@ void stageDerivatives(const ClosedLoopModel& cl, const DesignLayout& layout,
     if (seeded_params) {
       for (int m = 0; m < np; ++m) w.pj[m].v.setZero();
       for (int k = 0; k < 8 && d0 + k < dirs; ++k)
-        if (d0 + k >= 2 * n) w.pj[d0 + k - 2 * n].v[k] = 1.0;
+        if (d0 + k >= 2 * n) w.pj[w.jet_params[d0 + k - 2 * n]].v[k] = 1.0;
       layout.scatterParameters(w.pj.data(), w.flat, w.params_seeded);
       params = &w.params_seeded;
     }
@@ -172,7 +181,7 @@ void stageDerivatives(const ClosedLoopModel& cl, const DesignLayout& layout,
       w.dstar.noalias() = -w.dA.transpose() * w.dwork.y;
       if (dir < n) w.dstar[dir] -= point.kp[dir];
       else if (dir < 2 * n) w.dstar[dir - n] -= point.kv[dir - n];
-      auto col = dir < 2 * n ? d.Fx.col(dir) : d.Fpi.col(dir - 2 * n);
+      auto col = dir < 2 * n ? d.Fx.col(dir) : d.Fpi.col(w.jet_params[dir - 2 * n]);
       col.noalias() = d.P * w.dstar;
       col.noalias() -= w.Aplus * w.u;
     }

@@ -87,7 +87,7 @@ void parseSolver(const ConfigNode& node, SolveOptions& s) {
 RunConfig parseRunConfig(const ConfigNode& node) {
   node.rejectUnknownKeys({"model", "marker_set", "initial_motion", "ik_weights", "mods",
                           "integrator", "weights", "gains", "parameters", "cost", "solver",
-                          "best_case", "output"});
+                          "best_case", "output", "warm_start"});
   RunConfig c;
   c.config_file = node.file();
   c.model_path = node["model"].path();
@@ -132,6 +132,12 @@ RunConfig parseRunConfig(const ConfigNode& node) {
     if (k.has("parameter_deviation")) c.cost.parameter_deviation = k["parameter_deviation"].nonNegative();
   }
   parseSolver(node.optional("solver"), c.solver);
+  if (node.has("warm_start")) {
+    const ConfigNode ws = node["warm_start"];
+    ws.rejectUnknownKeys({"enabled", "max_iterations"});
+    c.warm_start = ws.get("enabled", c.warm_start);
+    if (ws.has("max_iterations")) c.warm_start_iterations = ws["max_iterations"].integer();
+  }
   c.integrator.threads = c.solver.threads;
   for (const auto& [name, list] : node.optional("best_case").entries()) c.best_case[name] = list.strings();
   const ConfigNode out = node["output"];
@@ -252,6 +258,26 @@ std::map<std::string, std::vector<std::string>> hindfootClusters(const model::Mo
   return out;
 }
 
+/// RK4 integrates the piecewise-linear loads to its order only when every force sample is a
+/// step boundary; otherwise each sample inside a step costs accuracy (0.7 mm of marker
+/// difference against CVODES on the walking trial at 600 Hz forces).
+void warnIfLoadsOffGrid(const Eigen::VectorXd& load_times, const Eigen::VectorXd& frame_times,
+                        double t0, const IntegratorOptions& o, std::vector<std::string>& warnings) {
+  if (o.kind != Integrator::Rk4) return;
+  const double h = (frame_times[frame_times.size() - 1] / (frame_times.size() - 1)) / o.substeps;
+  const double T = frame_times[frame_times.size() - 1];
+  int off = 0;
+  for (int i = 0; i < load_times.size(); ++i) {
+    const double t = load_times[i] - t0;
+    if (t <= 0.0 || t >= T) continue;
+    if (std::abs(t / h - std::round(t / h)) > 1e-6) ++off;
+  }
+  if (off > 0)
+    warnings.push_back(std::to_string(off) + " ground-reaction samples fall inside RK4 steps (step " +
+                       std::to_string(h) + " s): set trial.resample_forces: markers, or " +
+                       "rea.integrator.substeps to a multiple of the force rate / marker rate");
+}
+
 }  // namespace
 
 RunResult runRea(const RunConfig& cfg, const config::ConfigNode& trial_node) {
@@ -276,6 +302,7 @@ RunResult runRea(const RunConfig& cfg, const config::ConfigNode& trial_node) {
   if (trial.loads.times[0] > t0 + 1e-6 || trial.loads.times[trial.loads.numSamples() - 1] < t0 + T - 1e-6)
     throw io::InputError(trial.settings.forcesFile + ": ground reactions do not cover the window");
 
+  warnIfLoadsOffGrid(trial.loads.times, frame_times, t0, cfg.integrator, res.warnings);
   const model::Model& model = res.model;
   res.markers = bindMarkers(model, res.marker_set, trial.markers.names, cfg.weighting, cfg.mods.weights);
   Eigen::MatrixXd q_ik;
@@ -307,6 +334,23 @@ RunResult runRea(const RunConfig& cfg, const config::ConfigNode& trial_node) {
   const ReaProblem problem(cl, layout, res.markers, trial.markers, frame_times, cfg.integrator,
                            cfg.cost);
   res.p0 = layout.initialVector();
+  if (cfg.warm_start && (cfg.mods.curves || cfg.mods.gains || cfg.mods.parameters)) {
+    // The initial state first, alone (the original REA's 2n variables, cheap per iteration):
+    // the whole-body motion is set by the ground reactions and the initial state, and a start
+    // far from it (the IK curves' own initial state drifts by decimetres) slows the full solve.
+    ModSwitches only_state;
+    only_state.weights = cfg.mods.weights;
+    const DesignLayout state_layout(model, red, only_state, paperGainGroups(names), cfg.gains,
+                                    cfg.mod4, res.initial);
+    const ReaProblem state_problem(cl, state_layout, res.markers, trial.markers, frame_times,
+                                   cfg.integrator, cfg.cost);
+    SolveOptions o = cfg.solver;
+    o.max_iterations = cfg.warm_start_iterations;
+    res.warm_start = solve(state_problem, state_layout.initialVector(), o);
+    const int n = red.nReduced();
+    res.p0.segment(layout.offset(VarGroup::InitialQ), n) = res.warm_start.solution.head(n);
+    res.p0.segment(layout.offset(VarGroup::InitialV), n) = res.warm_start.solution.segment(n, n);
+  }
   res.solve = solve(problem, res.p0, cfg.solver);
   res.solution = res.solve.solution;
   layout.scatter(res.solution, res.final_point);

@@ -112,7 +112,7 @@ struct ReaTrialOptions {
   Vec3<double> cop_in_calcn = Vec3<double>(0.08, 0.0, 0.0);
   std::string right_foot = "calcn_r", left_foot = "calcn_l";
   ContactSchedule schedule;
-  Vec3<double> gravity = Vec3<double>(0.0, -9.81, 0.0);
+  Vec3<double> gravity = Vec3<double>(0.0, -9.80665, 0.0);  ///< standard gravity, as the REA uses
 };
 
 struct ReaTrial {

@@ -98,6 +98,8 @@ class DesignLayout {
   const ModSwitches& mods() const { return mods_; }
   const GainGroups& gainGroups() const { return gains_; }
   Eigen::VectorXd initialVector() const;
+  /// The total mass the dynamics read with Mod 4's hold_total_mass, else 0.
+  double heldTotalMass() const { return mod4_.hold_total_mass ? total_mass_ : 0.0; }
 
   /// Scatters a design vector into the values the closed loop reads.
   void scatter(const Eigen::VectorXd& p, DesignPoint& out) const;

@@ -21,6 +21,7 @@
 //     cost: {periodicity: 1, periodicity_tolerance_deg: 5, parameter_deviation: 0.001}
 //     solver: {max_iterations: 50, function_tolerance: 1e-9, gradient_tolerance: 1e-10,
 //              parameter_tolerance: 1e-9, threads: 2, progress: true}
+//     warm_start: {enabled: true, max_iterations: 20}   # initial state alone first (Mods 2-4)
 //     best_case: {right_hindfoot: [R.Heel, ...], left_hindfoot: [...]}
 //     output: {dir: out/rea/walk, name: walk}
 //   trial: {...}                             # rea/prep/trial.hpp
@@ -53,6 +54,9 @@ struct RunConfig {
   Mod4Options mod4;
   CostWeights cost;
   SolveOptions solver;
+  /// With Mods 2-4: solve for the initial state alone first (original-REA variables).
+  bool warm_start = true;
+  int warm_start_iterations = 20;
   std::map<std::string, std::vector<std::string>> best_case;
   std::string output_dir, output_name = "rea";
 };
@@ -67,6 +71,7 @@ struct RunResult {
   prep::Trial trial;
   Eigen::VectorXd p0, solution;
   DesignPoint initial, final_point;
+  SolveSummary warm_start;        ///< the initial-state stage (iterations 0 when skipped)
   SolveSummary solve;
   Rollout rollout;                 ///< at the solution
   prep::IkSequence rea;            ///< the REA's motion, errors, model markers (frames)
