@@ -1,0 +1,575 @@
+// The REA's derivatives and rollouts on a dynamically consistent synthetic trial of the 1BJM
+// model (prep::generateReaTrial, ground reactions on both feet):
+//  * rolloutRk4WithSensitivities's ∂q/∂p against central differences of rolloutRk4 (same
+//    substeps) for sampled columns of every design-variable group of mods 1234, also with the
+//    total mass held, and 2 threads against 1;
+//  * ReaProblem::jacobian against central differences of residuals() (marker, periodicity and
+//    parameter-deviation rows) and normalEquations against JᵀJ, Jᵀr;
+//  * CVODES and RK4 rollouts giving the same markers under the loads;
+//  * the REA with the true parameters, state and curves reproducing the true motion.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "rea/model/marker_set.hpp"
+#include "rea/model/urdf_loader.hpp"
+#include "rea/prep/synthetic.hpp"
+#include "rea/prep/synthetic_rea.hpp"
+#include "rea/rea/curves.hpp"
+#include "rea/rea/feedback.hpp"
+#include "rea/rea/layout.hpp"
+#include "rea/rea/problem.hpp"
+#include "rea/rea/rollout.hpp"
+
+namespace {
+
+namespace R = rea::rea;
+namespace prep = rea::prep;
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+const std::string kModels = std::string(REA_SOURCE_DIR) + "/models/";
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+/// The synthetic subject: the nominal 1BJM model, its true (perturbed) parameters and a
+/// noise-free walking trial of the true model.
+struct Subject {
+  rea::model::Model nominal, truth;
+  rea::model::MarkerSet markers;
+  prep::ReaTrialOptions options;
+  prep::ReaTrial trial;
+  double height = 0.0;  // standing pelvis height the gait is built on
+
+  /// The true motion (reduced = full coordinates for 1BJM) at trial time t.
+  prep::GaitState at(double t) const {
+    prep::SyntheticOptions s;
+    s.period_s = options.period_s;
+    s.speed_m_s = options.speed_m_s;
+    s.noise_mm = options.noise_mm;
+    s.seed = options.seed;
+    return prep::gaitState(truth, t - trial.heel_strike_s, s, height);
+  }
+};
+
+const Subject& subject() {
+  static const Subject s = [] {
+    Subject out;
+    out.nominal = rea::model::loadUrdfFile(kModels + "rea_1bjm.urdf");
+    out.markers = prep::alignLandmarks(
+        out.nominal, rea::model::loadMarkerSet(kModels + "rea_1bjm_markers.yaml"));
+    out.truth = out.nominal;
+    out.truth.parameters = prep::perturbParameters(out.nominal);
+    out.options.noise_mm = 0.0;
+    out.options.cycles = 1.1;
+    out.trial = prep::generateReaTrial(out.truth, out.markers, out.options);
+    prep::SyntheticOptions s;
+    s.period_s = out.options.period_s;
+    s.speed_m_s = out.options.speed_m_s;
+    s.noise_mm = out.options.noise_mm;
+    s.seed = out.options.seed;
+    out.height = prep::standingPelvisHeight(out.truth, out.markers, s);
+    return out;
+  }();
+  return s;
+}
+
+/// A window of the trial from its first heel strike: frame times from 0, measured markers,
+/// the true coordinates at the frames.
+struct Window {
+  int first = 0, frames = 0;
+  double t0 = 0.0;
+  VectorXd times;
+  MatrixXd q_true;
+  rea::io::MarkerTable measured;
+};
+
+Window window(int frames) {
+  const Subject& s = subject();
+  Window w;
+  w.frames = frames;
+  w.first = int(std::lround(s.trial.heel_strike_s * s.options.marker_rate_hz));
+  w.t0 = s.trial.markers.times[w.first];
+  w.times = s.trial.markers.times.segment(w.first, frames).array() - w.t0;
+  w.q_true.resize(frames, s.nominal.nv());
+  for (int f = 0; f < frames; ++f)
+    w.q_true.row(f) = s.at(s.trial.markers.times[w.first + f]).q.transpose();
+  w.measured.names = s.trial.markers.names;
+  w.measured.rate = s.trial.markers.rate;
+  w.measured.times = s.trial.markers.times.segment(w.first, frames);
+  w.measured.frames.assign(s.trial.markers.frames.begin() + w.first,
+                           s.trial.markers.frames.begin() + w.first + frames);
+  return w;
+}
+
+std::vector<std::string> reducedNames(const R::ClosedLoopModel& cl) {
+  std::vector<std::string> names;
+  for (int i : cl.reduction.independent()) names.push_back(cl.model->joints[i].name);
+  return names;
+}
+
+/// Curves fitted to the true motion of the window; initial state off the curves by a few
+/// millimetres / degrees so the feedback works; the nominal model's parameters.
+R::DesignPoint initialPoint(const R::ClosedLoopModel& cl, const Window& w) {
+  R::DesignPoint pt;
+  const double T = w.times[w.frames - 1];
+  pt.curves = R::fitCurves(w.times, w.q_true, T);
+  const int n = cl.n();
+  pt.q0 = pt.curves.q0;
+  pt.v0 = pt.curves.v0;
+  for (int j = 0; j < n; ++j) {
+    pt.q0[j] += (j < 3 ? 0.004 : 1.5 * kDeg) * std::sin(1.0 + 2.3 * j);
+    pt.v0[j] += (j < 3 ? 0.02 : 0.1) * std::cos(0.5 + 1.7 * j);
+  }
+  pt.params = cl.model->parameters;
+  return pt;
+}
+
+/// The design point of the sensitivity checks: gains spread over 60..150 and (Mod 4) the
+/// parameters moved off their initial values by a fifth of their bounds, alternating in sign.
+VectorXd designPoint(const R::DesignLayout& layout) {
+  VectorXd p = layout.initialVector();
+  for (int g = 0; g < layout.count(R::VarGroup::Gain); ++g)
+    p[layout.offset(R::VarGroup::Gain) + g] = 60.0 + 10.0 * g;
+  for (int k = 0; k < layout.paramCount(); ++k) {
+    const R::DesignVariable& v = layout.variables()[layout.paramOffset() + k];
+    p[layout.paramOffset() + k] += 0.2 * (k % 2 ? -1.0 : 1.0) * 0.5 * (v.upper - v.lower);
+  }
+  return p;
+}
+
+/// `count` columns spread over the group, first and last included.
+std::vector<int> sampleColumns(const R::DesignLayout& layout, R::VarGroup g, int count) {
+  std::vector<int> out;
+  const int c = layout.count(g), o = layout.offset(g);
+  if (c == 0) return out;
+  for (int i = 0; i < count; ++i) {
+    const int k = count == 1 ? 0 : int(std::lround(double(i) * (c - 1) / (count - 1)));
+    if (out.empty() || out.back() != o + k) out.push_back(o + k);
+  }
+  return out;
+}
+
+/// The central-difference step of column c: 1e-4 of the variable's scale, but never so small
+/// that the outputs move by less than 1e-7 (`column` the largest derivative of the outputs):
+/// below that, rounding in the outputs (~1e-16) would reach 1e-9 of the derivative. The tiny
+/// bodies (the tali: inertias ~2e-5 kg m^2, masses 0.06 kg) need the floor.
+double fdStep(const R::DesignLayout& layout, int c, double column) {
+  const R::DesignVariable& v = layout.variables()[c];
+  return std::max(1e-4 * v.scale, 1e-7 / column);
+}
+
+/// Largest |∂q/∂p_c − central difference| over all frames and coordinates, relative to the
+/// column's largest entry (which goes to `column_size`).
+double fdColumnError(const R::ClosedLoopModel& cl, const R::DesignLayout& layout,
+                     const VectorXd& p, const VectorXd& times, int substeps,
+                     const std::vector<MatrixXd>& Sq, int c, double* column_size) {
+  double column = 0.0;
+  for (const MatrixXd& S : Sq) column = std::max(column, S.col(c).cwiseAbs().maxCoeff());
+  if (!(column > 0)) {
+    *column_size = 0.0;
+    return std::numeric_limits<double>::infinity();
+  }
+  const double h = fdStep(layout, c, column);
+  VectorXd pp = p, pm = p;
+  pp[c] += h;
+  pm[c] -= h;
+  R::DesignPoint a, b;
+  layout.scatter(pp, a);
+  layout.scatter(pm, b);
+  const R::Rollout ra = R::rolloutRk4(cl, a, times, substeps);
+  const R::Rollout rb = R::rolloutRk4(cl, b, times, substeps);
+  double err = 0.0, size = 0.0;
+  for (int f = 0; f < int(times.size()); ++f) {
+    const VectorXd fd = (ra.q.row(f) - rb.q.row(f)).transpose() / (2.0 * h);
+    err = std::max(err, (fd - Sq[f].col(c)).cwiseAbs().maxCoeff());
+    size = std::max(size, Sq[f].col(c).cwiseAbs().maxCoeff());
+  }
+  *column_size = size;
+  return size > 0 ? err / size : std::numeric_limits<double>::infinity();
+}
+
+struct Loop {
+  Window w;
+  R::ClosedLoopModel cl;
+  R::DesignPoint initial;
+  Loop(int frames)
+      : w(window(frames)),
+        cl(subject().nominal, R::GroundLoads::from(subject().trial.loads, subject().nominal, w.t0)),
+        initial(initialPoint(cl, w)) {}
+};
+
+R::DesignLayout makeLayout(const Loop& s, const R::Mod4Options& mod4) {
+  return R::DesignLayout(subject().nominal, s.cl.reduction, R::ModSwitches::parse("1234"),
+                         R::paperGainGroups(reducedNames(s.cl)), R::GainOptions{}, mod4,
+                         s.initial);
+}
+
+/// FD check of sampled columns of every group; returns the worst relative error.
+void checkGroups(const R::ClosedLoopModel& cl, const R::DesignLayout& layout, const VectorXd& p,
+                 const VectorXd& times, int substeps, const std::vector<MatrixXd>& Sq,
+                 int per_group, const char* label) {
+  for (int g = 0; g < R::kVarGroups; ++g) {
+    const R::VarGroup group = R::VarGroup(g);
+    const std::vector<int> cols = sampleColumns(layout, group, per_group);
+    ASSERT_FALSE(cols.empty()) << "group " << R::groupName(group) << " is empty";
+    double worst = 0.0, smallest = 1e300;
+    for (int c : cols) {
+      double size = 0.0;
+      const double e = fdColumnError(cl, layout, p, times, substeps, Sq, c, &size);
+      EXPECT_GT(size, 0.0) << layout.variables()[c].name;
+      EXPECT_LT(e, 1e-6) << label << ": " << layout.variables()[c].name << " (|column| " << size
+                         << ")";
+      worst = std::max(worst, e);
+      smallest = std::min(smallest, size);
+    }
+    std::cout << label << " " << R::groupName(group) << ": " << cols.size()
+              << " columns, worst relative FD difference " << worst << " (smallest column max "
+              << smallest << ")\n";
+  }
+}
+
+// Mods 1234 over a 0.2 s window (21 frames, 2 RK4 substeps): every group's sampled columns
+// agree with central differences; the nominal rollout is rolloutRk4's; 2 threads give the
+// 1-thread sensitivities.
+TEST(ReaSensitivities, MatchCentralDifferencesForEveryGroup) {
+  const Loop s(21);
+  const R::DesignLayout layout = makeLayout(s, R::Mod4Options{});
+  const VectorXd p = designPoint(layout);
+  R::IntegratorOptions opt;
+  opt.substeps = 2;
+  opt.threads = 2;
+  std::vector<MatrixXd> Sq;
+  const R::Rollout r = R::rolloutRk4WithSensitivities(s.cl, layout, p, s.w.times, opt, Sq);
+  ASSERT_EQ(int(Sq.size()), s.w.frames);
+  ASSERT_EQ(Sq[0].rows(), s.cl.n());
+  ASSERT_EQ(Sq[0].cols(), layout.size());
+  R::DesignPoint point;
+  layout.scatter(p, point);
+  const R::Rollout plain = R::rolloutRk4(s.cl, point, s.w.times, opt.substeps);
+  EXPECT_EQ(r.q, plain.q);
+  EXPECT_EQ(r.v, plain.v);
+  EXPECT_LT(r.max_residual_force, 1e-9);
+  EXPECT_LT(r.max_residual_moment, 1e-9);
+  // S_0 = [I | 0].
+  const int n = s.cl.n();
+  EXPECT_EQ(Sq[0].leftCols(n), MatrixXd::Identity(n, n));
+  EXPECT_EQ(Sq[0].rightCols(layout.size() - n).cwiseAbs().maxCoeff(), 0.0);
+  checkGroups(s.cl, layout, p, s.w.times, opt.substeps, Sq, 5, "mods 1234");
+
+  opt.threads = 1;
+  std::vector<MatrixXd> Sq1;
+  R::rolloutRk4WithSensitivities(s.cl, layout, p, s.w.times, opt, Sq1);
+  double diff = 0.0, size = 0.0;
+  for (int f = 0; f < s.w.frames; ++f) {
+    diff = std::max(diff, (Sq1[f] - Sq[f]).cwiseAbs().maxCoeff());
+    size = std::max(size, Sq[f].cwiseAbs().maxCoeff());
+  }
+  std::cout << "sensitivities, 2 threads vs 1: max |difference| " << diff << " (max |S| " << size
+            << ")\n";
+  EXPECT_LE(diff, 1e-12 * size);
+}
+
+// With the total mass held (masses rescaled to M / Σm), the mass columns are differentiated
+// through the rescaling: central differences agree, and scaling every mass together changes
+// nothing, so Σ_i m_i ∂q/∂m_i = 0.
+TEST(ReaSensitivities, HoldTotalMassColumnsMatchCentralDifferences) {
+  const Loop s(21);
+  R::Mod4Options mod4;
+  mod4.hold_total_mass = true;
+  const R::DesignLayout layout = makeLayout(s, mod4);
+  const VectorXd p = designPoint(layout);
+  R::DesignPoint point;
+  layout.scatter(p, point);
+  double total = 0.0, moved = 0.0;
+  for (int b = 0; b < subject().nominal.nv(); ++b) {
+    total += point.params.bodies[b].mass;
+    moved = std::max(moved, std::abs(point.params.bodies[b].mass - s.initial.params.bodies[b].mass));
+  }
+  EXPECT_NEAR(total, subject().nominal.totalMass(), 1e-12 * total);
+  EXPECT_GT(moved, 0.01);  // the ratios did change
+  R::IntegratorOptions opt;
+  opt.substeps = 2;
+  std::vector<MatrixXd> Sq;
+  R::rolloutRk4WithSensitivities(s.cl, layout, p, s.w.times, opt, Sq);
+  checkGroups(s.cl, layout, p, s.w.times, opt.substeps, Sq, 3, "hold total mass");
+  const int om = layout.offset(R::VarGroup::Mass), nm = layout.count(R::VarGroup::Mass);
+  double sum_max = 0.0, abs_max = 0.0;
+  for (int f = 0; f < s.w.frames; ++f) {
+    VectorXd sum = VectorXd::Zero(s.cl.n()), mag = VectorXd::Zero(s.cl.n());
+    for (int k = 0; k < nm; ++k) {
+      sum += p[om + k] * Sq[f].col(om + k);
+      mag += (p[om + k] * Sq[f].col(om + k)).cwiseAbs();
+    }
+    sum_max = std::max(sum_max, sum.cwiseAbs().maxCoeff());
+    abs_max = std::max(abs_max, mag.maxCoeff());
+  }
+  std::cout << "hold total mass: |Σ m_i ∂q/∂m_i| " << sum_max << " vs Σ |m_i ∂q/∂m_i| " << abs_max
+            << "\n";
+  EXPECT_GT(abs_max, 1e-6);
+  EXPECT_LT(sum_max, 1e-10 * abs_max);
+}
+
+/// The markers of a problem with every marker the trial has, weights of Mod 1.
+std::vector<R::TrackedMarker> markersOf(const Window& w) {
+  return R::bindMarkers(subject().nominal, subject().markers, w.measured.names,
+                        R::MarkerWeighting{}, true);
+}
+
+// ReaProblem over a 0.3 s window: the Jacobian against central differences of the residuals
+// (markers measured from the true motion of the true model, so they differ from the
+// simulation; one marker missing in one frame; periodicity rows active where a rotation moves
+// more than 5°; parameter-deviation rows at a point off the initial parameters), and the
+// normal equations against JᵀJ and Jᵀr.
+TEST(ReaProblem, JacobianMatchesCentralDifferencesAndNormalEquations) {
+  Loop s(31);
+  const int missing_frame = 7, missing_marker = 0;
+  s.w.measured.frames[missing_frame].col(missing_marker).setConstant(
+      std::numeric_limits<double>::quiet_NaN());
+  const R::DesignLayout layout = makeLayout(s, R::Mod4Options{});
+  const VectorXd p = designPoint(layout);
+  R::IntegratorOptions opt;
+  opt.substeps = 2;
+  const R::CostWeights weights;
+  const R::ReaProblem problem(s.cl, layout, markersOf(s.w), s.w.measured, s.w.times, opt, weights);
+  VectorXd r, r_plain;
+  MatrixXd J;
+  const R::Rollout ro = problem.jacobian(p, r, J);
+  problem.residuals(p, r_plain);
+  ASSERT_EQ(r.size(), problem.numResiduals());
+  ASSERT_EQ(J.rows(), problem.numResiduals());
+  ASSERT_EQ(J.cols(), layout.size());
+  EXPECT_LT((r - r_plain).cwiseAbs().maxCoeff(), 1e-14);
+
+  // The row blocks are all there and non-trivial.
+  const int rows_m = problem.numMarkerResiduals();
+  const int rows_par = layout.paramCount();
+  const int rows_per = problem.numResiduals() - rows_m - rows_par;
+  ASSERT_GT(rows_per, 0);
+  int active = 0;
+  double nearest_kink = 1e300;
+  for (int i = 0; i < rows_per; ++i) active += r[rows_m + i] != 0.0;
+  for (int j = 3; j < s.cl.n(); ++j)
+    nearest_kink = std::min(nearest_kink,
+                            std::abs(std::abs(ro.q(s.w.frames - 1, j) - ro.q(0, j)) -
+                                     weights.periodicity_tolerance_rad));
+  std::cout << "problem: " << problem.numResiduals() << " residuals (" << rows_m << " marker, "
+            << rows_per << " periodicity, " << active << " active, " << rows_par
+            << " parameter), |r| " << r.norm() << "; nearest |d| to the 5° kink "
+            << nearest_kink << " rad\n";
+  EXPECT_GT(active, 0);
+  EXPECT_LT(active, rows_per);
+  EXPECT_GT(nearest_kink, 1e-4);  // the differences below do not cross a kink
+  EXPECT_GT(r.tail(rows_par).cwiseAbs().minCoeff(), 0.0);
+  EXPECT_GT(r.head(rows_m).cwiseAbs().maxCoeff(), 1e-3);
+  // The missing marker's rows are zero (if it is tracked).
+  int tracked_before = 0;
+  bool tracked = false;
+  for (const R::TrackedMarker& m : problem.markers())
+    if (m.weight > 0) {
+      if (m.column == missing_marker) tracked = true;
+      else if (!tracked) ++tracked_before;
+    }
+  ASSERT_TRUE(tracked);
+  const int per_frame = rows_m / s.w.frames;
+  const int missing_row = per_frame * missing_frame + 3 * tracked_before;
+  EXPECT_EQ(r.segment<3>(missing_row).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(J.middleRows(missing_row, 3).cwiseAbs().maxCoeff(), 0.0);
+
+  // Central differences of residuals(), sampled columns of every group.
+  for (int g = 0; g < R::kVarGroups; ++g) {
+    double worst = 0.0;
+    const std::vector<int> cols = sampleColumns(layout, R::VarGroup(g), 3);
+    for (int c : cols) {
+      const double size = J.col(c).cwiseAbs().maxCoeff();
+      ASSERT_GT(size, 0.0) << layout.variables()[c].name;
+      const double h = fdStep(layout, c, size);
+      VectorXd pp = p, pm = p, rp, rm;
+      pp[c] += h;
+      pm[c] -= h;
+      problem.residuals(pp, rp);
+      problem.residuals(pm, rm);
+      const VectorXd fd = (rp - rm) / (2 * h);
+      const double e = (fd - J.col(c)).cwiseAbs().maxCoeff() / size;
+      EXPECT_LT(e, 1e-6) << layout.variables()[c].name;
+      // Periodicity and deviation rows on their own.
+      const double e_tail = (fd - J.col(c)).tail(rows_per + rows_par).cwiseAbs().maxCoeff() /
+                            std::max(1e-300, J.col(c).tail(rows_per + rows_par).cwiseAbs().maxCoeff());
+      if (J.col(c).tail(rows_per + rows_par).cwiseAbs().maxCoeff() > 0) {
+        EXPECT_LT(e_tail, 1e-6) << layout.variables()[c].name;
+      }
+      worst = std::max(worst, e);
+    }
+    std::cout << "jacobian " << R::groupName(R::VarGroup(g)) << ": worst relative FD difference "
+              << worst << "\n";
+  }
+
+  // H = JᵀJ, g = Jᵀr, entry by entry relative to √(H_ii H_jj) and √H_ii |r|.
+  VectorXd rn, gn;
+  MatrixXd H;
+  problem.normalEquations(p, rn, H, gn);
+  EXPECT_LT((rn - r).cwiseAbs().maxCoeff(), 1e-14);
+  const MatrixXd JtJ = J.transpose() * J;
+  const VectorXd Jtr = J.transpose() * r;
+  double worst_h = 0.0, worst_g = 0.0;
+  const int N = layout.size();
+  for (int j = 0; j < N; ++j) {
+    const double gj = std::sqrt(JtJ(j, j)) * r.norm();
+    worst_g = std::max(worst_g, std::abs(gn[j] - Jtr[j]) / gj);
+    for (int i = 0; i < N; ++i)
+      worst_h = std::max(worst_h, std::abs(H(i, j) - JtJ(i, j)) / std::sqrt(JtJ(i, i) * JtJ(j, j)));
+  }
+  std::cout << "normal equations: max |H − JᵀJ| / √(H_ii H_jj) " << worst_h
+            << ", max |g − Jᵀr| / (√H_ii |r|) " << worst_g << "\n";
+  EXPECT_LT(worst_h, 1e-9);
+  EXPECT_LT(worst_g, 1e-9);
+  EXPECT_EQ(H, H.transpose());
+}
+
+/// The largest marker distance (m) between two sets of model markers.
+double markerDistance(const std::vector<Eigen::Matrix3Xd>& a, const std::vector<Eigen::Matrix3Xd>& b) {
+  double d = 0.0;
+  for (size_t f = 0; f < a.size(); ++f)
+    d = std::max(d, (a[f] - b[f]).colwise().norm().maxCoeff());
+  return d;
+}
+
+// One gait cycle (1.1 s, 111 frames) with the trial's loads, true parameters, initial state
+// off the curves: CVODES (rtol 1e-10) and RK4 (4 substeps) give the same markers. (Fails while
+// GroundLoads::at interpolates force and point separately: CVODES sees the spurious moment of
+// the left heel strike, RK4 at 4 substeps does not; ReaGroundLoads.MomentBetweenSamples...)
+TEST(ReaRollout, CvodesAndRk4AgreeUnderLoads) {
+  const Subject& sub = subject();
+  const Loop s(111);
+  R::DesignPoint pt = s.initial;
+  pt.params = sub.truth.parameters;
+  pt.kp = VectorXd::Constant(s.cl.n(), 100.0);
+  pt.kv = VectorXd::Constant(s.cl.n(), 20.0);
+  const R::DesignLayout layout(sub.nominal, s.cl.reduction, R::ModSwitches::parse("none"),
+                               R::paperGainGroups(reducedNames(s.cl)), R::GainOptions{},
+                               R::Mod4Options{}, pt);
+  R::IntegratorOptions cv;
+  cv.kind = R::Integrator::Cvodes;
+  cv.rtol = 1e-10;
+  cv.atol = 1e-12;
+  const R::ReaProblem problem(s.cl, layout, markersOf(s.w), s.w.measured, s.w.times, cv,
+                              R::CostWeights{});
+  const R::Rollout a = R::rolloutCvodes(s.cl, pt, s.w.times, cv);
+  const R::Rollout b = R::rolloutRk4(s.cl, pt, s.w.times, 4);
+  const double d = markerDistance(problem.modelMarkers(a, pt.params), problem.modelMarkers(b, pt.params));
+  std::cout << "CVODES vs RK4(4) over one cycle: max marker distance " << d * 1e3
+            << " mm, max |Δq| " << (a.q - b.q).cwiseAbs().maxCoeff() << "; residual max CVODES "
+            << a.max_residual_force << " N " << a.max_residual_moment << " N m, RK4 "
+            << b.max_residual_force << " N " << b.max_residual_moment << " N m\n";
+  EXPECT_LT(d, 1e-6);  // well below 0.01 mm
+  for (const R::Rollout* x : {&a, &b}) {
+    EXPECT_LT(x->max_residual_force, 1e-9);
+    EXPECT_LT(x->max_residual_moment, 1e-9);
+  }
+  // The loop is not at rest: the pelvis moves forward about 1.4 m.
+  EXPECT_GT(a.q(110, 0) - a.q(0, 0), 1.2);
+}
+
+// The key check of the whole loop: with the true parameters, the true initial state and curves
+// fitted to the true motion, the REA reproduces the true motion of the consistent trial.
+TEST(ReaRollout, TrueParametersReproduceTheTrueMotion) {
+  const Subject& sub = subject();
+  const Loop s(111);
+  // The reconstructed true motion is the trial's (degrees there).
+  for (int f = 0; f < s.w.frames; f += 10)
+    for (int i = 0; i < sub.nominal.nv(); ++i) {
+      const bool rev = sub.nominal.joints[i].type == rea::model::JointType::Revolute;
+      EXPECT_NEAR(s.w.q_true(f, i), sub.trial.truth.data(s.w.first + f, i) * (rev ? kDeg : 1.0),
+                  1e-12);
+    }
+  R::DesignPoint pt;
+  pt.curves = R::fitCurves(s.w.times, s.w.q_true, s.w.times[s.w.frames - 1]);
+  const prep::GaitState g0 = sub.at(s.w.t0);
+  pt.q0 = g0.q;
+  pt.v0 = g0.qd;
+  pt.params = sub.truth.parameters;
+  pt.kp = VectorXd::Constant(s.cl.n(), 100.0);
+  pt.kv = VectorXd::Constant(s.cl.n(), 20.0);
+  // The fit holds the motion: the gait is in the curves' span over one whole period.
+  R::CurvePoint c;
+  c.q.resize(s.cl.n());
+  c.v.resize(s.cl.n());
+  c.a.resize(s.cl.n());
+  double fit_q = 0, fit_a = 0;
+  for (int f = 0; f < s.w.frames; ++f) {
+    const prep::GaitState g = sub.at(s.w.t0 + s.w.times[f]);
+    pt.curves.evaluate(s.w.times[f], c);
+    fit_q = std::max(fit_q, (c.q - g.q).cwiseAbs().maxCoeff());
+    fit_a = std::max(fit_a, (c.a - g.qdd).cwiseAbs().maxCoeff());
+  }
+  const R::DesignLayout layout(sub.nominal, s.cl.reduction, R::ModSwitches::parse("none"),
+                               R::paperGainGroups(reducedNames(s.cl)), R::GainOptions{},
+                               R::Mod4Options{}, pt);
+  R::IntegratorOptions opt;
+  opt.substeps = 2;
+  const R::ReaProblem problem(s.cl, layout, markersOf(s.w), s.w.measured, s.w.times, opt,
+                              R::CostWeights{});
+  const R::Rollout ro = R::rolloutRk4(s.cl, pt, s.w.times, opt.substeps);
+  const MatrixXd e = problem.markerErrors(ro, pt.params);
+  const double q_err = (ro.q - s.w.q_true).cwiseAbs().maxCoeff();
+  std::cout << "true parameters over one cycle: max marker error " << e.maxCoeff() * 1e3
+            << " mm, max |q − q_true| " << q_err << ", curve fit |q| " << fit_q << " |q̈| "
+            << fit_a << ", residual " << ro.max_residual_force << " N "
+            << ro.max_residual_moment << " N m\n";
+  EXPECT_EQ(e.rows(), 111);
+  EXPECT_LT(e.maxCoeff(), 1e-4);
+  EXPECT_LT(ro.max_residual_force, 1e-9);
+  EXPECT_LT(ro.max_residual_moment, 1e-9);
+}
+
+
+// Between two force samples, the loads the root rows see should be the linear interpolation of
+// the sampled loads. GroundLoads::at interpolates each track's force and point separately, so
+// the moment p × f it applies is quadratic in between and differs from the interpolated
+// moment by w(1 − w) Δp × Δf. At a heel strike both change at once (the striking foot takes 15 %
+// of the force within one sample and both centres of pressure move by several centimetres as the
+// common offset is re-solved): a spurious moment of several N m for 1 ms, an angular impulse
+// the residual elimination cannot remove (the root rows make the whole-body momentum follow the
+// loads). Integrators whose stages fall inside that millisecond (CVODES, RK4 with 8 substeps)
+// then drift from those whose stages do not (RK4 with 1-4 substeps at 100 Hz):
+// ReaRollout.CvodesAndRk4AgreeUnderLoads.
+TEST(ReaGroundLoads, MomentBetweenSamplesIsTheInterpolatedMoment) {
+  const Subject& sub = subject();
+  const rea::io::GroundReactions& gr = sub.trial.loads;
+  const R::GroundLoads loads = R::GroundLoads::from(gr, sub.nominal, 0.0);
+  // The left heel strike: the first sample after 0.3 s with a left force.
+  int k = -1;
+  for (int i = 300; i < gr.numSamples() && k < 0; ++i)
+    if (gr.forces[1].force(1, i) > 0.0 && gr.forces[1].force(1, i - 1) == 0.0) k = i;
+  ASSERT_GT(k, 0);
+  auto moment = [&](int i) {
+    Eigen::Vector3d m = Eigen::Vector3d::Zero();
+    for (const rea::io::AppliedForce& f : gr.forces)
+      m += Eigen::Vector3d(f.point.col(i)).cross(Eigen::Vector3d(f.force.col(i))) + f.torque.col(i);
+    return m;
+  };
+  rea::dynamics::Wrenches<double> w(loads.tracks.size());
+  for (int i : {k - 200, k}) {  // mid-stance, then the heel strike
+    const double t = 0.5 * (gr.times[i - 1] + gr.times[i]);
+    loads.at(t, w);
+    Eigen::Vector3d m = Eigen::Vector3d::Zero(), f = Eigen::Vector3d::Zero();
+    for (const auto& e : w) {
+      m += e.point.cross(e.force) + e.moment;
+      f += e.force;
+    }
+    const Eigen::Vector3d m_interp = 0.5 * (moment(i - 1) + moment(i));
+    const Eigen::Vector3d f_interp = 0.5 * (gr.totalForce().col(i - 1) + gr.totalForce().col(i));
+    std::cout << "t " << gr.times[i] << " s: applied total moment about the origin differs from "
+              << "the interpolated one by " << (m - m_interp).norm() << " N m (|moment| "
+              << m_interp.norm() << ", sampled moments differ by "
+              << (moment(i) - moment(i - 1)).norm() << " N m)\n";
+    EXPECT_LT((f - f_interp).norm(), 1e-9 * f_interp.norm());
+    EXPECT_LT((m - m_interp).norm(), 1e-9 * m_interp.norm()) << "at t = " << gr.times[i] << " s";
+  }
+}
+
+}  // namespace
