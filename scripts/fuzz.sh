@@ -37,6 +37,7 @@ cp config/*.yaml "$corpus/config/"
 
 export ASAN_OPTIONS="detect_leaks=1:allocator_may_return_null=1"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
+export LSAN_OPTIONS="suppressions=$PWD/fuzz/lsan.supp"
 status=0
 summary=""
 for t in "${targets[@]}"; do

@@ -24,4 +24,5 @@ CC=clang CXX=clang++ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithD
 nice -n 10 cmake --build "$build" -j "$(nproc)"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
+export LSAN_OPTIONS="suppressions=$PWD/fuzz/lsan.supp"  # urdfdom's own leak on parse failure
 ctest --test-dir "$build" --output-on-failure -j "$(nproc)" --timeout 1800

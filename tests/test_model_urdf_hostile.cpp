@@ -142,6 +142,10 @@ INSTANTIATE_TEST_SUITE_P(
         BadNumber{inertialWith("nan", "0.1"), goodJoint(), {"link 'arm'", "<mass> (line 5)", "value=\"nan\"", "finite"}},
         BadNumber{inertialWith("heavy", "0.1"), goodJoint(), {"link 'arm'", "<mass> (line 5)", "\"heavy\""}},
         BadNumber{inertialWith("-1", "0.1"), goodJoint(), {"<mass> (line 5)", "from 0"}},
+        // fuzz_urdf: urdfdom fails on this and leaks what it parsed; refused before it runs.
+        BadNumber{"<inertial><mass vaplue=\"1\"/><inertia ixx=\"0.1\" iyy=\"0.1\" izz=\"0.1\" ixy=\"0\" "
+                  "ixz=\"0\" iyz=\"0\"/></inertial>",
+                  goodJoint(), {"link 'arm'", "<mass> (line 5)", "missing attribute value"}},
         BadNumber{inertialWith("1", "inf"), goodJoint(), {"link 'arm'", "<inertia> (line 5)", "ixx=\"inf\""}},
         BadNumber{goodInertial(), "<origin xyz=\"1e300 0 0\"/>" + goodJoint(),
                   {"joint 'j1'", "<origin> (line 9)", "xyz=\"1e300 0 0\"", "3 finite numbers"}},

@@ -60,10 +60,10 @@ class NumberCheck {
     const std::string who = "link '" + name + "'";
     origin(*in, who);
     if (const auto* m = in->FirstChildElement("mass"))
-      values(*m, who, "value", 1, 0.0, kMaxMassKg, "kg");
+      required(*m, who, "value"), values(*m, who, "value", 1, 0.0, kMaxMassKg, "kg");
     if (const auto* i = in->FirstChildElement("inertia"))
       for (const char* a : {"ixx", "ixy", "ixz", "iyy", "iyz", "izz"})
-        values(*i, who, a, 1, -kMaxInertia, kMaxInertia, "kg m^2");
+        required(*i, who, a), values(*i, who, a, 1, -kMaxInertia, kMaxInertia, "kg m^2");
   }
 
   void joint(const tinyxml2::XMLElement& joint, const std::string& name) const {
@@ -93,6 +93,13 @@ class NumberCheck {
   std::string at(const tinyxml2::XMLElement& e, const std::string& who) const {
     return source_ + ": " + who + ", <" + e.Name() + "> (line " + std::to_string(e.GetLineNum()) +
            ")";
+  }
+
+  /// urdfdom needs these; checked here so the error names the line (and urdfdom's own failure
+  /// path, which leaks the links it made, is not taken).
+  void required(const tinyxml2::XMLElement& e, const std::string& who, const char* name) const {
+    if (!e.Attribute(name))
+      throw ModelError(at(e, who) + ": missing attribute " + name + " (expected a number)");
   }
 
   void origin(const tinyxml2::XMLElement& parent, const std::string& who) const {
