@@ -6,7 +6,7 @@
 namespace {
 
 const char* kUsage =
-    "usage: rea_calibrate --config FILE.yaml [--mods 1234]\n"
+    "usage: rea_calibrate --config FILE.yaml [--out DIR] [--max-iterations N] [--mods 1234]\n"
     "  Runs the residual elimination algorithm on the trial of the config's `trial:` section\n"
     "  with the model of its `rea:` section; --mods picks the modifications (any of 1 marker\n"
     "  weights, 2 tracked curves, 3 gains, 4 model parameters; 0 or none = the original REA) over\n"
@@ -15,6 +15,6 @@ const char* kUsage =
 }  // namespace
 
 int main(int argc, char** argv) {
-  return rea::cli::runMain(argc, argv, kUsage, {"config", "mods"},
+  return rea::cli::runMain(argc, argv, kUsage, {"config", "mods", "out", "max-iterations"},
                            [](const rea::cli::Args& a) { return rea::rea::runCommand(a, true); });
 }

@@ -40,7 +40,7 @@ struct Setup {
       tr.force.row(1).setConstant(x.model.totalMass() * 9.80665);
       tr.point = Eigen::Matrix3Xd::Zero(3, 2);
       tr.torque = Eigen::Matrix3Xd::Zero(3, 2);
-      loads.tracks.push_back(tr);
+      loads.add(tr);
       x.cl = std::make_unique<R::ClosedLoopModel>(x.model, loads);
       prep::SyntheticOptions o;
       const double h = 1.0;

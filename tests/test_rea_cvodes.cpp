@@ -39,7 +39,7 @@ GroundLoads weightOnRightFoot(const rea::model::Model& model, double nan_from = 
   if (nan_from > 0) track.force(1, samples - 1) = std::numeric_limits<double>::quiet_NaN();
   track.point = Eigen::Vector3d(0.05, 0.0, 0.08).replicate(1, samples);
   track.torque = Eigen::Matrix3Xd::Zero(3, samples);
-  loads.tracks.push_back(track);
+  loads.add(track);
   return loads;
 }
 

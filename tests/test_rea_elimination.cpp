@@ -48,7 +48,7 @@ R::GroundLoads twoFeet(const rea::model::Model& model) {
     tr.point << 0.10, 0.14, 0.18, 0.0, 0.0, 0.0, 0.09 * s, 0.095 * s, 0.1 * s;
     tr.torque = MatrixXd::Zero(3, 3);
     tr.torque.row(1) << 1.5 * s, -2.0, 0.5 * s;
-    loads.tracks.push_back(tr);
+    loads.add(tr);
   }
   return loads;
 }
@@ -95,8 +95,14 @@ TEST(ReaGroundLoads, InterpolatesLinearlyAndClamps) {
     const R::GroundLoads::Track& tr = loads.tracks[i];
     EXPECT_EQ(w[i].body, tr.body);
     EXPECT_LT((w[i].force - (0.75 * tr.force.col(0) + 0.25 * tr.force.col(1))).norm(), 1e-12);
-    EXPECT_LT((w[i].point - (0.75 * tr.point.col(0) + 0.25 * tr.point.col(1))).norm(), 1e-15);
-    EXPECT_LT((w[i].moment - (0.75 * tr.torque.col(0) + 0.25 * tr.torque.col(1))).norm(), 1e-14);
+    // Applied at the origin with the interpolated moment about it (p × f + τ at the samples).
+    EXPECT_EQ(w[i].point, Eigen::Vector3d::Zero());
+    auto m0 = [&](int s) {
+      return Eigen::Vector3d(Eigen::Vector3d(tr.point.col(s)).cross(Eigen::Vector3d(tr.force.col(s))) +
+                             tr.torque.col(s));
+    };
+    EXPECT_LT((w[i].moment - (0.75 * m0(0) + 0.25 * m0(1))).norm(), 1e-12);
+    EXPECT_LT((loads.pointAt(0.025, i) - (0.75 * tr.point.col(0) + 0.25 * tr.point.col(1))).norm(), 1e-15);
   }
   loads.at(0.17, w);
   EXPECT_LT((w[1].force - (0.3 * loads.tracks[1].force.col(1) + 0.7 * loads.tracks[1].force.col(2)))

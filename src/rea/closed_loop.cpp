@@ -17,33 +17,53 @@ GroundLoads GroundLoads::from(const io::GroundReactions& reactions, const model:
     track.point = f.point;
     track.torque = f.torque.cols() == f.force.cols() ? f.torque
                                                      : Eigen::Matrix3Xd::Zero(3, f.force.cols());
-    out.tracks.push_back(std::move(track));
+    out.add(std::move(track));
   }
   return out;
 }
 
+void GroundLoads::add(Track track) {
+  track.moment_origin.resize(3, track.force.cols());
+  for (int s = 0; s < int(track.force.cols()); ++s)
+    track.moment_origin.col(s) =
+        Eigen::Vector3d(track.point.col(s)).cross(Eigen::Vector3d(track.force.col(s))) +
+        track.torque.col(s);
+  tracks.push_back(std::move(track));
+}
+
+double GroundLoads::weight(double t, int* i) const {
+  const int n = int(times.size());
+  *i = 0;
+  if (n < 2 || t <= times[0]) return 0.0;
+  *i = std::min(int(std::upper_bound(times.data(), times.data() + n, t) - times.data()) - 1, n - 2);
+  return std::min(1.0, (t - times[*i]) / (times[*i + 1] - times[*i]));
+}
+
 template <class S>
 void GroundLoads::at(double t, dynamics::Wrenches<S>& out) const {
-  const int n = int(times.size());
+  // Force and moment about the origin are interpolated, not force and point: with both moving
+  // within a sample (a heel strike) p × f between samples would be quadratic and add an angular
+  // impulse no sample holds. The wrench acts at the origin; the root rows see the same load.
   int i = 0;
-  double w = 0.0;
-  if (n > 1 && t > times[0]) {
-    i = int(std::upper_bound(times.data(), times.data() + n, t) - times.data()) - 1;
-    i = std::min(i, n - 2);
-    w = std::min(1.0, (t - times[i]) / (times[i + 1] - times[i]));
-  }
-  const int j = std::min(i + 1, n - 1);
+  const double w = weight(t, &i);
+  const int j = std::min(i + 1, int(times.size()) - 1);
   for (size_t k = 0; k < tracks.size(); ++k) {
     const Track& tr = tracks[k];
     dynamics::ExternalWrench<S>& e = out[k];
     e.body = tr.body;
     const Eigen::Vector3d f = (1 - w) * tr.force.col(i) + w * tr.force.col(j);
-    const Eigen::Vector3d p = (1 - w) * tr.point.col(i) + w * tr.point.col(j);
-    const Eigen::Vector3d m = (1 - w) * tr.torque.col(i) + w * tr.torque.col(j);
+    const Eigen::Vector3d m = (1 - w) * tr.moment_origin.col(i) + w * tr.moment_origin.col(j);
     e.force = f.cast<S>();
-    e.point = p.cast<S>();
+    e.point.setZero();
     e.moment = m.cast<S>();
   }
+}
+
+Eigen::Vector3d GroundLoads::pointAt(double t, int k) const {
+  int i = 0;
+  const double w = weight(t, &i);
+  const int j = std::min(i + 1, int(times.size()) - 1);
+  return (1 - w) * tracks[k].point.col(i) + w * tracks[k].point.col(j);
 }
 
 template <class S>

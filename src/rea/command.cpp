@@ -1,5 +1,6 @@
 #include "rea/rea/command.hpp"
 
+#include <cmath>
 #include <iostream>
 
 #include "rea/rea/results.hpp"
@@ -16,6 +17,12 @@ int runCommand(const cli::Args& args, bool calibrate) {
     } catch (const std::invalid_argument& e) {
       throw cli::ArgError(std::string("--mods: ") + e.what());
     }
+  }
+  if (args.has("out")) cfg.output_dir = args.required("out");
+  if (args.has("max-iterations")) {
+    const double k = args.number("max-iterations");
+    if (k < 0 || k != std::floor(k) || k > 100000) throw cli::ArgError("--max-iterations must be a whole number >= 0");
+    cfg.solver.max_iterations = int(k);
   }
   if (!calibrate && cfg.mods.parameters)
     throw cli::ArgError("rea_track keeps the model's parameters: --mods/mods may hold 1, 2 and 3 "

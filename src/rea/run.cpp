@@ -239,8 +239,10 @@ void frameLoads(const ClosedLoopModel& cl, const DesignPoint& point, const Eigen
     cl.loads.at(times[f], w);
     for (size_t k = 0; k < w.size(); ++k) {
       loads.data.block<1, 3>(f, 9 * k) = w[k].force.transpose();
-      loads.data.block<1, 3>(f, 9 * k + 3) = w[k].point.transpose();
-      loads.data.block<1, 3>(f, 9 * k + 6) = w[k].moment.transpose();
+      // Reported as the data are: force at the centre of pressure plus the free moment.
+      const Eigen::Vector3d p = cl.loads.pointAt(times[f], int(k));
+      loads.data.block<1, 3>(f, 9 * k + 3) = p.transpose();
+      loads.data.block<1, 3>(f, 9 * k + 6) = (w[k].moment - p.cross(w[k].force)).transpose();
     }
   }
 }

@@ -35,6 +35,7 @@ struct GroundLoads {
     std::string name, link;
     int body = -1;
     Eigen::Matrix3Xd force, point, torque;
+    Eigen::Matrix3Xd moment_origin;  ///< point × force + torque: the moment about the origin
   };
   Eigen::VectorXd times;
   std::vector<Track> tracks;
@@ -43,9 +44,19 @@ struct GroundLoads {
   /// model::ModelError naming a body the model lacks.
   static GroundLoads from(const io::GroundReactions& reactions, const model::Model& model,
                           double t0);
-  /// Linear interpolation at t (clamped to the sampled range), into preallocated `out`.
+  /// The loads at t (clamped to the sampled range) into preallocated `out`: force and moment
+  /// about the origin linearly interpolated, applied at the origin (the same wrench).
   template <class S>
   void at(double t, dynamics::Wrenches<S>& out) const;
+  /// Appends a track (force, point, torque filled), deriving its moment about the origin.
+  void add(Track track);
+  /// Track k's centre of pressure at t, interpolated (for reports).
+  Eigen::Vector3d pointAt(double t, int k) const;
+
+ private:
+  double weight(double t, int* i) const;
+
+ public:
 };
 
 /// Everything fixed during one REA run that the right-hand side reads.

@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# The REA's speed on one walking cycle (OpenSim example subject01, config/rea_walking_subject01.yaml),
+# from the IK result to the converged solution: the original REA (58 variables) and the enhanced
+# REA with all four mods, RUNS times each (default 3), alternating. Prints each run's solver wall
+# time (summary.json), the process's wall time, iterations, normal-equation time per iteration
+# and its share, then the medians and the ratio enhanced / original. Needs the scale and IK
+# outputs (scripts/run-shared-trials.sh; run first if missing).
+#   scripts/bench-rea.sh [RUNS] [CONFIG]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+runs="${1:-3}"
+config="${2:-config/rea_walking_subject01.yaml}"
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build build -j "$(nproc)" --target rea_calibrate rea_scale rea_ik >/dev/null
+[ -f out/ik/subject01_walk1_ik.mot ] || scripts/run-shared-trials.sh >/dev/null
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+field() { sed -n "s/^  \"$2\": \\([^,]*\\),*$/\\1/p" "$1/summary.json"; }
+median() { sort -g | awk '{a[NR]=$1} END {if (NR % 2) print a[(NR+1)/2]; else print (a[NR/2]+a[NR/2+1])/2}'; }
+printf "%-9s %3s %10s %10s %6s %14s %7s %8s\n" mods run solver_s process_s iters jac_s_per_iter share all_mm
+for ((i = 1; i <= runs; i++)); do
+  for mods in 0 1234; do
+    out="$tmp/$mods-$i"
+    start=$(date +%s.%N)
+    build/rea_calibrate --config "$config" --mods "$mods" --out "$out" >"$tmp/log" 2>&1 || {
+      tail -n 20 "$tmp/log"; exit 1; }
+    end=$(date +%s.%N)
+    wall=$(echo "$end - $start" | bc -l)
+    all=$(sed -n 's/.*"rms_mm": {[^}]*"all": \([0-9.]*\)}.*/\1/p' "$out/summary.json")
+    printf "%-9s %3d %10.2f %10.2f %6s %14s %7s %8s\n" "$mods" "$i" "$(field "$out" wall_time_s)" "$wall" \
+      "$(field "$out" iterations)" "$(field "$out" jacobian_s_per_iteration)" \
+      "$(field "$out" jacobian_share_of_wall_time)" "$all"
+    echo "$mods $(field "$out" wall_time_s) $wall" >>"$tmp/times"
+  done
+done
+for mods in 0 1234; do
+  s=$(awk -v m="$mods" '$1 == m {print $2}' "$tmp/times" | median)
+  p=$(awk -v m="$mods" '$1 == m {print $3}' "$tmp/times" | median)
+  printf "median, mods %-5s solver %.2f s, process %.2f s\n" "$mods" "$s" "$p"
+done
+paste <(awk '$1 == 1234 {print $2}' "$tmp/times") <(awk '$1 == 0 {print $2}' "$tmp/times") |
+  awk '{print $1 / $2}' | median | xargs printf "median ratio enhanced / original (solver time, pair by pair): %.2f\n"
