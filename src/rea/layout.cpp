@@ -1,5 +1,8 @@
 #include "rea/rea/layout.hpp"
 
+#include <Eigen/LU>
+#include <Eigen/SVD>
+
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -60,9 +63,15 @@ DesignLayout::DesignLayout(const model::Model& model,
                            const dynamics::CoordinateReduction& reduction,
                            const ModSwitches& mods, const GainGroups& gains,
                            const GainOptions& gain_options, const Mod4Options& mod4,
-                           const DesignPoint& initial)
+                           const DesignPoint& initial, const Eigen::VectorXd& curve_frames)
     : model_(model), mods_(mods), gains_(gains), gain_options_(gain_options), mod4_(mod4),
       base_(initial) {
+  curve_basis_ = curve_frames.size() > 0 ? curveBasisChange(curve_frames, initial.curves.omega)
+                                         : Eigen::MatrixXd::Identity(kCurveTerms, kCurveTerms);
+  const Eigen::MatrixXd c0 =
+      curve_frames.size() > 0
+          ? Eigen::MatrixXd(curve_basis_.partialPivLu().solve(initial.curves.a.transpose()))
+          : Eigen::MatrixXd(initial.curves.a.transpose());  // 20 x n
   if (!mods.parameters) mod4_.hold_total_mass = false;  // the model is used as given
   const int n = reduction.nReduced();
   base_flat_.resize(initial.params.size());
@@ -83,8 +92,8 @@ DesignLayout::DesignLayout(const model::Model& model,
   if (mods.curves)
     for (int j = 0; j < n; ++j)
       for (int k = 0; k < kCurveTerms; ++k)
-        add(VarGroup::Curve, "a" + std::to_string(k) + ":" + reduced_names[j], j * kCurveTerms + k,
-            initial.curves.a(j, k), -1e300, 1e300, 1.0);
+        add(VarGroup::Curve, (curve_frames.size() ? "c" : "a") + std::to_string(k) + ":" + reduced_names[j],
+            j * kCurveTerms + k, c0(k, j), -1e300, 1e300, 1.0);
   mark(VarGroup::Gain);
   if (mods.gains)
     for (int g = 0; g < gains.size(); ++g)
@@ -152,6 +161,19 @@ DesignLayout::DesignLayout(const model::Model& model,
     }
 }
 
+Eigen::MatrixXd curveBasisChange(const Eigen::VectorXd& frame_times, double omega) {
+  Eigen::MatrixXd Phi2(frame_times.size(), kCurveTerms);
+  double phi[kCurveTerms], Phi1[kCurveTerms], P2[kCurveTerms];
+  for (int f = 0; f < frame_times.size(); ++f) {
+    curveBasis(frame_times[f], omega, phi, Phi1, P2);
+    for (int k = 0; k < kCurveTerms; ++k) Phi2(f, k) = P2[k];
+  }
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Phi2, Eigen::ComputeThinV);
+  const Eigen::VectorXd sigma = svd.singularValues();
+  const double floor = 1e-9 * sigma[0];
+  return svd.matrixV() * sigma.cwiseMax(floor).cwiseInverse().asDiagonal();
+}
+
 Eigen::VectorXd DesignLayout::initialVector() const {
   Eigen::VectorXd p(size());
   for (int i = 0; i < size(); ++i) p[i] = vars_[i].initial;
@@ -165,8 +187,8 @@ void DesignLayout::scatter(const Eigen::VectorXd& p, DesignPoint& out) const {
   out.curves = base_.curves;
   if (mods_.curves)
     for (int j = 0; j < n; ++j)
-      for (int k = 0; k < kCurveTerms; ++k)
-        out.curves.a(j, k) = p[offset(VarGroup::Curve) + j * kCurveTerms + k];
+      out.curves.a.row(j) =
+          (curve_basis_ * p.segment(offset(VarGroup::Curve) + j * kCurveTerms, kCurveTerms)).transpose();
   out.kp.resize(n);
   out.kv.resize(n);
   for (int j = 0; j < n; ++j) {

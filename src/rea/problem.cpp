@@ -235,12 +235,15 @@ Rollout ReaProblem::normalEquations(const Eigen::VectorXd& p, Eigen::VectorXd& r
   const int threads = std::max(1, integrator_.threads);
   std::vector<Eigen::MatrixXd> Hs(threads, Eigen::MatrixXd::Zero(N, N));
   std::vector<Eigen::VectorXd> gs(threads, Eigen::VectorXd::Zero(N));
+  std::vector<Eigen::MatrixXd> Ts(threads, Eigen::MatrixXd::Zero(N, nj)), Gjj(threads, Eigen::MatrixXd::Zero(nj, nj));
   parallelFrames(frames, threads, [&](int t, int begin, int end) {
-    // Each frame's rows J_f = B_f Z_f, Z_f = [Sq_f; selection of the joint parameters]. B_f is
-    // compressed to its R factor first (rows -> n + nj), and the compressed rows of all of this
-    // thread's frames are stacked for one rank update.
-    const int k = std::min(rows, n + nj);
-    Eigen::MatrixXd W(k * (end - begin), N), B, R;
+    // Frame f's rows are J_f = B_q Sq_f + B_j Sel (Sel picks the joint-origin variables, which
+    // move markers directly). With B_q = Q R_q (R_q: n x n),
+    //   J_fᵀ J_f = (R_q Sq_f)ᵀ (R_q Sq_f) + [Sq_fᵀ B_qᵀ B_j] Sel + Selᵀ [..]ᵀ + Selᵀ B_jᵀ B_j Sel,
+    // so the dense rank update takes n rows per frame, not 3 per marker; the n R_q Sq_f rows of
+    // this thread's frames are stacked for one update.
+    const int k = std::min(rows, n);
+    Eigen::MatrixXd W(k * (end - begin), N), B, Rq;
     Eigen::VectorXd rf;
     for (int f = begin; f < end; ++f) {
       frameRows(f, ro.q.row(f).transpose(), point.params, p_jet, B, rf);
@@ -248,15 +251,18 @@ Rollout ReaProblem::normalEquations(const Eigen::VectorXd& p, Eigen::VectorXd& r
       const Eigen::VectorXd u = B.transpose() * rf;
       gs[t].noalias() += Sq[f].transpose() * u.head(n);
       for (int j = 0; j < nj; ++j) gs[t][joint_params_[j]] += u[n + j];
-      if (rows > n + nj) {
-        Eigen::HouseholderQR<Eigen::MatrixXd> qr(B);
-        R = qr.matrixQR().topRows(k).triangularView<Eigen::Upper>();
+      if (rows > n) {
+        Eigen::HouseholderQR<Eigen::MatrixXd> qr(B.leftCols(n));
+        Rq = qr.matrixQR().topRows(k).triangularView<Eigen::Upper>();
       } else {
-        R = B;
+        Rq = B.leftCols(n);
       }
-      auto Wf = W.middleRows(k * (f - begin), k);
-      Wf.noalias() = R.leftCols(n) * Sq[f];
-      for (int j = 0; j < nj; ++j) Wf.col(joint_params_[j]) += R.col(n + j);
+      W.middleRows(k * (f - begin), k).noalias() = Rq * Sq[f];
+      if (nj > 0) {
+        const Eigen::MatrixXd Gqj = B.leftCols(n).transpose() * B.rightCols(nj);
+        Ts[t].noalias() += Sq[f].transpose() * Gqj;
+        Gjj[t].noalias() += B.rightCols(nj).transpose() * B.rightCols(nj);
+      }
     }
     Hs[t].selfadjointView<Eigen::Lower>().rankUpdate(W.transpose());
   });
@@ -265,6 +271,14 @@ Rollout ReaProblem::normalEquations(const Eigen::VectorXd& p, Eigen::VectorXd& r
   for (int t = 1; t < threads; ++t) {
     H += Hs[t];
     g += gs[t];
+    Ts[0] += Ts[t];
+    Gjj[0] += Gjj[t];
+  }
+  H.triangularView<Eigen::StrictlyUpper>() = H.transpose();
+  for (int a = 0; a < nj; ++a) {
+    H.col(joint_params_[a]) += Ts[0].col(a);
+    H.row(joint_params_[a]) += Ts[0].col(a).transpose();
+    for (int b = 0; b < nj; ++b) H(joint_params_[a], joint_params_[b]) += Gjj[0](a, b);
   }
   otherResiduals(p, ro, r);
   int row = rows_markers_;
@@ -274,7 +288,7 @@ Rollout ReaProblem::normalEquations(const Eigen::VectorXd& p, Eigen::VectorXd& r
     if (r[row] == 0.0) continue;
     const int j = rotational_[i];
     const Eigen::VectorXd Jrow = sp * (Sq[last].row(j) - Sq[0].row(j)).transpose();
-    H.selfadjointView<Eigen::Lower>().rankUpdate(Jrow);
+    H.noalias() += Jrow * Jrow.transpose();
     g += Jrow * r[row];
   }
   const double sd = std::sqrt(weights_.parameter_deviation);
@@ -285,7 +299,7 @@ Rollout ReaProblem::normalEquations(const Eigen::VectorXd& p, Eigen::VectorXd& r
     H(c, c) += J * J;
     g[c] += J * r[row];
   }
-  H.triangularView<Eigen::StrictlyUpper>() = H.transpose();
+  H.triangularView<Eigen::StrictlyUpper>() = H.transpose();  // exactly symmetric
   return ro;
 }
 
@@ -377,8 +391,8 @@ class CompressedCost : public ceres::CostFunction {
       const Eigen::MatrixXd Hz = scale_.asDiagonal() * H * scale_.asDiagonal();
       const Eigen::VectorXd gz = scale_.cwiseProduct(g);
       Eigen::MatrixXd U;
-      if (!factor(Hz, U)) return false;
-      const Eigen::VectorXd rt = U.transpose().triangularView<Eigen::Lower>().solve(gz);
+      Eigen::VectorXd rt;
+      if (!factor(Hz, gz, r.squaredNorm(), U, rt)) return false;
       out.head(N) = rt;
       out[N] = std::sqrt(std::max(0.0, r.squaredNorm() - rt.squaredNorm()));
       Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(
@@ -398,16 +412,22 @@ class CompressedCost : public ceres::CostFunction {
   mutable double last_rms_mm = 0.0;
 
  private:
-  /// H = Uᵀ U; a ridge relative to H's diagonal is added only when H is singular to rounding.
-  bool factor(const Eigen::MatrixXd& H, Eigen::MatrixXd& U) const {
-    const double mean_diag = H.diagonal().mean();
-    for (double ridge : {0.0, 1e-14, 1e-12, 1e-10, 1e-8}) {
+  /// H + ρ diag(H) = Uᵀ U with the smallest ridge ρ (from 1e-10 of each diagonal entry up)
+  /// that factors and keeps ‖r̃‖ ≤ ‖r‖ (r̃ = U⁻ᵀ g). H is singular to rounding in directions the
+  /// markers barely see (a talus inertia, near-collinear curve terms); unregularized, r̃ in those
+  /// directions is rounding noise that corrupts the cost Ceres compares steps with. A column
+  /// with no effect at all gets a unit diagonal (its g is 0).
+  bool factor(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, double r2, Eigen::MatrixXd& U,
+              Eigen::VectorXd& rt) const {
+    for (double ridge : {1e-10, 1e-8, 1e-6, 1e-4}) {
       Eigen::MatrixXd A = H;
-      A.diagonal().array() += ridge * mean_diag + (ridge > 0 ? 1e-300 : 0.0);
+      for (int i = 0; i < A.rows(); ++i) A(i, i) = H(i, i) > 0.0 ? H(i, i) * (1.0 + ridge) : 1.0;
       Eigen::LLT<Eigen::MatrixXd> llt(A);
       if (llt.info() != Eigen::Success) continue;
       U = llt.matrixU();
-      if (!U.allFinite()) continue;
+      rt = U.transpose().triangularView<Eigen::Lower>().solve(g);
+      // ‖r̃‖² equals ‖r‖² up to rounding when the model explains all of r (noise-free data).
+      if (!U.allFinite() || !rt.allFinite() || rt.squaredNorm() > r2 * (1.0 + 1e-9) + 1e-300) continue;
       stats_.ridge = std::max(stats_.ridge, ridge);
       return true;
     }

@@ -75,7 +75,7 @@ Rollout rk4Loop(const ClosedLoopModel& cl, const DesignPoint& point,
 struct StageDerivatives {
   Eigen::MatrixXd Fx;   ///< n x 2n: [∂q̈/∂q, ∂q̈/∂q̇]
   Eigen::MatrixXd P;    ///< n x n: Eq. 1's projector (curve columns: P e_j c_jk)
-  Eigen::MatrixXd C;    ///< n x 20: c_jk = φ_k + kv_j Φ1_k + kp_j Φ2_k
+  Eigen::MatrixXd C;    ///< n x 20: c_jk = φ_k + kv_j Φ1_k + kp_j Φ2_k, times the layout's basis
   Eigen::MatrixXd Fg;   ///< n x gains: ∂q̈/∂kp_g
   Eigen::MatrixXd Fpi;  ///< n x parameters: ∂q̈/∂π
 };
@@ -130,6 +130,7 @@ void stageDerivatives(const ClosedLoopModel& cl, const DesignLayout& layout,
   for (int j = 0; j < n; ++j)
     for (int k = 0; k < kCurveTerms; ++k)
       d.C(j, k) = w.ref.phi[k] + point.kv[j] * w.ref.Phi1[k] + point.kp[j] * w.ref.Phi2[k];
+  d.C = d.C * layout.curveBasis();  // the curve variables' basis (identity: the paper's a)
   d.Fg.setZero(n, G);
   if (G > 0) {
     Eigen::VectorXd u = Eigen::VectorXd::Zero(n);

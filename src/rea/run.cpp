@@ -329,7 +329,7 @@ RunResult runRea(const RunConfig& cfg, const config::ConfigNode& trial_node) {
   std::vector<std::string> names;
   for (int i : red.independent()) names.push_back(model.joints[i].name);
   const DesignLayout layout(model, red, cfg.mods, paperGainGroups(names), cfg.gains, cfg.mod4,
-                            res.initial);
+                            res.initial, frame_times);
   res.layout_summary = layout.summary();
   res.layout_counts = layout.counts();
   res.variables = layout.variables();

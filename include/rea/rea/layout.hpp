@@ -4,7 +4,8 @@
 //
 // Groups, in vector order (each behind its switch):
 //   initial_q, initial_v        always (the original REA: 2n variables, 58 for 1BJM)
-//   curves                      Mod 2: 20 coefficients per coordinate (Eq. 3)
+//   curves                      Mod 2: 20 coefficients per coordinate (Eq. 3), in an
+//                               orthonormalized basis (see curveBasisChange)
 //   gains                       Mod 3: nine position gains kp (kv = 2√kp, Eq. 4)
 //   mass, inertia, com          Mod 4: every body with mass: mass, the three principal (body
 //                               frame diagonal) moments about the COM, COM position
@@ -80,13 +81,26 @@ struct DesignPoint {
   model::Parameters<double> params;
 };
 
+/// The change of basis that makes the 20 curve variables of a coordinate orthonormal in their
+/// effect on q' at the frames: the Eq. 3 terms' double integrals Φ2 are nearly collinear over
+/// one window (t⁴/12 and the first harmonics, for example), which leaves Gauss–Newton with
+/// directions it can barely tell apart and Levenberg–Marquardt crawling along them. With the
+/// SVD Φ2(frames) = U Σ Vᵀ, B = V Σ⁻¹ (singular values floored at 1e-9 of the largest): the same
+/// span, the same optimum, a well-conditioned Hessian block.
+Eigen::MatrixXd curveBasisChange(const Eigen::VectorXd& frame_times, double omega);
+
 class DesignLayout {
  public:
   /// `initial` supplies the fixed values of groups that are switched off (its curves, the
   /// model's parameters) and the initial values of those that are on.
+  /// With `curve_frames` (the frame times), the curve variables are coordinates c_j in the
+  /// basis curveBasisChange gives (a_j = B c_j); without, the paper's a_j themselves.
   DesignLayout(const model::Model& model, const dynamics::CoordinateReduction& reduction,
                const ModSwitches& mods, const GainGroups& gains, const GainOptions& gain_options,
-               const Mod4Options& mod4, const DesignPoint& initial);
+               const Mod4Options& mod4, const DesignPoint& initial,
+               const Eigen::VectorXd& curve_frames = Eigen::VectorXd());
+  /// B (20 x 20): the curve variables' basis, a_j = B c_j (identity without curve frames).
+  const Eigen::MatrixXd& curveBasis() const { return curve_basis_; }
 
   int size() const { return int(vars_.size()); }
   int offset(VarGroup g) const { return offset_[int(g)]; }
@@ -124,6 +138,7 @@ class DesignLayout {
   Mod4Options mod4_;
   DesignPoint base_;
   std::vector<double> base_flat_;
+  Eigen::MatrixXd curve_basis_;
   std::vector<int> mass_bodies_;  ///< bodies whose masses the total-mass hold rescales
   double total_mass_ = 0.0;
   std::vector<DesignVariable> vars_;

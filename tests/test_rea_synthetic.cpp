@@ -1,0 +1,148 @@
+// The REA end to end on the built-in synthetic subject: a true model whose parameters differ
+// from the nominal one within Mod 4's bounds, a walking trial whose ground reactions are
+// consistent with it, markers from the true model. rea's run (runRea, as rea_calibrate runs
+// it) starts from the nominal model and IK of the trial.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "rea/model/marker_set.hpp"
+#include "rea/model/urdf_loader.hpp"
+#include "rea/prep/synthetic_rea.hpp"
+#include "rea/rea/results.hpp"
+#include "rea/rea/run.hpp"
+
+namespace {
+
+namespace R = rea::rea;
+namespace fs = std::filesystem;
+
+struct Subject {
+  fs::path dir;
+  rea::model::Model nominal;
+  rea::model::Parameters<double> truth;
+};
+
+/// Writes the subject once: noise-free calibration trial ("clean") and a noisy one ("noisy").
+const Subject& subject() {
+  static const Subject s = [] {
+    Subject x;
+    x.dir = fs::temp_directory_path() / ("rea_test_synthetic_" + std::to_string(::getpid()));
+    fs::create_directories(x.dir);
+    x.nominal = rea::model::loadUrdfFile(std::string(REA_SOURCE_DIR) + "/models/rea_1bjm.urdf");
+    const rea::model::MarkerSet set =
+        rea::model::loadMarkerSet(std::string(REA_SOURCE_DIR) + "/models/rea_1bjm_markers.yaml");
+    x.truth = rea::prep::perturbParameters(x.nominal);
+    rea::model::Model truth_model = x.nominal;
+    truth_model.parameters = x.truth;
+    std::vector<rea::prep::ReaTrial> trials;
+    rea::prep::ReaTrialOptions o;
+    o.marker_rate_hz = 50.0;  // fewer frames keep the suite fast; the loop is the same
+    o.noise_mm = 0.0;
+    o.name = "clean";
+    trials.push_back(rea::prep::generateReaTrial(truth_model, set, o));
+    o.noise_mm = 1.0;
+    o.name = "noisy";
+    trials.push_back(rea::prep::generateReaTrial(truth_model, set, o));
+    rea::prep::writeReaSubject(x.nominal, x.truth, trials, x.dir.string());
+    rea::model::saveMarkerSet(set, (x.dir / "markers.yaml").string());
+    return x;
+  }();
+  return s;
+}
+
+std::string configFor(const Subject& s, const std::string& trial, const std::string& mods,
+                      int iterations, double parameter_deviation = 1e-3) {
+  const fs::path file = s.dir / (trial + "_" + mods + ".yaml");
+  std::ofstream(file) << "rea:\n  model: " << REA_SOURCE_DIR << "/models/rea_1bjm.urdf\n"
+                      << "  marker_set: markers.yaml\n  mods: '" << mods << "'\n"
+                      << "  integrator: {type: rk4, substeps: 2}\n"
+                      << "  solver: {max_iterations: " << iterations << ", progress: false}\n"
+                      << "  cost: {parameter_deviation: " << parameter_deviation << "}\n"
+                      << "  output: {dir: out_" << trial << "_" << mods << "}\n"
+                      << "trial:\n  markers: " << trial << ".trc\n"
+                      << "  forces: {mot: " << trial << "_grf.mot, external_loads: " << trial
+                      << "_grf.xml}\n  window: {gait_cycle: right}\n  resample_forces: markers\n";
+  return file.string();
+}
+
+R::RunResult run(const std::string& config, R::RunConfig* cfg_out = nullptr) {
+  const rea::config::ConfigNode root = rea::config::ConfigNode::load(config);
+  R::RunConfig cfg = R::parseRunConfig(root["rea"]);
+  if (cfg_out) *cfg_out = cfg;
+  return R::runRea(cfg, root["trial"]);
+}
+
+double rmsMm(const R::RunResult& r, const std::string& group) {
+  return 1000.0 * rea::prep::groupStats(r.rea, group).rms;
+}
+
+/// RMS over a group's variables of (value − truth), for the initial and calibrated values.
+std::pair<double, double> groupError(const R::RunResult& r, const Subject& s, R::VarGroup g) {
+  std::vector<double> truth_flat(s.truth.size());
+  s.truth.toVector(truth_flat.data());
+  double a = 0, b = 0;
+  int count = 0;
+  for (size_t i = 0; i < r.variables.size(); ++i) {
+    const R::DesignVariable& v = r.variables[i];
+    if (v.group != g) continue;
+    a += std::pow(v.initial - truth_flat[v.index], 2);
+    b += std::pow(r.solution[i] - truth_flat[v.index], 2);
+    ++count;
+  }
+  return {std::sqrt(a / count), std::sqrt(b / count)};
+}
+
+TEST(ReaSynthetic, EnhancedReaFitsNoiseFreeMarkersAndRecoversParameters) {
+  const Subject& s = subject();
+  // The pull toward the nominal parameters is made negligible: with it at its default, the
+  // optimum trades 0.5 mm of marker error for parameters nearer the nominal ones.
+  const R::RunResult r = run(configFor(s, "clean", "1234", 60, 1e-8));
+  std::cout << r.layout_summary << "iterations " << r.warm_start.iterations << " + "
+            << r.solve.iterations << ", all-marker RMS " << rmsMm(r, "all") << " mm ("
+            << r.solve.termination << ")\n";
+  EXPECT_LT(rmsMm(r, "all"), 0.1);
+  EXPECT_LT(r.rollout.max_residual_force, 1e-9);
+  EXPECT_LT(r.rollout.max_residual_moment, 1e-9);
+  // Parameters the markers observe: joint positions and orientations, and the masses through
+  // the dynamics. Far better than the nominal start: most of the error removed.
+  for (R::VarGroup g : {R::VarGroup::JointPosition, R::VarGroup::JointOrientation, R::VarGroup::Mass}) {
+    const auto [initial, calibrated] = groupError(r, s, g);
+    std::cout << R::groupName(g) << ": RMS error " << initial << " -> " << calibrated << "\n";
+    EXPECT_LT(calibrated, 0.5 * initial) << R::groupName(g);
+  }
+}
+
+TEST(ReaSynthetic, NoisyMarkersReachTheNoiseFloorAndBeatTheOriginalRea) {
+  const Subject& s = subject();
+  const R::RunResult enhanced = run(configFor(s, "noisy", "1234", 30));
+  const R::RunResult original = run(configFor(s, "noisy", "none", 30));
+  // 1 mm of noise per axis: the distance error of a perfect fit is about √3 mm, and fitting the
+  // noise takes a little of it away; the IK of the nominal model is the comparison.
+  const double floor_mm = std::sqrt(3.0);
+  std::cout << "noisy: enhanced " << rmsMm(enhanced, "all") << " mm, original "
+            << rmsMm(original, "all") << " mm, IK " << 1000 * rea::prep::groupStats(enhanced.ik, "all").rms
+            << " mm\n";
+  EXPECT_LT(rmsMm(enhanced, "all"), 1.1 * floor_mm);
+  EXPECT_GT(rmsMm(enhanced, "all"), 0.8 * floor_mm);  // not fitting the noise itself
+  for (const std::string& g : {"pelvis", "thigh", "shank", "foot", "arm", "trunk"})
+    EXPECT_LT(rmsMm(enhanced, g), rmsMm(original, g)) << g;
+}
+
+TEST(ReaSynthetic, ResultSetIsWrittenWhole) {
+  const Subject& s = subject();
+  R::RunConfig cfg;
+  const R::RunResult r = run(configFor(s, "noisy", "12", 5), &cfg);
+  R::writeResults(cfg, r, true);
+  for (const char* f : {"summary.json", "rea_rea.mot", "rea_rea_errors.csv", "rea_rea_markers.trc",
+                        "rea_residuals.sto", "rea_grf.sto", "rea_report.txt", "rea_calibrated.urdf",
+                        "rea_calibrated_markers.yaml", "rea_parameters.csv"})
+    EXPECT_TRUE(fs::exists(fs::path(cfg.output_dir) / f)) << f;
+  // The calibrated model loads back and carries the run's parameters.
+  const rea::model::Model back = rea::model::loadUrdfFile((fs::path(cfg.output_dir) / "rea_calibrated.urdf").string());
+  EXPECT_NEAR(back.totalMass(), r.model.totalMass(), 1e-9);
+}
+
+}  // namespace
