@@ -419,7 +419,7 @@ class CompressedCost : public ceres::CostFunction {
   /// with no effect at all gets a unit diagonal (its g is 0).
   bool factor(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, double r2, Eigen::MatrixXd& U,
               Eigen::VectorXd& rt) const {
-    for (double ridge : {1e-10, 1e-8, 1e-6, 1e-4}) {
+    for (double ridge : {1e-10, 1e-8, 1e-6, 1e-4, 1e-2, 1.0}) {
       Eigen::MatrixXd A = H;
       for (int i = 0; i < A.rows(); ++i) A(i, i) = H(i, i) > 0.0 ? H(i, i) * (1.0 + ridge) : 1.0;
       Eigen::LLT<Eigen::MatrixXd> llt(A);
