@@ -88,7 +88,12 @@ void expectSameStructure(const Model& a, const Model& b, const std::string& what
 void expectSameParameters(const Parameters<double>& a, const Parameters<double>& b) {
   const std::vector<double> xa = flat(a), xb = flat(b);
   ASSERT_EQ(xa.size(), xb.size());
-  for (size_t k = 0; k < xa.size(); ++k)
+  // Orientations as rotations: rpy near ±π may come back as the same angle 2π apart.
+  for (size_t i = 0; i < a.joints.size(); ++i) {
+    EXPECT_LT((a.joints[i].xyz - b.joints[i].xyz).norm(), kTol) << "joint " << i;
+    EXPECT_LT((a.joints[i].X.R - b.joints[i].X.R).norm(), kTol) << "joint " << i;
+  }
+  for (size_t k = Parameters<double>::bodyOffsetFor(int(a.joints.size()), 0); k < xa.size(); ++k)
     EXPECT_NEAR(xa[k], xb[k], kTol * std::max(1.0, std::abs(xa[k]))) << "parameter " << k;
 }
 

@@ -130,7 +130,7 @@ TEST(ReaSynthetic, NoisyMarkersReachTheNoiseFloorAndBeatTheOriginalRea) {
             << " mm\n";
   EXPECT_LT(rmsMm(enhanced, "all"), 1.1 * floor_mm);
   EXPECT_GT(rmsMm(enhanced, "all"), 0.8 * floor_mm);  // not fitting the noise itself
-  for (const std::string& g : {"pelvis", "thigh", "shank", "foot", "arm", "trunk"})
+  for (const char* g : {"pelvis", "thigh", "shank", "foot", "arm", "trunk"})
     EXPECT_LT(rmsMm(enhanced, g), rmsMm(original, g)) << g;
 }
 

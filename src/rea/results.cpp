@@ -126,9 +126,13 @@ std::string formatReport(const RunConfig& cfg, const RunResult& r) {
   o << "REA run, mods " << cfg.mods.label() << " on " << r.trial_name << " ("
     << r.trial.window.description << ")\n";
   o << "model " << cfg.model_path << " (" << r.model.nv() << " DOF)\n" << r.layout_summary;
+  if (r.warm_start.iterations > 0)
+    o << "warm start (initial state alone): " << r.warm_start.iterations << " iterations, "
+      << r.warm_start.termination << "\n";
   o << "solver: " << r.solve.iterations << " iterations, " << r.solve.termination << "\n";
   std::snprintf(line, sizeof line, "time: %.2f s (normal equations %.2f s in %d evaluations)\n",
-                r.solve.wall_time_s, r.solve.jacobian_time_s, r.solve.jacobian_evaluations);
+                r.warm_start.wall_time_s + r.solve.wall_time_s, r.solve.jacobian_time_s,
+                r.solve.jacobian_evaluations);
   o << line;
   std::snprintf(line, sizeof line,
                 "pelvis residuals (every integrator stage and frame): max |F| %.3g N, max |M| %.3g N m\n\n",

@@ -36,9 +36,10 @@ Vec6<S> eliminateResiduals(const RootRows<S>& A, const Vec6<S>& b, VecX<S>& qdd)
 /// ∂q̈/∂q̈* of Eq. 1, the factor of every analytic sensitivity column.
 inline void rootNullProjector(const RootRows<double>& A, Eigen::MatrixXd& P) {
   const Eigen::Matrix<double, 6, 6> AAt = A * A.transpose();
-  const Eigen::MatrixXd X = Eigen::LLT<Eigen::Matrix<double, 6, 6>>(AAt).solve(A);
+  const Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt(AAt);
   P.setIdentity(A.cols(), A.cols());
-  P.noalias() -= A.transpose() * X;
+  for (int j = 0; j < A.cols(); ++j)  // column by column: no 6 x n temporary
+    P.col(j).noalias() -= A.transpose() * llt.solve(A.col(j));
 }
 
 }  // namespace rea::rea
