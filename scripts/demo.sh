@@ -65,7 +65,7 @@ echo
 echo "== rea_calibrate --config config/rea_synthetic_calibrate.yaml (Mods 1-4, from the nominal model)"
 build/rea_calibrate --config config/rea_synthetic_calibrate.yaml >"$out/rea_calibrate.log" 2>&1 || {
   tail -n 20 "$out/rea_calibrate.log"; exit 1; }
-grep '^design variables' "$out/rea_calibrate.log"
+grep -m1 '^design variables' "$out/rea_calibrate.log"
 summary "$out/rea_calibrate/summary.json"
 echo
 build/rea_compare_params --truth "$rea_dir/truth_parameters.csv" \
