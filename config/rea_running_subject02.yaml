@@ -9,7 +9,9 @@ rea:
   initial_motion: ../out/ik/subject02_running_ik.mot
   mods: 1234
   integrator: {type: rk4, substeps: 3}   # forces at the marker rate (60 Hz): on the step grid
-  solver: {max_iterations: 40}
+  # Without Ceres's projected line search after each bounded step: the same 24.7 mm on the
+  # walking cycle in 40 iterations, in 38 s instead of 88 s.
+  solver: {max_iterations: 40, projected_line_search: false}
   output: {dir: ../out/rea/running, name: subject02_running}
 trial:
   markers: ../../shared/data/running-subject02/subject02_running.trc

@@ -11,7 +11,9 @@ rea:
   mods: 1234
   integrator: {type: rk4, substeps: 3}   # RK4 vs CVODES markers: 0.003 mm (step halving: 4th order)
   parameters: {hold_total_mass: false}
-  solver: {max_iterations: 40}
+  # Without Ceres's projected line search after each bounded step: the same 24.7 mm on the
+  # walking cycle in 40 iterations, in 38 s instead of 88 s.
+  solver: {max_iterations: 40, projected_line_search: false}
   output: {dir: ../out/rea/walking, name: subject01_walk1}
 trial:
   markers: ../../shared/data/walking-subject01/subject01_walk1.trc

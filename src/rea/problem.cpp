@@ -486,9 +486,10 @@ SolveSummary solve(const ReaProblem& problem, const Eigen::VectorXd& p0,
   o.gradient_tolerance = options.gradient_tolerance;
   o.parameter_tolerance = options.parameter_tolerance;
   // With bounds Ceres follows each trust-region step by a projected line search that asks for
-  // the Jacobian again (about two normal-equation evaluations per iteration); the step is
-  // projected onto the bounds without it.
-  o.max_num_line_search_step_size_iterations = 0;
+  // the Jacobian again (about two normal-equation evaluations per iteration); without it the
+  // step is only projected onto the bounds: half the cost per iteration, less progress per
+  // iteration on some problems (README, the REA's solve).
+  if (!options.projected_line_search) o.max_num_line_search_step_size_iterations = 0;
   o.num_threads = options.threads;
   o.minimizer_progress_to_stdout = false;
   o.logging_type = ceres::SILENT;

@@ -71,7 +71,7 @@ void parseParameters(const ConfigNode& node, Mod4Options& m) {
 void parseSolver(const ConfigNode& node, SolveOptions& s) {
   if (!node.present()) return;
   node.rejectUnknownKeys({"max_iterations", "function_tolerance", "gradient_tolerance",
-                          "parameter_tolerance", "threads", "progress"});
+                          "parameter_tolerance", "threads", "progress", "projected_line_search"});
   if (node.has("max_iterations")) s.max_iterations = node["max_iterations"].integer();
   if (s.max_iterations < 0) node["max_iterations"].fail("expected a whole number >= 0");
   if (node.has("function_tolerance")) s.function_tolerance = node["function_tolerance"].positive();
@@ -80,6 +80,7 @@ void parseSolver(const ConfigNode& node, SolveOptions& s) {
   if (node.has("threads")) s.threads = node["threads"].integer();
   if (s.threads < 1) node["threads"].fail("expected a whole number >= 1");
   s.progress = node.get("progress", s.progress);
+  s.projected_line_search = node.get("projected_line_search", s.projected_line_search);
 }
 
 }  // namespace

@@ -128,6 +128,8 @@ struct SolveOptions {
   double parameter_tolerance = 1e-9;
   int threads = 2;
   bool progress = true;                 ///< one line per iteration on stderr
+  /// Ceres's projected line search after each bounded step (Mod 3 and 4 have bounds).
+  bool projected_line_search = true;
 };
 
 struct SolveSummary {

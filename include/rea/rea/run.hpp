@@ -20,7 +20,8 @@
 //                  hold_total_mass: false, total_mass_kg: 0}
 //     cost: {periodicity: 1, periodicity_tolerance_deg: 5, parameter_deviation: 0.001}
 //     solver: {max_iterations: 50, function_tolerance: 1e-9, gradient_tolerance: 1e-10,
-//              parameter_tolerance: 1e-9, threads: 2, progress: true}
+//              parameter_tolerance: 1e-9, threads: 2, progress: true,
+//              projected_line_search: true}   # false: half the cost per bounded iteration
 //     warm_start: {enabled: true, max_iterations: 20}   # initial state alone first (Mods 2-4)
 //     best_case: {right_hindfoot: [R.Heel, ...], left_hindfoot: [...]}
 //     output: {dir: out/rea/walk, name: walk}
