@@ -221,16 +221,23 @@ void ReaProblem::frameRows(int f, const Eigen::VectorXd& q, const model::Paramet
   }
 }
 
+Rollout ReaProblem::sensitivities(const Eigen::VectorXd& p, std::vector<Eigen::MatrixXd>& Sq,
+                                  DesignPoint& point, std::vector<Jet8>& p_jet) const {
+  Rollout ro = rolloutRk4WithSensitivities(cl_, layout_, p, times_, integrator_, Sq);
+  layout_.scatter(p, point);
+  p_jet.resize(layout_.paramCount());
+  for (int k = 0; k < layout_.paramCount(); ++k) p_jet[k] = Jet8(p[layout_.paramOffset() + k]);
+  return ro;
+}
+
 Rollout ReaProblem::normalEquations(const Eigen::VectorXd& p, Eigen::VectorXd& r,
                                     Eigen::MatrixXd& H, Eigen::VectorXd& g) const {
   const int N = layout_.size(), n = cl_.n(), nj = int(joint_params_.size());
   const int frames = int(times_.size()), rows = 3 * int(tracked_.size());
   std::vector<Eigen::MatrixXd> Sq;
-  Rollout ro = rolloutRk4WithSensitivities(cl_, layout_, p, times_, integrator_, Sq);
   DesignPoint point;
-  layout_.scatter(p, point);
-  std::vector<Jet8> p_jet(layout_.paramCount());
-  for (int k = 0; k < layout_.paramCount(); ++k) p_jet[k] = Jet8(p[layout_.paramOffset() + k]);
+  std::vector<Jet8> p_jet;
+  Rollout ro = sensitivities(p, Sq, point, p_jet);
   r.setZero(numResiduals());
   const int threads = std::max(1, integrator_.threads);
   std::vector<Eigen::MatrixXd> Hs(threads, Eigen::MatrixXd::Zero(N, N));
@@ -308,11 +315,9 @@ Rollout ReaProblem::jacobian(const Eigen::VectorXd& p, Eigen::VectorXd& r,
   const int N = layout_.size(), n = cl_.n(), nj = int(joint_params_.size());
   const int frames = int(times_.size()), rows = 3 * int(tracked_.size());
   std::vector<Eigen::MatrixXd> Sq;
-  Rollout ro = rolloutRk4WithSensitivities(cl_, layout_, p, times_, integrator_, Sq);
   DesignPoint point;
-  layout_.scatter(p, point);
-  std::vector<Jet8> p_jet(layout_.paramCount());
-  for (int k = 0; k < layout_.paramCount(); ++k) p_jet[k] = Jet8(p[layout_.paramOffset() + k]);
+  std::vector<Jet8> p_jet;
+  Rollout ro = sensitivities(p, Sq, point, p_jet);
   r.setZero(numResiduals());
   J.setZero(numResiduals(), N);
   Eigen::MatrixXd B;

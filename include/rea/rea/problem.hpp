@@ -103,6 +103,9 @@ class ReaProblem {
 
  private:
   void otherResiduals(const Eigen::VectorXd& p, const Rollout& rollout, Eigen::VectorXd& r) const;
+  /// The sensitivity rollout at p, the scattered point and the parameters as constant Jets.
+  Rollout sensitivities(const Eigen::VectorXd& p, std::vector<Eigen::MatrixXd>& Sq,
+                        DesignPoint& point, std::vector<Jet8>& p_jet) const;
   /// Frame f's marker rows' Jacobian factors: B (rows x (n + joint params)) and residual rows.
   void frameRows(int f, const Eigen::VectorXd& q, const model::Parameters<double>& params,
                  const std::vector<Jet8>& joint_seed_values, Eigen::MatrixXd& B,
