@@ -83,8 +83,7 @@ DesignLayout::DesignLayout(const model::Model& model,
   auto mark = [&](VarGroup g) { offset_[int(g)] = size(); };
   mark(VarGroup::InitialQ);
   for (int j = 0; j < n; ++j)
-    add(VarGroup::InitialQ, "q0:" + reduced_names[j], j, initial.q0[j], -1e300, 1e300,
-        j < 3 ? 0.01 : 0.01);
+    add(VarGroup::InitialQ, "q0:" + reduced_names[j], j, initial.q0[j], -1e300, 1e300, 0.01);
   mark(VarGroup::InitialV);
   for (int j = 0; j < n; ++j)
     add(VarGroup::InitialV, "v0:" + reduced_names[j], j, initial.v0[j], -1e300, 1e300, 0.1);

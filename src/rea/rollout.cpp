@@ -114,9 +114,8 @@ struct DerivativeWork {
 };
 
 void stageDerivatives(const ClosedLoopModel& cl, const DesignLayout& layout,
-                      const DesignPoint& point, const Eigen::VectorXd& p, const StageArg& arg,
-                      DerivativeWork& w, StageDerivatives& d) {
-  (void)p;
+                      const DesignPoint& point, const StageArg& arg, DerivativeWork& w,
+                      StageDerivatives& d) {
   const int n = cl.n(), np = layout.paramCount(), G = layout.count(VarGroup::Gain);
   point.curves.evaluate(arg.t, w.ref);
   closedLoopAcceleration<double>(cl, point.params, arg.t, arg.q, arg.v, w.ref, point.kp,
@@ -258,7 +257,7 @@ Rollout rolloutRk4WithSensitivities(const ClosedLoopModel& cl, const DesignLayou
   std::vector<StageDerivatives> D(stages.size());
   parallelFor(int(stages.size()), options.threads, [&](int, int begin, int end) {
     DerivativeWork w(cl, layout, p);
-    for (int s = begin; s < end; ++s) stageDerivatives(cl, layout, point, p, stages[s], w, D[s]);
+    for (int s = begin; s < end; ++s) stageDerivatives(cl, layout, point, stages[s], w, D[s]);
   });
   // 3. Propagation of S through the RK4 stages, in parallel over column blocks.
   Sq.assign(frames, Eigen::MatrixXd(n, N));
