@@ -430,6 +430,68 @@ TEST(ReaProblem, JacobianMatchesCentralDifferencesAndNormalEquations) {
   EXPECT_EQ(H, H.transpose());
 }
 
+// Two windows of different length on the same model, sharing the Mod 4 parameters: the joint
+// problem's residuals are the trials' stacked, its H and g equal JᵀJ and Jᵀr of the trials'
+// Jacobians with their columns scattered into the joint vector (own variables per trial, one
+// parameter block), and a trial with other Mod 4 bounds is refused.
+TEST(SharedParameterProblem, NormalEquationsAreTheTrialsJacobiansScatteredAndStacked) {
+  Loop a(11), b(16);
+  const R::DesignLayout la = makeLayout(a, R::Mod4Options{}), lb = makeLayout(b, R::Mod4Options{});
+  R::IntegratorOptions opt;
+  opt.substeps = 2;
+  const R::CostWeights weights;
+  const R::ReaProblem pa(a.cl, la, markersOf(a.w), a.w.measured, a.w.times, opt, weights);
+  const R::ReaProblem pb(b.cl, lb, markersOf(b.w), b.w.measured, b.w.times, opt, weights);
+  const R::SharedParameterProblem joint({&pa, &pb});
+  const int P = la.paramCount();
+  ASSERT_EQ(P, lb.paramCount());
+  ASSERT_EQ(joint.size(), la.size() + lb.size() - P);
+  VectorXd xa = designPoint(la), xb = designPoint(lb);
+  xb.head(lb.paramOffset()) *= 1.01;  // the trials' own variables differ, the parameters not
+  const VectorXd p = joint.jointVector({xa, xb});
+  EXPECT_EQ(joint.trialVector(0, p), xa);
+  EXPECT_EQ(joint.trialVector(1, p), xb);
+
+  VectorXd ra, rb, r, rn, g;
+  MatrixXd Ja, Jb, H;
+  pa.jacobian(xa, ra, Ja);
+  pb.jacobian(xb, rb, Jb);
+  joint.residuals(p, r);
+  joint.normalEquations(p, rn, H, g);
+  ASSERT_EQ(r.size(), ra.size() + rb.size());
+  EXPECT_EQ(r.head(ra.size()), ra);
+  EXPECT_EQ(r.tail(rb.size()), rb);
+  EXPECT_LT((rn - r).cwiseAbs().maxCoeff(), 1e-14);
+  MatrixXd J = MatrixXd::Zero(r.size(), joint.size());
+  const int own_a = la.paramOffset(), own_b = lb.paramOffset();
+  J.topLeftCorner(ra.size(), own_a) = Ja.leftCols(own_a);
+  J.block(ra.size(), own_a, rb.size(), own_b) = Jb.leftCols(own_b);
+  J.topRightCorner(ra.size(), P) = Ja.rightCols(P);
+  J.bottomRightCorner(rb.size(), P) = Jb.rightCols(P);
+  const MatrixXd JtJ = J.transpose() * J;
+  const VectorXd Jtr = J.transpose() * r;
+  double worst_h = 0.0, worst_g = 0.0;
+  for (int j = 0; j < joint.size(); ++j) {
+    ASSERT_GT(JtJ(j, j), 0.0) << joint.variables()[j].name;
+    worst_g = std::max(worst_g, std::abs(g[j] - Jtr[j]) / (std::sqrt(JtJ(j, j)) * r.norm()));
+    for (int i = 0; i < joint.size(); ++i)
+      worst_h = std::max(worst_h, std::abs(H(i, j) - JtJ(i, j)) / std::sqrt(JtJ(i, i) * JtJ(j, j)));
+  }
+  std::cout << "shared parameters: " << joint.size() << " joint variables (" << P
+            << " shared), max |H − JᵀJ| / √(H_ii H_jj) " << worst_h << ", max |g − Jᵀr| "
+            << worst_g << "\n";
+  EXPECT_LT(worst_h, 1e-9);
+  EXPECT_LT(worst_g, 1e-9);
+  // The trials' coupling is only through the parameters: no own-own block across trials.
+  EXPECT_EQ(H.block(0, own_a, own_a, own_b).cwiseAbs().maxCoeff(), 0.0);
+  // Trial 2 with other COM bounds does not share trial 1's parameters.
+  R::Mod4Options other;
+  other.com_m = 0.003;
+  const R::DesignLayout lc = makeLayout(b, other);
+  const R::ReaProblem pc(b.cl, lc, markersOf(b.w), b.w.measured, b.w.times, opt, weights);
+  EXPECT_THROW(R::SharedParameterProblem({&pa, &pc}), std::invalid_argument);
+}
+
 /// The largest marker distance (m) between two sets of model markers.
 double markerDistance(const std::vector<Eigen::Matrix3Xd>& a, const std::vector<Eigen::Matrix3Xd>& b) {
   double d = 0.0;

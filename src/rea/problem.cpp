@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 #include <thread>
 
 namespace rea::rea {
@@ -342,15 +343,11 @@ Rollout ReaProblem::jacobian(const Eigen::VectorXd& p, Eigen::VectorXd& r,
   return ro;
 }
 
-// ------------------------------------------------------------------------------ the solve
-
-namespace {
-
-double markerRmsMm(const ReaProblem& problem, const Eigen::VectorXd& r) {
+double TrialLeastSquares::markerRmsMm(const Eigen::VectorXd& r) const {
   // Unweighted distances from the weighted rows: |r_m| / √w_m.
-  const int frames = int(problem.frameTimes().size());
+  const int frames = int(problem_.frameTimes().size());
   std::vector<double> w;
-  for (const TrackedMarker& m : problem.markers())
+  for (const TrackedMarker& m : problem_.markers())
     if (m.weight > 0.0) w.push_back(m.weight);
   double sum = 0.0;
   long count = 0;
@@ -367,18 +364,146 @@ double markerRmsMm(const ReaProblem& problem, const Eigen::VectorXd& r) {
   return count ? 1000.0 * std::sqrt(sum / count) : 0.0;
 }
 
+// ------------------------------------------------------------- trials sharing the parameters
+
+SharedParameterProblem::SharedParameterProblem(std::vector<const ReaProblem*> trials)
+    : trials_(std::move(trials)) {
+  if (trials_.empty()) throw std::invalid_argument("SharedParameterProblem: no trials");
+  const DesignLayout& first = trials_[0]->layout();
+  shared_count_ = first.paramCount();
+  int offset = 0;
+  for (size_t k = 0; k < trials_.size(); ++k) {
+    const DesignLayout& l = trials_[k]->layout();
+    if (l.paramCount() != shared_count_)
+      throw std::invalid_argument("SharedParameterProblem: trial " + std::to_string(k + 1) +
+                                  " has " + std::to_string(l.paramCount()) +
+                                  " parameter variables, trial 1 " + std::to_string(shared_count_));
+    for (int i = 0; i < shared_count_; ++i) {
+      const DesignVariable &a = first.variables()[first.paramOffset() + i],
+                           &b = l.variables()[l.paramOffset() + i];
+      if (a.name != b.name || a.initial != b.initial || a.lower != b.lower || a.upper != b.upper)
+        throw std::invalid_argument("SharedParameterProblem: parameter variable '" + b.name +
+                                    "' of trial " + std::to_string(k + 1) + " differs from trial 1's '" +
+                                    a.name + "' (the trials need the same model and Mod 4 options)");
+    }
+    own_offset_.push_back(offset);
+    for (int i = 0; i < l.paramOffset(); ++i) {
+      DesignVariable v = l.variables()[i];
+      v.name = "trial" + std::to_string(k + 1) + ":" + v.name;
+      vars_.push_back(v);
+    }
+    offset += l.paramOffset();
+  }
+  shared_offset_ = offset;
+  for (int i = 0; i < shared_count_; ++i) vars_.push_back(first.variables()[first.paramOffset() + i]);
+}
+
+int SharedParameterProblem::jointIndex(int k, int i) const {
+  const int own = trials_[k]->layout().paramOffset();
+  return i < own ? own_offset_[k] + i : shared_offset_ + (i - own);
+}
+
+Eigen::VectorXd SharedParameterProblem::trialVector(int k, const Eigen::VectorXd& p) const {
+  const int N = trials_[k]->layout().size();
+  Eigen::VectorXd out(N);
+  for (int i = 0; i < N; ++i) out[i] = p[jointIndex(k, i)];
+  return out;
+}
+
+Eigen::VectorXd SharedParameterProblem::jointVector(const std::vector<Eigen::VectorXd>& pk) const {
+  Eigen::VectorXd p(size());
+  for (int k = int(trials_.size()) - 1; k >= 0; --k)  // the shared block from trial 1
+    for (int i = 0; i < pk[k].size(); ++i) p[jointIndex(k, i)] = pk[k][i];
+  return p;
+}
+
+void SharedParameterProblem::residuals(const Eigen::VectorXd& p, Eigen::VectorXd& r) const {
+  std::vector<Eigen::VectorXd> rk(trials_.size());
+  long rows = 0;
+  for (size_t k = 0; k < trials_.size(); ++k) {
+    trials_[k]->residuals(trialVector(int(k), p), rk[k]);
+    rows += rk[k].size();
+  }
+  r.resize(rows);
+  rows = 0;
+  for (const Eigen::VectorXd& x : rk) {
+    r.segment(rows, x.size()) = x;
+    rows += x.size();
+  }
+}
+
+void SharedParameterProblem::normalEquations(const Eigen::VectorXd& p, Eigen::VectorXd& r,
+                                             Eigen::MatrixXd& H, Eigen::VectorXd& g) const {
+  const int N = size();
+  H.setZero(N, N);
+  g.setZero(N);
+  std::vector<Eigen::VectorXd> rk(trials_.size());
+  long rows = 0;
+  for (size_t k = 0; k < trials_.size(); ++k) {
+    Eigen::MatrixXd Hk;
+    Eigen::VectorXd gk;
+    trials_[k]->normalEquations(trialVector(int(k), p), rk[k], Hk, gk);
+    rows += rk[k].size();
+    std::vector<int> idx(size_t(gk.size()));
+    for (int i = 0; i < gk.size(); ++i) idx[size_t(i)] = jointIndex(int(k), i);
+    for (int j = 0; j < gk.size(); ++j) {
+      g[idx[j]] += gk[j];
+      for (int i = 0; i < gk.size(); ++i) H(idx[i], idx[j]) += Hk(i, j);
+    }
+  }
+  r.resize(rows);
+  rows = 0;
+  for (const Eigen::VectorXd& x : rk) {
+    r.segment(rows, x.size()) = x;
+    rows += x.size();
+  }
+}
+
+double SharedParameterProblem::markerRmsMm(const Eigen::VectorXd& r) const {
+  double sum = 0.0;
+  long count = 0, row = 0;
+  for (const ReaProblem* t : trials_) {
+    const int frames = int(t->frameTimes().size());
+    std::vector<double> w;
+    for (const TrackedMarker& m : t->markers())
+      if (m.weight > 0.0) w.push_back(m.weight);
+    long mrow = row;
+    for (int f = 0; f < frames; ++f)
+      for (double wk : w) {
+        const double d2 = r.segment<3>(mrow).squaredNorm() / wk;
+        if (d2 > 0.0) {
+          sum += d2;
+          ++count;
+        }
+        mrow += 3;
+      }
+    row += t->numResiduals();
+  }
+  return count ? 1000.0 * std::sqrt(sum / count) : 0.0;
+}
+
+// ------------------------------------------------------------------------------ the solve
+
+namespace {
+
 class CompressedCost : public ceres::CostFunction {
  public:
-  CompressedCost(const ReaProblem& problem, Eigen::VectorXd scale, SolveSummary& stats)
+  CompressedCost(const LeastSquares& problem, Eigen::VectorXd scale, SolveSummary& stats)
       : problem_(problem), scale_(std::move(scale)), stats_(stats) {
-    const int N = problem.layout().size();
+    const int N = problem.size();
+    lower_.resize(N);
+    upper_.resize(N);
+    for (int i = 0; i < N; ++i) {
+      lower_[i] = problem.variables()[i].lower / scale_[i];
+      upper_[i] = problem.variables()[i].upper / scale_[i];
+    }
     set_num_residuals(N + 1);
     mutable_parameter_block_sizes()->push_back(N);
   }
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
-    const int N = problem_.layout().size();
+    const int N = problem_.size();
     const Eigen::VectorXd p = Eigen::Map<const Eigen::VectorXd>(parameters[0], N).cwiseProduct(scale_);
     Eigen::Map<Eigen::VectorXd> out(residuals, N + 1);
     Eigen::VectorXd r;
@@ -395,6 +520,7 @@ class CompressedCost : public ceres::CostFunction {
       problem_.normalEquations(p, r, H, g);
       const Eigen::MatrixXd Hz = scale_.asDiagonal() * H * scale_.asDiagonal();
       const Eigen::VectorXd gz = scale_.cwiseProduct(g);
+      last_active = countActiveBounds(parameters[0], gz);
       Eigen::MatrixXd U;
       Eigen::VectorXd rt;
       if (!factor(Hz, gz, r.squaredNorm(), U, rt)) return false;
@@ -407,7 +533,7 @@ class CompressedCost : public ceres::CostFunction {
       stats_.jacobian_time_s +=
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       ++stats_.jacobian_evaluations;
-      last_rms_mm = markerRmsMm(problem_, r);
+      last_rms_mm = problem_.markerRmsMm(r);
       return out.allFinite() && J.allFinite();
     } catch (const DivergenceError&) {
       return false;  // Ceres rejects the step and shrinks the trust region
@@ -415,8 +541,24 @@ class CompressedCost : public ceres::CostFunction {
   }
 
   mutable double last_rms_mm = 0.0;
+  mutable int last_active = 0;
 
  private:
+  /// Variables on a bound whose gradient points out of the box (progress output). Ceres
+  /// computes each step as if unbounded and projects it on the box, so with many of them (the
+  /// walking cycle: about 40 of 146 Mod 4 parameters) the decrease a step achieves stays below
+  /// the decrease its model predicted (rho ~0.2) and the trust region shrinks at successful
+  /// iterations. Removing them from the step (rows and columns of H zeroed) was tried: the
+  /// active set changes from step to step and the walking cycle ended at a higher cost.
+  int countActiveBounds(const double* z, const Eigen::VectorXd& g) const {
+    int active = 0;
+    for (int i = 0; i < int(g.size()); ++i) {
+      const double tol = 1e-12 * std::max(1.0, std::abs(z[i]));
+      if ((z[i] <= lower_[i] + tol && g[i] > 0.0) || (z[i] >= upper_[i] - tol && g[i] < 0.0)) ++active;
+    }
+    return active;
+  }
+
   /// H + ρ diag(H) = Uᵀ U with the smallest ridge ρ (from 1e-10 of each diagonal entry up)
   /// that factors and keeps ‖r̃‖ ≤ ‖r‖ (r̃ = U⁻ᵀ g). H is singular to rounding in directions the
   /// markers barely see (a talus inertia, near-collinear curve terms); unregularized, r̃ in those
@@ -439,8 +581,8 @@ class CompressedCost : public ceres::CostFunction {
     return false;
   }
 
-  const ReaProblem& problem_;
-  Eigen::VectorXd scale_;
+  const LeastSquares& problem_;
+  Eigen::VectorXd scale_, lower_, upper_;
   SolveSummary& stats_;
 };
 
@@ -449,9 +591,9 @@ class Progress : public ceres::IterationCallback {
   Progress(const CompressedCost& cost, bool print) : cost_(cost), print_(print) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
     if (print_)
-      std::fprintf(stderr, "  iter %3d  cost %.6e  marker RMS %8.3f mm  |step| %.2e  radius %.1e  %s  %6.2f s\n",
+      std::fprintf(stderr, "  iter %3d  cost %.6e  marker RMS %8.3f mm  |step| %.2e  radius %.1e  %s  at bounds %3d  rho %6.3f  %6.2f s\n",
                    s.iteration, s.cost, cost_.last_rms_mm, s.step_norm, s.trust_region_radius,
-                   s.step_is_successful ? "ok  " : "back", s.cumulative_time_in_seconds);
+                   s.step_is_successful ? "ok  " : "back", cost_.last_active, s.relative_decrease, s.cumulative_time_in_seconds);
     return ceres::SOLVER_CONTINUE;
   }
 
@@ -462,23 +604,23 @@ class Progress : public ceres::IterationCallback {
 
 }  // namespace
 
-SolveSummary solve(const ReaProblem& problem, const Eigen::VectorXd& p0,
+SolveSummary solve(const LeastSquares& problem, const Eigen::VectorXd& p0,
                    const SolveOptions& options) {
-  const DesignLayout& layout = problem.layout();
-  const int N = layout.size();
+  const std::vector<DesignVariable>& vars = problem.variables();
+  const int N = problem.size();
   SolveSummary summary;
   Eigen::VectorXd check;
   problem.residuals(p0, check);  // a loop that diverges at the start is an error, not a step
   Eigen::VectorXd scale(N), z(N);
   for (int i = 0; i < N; ++i) {
-    scale[i] = layout.variables()[i].scale;
+    scale[i] = vars[i].scale;
     z[i] = p0[i] / scale[i];
   }
   auto* cost = new CompressedCost(problem, scale, summary);
   ceres::Problem ceres_problem;
   ceres_problem.AddResidualBlock(cost, nullptr, z.data());
   for (int i = 0; i < N; ++i) {
-    const DesignVariable& v = layout.variables()[i];
+    const DesignVariable& v = vars[i];
     if (v.lower > -1e299) ceres_problem.SetParameterLowerBound(z.data(), i, v.lower / scale[i]);
     if (v.upper < 1e299) ceres_problem.SetParameterUpperBound(z.data(), i, v.upper / scale[i]);
   }

@@ -147,9 +147,75 @@ struct SolveSummary {
   double ridge = 0.0;                   ///< largest ridge added to factor H (0: none)
 };
 
+/// What the compressed solve needs: the design variables (bounds, scales) and, at a point, the
+/// residuals and the normal equations. One trial (TrialLeastSquares) or several sharing the
+/// model parameters (SharedParameterProblem).
+class LeastSquares {
+ public:
+  virtual ~LeastSquares() = default;
+  virtual const std::vector<DesignVariable>& variables() const = 0;
+  /// Throws DivergenceError.
+  virtual void residuals(const Eigen::VectorXd& p, Eigen::VectorXd& r) const = 0;
+  virtual void normalEquations(const Eigen::VectorXd& p, Eigen::VectorXd& r, Eigen::MatrixXd& H,
+                               Eigen::VectorXd& g) const = 0;
+  /// Unweighted RMS marker distance (mm) of tracked markers from the residuals r.
+  virtual double markerRmsMm(const Eigen::VectorXd& r) const = 0;
+  int size() const { return int(variables().size()); }
+};
+
+class TrialLeastSquares : public LeastSquares {
+ public:
+  explicit TrialLeastSquares(const ReaProblem& problem) : problem_(problem) {}
+  const std::vector<DesignVariable>& variables() const override { return problem_.layout().variables(); }
+  void residuals(const Eigen::VectorXd& p, Eigen::VectorXd& r) const override { problem_.residuals(p, r); }
+  void normalEquations(const Eigen::VectorXd& p, Eigen::VectorXd& r, Eigen::MatrixXd& H,
+                       Eigen::VectorXd& g) const override {
+    problem_.normalEquations(p, r, H, g);
+  }
+  double markerRmsMm(const Eigen::VectorXd& r) const override;
+
+ private:
+  const ReaProblem& problem_;
+};
+
+/// Several trials calibrated together (rea_calibrate with `trials:`): each trial keeps its own
+/// initial state, curves and gains, the model parameters (the layouts' last paramCount()
+/// variables, identical in every trial) are one shared block. The design vector is
+/// [trial 1's own variables, trial 2's, ..., the parameters]; the cost is the sum of the
+/// trials' costs (give each trial 1/T of the parameter-deviation weight to count it once), so
+/// H and g are the trials' H and g scattered into that vector and summed.
+class SharedParameterProblem : public LeastSquares {
+ public:
+  /// Throws std::invalid_argument when the trials' parameter variables differ.
+  explicit SharedParameterProblem(std::vector<const ReaProblem*> trials);
+  const std::vector<DesignVariable>& variables() const override { return vars_; }
+  void residuals(const Eigen::VectorXd& p, Eigen::VectorXd& r) const override;
+  void normalEquations(const Eigen::VectorXd& p, Eigen::VectorXd& r, Eigen::MatrixXd& H,
+                       Eigen::VectorXd& g) const override;
+  double markerRmsMm(const Eigen::VectorXd& r) const override;
+
+  /// Trial k's design vector from the joint one, and the joint initial vector from the trials'.
+  Eigen::VectorXd trialVector(int k, const Eigen::VectorXd& p) const;
+  Eigen::VectorXd jointVector(const std::vector<Eigen::VectorXd>& trial_vectors) const;
+  int trialCount() const { return int(trials_.size()); }
+
+ private:
+  /// Joint index of trial k's variable i.
+  int jointIndex(int k, int i) const;
+
+  std::vector<const ReaProblem*> trials_;
+  std::vector<int> own_offset_;   ///< where trial k's own variables start
+  int shared_offset_ = 0, shared_count_ = 0;
+  std::vector<DesignVariable> vars_;
+};
+
 /// Levenberg–Marquardt (Ceres, dense normal Cholesky on the compressed problem, parameter
-/// bounds from the layout) from p0. Throws DivergenceError if the loop diverges at p0.
-SolveSummary solve(const ReaProblem& problem, const Eigen::VectorXd& p0,
+/// bounds from the variables) from p0. Throws DivergenceError if the loop diverges at p0.
+SolveSummary solve(const LeastSquares& problem, const Eigen::VectorXd& p0,
                    const SolveOptions& options);
+inline SolveSummary solve(const ReaProblem& problem, const Eigen::VectorXd& p0,
+                          const SolveOptions& options) {
+  return solve(TrialLeastSquares(problem), p0, options);
+}
 
 }  // namespace rea::rea
