@@ -8,9 +8,11 @@ namespace {
 const char* kUsage =
     "usage: rea_calibrate --config FILE.yaml [--out DIR] [--max-iterations N] [--mods 1234]\n"
     "  Runs the residual elimination algorithm on the trial of the config's `trial:` section\n"
-    "  with the model of its `rea:` section; --mods picks the modifications (any of 1 marker\n"
-    "  weights, 2 tracked curves, 3 gains, 4 model parameters; 0 or none = the original REA) over\n"
-    "  the config's rea.mods. Writes summary.json, .mot, .trc, .sto, errors and a report, and\\n  the calibrated URDF, its marker set and the parameter table, into rea.output.dir.\n";
+    "  (or on every trial of `trials:`, calibrating one model on all of them together) with the\n"
+    "  model of its `rea:` section; --mods picks the modifications (any of 1 marker weights,\n"
+    "  2 tracked curves, 3 gains, 4 model parameters; 0 or none = the original REA) over the\n"
+    "  config's rea.mods. Writes summary.json, .mot, .trc, .sto, errors and a report, and the\n"
+    "  calibrated URDF, its marker set and the parameter table, into rea.output.dir.\n";
 
 }  // namespace
 

@@ -46,6 +46,11 @@ const Subject& subject() {
     o.noise_mm = 1.0;
     o.name = "noisy";
     trials.push_back(rea::prep::generateReaTrial(truth_model, set, o));
+    o.noise_mm = 0.0;  // a second calibration trial: slower, another cycle
+    o.name = "clean_slow";
+    o.speed_m_s = 1.15;
+    o.seed = 2;
+    trials.push_back(rea::prep::generateReaTrial(truth_model, set, o));
     rea::prep::writeReaSubject(x.nominal, x.truth, trials, x.dir.string());
     rea::model::saveMarkerSet(set, (x.dir / "markers.yaml").string());
     return x;
@@ -132,6 +137,56 @@ TEST(ReaSynthetic, NoisyMarkersReachTheNoiseFloorAndBeatTheOriginalRea) {
   EXPECT_GT(rmsMm(enhanced, "all"), 0.8 * floor_mm);  // not fitting the noise itself
   for (const char* g : {"pelvis", "thigh", "shank", "foot", "arm", "trunk"})
     EXPECT_LT(rmsMm(enhanced, g), rmsMm(original, g)) << g;
+}
+
+// rea_calibrate with `trials:`: two noise-free trials (different speeds) calibrated together.
+// One parameter set for both, each trial its own state, curves and gains; the joint solve
+// lowers both trials' marker errors well below the nominal model's IK and moves the joint
+// parameters toward the truth; the result set holds both trials and one model.
+TEST(ReaSynthetic, TwoTrialsCalibratedTogetherShareOneParameterSet) {
+  const Subject& s = subject();
+  const fs::path file = s.dir / "two_trials.yaml";
+  std::ofstream(file) << "rea:\n  model: " << REA_SOURCE_DIR << "/models/rea_1bjm.urdf\n"
+                      << "  marker_set: markers.yaml\n  mods: '1234'\n"
+                      << "  integrator: {type: rk4, substeps: 2}\n"
+                      << "  solver: {max_iterations: 10, progress: false}\n"
+                      << "  output: {dir: out_two_trials, name: joint}\n"
+                      << "trials:\n";
+  for (const char* t : {"clean", "clean_slow"})
+    std::ofstream(file, std::ios::app)
+        << "  - trial:\n      markers: " << t << ".trc\n      forces: {mot: " << t
+        << "_grf.mot, external_loads: " << t << "_grf.xml}\n      window: {gait_cycle: right}\n"
+        << "      resample_forces: markers\n";
+  const rea::config::ConfigNode root = rea::config::ConfigNode::load(file.string());
+  const R::RunConfig cfg = R::parseRunConfig(root["rea"]);
+  std::vector<R::TrialInput> inputs;
+  for (const rea::config::ConfigNode& e : root["trials"].elements()) inputs.push_back({e["trial"], ""});
+  const std::vector<R::RunResult> rs = R::runReaTrials(cfg, inputs);
+  ASSERT_EQ(rs.size(), 2u);
+  std::vector<double> a(rs[0].final_point.params.size()), b(a.size());
+  rs[0].final_point.params.toVector(a.data());
+  rs[1].final_point.params.toVector(b.data());
+  EXPECT_EQ(a, b);
+  EXPECT_NE(rs[0].final_point.q0, rs[1].final_point.q0);
+  for (const R::RunResult& r : rs) {
+    const double ik = 1000 * rea::prep::groupStats(r.ik, "all").rms;
+    std::cout << r.trial_name << ": " << rmsMm(r, "all") << " mm (IK with the nominal model " << ik
+              << " mm), " << r.solve.iterations << " joint iterations\n";
+    EXPECT_LT(rmsMm(r, "all"), 0.5 * ik) << r.trial_name;
+    EXPECT_LT(r.rollout.max_residual_force, 1e-9);
+    EXPECT_LT(r.rollout.max_residual_moment, 1e-9);
+  }
+  for (R::VarGroup g : {R::VarGroup::JointPosition, R::VarGroup::JointOrientation}) {
+    const auto [initial, calibrated] = groupError(rs[0], s, g);
+    std::cout << R::groupName(g) << " (two trials): RMS error against the truth " << initial << " -> "
+              << calibrated << "\n";
+    EXPECT_LT(calibrated, initial) << R::groupName(g);
+  }
+  R::writeResults(cfg, rs, true);
+  for (const char* f : {"summary.json", "joint_clean_summary.json", "joint_clean_slow_summary.json",
+                        "joint_clean_rea.mot", "joint_clean_slow_rea.mot", "joint_calibrated.urdf",
+                        "joint_parameters.csv"})
+    EXPECT_TRUE(fs::exists(fs::path(cfg.output_dir) / f)) << f;
 }
 
 TEST(ReaSynthetic, ResultSetIsWrittenWhole) {

@@ -7,9 +7,31 @@
 
 namespace rea::rea {
 
+namespace {
+
+/// `trial: {...}` (one trial) or `trials: [{trial: {...}, initial_motion: path}, ...]`.
+std::vector<TrialInput> trialInputs(const config::ConfigNode& root) {
+  if (root.has("trial") == root.has("trials"))
+    throw config::ConfigError(root.where() + ": expected exactly one of 'trial' (one trial) or "
+                              "'trials' (a list of {trial: {...}, initial_motion: path})");
+  if (root.has("trial")) return {TrialInput{root["trial"], ""}};
+  const config::ConfigNode list = root["trials"];
+  if (!list.isSequence() || list.size() == 0)
+    list.fail("expected a non-empty list of {trial: {...}, initial_motion: path}");
+  std::vector<TrialInput> out;
+  for (const config::ConfigNode& e : list.elements()) {
+    e.rejectUnknownKeys({"trial", "initial_motion"});
+    out.push_back(TrialInput{e["trial"], e.has("initial_motion") ? e["initial_motion"].path() : ""});
+  }
+  return out;
+}
+
+}  // namespace
+
 int runCommand(const cli::Args& args, bool calibrate) {
   const config::ConfigNode root = config::ConfigNode::load(args.required("config"));
-  root.rejectUnknownKeys({"rea", "trial"});
+  root.rejectUnknownKeys({"rea", "trial", "trials"});
+  const std::vector<TrialInput> trials = trialInputs(root);
   RunConfig cfg = parseRunConfig(root["rea"]);
   if (args.has("mods")) {
     try {
@@ -21,34 +43,43 @@ int runCommand(const cli::Args& args, bool calibrate) {
   if (args.has("out")) cfg.output_dir = args.required("out");
   if (args.has("max-iterations")) {
     const double k = args.number("max-iterations");
-    if (k < 0 || k != std::floor(k) || k > 100000) throw cli::ArgError("--max-iterations must be a whole number >= 0");
+    if (k < 0 || k != std::floor(k) || k > 100000) throw cli::ArgError("--max-iterations must be a whole number in 0..100000");
     cfg.solver.max_iterations = int(k);
   }
   if (!calibrate && cfg.mods.parameters)
     throw cli::ArgError("rea_track keeps the model's parameters: --mods/mods may hold 1, 2 and 3 "
                         "only (calibrate parameters with rea_calibrate)");
-  RunResult result;
+  std::vector<RunResult> results;
   try {
-    std::cerr << "rea: mods " << cfg.mods.label() << ", config " << cfg.config_file << "\n";
-    result = runRea(cfg, root["trial"]);
+    std::cerr << "rea: mods " << cfg.mods.label() << ", config " << cfg.config_file;
+    if (trials.size() > 1)
+      std::cerr << ", " << trials.size() << " trials"
+                << (cfg.mods.parameters ? " sharing the model parameters" : " solved one by one");
+    std::cerr << "\n";
+    results = runReaTrials(cfg, trials);
   } catch (const DivergenceError& e) {
     std::cerr << "error: " << e.what() << "\n  nothing was written; check the initial motion "
               << "(initial_motion / IK) and the gains\n";
     return 1;
   }
-  std::cout << result.layout_summary;
-  if (!result.solve.usable) {
-    std::cerr << "error: the solver failed: " << result.solve.termination << "\n  nothing was written\n";
-    return 1;
+  for (const RunResult& result : results) {
+    std::cout << result.layout_summary;
+    if (!result.solve.usable) {
+      std::cerr << "error: the solver failed on " << result.trial_name << ": " << result.solve.termination
+                << "\n  nothing was written\n";
+      return 1;
+    }
+    if (!(result.rollout.max_residual_force < 1e-6) || !(result.rollout.max_residual_moment < 1e-6)) {
+      std::cerr << "error: pelvis residuals were not eliminated on " << result.trial_name << " (max "
+                << result.rollout.max_residual_force << " N, " << result.rollout.max_residual_moment
+                << " N m)\n  nothing was written\n";
+      return 1;
+    }
   }
-  if (!(result.rollout.max_residual_force < 1e-6) || !(result.rollout.max_residual_moment < 1e-6)) {
-    std::cerr << "error: pelvis residuals were not eliminated (max " << result.rollout.max_residual_force
-              << " N, " << result.rollout.max_residual_moment << " N m)\n  nothing was written\n";
-    return 1;
-  }
-  writeResults(cfg, result, calibrate);
-  std::cout << formatReport(cfg, result) << "wrote " << cfg.output_dir << "/ (summary.json, "
-            << cfg.output_name << "_rea.mot, ...)\n";
+  writeResults(cfg, results, calibrate);
+  for (const RunResult& result : results) std::cout << formatReport(cfg, result);
+  std::cout << "wrote " << cfg.output_dir << "/ (summary.json, " << cfg.output_name
+            << (results.size() > 1 ? "_<trial>" : "") << "_rea.mot, ...)\n";
   return 0;
 }
 

@@ -191,27 +191,102 @@ void writeText(const std::string& path, const std::string& text) {
 
 }  // namespace
 
-void writeResults(const RunConfig& cfg, const RunResult& r, bool calibrated) {
-  io::OutputSet out(cfg.output_dir);
-  const std::string stem = cfg.output_name;
-  writeText(out.add("summary.json"), formatSummaryJson(cfg, r));
+namespace {
+
+void writeTrialFiles(io::OutputSet& out, const RunConfig& cfg, const RunResult& r,
+                     const std::string& stem, const std::string& summary_name) {
+  writeText(out.add(summary_name), formatSummaryJson(cfg, r));
   prep::writeIkMot(r.rea, out.add(stem + "_rea.mot"));
   prep::writeIkErrorsCsv(r.rea, out.add(stem + "_rea_errors.csv"));
   prep::writeModelMarkersTrc(r.rea, r.trial.markers.rate, out.add(stem + "_rea_markers.trc"));
   io::writeStorage(out.add(stem + "_residuals.sto"), r.residuals);
   io::writeStorage(out.add(stem + "_grf.sto"), r.ground_reactions);
   writeText(out.add(stem + "_report.txt"), formatReport(cfg, r));
-  if (calibrated) {
-    const std::string urdf_name = stem + "_calibrated.urdf";
-    model::saveUrdf(r.model, r.final_point.params, out.add(urdf_name),
-                    "calibrated by rea_calibrate (mods " + cfg.mods.label() + ") on " + r.trial_name +
-                        " from " + cfg.model_path);
-    model::MarkerSet set = r.marker_set;
-    set.model = urdf_name;
-    model::saveMarkerSet(set, out.add(stem + "_calibrated_markers.yaml"),
-                         "marker set of " + urdf_name + " (offsets as given to rea_calibrate)");
-    writeText(out.add(stem + "_parameters.csv"), formatParameterTable(r));
+}
+
+void writeModelFiles(io::OutputSet& out, const RunConfig& cfg, const RunResult& r,
+                     const std::string& stem, const std::string& trials) {
+  const std::string urdf_name = stem + "_calibrated.urdf";
+  model::saveUrdf(r.model, r.final_point.params, out.add(urdf_name),
+                  "calibrated by rea_calibrate (mods " + cfg.mods.label() + ") on " + trials +
+                      " from " + cfg.model_path);
+  model::MarkerSet set = r.marker_set;
+  set.model = urdf_name;
+  model::saveMarkerSet(set, out.add(stem + "_calibrated_markers.yaml"),
+                       "marker set of " + urdf_name + " (offsets as given to rea_calibrate)");
+  writeText(out.add(stem + "_parameters.csv"), formatParameterTable(r));
+}
+
+/// Output stems of several trials: <name>_<trial>, numbered where trials share a name.
+std::vector<std::string> trialStems(const RunConfig& cfg, const std::vector<RunResult>& results) {
+  std::vector<std::string> stems;
+  for (size_t k = 0; k < results.size(); ++k) {
+    std::string stem = cfg.output_name + "_" + results[k].trial_name;
+    for (size_t j = 0; j < results.size(); ++j)
+      if (j != k && results[j].trial_name == results[k].trial_name) {
+        stem += "_" + std::to_string(k + 1);
+        break;
+      }
+    stems.push_back(stem);
   }
+  return stems;
+}
+
+}  // namespace
+
+std::string formatJointSummaryJson(const RunConfig& cfg, const std::vector<RunResult>& results,
+                                   const std::vector<std::string>& summary_files) {
+  const RunResult& r0 = results.front();
+  int shared = 0;
+  for (const DesignVariable& v : r0.variables) shared += int(v.group) >= int(VarGroup::Mass) ? 1 : 0;
+  long total = cfg.mods.parameters ? shared : 0;
+  double warm = 0.0;
+  for (const RunResult& r : results) {
+    total += long(r.variables.size()) - (cfg.mods.parameters ? shared : 0);
+    warm += r.warm_start.wall_time_s;
+  }
+  std::ostringstream o;
+  o << "{\n  \"trials\": [";
+  for (size_t k = 0; k < results.size(); ++k) o << (k ? ", " : "") << quoted(results[k].trial_name);
+  o << "],\n  \"trial_summaries\": [";
+  for (size_t k = 0; k < summary_files.size(); ++k) o << (k ? ", " : "") << quoted(summary_files[k]);
+  o << "],\n  \"mods\": " << quoted(cfg.mods.label()) << ",\n";
+  o << "  \"shared_parameters\": " << (cfg.mods.parameters ? "true" : "false") << ",\n";
+  o << "  \"shared_parameter_variables\": " << (cfg.mods.parameters ? shared : 0) << ",\n";
+  o << "  \"design_variables\": " << total << ",\n";
+  o << "  \"iterations\": " << r0.solve.iterations << ",\n";
+  o << "  \"termination\": " << quoted(r0.solve.termination) << ",\n";
+  double solves = cfg.mods.parameters ? r0.solve.wall_time_s : 0.0;  // one joint solve
+  if (!cfg.mods.parameters)
+    for (const RunResult& r : results) solves += r.solve.wall_time_s;
+  o << "  \"wall_time_s\": " << num(warm + solves, 4) << ",\n";
+  o << "  \"rms_mm_all\": [";
+  for (size_t k = 0; k < results.size(); ++k)
+    o << (k ? ", " : "") << num(1000 * prep::groupStats(results[k].rea, "all").rms, 5);
+  o << "]\n}\n";
+  return o.str();
+}
+
+void writeResults(const RunConfig& cfg, const RunResult& r, bool calibrated) {
+  io::OutputSet out(cfg.output_dir);
+  writeTrialFiles(out, cfg, r, cfg.output_name, "summary.json");
+  if (calibrated) writeModelFiles(out, cfg, r, cfg.output_name, r.trial_name);
+  out.commit();
+}
+
+void writeResults(const RunConfig& cfg, const std::vector<RunResult>& results, bool calibrated) {
+  if (results.size() == 1) return writeResults(cfg, results.front(), calibrated);
+  io::OutputSet out(cfg.output_dir);
+  const std::vector<std::string> stems = trialStems(cfg, results);
+  std::vector<std::string> summaries;
+  std::string names;
+  for (size_t k = 0; k < results.size(); ++k) {
+    summaries.push_back(stems[k] + "_summary.json");
+    writeTrialFiles(out, cfg, results[k], stems[k], summaries.back());
+    names += (k ? ", " : "") + results[k].trial_name;
+  }
+  writeText(out.add("summary.json"), formatJointSummaryJson(cfg, results, summaries));
+  if (calibrated) writeModelFiles(out, cfg, results.front(), cfg.output_name, names);
   out.commit();
 }
 

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <memory>
 
 #include "rea/io/storage.hpp"
 #include "rea/model/urdf_loader.hpp"
@@ -283,8 +284,27 @@ void warnIfLoadsOffGrid(const Eigen::VectorXd& load_times, const Eigen::VectorXd
 
 }  // namespace
 
-RunResult runRea(const RunConfig& cfg, const config::ConfigNode& trial_node) {
+namespace {
+
+/// One trial between loading and writing: what the solve of it (alone or with others) needs.
+/// Heap-held and never moved: the closed loop, layout and problem point into `res.model`.
+struct TrialSetup {
   RunResult res;
+  Eigen::VectorXd frame_times;
+  double t0 = 0.0;
+  std::unique_ptr<ClosedLoopModel> cl;
+  std::unique_ptr<DesignLayout> layout;
+  std::unique_ptr<ReaProblem> problem;
+};
+
+/// Loads the trial and its initial motion, fits the curves, builds layout and problem and runs
+/// the initial-state warm start; `cost` is the trial's share of the cost weights.
+std::unique_ptr<TrialSetup> prepareTrial(const RunConfig& cfg, const TrialInput& input,
+                                         const CostWeights& cost) {
+  auto setup = std::make_unique<TrialSetup>();
+  RunResult& res = setup->res;
+  const config::ConfigNode& trial_node = input.trial_node;
+  const std::string initial_motion = input.initial_motion.empty() ? cfg.initial_motion : input.initial_motion;
   res.model = model::loadUrdfFile(cfg.model_path);
   if (!res.model.hasSixDofRoot())
     throw model::ModelError(cfg.model_path + ": the REA needs a 6-DOF pelvis root (3 prismatic + 3 revolute joints first)");
@@ -300,7 +320,9 @@ RunResult runRea(const RunConfig& cfg, const config::ConfigNode& trial_node) {
   const int frames = trial.markers.numFrames();
   if (frames < 3) throw io::InputError(trial_node.where() + ": the window holds fewer than 3 marker frames");
   const double t0 = trial.markers.times[0];
-  const Eigen::VectorXd frame_times = trial.markers.times.array() - t0;
+  setup->t0 = t0;
+  setup->frame_times = trial.markers.times.array() - t0;
+  const Eigen::VectorXd& frame_times = setup->frame_times;
   const double T = frame_times[frames - 1];
   if (trial.loads.times[0] > t0 + 1e-6 || trial.loads.times[trial.loads.numSamples() - 1] < t0 + T - 1e-6)
     throw io::InputError(trial.settings.forcesFile + ": ground reactions do not cover the window");
@@ -310,8 +332,8 @@ RunResult runRea(const RunConfig& cfg, const config::ConfigNode& trial_node) {
   res.markers = bindMarkers(model, res.marker_set, trial.markers.names, cfg.weighting, cfg.mods.weights);
   Eigen::MatrixXd q_ik;
   const auto ik_start = std::chrono::steady_clock::now();
-  if (!cfg.initial_motion.empty()) {
-    q_ik = motionAt(cfg.initial_motion, model, trial.markers.times);
+  if (!initial_motion.empty()) {
+    q_ik = motionAt(initial_motion, model, trial.markers.times);
   } else {
     const prep::FrameIk ik(model, res.marker_set, trial.markers.names, cfg.ik_weights);
     q_ik = prep::solveSequence(ik, trial.markers).q;
@@ -319,7 +341,8 @@ RunResult runRea(const RunConfig& cfg, const config::ConfigNode& trial_node) {
   res.ik_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - ik_start).count();
   res.ik = sequenceFrom(model, res.markers, trial.markers, q_ik);
 
-  ClosedLoopModel cl(model, GroundLoads::from(trial.loads, model, t0));
+  setup->cl = std::make_unique<ClosedLoopModel>(model, GroundLoads::from(trial.loads, model, t0));
+  const ClosedLoopModel& cl = *setup->cl;
   const dynamics::CoordinateReduction& red = cl.reduction;
   Eigen::MatrixXd q_r(frames, red.nReduced());
   for (int j = 0; j < red.nReduced(); ++j) q_r.col(j) = q_ik.col(red.independent()[j]);
@@ -329,13 +352,14 @@ RunResult runRea(const RunConfig& cfg, const config::ConfigNode& trial_node) {
   res.initial.params = model.parameters;
   std::vector<std::string> names;
   for (int i : red.independent()) names.push_back(model.joints[i].name);
-  const DesignLayout layout(model, red, cfg.mods, paperGainGroups(names), cfg.gains, cfg.mod4,
-                            res.initial, frame_times);
+  setup->layout = std::make_unique<DesignLayout>(model, red, cfg.mods, paperGainGroups(names), cfg.gains,
+                                                 cfg.mod4, res.initial, frame_times);
+  const DesignLayout& layout = *setup->layout;
   res.layout_summary = layout.summary();
   res.layout_counts = layout.counts();
   res.variables = layout.variables();
-  const ReaProblem problem(cl, layout, res.markers, trial.markers, frame_times, cfg.integrator,
-                           cfg.cost);
+  setup->problem = std::make_unique<ReaProblem>(cl, layout, res.markers, trial.markers, frame_times,
+                                                cfg.integrator, cost);
   res.p0 = layout.initialVector();
   if (cfg.warm_start && (cfg.mods.curves || cfg.mods.gains || cfg.mods.parameters)) {
     // The initial state first, alone (the original REA's 2n variables, cheap per iteration):
@@ -346,7 +370,7 @@ RunResult runRea(const RunConfig& cfg, const config::ConfigNode& trial_node) {
     const DesignLayout state_layout(model, red, only_state, paperGainGroups(names), cfg.gains,
                                     cfg.mod4, res.initial);
     const ReaProblem state_problem(cl, state_layout, res.markers, trial.markers, frame_times,
-                                   cfg.integrator, cfg.cost);
+                                   cfg.integrator, cost);
     SolveOptions o = cfg.solver;
     o.max_iterations = cfg.warm_start_iterations;
     res.warm_start = solve(state_problem, state_layout.initialVector(), o);
@@ -354,9 +378,22 @@ RunResult runRea(const RunConfig& cfg, const config::ConfigNode& trial_node) {
     res.p0.segment(layout.offset(VarGroup::InitialQ), n) = res.warm_start.solution.head(n);
     res.p0.segment(layout.offset(VarGroup::InitialV), n) = res.warm_start.solution.segment(n, n);
   }
-  res.solve = solve(problem, res.p0, cfg.solver);
-  res.solution = res.solve.solution;
-  layout.scatter(res.solution, res.final_point);
+  return setup;
+}
+
+/// The rollout at the solution and everything the outputs are made of.
+RunResult finishTrial(const RunConfig& cfg, TrialSetup& setup, const Eigen::VectorXd& solution,
+                      const SolveSummary& summary) {
+  RunResult& res = setup.res;
+  const model::Model& model = res.model;
+  const ClosedLoopModel& cl = *setup.cl;
+  const dynamics::CoordinateReduction& red = cl.reduction;
+  const Eigen::VectorXd& frame_times = setup.frame_times;
+  const prep::Trial& trial = res.trial;
+  const int frames = int(frame_times.size());
+  res.solve = summary;
+  res.solution = solution;
+  setup.layout->scatter(res.solution, res.final_point);
   res.rollout = rollout(cl, res.final_point, frame_times, cfg.integrator);
   Eigen::MatrixXd q_full(frames, model.nv());
   Eigen::VectorXd qf;
@@ -364,7 +401,7 @@ RunResult runRea(const RunConfig& cfg, const config::ConfigNode& trial_node) {
     red.expandPositions(Eigen::VectorXd(res.rollout.q.row(f).transpose()), qf);
     q_full.row(f) = qf.transpose();
   }
-  frameLoads(cl, res.final_point, frame_times, t0, res.rollout, res.residuals, res.ground_reactions);
+  frameLoads(cl, res.final_point, frame_times, setup.t0, res.rollout, res.residuals, res.ground_reactions);
   model::Model calibrated = model;
   calibrated.parameters = res.final_point.params;
   res.rea = sequenceFrom(calibrated, res.markers, trial.markers, q_full);
@@ -380,7 +417,41 @@ RunResult runRea(const RunConfig& cfg, const config::ConfigNode& trial_node) {
       res.best_case.push_back(row);
     }
   }
-  return res;
+  return std::move(res);
+}
+
+}  // namespace
+
+std::vector<RunResult> runReaTrials(const RunConfig& cfg, const std::vector<TrialInput>& trials) {
+  if (trials.empty()) throw io::InputError(cfg.config_file + ": no trial to run");
+  const bool shared = cfg.mods.parameters && trials.size() > 1;
+  CostWeights cost = cfg.cost;
+  if (shared) cost.parameter_deviation /= double(trials.size());  // counted once in the sum
+  std::vector<std::unique_ptr<TrialSetup>> setups;
+  for (const TrialInput& t : trials) setups.push_back(prepareTrial(cfg, t, cost));
+  std::vector<RunResult> out;
+  if (!shared) {
+    for (auto& s : setups) {
+      const SolveSummary summary = solve(*s->problem, s->res.p0, cfg.solver);
+      out.push_back(finishTrial(cfg, *s, summary.solution, summary));
+    }
+    return out;
+  }
+  std::vector<const ReaProblem*> problems;
+  std::vector<Eigen::VectorXd> starts;
+  for (auto& s : setups) {
+    problems.push_back(s->problem.get());
+    starts.push_back(s->res.p0);
+  }
+  const SharedParameterProblem joint(problems);
+  const SolveSummary summary = solve(joint, joint.jointVector(starts), cfg.solver);
+  for (size_t k = 0; k < setups.size(); ++k)
+    out.push_back(finishTrial(cfg, *setups[k], joint.trialVector(int(k), summary.solution), summary));
+  return out;
+}
+
+RunResult runRea(const RunConfig& cfg, const config::ConfigNode& trial_node) {
+  return std::move(runReaTrials(cfg, {TrialInput{trial_node, ""}}).front());
 }
 
 }  // namespace rea::rea

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "rea/rea/run.hpp"
 
@@ -23,5 +24,11 @@ std::string formatParameterTable(const RunResult& r);
 
 /// Writes the set; `calibrated` adds the model files. Throws io::InputError.
 void writeResults(const RunConfig& cfg, const RunResult& r, bool calibrated);
+/// Several trials (`trials:`), one set: per trial <name>_<trial>_summary.json and the files
+/// above under the stem <name>_<trial>; summary.json lists the trials and the joint solve; the
+/// model files once (the parameters are shared with Mod 4).
+void writeResults(const RunConfig& cfg, const std::vector<RunResult>& results, bool calibrated);
+std::string formatJointSummaryJson(const RunConfig& cfg, const std::vector<RunResult>& results,
+                                   const std::vector<std::string>& summary_files);
 
 }  // namespace rea::rea

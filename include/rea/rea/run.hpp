@@ -92,4 +92,16 @@ struct RunResult {
 /// Throws DivergenceError (loop diverged at the start), io/model/config errors for input.
 RunResult runRea(const RunConfig& cfg, const config::ConfigNode& trial_node);
 
+/// One trial of a run with several (`trials:` in the run config).
+struct TrialInput {
+  config::ConfigNode trial_node;  ///< the `trial:` section (rea/prep/trial.hpp)
+  std::string initial_motion;     ///< this trial's IK result; empty: rea.initial_motion
+};
+
+/// Several trials in one run. With Mod 4 and more than one trial, one solve over all of them:
+/// the model parameters are shared (SharedParameterProblem; the parameter-deviation weight is
+/// split between the trials so that it counts once), each trial has its own initial state,
+/// curves and gains and its own warm start. Otherwise each trial is solved on its own.
+std::vector<RunResult> runReaTrials(const RunConfig& cfg, const std::vector<TrialInput>& trials);
+
 }  // namespace rea::rea
