@@ -14,8 +14,15 @@ option(REA_BUILD_BENCH "Build the Google Benchmark programs" ON)
 
 option(REA_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer (scripts/sanitize.sh)" OFF)
 option(REA_FUZZ "Build the libFuzzer targets in fuzz/ (clang; scripts/fuzz.sh)" OFF)
+# AVX2/FMA for the sensitivity GEMMs. Whole project or nothing: Eigen's object layout depends on
+# the vector width, so mixing widths across modules breaks its ABI. Off by default so the build
+# runs on any x86-64 machine; scripts/bench-rea.sh turns it on in its own build directory.
+option(REA_AVX2 "Compile everything with -mavx2 -mfma" OFF)
 
 add_compile_options(-Wall -Wextra)
+if(REA_AVX2)
+  add_compile_options(-mavx2 -mfma)
+endif()
 if(REA_SANITIZE OR REA_FUZZ)
   # Every library and program instrumented, so the hostile-input tests run under the sanitizers.
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)

@@ -4,7 +4,9 @@
 # REA with all four mods, RUNS times each (default 3), alternating. Prints each run's solver wall
 # time (summary.json), the process's wall time, iterations, normal-equation time per iteration
 # and its share, then the medians and the ratio enhanced / original. Needs the scale and IK
-# outputs (scripts/run-shared-trials.sh; run first if missing).
+# outputs (scripts/run-shared-trials.sh; run first if missing). On a CPU with AVX2 and FMA the
+# timed rea_calibrate is built with them (REA_AVX2=ON, build-avx2/: the whole project, as
+# Eigen's layout needs); elsewhere, or with REA_AVX2=OFF in the environment, the default build/.
 #   scripts/bench-rea.sh [RUNS] [CONFIG]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -12,6 +14,13 @@ runs="${1:-3}"
 config="${2:-config/rea_walking_subject01.yaml}"
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j "$(nproc)" --target rea_calibrate rea_scale rea_ik >/dev/null
+bin=build
+if [ "${REA_AVX2:-ON}" = ON ] && grep -qw avx2 /proc/cpuinfo && grep -qw fma /proc/cpuinfo; then
+  bin=build-avx2
+  cmake -S . -B build-avx2 -G Ninja -DCMAKE_BUILD_TYPE=Release -DREA_AVX2=ON >/dev/null
+  cmake --build build-avx2 -j "$(nproc)" --target rea_calibrate >/dev/null
+fi
+echo "timing $bin/rea_calibrate on $config"
 [ -f out/ik/subject01_walk1_ik.mot ] || scripts/run-shared-trials.sh >/dev/null
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
@@ -22,7 +31,7 @@ for ((i = 1; i <= runs; i++)); do
   for mods in 0 1234; do
     out="$tmp/$mods-$i"
     start=$(date +%s.%N)
-    build/rea_calibrate --config "$config" --mods "$mods" --out "$out" >"$tmp/log" 2>&1 || {
+    "$bin/rea_calibrate" --config "$config" --mods "$mods" --out "$out" >"$tmp/log" 2>&1 || {
       tail -n 20 "$tmp/log"; exit 1; }
     end=$(date +%s.%N)
     wall=$(echo "$end - $start" | bc -l)
