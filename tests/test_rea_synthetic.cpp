@@ -160,7 +160,7 @@ TEST(ReaSynthetic, TwoTrialsCalibratedTogetherShareOneParameterSet) {
   const rea::config::ConfigNode root = rea::config::ConfigNode::load(file.string());
   const R::RunConfig cfg = R::parseRunConfig(root["rea"]);
   std::vector<R::TrialInput> inputs;
-  for (const rea::config::ConfigNode& e : root["trials"].elements()) inputs.push_back({e["trial"], ""});
+  for (const rea::config::ConfigNode& e : root["trials"].elements()) inputs.push_back({e["trial"], "", ""});
   const std::vector<R::RunResult> rs = R::runReaTrials(cfg, inputs);
   ASSERT_EQ(rs.size(), 2u);
   std::vector<double> a(rs[0].final_point.params.size()), b(a.size());

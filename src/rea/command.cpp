@@ -3,25 +3,34 @@
 #include <cmath>
 #include <iostream>
 
+#include "rea/io/output_set.hpp"
 #include "rea/rea/results.hpp"
 
 namespace rea::rea {
 
 namespace {
 
-/// `trial: {...}` (one trial) or `trials: [{trial: {...}, initial_motion: path}, ...]`.
+/// `trial: {...}` (one trial) or `trials: [{trial: {...}, initial_motion: path, name: n}, ...]`.
 std::vector<TrialInput> trialInputs(const config::ConfigNode& root) {
   if (root.has("trial") == root.has("trials"))
     throw config::ConfigError(root.where() + ": expected exactly one of 'trial' (one trial) or "
                               "'trials' (a list of {trial: {...}, initial_motion: path})");
-  if (root.has("trial")) return {TrialInput{root["trial"], ""}};
+  if (root.has("trial")) return {TrialInput{root["trial"], "", ""}};
   const config::ConfigNode list = root["trials"];
   if (!list.isSequence() || list.size() == 0)
     list.fail("expected a non-empty list of {trial: {...}, initial_motion: path}");
   std::vector<TrialInput> out;
   for (const config::ConfigNode& e : list.elements()) {
-    e.rejectUnknownKeys({"trial", "initial_motion"});
-    out.push_back(TrialInput{e["trial"], e.has("initial_motion") ? e["initial_motion"].path() : ""});
+    e.rejectUnknownKeys({"trial", "initial_motion", "name"});
+    const std::string name = e.get("name", std::string());
+    if (e.has("name")) {
+      try {
+        io::checkOutputName(name + "_summary.json");
+      } catch (const io::InputError& err) {
+        e["name"].fail(std::string("expected a plain name for the trial's output files: ") + err.what());
+      }
+    }
+    out.push_back(TrialInput{e["trial"], e.has("initial_motion") ? e["initial_motion"].path() : "", name});
   }
   return out;
 }

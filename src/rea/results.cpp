@@ -217,13 +217,16 @@ void writeModelFiles(io::OutputSet& out, const RunConfig& cfg, const RunResult& 
   writeText(out.add(stem + "_parameters.csv"), formatParameterTable(r));
 }
 
-/// Output stems of several trials: <name>_<trial>, numbered where trials share a name.
+/// Output stems of several trials: <name>_<label or trial>, numbered where two would be equal.
 std::vector<std::string> trialStems(const RunConfig& cfg, const std::vector<RunResult>& results) {
+  auto base = [&](size_t k) {
+    return cfg.output_name + "_" + (results[k].label.empty() ? results[k].trial_name : results[k].label);
+  };
   std::vector<std::string> stems;
   for (size_t k = 0; k < results.size(); ++k) {
-    std::string stem = cfg.output_name + "_" + results[k].trial_name;
+    std::string stem = base(k);
     for (size_t j = 0; j < results.size(); ++j)
-      if (j != k && results[j].trial_name == results[k].trial_name) {
+      if (j != k && base(j) == stem) {
         stem += "_" + std::to_string(k + 1);
         break;
       }

@@ -315,6 +315,7 @@ std::unique_ptr<TrialSetup> prepareTrial(const RunConfig& cfg, const TrialInput&
   res.warnings.assign(warnings.begin(), warnings.end());
   const prep::Trial& trial = res.trial;
   res.trial_name = std::filesystem::path(trial.settings.markersFile).stem().string();
+  res.label = input.name;
   if (!trial.hasForces())
     throw io::InputError(trial_node.where() + ": the REA needs the trial's ground reactions (trial.forces)");
   const int frames = trial.markers.numFrames();
@@ -451,7 +452,7 @@ std::vector<RunResult> runReaTrials(const RunConfig& cfg, const std::vector<Tria
 }
 
 RunResult runRea(const RunConfig& cfg, const config::ConfigNode& trial_node) {
-  return std::move(runReaTrials(cfg, {TrialInput{trial_node, ""}}).front());
+  return std::move(runReaTrials(cfg, {TrialInput{trial_node, "", ""}}).front());
 }
 
 }  // namespace rea::rea

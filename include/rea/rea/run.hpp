@@ -66,7 +66,8 @@ struct RunConfig {
 RunConfig parseRunConfig(const config::ConfigNode& rea_node);
 
 struct RunResult {
-  std::string trial_name;
+  std::string trial_name;          ///< the markers file's stem
+  std::string label;               ///< `trials:` item's name (output stem); empty: trial_name
   model::Model model;
   model::MarkerSet marker_set;
   prep::Trial trial;
@@ -96,6 +97,7 @@ RunResult runRea(const RunConfig& cfg, const config::ConfigNode& trial_node);
 struct TrialInput {
   config::ConfigNode trial_node;  ///< the `trial:` section (rea/prep/trial.hpp)
   std::string initial_motion;     ///< this trial's IK result; empty: rea.initial_motion
+  std::string name;               ///< output stem <output.name>_<name>; empty: the markers file's
 };
 
 /// Several trials in one run. With Mod 4 and more than one trial, one solve over all of them:
