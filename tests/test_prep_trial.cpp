@@ -225,6 +225,9 @@ TEST(Trial, ConfigErrorsNameTheField) {
   EXPECT_NE(settings("trial:\n  window: {start: 2, end: 1}\n").find("must be after"),
             std::string::npos);
   EXPECT_EQ(settings("trial:\n  lab_frame: {up: Z, forward: Y}\n"), "(no error)");
+  EXPECT_NE(settings("trial:\n  forces: {mot: a.mot, external_loads: a.xml, free_moments: off}\n")
+                .find("forces.free_moments: expected 'measured' or 'none', got 'off'"),
+            std::string::npos);
 }
 
 TEST(SharedTrials, WalkingEventsAndRightCycle) {
@@ -282,6 +285,25 @@ TEST(SharedTrials, WalkingEventsAndRightCycle) {
   EXPECT_LT((tr.loads.times - tr.markers.times).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_NEAR(tr.loads.totalForce().row(1).mean(), meanFy, 1e-9 * std::abs(meanFy));
   ASSERT_EQ(tr.loaded.size(), tr.loads.forces.size());
+  // free_moments: none keeps forces and centres of pressure and zeroes the free moments
+  // (which on this trial are up to about 9 N m, the same sign on both feet).
+  const std::string cfg3 = writeConfig(
+      "walk_no_free.yaml", "trial:\n  markers: " + trc + "\n  forces: {mot: " + mot +
+                               ", external_loads: " + xml + ", free_moments: none}\n" +
+                               "  filter: {markers_hz: 6, forces_hz: 6, order: 4}\n"
+                               "  window: {gait_cycle: right}\n  resample_forces: markers\n");
+  rea::io::Warnings w3;
+  const Trial tn = loadTrial(ConfigNode::load(cfg3)["trial"], &w3);
+  ASSERT_EQ(tn.loads.forces.size(), tr.loads.forces.size());
+  for (size_t k = 0; k < tn.loads.forces.size(); ++k) {
+    EXPECT_GT(tr.loads.forces[k].torque.cwiseAbs().maxCoeff(), 1.0) << k;
+    EXPECT_EQ(tn.loads.forces[k].torque.cwiseAbs().maxCoeff(), 0.0) << k;
+    EXPECT_EQ(tn.loads.forces[k].force, tr.loads.forces[k].force) << k;
+    EXPECT_EQ(tn.loads.forces[k].point, tr.loads.forces[k].point) << k;
+  }
+  bool warned = false;
+  for (const std::string& m : w3) warned |= m.find("free moments dropped") != std::string::npos;
+  EXPECT_TRUE(warned);
 }
 
 TEST(SharedTrials, RunningEventsCycleAndDroppedBicep) {

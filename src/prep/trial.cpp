@@ -132,7 +132,7 @@ io::GroundReactions autoPlates(const ConfigNode& node, const std::string& c3d, T
 
 io::GroundReactions readForces(const ConfigNode& node, const std::string& markers_path,
                                TrialSettings& s, io::Warnings* warnings) {
-  node.rejectUnknownKeys({"mot", "external_loads", "c3d", "c3d_plates", "feet"});
+  node.rejectUnknownKeys({"mot", "external_loads", "c3d", "c3d_plates", "feet", "free_moments"});
   s.forcesWhere = node.where();
   if (node.has("feet") && !(node.has("c3d_plates") && node["c3d_plates"].isScalar()))
     node["feet"].fail("'feet' goes with c3d_plates: auto");
@@ -151,6 +151,19 @@ io::GroundReactions readForces(const ConfigNode& node, const std::string& marker
   const std::string mot = node["mot"].path();
   s.forcesFile = mot;
   return io::loadGroundReactions(node["external_loads"].path(), mot, warnings);
+}
+
+/// forces.free_moments: none — every load's free moment set to zero (force at the COP only).
+void dropFreeMoments(io::GroundReactions& loads, const TrialSettings& s, io::Warnings* warnings) {
+  if (s.freeMoments) return;
+  double largest = 0.0;
+  for (io::AppliedForce& f : loads.forces) {
+    if (f.torque.size() > 0) largest = std::max(largest, f.torque.colwise().norm().maxCoeff());
+    f.torque.setZero();
+  }
+  if (warnings)
+    warnings->push_back(s.forcesFile + ": free moments dropped (forces.free_moments: none; largest " +
+                  std::to_string(largest) + " N m)");
 }
 
 // Samples [first, last] of `times` covering [start, end] (bracketing, so interpolation works).
@@ -337,6 +350,13 @@ TrialSettings parseTrialSettings(const ConfigNode& node) {
       node["resample_forces"].fail("expected 'markers' or 'none', got '" + to + "'");
     s.resampleForcesToMarkers = to == "markers";
   }
+  const ConfigNode forces = node.optional("forces");
+  if (forces.present() && forces.isMap() && forces.has("free_moments")) {
+    const std::string m = forces["free_moments"].string();
+    if (m != "measured" && m != "none")
+      forces["free_moments"].fail("expected 'measured' or 'none', got '" + m + "'");
+    s.freeMoments = m == "measured";
+  }
   return s;
 }
 
@@ -420,7 +440,10 @@ Trial loadTrial(const ConfigNode& node, io::Warnings* warnings) {
     markersNode.fail("expected a .trc or .c3d file, got '" + markersNode.string() + "'");
   io::MarkerTable markers = readMarkerFile(s.markersFile, warnings, s.plausible);
   io::GroundReactions loads;
-  if (node.has("forces")) loads = readForces(node["forces"], s.markersFile, s, warnings);
+  if (node.has("forces")) {
+    loads = readForces(node["forces"], s.markersFile, s, warnings);
+    dropFreeMoments(loads, s, warnings);
+  }
   if (node.has("forces")) io::checkPlausibleLoads(loads, s.plausible, s.forcesFile);
   std::vector<io::C3dEvent> labEvents;
   if (s.labEvents) {

@@ -11,6 +11,8 @@
 //     #   (plate number, 1-based -> body; c3d defaults to the markers file)
 //     # or forces: {c3d_plates: auto, feet: {calcn_r: [RHEE, RTOE], calcn_l: [LHEE, LTOE]}}
 //     #   (each contact of each plate goes to the foot whose markers are over its COP)
+//     #   any of them with free_moments: none: each load's free moment (torque) set to zero, the
+//     #   force at the centre of pressure only (default: measured)
 //     lab_frame: {up: Y, forward: X}        # default; signed axes, e.g. {up: Z, forward: -Y}
 //     filter: {markers_hz: 6, forces_hz: 6, order: 4}  # 0/absent = no filtering; order is
 //                                           # the zero-lag order (even), see prep/filter.hpp
@@ -71,6 +73,7 @@ struct TrialSettings {
   std::string windowWhere = "window";
   bool labEvents = false;  ///< gait cycle from the C3D file's EVENT group (window.events: c3d)
   bool resampleForcesToMarkers = false;
+  bool freeMoments = true;  ///< forces.free_moments: measured (default) | none
   io::PlausibleRanges plausible;  ///< plausibility: beyond it markers are masked, loads refused
 };
 
