@@ -4,6 +4,7 @@
 // it) starts from the nominal model and IK of the trial.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -189,13 +190,48 @@ TEST(ReaSynthetic, TwoTrialsCalibratedTogetherShareOneParameterSet) {
     EXPECT_TRUE(fs::exists(fs::path(cfg.output_dir) / f)) << f;
 }
 
+// The residual load the initial motion leaves (summary ik_residual_*, from the Eq. 3 curves
+// fitted to it): with the true model and the true motion the ground reactions are consistent
+// (rea_synth made them so), and what is left comes from the curve fit (its accelerations are
+// worst at the window's ends and heel strikes); the nominal model's IK motion leaves the load
+// that the parameter and IK errors imply (the 5 % mass errors: about 9 N). Medians over frames.
+TEST(ReaSynthetic, InitialMotionResidualsAreSmallForTheTrueModelAndMotion) {
+  const Subject& s = subject();
+  const fs::path file = s.dir / "truth_residuals.yaml";
+  std::ofstream(file) << "rea:\n  model: true_model.urdf\n  marker_set: markers.yaml\n"
+                      << "  initial_motion: clean_truth.mot\n  mods: none\n"
+                      << "  integrator: {type: rk4, substeps: 2}\n"
+                      << "  solver: {max_iterations: 0, progress: false}\n"
+                      << "  output: {dir: out_truth_residuals}\n"
+                      << "trial:\n  markers: clean.trc\n"
+                      << "  forces: {mot: clean_grf.mot, external_loads: clean_grf.xml}\n"
+                      << "  window: {gait_cycle: right}\n  resample_forces: markers\n";
+  const R::RunResult truth = run(file.string());
+  const R::RunResult nominal = run(configFor(s, "clean", "none", 0));
+  auto median = [](const rea::io::Storage& st, int c) {
+    Eigen::VectorXd v = st.data.middleCols(c, 3).rowwise().norm();
+    std::sort(v.data(), v.data() + v.size());
+    return v[v.size() / 2];
+  };
+  ASSERT_EQ(truth.initial_residuals.data.rows(), truth.trial.markers.numFrames());
+  const double fT = median(truth.initial_residuals, 0), mT = median(truth.initial_residuals, 3);
+  const double fN = median(nominal.initial_residuals, 0), mN = median(nominal.initial_residuals, 3);
+  std::cout << "initial-motion residuals, median over frames: true model and motion " << fT << " N, "
+            << mT << " N m; nominal model, IK motion " << fN << " N, " << mN << " N m\n";
+  EXPECT_GT(fN, 1.0);
+  EXPECT_LT(fT, 0.1 * fN);
+  // The moment is dominated by the curve fit's angular accelerations (0.7 N m for the truth),
+  // which the nominal model's parameter errors only add to.
+  EXPECT_LT(mT, mN);
+}
+
 TEST(ReaSynthetic, ResultSetIsWrittenWhole) {
   const Subject& s = subject();
   R::RunConfig cfg;
   const R::RunResult r = run(configFor(s, "noisy", "12", 5), &cfg);
   R::writeResults(cfg, r, true);
   for (const char* f : {"summary.json", "rea_rea.mot", "rea_rea_errors.csv", "rea_rea_markers.trc",
-                        "rea_residuals.sto", "rea_grf.sto", "rea_report.txt", "rea_calibrated.urdf",
+                        "rea_residuals.sto", "rea_ik_residuals.sto", "rea_grf.sto", "rea_report.txt", "rea_calibrated.urdf",
                         "rea_calibrated_markers.yaml", "rea_parameters.csv"})
     EXPECT_TRUE(fs::exists(fs::path(cfg.output_dir) / f)) << f;
   // The calibrated model loads back and carries the run's parameters.

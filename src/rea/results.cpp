@@ -71,6 +71,18 @@ double bestCaseRms(const RunResult& r, const std::string& name) {
 
 }  // namespace
 
+/// RMS over frames of |columns c..c+2| of a residual storage.
+double normRms(const io::Storage& s, int c) {
+  if (s.data.rows() == 0) return 0.0;
+  return std::sqrt(s.data.middleCols(c, 3).rowwise().squaredNorm().mean());
+}
+
+std::string meanTriple(const io::Storage& s, int c) {
+  if (s.data.rows() == 0) return "[0, 0, 0]";
+  const Eigen::RowVector3d m = s.data.middleCols(c, 3).colwise().mean();
+  return "[" + num(m[0], 4) + ", " + num(m[1], 4) + ", " + num(m[2], 4) + "]";
+}
+
 std::string formatSummaryJson(const RunConfig& cfg, const RunResult& r) {
   std::ostringstream o;
   o << "{\n  \"trial\": " << quoted(r.trial_name) << ",\n";
@@ -105,6 +117,10 @@ std::string formatSummaryJson(const RunConfig& cfg, const RunResult& r) {
   o << "  \"final_cost\": " << num(r.solve.final_cost, 8) << ",\n";
   o << "  \"residual_max_force_N\": " << num(r.rollout.max_residual_force, 3) << ",\n";
   o << "  \"residual_max_moment_Nm\": " << num(r.rollout.max_residual_moment, 3) << ",\n";
+  o << "  \"ik_residual_rms_force_N\": " << num(normRms(r.initial_residuals, 0), 4) << ",\n";
+  o << "  \"ik_residual_rms_moment_Nm\": " << num(normRms(r.initial_residuals, 3), 4) << ",\n";
+  o << "  \"ik_residual_mean_force_N\": " << meanTriple(r.initial_residuals, 0) << ",\n";
+  o << "  \"ik_residual_mean_moment_com_Nm\": " << meanTriple(r.initial_residuals, 3) << ",\n";
   o << "  \"rms_mm\": " << rmsObject(r.rea, r) << ",\n";
   o << "  \"max_mm\": " << num(1000 * prep::groupStats(r.rea, "all").max, 5) << ",\n";
   o << "  \"ik_rms_mm\": " << rmsObject(r.ik, r) << ",\n";
@@ -138,6 +154,16 @@ std::string formatReport(const RunConfig& cfg, const RunResult& r) {
                 "pelvis residuals (every integrator stage and frame): max |F| %.3g N, max |M| %.3g N m\n\n",
                 r.rollout.max_residual_force, r.rollout.max_residual_moment);
   o << line;
+  if (r.initial_residuals.data.rows() > 0) {
+    const Eigen::RowVector3d mf = r.initial_residuals.data.leftCols(3).colwise().mean();
+    const Eigen::RowVector3d mm = r.initial_residuals.data.rightCols(3).colwise().mean();
+    std::snprintf(line, sizeof line,
+                  "the IK motion's residuals (what the REA removes): RMS |F| %.1f N, |M| %.1f N m "
+                  "(about the COM); means F (%.1f, %.1f, %.1f) N, M (%.1f, %.1f, %.1f) N m\n\n",
+                  normRms(r.initial_residuals, 0), normRms(r.initial_residuals, 3), mf[0], mf[1],
+                  mf[2], mm[0], mm[1], mm[2]);
+    o << line;
+  }
   o << "marker distance errors (mm, against the conditioned markers the REA tracks)\n";
   o << "segment      REA RMS   REA max    IK RMS    IK max\n";
   for (const std::string& g : summaryGroups()) {
@@ -200,6 +226,7 @@ void writeTrialFiles(io::OutputSet& out, const RunConfig& cfg, const RunResult& 
   prep::writeIkErrorsCsv(r.rea, out.add(stem + "_rea_errors.csv"));
   prep::writeModelMarkersTrc(r.rea, r.trial.markers.rate, out.add(stem + "_rea_markers.trc"));
   io::writeStorage(out.add(stem + "_residuals.sto"), r.residuals);
+  io::writeStorage(out.add(stem + "_ik_residuals.sto"), r.initial_residuals);
   io::writeStorage(out.add(stem + "_grf.sto"), r.ground_reactions);
   writeText(out.add(stem + "_report.txt"), formatReport(cfg, r));
 }

@@ -249,6 +249,36 @@ void frameLoads(const ClosedLoopModel& cl, const DesignPoint& point, const Eigen
   }
 }
 
+/// The residual load of the initial motion (Eq. 3 curves fitted to the IK result, their analytic
+/// q̈'): what inverse dynamics of the IK motion with the measured ground reactions leaves on the
+/// pelvis, the inconsistency between kinematics, model and loads that the REA removes by
+/// changing the motion. Force and moment about the whole-body centre of mass, lab axes.
+io::Storage initialMotionResiduals(const ClosedLoopModel& cl, const DesignPoint& initial,
+                                   const Eigen::VectorXd& times, double t0) {
+  const int frames = int(times.size()), n = cl.n();
+  ClosedLoopWork<double> work(cl);
+  CurvePoint ref;
+  ref.q.resize(n);
+  ref.v.resize(n);
+  ref.a.resize(n);
+  io::Storage s;
+  s.name = "pelvis residual load of the initial (IK) motion, moment about the centre of mass";
+  s.labels = {"residual_force_x", "residual_force_y", "residual_force_z",
+              "residual_moment_com_x", "residual_moment_com_y", "residual_moment_com_z"};
+  s.time = times.array() + t0;
+  s.data.resize(frames, 6);
+  for (int f = 0; f < frames; ++f) {
+    initial.curves.evaluate(times[f], ref);
+    reducedRootRows<double>(cl, initial.params, times[f], ref.q, ref.v, work);
+    const Vec6<double> r = work.A * ref.a + work.b;
+    const Vec6<double> w = dynamics::rootWrench(work.data, r);
+    const Vec3<double> c = dynamics::centerOfMass(*cl.model, initial.params, work.data);
+    s.data.block<1, 3>(f, 0) = w.tail<3>().transpose();
+    s.data.block<1, 3>(f, 3) = (w.head<3>() - c.cross(w.tail<3>())).transpose();
+  }
+  return s;
+}
+
 /// Without configured clusters: each foot's hindfoot markers (the paper's best-case reference).
 std::map<std::string, std::vector<std::string>> hindfootClusters(const model::Model& model,
                                                                   const std::vector<TrackedMarker>& markers) {
@@ -403,6 +433,7 @@ RunResult finishTrial(const RunConfig& cfg, TrialSetup& setup, const Eigen::Vect
     q_full.row(f) = qf.transpose();
   }
   frameLoads(cl, res.final_point, frame_times, setup.t0, res.rollout, res.residuals, res.ground_reactions);
+  res.initial_residuals = initialMotionResiduals(cl, res.initial, frame_times, setup.t0);
   model::Model calibrated = model;
   calibrated.parameters = res.final_point.params;
   res.rea = sequenceFrom(calibrated, res.markers, trial.markers, q_full);

@@ -4,6 +4,7 @@
 //   <name>_rea_errors.csv        per-frame marker distance errors, mm
 //   <name>_rea_markers.trc       the model's markers
 //   <name>_residuals.sto         pelvis residual force and moment at every frame
+//   <name>_ik_residuals.sto      the same for the initial (IK) motion, moment about the COM
 //   <name>_grf.sto               the ground reactions the REA applied, at every frame
 //   <name>_report.txt            per-segment errors of the REA beside the initial IK's
 // and, for rea_calibrate, <name>_calibrated.urdf, <name>_calibrated_markers.yaml and

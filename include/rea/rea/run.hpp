@@ -84,6 +84,7 @@ struct RunResult {
   std::vector<std::pair<std::string, int>> layout_counts;
   std::vector<DesignVariable> variables;
   io::Storage residuals;          ///< pelvis residual force and moment at every frame
+  io::Storage initial_residuals;  ///< the same for the initial (IK) motion, moment about the COM
   io::Storage ground_reactions;   ///< the applied loads at every frame
   double ik_seconds = 0.0;
   std::vector<std::string> warnings;
