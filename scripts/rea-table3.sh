@@ -2,13 +2,21 @@
 # The paper's Table 3 on one trial: all 16 combinations of the four mods (original REA, each mod
 # alone, pairs, triples, all four), per-segment marker RMS (mm), hindfoot, pelvis residuals and
 # time, as markdown on stdout and CSV in OUT/table3.csv.
+# Built with AVX2/FMA where the CPU has them (build-avx2/, as scripts/bench-rea.sh; REA_AVX2=OFF
+# in the environment: the default build/).
 #   scripts/rea-table3.sh [CONFIG] [OUT]    (default config/rea_walking_subject01.yaml, out/table3)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 config="${1:-config/rea_walking_subject01.yaml}"
 out="${2:-out/table3}"
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build build -j "$(nproc)" --target rea_calibrate >/dev/null
+bin=build
+flags=()
+if [ "${REA_AVX2:-ON}" = ON ] && grep -qw avx2 /proc/cpuinfo && grep -qw fma /proc/cpuinfo; then
+  bin=build-avx2
+  flags=(-DREA_AVX2=ON)
+fi
+cmake -S . -B "$bin" -G Ninja -DCMAKE_BUILD_TYPE=Release "${flags[@]}" >/dev/null
+cmake --build "$bin" -j "$(nproc)" --target rea_calibrate >/dev/null
 mkdir -p "$out"
 groups="pelvis thigh shank foot hindfoot arm trunk leg all"
 csv="$out/table3.csv"
@@ -17,7 +25,7 @@ echo "| mods | $(echo $groups | sed 's/ / | /g') | max residual N / N·m | itera
 echo "|---|$(for g in $groups; do printf -- '---|'; done)---|---|---|"
 for mods in none 1 2 3 4 12 13 14 23 24 34 123 124 134 234 1234; do
   dir="$out/mods-$mods"
-  build/rea_calibrate --config "$config" --mods "$mods" --out "$dir" >"$out/mods-$mods.log" 2>&1 || {
+  "$bin/rea_calibrate" --config "$config" --mods "$mods" --out "$dir" >"$out/mods-$mods.log" 2>&1 || {
     echo "| $mods | failed: see $out/mods-$mods.log |"; continue; }
   s="$dir/summary.json"
   rms=$(sed -n 's/.*"rms_mm": {\(.*\)},*$/\1/p' "$s")
