@@ -284,7 +284,10 @@ std::string formatJointSummaryJson(const RunConfig& cfg, const std::vector<RunRe
   o << "  \"shared_parameters\": " << (cfg.mods.parameters ? "true" : "false") << ",\n";
   o << "  \"shared_parameter_variables\": " << (cfg.mods.parameters ? shared : 0) << ",\n";
   o << "  \"design_variables\": " << total << ",\n";
-  o << "  \"iterations\": " << r0.solve.iterations << ",\n";
+  int iterations = r0.solve.iterations;  // one joint solve, or (no Mod 4) one per trial
+  if (!cfg.mods.parameters)
+    for (size_t k = 1; k < results.size(); ++k) iterations += results[k].solve.iterations;
+  o << "  \"iterations\": " << iterations << ",\n";
   o << "  \"termination\": " << quoted(r0.solve.termination) << ",\n";
   double solves = cfg.mods.parameters ? r0.solve.wall_time_s : 0.0;  // one joint solve
   if (!cfg.mods.parameters)
