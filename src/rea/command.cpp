@@ -71,8 +71,18 @@ int runCommand(const cli::Args& args, bool calibrate) {
               << "(initial_motion / IK) and the gains\n";
     return 1;
   }
+  for (const RunResult& result : results) std::cout << result.layout_summary;
+  if (results.size() > 1 && cfg.mods.parameters) {
+    int shared = 0;
+    for (const DesignVariable& v : results.front().variables) shared += v.group >= VarGroup::Mass;
+    long total = shared;
+    for (const RunResult& r : results) total += long(r.variables.size()) - shared;
+    std::cout << "joint design variables: " << total << " =";
+    for (size_t k = 0; k < results.size(); ++k)
+      std::cout << (k ? " + " : " ") << results[k].variables.size() - shared;
+    std::cout << " (each trial's own) + " << shared << " shared parameters\n";
+  }
   for (const RunResult& result : results) {
-    std::cout << result.layout_summary;
     if (!result.solve.usable) {
       std::cerr << "error: the solver failed on " << result.trial_name << ": " << result.solve.termination
                 << "\n  nothing was written\n";
