@@ -343,15 +343,16 @@ Rollout ReaProblem::jacobian(const Eigen::VectorXd& p, Eigen::VectorXd& r,
   return ro;
 }
 
-double TrialLeastSquares::markerRmsMm(const Eigen::VectorXd& r) const {
-  // Unweighted distances from the weighted rows: |r_m| / √w_m.
-  const int frames = int(problem_.frameTimes().size());
+namespace {
+
+/// Adds one trial's squared unweighted marker distances (|r_m|² / w_m, rows from `row`) and
+/// their count: the marker RMS from weighted residual rows.
+void addMarkerSquares(const ReaProblem& problem, const Eigen::VectorXd& r, long row, double& sum,
+                      long& count) {
   std::vector<double> w;
-  for (const TrackedMarker& m : problem_.markers())
+  for (const TrackedMarker& m : problem.markers())
     if (m.weight > 0.0) w.push_back(m.weight);
-  double sum = 0.0;
-  long count = 0;
-  int row = 0;
+  const int frames = int(problem.frameTimes().size());
   for (int f = 0; f < frames; ++f)
     for (double wk : w) {
       const double d2 = r.segment<3>(row).squaredNorm() / wk;
@@ -361,6 +362,14 @@ double TrialLeastSquares::markerRmsMm(const Eigen::VectorXd& r) const {
       }
       row += 3;
     }
+}
+
+}  // namespace
+
+double TrialLeastSquares::markerRmsMm(const Eigen::VectorXd& r) const {
+  double sum = 0.0;
+  long count = 0;
+  addMarkerSquares(problem_, r, 0, sum, count);
   return count ? 1000.0 * std::sqrt(sum / count) : 0.0;
 }
 
@@ -463,20 +472,7 @@ double SharedParameterProblem::markerRmsMm(const Eigen::VectorXd& r) const {
   double sum = 0.0;
   long count = 0, row = 0;
   for (const ReaProblem* t : trials_) {
-    const int frames = int(t->frameTimes().size());
-    std::vector<double> w;
-    for (const TrackedMarker& m : t->markers())
-      if (m.weight > 0.0) w.push_back(m.weight);
-    long mrow = row;
-    for (int f = 0; f < frames; ++f)
-      for (double wk : w) {
-        const double d2 = r.segment<3>(mrow).squaredNorm() / wk;
-        if (d2 > 0.0) {
-          sum += d2;
-          ++count;
-        }
-        mrow += 3;
-      }
+    addMarkerSquares(*t, r, row, sum, count);
     row += t->numResiduals();
   }
   return count ? 1000.0 * std::sqrt(sum / count) : 0.0;
