@@ -97,8 +97,8 @@ if(REA_BUILD_TESTS)
   file(GLOB REA_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/test_*.cpp)
   foreach(test_src ${REA_TESTS})
     get_filename_component(test_name ${test_src} NAME_WE)
-    # It counts allocations by replacing malloc, which AddressSanitizer's allocator owns.
-    if(REA_SANITIZE AND test_name STREQUAL "test_dynamics_no_alloc")
+    # They count allocations by replacing malloc, which AddressSanitizer's allocator owns.
+    if(REA_SANITIZE AND test_name MATCHES "_no_alloc$")
       continue()
     endif()
     add_executable(${test_name} ${test_src})

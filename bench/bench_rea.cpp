@@ -65,8 +65,7 @@ void BM_RightHandSide(benchmark::State& state) {
   Setup& s = Setup::get();
   const int n = s.model.nv();
   R::ClosedLoopWork<S> work(*s.cl);
-  R::CurvePoint ref;
-  ref.q.resize(n); ref.v.resize(n); ref.a.resize(n);
+  R::CurvePoint ref(n);
   s.point.curves.evaluate(0.3, ref);
   const model::Parameters<S> params = s.model.parameters.template cast<S>();
   VecX<S> q = s.point.q0.template cast<S>(), v = s.point.v0.template cast<S>(), qdd(n);

@@ -56,13 +56,8 @@ inline void checkState(const ClosedLoopModel& cl, double t, const Eigen::VectorX
 /// The double right-hand side with the residual-load bookkeeping every evaluation does.
 class Rhs {
  public:
-  Rhs(const ClosedLoopModel& cl, const DesignPoint& point) : cl_(cl), point_(point), work_(cl) {
-    const int n = cl.n();
-    ref_.q.resize(n);
-    ref_.v.resize(n);
-    ref_.a.resize(n);
-    qdd_.resize(n);
-  }
+  Rhs(const ClosedLoopModel& cl, const DesignPoint& point)
+      : cl_(cl), point_(point), work_(cl), ref_(cl.n()), qdd_(cl.n()) {}
   const Eigen::VectorXd& operator()(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
     point_.curves.evaluate(t, ref_);
     closedLoopAcceleration<double>(cl_, point_.params, t, q, v, ref_, point_.kp, point_.kv,

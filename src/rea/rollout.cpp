@@ -93,21 +93,18 @@ struct DerivativeWork {
   RootRows<double> dA;
   Vec6<double> db, u;
   Eigen::VectorXd dstar;
+  Eigen::MatrixXd C0;  ///< n x 20: the curve terms in the paper's coefficients a
   detail::InertialColumns inertial;
   std::vector<int> jet_params;  ///< parameter variables that need Jets (joint origins)
 
   DerivativeWork(const ClosedLoopModel& cl, const DesignLayout& layout, const Eigen::VectorXd& p)
-      : dwork(cl), jwork(cl), qdd(cl.n()), q(cl.n()), v(cl.n()), qdd_jet(cl.n()),
+      : dwork(cl), jwork(cl), ref(cl.n()), qdd(cl.n()), q(cl.n()), v(cl.n()), qdd_jet(cl.n()),
         pj(layout.paramCount()), Aplus(cl.n(), 6), dA(6, cl.n()), dstar(cl.n()),
-        inertial(cl, layout, p) {
+        C0(cl.n(), kCurveTerms), inertial(cl, layout, p) {
     std::vector<bool> done(layout.paramCount(), false);
     for (int k : inertial.handled()) done[k] = true;
     for (int k = 0; k < layout.paramCount(); ++k)
       if (!done[k]) jet_params.push_back(k);
-    const int n = cl.n();
-    ref.q.resize(n);
-    ref.v.resize(n);
-    ref.a.resize(n);
     for (int k = 0; k < layout.paramCount(); ++k) pj[k] = Jet8(p[layout.paramOffset() + k]);
     layout.scatterParameters(pj.data(), flat, params_plain);
   }
@@ -125,11 +122,10 @@ void stageDerivatives(const ClosedLoopModel& cl, const DesignLayout& layout,
   const Eigen::Matrix<double, 6, 6> AAt = A * A.transpose();
   w.Aplus = A.transpose() * Eigen::LLT<Eigen::Matrix<double, 6, 6>>(AAt).solve(
                                 Eigen::Matrix<double, 6, 6>::Identity());
-  d.C.resize(n, kCurveTerms);
   for (int j = 0; j < n; ++j)
     for (int k = 0; k < kCurveTerms; ++k)
-      d.C(j, k) = w.ref.phi[k] + point.kv[j] * w.ref.Phi1[k] + point.kp[j] * w.ref.Phi2[k];
-  d.C = d.C * layout.curveBasis();  // the curve variables' basis (identity: the paper's a)
+      w.C0(j, k) = w.ref.phi[k] + point.kv[j] * w.ref.Phi1[k] + point.kp[j] * w.ref.Phi2[k];
+  d.C.noalias() = w.C0 * layout.curveBasis();  // the curve variables' basis (identity: the paper's a)
   d.Fg.setZero(n, G);
   if (G > 0) {
     Eigen::VectorXd u = Eigen::VectorXd::Zero(n);
@@ -246,12 +242,16 @@ Rollout rolloutRk4WithSensitivities(const ClosedLoopModel& cl, const DesignLayou
   const int m = options.substeps;
   DesignPoint point;
   layout.scatter(p, point);
-  // 1. The nominal rollout, keeping every stage argument.
-  std::vector<StageArg> stages;
-  stages.reserve(size_t(4) * m * (frames - 1));
+  // 1. The nominal rollout, keeping every stage argument (sized first: the loop copies into
+  // them without allocating).
+  std::vector<StageArg> stages(size_t(4) * m * (frames - 1), StageArg{0.0, Eigen::VectorXd(n), Eigen::VectorXd(n)});
+  size_t next = 0;
   Rollout r = rk4Loop(cl, point, frame_times, m,
                       [&](double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
-                        stages.push_back({t, q, v});
+                        StageArg& a = stages[next++];
+                        a.t = t;
+                        a.q = q;
+                        a.v = v;
                       });
   // 2. Derivatives at every stage, in parallel over stages.
   std::vector<StageDerivatives> D(stages.size());

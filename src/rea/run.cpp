@@ -205,20 +205,12 @@ prep::IkSequence sequenceFrom(const model::Model& model, const std::vector<Track
   return s;
 }
 
-CurvePoint sizedCurvePoint(int n) {
-  CurvePoint p;
-  p.q.resize(n);
-  p.v.resize(n);
-  p.a.resize(n);
-  return p;
-}
-
 /// Residual load (dynamics::rootWrench of A q̈ + b) and applied ground reactions at every frame.
 void frameLoads(const ClosedLoopModel& cl, const DesignPoint& point, const Eigen::VectorXd& times,
                 double t0, const Rollout& ro, io::Storage& residuals, io::Storage& loads) {
   const int frames = int(times.size()), n = cl.n();
   ClosedLoopWork<double> work(cl);
-  CurvePoint ref = sizedCurvePoint(n);
+  CurvePoint ref(n);
   Eigen::VectorXd qdd(n);
   residuals = io::Storage();
   residuals.name = "pelvis residual load";
@@ -262,7 +254,7 @@ io::Storage initialMotionResiduals(const ClosedLoopModel& cl, const DesignPoint&
                                    const Eigen::VectorXd& times, double t0) {
   const int frames = int(times.size()), n = cl.n();
   ClosedLoopWork<double> work(cl);
-  CurvePoint ref = sizedCurvePoint(n);
+  CurvePoint ref(n);
   io::Storage s;
   s.name = "pelvis residual load of the initial (IK) motion, moment about the centre of mass";
   s.labels = {"residual_force_x", "residual_force_y", "residual_force_z",

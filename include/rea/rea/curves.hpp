@@ -23,6 +23,9 @@ void curveBasis(double t, double omega, double* phi, double* Phi1, double* Phi2)
 
 /// Reference values of all coordinates at one time: q', q̇', q̈'.
 struct CurvePoint {
+  CurvePoint() = default;
+  /// Sized for n coordinates, so that evaluate() into it does not allocate.
+  explicit CurvePoint(int n) : q(n), v(n), a(n) {}
   Eigen::VectorXd q, v, a;
   Eigen::Matrix<double, kCurveTerms, 1> phi, Phi1, Phi2;  ///< the basis at that time
 };
