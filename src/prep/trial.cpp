@@ -163,7 +163,7 @@ void dropFreeMoments(io::GroundReactions& loads, const TrialSettings& s, io::War
   }
   if (warnings)
     warnings->push_back(s.forcesFile + ": free moments dropped (forces.free_moments: none; largest " +
-                  std::to_string(largest) + " N m)");
+                        std::to_string(largest) + " N m)");
 }
 
 // Samples [first, last] of `times` covering [start, end] (bracketing, so interpolation works).
@@ -443,8 +443,8 @@ Trial loadTrial(const ConfigNode& node, io::Warnings* warnings) {
   if (node.has("forces")) {
     loads = readForces(node["forces"], s.markersFile, s, warnings);
     dropFreeMoments(loads, s, warnings);
+    io::checkPlausibleLoads(loads, s.plausible, s.forcesFile);
   }
-  if (node.has("forces")) io::checkPlausibleLoads(loads, s.plausible, s.forcesFile);
   std::vector<io::C3dEvent> labEvents;
   if (s.labEvents) {
     if (ext != "c3d") node["window"]["events"].fail("events: c3d needs a .c3d markers file, got " + s.markersFile);

@@ -72,15 +72,12 @@ int runCommand(const cli::Args& args, bool calibrate) {
     return 1;
   }
   for (const RunResult& result : results) std::cout << result.layout_summary;
-  if (results.size() > 1 && cfg.mods.parameters) {
-    int shared = 0;
-    for (const DesignVariable& v : results.front().variables) shared += v.group >= VarGroup::Mass;
-    long total = shared;
-    for (const RunResult& r : results) total += long(r.variables.size()) - shared;
-    std::cout << "joint design variables: " << total << " =";
+  if (sharesParameters(cfg, results.size())) {
+    const VariableCount c = countVariables(cfg, results);
+    std::cout << "joint design variables: " << c.total << " =";
     for (size_t k = 0; k < results.size(); ++k)
-      std::cout << (k ? " + " : " ") << results[k].variables.size() - shared;
-    std::cout << " (each trial's own) + " << shared << " shared parameters\n";
+      std::cout << (k ? " + " : " ") << results[k].variables.size() - c.shared;
+    std::cout << " (each trial's own) + " << c.shared << " shared parameters\n";
   }
   for (const RunResult& result : results) {
     if (!result.solve.usable) {

@@ -375,6 +375,22 @@ double TrialLeastSquares::markerRmsMm(const Eigen::VectorXd& r) const {
 
 // ------------------------------------------------------------- trials sharing the parameters
 
+namespace {
+
+/// The trials' residual vectors one after the other.
+void stack(const std::vector<Eigen::VectorXd>& parts, Eigen::VectorXd& r) {
+  long rows = 0;
+  for (const Eigen::VectorXd& x : parts) rows += x.size();
+  r.resize(rows);
+  rows = 0;
+  for (const Eigen::VectorXd& x : parts) {
+    r.segment(rows, x.size()) = x;
+    rows += x.size();
+  }
+}
+
+}  // namespace
+
 SharedParameterProblem::SharedParameterProblem(std::vector<const ReaProblem*> trials)
     : trials_(std::move(trials)) {
   if (trials_.empty()) throw std::invalid_argument("SharedParameterProblem: no trials");
@@ -428,17 +444,8 @@ Eigen::VectorXd SharedParameterProblem::jointVector(const std::vector<Eigen::Vec
 
 void SharedParameterProblem::residuals(const Eigen::VectorXd& p, Eigen::VectorXd& r) const {
   std::vector<Eigen::VectorXd> rk(trials_.size());
-  long rows = 0;
-  for (size_t k = 0; k < trials_.size(); ++k) {
-    trials_[k]->residuals(trialVector(int(k), p), rk[k]);
-    rows += rk[k].size();
-  }
-  r.resize(rows);
-  rows = 0;
-  for (const Eigen::VectorXd& x : rk) {
-    r.segment(rows, x.size()) = x;
-    rows += x.size();
-  }
+  for (size_t k = 0; k < trials_.size(); ++k) trials_[k]->residuals(trialVector(int(k), p), rk[k]);
+  stack(rk, r);
 }
 
 void SharedParameterProblem::normalEquations(const Eigen::VectorXd& p, Eigen::VectorXd& r,
@@ -447,12 +454,10 @@ void SharedParameterProblem::normalEquations(const Eigen::VectorXd& p, Eigen::Ve
   H.setZero(N, N);
   g.setZero(N);
   std::vector<Eigen::VectorXd> rk(trials_.size());
-  long rows = 0;
   for (size_t k = 0; k < trials_.size(); ++k) {
     Eigen::MatrixXd Hk;
     Eigen::VectorXd gk;
     trials_[k]->normalEquations(trialVector(int(k), p), rk[k], Hk, gk);
-    rows += rk[k].size();
     std::vector<int> idx(size_t(gk.size()));
     for (int i = 0; i < gk.size(); ++i) idx[size_t(i)] = jointIndex(int(k), i);
     for (int j = 0; j < gk.size(); ++j) {
@@ -460,12 +465,7 @@ void SharedParameterProblem::normalEquations(const Eigen::VectorXd& p, Eigen::Ve
       for (int i = 0; i < gk.size(); ++i) H(idx[i], idx[j]) += Hk(i, j);
     }
   }
-  r.resize(rows);
-  rows = 0;
-  for (const Eigen::VectorXd& x : rk) {
-    r.segment(rows, x.size()) = x;
-    rows += x.size();
-  }
+  stack(rk, r);
 }
 
 double SharedParameterProblem::markerRmsMm(const Eigen::VectorXd& r) const {

@@ -69,19 +69,24 @@ double bestCaseRms(const RunResult& r, const std::string& name) {
   return NAN;
 }
 
-}  // namespace
-
 /// RMS over frames of |columns c..c+2| of a residual storage.
 double normRms(const io::Storage& s, int c) {
   if (s.data.rows() == 0) return 0.0;
   return std::sqrt(s.data.middleCols(c, 3).rowwise().squaredNorm().mean());
 }
 
+/// Mean over frames of columns c..c+2 (zero for an empty storage).
+Eigen::RowVector3d meanOf(const io::Storage& s, int c) {
+  if (s.data.rows() == 0) return Eigen::RowVector3d::Zero();
+  return s.data.middleCols(c, 3).colwise().mean();
+}
+
 std::string meanTriple(const io::Storage& s, int c) {
-  if (s.data.rows() == 0) return "[0, 0, 0]";
-  const Eigen::RowVector3d m = s.data.middleCols(c, 3).colwise().mean();
+  const Eigen::RowVector3d m = meanOf(s, c);
   return "[" + num(m[0], 4) + ", " + num(m[1], 4) + ", " + num(m[2], 4) + "]";
 }
+
+}  // namespace
 
 std::string formatSummaryJson(const RunConfig& cfg, const RunResult& r) {
   std::ostringstream o;
@@ -155,8 +160,7 @@ std::string formatReport(const RunConfig& cfg, const RunResult& r) {
                 r.rollout.max_residual_force, r.rollout.max_residual_moment);
   o << line;
   if (r.initial_residuals.data.rows() > 0) {
-    const Eigen::RowVector3d mf = r.initial_residuals.data.leftCols(3).colwise().mean();
-    const Eigen::RowVector3d mm = r.initial_residuals.data.rightCols(3).colwise().mean();
+    const Eigen::RowVector3d mf = meanOf(r.initial_residuals, 0), mm = meanOf(r.initial_residuals, 3);
     std::snprintf(line, sizeof line,
                   "the IK motion's residuals (what the REA removes): RMS |F| %.1f N, |M| %.1f N m "
                   "(about the COM); means F (%.1f, %.1f, %.1f) N, M (%.1f, %.1f, %.1f) N m\n\n",
@@ -215,10 +219,6 @@ void writeText(const std::string& path, const std::string& text) {
   f.commit();
 }
 
-}  // namespace
-
-namespace {
-
 void writeTrialFiles(io::OutputSet& out, const RunConfig& cfg, const RunResult& r,
                      const std::string& stem, const std::string& summary_name) {
   writeText(out.add(summary_name), formatSummaryJson(cfg, r));
@@ -267,13 +267,16 @@ std::vector<std::string> trialStems(const RunConfig& cfg, const std::vector<RunR
 std::string formatJointSummaryJson(const RunConfig& cfg, const std::vector<RunResult>& results,
                                    const std::vector<std::string>& summary_files) {
   const RunResult& r0 = results.front();
-  int shared = 0;
-  for (const DesignVariable& v : r0.variables) shared += int(v.group) >= int(VarGroup::Mass) ? 1 : 0;
-  long total = cfg.mods.parameters ? shared : 0;
-  double warm = 0.0;
+  const bool joint = sharesParameters(cfg, results.size());
+  const VariableCount count = countVariables(cfg, results);
+  double warm = 0.0, solves = joint ? r0.solve.wall_time_s : 0.0;  // one joint solve, or one per trial
+  int iterations = joint ? r0.solve.iterations : 0;
   for (const RunResult& r : results) {
-    total += long(r.variables.size()) - (cfg.mods.parameters ? shared : 0);
     warm += r.warm_start.wall_time_s;
+    if (!joint) {
+      solves += r.solve.wall_time_s;
+      iterations += r.solve.iterations;
+    }
   }
   std::ostringstream o;
   o << "{\n  \"trials\": [";
@@ -281,17 +284,11 @@ std::string formatJointSummaryJson(const RunConfig& cfg, const std::vector<RunRe
   o << "],\n  \"trial_summaries\": [";
   for (size_t k = 0; k < summary_files.size(); ++k) o << (k ? ", " : "") << quoted(summary_files[k]);
   o << "],\n  \"mods\": " << quoted(cfg.mods.label()) << ",\n";
-  o << "  \"shared_parameters\": " << (cfg.mods.parameters ? "true" : "false") << ",\n";
-  o << "  \"shared_parameter_variables\": " << (cfg.mods.parameters ? shared : 0) << ",\n";
-  o << "  \"design_variables\": " << total << ",\n";
-  int iterations = r0.solve.iterations;  // one joint solve, or (no Mod 4) one per trial
-  if (!cfg.mods.parameters)
-    for (size_t k = 1; k < results.size(); ++k) iterations += results[k].solve.iterations;
+  o << "  \"shared_parameters\": " << (joint ? "true" : "false") << ",\n";
+  o << "  \"shared_parameter_variables\": " << count.shared << ",\n";
+  o << "  \"design_variables\": " << count.total << ",\n";
   o << "  \"iterations\": " << iterations << ",\n";
   o << "  \"termination\": " << quoted(r0.solve.termination) << ",\n";
-  double solves = cfg.mods.parameters ? r0.solve.wall_time_s : 0.0;  // one joint solve
-  if (!cfg.mods.parameters)
-    for (const RunResult& r : results) solves += r.solve.wall_time_s;
   o << "  \"wall_time_s\": " << num(warm + solves, 4) << ",\n";
   o << "  \"rms_mm_all\": [";
   for (size_t k = 0; k < results.size(); ++k)

@@ -287,8 +287,8 @@ std::map<std::string, std::vector<std::string>> hindfootClusters(const model::Mo
 }
 
 /// RK4 integrates the piecewise-linear loads to its order only when every force sample is a
-/// step boundary; otherwise each sample inside a step costs accuracy (0.7 mm of marker
-/// difference against CVODES on the walking trial at 600 Hz forces).
+/// step boundary; otherwise each sample inside a step costs accuracy (README: RK4 against
+/// CVODES on the walking trial with its 600 Hz forces kept).
 void warnIfLoadsOffGrid(const Eigen::VectorXd& load_times, const Eigen::VectorXd& frame_times,
                         double t0, const IntegratorOptions& o, std::vector<std::string>& warnings) {
   if (o.kind != Integrator::Rk4) return;
@@ -305,10 +305,6 @@ void warnIfLoadsOffGrid(const Eigen::VectorXd& load_times, const Eigen::VectorXd
                        std::to_string(h) + " s): set trial.resample_forces: markers, or " +
                        "rea.integrator.substeps to a multiple of the force rate / marker rate");
 }
-
-}  // namespace
-
-namespace {
 
 /// One trial between loading and writing: what the solve of it (alone or with others) needs.
 /// Heap-held and never moved: the closed loop, layout and problem point into `res.model`.
@@ -450,7 +446,7 @@ RunResult finishTrial(const RunConfig& cfg, TrialSetup& setup, const Eigen::Vect
 
 std::vector<RunResult> runReaTrials(const RunConfig& cfg, const std::vector<TrialInput>& trials) {
   if (trials.empty()) throw io::InputError(cfg.config_file + ": no trial to run");
-  const bool shared = cfg.mods.parameters && trials.size() > 1;
+  const bool shared = sharesParameters(cfg, trials.size());
   CostWeights cost = cfg.cost;
   if (shared) cost.parameter_deviation /= double(trials.size());  // counted once in the sum
   std::vector<std::unique_ptr<TrialSetup>> setups;
@@ -474,6 +470,15 @@ std::vector<RunResult> runReaTrials(const RunConfig& cfg, const std::vector<Tria
   for (size_t k = 0; k < setups.size(); ++k)
     out.push_back(finishTrial(cfg, *setups[k], joint.trialVector(int(k), summary.solution), summary));
   return out;
+}
+
+VariableCount countVariables(const RunConfig& cfg, const std::vector<RunResult>& results) {
+  VariableCount c;
+  if (sharesParameters(cfg, results.size()))
+    for (const DesignVariable& v : results.front().variables) c.shared += v.group >= VarGroup::Mass;
+  c.total = c.shared;
+  for (const RunResult& r : results) c.total += long(r.variables.size()) - c.shared;
+  return c;
 }
 
 RunResult runRea(const RunConfig& cfg, const config::ConfigNode& trial_node) {

@@ -55,8 +55,6 @@ struct GroundLoads {
 
  private:
   double weight(double t, int* i) const;
-
- public:
 };
 
 /// Everything fixed during one REA run that the right-hand side reads.

@@ -107,4 +107,17 @@ struct TrialInput {
 /// curves and gains and its own warm start. Otherwise each trial is solved on its own.
 std::vector<RunResult> runReaTrials(const RunConfig& cfg, const std::vector<TrialInput>& trials);
 
+/// Whether runReaTrials solves `trials` trials as one problem (Mod 4, more than one trial).
+inline bool sharesParameters(const RunConfig& cfg, size_t trials) {
+  return cfg.mods.parameters && trials > 1;
+}
+
+/// The design variables of a run: with shared parameters each trial's own plus the parameters
+/// once; otherwise the sum of the trials' layouts.
+struct VariableCount {
+  long total = 0;
+  int shared = 0;  ///< the shared parameter block (0 without sharing)
+};
+VariableCount countVariables(const RunConfig& cfg, const std::vector<RunResult>& results);
+
 }  // namespace rea::rea
