@@ -25,6 +25,7 @@
 #include "rea/rea/layout.hpp"
 #include "rea/rea/problem.hpp"
 #include "rea/rea/rollout.hpp"
+#include "support/standing_rea.hpp"
 
 namespace {
 
@@ -209,12 +210,14 @@ R::DesignLayout makeLayout(const Loop& s, const R::Mod4Options& mod4) {
                          s.initial);
 }
 
-/// FD check of sampled columns of every group; returns the worst relative error.
+/// FD check of sampled columns of every group (each must be present unless `every_group` is
+/// false).
 void checkGroups(const R::ClosedLoopModel& cl, const R::DesignLayout& layout, const VectorXd& p,
                  const VectorXd& times, int substeps, const std::vector<MatrixXd>& Sq,
-                 int per_group, const char* label) {
+                 int per_group, const char* label, bool every_group = true) {
   for (int g = 0; g < R::kVarGroups; ++g) {
     const R::VarGroup group = R::VarGroup(g);
+    if (!every_group && layout.count(group) == 0) continue;
     const std::vector<int> cols = sampleColumns(layout, group, per_group);
     ASSERT_FALSE(cols.empty()) << "group " << R::groupName(group) << " is empty";
     double worst = 0.0, smallest = 1e300;
@@ -272,6 +275,49 @@ TEST(ReaSensitivities, MatchCentralDifferencesForEveryGroup) {
   std::cout << "sensitivities, 2 threads vs 1: max |difference| " << diff << " (max |S| " << size
             << ")\n";
   EXPECT_LE(diff, 1e-12 * size);
+}
+
+// 2BJM-D (the thoracic joints follow the lumbar ones through CoordinateReduction), standing on
+// one foot under load: every state column — analytic whole-body force derivatives combined
+// through the reduction — and sampled columns of the other groups agree with central
+// differences.
+TEST(ReaSensitivities, CoupledCoordinatesMatchCentralDifferences) {
+  rea::test::Standing st(0.0, "rea_2bjm_d.urdf");
+  ASSERT_LT(st.cl.n(), st.model.nv());
+  // Start the ankles off their curves, so that their gain columns are not vanishingly small.
+  for (const char* joint : {"ankle_angle_r", "ankle_angle_l", "subtalar_angle_r", "subtalar_angle_l"})
+    st.point.q0[st.index(joint)] += 0.05;
+  const R::DesignLayout layout(st.model, st.cl.reduction, R::ModSwitches::parse("1234"),
+                               R::paperGainGroups(reducedNames(st.cl)), R::GainOptions{},
+                               R::Mod4Options{}, st.point);
+  const VectorXd p = designPoint(layout);
+  R::IntegratorOptions opt;
+  opt.substeps = 2;
+  opt.threads = 2;
+  const VectorXd times = st.times.head(21);
+  std::vector<MatrixXd> Sq;
+  R::rolloutRk4WithSensitivities(st.cl, layout, p, times, opt, Sq);
+  checkGroups(st.cl, layout, p, times, opt.substeps, Sq, 2 * st.cl.n(), "2bjm-d");
+}
+
+// A root chain whose virtual links carry mass (no shipped model has one: the URDF loader makes
+// them massless) leaves the analytic whole-body derivatives' assumption; the Jet path takes
+// over for the state columns and still agrees with central differences.
+TEST(ReaSensitivities, MassiveRootChainFallsBackToJets) {
+  rea::test::Standing st;
+  st.point.params.bodies[3].set(2.0, Eigen::Vector3d(0.02, 0.05, -0.01),
+                                Eigen::Vector3d(0.02, 0.03, 0.01).asDiagonal());
+  const R::DesignLayout layout(st.model, st.cl.reduction, R::ModSwitches::parse("0"),
+                               R::paperGainGroups(reducedNames(st.cl)), R::GainOptions{},
+                               R::Mod4Options{}, st.point);
+  const VectorXd p = layout.initialVector();
+  R::IntegratorOptions opt;
+  opt.substeps = 2;
+  const VectorXd times = st.times.head(21);
+  std::vector<MatrixXd> Sq;
+  R::rolloutRk4WithSensitivities(st.cl, layout, p, times, opt, Sq);
+  checkGroups(st.cl, layout, p, times, opt.substeps, Sq, 2 * st.cl.n(), "massive root chain",
+              false);
 }
 
 // With the total mass held (masses rescaled to M / Σm), the mass columns are differentiated

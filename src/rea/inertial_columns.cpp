@@ -51,9 +51,10 @@ void InertialColumns::fill(const model::Parameters<double>& params, const Eigen:
   red.expandVelocities(qdd, a_full_);  // G q̈_r: the map of accelerations is G too
   static const dynamics::Wrenches<double> kNoLoads;
   dynamics::inverseDynamics(model, params, data_, q_full_, v_full_, a_full_, cl_.gravity, kNoLoads);
-  Vec6<double> a_root = Vec6<double>::Zero();
-  for (int j = 0; j < 6; ++j) a_root += data_.Sw[j] * y[j];
   for (int b : bodies_) {
+    // Σ_i S_i y_i over the root rows that see body b: all six, except for a root-chain link.
+    Vec6<double> a_root = Vec6<double>::Zero();
+    for (int j = 0; j < 6 && j <= b; ++j) a_root += data_.Sw[j] * y[j];
     // The body's spatial force and I_b a_root, Jets over its (m, c, Ixx, Iyy, Izz).
     const model::BodyInertia<double>& bi = params.bodies[b];
     Jet8 m(bi.mass, 0);

@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "inertial_columns.hpp"
+#include "rea/dynamics/derivatives.hpp"
 #include "rhs.hpp"
 
 namespace rea::rea {
@@ -95,20 +96,94 @@ struct DerivativeWork {
   Eigen::VectorXd dstar;
   Eigen::MatrixXd C0;  ///< n x 20: the curve terms in the paper's coefficients a
   detail::InertialColumns inertial;
-  std::vector<int> jet_params;  ///< parameter variables that need Jets (joint origins)
+  std::vector<int> jet_params;  ///< parameter variables the Jet path differentiates
+  /// Joint-placement parameters (Mod 4's joint positions and orientations), analytic through
+  /// placementScrew where the root chain is massless; jet_only: the rest of jet_params.
+  struct Placement {
+    int param, joint, component;
+  };
+  std::vector<Placement> placements;
+  std::vector<int> jet_only;
+  // The analytic state columns' workspace (full-model vectors, reduced 6 x n and n x n blocks).
+  Eigen::VectorXd v_full, qdd_full;
+  dynamics::WholeBodyForceDerivatives<double> wb;
+  Eigen::Matrix<double, 6, Eigen::Dynamic> Uq, Uv;
+  Eigen::MatrixXd Dq;
+  Eigen::Matrix<double, Eigen::Dynamic, 6> AplusSt;
+  Eigen::VectorXd dAty_full, dAty_reduced;
 
   DerivativeWork(const ClosedLoopModel& cl, const DesignLayout& layout, const Eigen::VectorXd& p)
       : dwork(cl), jwork(cl), ref(cl.n()), qdd(cl.n()), q(cl.n()), v(cl.n()), qdd_jet(cl.n()),
         pj(layout.paramCount()), Aplus(cl.n(), 6), dA(6, cl.n()), dstar(cl.n()),
-        C0(cl.n(), kCurveTerms), inertial(cl, layout, p) {
+        C0(cl.n(), kCurveTerms), inertial(cl, layout, p), v_full(cl.reduction.nFull()),
+        qdd_full(cl.reduction.nFull()), wb(cl.reduction.nFull()), Uq(6, cl.n()), Uv(6, cl.n()),
+        Dq(cl.n(), cl.n()), AplusSt(cl.n(), 6), dAty_full(cl.reduction.nFull()),
+        dAty_reduced(cl.n()) {
     std::vector<bool> done(layout.paramCount(), false);
     for (int k : inertial.handled()) done[k] = true;
-    for (int k = 0; k < layout.paramCount(); ++k)
-      if (!done[k]) jet_params.push_back(k);
+    const int joint_entries = model::Parameters<double>::kPerJoint * cl.reduction.nFull();
+    for (int k = 0; k < layout.paramCount(); ++k) {
+      if (done[k]) continue;
+      jet_params.push_back(k);
+      const int flat = layout.variables()[layout.paramOffset() + k].index;
+      if (flat < joint_entries)
+        placements.push_back({k, flat / model::Parameters<double>::kPerJoint,
+                              flat % model::Parameters<double>::kPerJoint});
+      else
+        jet_only.push_back(k);
+    }
     for (int k = 0; k < layout.paramCount(); ++k) pj[k] = Jet8(p[layout.paramOffset() + k]);
     layout.scatterParameters(pj.data(), flat, params_plain);
   }
 };
+
+/// F_x's state columns and the joint placements' F_p columns from the analytic whole-body force derivatives (massless root chain):
+/// with A = St A' (the root rows are the whole-body force F along the root axes),
+///   dA q̈ + db = St dF   (A q̈ + b = 0 removes dSt's term),
+///   P dAᵀy = P Gᵀ dA'ᵀ (Stᵀ y)   (P removes the rest, which lies in A's row space),
+/// and reduced directions are the full ones combined by G (2BJM-D's coupled coordinates).
+void analyticColumns(const ClosedLoopModel& cl, const DesignPoint& point, const StageArg& arg,
+                     DerivativeWork& w, StageDerivatives& d) {
+  const dynamics::CoordinateReduction& red = cl.reduction;
+  const int n = cl.n(), nf = red.nFull();
+  const dynamics::Data<double>& data = w.dwork.data;
+  red.expandVelocities(arg.v, w.v_full);
+  red.expandVelocities(w.qdd, w.qdd_full);
+  Eigen::Matrix<double, 6, 6> St;
+  for (int j = 0; j < 6; ++j) St.row(j) = data.Sw[j].transpose();
+  const Vec6<double> y_world = St.transpose() * w.dwork.y;
+  dynamics::wholeBodyForceDerivatives(*cl.model, data, w.v_full, w.qdd_full, cl.gravity, y_world,
+                                      w.wb);
+  w.Uq.setZero();
+  w.Uv.setZero();
+  w.Dq.setZero();
+  for (int i = 0; i < nf; ++i) {
+    const int k = red.reducedIndexOf(i);
+    const double g = red.factorOf(i);
+    w.Uq.col(k) += g * w.wb.dF_dq.col(i);
+    w.Uv.col(k) += g * w.wb.dF_dv.col(i);
+    for (int j = 0; j < nf; ++j)
+      w.Dq(red.reducedIndexOf(j), k) += red.factorOf(j) * g * w.wb.dAty_dq(j, i);
+  }
+  for (int k = 0; k < n; ++k) w.Dq(k, k) += point.kp[k];  // dq̈* = −kp dq (Eq. 2)
+  w.AplusSt.noalias() = w.Aplus * St;
+  d.Fx.leftCols(n).noalias() = -d.P * w.Dq;
+  d.Fx.leftCols(n).noalias() -= w.AplusSt * w.Uq;
+  d.Fx.rightCols(n).noalias() = -d.P * point.kv.asDiagonal();  // dq̈* = −kv dq̇
+  d.Fx.rightCols(n).noalias() -= w.AplusSt * w.Uv;
+  // Joint placements: the same with the subtree displaced by the placement's screw.
+  for (const DerivativeWork::Placement& pl : w.placements) {
+    const Vec6<double> xi =
+        dynamics::placementScrew(*cl.model, point.params, data, pl.joint, pl.component);
+    Vec6<double> dF;
+    dynamics::subtreeDisplacementDerivatives(*cl.model, data, w.wb, pl.joint, xi, y_world, dF,
+                                             w.dAty_full);
+    red.reduceVector(w.dAty_full, w.dAty_reduced);
+    auto col = d.Fpi.col(pl.param);
+    col.noalias() = -d.P * w.dAty_reduced;
+    col.noalias() -= w.AplusSt * dF;
+  }
+}
 
 void stageDerivatives(const ClosedLoopModel& cl, const DesignLayout& layout,
                       const DesignPoint& point, const StageArg& arg, DerivativeWork& w,
@@ -144,8 +219,13 @@ void stageDerivatives(const ClosedLoopModel& cl, const DesignLayout& layout,
   d.Fx.resize(n, 2 * n);
   d.Fpi.resize(n, np);
   w.inertial.fill(point.params, arg.q, arg.v, w.qdd, w.dwork.y, d.P, w.Aplus, d.Fpi);
-  const int dirs = 2 * n + int(w.jet_params.size());
-  for (int d0 = 0; d0 < dirs; d0 += 8) {
+  // State and joint-placement directions analytically where the root chain is massless (every
+  // shipped model); otherwise, and for any other parameter, by Jets.
+  const bool analytic = dynamics::rootChainIsMassless(w.dwork.data);
+  if (analytic) analyticColumns(cl, point, arg, w, d);
+  const std::vector<int>& jet_params = analytic ? w.jet_only : w.jet_params;
+  const int dirs = 2 * n + int(jet_params.size());
+  for (int d0 = analytic ? 2 * n : 0; d0 < dirs; d0 += 8) {
     for (int j = 0; j < n; ++j) {
       w.q[j] = Jet8(arg.q[j]);
       w.v[j] = Jet8(arg.v[j]);
@@ -161,7 +241,7 @@ void stageDerivatives(const ClosedLoopModel& cl, const DesignLayout& layout,
     if (seeded_params) {
       for (int m = 0; m < np; ++m) w.pj[m].v.setZero();
       for (int k = 0; k < 8 && d0 + k < dirs; ++k)
-        if (d0 + k >= 2 * n) w.pj[w.jet_params[d0 + k - 2 * n]].v[k] = 1.0;
+        if (d0 + k >= 2 * n) w.pj[jet_params[d0 + k - 2 * n]].v[k] = 1.0;
       layout.scatterParameters(w.pj.data(), w.flat, w.params_seeded);
       params = &w.params_seeded;
     }
@@ -177,7 +257,7 @@ void stageDerivatives(const ClosedLoopModel& cl, const DesignLayout& layout,
       w.dstar.noalias() = -w.dA.transpose() * w.dwork.y;
       if (dir < n) w.dstar[dir] -= point.kp[dir];
       else if (dir < 2 * n) w.dstar[dir - n] -= point.kv[dir - n];
-      auto col = dir < 2 * n ? d.Fx.col(dir) : d.Fpi.col(w.jet_params[dir - 2 * n]);
+      auto col = dir < 2 * n ? d.Fx.col(dir) : d.Fpi.col(jet_params[dir - 2 * n]);
       col.noalias() = d.P * w.dstar;
       col.noalias() -= w.Aplus * w.u;
     }

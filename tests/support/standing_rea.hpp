@@ -38,10 +38,11 @@ inline GroundLoads weightOnRightFoot(const ::rea::model::Model& model, double na
   return loads;
 }
 
-/// The 1BJM model standing, tracking a few harmonics from its initial state, kp = 100, kv = 20.
+/// A shipped model (default 1BJM) standing, tracking a few harmonics from its initial state,
+/// kp = 100, kv = 20.
 struct Standing {
-  explicit Standing(double nan_load_from = 0.0)
-      : model(::rea::model::loadUrdfFile(std::string(REA_SOURCE_DIR) + "/models/rea_1bjm.urdf")),
+  explicit Standing(double nan_load_from = 0.0, const std::string& model_file = "rea_1bjm.urdf")
+      : model(::rea::model::loadUrdfFile(std::string(REA_SOURCE_DIR) + "/models/" + model_file)),
         cl(model, weightOnRightFoot(model, nan_load_from)) {
     const int n = cl.n();
     point.q0 = Eigen::VectorXd::Zero(n);
