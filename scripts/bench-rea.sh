@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
 # The REA's speed on one walking cycle (OpenSim example subject01, config/rea_walking_subject01.yaml),
 # from the IK result to the converged solution: the original REA (58 variables) and the enhanced
-# REA with all four mods, RUNS times each (default 3), alternating. Prints each run's solver wall
-# time (summary.json), the process's wall time, iterations, normal-equation time per iteration
-# and its share, then the medians and the ratio enhanced / original. Needs the scale and IK
+# REA with all four mods, RUNS times each (default 3), alternating. Each solve runs until Ceres's
+# own tolerances end it (the config's solver tolerances; --max-iterations 500 lifts the
+# config's iteration cap), and the table shows how it ended. Prints each run's solver wall
+# time (summary.json), the process's wall time, iterations (the warm start's not included),
+# normal-equation time per iteration and its share, then the medians and the ratio
+# enhanced / original. Needs the scale and IK
 # outputs (scripts/run-shared-trials.sh; run first if missing). On a CPU with AVX2 and FMA the
 # timed rea_calibrate is built with them (REA_AVX2=ON, build-avx2/: the whole project, as
 # Eigen's layout needs); elsewhere, or with REA_AVX2=OFF in the environment, the default build/.
@@ -26,19 +29,20 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 field() { sed -n "s/^  \"$2\": \\([^,]*\\),*$/\\1/p" "$1/summary.json"; }
 median() { sort -g | awk '{a[NR]=$1} END {if (NR % 2) print a[(NR+1)/2]; else print (a[NR/2]+a[NR/2+1])/2}'; }
-printf "%-9s %3s %10s %10s %6s %14s %7s %8s\n" mods run solver_s process_s iters jac_s_per_iter share all_mm
+printf "%-9s %3s %10s %10s %6s %14s %7s %8s  %s\n" mods run solver_s process_s iters jac_s_per_iter share all_mm termination
 for ((i = 1; i <= runs; i++)); do
   for mods in 0 1234; do
     out="$tmp/$mods-$i"
     start=$(date +%s.%N)
-    "$bin/rea_calibrate" --config "$config" --mods "$mods" --out "$out" >"$tmp/log" 2>&1 || {
+    "$bin/rea_calibrate" --config "$config" --mods "$mods" --out "$out" --max-iterations 500 \
+      >"$tmp/log" 2>&1 || {
       tail -n 20 "$tmp/log"; exit 1; }
     end=$(date +%s.%N)
     wall=$(echo "$end - $start" | bc -l)
     all=$(sed -n 's/.*"rms_mm": {[^}]*"all": \([0-9.]*\)}.*/\1/p' "$out/summary.json")
-    printf "%-9s %3d %10.2f %10.2f %6s %14s %7s %8s\n" "$mods" "$i" "$(field "$out" wall_time_s)" "$wall" \
+    printf "%-9s %3d %10.2f %10.2f %6s %14s %7s %8s  %s\n" "$mods" "$i" "$(field "$out" wall_time_s)" "$wall" \
       "$(field "$out" iterations)" "$(field "$out" jacobian_s_per_iteration)" \
-      "$(field "$out" jacobian_share_of_wall_time)" "$all"
+      "$(field "$out" jacobian_share_of_wall_time)" "$all" "$(field "$out" termination | cut -c1-40)"
     echo "$mods $(field "$out" wall_time_s) $wall" >>"$tmp/times"
   done
 done

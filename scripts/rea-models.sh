@@ -17,8 +17,10 @@
 # the table and CSV cover the variants of this invocation. Needs the Release build in build/
 # and ../shared/data.
 #
-#   scripts/rea-models.sh [--max-iterations N] [--no-build] [VARIANT...]
+#   scripts/rea-models.sh [--max-iterations N] [--rea-config FILE] [--no-build] [VARIANT...]
 #     VARIANT: 1bjm, 2bjm_d, 2bjm_i (default: all three, in that order)
+#     --rea-config FILE: the REA config to generate from (default
+#       config/rea_walking_subject01.yaml; e.g. config/rea_walking_subject01_registered.yaml)
 #     --max-iterations N: passed to rea_calibrate (default: the config's solver.max_iterations;
 #       the warm start keeps its own 20 iterations)
 #     --no-build: use build/rea_scale, rea_ik, rea_calibrate as they are (default: bring them up
@@ -33,6 +35,7 @@ usage() {
 }
 
 max_iterations=""
+rea_cfg=config/rea_walking_subject01.yaml
 build=1
 variants=()
 while [ $# -gt 0 ]; do
@@ -41,6 +44,10 @@ while [ $# -gt 0 ]; do
       [ $# -ge 2 ] || { echo "rea-models: --max-iterations needs a value" >&2; usage; }
       max_iterations="$2"; shift 2 ;;
     --max-iterations=*) max_iterations="${1#*=}"; shift ;;
+    --rea-config)
+      [ $# -ge 2 ] || { echo "rea-models: --rea-config needs a file" >&2; usage; }
+      rea_cfg="$2"; shift 2 ;;
+    --rea-config=*) rea_cfg="${1#*=}"; shift ;;
     --no-build) build=0; shift ;;
     -h|--help) usage 0 ;;
     1bjm|2bjm_d|2bjm_i) variants+=("$1"); shift ;;
@@ -58,7 +65,7 @@ label() { case "$1" in 1bjm) echo 1BJM ;; 2bjm_d) echo 2BJM-D ;; 2bjm_i) echo 2B
 
 scale_cfg=config/scale_walking_subject01.yaml
 ik_cfg=config/ik_walking_subject01.yaml
-rea_cfg=config/rea_walking_subject01.yaml
+[ -f "$rea_cfg" ] || { echo "rea-models: --rea-config $rea_cfg: no such file" >&2; exit 2; }
 # The committed configs name the data as ../../shared/data/... relative to config/.
 shared=$(cd "$root/config/../../shared" 2>/dev/null && pwd) || {
   echo "rea-models: $root/../shared (the shared example data) not found" >&2; exit 1; }
@@ -95,7 +102,7 @@ generate() {
   out=$(sed_escape "$root/out/models/$v")
   sed -e "s#\.\./out/scale#$out/scale#g" \
       -e "s#\.\./out/ik#$out/ik#g" \
-      -e "s#\.\./out/rea/walking#$out/rea#g" \
+      -e "s#\.\./out/rea/walking[A-Za-z0-9_]*#$out/rea#g" \
       -e "s#\.\./\.\./shared/#$(sed_escape "$shared")/#g" \
       -e "s#\.\./models/rea_1bjm_markers\.yaml#$(sed_escape "$root/models/rea_${v}_markers.yaml")#g" \
       -e "s#^\(  back_model:\) *[^ ]*#\1 $(back_model "$v")#" \

@@ -582,6 +582,58 @@ TEST(ReaRollout, CvodesAndRk4AgreeUnderLoads) {
   EXPECT_GT(a.q(110, 0) - a.q(0, 0), 1.2);
 }
 
+/// Pelvis residual moments about the centre of mass (frames x 3) that a motion (its fitted
+/// curves and analytic accelerations) leaves under the loop's loads.
+MatrixXd residualMomentsAboutCom(const R::ClosedLoopModel& cl, const R::DesignPoint& pt,
+                                 const VectorXd& times) {
+  R::ClosedLoopWork<double> work(cl);
+  R::CurvePoint ref(cl.n());
+  MatrixXd M(times.size(), 3);
+  for (int f = 0; f < times.size(); ++f) {
+    pt.curves.evaluate(times[f], ref);
+    R::reducedRootRows<double>(cl, pt.params, times[f], ref.q, ref.v, work);
+    const rea::Vec6<double> w = rea::dynamics::rootWrench(work.data, rea::Vec6<double>(work.A * ref.a + work.b));
+    const rea::Vec3<double> c = rea::dynamics::centerOfMass(*cl.model, pt.params, work.data);
+    M.row(f) = (w.head<3>() - c.cross(rea::Vec3<double>(w.tail<3>()))).transpose();
+  }
+  return M;
+}
+
+// rea.load_registration on the consistent synthetic trial: with its loads moved by a known
+// centre-of-pressure offset and a load-proportional yaw moment, the registration computed from
+// the true motion's mean residual moments undoes exactly that change (the system is linear and
+// the forces are unchanged), and the registered loads leave no mean moment.
+TEST(ReaLoadRegistration, UndoesAKnownOffsetOnTheConsistentTrial) {
+  const Subject& sub = subject();
+  const Loop s(111);
+  R::DesignPoint pt;
+  pt.curves = R::fitCurves(s.w.times, s.w.q_true, s.w.times[s.w.frames - 1]);
+  pt.params = sub.truth.parameters;
+  const double W = sub.truth.totalMass() * s.cl.gravity.norm();
+  R::LoadRegistration shift;
+  shift.cop_offset = Eigen::Vector3d(0.008, 0.0, -0.012);
+  shift.yaw_moment_at_weight = 2.0;
+  shift.weight_N = W;
+  const R::ClosedLoopModel moved(sub.nominal, R::registeredLoads(s.cl.loads, shift));
+  const MatrixXd M0 = residualMomentsAboutCom(s.cl, pt, s.w.times);
+  const MatrixXd M1 = residualMomentsAboutCom(moved, pt, s.w.times);
+  const R::LoadRegistration r0 = R::registrationFromMeanResiduals(s.cl.loads, s.w.times, M0, W);
+  const R::LoadRegistration r1 = R::registrationFromMeanResiduals(moved.loads, s.w.times, M1, W);
+  std::cout << "registration: consistent trial cop " << 1e3 * r0.cop_offset.transpose()
+            << " mm, yaw " << r0.yaw_moment_at_weight << " N m; moved trial cop "
+            << 1e3 * r1.cop_offset.transpose() << " mm, yaw " << r1.yaw_moment_at_weight
+            << " N m; mean moment moved " << M1.colwise().mean() << " N m\n";
+  // The consistent trial needs (almost) none; the moved one the imposed change undone.
+  EXPECT_LT(r0.cop_offset.norm(), 1e-3);
+  EXPECT_LT(std::abs(r0.yaw_moment_at_weight), 0.05);
+  EXPECT_LT((r1.cop_offset - r0.cop_offset + shift.cop_offset).norm(), 1e-9);
+  EXPECT_NEAR(r1.yaw_moment_at_weight - r0.yaw_moment_at_weight, -shift.yaw_moment_at_weight, 1e-7);
+  EXPECT_GT(M1.colwise().mean().norm(), 5.0);  // the change is visible in the residuals
+  const R::ClosedLoopModel registered(sub.nominal, R::registeredLoads(moved.loads, r1));
+  const MatrixXd M2 = residualMomentsAboutCom(registered, pt, s.w.times);
+  EXPECT_LT(M2.colwise().mean().norm(), 1e-9 * std::max(1.0, M1.cwiseAbs().maxCoeff()));
+}
+
 // The key check of the whole loop: with the true parameters, the true initial state and curves
 // fitted to the true motion, the REA reproduces the true motion of the consistent trial.
 TEST(ReaRollout, TrueParametersReproduceTheTrueMotion) {

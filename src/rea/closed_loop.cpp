@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include <Eigen/LU>
+
 namespace rea::rea {
 
 GroundLoads GroundLoads::from(const io::GroundReactions& reactions, const model::Model& model,
@@ -64,6 +66,53 @@ Eigen::Vector3d GroundLoads::pointAt(double t, int k) const {
   const double w = weight(t, &i);
   const int j = std::min(i + 1, int(times.size()) - 1);
   return (1 - w) * tracks[k].point.col(i) + w * tracks[k].point.col(j);
+}
+
+Eigen::Vector3d GroundLoads::totalForceAt(double t) const {
+  int i = 0;
+  const double w = weight(t, &i);
+  const int j = std::min(i + 1, int(times.size()) - 1);
+  Eigen::Vector3d f = Eigen::Vector3d::Zero();
+  for (const Track& tr : tracks) f += (1 - w) * tr.force.col(i) + w * tr.force.col(j);
+  return f;
+}
+
+GroundLoads registeredLoads(const GroundLoads& loads, const LoadRegistration& r) {
+  GroundLoads out;
+  out.times = loads.times;
+  for (GroundLoads::Track tr : loads.tracks) {
+    for (int s = 0; s < int(tr.force.cols()); ++s) {
+      tr.point.col(s) += r.cop_offset;
+      if (r.weight_N > 0.0) tr.torque(1, s) += r.yaw_moment_at_weight * tr.force(1, s) / r.weight_N;
+    }
+    out.add(std::move(tr));
+  }
+  return out;
+}
+
+LoadRegistration registrationFromMeanResiduals(const GroundLoads& loads,
+                                               const Eigen::VectorXd& frame_times,
+                                               const Eigen::MatrixXd& residual_moments,
+                                               double weight_N) {
+  // Unknowns (dx, dz, m); d × F = (−dz Fy, dz Fx − dx Fz, dx Fy) for d = (dx, 0, dz).
+  const int frames = int(frame_times.size());
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  for (int f = 0; f < frames; ++f) {
+    const Eigen::Vector3d F = loads.totalForceAt(frame_times[f]);
+    Eigen::Matrix3d Af;
+    Af << 0.0, -F.y(), 0.0,
+          -F.z(), F.x(), F.y() / weight_N,
+          F.y(), 0.0, 0.0;
+    A += Af / frames;
+    b += residual_moments.row(f).transpose() / frames;
+  }
+  const Eigen::Vector3d x = A.fullPivLu().solve(b);
+  LoadRegistration r;
+  r.cop_offset = Eigen::Vector3d(x[0], 0.0, x[1]);
+  r.yaw_moment_at_weight = x[2];
+  r.weight_N = weight_N;
+  return r;
 }
 
 template <class S>

@@ -2,6 +2,9 @@
 
 #include <cmath>
 #include <iostream>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include "rea/io/output_set.hpp"
 #include "rea/rea/results.hpp"
@@ -35,9 +38,21 @@ std::vector<TrialInput> trialInputs(const config::ConfigNode& root) {
   return out;
 }
 
+/// Every solver evaluation allocates the same multi-megabyte buffers (the sensitivities, the
+/// normal equations' blocks). Above glibc's mmap threshold each is a fresh mapping whose pages
+/// the kernel zeroes on first touch — a tenth of an enhanced run under perf. Keep them in the
+/// heap, where the next evaluation reuses them.
+void keepLargeBuffersInTheHeap() {
+#if defined(__GLIBC__)
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+#endif
+}
+
 }  // namespace
 
 int runCommand(const cli::Args& args, bool calibrate) {
+  keepLargeBuffersInTheHeap();
   const config::ConfigNode root = config::ConfigNode::load(args.required("config"));
   root.rejectUnknownKeys({"rea", "trial", "trials"});
   const std::vector<TrialInput> trials = trialInputs(root);

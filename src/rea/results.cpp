@@ -126,6 +126,17 @@ std::string formatSummaryJson(const RunConfig& cfg, const RunResult& r) {
   o << "  \"ik_residual_rms_moment_Nm\": " << num(normRms(r.initial_residuals, 3), 4) << ",\n";
   o << "  \"ik_residual_mean_force_N\": " << meanTriple(r.initial_residuals, 0) << ",\n";
   o << "  \"ik_residual_mean_moment_com_Nm\": " << meanTriple(r.initial_residuals, 3) << ",\n";
+  o << "  \"load_registration\": ";
+  if (r.registered) {
+    const Eigen::Vector3d d = 1000.0 * r.registration.cop_offset;
+    const Eigen::Vector3d& u = r.unregistered_mean_moment;
+    o << "{\"mode\": \"mean_residuals\", \"cop_offset_mm\": [" << num(d.x(), 4) << ", " << num(d.y(), 4)
+      << ", " << num(d.z(), 4) << "], \"yaw_moment_at_weight_Nm\": "
+      << num(r.registration.yaw_moment_at_weight, 4) << ", \"unregistered_ik_residual_mean_moment_com_Nm\": ["
+      << num(u.x(), 4) << ", " << num(u.y(), 4) << ", " << num(u.z(), 4) << "]},\n";
+  } else {
+    o << "{\"mode\": \"none\"},\n";
+  }
   o << "  \"rms_mm\": " << rmsObject(r.rea, r) << ",\n";
   o << "  \"max_mm\": " << num(1000 * prep::groupStats(r.rea, "all").max, 5) << ",\n";
   o << "  \"ik_rms_mm\": " << rmsObject(r.ik, r) << ",\n";
@@ -143,7 +154,7 @@ std::string formatSummaryJson(const RunConfig& cfg, const RunResult& r) {
 
 std::string formatReport(const RunConfig& cfg, const RunResult& r) {
   std::ostringstream o;
-  char line[256];
+  char line[512];
   o << "REA run, mods " << cfg.mods.label() << " on " << r.trial_name << " ("
     << r.trial.window.description << ")\n";
   o << "model " << cfg.model_path << " (" << r.model.nv() << " DOF)\n" << r.layout_summary;
@@ -166,6 +177,16 @@ std::string formatReport(const RunConfig& cfg, const RunResult& r) {
                   "(about the COM); means F (%.1f, %.1f, %.1f) N, M (%.1f, %.1f, %.1f) N m\n\n",
                   normRms(r.initial_residuals, 0), normRms(r.initial_residuals, 3), mf[0], mf[1],
                   mf[2], mm[0], mm[1], mm[2]);
+    o << line;
+  }
+  if (r.registered) {
+    const Eigen::Vector3d d = 1000.0 * r.registration.cop_offset;
+    const Eigen::Vector3d& u = r.unregistered_mean_moment;
+    std::snprintf(line, sizeof line,
+                  "loads registered to the markers (rea.load_registration): centre of pressure "
+                  "shifted by (%.1f, %.1f, %.1f) mm, yaw moment %.2f N m at body weight; the IK "
+                  "motion's mean moment before it (%.1f, %.1f, %.1f) N m\n\n",
+                  d.x(), d.y(), d.z(), r.registration.yaw_moment_at_weight, u.x(), u.y(), u.z());
     o << line;
   }
   o << "marker distance errors (mm, against the conditioned markers the REA tracks)\n";

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <memory>
+#include <sstream>
 
 #include "rea/io/storage.hpp"
 #include "rea/model/urdf_loader.hpp"
@@ -89,7 +90,7 @@ void parseSolver(const ConfigNode& node, SolveOptions& s) {
 RunConfig parseRunConfig(const ConfigNode& node) {
   node.rejectUnknownKeys({"model", "marker_set", "initial_motion", "ik_weights", "mods",
                           "integrator", "weights", "gains", "parameters", "cost", "solver",
-                          "best_case", "output", "warm_start"});
+                          "best_case", "output", "warm_start", "load_registration"});
   RunConfig c;
   c.config_file = node.file();
   c.model_path = node["model"].path();
@@ -139,6 +140,16 @@ RunConfig parseRunConfig(const ConfigNode& node) {
     ws.rejectUnknownKeys({"enabled", "max_iterations"});
     c.warm_start = ws.get("enabled", c.warm_start);
     if (ws.has("max_iterations")) c.warm_start_iterations = ws["max_iterations"].integer();
+  }
+  if (node.has("load_registration")) {
+    const ConfigNode r = node["load_registration"];
+    r.rejectUnknownKeys({"mode", "max_cop_mm", "max_free_moment_Nm"});
+    const std::string mode = r.get("mode", std::string("none"));
+    if (mode == "mean_residuals") c.registration.enabled = true;
+    else if (mode != "none") r["mode"].fail("expected none or mean_residuals, got '" + mode + "'");
+    if (r.has("max_cop_mm")) c.registration.max_cop_m = r["max_cop_mm"].positive() / 1000.0;
+    if (r.has("max_free_moment_Nm")) c.registration.max_yaw_Nm = r["max_free_moment_Nm"].positive();
+    c.registration.where = r.where();
   }
   c.integrator.threads = c.solver.threads;
   for (const auto& [name, list] : node.optional("best_case").entries()) c.best_case[name] = list.strings();
@@ -317,6 +328,31 @@ struct TrialSetup {
   std::unique_ptr<ReaProblem> problem;
 };
 
+/// rea.load_registration: the registration that zeroes the initial motion's mean residual
+/// moment, refused beyond the configured limits; setup.cl then holds the registered loads.
+void registerLoads(const LoadRegistrationOptions& o, const Eigen::VectorXd& frame_times,
+                   double t0, TrialSetup& setup, RunResult& res) {
+  const ClosedLoopModel& raw = *setup.cl;
+  const io::Storage before = initialMotionResiduals(raw, res.initial, frame_times, t0);
+  const Eigen::MatrixXd moments = before.data.rightCols(3);
+  res.unregistered_mean_moment = moments.colwise().mean().transpose();
+  const double weight = raw.model->totalMass() * raw.gravity.norm();
+  const LoadRegistration r = registrationFromMeanResiduals(raw.loads, frame_times, moments, weight);
+  const double cop = r.cop_offset.norm();
+  if (!(cop <= o.max_cop_m) || !(std::abs(r.yaw_moment_at_weight) <= o.max_yaw_Nm)) {
+    std::ostringstream m;
+    m << o.where << ": load_registration: the mean residuals ask for a centre-of-pressure offset of "
+      << 1000.0 * cop << " mm and a yaw moment of " << r.yaw_moment_at_weight
+      << " N m at body weight; the limits are max_cop_mm " << 1000.0 * o.max_cop_m
+      << " and max_free_moment_Nm " << o.max_yaw_Nm
+      << " (loads and markers this far apart need checking, not registering)";
+    throw io::InputError(m.str());
+  }
+  res.registered = true;
+  res.registration = r;
+  setup.cl = std::make_unique<ClosedLoopModel>(*raw.model, registeredLoads(raw.loads, r));
+}
+
 /// Loads the trial and its initial motion, fits the curves, builds layout and problem and runs
 /// the initial-state warm start; `cost` is the trial's share of the cost weights.
 std::unique_ptr<TrialSetup> prepareTrial(const RunConfig& cfg, const TrialInput& input,
@@ -363,14 +399,15 @@ std::unique_ptr<TrialSetup> prepareTrial(const RunConfig& cfg, const TrialInput&
   res.ik = sequenceFrom(model, res.markers, trial.markers, q_ik);
 
   setup->cl = std::make_unique<ClosedLoopModel>(model, GroundLoads::from(trial.loads, model, t0));
-  const ClosedLoopModel& cl = *setup->cl;
-  const dynamics::CoordinateReduction& red = cl.reduction;
+  const dynamics::CoordinateReduction red(model);
   Eigen::MatrixXd q_r(frames, red.nReduced());
   for (int j = 0; j < red.nReduced(); ++j) q_r.col(j) = q_ik.col(red.independent()[j]);
   res.initial.curves = fitCurves(frame_times, q_r, T);
   res.initial.q0 = res.initial.curves.q0;
   res.initial.v0 = res.initial.curves.v0;
   res.initial.params = model.parameters;
+  if (cfg.registration.enabled) registerLoads(cfg.registration, frame_times, t0, *setup, res);
+  const ClosedLoopModel& cl = *setup->cl;
   std::vector<std::string> names;
   for (int i : red.independent()) names.push_back(model.joints[i].name);
   setup->layout = std::make_unique<DesignLayout>(model, red, cfg.mods, paperGainGroups(names), cfg.gains,

@@ -52,10 +52,35 @@ struct GroundLoads {
   void add(Track track);
   /// Track k's centre of pressure at t, interpolated (for reports).
   Eigen::Vector3d pointAt(double t, int k) const;
+  /// Total force and vertical (model Y) force of all tracks at t, interpolated.
+  Eigen::Vector3d totalForceAt(double t) const;
 
  private:
   double weight(double t, int* i) const;
 };
+
+/// A registration of the force plates to the marker frame (`rea.load_registration`): every
+/// centre of pressure shifted by a constant horizontal offset, and a yaw moment proportional
+/// to each foot's vertical load added to its free moment — the two ways a plate–camera
+/// calibration error or a plate's torque offset shows up (an extension beyond the paper, like
+/// the torso-COM adjustment of OpenSim's RRA, but on the loads instead of the body).
+struct LoadRegistration {
+  Eigen::Vector3d cop_offset = Eigen::Vector3d::Zero();  ///< m, model frame, y = 0
+  double yaw_moment_at_weight = 0.0;  ///< N·m about +Y when the feet carry the body weight
+  double weight_N = 0.0;              ///< the body weight that moment is scaled by
+};
+
+/// The loads with `r` applied to every sample.
+GroundLoads registeredLoads(const GroundLoads& loads, const LoadRegistration& r);
+
+/// The registration that makes the mean pelvis residual moment of a motion vanish: with the
+/// residual moments M_f about the centre of mass at the frames (as initialMotionResiduals
+/// reports them), the loads' total force F_f and s_f = ΣFy_f / W, the offset d = (dx, 0, dz)
+/// and yaw moment m solve mean_f(d × F_f + m s_f ŷ) = mean_f M_f: three linear equations.
+LoadRegistration registrationFromMeanResiduals(const GroundLoads& loads,
+                                               const Eigen::VectorXd& frame_times,
+                                               const Eigen::MatrixXd& residual_moments,
+                                               double weight_N);
 
 /// Everything fixed during one REA run that the right-hand side reads.
 struct ClosedLoopModel {

@@ -44,6 +44,15 @@
 
 namespace rea::rea {
 
+/// `rea.load_registration`: register the loads to the markers from the initial motion's mean
+/// residual moments (LoadRegistration); off by default (the paper uses the loads as measured).
+struct LoadRegistrationOptions {
+  bool enabled = false;
+  double max_cop_m = 0.03;      ///< refuse a larger centre-of-pressure offset
+  double max_yaw_Nm = 10.0;     ///< refuse a larger yaw moment at body weight
+  std::string where;            ///< file:line of the config key, for messages
+};
+
 struct RunConfig {
   std::string config_file;
   std::string model_path, marker_set_path, initial_motion;
@@ -55,6 +64,7 @@ struct RunConfig {
   Mod4Options mod4;
   CostWeights cost;
   SolveOptions solver;
+  LoadRegistrationOptions registration;
   /// With Mods 2-4: solve for the initial state alone first (original-REA variables).
   bool warm_start = true;
   int warm_start_iterations = 20;
@@ -86,6 +96,9 @@ struct RunResult {
   io::Storage residuals;          ///< pelvis residual force and moment at every frame
   io::Storage initial_residuals;  ///< the same for the initial (IK) motion, moment about the COM
   io::Storage ground_reactions;   ///< the applied loads at every frame
+  bool registered = false;        ///< rea.load_registration applied (then the loads above are registered)
+  LoadRegistration registration;
+  Eigen::Vector3d unregistered_mean_moment = Eigen::Vector3d::Zero();  ///< before it, about the COM
   double ik_seconds = 0.0;
   std::vector<std::string> warnings;
 };
