@@ -341,7 +341,7 @@ void registerLoads(const LoadRegistrationOptions& o, const Eigen::VectorXd& fram
   const double cop = r.cop_offset.norm();
   if (!(cop <= o.max_cop_m) || !(std::abs(r.yaw_moment_at_weight) <= o.max_yaw_Nm)) {
     std::ostringstream m;
-    m << o.where << ": load_registration: the mean residuals ask for a centre-of-pressure offset of "
+    m << o.where << ": the mean residuals ask for a centre-of-pressure offset of "
       << 1000.0 * cop << " mm and a yaw moment of " << r.yaw_moment_at_weight
       << " N m at body weight; the limits are max_cop_mm " << 1000.0 * o.max_cop_m
       << " and max_free_moment_Nm " << o.max_yaw_Nm
