@@ -6,10 +6,13 @@
 // discrete map, so they are exact to rounding for the rollout the cost sees):
 //   K_c = F_x(x_c) S_c + F_p(x_c),  S_{i+1} = S_i + h/6 (K1 + 2 K2 + 2 K3 + K4),
 // with S_c the stage's argument (S_i, S_i + h/2 K1, S_i + h/2 K2, S_i + h K3) and S_0 = [I | 0].
-// F_x comes from Jets through closedLoopAcceleration (state directions), F_p is analytic for
-// the curve and gain columns (q̈* is linear in the Eq. 3 coefficients and the projector P of
-// Eq. 1 maps q̈* to q̈) and from Jets for model parameters. The stages' F_x and F_p are
-// computed in parallel over stages, then S is propagated in parallel over column blocks.
+// F_x and the joint-placement columns of F_p come from the analytic whole-body force
+// derivatives (dynamics/derivatives.hpp) through Eq. 1's closed-form derivative, the inertial
+// columns from the dynamics' linearity in each body's inertia, the curve and gain columns in
+// closed form (q̈* is linear in the Eq. 3 coefficients and the projector P of Eq. 1 maps q̈* to
+// q̈); Jets through the root rows only for a model whose root chain carries mass. The stages'
+// F_x and F_p are computed in parallel over stages, then S is propagated in parallel over
+// column blocks.
 #pragma once
 
 #include <stdexcept>
