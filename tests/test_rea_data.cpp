@@ -86,6 +86,41 @@ TEST(ReaData, WalkingCycle) {
            "rea_walking_subject01.yaml", "data/walking-subject01/subject01_static.trc"});
 }
 
+// The walking cycle with its loads registered to the markers (rea.load_registration, the
+// registered config): the registration zeroes the IK motion's mean residual moment, and the
+// enhanced REA run to the config's iterations tracks every marker group better than the
+// original REA on the same loads except the thigh (README, Table 3 registered), with each
+// hindfoot within 1 mm of its free-body best case (the target).
+TEST(ReaData, WalkingCycleWithRegisteredLoads) {
+  const Case c{"walking", "scale_walking_subject01.yaml", "ik_walking_subject01.yaml",
+               "rea_walking_subject01_registered.yaml", "data/walking-subject01/subject01_static.trc"};
+  REA_REQUIRE_SHARED(static_trial, c.static_trial);
+  const std::string dir = prepare(c, static_trial);
+  const R::RunResult original = runMods(c, dir, "none", 40);
+  const R::RunResult enhanced = runMods(c, dir, "1234", 40);
+  ASSERT_TRUE(enhanced.registered);
+  const Eigen::RowVector3d mean = enhanced.initial_residuals.data.rightCols(3).colwise().mean();
+  std::cout << "registered walking: COP offset " << 1000 * enhanced.registration.cop_offset.transpose()
+            << " mm, yaw " << enhanced.registration.yaw_moment_at_weight << " N m; mean moment "
+            << enhanced.unregistered_mean_moment.transpose() << " -> " << mean << " N m; all-marker RMS "
+            << rms(original, "all") << " -> " << rms(enhanced, "all") << " mm\n";
+  EXPECT_GT(enhanced.unregistered_mean_moment.norm(), 5.0);
+  EXPECT_LT(mean.norm(), 1e-6);
+  for (const R::RunResult* r : {&original, &enhanced}) {
+    EXPECT_LT(r->rollout.max_residual_force, 1e-9);
+    EXPECT_LT(r->rollout.max_residual_moment, 1e-9);
+  }
+  for (const char* g : {"pelvis", "shank", "foot", "arm", "trunk", "all"}) {
+    ASSERT_GT(rms(original, g), 0.0) << g;
+    EXPECT_LT(rms(enhanced, g), rms(original, g)) << g;
+  }
+  ASSERT_EQ(enhanced.best_case.size(), 2u);
+  for (const rea::prep::BestCaseRow& row : enhanced.best_case) {
+    std::cout << row.name << ": best " << 1000 * row.best.rms << " mm, REA " << 1000 * row.ik.rms << " mm\n";
+    EXPECT_LT(row.ik.rms - row.best.rms, 1e-3) << row.name;
+  }
+}
+
 TEST(ReaData, RunningCycle) {
   runCase({"running", "scale_running_subject02.yaml", "ik_running_subject02.yaml",
            "rea_running_subject02.yaml", "data/running-subject02/subject02_static.trc"});
