@@ -137,8 +137,9 @@ struct DerivativeWork {
   }
 };
 
-/// F_x's state columns and the joint placements' F_p columns from the analytic whole-body force derivatives (massless root chain):
-/// with A = St A' (the root rows are the whole-body force F along the root axes),
+/// F_x's state columns and the joint placements' F_p columns from the analytic whole-body force
+/// derivatives (massless root chain): with A = St A' (the root rows are the whole-body force F
+/// along the root axes),
 ///   dA q̈ + db = St dF   (A q̈ + b = 0 removes dSt's term),
 ///   P dAᵀy = P Gᵀ dA'ᵀ (Stᵀ y)   (P removes the rest, which lies in A's row space),
 /// and reduced directions are the full ones combined by G (2BJM-D's coupled coordinates).
