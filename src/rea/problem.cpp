@@ -633,6 +633,7 @@ SolveSummary solve(const LeastSquares& problem, const Eigen::VectorXd& p0,
   // step is only projected onto the bounds: half the cost per iteration, less progress per
   // iteration on some problems (README, the REA's solve).
   if (!options.projected_line_search) o.max_num_line_search_step_size_iterations = 0;
+  o.use_nonmonotonic_steps = options.nonmonotonic_steps;
   o.num_threads = options.threads;
   o.minimizer_progress_to_stdout = false;
   o.logging_type = ceres::SILENT;

@@ -73,7 +73,8 @@ void parseParameters(const ConfigNode& node, Mod4Options& m) {
 void parseSolver(const ConfigNode& node, SolveOptions& s) {
   if (!node.present()) return;
   node.rejectUnknownKeys({"max_iterations", "function_tolerance", "gradient_tolerance",
-                          "parameter_tolerance", "threads", "progress", "projected_line_search"});
+                          "parameter_tolerance", "threads", "progress", "projected_line_search",
+                          "nonmonotonic_steps"});
   if (node.has("max_iterations")) s.max_iterations = node["max_iterations"].integer();
   if (s.max_iterations < 0) node["max_iterations"].fail("expected a whole number >= 0");
   if (node.has("function_tolerance")) s.function_tolerance = node["function_tolerance"].positive();
@@ -83,6 +84,7 @@ void parseSolver(const ConfigNode& node, SolveOptions& s) {
   if (s.threads < 1) node["threads"].fail("expected a whole number >= 1");
   s.progress = node.get("progress", s.progress);
   s.projected_line_search = node.get("projected_line_search", s.projected_line_search);
+  s.nonmonotonic_steps = node.get("nonmonotonic_steps", s.nonmonotonic_steps);
 }
 
 }  // namespace

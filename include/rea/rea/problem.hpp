@@ -133,6 +133,10 @@ struct SolveOptions {
   bool progress = true;                 ///< one line per iteration on stderr
   /// Ceres's projected line search after each bounded step (Mod 3 and 4 have bounds).
   bool projected_line_search = true;
+  /// Ceres's non-monotonic steps (a step may raise the cost if the last few together lowered
+  /// it): lower final costs on the shared trials, a higher one on the noise-free synthetic
+  /// subject (README, the REA's status); off by default.
+  bool nonmonotonic_steps = false;
 };
 
 struct SolveSummary {
