@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include "rea/model/marker_set.hpp"
 #include "rea/model/urdf_loader.hpp"
@@ -234,6 +235,10 @@ TEST(ReaSynthetic, ResultSetIsWrittenWhole) {
                         "rea_residuals.sto", "rea_ik_residuals.sto", "rea_grf.sto", "rea_report.txt", "rea_calibrated.urdf",
                         "rea_calibrated_markers.yaml", "rea_parameters.csv"})
     EXPECT_TRUE(fs::exists(fs::path(cfg.output_dir) / f)) << f;
+  // Without Mod 3 the summary names the fixed gain the loop ran with.
+  std::ifstream summary(fs::path(cfg.output_dir) / "summary.json");
+  const std::string text((std::istreambuf_iterator<char>(summary)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("\"gains_kp\": {\"all\": 100}"), std::string::npos) << text;
   // The calibrated model loads back and carries the run's parameters.
   const rea::model::Model back = rea::model::loadUrdfFile((fs::path(cfg.output_dir) / "rea_calibrated.urdf").string());
   EXPECT_NEAR(back.totalMass(), r.model.totalMass(), 1e-9);

@@ -148,6 +148,16 @@ std::string formatSummaryJson(const RunConfig& cfg, const RunResult& r) {
     o << (first ? "" : ", ") << quoted(b.name) << ": " << num(1000 * b.ik.rms, 5);
     first = false;
   }
+  o << "},\n";
+  // The position gains the loop ran with: Mod 3's calibrated groups, else the fixed kp.
+  o << "  \"gains_kp\": {";
+  first = true;
+  for (size_t i = 0; i < r.variables.size() && i < size_t(r.solution.size()); ++i) {
+    if (r.variables[i].group != VarGroup::Gain) continue;
+    o << (first ? "" : ", ") << quoted(r.variables[i].name.substr(3)) << ": " << num(r.solution[i], 6);
+    first = false;
+  }
+  if (first) o << "\"all\": " << num(cfg.gains.fixed_kp, 6);
   o << "}\n}\n";
   return o.str();
 }
