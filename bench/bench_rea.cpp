@@ -6,6 +6,7 @@
 
 #include <memory>
 
+#include "rea/dynamics/derivatives.hpp"
 #include "rea/model/urdf_loader.hpp"
 #include "rea/prep/synthetic.hpp"
 #include "rea/rea/closed_loop.hpp"
@@ -78,6 +79,41 @@ void BM_RightHandSide(benchmark::State& state) {
 }
 BENCHMARK_TEMPLATE(BM_RightHandSide, double);
 BENCHMARK_TEMPLATE(BM_RightHandSide, R::Jet8);
+
+// The state derivatives of one stage, analytic: the whole-body force derivatives for all 2n
+// directions (after the double right-hand side, which leaves the kinematics and inertias) —
+// against BM_RootRowsJet8 × ceil(2n / 8), what the Jet path took per stage.
+void BM_WholeBodyForceDerivatives(benchmark::State& state) {
+  Setup& s = Setup::get();
+  const int n = s.model.nv();
+  R::ClosedLoopWork<double> work(*s.cl);
+  R::CurvePoint ref(n);
+  s.point.curves.evaluate(0.3, ref);
+  VecX<double> qdd(n);
+  R::closedLoopAcceleration<double>(*s.cl, s.model.parameters, 0.3, s.point.q0, s.point.v0, ref,
+                                    s.point.kp, s.point.kv, work, qdd);
+  rea::dynamics::WholeBodyForceDerivatives<double> wb(n);
+  const rea::Vec6<double> y = rea::Vec6<double>::Ones();
+  for (auto _ : state) {
+    rea::dynamics::wholeBodyForceDerivatives(s.model, work.data, s.point.v0, qdd, s.cl->gravity, y, wb);
+    benchmark::DoNotOptimize(wb.dF_dq.data());
+  }
+}
+BENCHMARK(BM_WholeBodyForceDerivatives);
+
+// One Jet pass of the root rows (8 directions), the unit the Jet path paid per 8 state directions.
+void BM_RootRowsJet8(benchmark::State& state) {
+  Setup& s = Setup::get();
+  R::ClosedLoopWork<R::Jet8> work(*s.cl);
+  const model::Parameters<R::Jet8> params = s.model.parameters.template cast<R::Jet8>();
+  VecX<R::Jet8> q = s.point.q0.template cast<R::Jet8>(), v = s.point.v0.template cast<R::Jet8>();
+  for (int k = 0; k < 8; ++k) q[k].v[k] = 1.0;
+  for (auto _ : state) {
+    R::reducedRootRows<R::Jet8>(*s.cl, params, 0.3, q, v, work);
+    benchmark::DoNotOptimize(work.b.data());
+  }
+}
+BENCHMARK(BM_RootRowsJet8);
 
 R::DesignLayout makeLayout(const Setup& s, const char* mods) {
   std::vector<std::string> names = s.model.coordinateNames();
