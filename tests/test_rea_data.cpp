@@ -98,10 +98,10 @@ TEST(ReaData, WalkingCycleWithRegisteredLoads) {
   const std::string dir = prepare(c, static_trial);
   const R::RunResult original = runMods(c, dir, "none", 40);
   const R::RunResult enhanced = runMods(c, dir, "1234", 40);
-  ASSERT_TRUE(enhanced.registered);
+  ASSERT_TRUE(enhanced.registration.has_value());
   const Eigen::RowVector3d mean = enhanced.initial_residuals.data.rightCols(3).colwise().mean();
-  std::cout << "registered walking: COP offset " << 1000 * enhanced.registration.cop_offset.transpose()
-            << " mm, yaw " << enhanced.registration.yaw_moment_at_weight << " N m; mean moment "
+  std::cout << "registered walking: COP offset " << 1000 * enhanced.registration->cop_offset.transpose()
+            << " mm, yaw " << enhanced.registration->yaw_moment_at_weight << " N m; mean moment "
             << enhanced.unregistered_mean_moment.transpose() << " -> " << mean << " N m; all-marker RMS "
             << rms(original, "all") << " -> " << rms(enhanced, "all") << " mm\n";
   EXPECT_GT(enhanced.unregistered_mean_moment.norm(), 5.0);

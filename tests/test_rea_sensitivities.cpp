@@ -582,21 +582,10 @@ TEST(ReaRollout, CvodesAndRk4AgreeUnderLoads) {
   EXPECT_GT(a.q(110, 0) - a.q(0, 0), 1.2);
 }
 
-/// Pelvis residual moments about the centre of mass (frames x 3) that a motion (its fitted
-/// curves and analytic accelerations) leaves under the loop's loads.
+/// Pelvis residual moments about the centre of mass (frames x 3) that a motion leaves.
 MatrixXd residualMomentsAboutCom(const R::ClosedLoopModel& cl, const R::DesignPoint& pt,
                                  const VectorXd& times) {
-  R::ClosedLoopWork<double> work(cl);
-  R::CurvePoint ref(cl.n());
-  MatrixXd M(times.size(), 3);
-  for (int f = 0; f < times.size(); ++f) {
-    pt.curves.evaluate(times[f], ref);
-    R::reducedRootRows<double>(cl, pt.params, times[f], ref.q, ref.v, work);
-    const rea::Vec6<double> w = rea::dynamics::rootWrench(work.data, rea::Vec6<double>(work.A * ref.a + work.b));
-    const rea::Vec3<double> c = rea::dynamics::centerOfMass(*cl.model, pt.params, work.data);
-    M.row(f) = (w.head<3>() - c.cross(rea::Vec3<double>(w.tail<3>()))).transpose();
-  }
-  return M;
+  return R::motionResidualsAboutCom(cl, pt.curves, pt.params, times).rightCols(3);
 }
 
 // rea.load_registration on the consistent synthetic trial: with its loads moved by a known

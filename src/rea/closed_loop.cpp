@@ -149,6 +149,23 @@ void residualLoad(const ClosedLoopWork<double>& work, const VecX<double>& qdd, d
   *force = w.tail<3>().norm();
 }
 
+Eigen::MatrixXd motionResidualsAboutCom(const ClosedLoopModel& cl, const TrackedCurves& curves,
+                                        const model::Parameters<double>& params,
+                                        const Eigen::VectorXd& times) {
+  ClosedLoopWork<double> work(cl);
+  CurvePoint ref(cl.n());
+  Eigen::MatrixXd out(times.size(), 6);
+  for (int f = 0; f < times.size(); ++f) {
+    curves.evaluate(times[f], ref);
+    reducedRootRows<double>(cl, params, times[f], ref.q, ref.v, work);
+    const Vec6<double> w = dynamics::rootWrench(work.data, Vec6<double>(work.A * ref.a + work.b));
+    const Vec3<double> c = dynamics::centerOfMass(*cl.model, params, work.data);
+    out.block<1, 3>(f, 0) = w.tail<3>().transpose();
+    out.block<1, 3>(f, 3) = (w.head<3>() - c.cross(Vec3<double>(w.tail<3>()))).transpose();
+  }
+  return out;
+}
+
 template void GroundLoads::at<double>(double, dynamics::Wrenches<double>&) const;
 template void GroundLoads::at<Jet8>(double, dynamics::Wrenches<Jet8>&) const;
 template void reducedRootRows<double>(const ClosedLoopModel&, const model::Parameters<double>&,

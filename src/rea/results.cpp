@@ -127,12 +127,12 @@ std::string formatSummaryJson(const RunConfig& cfg, const RunResult& r) {
   o << "  \"ik_residual_mean_force_N\": " << meanTriple(r.initial_residuals, 0) << ",\n";
   o << "  \"ik_residual_mean_moment_com_Nm\": " << meanTriple(r.initial_residuals, 3) << ",\n";
   o << "  \"load_registration\": ";
-  if (r.registered) {
-    const Eigen::Vector3d d = 1000.0 * r.registration.cop_offset;
+  if (r.registration) {
+    const Eigen::Vector3d d = 1000.0 * r.registration->cop_offset;
     const Eigen::Vector3d& u = r.unregistered_mean_moment;
     o << "{\"mode\": \"mean_residuals\", \"cop_offset_mm\": [" << num(d.x(), 4) << ", " << num(d.y(), 4)
       << ", " << num(d.z(), 4) << "], \"yaw_moment_at_weight_Nm\": "
-      << num(r.registration.yaw_moment_at_weight, 4) << ", \"unregistered_ik_residual_mean_moment_com_Nm\": ["
+      << num(r.registration->yaw_moment_at_weight, 4) << ", \"unregistered_ik_residual_mean_moment_com_Nm\": ["
       << num(u.x(), 4) << ", " << num(u.y(), 4) << ", " << num(u.z(), 4) << "]},\n";
   } else {
     o << "{\"mode\": \"none\"},\n";
@@ -189,14 +189,14 @@ std::string formatReport(const RunConfig& cfg, const RunResult& r) {
                   mf[2], mm[0], mm[1], mm[2]);
     o << line;
   }
-  if (r.registered) {
-    const Eigen::Vector3d d = 1000.0 * r.registration.cop_offset;
+  if (r.registration) {
+    const Eigen::Vector3d d = 1000.0 * r.registration->cop_offset;
     const Eigen::Vector3d& u = r.unregistered_mean_moment;
     std::snprintf(line, sizeof line,
                   "loads registered to the markers (rea.load_registration): centre of pressure "
                   "shifted by (%.1f, %.1f, %.1f) mm, yaw moment %.2f N m at body weight; the IK "
                   "motion's mean moment before it (%.1f, %.1f, %.1f) N m\n\n",
-                  d.x(), d.y(), d.z(), r.registration.yaw_moment_at_weight, u.x(), u.y(), u.z());
+                  d.x(), d.y(), d.z(), r.registration->yaw_moment_at_weight, u.x(), u.y(), u.z());
     o << line;
   }
   o << "marker distance errors (mm, against the conditioned markers the REA tracks)\n";

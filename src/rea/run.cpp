@@ -259,30 +259,15 @@ void frameLoads(const ClosedLoopModel& cl, const DesignPoint& point, const Eigen
   }
 }
 
-/// The residual load of the initial motion (Eq. 3 curves fitted to the IK result, their analytic
-/// q̈'): what inverse dynamics of the IK motion with the measured ground reactions leaves on the
-/// pelvis, the inconsistency between kinematics, model and loads that the REA removes by
-/// changing the motion. Force and moment about the whole-body centre of mass, lab axes.
+/// The initial (IK) motion's pelvis residual load as a storage (motionResidualsAboutCom).
 io::Storage initialMotionResiduals(const ClosedLoopModel& cl, const DesignPoint& initial,
                                    const Eigen::VectorXd& times, double t0) {
-  const int frames = int(times.size()), n = cl.n();
-  ClosedLoopWork<double> work(cl);
-  CurvePoint ref(n);
   io::Storage s;
   s.name = "pelvis residual load of the initial (IK) motion, moment about the centre of mass";
   s.labels = {"residual_force_x", "residual_force_y", "residual_force_z",
               "residual_moment_com_x", "residual_moment_com_y", "residual_moment_com_z"};
   s.time = times.array() + t0;
-  s.data.resize(frames, 6);
-  for (int f = 0; f < frames; ++f) {
-    initial.curves.evaluate(times[f], ref);
-    reducedRootRows<double>(cl, initial.params, times[f], ref.q, ref.v, work);
-    const Vec6<double> r = work.A * ref.a + work.b;
-    const Vec6<double> w = dynamics::rootWrench(work.data, r);
-    const Vec3<double> c = dynamics::centerOfMass(*cl.model, initial.params, work.data);
-    s.data.block<1, 3>(f, 0) = w.tail<3>().transpose();
-    s.data.block<1, 3>(f, 3) = (w.head<3>() - c.cross(w.tail<3>())).transpose();
-  }
+  s.data = motionResidualsAboutCom(cl, initial.curves, initial.params, times);
   return s;
 }
 
@@ -331,15 +316,14 @@ struct TrialSetup {
 };
 
 /// rea.load_registration: the registration that zeroes the initial motion's mean residual
-/// moment, refused beyond the configured limits; setup.cl then holds the registered loads.
+/// moment, refused beyond the configured limits; the loop's loads are then the registered ones.
 void registerLoads(const LoadRegistrationOptions& o, const Eigen::VectorXd& frame_times,
-                   double t0, TrialSetup& setup, RunResult& res) {
-  const ClosedLoopModel& raw = *setup.cl;
-  const io::Storage before = initialMotionResiduals(raw, res.initial, frame_times, t0);
-  const Eigen::MatrixXd moments = before.data.rightCols(3);
+                   ClosedLoopModel& cl, RunResult& res) {
+  const Eigen::MatrixXd moments =
+      motionResidualsAboutCom(cl, res.initial.curves, res.initial.params, frame_times).rightCols(3);
   res.unregistered_mean_moment = moments.colwise().mean().transpose();
-  const double weight = raw.model->totalMass() * raw.gravity.norm();
-  const LoadRegistration r = registrationFromMeanResiduals(raw.loads, frame_times, moments, weight);
+  const double weight = cl.model->totalMass() * cl.gravity.norm();
+  const LoadRegistration r = registrationFromMeanResiduals(cl.loads, frame_times, moments, weight);
   const double cop = r.cop_offset.norm();
   if (!(cop <= o.max_cop_m) || !(std::abs(r.yaw_moment_at_weight) <= o.max_yaw_Nm)) {
     std::ostringstream m;
@@ -350,9 +334,8 @@ void registerLoads(const LoadRegistrationOptions& o, const Eigen::VectorXd& fram
       << " (loads and markers this far apart need checking, not registering)";
     throw io::InputError(m.str());
   }
-  res.registered = true;
   res.registration = r;
-  setup.cl = std::make_unique<ClosedLoopModel>(*raw.model, registeredLoads(raw.loads, r));
+  cl.loads = registeredLoads(cl.loads, r);
 }
 
 /// Loads the trial and its initial motion, fits the curves, builds layout and problem and runs
@@ -401,15 +384,15 @@ std::unique_ptr<TrialSetup> prepareTrial(const RunConfig& cfg, const TrialInput&
   res.ik = sequenceFrom(model, res.markers, trial.markers, q_ik);
 
   setup->cl = std::make_unique<ClosedLoopModel>(model, GroundLoads::from(trial.loads, model, t0));
-  const dynamics::CoordinateReduction red(model);
+  const ClosedLoopModel& cl = *setup->cl;
+  const dynamics::CoordinateReduction& red = cl.reduction;
   Eigen::MatrixXd q_r(frames, red.nReduced());
   for (int j = 0; j < red.nReduced(); ++j) q_r.col(j) = q_ik.col(red.independent()[j]);
   res.initial.curves = fitCurves(frame_times, q_r, T);
   res.initial.q0 = res.initial.curves.q0;
   res.initial.v0 = res.initial.curves.v0;
   res.initial.params = model.parameters;
-  if (cfg.registration.enabled) registerLoads(cfg.registration, frame_times, t0, *setup, res);
-  const ClosedLoopModel& cl = *setup->cl;
+  if (cfg.registration.enabled) registerLoads(cfg.registration, frame_times, *setup->cl, res);
   std::vector<std::string> names;
   for (int i : red.independent()) names.push_back(model.joints[i].name);
   setup->layout = std::make_unique<DesignLayout>(model, red, cfg.mods, paperGainGroups(names), cfg.gains,

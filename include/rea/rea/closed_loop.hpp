@@ -52,7 +52,7 @@ struct GroundLoads {
   void add(Track track);
   /// Track k's centre of pressure at t, interpolated (for reports).
   Eigen::Vector3d pointAt(double t, int k) const;
-  /// Total force and vertical (model Y) force of all tracks at t, interpolated.
+  /// Total force of all tracks at t, interpolated.
   Eigen::Vector3d totalForceAt(double t) const;
 
  private:
@@ -74,8 +74,8 @@ struct LoadRegistration {
 GroundLoads registeredLoads(const GroundLoads& loads, const LoadRegistration& r);
 
 /// The registration that makes the mean pelvis residual moment of a motion vanish: with the
-/// residual moments M_f about the centre of mass at the frames (as initialMotionResiduals
-/// reports them), the loads' total force F_f and s_f = ΣFy_f / W, the offset d = (dx, 0, dz)
+/// residual moments M_f about the centre of mass at the frames (motionResidualsAboutCom's
+/// last three columns), the loads' total force F_f and s_f = ΣFy_f / W, the offset d = (dx, 0, dz)
 /// and yaw moment m solve mean_f(d × F_f + m s_f ŷ) = mean_f M_f: three linear equations.
 LoadRegistration registrationFromMeanResiduals(const GroundLoads& loads,
                                                const Eigen::VectorXd& frame_times,
@@ -125,6 +125,14 @@ void closedLoopAcceleration(const ClosedLoopModel& cl, const model::Parameters<S
                             double t, const VecX<S>& q, const VecX<S>& v, const CurvePoint& ref,
                             const Eigen::VectorXd& kp, const Eigen::VectorXd& kv,
                             ClosedLoopWork<S>& work, VecX<S>& qdd);
+
+/// The pelvis residual load that a motion given by its curves (Eq. 3, with their analytic q̈')
+/// leaves under the loop's loads with the point's parameters, at each of `times`: frames x 6,
+/// force then moment about the whole-body centre of mass, lab axes. For the initial (IK)
+/// motion it is the inconsistency between kinematics, model and loads that the REA removes.
+Eigen::MatrixXd motionResidualsAboutCom(const ClosedLoopModel& cl, const TrackedCurves& curves,
+                                        const model::Parameters<double>& params,
+                                        const Eigen::VectorXd& times);
 
 /// The pelvis residual load left by q̈ after closedLoopAcceleration: the wrench
 /// (dynamics::rootWrench) of A q̈ + b, as |force| (N) and |moment| (N·m).

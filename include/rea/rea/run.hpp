@@ -29,6 +29,7 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -96,8 +97,8 @@ struct RunResult {
   io::Storage residuals;          ///< pelvis residual force and moment at every frame
   io::Storage initial_residuals;  ///< the same for the initial (IK) motion, moment about the COM
   io::Storage ground_reactions;   ///< the applied loads at every frame
-  bool registered = false;        ///< rea.load_registration applied (then the loads above are registered)
-  LoadRegistration registration;
+  /// rea.load_registration's result, when applied (the loads above are then the registered ones)
+  std::optional<LoadRegistration> registration;
   Eigen::Vector3d unregistered_mean_moment = Eigen::Vector3d::Zero();  ///< before it, about the COM
   double ik_seconds = 0.0;
   std::vector<std::string> warnings;
