@@ -140,9 +140,16 @@ TEST(SyntheticRea, ContactScheduleSharesTheForceSmoothly) {
   EXPECT_DOUBLE_EQ(prep::rightFootShare(0.5, s), 1.0 - s.strike_share);
   EXPECT_DOUBLE_EQ(prep::rightFootShare(0.8, s), 0.0);
   EXPECT_DOUBLE_EQ(prep::rightFootShare(1.3, s), 1.0);  // mod 1
-  // Continuous except at the two heel strikes, where the striking foot takes strike_share.
+  // Just before each toe-off the trailing foot still carries lift_share, dropped at once.
+  EXPECT_NEAR(prep::rightFootShare(s.left_strike + s.double_support - 1e-9, s), s.lift_share, 1e-6);
+  EXPECT_EQ(prep::rightFootShare(s.left_strike + s.double_support, s), 0.0);
+  EXPECT_NEAR(prep::rightFootShare(s.double_support - 1e-9, s), 1.0 - s.lift_share, 1e-6);
+  EXPECT_EQ(prep::rightFootShare(s.double_support, s), 1.0);
+  // Continuous but at the heel strikes and toe-offs.
   for (double phi = 0.001; phi < 1.0; phi += 0.001) {
     if (std::abs(phi - s.left_strike) < 0.0015) continue;
+    if (std::abs(phi - s.double_support) < 0.0015) continue;
+    if (std::abs(phi - s.left_strike - s.double_support) < 0.0015) continue;
     EXPECT_LT(std::abs(prep::rightFootShare(phi, s) - prep::rightFootShare(phi - 0.001, s)), 0.02) << phi;
     const auto [right, left] = prep::footInStance(phi, s);
     const double share = prep::rightFootShare(phi, s);
@@ -312,6 +319,22 @@ TEST(SyntheticRea, FilesLoadBackAndGiveTheExpectedGaitCycle) {
     const prep::Trial trial = prep::loadTrial(config::ConfigNode::parse(yaml, "rea.yaml", dir.string())["trial"]);
     EXPECT_NEAR(trial.window.start, t.heel_strike_s, 1e-9) << trial.window.description;
     EXPECT_NEAR(trial.window.end, t.heel_strike_s + t.period_s, 1e-9) << trial.window.description;
+    // The default conditioning (contact below 20 N masked) keeps every generated load, so the
+    // loads the REA integrates are the ones the true model's motion needs.
+    ASSERT_GT(trial.loads.numSamples(), 1000);
+    double worst = 0.0;
+    for (int k = 0; k < trial.loads.numSamples(); ++k) {
+      const long j = std::lround(trial.loads.times[k] * 1000.0);
+      ASSERT_NEAR(t.loads.times[j], trial.loads.times[k], 1e-9);
+      for (int i = 0; i < 2; ++i) {
+        const io::AppliedForce &a = trial.loads.forces[i], &b = t.loads.forces[i];
+        const Vec3<double> ma = a.point.col(k).cross(a.force.col(k)) + a.torque.col(k);
+        const Vec3<double> mb = b.point.col(j).cross(b.force.col(j)) + b.torque.col(j);
+        worst = std::max({worst, (a.force.col(k) - b.force.col(j)).cwiseAbs().maxCoeff(),
+                          (ma - mb).cwiseAbs().maxCoeff()});
+      }
+    }
+    EXPECT_LT(worst, 1e-7);
   }
 }
 

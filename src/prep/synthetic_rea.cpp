@@ -37,8 +37,9 @@ long wholeSamples(double x, const char* what) {
   return long(r);
 }
 
-double cosineRamp(double u, double start) {
-  return start + (1.0 - start) * 0.5 * (1.0 - std::cos(kPi * u));
+/// The leading foot's share over its double support (u = 0..1): from `start` to 1 - `end`.
+double cosineRamp(double u, double start, double end) {
+  return start + (1.0 - start - end) * 0.5 * (1.0 - std::cos(kPi * u));
 }
 
 double phaseOf(double phi) { return phi - std::floor(phi); }
@@ -78,9 +79,9 @@ model::Parameters<double> perturbParameters(const model::Model& model,
 
 double rightFootShare(double phi, const ContactSchedule& s) {
   const double ph = phaseOf(phi), ds = s.double_support, ls = s.left_strike;
-  if (ph < ds) return cosineRamp(ph / ds, s.strike_share);  // right leads, left trails
+  if (ph < ds) return cosineRamp(ph / ds, s.strike_share, s.lift_share);  // right leads, left trails
   if (ph < ls) return 1.0;
-  if (ph < ls + ds) return 1.0 - cosineRamp((ph - ls) / ds, s.strike_share);
+  if (ph < ls + ds) return 1.0 - cosineRamp((ph - ls) / ds, s.strike_share, s.lift_share);
   return 0.0;
 }
 
@@ -148,7 +149,7 @@ void checkOptions(const ReaTrialOptions& o) {
         "non-negative");
   const ContactSchedule& s = o.schedule;
   if (!(s.double_support > 0) || !(s.left_strike > s.double_support) ||
-      !(s.left_strike + s.double_support < 1.0) || !(s.strike_share >= 0 && s.strike_share < 1))
+      !(s.left_strike + s.double_support < 1.0) || !(s.strike_share >= 0 && s.lift_share >= 0 && s.strike_share + s.lift_share < 1))
     throw std::invalid_argument("synthetic REA trial: contact schedule out of range");
   for (double rate : {o.marker_rate_hz, o.force_rate_hz}) {
     wholeSamples(o.period_s * rate, "the period");

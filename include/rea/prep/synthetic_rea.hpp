@@ -9,9 +9,10 @@
 // shared between the feet by a contact schedule in the gait phase phi (right heel strike at
 // phi = 0): right stance [0, 0.5 + ds], left stance [0.5, 1 + ds] (mod 1), ds = 0.12 of double
 // support. In double support the leading foot takes alpha of the force, with a cosine ramp
-// alpha = s0 + (1 - s0)(1 - cos(pi u))/2 over u = 0..1 of the double support; s0 (0.15) is the
-// share a heel strike takes at once, so the vertical force is well above a 20 N event
-// threshold from the strike sample on (a real heel strike loads in a few milliseconds).
+// alpha = s0 + (1 - s0 - s1)(1 - cos(pi u))/2 over u = 0..1 of the double support; s0 (0.15)
+// is the share a heel strike takes at once, s1 (0.15) the share the trailing foot drops at its
+// toe-off, so every loaded sample is well above the 20 N contact threshold of the trial
+// conditioning (which masks loads below it) and the conditioned loads are the generated ones.
 // Each foot's centre of pressure is its nominal point (a calcn-fixed point under the midfoot,
 // projected on the floor y = 0) plus one offset d = (dx, 0, dz) common to both feet, and each
 // foot carries the vertical free moment alpha_i tau_y; dx, dz and tau_y are solved so that the
@@ -61,6 +62,11 @@ struct ContactSchedule {
   double left_strike = 0.5;     ///< phase of the left heel strike
   double double_support = 0.12; ///< phase length of each double support
   double strike_share = 0.15;   ///< share of the force a foot takes at its heel strike
+  /// Share the trailing foot still carries at its toe-off, dropped at once: every loaded
+  /// sample stays far above the conditioning's 20 N contact threshold, so no load is masked
+  /// and the conditioned trial stays consistent with the true model (a ramp to zero lost the
+  /// last ~15 ms of each toe-off, 0.22 mm of marker error with the true model).
+  double lift_share = 0.15;
 };
 
 /// The right foot's share alpha_R of the ground force at gait phase phi (any real; taken mod 1).
