@@ -393,9 +393,11 @@ TEST(ReaProblem, JacobianMatchesCentralDifferencesAndNormalEquations) {
 
   // The row blocks are all there and non-trivial.
   const int rows_m = problem.numMarkerResiduals();
-  const int rows_par = layout.paramCount();
-  const int rows_per = problem.numResiduals() - rows_m - rows_par;
+  const int rows_par = layout.paramCount(), rows_gain = layout.count(R::VarGroup::Gain);
+  const int rows_per = problem.numResiduals() - rows_m - rows_par - rows_gain;
+  const int rows_tail = rows_per + rows_par + rows_gain;  // each row's Jacobian known in closed form
   ASSERT_GT(rows_per, 0);
+  ASSERT_GT(weights.gain_deviation, 0.0);
   int active = 0;
   double nearest_kink = 1e300;
   for (int i = 0; i < rows_per; ++i) active += r[rows_m + i] != 0.0;
@@ -405,12 +407,13 @@ TEST(ReaProblem, JacobianMatchesCentralDifferencesAndNormalEquations) {
                                      weights.periodicity_tolerance_rad));
   std::cout << "problem: " << problem.numResiduals() << " residuals (" << rows_m << " marker, "
             << rows_per << " periodicity, " << active << " active, " << rows_par
-            << " parameter), |r| " << r.norm() << "; nearest |d| to the 5° kink "
+            << " parameter, " << rows_gain << " gain), |r| " << r.norm() << "; nearest |d| to the 5° kink "
             << nearest_kink << " rad\n";
   EXPECT_GT(active, 0);
   EXPECT_LT(active, rows_per);
   EXPECT_GT(nearest_kink, 1e-4);  // the differences below do not cross a kink
-  EXPECT_GT(r.tail(rows_par).cwiseAbs().minCoeff(), 0.0);
+  EXPECT_GT(r.segment(rows_m + rows_per, rows_par).cwiseAbs().minCoeff(), 0.0);
+  EXPECT_GT(r.tail(rows_gain).cwiseAbs().maxCoeff(), 0.0);
   EXPECT_GT(r.head(rows_m).cwiseAbs().maxCoeff(), 1e-3);
   // The missing marker's rows are zero (if it is tracked).
   int tracked_before = 0;
@@ -443,9 +446,9 @@ TEST(ReaProblem, JacobianMatchesCentralDifferencesAndNormalEquations) {
       const double e = (fd - J.col(c)).cwiseAbs().maxCoeff() / size;
       EXPECT_LT(e, 1e-6) << layout.variables()[c].name;
       // Periodicity and deviation rows on their own.
-      const double e_tail = (fd - J.col(c)).tail(rows_per + rows_par).cwiseAbs().maxCoeff() /
-                            std::max(1e-300, J.col(c).tail(rows_per + rows_par).cwiseAbs().maxCoeff());
-      if (J.col(c).tail(rows_per + rows_par).cwiseAbs().maxCoeff() > 0) {
+      const double e_tail = (fd - J.col(c)).tail(rows_tail).cwiseAbs().maxCoeff() /
+                            std::max(1e-300, J.col(c).tail(rows_tail).cwiseAbs().maxCoeff());
+      if (J.col(c).tail(rows_tail).cwiseAbs().maxCoeff() > 0) {
         EXPECT_LT(e_tail, 1e-6) << layout.variables()[c].name;
       }
       worst = std::max(worst, e);

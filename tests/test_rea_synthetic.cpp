@@ -48,9 +48,10 @@ const Subject& subject() {
     o.noise_mm = 1.0;
     o.name = "noisy";
     trials.push_back(rea::prep::generateReaTrial(truth_model, set, o));
-    o.noise_mm = 0.0;  // a second calibration trial: slower, another cycle
+    o.noise_mm = 0.0;  // a second calibration trial: slower, another cadence
     o.name = "clean_slow";
     o.speed_m_s = 1.15;
+    o.period_s = 1.2;  // another cadence: a mere change of speed is the same motion (Galilean)
     o.seed = 2;
     trials.push_back(rea::prep::generateReaTrial(truth_model, set, o));
     rea::prep::writeReaSubject(x.nominal, x.truth, trials, x.dir.string());
@@ -71,7 +72,7 @@ std::string configFor(const Subject& s, const std::string& trial, const std::str
                       << "  output: {dir: out_" << trial << "_" << mods << "}\n"
                       << "trial:\n  markers: " << trial << ".trc\n"
                       << "  forces: {mot: " << trial << "_grf.mot, external_loads: " << trial
-                      << "_grf.xml}\n  window: {gait_cycle: right}\n  resample_forces: markers\n";
+                      << "_grf.xml}\n  window: {gait_cycle: right}\n";
   return file.string();
 }
 
@@ -102,26 +103,33 @@ std::pair<double, double> groupError(const R::RunResult& r, const Subject& s, R:
   return {std::sqrt(a / count), std::sqrt(b / count)};
 }
 
-// What this checks is what the solver reaches in 30 iterations today: the target of
-// 0.1 mm on noise-free data and a clear recovery of the parameters are NOT reached yet (0.7 mm
-// after 80 iterations, the Levenberg–Marquardt steps shrinking; see the README's status).
-TEST(ReaSynthetic, EnhancedReaOnNoiseFreeMarkersBeatsTheOriginalAndMovesParametersTowardTheTruth) {
+// Noise-free markers, started from the nominal model: below 0.1 mm, and the parameters the
+// markers can observe much closer to the truth. The parameter-deviation weight is 1e-4 instead
+// of the default 1e-3: with no noise to guard against, the pull toward the nominal values is
+// what is left of the error (1e-3: 0.3 mm; README, the REA's solve).
+TEST(ReaSynthetic, EnhancedReaOnNoiseFreeMarkersReachesATenthOfAMillimetreAndRecoversParameters) {
   const Subject& s = subject();
-  const R::RunResult r = run(configFor(s, "clean", "1234", 30));
+  const R::RunResult r = run(configFor(s, "clean", "1234", 40, 5e-5));
   const R::RunResult original = run(configFor(s, "clean", "none", 30));
   std::cout << r.layout_summary << "iterations " << r.warm_start.iterations << " + "
             << r.solve.iterations << ", all-marker RMS " << rmsMm(r, "all") << " mm (original REA "
             << rmsMm(original, "all") << " mm, IK with the nominal model "
             << 1000 * rea::prep::groupStats(r.ik, "all").rms << " mm)\n";
   EXPECT_EQ(r.variables.size(), 793u);  // 1BJM: 58 + 580 + 9 + 146
-  EXPECT_LT(rmsMm(r, "all"), 0.2 * rmsMm(original, "all"));
-  EXPECT_LT(rmsMm(r, "all"), 1.0);
+  EXPECT_LT(rmsMm(r, "all"), 0.1);
   EXPECT_LT(r.rollout.max_residual_force, 1e-9);
   EXPECT_LT(r.rollout.max_residual_moment, 1e-9);
-  for (R::VarGroup g : {R::VarGroup::JointPosition, R::VarGroup::JointOrientation}) {
+  for (R::VarGroup g : {R::VarGroup::Mass, R::VarGroup::Inertia, R::VarGroup::Com,
+                        R::VarGroup::JointPosition, R::VarGroup::JointOrientation}) {
     const auto [initial, calibrated] = groupError(r, s, g);
     std::cout << R::groupName(g) << ": RMS error against the truth " << initial << " -> " << calibrated << "\n";
     EXPECT_LT(calibrated, initial) << R::groupName(g);
+    // Masses and joint origins are seen best (through the root equations and the markers);
+    // centres of mass and orientations partly (a hinge's rotation about its own axis, and any
+    // rotation of a ball joint's origin, are a coordinate offset the curves absorb).
+    if (g == R::VarGroup::Mass || g == R::VarGroup::JointPosition) {
+      EXPECT_LT(calibrated, 0.6 * initial) << R::groupName(g);
+    }
   }
 }
 
@@ -157,8 +165,7 @@ TEST(ReaSynthetic, TwoTrialsCalibratedTogetherShareOneParameterSet) {
   for (const char* t : {"clean", "clean_slow"})
     std::ofstream(file, std::ios::app)
         << "  - trial:\n      markers: " << t << ".trc\n      forces: {mot: " << t
-        << "_grf.mot, external_loads: " << t << "_grf.xml}\n      window: {gait_cycle: right}\n"
-        << "      resample_forces: markers\n";
+        << "_grf.mot, external_loads: " << t << "_grf.xml}\n      window: {gait_cycle: right}\n";
   const rea::config::ConfigNode root = rea::config::ConfigNode::load(file.string());
   const R::RunConfig cfg = R::parseRunConfig(root["rea"]);
   std::vector<R::TrialInput> inputs;
@@ -206,8 +213,12 @@ TEST(ReaSynthetic, InitialMotionResidualsAreSmallForTheTrueModelAndMotion) {
                       << "  output: {dir: out_truth_residuals}\n"
                       << "trial:\n  markers: clean.trc\n"
                       << "  forces: {mot: clean_grf.mot, external_loads: clean_grf.xml}\n"
-                      << "  window: {gait_cycle: right}\n  resample_forces: markers\n";
+                      << "  window: {gait_cycle: right}\n";
   const R::RunResult truth = run(file.string());
+  // The REA with the true model, tracking the truth's Eq. 3 curves, reproduces the markers
+  // without a single iteration: the loads it integrates are the ones the motion needs.
+  std::cout << "true model and motion, no iteration: marker RMS " << rmsMm(truth, "all") << " mm\n";
+  EXPECT_LT(rmsMm(truth, "all"), 0.01);
   const R::RunResult nominal = run(configFor(s, "clean", "none", 0));
   auto median = [](const rea::io::Storage& st, int c) {
     Eigen::VectorXd v = st.data.middleCols(c, 3).rowwise().norm();
@@ -220,10 +231,10 @@ TEST(ReaSynthetic, InitialMotionResidualsAreSmallForTheTrueModelAndMotion) {
   std::cout << "initial-motion residuals, median over frames: true model and motion " << fT << " N, "
             << mT << " N m; nominal model, IK motion " << fN << " N, " << mN << " N m\n";
   EXPECT_GT(fN, 1.0);
-  EXPECT_LT(fT, 0.1 * fN);
-  // The moment is dominated by the curve fit's angular accelerations (0.7 N m for the truth),
-  // which the nominal model's parameter errors only add to.
-  EXPECT_LT(mT, mN);
+  EXPECT_GT(mN, 0.1);
+  // The truth is an Eq. 3 curve: its fit is exact, and so is the balance of loads and motion.
+  EXPECT_LT(fT, 1e-5);
+  EXPECT_LT(mT, 1e-6);
 }
 
 TEST(ReaSynthetic, ResultSetIsWrittenWhole) {

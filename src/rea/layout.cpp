@@ -96,8 +96,11 @@ DesignLayout::DesignLayout(const model::Model& model,
   mark(VarGroup::Gain);
   if (mods.gains)
     for (int g = 0; g < gains.size(); ++g)
+    {
       add(VarGroup::Gain, "kp:" + gains.names[g], g, gain_options.initial_kp,
           gain_options.lower_kp, gain_options.upper_kp, 100.0);
+      vars_.back().logarithmic = true;
+    }
 
   // Mod 4: parameters of bodies with mass, then the configured joints' origins.
   std::vector<int> massive;

@@ -4,6 +4,7 @@
 #include <Eigen/QR>
 #include <ceres/ceres.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -95,6 +96,7 @@ ReaProblem::ReaProblem(const ClosedLoopModel& cl, const DesignLayout& layout,
   for (int j = 3; j < 6; ++j) rotational_.insert(rotational_.begin() + (j - 3), j);
   rows_periodicity_ = weights_.periodicity > 0.0 ? int(rotational_.size()) : 0;
   rows_parameters_ = weights_.parameter_deviation > 0.0 ? layout.paramCount() : 0;
+  rows_gains_ = weights_.gain_deviation > 0.0 ? layout.count(VarGroup::Gain) : 0;
   for (int i = 0; i < layout.size(); ++i) {
     const VarGroup g = layout.variables()[i].group;
     if (g == VarGroup::JointPosition || g == VarGroup::JointOrientation) joint_params_.push_back(i);
@@ -116,6 +118,27 @@ void ReaProblem::otherResiduals(const Eigen::VectorXd& p, const Rollout& rollout
     const DesignVariable& v = layout_.variables()[layout_.paramOffset() + k];
     r[row] = sd * (p[layout_.paramOffset() + k] - v.initial) / (0.5 * (v.upper - v.lower));
   }
+  const double sg = std::sqrt(weights_.gain_deviation);
+  for (int k = 0; k < rows_gains_; ++k, ++row) {
+    const int c = layout_.offset(VarGroup::Gain) + k;
+    r[row] = sg * std::log(p[c] / layout_.variables()[c].initial);
+  }
+}
+
+std::vector<std::pair<int, double>> ReaProblem::deviationRows(const Eigen::VectorXd& p) const {
+  std::vector<std::pair<int, double>> out;
+  const double sd = std::sqrt(weights_.parameter_deviation);
+  for (int k = 0; k < rows_parameters_; ++k) {
+    const int c = layout_.paramOffset() + k;
+    const DesignVariable& v = layout_.variables()[c];
+    out.emplace_back(c, sd / (0.5 * (v.upper - v.lower)));
+  }
+  const double sg = std::sqrt(weights_.gain_deviation);
+  for (int k = 0; k < rows_gains_; ++k) {
+    const int c = layout_.offset(VarGroup::Gain) + k;
+    out.emplace_back(c, sg / p[c]);
+  }
+  return out;
 }
 
 std::vector<Eigen::Matrix3Xd> ReaProblem::modelMarkers(const Rollout& rollout,
@@ -299,13 +322,9 @@ Rollout ReaProblem::normalEquations(const Eigen::VectorXd& p, Eigen::VectorXd& r
     H.noalias() += Jrow * Jrow.transpose();
     g += Jrow * r[row];
   }
-  const double sd = std::sqrt(weights_.parameter_deviation);
-  for (int k = 0; k < rows_parameters_; ++k, ++row) {
-    const int c = layout_.paramOffset() + k;
-    const DesignVariable& v = layout_.variables()[c];
-    const double J = sd / (0.5 * (v.upper - v.lower));
+  for (const auto& [c, J] : deviationRows(p)) {
     H(c, c) += J * J;
-    g[c] += J * r[row];
+    g[c] += J * r[row++];
   }
   H.triangularView<Eigen::StrictlyUpper>() = H.transpose();  // exactly symmetric
   return ro;
@@ -335,11 +354,7 @@ Rollout ReaProblem::jacobian(const Eigen::VectorXd& p, Eigen::VectorXd& r,
   for (int i = 0; i < rows_periodicity_; ++i, ++row)
     if (r[row] != 0.0)
       J.row(row) = sp * (Sq[frames - 1].row(rotational_[i]) - Sq[0].row(rotational_[i]));
-  const double sd = std::sqrt(weights_.parameter_deviation);
-  for (int k = 0; k < rows_parameters_; ++k, ++row) {
-    const DesignVariable& v = layout_.variables()[layout_.paramOffset() + k];
-    J(row, layout_.paramOffset() + k) = sd / (0.5 * (v.upper - v.lower));
-  }
+  for (const auto& [c, d] : deviationRows(p)) J(row++, c) = d;
   return ro;
 }
 
@@ -482,16 +497,45 @@ double SharedParameterProblem::markerRmsMm(const Eigen::VectorXd& r) const {
 
 namespace {
 
+/// The variables Ceres works on: z = value / scale, or log(value) for logarithmic ones.
+class VariableMap {
+ public:
+  explicit VariableMap(const std::vector<DesignVariable>& vars) : vars_(vars) {
+    for (const DesignVariable& v : vars_)
+      if (v.logarithmic && !(v.lower > 0.0 && v.initial > 0.0))
+        throw std::invalid_argument("design variable '" + v.name +
+                                    "': a logarithmic variable needs a positive lower bound and initial value");
+  }
+  double toZ(int i, double p) const { return vars_[i].logarithmic ? std::log(p) : p / vars_[i].scale; }
+  double toP(int i, double z) const { return vars_[i].logarithmic ? std::exp(z) : z * vars_[i].scale; }
+  /// dp/dz at z.
+  double slope(int i, double z) const { return vars_[i].logarithmic ? std::exp(z) : vars_[i].scale; }
+  Eigen::VectorXd toP(const Eigen::VectorXd& z) const {
+    Eigen::VectorXd p(z.size());
+    for (int i = 0; i < int(z.size()); ++i) p[i] = toP(i, z[i]);
+    return p;
+  }
+  Eigen::VectorXd slopes(const Eigen::VectorXd& z) const {
+    Eigen::VectorXd d(z.size());
+    for (int i = 0; i < int(z.size()); ++i) d[i] = slope(i, z[i]);
+    return d;
+  }
+
+ private:
+  const std::vector<DesignVariable>& vars_;
+};
+
 class CompressedCost : public ceres::CostFunction {
  public:
-  CompressedCost(const LeastSquares& problem, Eigen::VectorXd scale, SolveSummary& stats)
-      : problem_(problem), scale_(std::move(scale)), stats_(stats) {
+  CompressedCost(const LeastSquares& problem, const VariableMap& map, SolveSummary& stats)
+      : problem_(problem), map_(map), stats_(stats) {
     const int N = problem.size();
     lower_.resize(N);
     upper_.resize(N);
     for (int i = 0; i < N; ++i) {
-      lower_[i] = problem.variables()[i].lower / scale_[i];
-      upper_[i] = problem.variables()[i].upper / scale_[i];
+      const DesignVariable& v = problem.variables()[i];
+      lower_[i] = v.lower > -1e299 ? map.toZ(i, v.lower) : -1e300;
+      upper_[i] = v.upper < 1e299 ? map.toZ(i, v.upper) : 1e300;
     }
     set_num_residuals(N + 1);
     mutable_parameter_block_sizes()->push_back(N);
@@ -500,7 +544,8 @@ class CompressedCost : public ceres::CostFunction {
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
     const int N = problem_.size();
-    const Eigen::VectorXd p = Eigen::Map<const Eigen::VectorXd>(parameters[0], N).cwiseProduct(scale_);
+    const Eigen::Map<const Eigen::VectorXd> z(parameters[0], N);
+    const Eigen::VectorXd p = map_.toP(z);
     Eigen::Map<Eigen::VectorXd> out(residuals, N + 1);
     Eigen::VectorXd r;
     try {
@@ -514,8 +559,10 @@ class CompressedCost : public ceres::CostFunction {
       Eigen::MatrixXd H;
       Eigen::VectorXd g;
       problem_.normalEquations(p, r, H, g);
-      const Eigen::MatrixXd Hz = scale_.asDiagonal() * H * scale_.asDiagonal();
-      const Eigen::VectorXd gz = scale_.cwiseProduct(g);
+      // Gauss-Newton in z: J_z = J diag(dp/dz) (the curvature of p(z) is second order).
+      const Eigen::VectorXd d = map_.slopes(z);
+      const Eigen::MatrixXd Hz = d.asDiagonal() * H * d.asDiagonal();
+      const Eigen::VectorXd gz = d.cwiseProduct(g);
       last_active = countActiveBounds(parameters[0], gz);
       Eigen::MatrixXd U;
       Eigen::VectorXd rt;
@@ -578,7 +625,8 @@ class CompressedCost : public ceres::CostFunction {
   }
 
   const LeastSquares& problem_;
-  Eigen::VectorXd scale_, lower_, upper_;
+  const VariableMap& map_;
+  Eigen::VectorXd lower_, upper_;
   SolveSummary& stats_;
 };
 
@@ -607,18 +655,16 @@ SolveSummary solve(const LeastSquares& problem, const Eigen::VectorXd& p0,
   SolveSummary summary;
   Eigen::VectorXd check;
   problem.residuals(p0, check);  // a loop that diverges at the start is an error, not a step
-  Eigen::VectorXd scale(N), z(N);
-  for (int i = 0; i < N; ++i) {
-    scale[i] = vars[i].scale;
-    z[i] = p0[i] / scale[i];
-  }
-  auto* cost = new CompressedCost(problem, scale, summary);
+  const VariableMap map(vars);
+  Eigen::VectorXd z(N);
+  for (int i = 0; i < N; ++i) z[i] = map.toZ(i, p0[i]);
+  auto* cost = new CompressedCost(problem, map, summary);
   ceres::Problem ceres_problem;
   ceres_problem.AddResidualBlock(cost, nullptr, z.data());
   for (int i = 0; i < N; ++i) {
     const DesignVariable& v = vars[i];
-    if (v.lower > -1e299) ceres_problem.SetParameterLowerBound(z.data(), i, v.lower / scale[i]);
-    if (v.upper < 1e299) ceres_problem.SetParameterUpperBound(z.data(), i, v.upper / scale[i]);
+    if (v.lower > -1e299) ceres_problem.SetParameterLowerBound(z.data(), i, map.toZ(i, v.lower));
+    if (v.upper < 1e299) ceres_problem.SetParameterUpperBound(z.data(), i, map.toZ(i, v.upper));
   }
   ceres::Solver::Options o;
   o.minimizer_type = ceres::TRUST_REGION;
@@ -643,7 +689,10 @@ SolveSummary solve(const LeastSquares& problem, const Eigen::VectorXd& p0,
   const auto start = std::chrono::steady_clock::now();
   ceres::Solve(o, &ceres_problem, &s);
   summary.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  summary.solution = z.cwiseProduct(scale);
+  summary.solution = map.toP(z);
+  // exp(log(x)) may differ from x in the last bit: the bounds hold exactly.
+  for (int i = 0; i < N; ++i)
+    summary.solution[i] = std::clamp(summary.solution[i], vars[i].lower, vars[i].upper);
   summary.iterations = int(s.iterations.size()) - 1;
   summary.termination = std::string(ceres::TerminationTypeToString(s.termination_type)) + ": " + s.message;
   summary.usable = s.IsSolutionUsable();

@@ -130,11 +130,12 @@ RunConfig parseRunConfig(const ConfigNode& node) {
   parseParameters(node.optional("parameters"), c.mod4);
   if (node.has("cost")) {
     const ConfigNode k = node["cost"];
-    k.rejectUnknownKeys({"periodicity", "periodicity_tolerance_deg", "parameter_deviation"});
+    k.rejectUnknownKeys({"periodicity", "periodicity_tolerance_deg", "parameter_deviation", "gain_deviation"});
     if (k.has("periodicity")) c.cost.periodicity = k["periodicity"].nonNegative();
     if (k.has("periodicity_tolerance_deg"))
       c.cost.periodicity_tolerance_rad = k["periodicity_tolerance_deg"].nonNegative() * M_PI / 180.0;
     if (k.has("parameter_deviation")) c.cost.parameter_deviation = k["parameter_deviation"].nonNegative();
+    if (k.has("gain_deviation")) c.cost.gain_deviation = k["gain_deviation"].nonNegative();
   }
   parseSolver(node.optional("solver"), c.solver);
   if (node.has("warm_start")) {

@@ -71,6 +71,11 @@ struct DesignVariable {
   int index = -1;           ///< coordinate (reduced), gain group, or flat parameter index
   double initial = 0.0, lower = -1e300, upper = 1e300;
   double scale = 1.0;       ///< the optimizer works on value / scale
+  /// The optimizer works on log(value) instead (positive bounds): Mod 3's gains, whose effect
+  /// is relative (a step from 100 to 200 does what one from 1000 to 2000 does); in linear
+  /// steps the noise-free synthetic solve crawled for a hundred iterations as gains wandered
+  /// over three decades.
+  bool logarithmic = false;
 };
 
 /// The values the closed loop reads, as scattered from a design vector.

@@ -8,6 +8,7 @@
 //   periodicity  per rotational coordinate: √w_per · (d − tol · sign d) where |d| > tol,
 //                d = q(T) − q(0), tol = 5° (paper: "within five degrees"), else 0
 //   parameters   Mod 4: √w_dev · (π − π0) / half-width of the bound, per model parameter
+//   gains        Mod 3: √w_gain · ln(kp / kp0), per gain group (cost.gain_deviation > 0)
 //
 // Ceres sees a compressed problem with the same Levenberg–Marquardt steps: the normal
 // equations H = JᵀJ and g = Jᵀr are formed here (frame by frame from the sensitivities, never
@@ -17,6 +18,7 @@
 #pragma once
 
 #include <functional>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -68,6 +70,11 @@ struct CostWeights {
   double periodicity = 1.0;                          ///< w_per, per rad²
   double periodicity_tolerance_rad = 5.0 * M_PI / 180.0;  ///< paper: within five degrees
   double parameter_deviation = 1e-3;                 ///< w_dev
+  /// w_gain, per gain: √w_gain · ln(kp / kp_initial) (not in the paper). Gains act only
+  /// through model error: at the true model any gains track exactly, so this term leaves
+  /// that optimum where it is, and keeps Mod 3's gains from wandering over decades where
+  /// the markers barely see them (README, the REA's solve).
+  double gain_deviation = 1e-4;
 };
 
 class ReaProblem {
@@ -78,7 +85,7 @@ class ReaProblem {
              std::vector<TrackedMarker> markers, const io::MarkerTable& measured,
              Eigen::VectorXd frame_times, IntegratorOptions integrator, CostWeights weights);
 
-  int numResiduals() const { return rows_markers_ + rows_periodicity_ + rows_parameters_; }
+  int numResiduals() const { return rows_markers_ + rows_periodicity_ + rows_parameters_ + rows_gains_; }
   int numMarkerResiduals() const { return rows_markers_; }
   const DesignLayout& layout() const { return layout_; }
   const std::vector<TrackedMarker>& markers() const { return markers_; }
@@ -103,6 +110,8 @@ class ReaProblem {
 
  private:
   void otherResiduals(const Eigen::VectorXd& p, const Rollout& rollout, Eigen::VectorXd& r) const;
+  /// The rows after periodicity's, each with one non-zero: (column, derivative).
+  std::vector<std::pair<int, double>> deviationRows(const Eigen::VectorXd& p) const;
   /// The sensitivity rollout at p, the scattered point and the parameters as constant Jets.
   Rollout sensitivities(const Eigen::VectorXd& p, std::vector<Eigen::MatrixXd>& Sq,
                         DesignPoint& point, std::vector<Jet8>& p_jet) const;
@@ -121,7 +130,7 @@ class ReaProblem {
   CostWeights weights_;
   std::vector<int> rotational_;         ///< reduced coordinates that are revolute
   std::vector<int> joint_params_;       ///< design variables that move markers (joint origins)
-  int rows_markers_ = 0, rows_periodicity_ = 0, rows_parameters_ = 0;
+  int rows_markers_ = 0, rows_periodicity_ = 0, rows_parameters_ = 0, rows_gains_ = 0;
 };
 
 struct SolveOptions {
@@ -131,8 +140,11 @@ struct SolveOptions {
   double parameter_tolerance = 1e-9;
   int threads = 2;
   bool progress = true;                 ///< one line per iteration on stderr
-  /// Ceres's projected line search after each bounded step (Mod 3 and 4 have bounds).
-  bool projected_line_search = true;
+  /// Ceres's projected line search after each bounded step (Mod 3 and 4 have bounds). Off by
+  /// default: it asks for the normal equations again (about twice the cost per iteration), and
+  /// after a poor trust-region step it can shrink the step to nothing, which Ceres then takes
+  /// for convergence (the noise-free synthetic solve "converged" at 2.8 mm after 7 iterations).
+  bool projected_line_search = false;
   /// Ceres's non-monotonic steps (a step may raise the cost if the last few together lowered
   /// it): lower final costs on the shared trials, a higher one on the noise-free synthetic
   /// subject (README, the REA's status); off by default.
