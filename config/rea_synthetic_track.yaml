@@ -16,4 +16,7 @@ trial:
     mot: ../out/demo/rea_subject/walk_track_grf.mot
     external_loads: ../out/demo/rea_subject/walk_track_grf.xml
   window: {gait_cycle: right}
-  resample_forces: markers   # every force sample an RK4 step boundary
+  # The loads stay at the plates' 1000 Hz (no resample_forces): rea_synth's loads are smooth,
+  # so RK4 loses nothing to samples inside its steps, while sampling them onto the marker frames
+  # would cost consistency (the REA with the true model, Mods 1-3, noise-free: 0.00 mm as is,
+  # 0.73 mm with resample_forces: markers).
