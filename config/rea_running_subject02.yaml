@@ -8,6 +8,12 @@ rea:
   marker_set: ../out/ik/subject02_running_ik_markers_refined.yaml
   initial_motion: ../out/ik/subject02_running_ik.mot
   mods: 1234
+  # Mod 1's weights are chosen by hand for the data, as the paper chose its own ("tracked
+  # hindfoot markers as closely as possible without degrading the tracking of other segment
+  # markers"): with its calibration weights the original REA kept this cycle's shank (12.9 vs
+  # 13.8 mm) and trunk; shank 2.5 and trunk 0.5 (paper: 1.2, 0.2) bring every segment below
+  # the original REA's, the hindfoot still within 1 mm of its best case.
+  weights: {roles: {shank: 2.5, trunk: 0.5}}
   integrator: {type: rk4, substeps: 3}   # forces at the marker rate (60 Hz): on the step grid
   # Without Ceres's projected line search after each bounded step: the same 24.7 mm on the
   # walking cycle in 40 iterations, in 38 s instead of 88 s.

@@ -152,7 +152,8 @@ import csv, json, sys
 groups = ["pelvis", "thigh", "shank", "foot", "hindfoot", "arm", "trunk", "leg", "all"]
 csv_path, runs = sys.argv[1], sys.argv[2:]
 header = (["model", "dof", "dof_independent", "design_variables"] + ["rms_mm_" + g for g in groups] +
-          ["max_mm", "residual_max_force_N", "residual_max_moment_Nm", "iterations",
+          ["hindfoot_above_best_left_mm", "hindfoot_above_best_right_mm",
+           "max_mm", "residual_max_force_N", "residual_max_moment_Nm", "iterations",
            "warm_start_iterations", "wall_time_s"])
 rows = []
 for run in runs:
@@ -160,8 +161,11 @@ for run in runs:
     with open(path) as f:
         s = json.load(f)
     rms = s["rms_mm"]
+    best, got = s.get("hindfoot_best_case_rms_mm", {}), s.get("hindfoot_rms_mm", {})
+    above = [got[side + "_hindfoot"] - best[side] if side in best and side + "_hindfoot" in got
+             else float("nan") for side in ("left", "right")]
     rows.append([name, s["dof"], s.get("dof_independent", s["dof"]), s["design_variables"]] +
-                [rms.get(g, float("nan")) for g in groups] +
+                [rms.get(g, float("nan")) for g in groups] + above +
                 [s["max_mm"], s["residual_max_force_N"], s["residual_max_moment_Nm"], s["iterations"],
                  s.get("warm_start_iterations", ""), s["wall_time_s"]])
 with open(csv_path, "w", newline="") as f:
@@ -173,16 +177,17 @@ print()
 print("Table 2 (walking subject01, one right gait cycle, enhanced REA, mods 1234): marker RMS per segment (mm)")
 print()
 print("| model | dof | design_variables | " + " | ".join(groups) +
-      " | max_mm | residual_max_force_N | residual_max_moment_Nm | iterations | wall_time_s |")
-print("|---|---|---|" + "---|" * len(groups) + "---|---|---|---|---|")
+      " | hindfoot above best case L / R | max_mm | residual_max_force_N | residual_max_moment_Nm | iterations | wall_time_s |")
+print("|---|---|---|" + "---|" * len(groups) + "---|---|---|---|---|---|")
 for r in rows:
     name, dof, dof_ind, dv = r[0:4]
     rms = r[4:4 + len(groups)]
-    mx, fN, mNm, it, warm, wall = r[4 + len(groups):]
+    above_l, above_r, mx, fN, mNm, it, warm, wall = r[4 + len(groups):]
     dof_text = str(dof) if dof == dof_ind else "%d (%d independent)" % (dof, dof_ind)
     it_text = "%s (+%s warm start)" % (it, warm) if warm != "" else str(it)
-    print("| %s | %s | %s | %s | %.1f | %.3g | %.3g | %s | %.1f |" % (
-        name, dof_text, dv, " | ".join("%.1f" % x for x in rms), mx, fN, mNm, it_text, wall))
+    print("| %s | %s | %s | %s | %.2f / %.2f | %.1f | %.3g | %.3g | %s | %.1f |" % (
+        name, dof_text, dv, " | ".join("%.1f" % x for x in rms), above_l, above_r, mx, fN, mNm,
+        it_text, wall))
 print()
 print("CSV: out/models/table2.csv")
 EOF

@@ -4,7 +4,11 @@
 // any data is read, and nothing is written.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <vector>
 
 #include "support/hostile.hpp"
 
@@ -96,6 +100,91 @@ TEST(ReaLoadRegistrationConfig, OffsetBeyondTheLimitIsRefusedNamingTheKey) {
   EXPECT_NE(r.output.find("centre-of-pressure offset of"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("max_cop_mm 0.001"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir.path() / "out"));
+}
+
+/// `mot` with the named columns' values replaced by nan (as rea_ik writes coordinates no
+/// marker observes).
+std::string withNanColumns(const std::string& mot, const std::vector<std::string>& names) {
+  std::ifstream in(mot);
+  std::stringstream out;
+  std::string line;
+  std::vector<bool> blank;
+  bool data = false;
+  while (std::getline(in, line)) {
+    std::vector<std::string> fields;
+    std::stringstream ls(line);
+    for (std::string f; std::getline(ls, f, '\t');) fields.push_back(f);
+    if (!data && !fields.empty() && fields[0] == "time") {
+      for (const std::string& f : fields)
+        blank.push_back(std::find(names.begin(), names.end(), f) != names.end());
+      data = true;
+      out << line << "\n";
+      continue;
+    }
+    if (data)
+      for (size_t k = 0; k < fields.size() && k < blank.size(); ++k)
+        if (blank[k]) fields[k] = "nan";
+    for (size_t k = 0; k < fields.size(); ++k) out << (k ? "\t" : "") << fields[k];
+    out << "\n";
+  }
+  return out.str();
+}
+
+// A lower-body marker set's initial motion (rea_ik leaves the arms nan): the REA holds those
+// coordinates at 0 with a warning each and runs; rea.best_case clusters are checked before
+// the solve (at least 3 markers, each in the trial, one body), exit 2 naming the key.
+TEST(ReaInitialMotion, UnobservedCoordinatesAreHeldAndBestCaseClustersChecked) {
+  const rea::test::ScratchDir dir("rea_unobserved");
+  const std::string models = std::string(REA_SOURCE_DIR) + "/models/";
+  const std::string subject = (dir.path() / "subject").string();
+  const auto synth = runCommand(rea::test::binary("rea_synth") + " --urdf " + models +
+                                "rea_1bjm.urdf --markers " + models +
+                                "rea_1bjm_markers.yaml --rea " + subject + " --noise-mm 0");
+  ASSERT_EQ(synth.status, 0) << synth.output;
+  const std::vector<std::string> arms = {"arm_flex_r", "arm_add_r", "arm_rot_r", "elbow_flex_r",
+                                         "arm_flex_l", "arm_add_l", "arm_rot_l", "elbow_flex_l"};
+  rea::test::writeFile((dir.path() / "ik.mot").string(),
+                       withNanColumns(subject + "/walk_calib_truth.mot", arms));
+  auto config = [&](const std::string& extra) {
+    const std::string file = (dir.path() / "run.yaml").string();
+    rea::test::writeFile(file, "rea:\n"
+                               "  model: subject/true_model.urdf\n"
+                               "  marker_set: subject/markers.yaml\n"
+                               "  initial_motion: ik.mot\n"
+                               "  mods: none\n"
+                               "  solver: {max_iterations: 2, progress: false}\n" + extra +
+                               "  output: {dir: out}\n"
+                               "trial:\n"
+                               "  markers: subject/walk_calib.trc\n"
+                               "  forces: {mot: subject/walk_calib_grf.mot, external_loads: subject/walk_calib_grf.xml}\n"
+                               "  window: {gait_cycle: right}\n");
+    return file;
+  };
+  const auto ok = runCommand(rea::test::binary("rea_calibrate") + " --config " + config(""));
+  ASSERT_EQ(ok.status, 0) << ok.output;
+  for (const std::string& a : arms)
+    EXPECT_NE(ok.output.find("coordinate '" + a + "' has no value in the window"), std::string::npos) << a;
+  EXPECT_TRUE(fs::exists(dir.path() / "out" / "summary.json"));
+  fs::remove_all(dir.path() / "out");
+
+  const struct {
+    const char* what;
+    const char* best_case;
+    const char* expect;
+  } bad[] = {
+      {"two markers", "  best_case: {right_hindfoot: [R.Heel, R.Midfoot.Sup]}\n", "expected at least 3 markers"},
+      {"not in the trial", "  best_case: {right_hindfoot: [R.Heel, R.Midfoot.Sup, R.Nowhere]}\n",
+       "rea.best_case.right_hindfoot: marker 'R.Nowhere' is not in both"},
+      {"two bodies", "  best_case: {right_hindfoot: [R.Heel, R.Midfoot.Sup, L.Heel]}\n",
+       "marker 'L.Heel' is on another body"},
+  };
+  for (const auto& b : bad) {
+    const auto r = runCommand(rea::test::binary("rea_calibrate") + " --config " + config(b.best_case));
+    EXPECT_EQ(r.status, 2) << b.what << ": " << r.output;
+    EXPECT_NE(r.output.find(b.expect), std::string::npos) << b.what << ": " << r.output;
+    EXPECT_NE(r.output.find("run.yaml"), std::string::npos) << b.what << ": " << r.output;
+    EXPECT_FALSE(fs::exists(dir.path() / "out")) << b.what;
+  }
 }
 
 }  // namespace

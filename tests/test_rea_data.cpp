@@ -88,9 +88,9 @@ TEST(ReaData, WalkingCycle) {
 
 // The walking cycle with its loads registered to the markers (rea.load_registration, the
 // registered config): the registration zeroes the IK motion's mean residual moment, and the
-// enhanced REA run to the config's iterations tracks every marker group better than the
-// original REA on the same loads except the thigh (README, Table 3 registered), with each
-// hindfoot within 1 mm of its free-body best case (the target).
+// enhanced REA run to the config's iterations (and its Mod 1 weights) tracks every marker group
+// better than the original REA on the same loads, with each hindfoot within 1 mm of its
+// free-body best case (the targets).
 TEST(ReaData, WalkingCycleWithRegisteredLoads) {
   const Case c{"walking", "scale_walking_subject01.yaml", "ik_walking_subject01.yaml",
                "rea_walking_subject01_registered.yaml", "data/walking-subject01/subject01_static.trc"};
@@ -110,7 +110,7 @@ TEST(ReaData, WalkingCycleWithRegisteredLoads) {
     EXPECT_LT(r->rollout.max_residual_force, 1e-9);
     EXPECT_LT(r->rollout.max_residual_moment, 1e-9);
   }
-  for (const char* g : {"pelvis", "shank", "foot", "arm", "trunk", "all"}) {
+  for (const char* g : {"pelvis", "thigh", "shank", "foot", "arm", "trunk", "all"}) {
     ASSERT_GT(rms(original, g), 0.0) << g;
     EXPECT_LT(rms(enhanced, g), rms(original, g)) << g;
   }

@@ -239,6 +239,28 @@ void checkGroups(const R::ClosedLoopModel& cl, const R::DesignLayout& layout, co
 // Mods 1234 over a 0.2 s window (21 frames, 2 RK4 substeps): every group's sampled columns
 // agree with central differences; the nominal rollout is rolloutRk4's; 2 threads give the
 // 1-thread sensitivities.
+// Mod 1's roles from marker names as labs write them: toe markers (weight 0 in the paper's
+// calibration) in any case, shoulder markers of the trunk by acromion or shoulder names.
+TEST(MarkerWeights, RolesAreFoundWhateverTheLabsCase) {
+  auto def = [](const char* name, const char* group) {
+    rea::model::MarkerDef d;
+    d.name = name;
+    d.group = group;
+    return d;
+  };
+  for (const char* toe : {"R.Toe.Tip", "RTOE", "l_toe", "LToe"}) EXPECT_EQ(R::markerRole(def(toe, "foot")), "toe") << toe;
+  for (const char* heel : {"R.Heel", "RHEE", "L.Midfoot.Lat"}) EXPECT_EQ(R::markerRole(def(heel, "foot")), "hindfoot") << heel;
+  for (const char* sho : {"R.Acromium", "RSHO", "L_Shoulder"}) EXPECT_EQ(R::markerRole(def(sho, "trunk")), "shoulder") << sho;
+  EXPECT_EQ(R::markerRole(def("CLAV", "trunk")), "trunk");
+  EXPECT_EQ(R::markerRole(def("RSHO", "arm")), "arm");  // only the trunk's are shoulders
+  const R::MarkerWeighting w;
+  EXPECT_EQ(w.weightOf(def("RTOE", "foot"), true), 0.0);
+  EXPECT_EQ(w.weightOf(def("RHEE", "foot"), true), 100.0);
+  EXPECT_EQ(w.weightOf(def("RSHO", "trunk"), true), 10.0);
+  EXPECT_EQ(w.weightOf(def("RTOE", "foot"), false), 5.0);  // original REA: lower body 5
+  EXPECT_EQ(w.weightOf(def("RSHO", "trunk"), false), 1.0);
+}
+
 TEST(ReaSensitivities, MatchCentralDifferencesForEveryGroup) {
   const Loop s(21);
   const R::DesignLayout layout = makeLayout(s, R::Mod4Options{});

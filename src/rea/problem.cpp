@@ -5,6 +5,7 @@
 #include <ceres/ceres.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -34,10 +35,12 @@ void parallelFrames(int count, int threads, Fn fn) {
 }  // namespace
 
 std::string markerRole(const model::MarkerDef& def) {
-  if (def.group == "foot") return contains(def.name, "Toe") || contains(def.name, "toe") ? "toe" : "hindfoot";
-  if (def.group == "trunk" && (contains(def.name, "Acrom") || contains(def.name, "Shoulder") ||
-                               contains(def.name, "SHO")))
-    return "shoulder";
+  // Case-blind: labs write R.Toe, RTOE, r_toe alike (Plug-in-Gait's RTOE would otherwise be
+  // weighted as a hindfoot marker).
+  std::string name = def.name;
+  std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  if (def.group == "foot") return contains(name, "toe") ? "toe" : "hindfoot";
+  if (def.group == "trunk" && (contains(name, "acrom") || contains(name, "sho"))) return "shoulder";
   return def.group;
 }
 

@@ -155,7 +155,10 @@ RunConfig parseRunConfig(const ConfigNode& node) {
     c.registration.where = r.where();
   }
   c.integrator.threads = c.solver.threads;
-  for (const auto& [name, list] : node.optional("best_case").entries()) c.best_case[name] = list.strings();
+  for (const auto& [name, list] : node.optional("best_case").entries()) {
+    c.best_case[name] = list.strings();
+    if (c.best_case[name].size() < 3) list.fail("expected at least 3 markers (a rigid-body fit)");
+  }
   const ConfigNode out = node["output"];
   out.rejectUnknownKeys({"dir", "name"});
   c.output_dir = out["dir"].path();
@@ -189,6 +192,41 @@ Eigen::MatrixXd motionAt(const std::string& path, const model::Model& model,
     }
   }
   return q;
+}
+
+/// Coordinates the initial motion leaves without values (rea_ik writes nan where no marker
+/// sees a coordinate, e.g. the arms of a lower-body marker set): the loop needs a whole-body
+/// motion, so a coordinate with no value at all is held at 0 (the model's reference pose) and
+/// gaps are bridged linearly (held at the ends), each with a warning.
+void fillUnobservedCoordinates(const model::Model& model, Eigen::MatrixXd& q,
+                               std::vector<std::string>& warnings) {
+  const int frames = int(q.rows());
+  for (int j = 0; j < q.cols(); ++j) {
+    std::vector<int> known;
+    for (int f = 0; f < frames; ++f)
+      if (std::isfinite(q(f, j))) known.push_back(f);
+    if (int(known.size()) == frames) continue;
+    const std::string& name = model.joints[j].name;
+    if (known.empty()) {
+      q.col(j).setZero();
+      warnings.push_back("initial motion: coordinate '" + name +
+                         "' has no value in the window (no marker observes it): held at 0");
+      continue;
+    }
+    for (int f = 0; f < frames; ++f) {
+      if (std::isfinite(q(f, j))) continue;
+      const auto next = std::lower_bound(known.begin(), known.end(), f);
+      if (next == known.begin()) q(f, j) = q(*next, j);
+      else if (next == known.end()) q(f, j) = q(known.back(), j);
+      else {
+        const int a = *(next - 1), b = *next;
+        q(f, j) = q(a, j) + (q(b, j) - q(a, j)) * double(f - a) / double(b - a);
+      }
+    }
+    warnings.push_back("initial motion: coordinate '" + name + "' has no value at " +
+                       std::to_string(frames - int(known.size())) + " of " + std::to_string(frames) +
+                       " frames: bridged linearly");
+  }
 }
 
 prep::IkSequence sequenceFrom(const model::Model& model, const std::vector<TrackedMarker>& markers,
@@ -285,6 +323,22 @@ std::map<std::string, std::vector<std::string>> hindfootClusters(const model::Mo
   return out;
 }
 
+/// rea.best_case's clusters, before the solve: each marker in the trial and the marker set,
+/// all of a cluster on one body (the free-body fit after the solve needs that).
+void checkBestCaseClusters(const RunConfig& cfg, const std::vector<TrackedMarker>& markers) {
+  for (const auto& [name, list] : cfg.best_case) {
+    int body = -1;
+    for (const std::string& marker : list) {
+      const auto m = std::find_if(markers.begin(), markers.end(),
+                                  [&](const TrackedMarker& t) { return t.name == marker; });
+      const std::string where = cfg.config_file + ": rea.best_case." + name + ": marker '" + marker + "'";
+      if (m == markers.end()) throw io::InputError(where + " is not in both the marker set and the trial");
+      if (body >= 0 && m->body != body) throw io::InputError(where + " is on another body than '" + list[0] + "'");
+      body = m->body;
+    }
+  }
+}
+
 /// RK4 integrates the piecewise-linear loads to its order only when every force sample is a
 /// step boundary; otherwise each sample inside a step costs accuracy (README: RK4 against
 /// CVODES on the walking trial with its 600 Hz forces kept).
@@ -301,8 +355,9 @@ void warnIfLoadsOffGrid(const Eigen::VectorXd& load_times, const Eigen::VectorXd
   }
   if (off > 0)
     warnings.push_back(std::to_string(off) + " ground-reaction samples fall inside RK4 steps (step " +
-                       std::to_string(h) + " s): set trial.resample_forces: markers, or " +
-                       "rea.integrator.substeps to a multiple of the force rate / marker rate");
+                       std::to_string(h) + " s): RK4 keeps its order through them only if the loads " +
+                       "are smooth (synthetic ones); for measured plates set trial.resample_forces: " +
+                       "markers, or rea.integrator.substeps to a multiple of the force rate / marker rate");
 }
 
 /// One trial between loading and writing: what the solve of it (alone or with others) needs.
@@ -373,6 +428,7 @@ std::unique_ptr<TrialSetup> prepareTrial(const RunConfig& cfg, const TrialInput&
   warnIfLoadsOffGrid(trial.loads.times, frame_times, t0, cfg.integrator, res.warnings);
   const model::Model& model = res.model;
   res.markers = bindMarkers(model, res.marker_set, trial.markers.names, cfg.weighting, cfg.mods.weights);
+  checkBestCaseClusters(cfg, res.markers);
   Eigen::MatrixXd q_ik;
   const auto ik_start = std::chrono::steady_clock::now();
   if (!initial_motion.empty()) {
@@ -382,6 +438,7 @@ std::unique_ptr<TrialSetup> prepareTrial(const RunConfig& cfg, const TrialInput&
     q_ik = prep::solveSequence(ik, trial.markers).q;
   }
   res.ik_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - ik_start).count();
+  fillUnobservedCoordinates(model, q_ik, res.warnings);
   res.ik = sequenceFrom(model, res.markers, trial.markers, q_ik);
 
   setup->cl = std::make_unique<ClosedLoopModel>(model, GroundLoads::from(trial.loads, model, t0));
@@ -455,6 +512,12 @@ RunResult finishTrial(const RunConfig& cfg, TrialSetup& setup, const Eigen::Vect
   if (!clusters.empty()) {
     const prep::FrameIk ik(model, res.marker_set, trial.markers.names, cfg.ik_weights);
     for (const auto& [name, list] : clusters) {
+      if (list.size() < 3) {  // the automatic clusters of a marker set with few foot markers
+        res.warnings.push_back(name + ": " + std::to_string(list.size()) +
+                               " hindfoot marker(s); the free-body best case needs 3, not reported " +
+                               "(name three with rea.best_case)");
+        continue;
+      }
       prep::BestCaseRow row;
       row.name = name;
       row.best = prep::statsOf(prep::freeBodyErrors(ik, trial.markers, list));
