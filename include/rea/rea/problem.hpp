@@ -135,9 +135,12 @@ class ReaProblem {
 
 struct SolveOptions {
   int max_iterations = 50;
-  double function_tolerance = 1e-9;
+  /// Ceres's own defaults. The walking cycle's enhanced solve converges linearly (each
+  /// iteration takes about 0.67 of the last one's relative decrease), so at 1e-6 it stops
+  /// about 13 iterations before 1e-9 would, for a marker RMS within 0.001 mm of it.
+  double function_tolerance = 1e-6;
   double gradient_tolerance = 1e-10;
-  double parameter_tolerance = 1e-9;
+  double parameter_tolerance = 1e-8;
   int threads = 2;
   bool progress = true;                 ///< one line per iteration on stderr
   /// Ceres's projected line search after each bounded step (Mod 3 and 4 have bounds). Off by

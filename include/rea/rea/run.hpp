@@ -20,8 +20,8 @@
 //                  hold_total_mass: false, total_mass_kg: 0}
 //     cost: {periodicity: 1, periodicity_tolerance_deg: 5, parameter_deviation: 0.001,
 //            gain_deviation: 0.0001}         # ln(kp / kp0)², Mod 3 (not in the paper)
-//     solver: {max_iterations: 50, function_tolerance: 1e-9, gradient_tolerance: 1e-10,
-//              parameter_tolerance: 1e-9, threads: 2, progress: true,
+//     solver: {max_iterations: 50, function_tolerance: 1e-6, gradient_tolerance: 1e-10,
+//              parameter_tolerance: 1e-8, threads: 2, progress: true,
 //              projected_line_search: false,  # true: Ceres's line search after bounded steps
 //              nonmonotonic_steps: false}
 //     warm_start: {enabled: true, max_iterations: 20}   # initial state alone first (Mods 2-4)
