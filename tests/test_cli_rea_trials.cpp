@@ -72,17 +72,22 @@ TEST(ReaLoadRegistrationConfig, UnknownModeIsAnInputError) {
   EXPECT_FALSE(fs::exists(dir.path() / "out"));
 }
 
+/// rea_synth's noise-free REA subject (nominal 1BJM model) into `dir`.
+void writeSyntheticSubject(const fs::path& dir) {
+  const std::string models = std::string(REA_SOURCE_DIR) + "/models/";
+  const auto synth = runCommand(rea::test::binary("rea_synth") + " --urdf " + models +
+                                "rea_1bjm.urdf --markers " + models + "rea_1bjm_markers.yaml --rea " +
+                                dir.string() + " --noise-mm 0");
+  ASSERT_EQ(synth.status, 0) << synth.output;
+}
+
 // A registration beyond its limits is refused before the solve: exit 2, the config key's file
 // and line, the offset asked for and the limits, nothing written (the synthetic subject's
 // trial with the nominal model, whose mean residuals ask for a small but nonzero offset).
 TEST(ReaLoadRegistrationConfig, OffsetBeyondTheLimitIsRefusedNamingTheKey) {
   const rea::test::ScratchDir dir("rea_registration_limit");
   const std::string models = std::string(REA_SOURCE_DIR) + "/models/";
-  const std::string subject = (dir.path() / "subject").string();
-  const auto synth = runCommand(rea::test::binary("rea_synth") + " --urdf " + models +
-                                "rea_1bjm.urdf --markers " + models +
-                                "rea_1bjm_markers.yaml --rea " + subject + " --noise-mm 0");
-  ASSERT_EQ(synth.status, 0) << synth.output;
+  ASSERT_NO_FATAL_FAILURE(writeSyntheticSubject(dir.path() / "subject"));
   const std::string file = (dir.path() / "run.yaml").string();
   rea::test::writeFile(file, "rea:\n"
                              "  model: " + models + "rea_1bjm.urdf\n"
@@ -135,12 +140,8 @@ std::string withNanColumns(const std::string& mot, const std::vector<std::string
 // the solve (at least 3 markers, each in the trial, one body), exit 2 naming the key.
 TEST(ReaInitialMotion, UnobservedCoordinatesAreHeldAndBestCaseClustersChecked) {
   const rea::test::ScratchDir dir("rea_unobserved");
-  const std::string models = std::string(REA_SOURCE_DIR) + "/models/";
   const std::string subject = (dir.path() / "subject").string();
-  const auto synth = runCommand(rea::test::binary("rea_synth") + " --urdf " + models +
-                                "rea_1bjm.urdf --markers " + models +
-                                "rea_1bjm_markers.yaml --rea " + subject + " --noise-mm 0");
-  ASSERT_EQ(synth.status, 0) << synth.output;
+  ASSERT_NO_FATAL_FAILURE(writeSyntheticSubject(subject));
   const std::vector<std::string> arms = {"arm_flex_r", "arm_add_r", "arm_rot_r", "elbow_flex_r",
                                          "arm_flex_l", "arm_add_l", "arm_rot_l", "elbow_flex_l"};
   rea::test::writeFile((dir.path() / "ik.mot").string(),
