@@ -27,6 +27,15 @@ struct Subject {
   rea::model::Parameters<double> truth;
 };
 
+/// Removes the subject's folder at exit (it is this process's alone).
+struct RemoveAtExit {
+  fs::path dir;
+  ~RemoveAtExit() {
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+  }
+};
+
 /// Writes the subject once: noise-free calibration trial ("clean") and a noisy one ("noisy").
 const Subject& subject() {
   static const Subject s = [] {
@@ -58,6 +67,7 @@ const Subject& subject() {
     rea::model::saveMarkerSet(set, (x.dir / "markers.yaml").string());
     return x;
   }();
+  static const RemoveAtExit cleanup{s.dir};
   return s;
 }
 
