@@ -93,7 +93,7 @@ struct DerivativeWork {
   Eigen::Matrix<double, Eigen::Dynamic, 6> Aplus;
   RootRows<double> dA;
   Vec6<double> db, u;
-  Eigen::VectorXd dstar;
+  Eigen::VectorXd dstar, gain_dir;
   Eigen::MatrixXd C0;  ///< n x 20: the curve terms in the paper's coefficients a
   detail::InertialColumns inertial;
   std::vector<int> jet_params;  ///< parameter variables the Jet path differentiates
@@ -114,7 +114,7 @@ struct DerivativeWork {
 
   DerivativeWork(const ClosedLoopModel& cl, const DesignLayout& layout, const Eigen::VectorXd& p)
       : dwork(cl), jwork(cl), ref(cl.n()), qdd(cl.n()), q(cl.n()), v(cl.n()), qdd_jet(cl.n()),
-        pj(layout.paramCount()), Aplus(cl.n(), 6), dA(6, cl.n()), dstar(cl.n()),
+        pj(layout.paramCount()), Aplus(cl.n(), 6), dA(6, cl.n()), dstar(cl.n()), gain_dir(cl.n()),
         C0(cl.n(), kCurveTerms), inertial(cl, layout, p), v_full(cl.reduction.nFull()),
         qdd_full(cl.reduction.nFull()), wb(cl.reduction.nFull()), Uq(6, cl.n()), Uv(6, cl.n()),
         Dq(cl.n(), cl.n()), AplusSt(cl.n(), 6), dAty_full(cl.reduction.nFull()),
@@ -196,22 +196,20 @@ void stageDerivatives(const ClosedLoopModel& cl, const DesignLayout& layout,
   const RootRows<double>& A = w.dwork.A;
   rootNullProjector(A, d.P);
   const Eigen::Matrix<double, 6, 6> AAt = A * A.transpose();
-  w.Aplus = A.transpose() * Eigen::LLT<Eigen::Matrix<double, 6, 6>>(AAt).solve(
-                                Eigen::Matrix<double, 6, 6>::Identity());
+  w.Aplus.noalias() = A.transpose() * Eigen::LLT<Eigen::Matrix<double, 6, 6>>(AAt).solve(
+                                          Eigen::Matrix<double, 6, 6>::Identity());
   for (int j = 0; j < n; ++j)
     for (int k = 0; k < kCurveTerms; ++k)
       w.C0(j, k) = w.ref.phi[k] + point.kv[j] * w.ref.Phi1[k] + point.kp[j] * w.ref.Phi2[k];
   d.C.noalias() = w.C0 * layout.curveBasis();  // the curve variables' basis (identity: the paper's a)
   d.Fg.setZero(n, G);
-  if (G > 0) {
-    Eigen::VectorXd u = Eigen::VectorXd::Zero(n);
-    for (int g = 0; g < G; ++g) {
-      u.setZero();
-      for (int j = 0; j < n; ++j)
-        if (layout.gainGroups().group_of[j] == g)
-          u[j] = (w.ref.q[j] - arg.q[j]) + (w.ref.v[j] - arg.v[j]) / std::sqrt(point.kp[j]);
-      d.Fg.col(g).noalias() = d.P * u;
-    }
+  for (int g = 0; g < G; ++g) {
+    Eigen::VectorXd& u = w.gain_dir;
+    u.setZero();
+    for (int j = 0; j < n; ++j)
+      if (layout.gainGroups().group_of[j] == g)
+        u[j] = (w.ref.q[j] - arg.q[j]) + (w.ref.v[j] - arg.v[j]) / std::sqrt(point.kp[j]);
+    d.Fg.col(g).noalias() = d.P * u;
   }
   // Jets only through the root rows: with q̈ = q̈* − Aᵀy and A q̈ + b = 0 (Eq. 1),
   //   dq̈ = P (dq̈* − dAᵀ y) − A⁺ (dA q̈ + db),
