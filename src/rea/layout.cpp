@@ -40,7 +40,7 @@ ModSwitches ModSwitches::parse(const std::string& text) {
 }
 
 void DesignLayout::add(VarGroup g, std::string name, int index, double initial, double lower,
-                       double upper, double scale) {
+                       double upper, double scale, bool logarithmic) {
   DesignVariable v;
   v.group = g;
   v.name = std::move(name);
@@ -49,6 +49,7 @@ void DesignLayout::add(VarGroup g, std::string name, int index, double initial, 
   v.lower = lower;
   v.upper = upper;
   v.scale = scale;
+  v.logarithmic = logarithmic;
   vars_.push_back(std::move(v));
   ++count_[int(g)];
 }
@@ -96,11 +97,8 @@ DesignLayout::DesignLayout(const model::Model& model,
   mark(VarGroup::Gain);
   if (mods.gains)
     for (int g = 0; g < gains.size(); ++g)
-    {
       add(VarGroup::Gain, "kp:" + gains.names[g], g, gain_options.initial_kp,
-          gain_options.lower_kp, gain_options.upper_kp, 100.0);
-      vars_.back().logarithmic = true;
-    }
+          gain_options.lower_kp, gain_options.upper_kp, 100.0, /*logarithmic=*/true);
 
   // Mod 4: parameters of bodies with mass, then the configured joints' origins.
   std::vector<int> massive;

@@ -116,30 +116,22 @@ void ReaProblem::otherResiduals(const Eigen::VectorXd& p, const Rollout& rollout
     const double d = rollout.q(last, j) - rollout.q(0, j);
     r[row] = std::abs(d) > tol ? sp * (d - std::copysign(tol, d)) : 0.0;
   }
-  const double sd = std::sqrt(weights_.parameter_deviation);
-  for (int k = 0; k < rows_parameters_; ++k, ++row) {
-    const DesignVariable& v = layout_.variables()[layout_.paramOffset() + k];
-    r[row] = sd * (p[layout_.paramOffset() + k] - v.initial) / (0.5 * (v.upper - v.lower));
-  }
-  const double sg = std::sqrt(weights_.gain_deviation);
-  for (int k = 0; k < rows_gains_; ++k, ++row) {
-    const int c = layout_.offset(VarGroup::Gain) + k;
-    r[row] = sg * std::log(p[c] / layout_.variables()[c].initial);
-  }
+  for (const DeviationRow& d : deviationRows(p)) r[row++] = d.residual;
 }
 
-std::vector<std::pair<int, double>> ReaProblem::deviationRows(const Eigen::VectorXd& p) const {
-  std::vector<std::pair<int, double>> out;
+std::vector<ReaProblem::DeviationRow> ReaProblem::deviationRows(const Eigen::VectorXd& p) const {
+  std::vector<DeviationRow> out;
   const double sd = std::sqrt(weights_.parameter_deviation);
   for (int k = 0; k < rows_parameters_; ++k) {
     const int c = layout_.paramOffset() + k;
     const DesignVariable& v = layout_.variables()[c];
-    out.emplace_back(c, sd / (0.5 * (v.upper - v.lower)));
+    const double half = 0.5 * (v.upper - v.lower);
+    out.push_back({c, sd * (p[c] - v.initial) / half, sd / half});
   }
   const double sg = std::sqrt(weights_.gain_deviation);
   for (int k = 0; k < rows_gains_; ++k) {
     const int c = layout_.offset(VarGroup::Gain) + k;
-    out.emplace_back(c, sg / p[c]);
+    out.push_back({c, sg * std::log(p[c] / layout_.variables()[c].initial), sg / p[c]});
   }
   return out;
 }
@@ -325,9 +317,9 @@ Rollout ReaProblem::normalEquations(const Eigen::VectorXd& p, Eigen::VectorXd& r
     H.noalias() += Jrow * Jrow.transpose();
     g += Jrow * r[row];
   }
-  for (const auto& [c, J] : deviationRows(p)) {
-    H(c, c) += J * J;
-    g[c] += J * r[row++];
+  for (const DeviationRow& d : deviationRows(p)) {
+    H(d.column, d.column) += d.derivative * d.derivative;
+    g[d.column] += d.derivative * d.residual;
   }
   H.triangularView<Eigen::StrictlyUpper>() = H.transpose();  // exactly symmetric
   return ro;
@@ -357,7 +349,7 @@ Rollout ReaProblem::jacobian(const Eigen::VectorXd& p, Eigen::VectorXd& r,
   for (int i = 0; i < rows_periodicity_; ++i, ++row)
     if (r[row] != 0.0)
       J.row(row) = sp * (Sq[frames - 1].row(rotational_[i]) - Sq[0].row(rotational_[i]));
-  for (const auto& [c, d] : deviationRows(p)) J(row++, c) = d;
+  for (const DeviationRow& d : deviationRows(p)) J(row++, d.column) = d.derivative;
   return ro;
 }
 
@@ -513,6 +505,10 @@ class VariableMap {
   double toP(int i, double z) const { return vars_[i].logarithmic ? std::exp(z) : z * vars_[i].scale; }
   /// dp/dz at z.
   double slope(int i, double z) const { return vars_[i].logarithmic ? std::exp(z) : vars_[i].scale; }
+  bool hasLower(int i) const { return vars_[i].lower > -1e299; }
+  bool hasUpper(int i) const { return vars_[i].upper < 1e299; }
+  double lowerZ(int i) const { return hasLower(i) ? toZ(i, vars_[i].lower) : -1e300; }
+  double upperZ(int i) const { return hasUpper(i) ? toZ(i, vars_[i].upper) : 1e300; }
   Eigen::VectorXd toP(const Eigen::VectorXd& z) const {
     Eigen::VectorXd p(z.size());
     for (int i = 0; i < int(z.size()); ++i) p[i] = toP(i, z[i]);
@@ -533,13 +529,6 @@ class CompressedCost : public ceres::CostFunction {
   CompressedCost(const LeastSquares& problem, const VariableMap& map, SolveSummary& stats)
       : problem_(problem), map_(map), stats_(stats) {
     const int N = problem.size();
-    lower_.resize(N);
-    upper_.resize(N);
-    for (int i = 0; i < N; ++i) {
-      const DesignVariable& v = problem.variables()[i];
-      lower_[i] = v.lower > -1e299 ? map.toZ(i, v.lower) : -1e300;
-      upper_[i] = v.upper < 1e299 ? map.toZ(i, v.upper) : 1e300;
-    }
     set_num_residuals(N + 1);
     mutable_parameter_block_sizes()->push_back(N);
   }
@@ -600,7 +589,7 @@ class CompressedCost : public ceres::CostFunction {
     int active = 0;
     for (int i = 0; i < int(g.size()); ++i) {
       const double tol = 1e-12 * std::max(1.0, std::abs(z[i]));
-      if ((z[i] <= lower_[i] + tol && g[i] > 0.0) || (z[i] >= upper_[i] - tol && g[i] < 0.0)) ++active;
+      if ((z[i] <= map_.lowerZ(i) + tol && g[i] > 0.0) || (z[i] >= map_.upperZ(i) - tol && g[i] < 0.0)) ++active;
     }
     return active;
   }
@@ -629,7 +618,6 @@ class CompressedCost : public ceres::CostFunction {
 
   const LeastSquares& problem_;
   const VariableMap& map_;
-  Eigen::VectorXd lower_, upper_;
   SolveSummary& stats_;
 };
 
@@ -665,9 +653,8 @@ SolveSummary solve(const LeastSquares& problem, const Eigen::VectorXd& p0,
   ceres::Problem ceres_problem;
   ceres_problem.AddResidualBlock(cost, nullptr, z.data());
   for (int i = 0; i < N; ++i) {
-    const DesignVariable& v = vars[i];
-    if (v.lower > -1e299) ceres_problem.SetParameterLowerBound(z.data(), i, map.toZ(i, v.lower));
-    if (v.upper < 1e299) ceres_problem.SetParameterUpperBound(z.data(), i, map.toZ(i, v.upper));
+    if (map.hasLower(i)) ceres_problem.SetParameterLowerBound(z.data(), i, map.lowerZ(i));
+    if (map.hasUpper(i)) ceres_problem.SetParameterUpperBound(z.data(), i, map.upperZ(i));
   }
   ceres::Solver::Options o;
   o.minimizer_type = ceres::TRUST_REGION;

@@ -154,7 +154,7 @@ std::string formatSummaryJson(const RunConfig& cfg, const RunResult& r) {
   first = true;
   for (size_t i = 0; i < r.variables.size() && i < size_t(r.solution.size()); ++i) {
     if (r.variables[i].group != VarGroup::Gain) continue;
-    o << (first ? "" : ", ") << quoted(r.variables[i].name.substr(3)) << ": " << num(r.solution[i], 6);
+    o << (first ? "" : ", ") << quoted(r.variables[i].name.substr(r.variables[i].name.find(':') + 1)) << ": " << num(r.solution[i], 6);
     first = false;
   }
   if (first) o << "\"all\": " << num(cfg.gains.fixed_kp, 6);

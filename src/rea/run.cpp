@@ -156,8 +156,8 @@ RunConfig parseRunConfig(const ConfigNode& node) {
   }
   c.integrator.threads = c.solver.threads;
   for (const auto& [name, list] : node.optional("best_case").entries()) {
-    c.best_case[name] = list.strings();
-    if (c.best_case[name].size() < 3) list.fail("expected at least 3 markers (a rigid-body fit)");
+    std::vector<std::string>& markers = c.best_case[name] = list.strings();
+    if (markers.size() < 3) list.fail("expected at least 3 markers (a rigid-body fit)");
   }
   const ConfigNode out = node["output"];
   out.rejectUnknownKeys({"dir", "name"});

@@ -134,7 +134,7 @@ class DesignLayout {
 
  private:
   void add(VarGroup g, std::string name, int index, double initial, double lower, double upper,
-           double scale);
+           double scale, bool logarithmic = false);
 
   const model::Model& model_;
   ModSwitches mods_;

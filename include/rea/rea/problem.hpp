@@ -18,7 +18,6 @@
 #pragma once
 
 #include <functional>
-#include <utility>
 #include <string>
 #include <vector>
 
@@ -110,8 +109,12 @@ class ReaProblem {
 
  private:
   void otherResiduals(const Eigen::VectorXd& p, const Rollout& rollout, Eigen::VectorXd& r) const;
-  /// The rows after periodicity's, each with one non-zero: (column, derivative).
-  std::vector<std::pair<int, double>> deviationRows(const Eigen::VectorXd& p) const;
+  /// A row after periodicity's (parameter and gain deviation): one variable, in closed form.
+  struct DeviationRow {
+    int column;
+    double residual, derivative;
+  };
+  std::vector<DeviationRow> deviationRows(const Eigen::VectorXd& p) const;
   /// The sensitivity rollout at p, the scattered point and the parameters as constant Jets.
   Rollout sensitivities(const Eigen::VectorXd& p, std::vector<Eigen::MatrixXd>& Sq,
                         DesignPoint& point, std::vector<Jet8>& p_jet) const;
