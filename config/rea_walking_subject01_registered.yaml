@@ -1,10 +1,13 @@
 # config/rea_walking_subject01.yaml with the loads registered to the markers
-# (rea.load_registration: mean_residuals, an extension beyond the paper): before the solve,
-# every centre of pressure is shifted by one horizontal offset and each foot's free moment gets
-# a yaw moment proportional to its vertical load, chosen so that the IK motion's mean pelvis
+# (rea.load_registration: least_squares, an extension beyond the paper): before the solve, each
+# foot's centre of pressure is shifted by its own horizontal offset and its free moment gets a
+# yaw moment proportional to its vertical load, chosen so that the IK motion's mean pelvis
 # residual moment vanishes (a mean moment is an angular impulse over the cycle that only a
-# drifting posture can absorb). On this trial the means are (11.7, -3.0, 7.7) N m; the
-# registration found is printed and written to summary.json (load_registration).
+# drifting posture can absorb) and, among such, its residual moment over the cycle is least
+# (each foot's plate its own calibration error). On this trial the means are (11.7, -3.0,
+# 7.7) N m, the RMS 20.7 N m before and 14.1 N m after; the registration found is printed and
+# written to summary.json (load_registration). mode: mean_residuals (one registration for both
+# feet, from the mean alone) leaves 14.5 N m and the enhanced REA at 12.4 mm instead of 10.9.
 # The enhanced REA (Mods 1-4) on one gait cycle of OpenSim example subject01, treadmill walking
 # (right heel strike 0.618 s to 1.853 s), starting from rea_scale's model and rea_ik's result.
 # Run: rea_scale --config config/scale_walking_subject01.yaml
@@ -27,7 +30,7 @@ rea:
   # Without Ceres's projected line search after each bounded step: the same 24.7 mm on the
   # walking cycle in 40 iterations, in 38 s instead of 88 s.
   solver: {max_iterations: 40, projected_line_search: false}
-  load_registration: {mode: mean_residuals, max_cop_mm: 30, max_free_moment_Nm: 10}
+  load_registration: {mode: least_squares, max_cop_mm: 30, max_free_moment_Nm: 10}
   output: {dir: ../out/rea/walking_registered, name: subject01_walk1}
 trial:
   markers: ../../shared/data/walking-subject01/subject01_walk1.trc

@@ -67,7 +67,7 @@ TEST(ReaLoadRegistrationConfig, UnknownModeIsAnInputError) {
   const auto r = runCommand(rea::test::binary("rea_calibrate") + " --config " + file);
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("run.yaml:5"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("expected none or mean_residuals, got 'always'"), std::string::npos)
+  EXPECT_NE(r.output.find("expected none, mean_residuals or least_squares, got 'always'"), std::string::npos)
       << r.output;
   EXPECT_FALSE(fs::exists(dir.path() / "out"));
 }
@@ -88,23 +88,25 @@ TEST(ReaLoadRegistrationConfig, OffsetBeyondTheLimitIsRefusedNamingTheKey) {
   const rea::test::ScratchDir dir("rea_registration_limit");
   const std::string models = std::string(REA_SOURCE_DIR) + "/models/";
   ASSERT_NO_FATAL_FAILURE(writeSyntheticSubject(dir.path() / "subject"));
-  const std::string file = (dir.path() / "run.yaml").string();
-  rea::test::writeFile(file, "rea:\n"
-                             "  model: " + models + "rea_1bjm.urdf\n"
-                             "  marker_set: subject/markers.yaml\n"
-                             "  load_registration: {mode: mean_residuals, max_cop_mm: 0.001}\n"
-                             "  output: {dir: out}\n"
-                             "trial:\n"
-                             "  markers: subject/walk_calib.trc\n"
-                             "  forces: {mot: subject/walk_calib_grf.mot, external_loads: subject/walk_calib_grf.xml}\n"
-                             "  window: {gait_cycle: right}\n"
-                             "  resample_forces: markers\n");
-  const auto r = runCommand(rea::test::binary("rea_calibrate") + " --config " + file);
-  EXPECT_EQ(r.status, 2) << r.output;
-  EXPECT_NE(r.output.find("run.yaml:4"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("centre-of-pressure offset of"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("max_cop_mm 0.001"), std::string::npos) << r.output;
-  EXPECT_FALSE(fs::exists(dir.path() / "out"));
+  for (const std::string mode : {"mean_residuals", "least_squares"}) {
+    const std::string file = (dir.path() / "run.yaml").string();
+    rea::test::writeFile(file, "rea:\n"
+                               "  model: " + models + "rea_1bjm.urdf\n"
+                               "  marker_set: subject/markers.yaml\n"
+                               "  load_registration: {mode: " + mode + ", max_cop_mm: 0.001}\n"
+                               "  output: {dir: out}\n"
+                               "trial:\n"
+                               "  markers: subject/walk_calib.trc\n"
+                               "  forces: {mot: subject/walk_calib_grf.mot, external_loads: subject/walk_calib_grf.xml}\n"
+                               "  window: {gait_cycle: right}\n"
+                               "  resample_forces: markers\n");
+    const auto r = runCommand(rea::test::binary("rea_calibrate") + " --config " + file);
+    EXPECT_EQ(r.status, 2) << mode << ": " << r.output;
+    EXPECT_NE(r.output.find("run.yaml:4"), std::string::npos) << mode << ": " << r.output;
+    EXPECT_NE(r.output.find("centre-of-pressure offset of"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("max_cop_mm 0.001"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir.path() / "out")) << mode;
+  }
 }
 
 /// `mot` with the named columns' values replaced by nan (as rea_ik writes coordinates no

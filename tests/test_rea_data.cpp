@@ -87,9 +87,10 @@ TEST(ReaData, WalkingCycle) {
 }
 
 // The walking cycle with its loads registered to the markers (rea.load_registration, the
-// registered config): the registration zeroes the IK motion's mean residual moment, and the
-// enhanced REA run to the config's iterations (and its Mod 1 weights) tracks every marker group
-// better than the original REA on the same loads, with each hindfoot within 1 mm of its
+// registered config, one registration per foot fitted to the IK motion's residual moments): the
+// registration zeroes the IK motion's mean residual moment, and the enhanced REA run to the
+// config's iterations (and its Mod 1 weights) reaches 12 mm all-marker RMS, tracks every marker
+// group better than the original REA on the same loads, with each hindfoot within 1 mm of its
 // free-body best case (the targets).
 TEST(ReaData, WalkingCycleWithRegisteredLoads) {
   const Case c{"walking", "scale_walking_subject01.yaml", "ik_walking_subject01.yaml",
@@ -100,10 +101,13 @@ TEST(ReaData, WalkingCycleWithRegisteredLoads) {
   const R::RunResult enhanced = runMods(c, dir, "1234", 40);
   ASSERT_TRUE(enhanced.registration.has_value());
   const Eigen::RowVector3d mean = enhanced.initial_residuals.data.rightCols(3).colwise().mean();
-  std::cout << "registered walking: COP offset " << 1000 * enhanced.registration->cop_offset.transpose()
-            << " mm, yaw " << enhanced.registration->yaw_moment_at_weight << " N m; mean moment "
+  for (const R::TrackRegistration& g : enhanced.registration->tracks)
+    std::cout << "registered walking, " << g.load << ": COP offset "
+              << 1000 * g.cop_offset.transpose() << " mm, yaw " << g.yaw_moment_at_weight << " N m\n";
+  std::cout << "registered walking: mean moment "
             << enhanced.unregistered_mean_moment.transpose() << " -> " << mean << " N m; all-marker RMS "
             << rms(original, "all") << " -> " << rms(enhanced, "all") << " mm\n";
+  EXPECT_LE(rms(enhanced, "all"), 12.0);  // the walking target
   EXPECT_GT(enhanced.unregistered_mean_moment.norm(), 5.0);
   EXPECT_LT(mean.norm(), 1e-6);
   for (const R::RunResult* r : {&original, &enhanced}) {

@@ -624,27 +624,80 @@ TEST(ReaLoadRegistration, UndoesAKnownOffsetOnTheConsistentTrial) {
   pt.curves = R::fitCurves(s.w.times, s.w.q_true, s.w.times[s.w.frames - 1]);
   pt.params = sub.truth.parameters;
   const double W = sub.truth.totalMass() * s.cl.gravity.norm();
-  R::LoadRegistration shift;
-  shift.cop_offset = Eigen::Vector3d(0.008, 0.0, -0.012);
-  shift.yaw_moment_at_weight = 2.0;
-  shift.weight_N = W;
+  const R::LoadRegistration shift =
+      R::LoadRegistration::uniform(s.cl.loads, Eigen::Vector3d(0.008, 0.0, -0.012), 2.0, W);
   const R::ClosedLoopModel moved(sub.nominal, R::registeredLoads(s.cl.loads, shift));
   const MatrixXd M0 = residualMomentsAboutCom(s.cl, pt, s.w.times);
   const MatrixXd M1 = residualMomentsAboutCom(moved, pt, s.w.times);
   const R::LoadRegistration r0 = R::registrationFromMeanResiduals(s.cl.loads, s.w.times, M0, W);
   const R::LoadRegistration r1 = R::registrationFromMeanResiduals(moved.loads, s.w.times, M1, W);
-  std::cout << "registration: consistent trial cop " << 1e3 * r0.cop_offset.transpose()
-            << " mm, yaw " << r0.yaw_moment_at_weight << " N m; moved trial cop "
-            << 1e3 * r1.cop_offset.transpose() << " mm, yaw " << r1.yaw_moment_at_weight
+  ASSERT_EQ(r1.tracks.size(), s.cl.loads.tracks.size());
+  const R::TrackRegistration &g0 = r0.tracks[0], &g1 = r1.tracks[0], &gs = shift.tracks[0];
+  std::cout << "registration: consistent trial cop " << 1e3 * g0.cop_offset.transpose()
+            << " mm, yaw " << g0.yaw_moment_at_weight << " N m; moved trial cop "
+            << 1e3 * g1.cop_offset.transpose() << " mm, yaw " << g1.yaw_moment_at_weight
             << " N m; mean moment moved " << M1.colwise().mean() << " N m\n";
   // The consistent trial needs (almost) none; the moved one the imposed change undone.
-  EXPECT_LT(r0.cop_offset.norm(), 1e-3);
-  EXPECT_LT(std::abs(r0.yaw_moment_at_weight), 0.05);
-  EXPECT_LT((r1.cop_offset - r0.cop_offset + shift.cop_offset).norm(), 1e-9);
-  EXPECT_NEAR(r1.yaw_moment_at_weight - r0.yaw_moment_at_weight, -shift.yaw_moment_at_weight, 1e-7);
+  EXPECT_LT(g0.cop_offset.norm(), 1e-3);
+  EXPECT_LT(std::abs(g0.yaw_moment_at_weight), 0.05);
+  EXPECT_LT((g1.cop_offset - g0.cop_offset + gs.cop_offset).norm(), 1e-9);
+  EXPECT_NEAR(g1.yaw_moment_at_weight - g0.yaw_moment_at_weight, -gs.yaw_moment_at_weight, 1e-7);
+  for (const R::TrackRegistration& g : r1.tracks) {  // mean_residuals: the same for every track
+    EXPECT_EQ(g.cop_offset, g1.cop_offset);
+    EXPECT_EQ(g.yaw_moment_at_weight, g1.yaw_moment_at_weight);
+  }
   EXPECT_GT(M1.colwise().mean().norm(), 5.0);  // the change is visible in the residuals
   const R::ClosedLoopModel registered(sub.nominal, R::registeredLoads(moved.loads, r1));
   const MatrixXd M2 = residualMomentsAboutCom(registered, pt, s.w.times);
+  EXPECT_LT(M2.colwise().mean().norm(), 1e-9 * std::max(1.0, M1.cwiseAbs().maxCoeff()));
+}
+
+// rea.load_registration: least_squares on the consistent synthetic trial: each foot's loads moved
+// by its own offset and yaw moment (which no single registration can undo), the per-track
+// registration from the true motion's residual series recovers each foot's change (the series
+// is linear in the registration, and with double support the feet's loads are independent
+// columns), leaves the residual series as it was before the move and keeps the mean equations;
+// mean_residuals on the same series leaves a residual that least_squares removes.
+TEST(ReaLoadRegistration, LeastSquaresUndoesADifferentOffsetPerFoot) {
+  const Subject& sub = subject();
+  const Loop s(111);
+  R::DesignPoint pt;
+  pt.curves = R::fitCurves(s.w.times, s.w.q_true, s.w.times[s.w.frames - 1]);
+  pt.params = sub.truth.parameters;
+  const double W = sub.truth.totalMass() * s.cl.gravity.norm();
+  ASSERT_EQ(s.cl.loads.tracks.size(), 2u);
+  R::LoadRegistration shift;
+  shift.weight_N = W;
+  shift.tracks = {{Eigen::Vector3d(0.012, 0.0, -0.006), 1.5, "right"},
+                  {Eigen::Vector3d(-0.004, 0.0, 0.015), -3.0, "left"}};
+  const R::ClosedLoopModel moved(sub.nominal, R::registeredLoads(s.cl.loads, shift));
+  const MatrixXd M0 = residualMomentsAboutCom(s.cl, pt, s.w.times);
+  const MatrixXd M1 = residualMomentsAboutCom(moved, pt, s.w.times);
+  const R::LoadRegistration r0 = R::registrationFromResidualSeries(s.cl.loads, s.w.times, M0, W);
+  const R::LoadRegistration r1 = R::registrationFromResidualSeries(moved.loads, s.w.times, M1, W);
+  ASSERT_EQ(r1.tracks.size(), 2u);
+  for (int k = 0; k < 2; ++k) {
+    const R::TrackRegistration &g0 = r0.tracks[k], &g1 = r1.tracks[k], &gs = shift.tracks[k];
+    std::cout << "least squares, " << g1.load << ": cop " << 1e3 * g1.cop_offset.transpose()
+              << " mm, yaw " << g1.yaw_moment_at_weight << " N m\n";
+    EXPECT_LT(g0.cop_offset.norm(), 1e-3) << k;
+    EXPECT_LT((g1.cop_offset - g0.cop_offset + gs.cop_offset).norm(), 1e-9) << k;
+    EXPECT_NEAR(g1.yaw_moment_at_weight - g0.yaw_moment_at_weight, -gs.yaw_moment_at_weight, 1e-7)
+        << k;
+  }
+  const auto rms = [](const MatrixXd& M) { return std::sqrt(M.rowwise().squaredNorm().mean()); };
+  const MatrixXd M2 = residualMomentsAboutCom(
+      R::ClosedLoopModel(sub.nominal, R::registeredLoads(moved.loads, r1)), pt, s.w.times);
+  const MatrixXd M3 = residualMomentsAboutCom(
+      R::ClosedLoopModel(sub.nominal,
+                         R::registeredLoads(moved.loads, R::registrationFromMeanResiduals(
+                                                             moved.loads, s.w.times, M1, W))),
+      pt, s.w.times);
+  std::cout << "residual moment RMS: consistent " << rms(M0) << ", moved " << rms(M1)
+            << ", mean_residuals " << rms(M3) << ", least_squares " << rms(M2) << " N m\n";
+  EXPECT_GT(rms(M1), 5.0);
+  EXPECT_GT(rms(M3), 1.0);  // one registration for both feet cannot undo two
+  EXPECT_LT(rms(M2), rms(M0) + 1e-6);
   EXPECT_LT(M2.colwise().mean().norm(), 1e-9 * std::max(1.0, M1.cwiseAbs().maxCoeff()));
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include <Eigen/LU>
+#include <Eigen/QR>
 
 namespace rea::rea {
 
@@ -68,50 +69,107 @@ Eigen::Vector3d GroundLoads::pointAt(double t, int k) const {
   return (1 - w) * tracks[k].point.col(i) + w * tracks[k].point.col(j);
 }
 
-Eigen::Vector3d GroundLoads::totalForceAt(double t) const {
+Eigen::Vector3d GroundLoads::forceAt(double t, int k) const {
   int i = 0;
   const double w = weight(t, &i);
   const int j = std::min(i + 1, int(times.size()) - 1);
+  return (1 - w) * tracks[k].force.col(i) + w * tracks[k].force.col(j);
+}
+
+Eigen::Vector3d GroundLoads::totalForceAt(double t) const {
   Eigen::Vector3d f = Eigen::Vector3d::Zero();
-  for (const Track& tr : tracks) f += (1 - w) * tr.force.col(i) + w * tr.force.col(j);
+  for (int k = 0; k < int(tracks.size()); ++k) f += forceAt(t, k);
   return f;
+}
+
+namespace {
+
+std::string loadName(const GroundLoads::Track& tr) { return tr.name + " on " + tr.link; }
+
+}  // namespace
+
+LoadRegistration LoadRegistration::uniform(const GroundLoads& loads,
+                                           const Eigen::Vector3d& cop_offset, double yaw_at_weight,
+                                           double weight_N) {
+  LoadRegistration r;
+  for (const GroundLoads::Track& tr : loads.tracks)
+    r.tracks.push_back({cop_offset, yaw_at_weight, loadName(tr)});
+  r.weight_N = weight_N;
+  return r;
 }
 
 GroundLoads registeredLoads(const GroundLoads& loads, const LoadRegistration& r) {
   GroundLoads out;
   out.times = loads.times;
-  for (GroundLoads::Track tr : loads.tracks) {
+  for (size_t k = 0; k < loads.tracks.size(); ++k) {
+    GroundLoads::Track tr = loads.tracks[k];
+    const TrackRegistration& g = r.tracks.at(k);
     for (int s = 0; s < int(tr.force.cols()); ++s) {
-      tr.point.col(s) += r.cop_offset;
-      if (r.weight_N > 0.0) tr.torque(1, s) += r.yaw_moment_at_weight * tr.force(1, s) / r.weight_N;
+      tr.point.col(s) += g.cop_offset;
+      if (r.weight_N > 0.0) tr.torque(1, s) += g.yaw_moment_at_weight * tr.force(1, s) / r.weight_N;
     }
     out.add(std::move(tr));
   }
   return out;
 }
 
+namespace {
+
+/// The moment a registration (dx, dz, m) adds with force F: d × F = (−dz Fy, dz Fx − dx Fz, dx Fy)
+/// for d = (dx, 0, dz), plus m Fy / W about +Y. Columns: dx, dz, m.
+Eigen::Matrix3d registrationColumns(const Eigen::Vector3d& F, double weight_N) {
+  Eigen::Matrix3d A;
+  A << 0.0, -F.y(), 0.0,
+       -F.z(), F.x(), F.y() / weight_N,
+       F.y(), 0.0, 0.0;
+  return A;
+}
+
+}  // namespace
+
 LoadRegistration registrationFromMeanResiduals(const GroundLoads& loads,
                                                const Eigen::VectorXd& frame_times,
                                                const Eigen::MatrixXd& residual_moments,
                                                double weight_N) {
-  // Unknowns (dx, dz, m); d × F = (−dz Fy, dz Fx − dx Fz, dx Fy) for d = (dx, 0, dz).
   const int frames = int(frame_times.size());
   Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
   Eigen::Vector3d b = Eigen::Vector3d::Zero();
   for (int f = 0; f < frames; ++f) {
-    const Eigen::Vector3d F = loads.totalForceAt(frame_times[f]);
-    Eigen::Matrix3d Af;
-    Af << 0.0, -F.y(), 0.0,
-          -F.z(), F.x(), F.y() / weight_N,
-          F.y(), 0.0, 0.0;
-    A += Af / frames;
+    A += registrationColumns(loads.totalForceAt(frame_times[f]), weight_N) / frames;
     b += residual_moments.row(f).transpose() / frames;
   }
   const Eigen::Vector3d x = A.fullPivLu().solve(b);
+  return LoadRegistration::uniform(loads, Eigen::Vector3d(x[0], 0.0, x[1]), x[2], weight_N);
+}
+
+LoadRegistration registrationFromResidualSeries(const GroundLoads& loads,
+                                                const Eigen::VectorXd& frame_times,
+                                                const Eigen::MatrixXd& residual_moments,
+                                                double weight_N) {
+  const int frames = int(frame_times.size()), n = int(loads.tracks.size());
+  Eigen::MatrixXd A(3 * frames, 3 * n);
+  Eigen::VectorXd b(3 * frames);
+  for (int f = 0; f < frames; ++f) {
+    b.segment<3>(3 * f) = residual_moments.row(f).transpose();
+    for (int k = 0; k < n; ++k)
+      A.block<3, 3>(3 * f, 3 * k) = registrationColumns(loads.forceAt(frame_times[f], k), weight_N);
+  }
+  // Mean equations C x = d exactly; the rest of x, x = x_p + N z, by least squares on the series.
+  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(3, 3 * n);
+  Eigen::VectorXd d = Eigen::VectorXd::Zero(3);
+  for (int f = 0; f < frames; ++f) {
+    C += A.middleRows<3>(3 * f) / frames;
+    d += b.segment<3>(3 * f) / frames;
+  }
+  const Eigen::VectorXd xp = C.completeOrthogonalDecomposition().solve(d);
+  const Eigen::MatrixXd N = C.fullPivLu().kernel();
+  const Eigen::VectorXd z = (A * N).completeOrthogonalDecomposition().solve(b - A * xp);
+  const Eigen::VectorXd x = xp + N * z;
   LoadRegistration r;
-  r.cop_offset = Eigen::Vector3d(x[0], 0.0, x[1]);
-  r.yaw_moment_at_weight = x[2];
   r.weight_N = weight_N;
+  for (int k = 0; k < n; ++k)
+    r.tracks.push_back(
+        {Eigen::Vector3d(x[3 * k], 0.0, x[3 * k + 1]), x[3 * k + 2], loadName(loads.tracks[k])});
   return r;
 }
 

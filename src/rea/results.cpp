@@ -128,12 +128,18 @@ std::string formatSummaryJson(const RunConfig& cfg, const RunResult& r) {
   o << "  \"ik_residual_mean_moment_com_Nm\": " << meanTriple(r.initial_residuals, 3) << ",\n";
   o << "  \"load_registration\": ";
   if (r.registration) {
-    const Eigen::Vector3d d = 1000.0 * r.registration->cop_offset;
     const Eigen::Vector3d& u = r.unregistered_mean_moment;
-    o << "{\"mode\": \"mean_residuals\", \"cop_offset_mm\": [" << num(d.x(), 4) << ", " << num(d.y(), 4)
-      << ", " << num(d.z(), 4) << "], \"yaw_moment_at_weight_Nm\": "
-      << num(r.registration->yaw_moment_at_weight, 4) << ", \"unregistered_ik_residual_mean_moment_com_Nm\": ["
-      << num(u.x(), 4) << ", " << num(u.y(), 4) << ", " << num(u.z(), 4) << "]},\n";
+    o << "{\"mode\": " << quoted(cfg.registration.mode) << ", \"tracks\": [";
+    for (size_t k = 0; k < r.registration->tracks.size(); ++k) {
+      const TrackRegistration& g = r.registration->tracks[k];
+      const Eigen::Vector3d d = 1000.0 * g.cop_offset;
+      o << (k ? ", " : "") << "{\"load\": " << quoted(g.load) << ", \"cop_offset_mm\": ["
+        << num(d.x(), 4) << ", " << num(d.y(), 4) << ", " << num(d.z(), 4)
+        << "], \"yaw_moment_at_weight_Nm\": " << num(g.yaw_moment_at_weight, 4) << "}";
+    }
+    o << "], \"unregistered_ik_residual_mean_moment_com_Nm\": [" << num(u.x(), 4) << ", "
+      << num(u.y(), 4) << ", " << num(u.z(), 4) << "], \"unregistered_ik_residual_rms_moment_Nm\": "
+      << num(r.unregistered_rms_moment, 4) << "},\n";
   } else {
     o << "{\"mode\": \"none\"},\n";
   }
@@ -190,14 +196,21 @@ std::string formatReport(const RunConfig& cfg, const RunResult& r) {
     o << line;
   }
   if (r.registration) {
-    const Eigen::Vector3d d = 1000.0 * r.registration->cop_offset;
     const Eigen::Vector3d& u = r.unregistered_mean_moment;
     std::snprintf(line, sizeof line,
-                  "loads registered to the markers (rea.load_registration): centre of pressure "
-                  "shifted by (%.1f, %.1f, %.1f) mm, yaw moment %.2f N m at body weight; the IK "
-                  "motion's mean moment before it (%.1f, %.1f, %.1f) N m\n\n",
-                  d.x(), d.y(), d.z(), r.registration->yaw_moment_at_weight, u.x(), u.y(), u.z());
+                  "loads registered to the markers (rea.load_registration, %s); the IK motion's "
+                  "moment before it: mean (%.1f, %.1f, %.1f) N m, RMS %.1f N m\n",
+                  cfg.registration.mode.c_str(), u.x(), u.y(), u.z(), r.unregistered_rms_moment);
     o << line;
+    for (const TrackRegistration& g : r.registration->tracks) {
+      const Eigen::Vector3d d = 1000.0 * g.cop_offset;
+      std::snprintf(line, sizeof line,
+                    "  %s: centre of pressure shifted by (%.1f, %.1f, %.1f) mm, yaw moment %.2f N m "
+                    "at body weight\n",
+                    g.load.c_str(), d.x(), d.y(), d.z(), g.yaw_moment_at_weight);
+      o << line;
+    }
+    o << "\n";
   }
   o << "marker distance errors (mm, against the conditioned markers the REA tracks)\n";
   o << "segment      REA RMS   REA max    IK RMS    IK max\n";

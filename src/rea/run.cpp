@@ -148,8 +148,9 @@ RunConfig parseRunConfig(const ConfigNode& node) {
     const ConfigNode r = node["load_registration"];
     r.rejectUnknownKeys({"mode", "max_cop_mm", "max_free_moment_Nm"});
     const std::string mode = r.get("mode", std::string("none"));
-    if (mode == "mean_residuals") c.registration.enabled = true;
-    else if (mode != "none") r["mode"].fail("expected none or mean_residuals, got '" + mode + "'");
+    if (mode != "none" && mode != "mean_residuals" && mode != "least_squares")
+      r["mode"].fail("expected none, mean_residuals or least_squares, got '" + mode + "'");
+    c.registration.mode = mode;
     if (r.has("max_cop_mm")) c.registration.max_cop_m = r["max_cop_mm"].positive() / 1000.0;
     if (r.has("max_free_moment_Nm")) c.registration.max_yaw_Nm = r["max_free_moment_Nm"].positive();
     c.registration.where = r.where();
@@ -372,20 +373,26 @@ struct TrialSetup {
 };
 
 /// rea.load_registration: the registration that zeroes the initial motion's mean residual
-/// moment, refused beyond the configured limits; the loop's loads are then the registered ones.
+/// moment (and in mode least_squares fits its time series per track), refused beyond the
+/// configured limits; the loop's loads are then the registered ones.
 void registerLoads(const LoadRegistrationOptions& o, const Eigen::VectorXd& frame_times,
                    ClosedLoopModel& cl, RunResult& res) {
   const Eigen::MatrixXd moments =
       motionResidualsAboutCom(cl, res.initial.curves, res.initial.params, frame_times).rightCols(3);
   res.unregistered_mean_moment = moments.colwise().mean().transpose();
+  res.unregistered_rms_moment = std::sqrt(moments.rowwise().squaredNorm().mean());
   const double weight = cl.model->totalMass() * cl.gravity.norm();
-  const LoadRegistration r = registrationFromMeanResiduals(cl.loads, frame_times, moments, weight);
-  const double cop = r.cop_offset.norm();
-  if (!(cop <= o.max_cop_m) || !(std::abs(r.yaw_moment_at_weight) <= o.max_yaw_Nm)) {
+  const LoadRegistration r =
+      o.mode == "least_squares"
+          ? registrationFromResidualSeries(cl.loads, frame_times, moments, weight)
+          : registrationFromMeanResiduals(cl.loads, frame_times, moments, weight);
+  for (size_t k = 0; k < r.tracks.size(); ++k) {
+    const double cop = r.tracks[k].cop_offset.norm(), yaw = r.tracks[k].yaw_moment_at_weight;
+    if (cop <= o.max_cop_m && std::abs(yaw) <= o.max_yaw_Nm) continue;
     std::ostringstream m;
-    m << o.where << ": the mean residuals ask for a centre-of-pressure offset of "
-      << 1000.0 * cop << " mm and a yaw moment of " << r.yaw_moment_at_weight
-      << " N m at body weight; the limits are max_cop_mm " << 1000.0 * o.max_cop_m
+    m << o.where << ": the residuals ask for a centre-of-pressure offset of " << 1000.0 * cop
+      << " mm and a yaw moment of " << yaw << " N m at body weight on "
+      << r.tracks[k].load << "; the limits are max_cop_mm " << 1000.0 * o.max_cop_m
       << " and max_free_moment_Nm " << o.max_yaw_Nm
       << " (loads and markers this far apart need checking, not registering)";
     throw io::InputError(m.str());
@@ -450,7 +457,7 @@ std::unique_ptr<TrialSetup> prepareTrial(const RunConfig& cfg, const TrialInput&
   res.initial.q0 = res.initial.curves.q0;
   res.initial.v0 = res.initial.curves.v0;
   res.initial.params = model.parameters;
-  if (cfg.registration.enabled) registerLoads(cfg.registration, frame_times, *setup->cl, res);
+  if (cfg.registration.enabled()) registerLoads(cfg.registration, frame_times, *setup->cl, res);
   std::vector<std::string> names;
   for (int i : red.independent()) names.push_back(model.joints[i].name);
   setup->layout = std::make_unique<DesignLayout>(model, red, cfg.mods, paperGainGroups(names), cfg.gains,

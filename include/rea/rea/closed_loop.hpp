@@ -52,6 +52,8 @@ struct GroundLoads {
   void add(Track track);
   /// Track k's centre of pressure at t, interpolated (for reports).
   Eigen::Vector3d pointAt(double t, int k) const;
+  /// Track k's force at t, interpolated.
+  Eigen::Vector3d forceAt(double t, int k) const;
   /// Total force of all tracks at t, interpolated.
   Eigen::Vector3d totalForceAt(double t) const;
 
@@ -59,28 +61,49 @@ struct GroundLoads {
   double weight(double t, int* i) const;
 };
 
-/// A registration of the force plates to the marker frame (`rea.load_registration`): every
-/// centre of pressure shifted by a constant horizontal offset, and a yaw moment proportional
-/// to each foot's vertical load added to its free moment — the two ways a plate–camera
-/// calibration error or a plate's torque offset shows up (an extension beyond the paper, like
-/// the torso-COM adjustment of OpenSim's RRA, but on the loads instead of the body).
-struct LoadRegistration {
+/// One load track's registration to the marker frame (`rea.load_registration`): its centre of
+/// pressure shifted by a constant horizontal offset, and a yaw moment proportional to its
+/// vertical load added to its free moment — the two ways a plate–camera calibration error or a
+/// plate's torque offset shows up (an extension beyond the paper, like the torso-COM adjustment
+/// of OpenSim's RRA, but on the loads instead of the body).
+struct TrackRegistration {
   Eigen::Vector3d cop_offset = Eigen::Vector3d::Zero();  ///< m, model frame, y = 0
-  double yaw_moment_at_weight = 0.0;  ///< N·m about +Y when the feet carry the body weight
-  double weight_N = 0.0;              ///< the body weight that moment is scaled by
+  double yaw_moment_at_weight = 0.0;  ///< N·m about +Y when this track carries the body weight
+  std::string load;                   ///< the track's name and body, for reports
 };
 
-/// The loads with `r` applied to every sample.
+/// The registration of every load track (the same for all in mode mean_residuals, one per
+/// track in mode least_squares).
+struct LoadRegistration {
+  std::vector<TrackRegistration> tracks;  ///< one per GroundLoads track, in its order
+  double weight_N = 0.0;                  ///< the body weight the yaw moments are scaled by
+  /// The same offset and yaw moment for each track of `loads`.
+  static LoadRegistration uniform(const GroundLoads& loads, const Eigen::Vector3d& cop_offset,
+                                  double yaw_at_weight, double weight_N);
+};
+
+/// The loads with `r` applied to every sample (r has one entry per track).
 GroundLoads registeredLoads(const GroundLoads& loads, const LoadRegistration& r);
 
-/// The registration that makes the mean pelvis residual moment of a motion vanish: with the
-/// residual moments M_f about the centre of mass at the frames (motionResidualsAboutCom's
-/// last three columns), the loads' total force F_f and s_f = ΣFy_f / W, the offset d = (dx, 0, dz)
-/// and yaw moment m solve mean_f(d × F_f + m s_f ŷ) = mean_f M_f: three linear equations.
+/// The registration, the same for every track, that makes the mean pelvis residual moment of a
+/// motion vanish: with the residual moments M_f about the centre of mass at the frames
+/// (motionResidualsAboutCom's last three columns), the loads' total force F_f and
+/// s_f = ΣFy_f / W, the offset d = (dx, 0, dz) and yaw moment m solve
+/// mean_f(d × F_f + m s_f ŷ) = mean_f M_f: three linear equations.
 LoadRegistration registrationFromMeanResiduals(const GroundLoads& loads,
                                                const Eigen::VectorXd& frame_times,
                                                const Eigen::MatrixXd& residual_moments,
                                                double weight_N);
+
+/// One registration per track (each foot's plate its own calibration error) fitted to the
+/// residual moments' time series: the same three mean equations hold exactly, and among the
+/// registrations that satisfy them the one leaving the least squared moment over the frames,
+/// Σ_f |M_f − Σ_k (d_k × F_kf + m_k s_kf ŷ)|² (a null-space least-squares problem; tracks the
+/// frames cannot tell apart get the minimum-norm share).
+LoadRegistration registrationFromResidualSeries(const GroundLoads& loads,
+                                                const Eigen::VectorXd& frame_times,
+                                                const Eigen::MatrixXd& residual_moments,
+                                                double weight_N);
 
 /// Everything fixed during one REA run that the right-hand side reads.
 struct ClosedLoopModel {

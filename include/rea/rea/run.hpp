@@ -47,10 +47,13 @@
 
 namespace rea::rea {
 
-/// `rea.load_registration`: register the loads to the markers from the initial motion's mean
+/// `rea.load_registration`: register the loads to the markers from the initial motion's
 /// residual moments (LoadRegistration); off by default (the paper uses the loads as measured).
 struct LoadRegistrationOptions {
-  bool enabled = false;
+  /// none; mean_residuals (one registration for all tracks, from the mean moment);
+  /// least_squares (one per track, from the moments' time series, the mean still zeroed)
+  std::string mode = "none";
+  bool enabled() const { return mode != "none"; }
   double max_cop_m = 0.03;      ///< refuse a larger centre-of-pressure offset
   double max_yaw_Nm = 10.0;     ///< refuse a larger yaw moment at body weight
   std::string where;            ///< file:line of the config key, for messages
@@ -102,6 +105,7 @@ struct RunResult {
   /// rea.load_registration's result, when applied (the loads above are then the registered ones)
   std::optional<LoadRegistration> registration;
   Eigen::Vector3d unregistered_mean_moment = Eigen::Vector3d::Zero();  ///< before it, about the COM
+  double unregistered_rms_moment = 0.0;  ///< the IK motion's RMS |moment| before it, about the COM
   double ik_seconds = 0.0;
   std::vector<std::string> warnings;
 };
