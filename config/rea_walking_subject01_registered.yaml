@@ -21,10 +21,12 @@ rea:
   mods: 1234
   # Mod 1's weights are chosen by hand for the data, as the paper chose its own ("tracked
   # hindfoot markers as closely as possible without degrading the tracking of other segment
-  # markers"): its calibration weights (hindfoot 100, thigh 2.8, ...) left this subject's thigh
-  # above the original REA's (registered loads: 15.1 vs 14.0 mm); thigh 5 brings every
-  # segment below it (13.4 mm) with the hindfoot still within 1 mm of its best case.
-  weights: {roles: {thigh: 5}}
+  # markers"): its calibration weights (hindfoot 100, thigh 2.8, pelvis 8, ...) left this
+  # subject's thigh above the original REA's (13.9 vs 12.7 mm); thigh 8 and pelvis 10 bring
+  # every segment below it with all three back models (scripts/rea-models.sh --rea-config this
+  # file; with thigh 5 the 2BJM models' thighs stayed above: 12.1 vs 11.5 mm for 2BJM-I), with
+  # the hindfoot still within 1 mm of its best case.
+  weights: {roles: {thigh: 8, pelvis: 10}}
   integrator: {type: rk4, substeps: 3}   # RK4 vs CVODES markers: 0.003 mm (step halving: 4th order)
   parameters: {hold_total_mass: false}
   # Without Ceres's projected line search after each bounded step: the same 24.7 mm on the
