@@ -280,7 +280,7 @@ void parallelFor(int count, int threads, Fn fn) {
 
 /// F_p restricted to columns [c0, c1) of the design vector, at one stage.
 void parameterColumns(const DesignLayout& layout, const StageDerivatives& d, int c0, int c1,
-                      Eigen::MatrixXd& Fp) {
+                      Eigen::Ref<Eigen::MatrixXd> Fp) {
   const int oc = layout.offset(VarGroup::Curve), nc = layout.count(VarGroup::Curve);
   const int og = layout.offset(VarGroup::Gain), ng = layout.count(VarGroup::Gain);
   const int op = layout.paramOffset();
@@ -343,13 +343,12 @@ Rollout rolloutRk4WithSensitivities(const ClosedLoopModel& cl, const DesignLayou
   parallelFor(N, options.threads, [&](int, int c0, int c1) {
     const int nb = c1 - c0;
     Eigen::MatrixXd S = Eigen::MatrixXd::Zero(2 * n, nb), Sarg(2 * n, nb), K(2 * n, nb),
-                    acc(2 * n, nb), Fp(n, nb);
+                    acc(2 * n, nb);
     for (int c = c0; c < c1 && c < 2 * n; ++c) S(c, c - c0) = 1.0;
     auto stageK = [&](int s, const Eigen::MatrixXd& arg) {
       K.topRows(n) = arg.bottomRows(n);
-      parameterColumns(layout, D[s], c0, c1, Fp);
-      K.bottomRows(n).noalias() = D[s].Fx * arg;
-      K.bottomRows(n) += Fp;
+      parameterColumns(layout, D[s], c0, c1, K.bottomRows(n));  // F_p, then F_x S onto it
+      K.bottomRows(n).noalias() += D[s].Fx * arg;
     };
     Sq[0].middleCols(c0, nb) = S.topRows(n);
     int s = 0;
