@@ -62,6 +62,15 @@ endfunction()
 
 rea_module(io tinyxml2::tinyxml2)
 rea_module(cli)
+# The version and commit every command reports (--version) and summary.json records.
+set(REA_VERSION_SOURCE ${CMAKE_BINARY_DIR}/generated/version_info.cpp)
+add_custom_target(rea_version_info
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${REA_VERSION_SOURCE}
+          -DVERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/cmake/write_version.cmake
+  BYPRODUCTS ${REA_VERSION_SOURCE}
+  COMMENT "version and commit")
+target_sources(rea_lib_cli PRIVATE ${REA_VERSION_SOURCE})
+add_dependencies(rea_lib_cli rea_version_info)
 rea_module(model yaml-cpp ${urdfdom_LIBRARIES} tinyxml console_bridge tinyxml2::tinyxml2)
 target_include_directories(rea_lib_model PUBLIC ${urdfdom_INCLUDE_DIRS})
 # saveUrdf writes through io::AtomicFile.
@@ -117,6 +126,8 @@ if(REA_BUILD_TESTS)
   endforeach()
   # The URDF writer's test checks the written model's dynamics, one module up.
   target_link_libraries(test_model_urdf_writer PRIVATE rea_lib_dynamics)
+  # The provenance test reads summary.json (JSON is YAML) back.
+  target_link_libraries(test_cli_rea_trials PRIVATE yaml-cpp)
 endif()
 
 if(REA_BUILD_BENCH)

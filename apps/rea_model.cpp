@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "rea/cli/version.hpp"
 #include "rea/model/full_body_generator.hpp"
 
 namespace {
@@ -92,6 +93,11 @@ void printSummary(const rea::model::FullBodyDescription& d, const std::string& o
 
 int main(int argc, char** argv) {
   namespace m = rea::model;
+  for (int i = 1; i < argc; ++i)
+    if (std::string(argv[i]) == "--version") {
+      std::cout << rea::cli::versionLine(argv[0]) << "\n";
+      return 0;
+    }
   std::map<std::string, std::string> flags;
   m::FullBodyDescription description;
   try {

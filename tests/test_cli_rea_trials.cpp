@@ -7,8 +7,11 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <vector>
+
+#include <yaml-cpp/yaml.h>
 
 #include "support/hostile.hpp"
 
@@ -187,6 +190,57 @@ TEST(ReaInitialMotion, UnobservedCoordinatesAreHeldAndBestCaseClustersChecked) {
     EXPECT_NE(r.output.find(b.expect), std::string::npos) << b.what << ": " << r.output;
     EXPECT_NE(r.output.find("run.yaml"), std::string::npos) << b.what << ": " << r.output;
     EXPECT_FALSE(fs::exists(dir.path() / "out")) << b.what;
+  }
+}
+
+// summary.json's provenance: the program, its version and commit (as --version prints them),
+// and every file the run read with its SHA-256 — checked against coreutils' sha256sum; a
+// changed input changes its recorded hash and nothing else's.
+TEST(ReaProvenance, SummaryRecordsProgramCommitAndEveryInputsHash) {
+  const rea::test::ScratchDir dir("rea_provenance");
+  ASSERT_NO_FATAL_FAILURE(writeSyntheticSubject(dir.path() / "subject"));
+  const std::string file = (dir.path() / "run.yaml").string();
+  rea::test::writeFile(file, "rea:\n"
+                             "  model: subject/true_model.urdf\n"
+                             "  marker_set: subject/markers.yaml\n"
+                             "  initial_motion: subject/walk_calib_truth.mot\n"
+                             "  mods: none\n"
+                             "  solver: {max_iterations: 1, progress: false}\n"
+                             "  output: {dir: out}\n"
+                             "trial:\n"
+                             "  markers: subject/walk_calib.trc\n"
+                             "  forces: {mot: subject/walk_calib_grf.mot, external_loads: subject/walk_calib_grf.xml}\n"
+                             "  window: {gait_cycle: right}\n");
+  auto run = [&] {
+    const auto r = runCommand(rea::test::binary("rea_calibrate") + " --config " + file);
+    EXPECT_EQ(r.status, 0) << r.output;
+    return YAML::LoadFile((dir.path() / "out" / "summary.json").string())["provenance"];
+  };
+  const YAML::Node p = run();
+  ASSERT_TRUE(p.IsMap());
+  const std::string version = runCommand(rea::test::binary("rea_calibrate") + " --version").output;
+  EXPECT_EQ("rea_calibrate " + p["version"].as<std::string>() + " (commit " +
+                p["commit"].as<std::string>() + ")\n",
+            version);
+  std::map<std::string, std::string> hashes;
+  for (const YAML::Node& f : p["files"]) {
+    const std::string path = f["path"].as<std::string>(), sha = f["sha256"].as<std::string>();
+    EXPECT_EQ(sha, runCommand("sha256sum '" + path + "'").output.substr(0, 64)) << path;
+    hashes[f["role"].as<std::string>()] = sha;
+  }
+  for (const char* role : {"config", "model", "marker_set", "initial_motion", "trial.markers",
+                           "trial.forces.mot", "trial.forces.external_loads"})
+    EXPECT_EQ(hashes.count(role), 1u) << role;
+  // One more line in the ground reactions' XML (a comment): its hash alone changes.
+  { std::ofstream(dir.path() / "subject" / "walk_calib_grf.xml", std::ios::app) << "<!-- edited -->\n"; }
+  fs::remove_all(dir.path() / "out");
+  for (const YAML::Node& f : run()["files"]) {
+    const std::string role = f["role"].as<std::string>();
+    if (role == "trial.forces.external_loads") {
+      EXPECT_NE(f["sha256"].as<std::string>(), hashes[role]);
+    } else {
+      EXPECT_EQ(f["sha256"].as<std::string>(), hashes[role]) << role;
+    }
   }
 }
 

@@ -1,5 +1,7 @@
 #include "rea/cli/args.hpp"
 
+#include "rea/cli/version.hpp"
+
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -20,7 +22,7 @@ Args::Args(int argc, char** argv, const std::vector<std::string>& allowed) {
     } else if (i + 1 < argc && std::string(argv[i + 1]).rfind("--", 0) != 0) {
       val = argv[++i];
     }
-    bool known = key == "help";
+    bool known = key == "help" || key == "version";
     for (const auto& a : allowed) known = known || a == key;
     if (!known) throw ArgError("unknown option --" + key);
     values_[key] = val;
@@ -80,6 +82,10 @@ int runMain(int argc, char** argv, const char* usage, const std::vector<std::str
       std::cout << usage;
       return 0;
     }
+    if (args.has("version")) {
+      std::cout << versionLine(prog) << "\n";
+      return 0;
+    }
     return body(args);
   } catch (const ArgError& e) {
     std::cerr << prog << ": " << e.what() << "\n" << usage;
@@ -90,6 +96,12 @@ int runMain(int argc, char** argv, const char* usage, const std::vector<std::str
     std::cerr << prog << ": error: " << e.what() << "\n";
     return 2;
   }
+}
+
+std::string versionLine(const std::string& program) {
+  const size_t slash = program.find_last_of('/');
+  const std::string name = slash == std::string::npos ? program : program.substr(slash + 1);
+  return name + " " + version() + " (commit " + commit() + ")";
 }
 
 }  // namespace rea::cli

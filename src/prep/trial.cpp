@@ -431,6 +431,16 @@ Trial conditionTrial(io::MarkerTable markers, io::GroundReactions loads,
   return t;
 }
 
+std::vector<std::pair<std::string, std::string>> trialFiles(const ConfigNode& node) {
+  std::vector<std::pair<std::string, std::string>> out;
+  if (node.has("markers")) out.emplace_back("markers", node["markers"].path());
+  if (!node.has("forces")) return out;
+  const ConfigNode forces = node["forces"];
+  for (const char* key : {"mot", "external_loads", "c3d"})
+    if (forces.has(key)) out.emplace_back(std::string("forces.") + key, forces[key].path());
+  return out;
+}
+
 Trial loadTrial(const ConfigNode& node, io::Warnings* warnings) {
   TrialSettings s = parseTrialSettings(node);
   const ConfigNode markersNode = node["markers"];

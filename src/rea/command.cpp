@@ -6,7 +6,9 @@
 #include <malloc.h>
 #endif
 
+#include "rea/cli/version.hpp"
 #include "rea/io/output_set.hpp"
+#include "rea/io/sha256.hpp"
 #include "rea/rea/results.hpp"
 
 namespace rea::rea {
@@ -47,6 +49,26 @@ void keepLargeBuffersInTheHeap() {
   mallopt(M_MMAP_THRESHOLD, 256 << 20);
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
 #endif
+}
+
+/// summary.json's provenance: the program, its build, and the SHA-256 of the config and of
+/// every file the run read (hashed after the run, which has checked that they exist).
+Provenance provenanceOf(const std::string& program, const RunConfig& cfg,
+                        const std::vector<TrialInput>& trials) {
+  std::vector<std::pair<std::string, std::string>> files = {{"config", cfg.config_file},
+                                                            {"model", cfg.model_path}};
+  if (!cfg.marker_set_path.empty()) files.emplace_back("marker_set", cfg.marker_set_path);
+  if (!cfg.initial_motion.empty()) files.emplace_back("initial_motion", cfg.initial_motion);
+  for (size_t k = 0; k < trials.size(); ++k) {
+    const std::string prefix = trials.size() > 1 ? "trials[" + std::to_string(k) + "]." : "trial.";
+    if (!trials[k].initial_motion.empty())
+      files.emplace_back(prefix + "initial_motion", trials[k].initial_motion);
+    for (const auto& [role, path] : prep::trialFiles(trials[k].trial_node))
+      files.emplace_back(prefix + role, path);
+  }
+  Provenance p{program, cli::version(), cli::commit(), {}};
+  for (const auto& [role, path] : files) p.files.push_back({role, path, io::sha256OfFile(path)});
+  return p;
 }
 
 }  // namespace
@@ -107,6 +129,7 @@ int runCommand(const cli::Args& args, bool calibrate) {
       return 1;
     }
   }
+  cfg.provenance = provenanceOf(calibrate ? "rea_calibrate" : "rea_track", cfg, trials);
   writeResults(cfg, results, calibrate);
   for (const RunResult& result : results) std::cout << formatReport(cfg, result);
   std::cout << "wrote " << cfg.output_dir << "/ (summary.json, " << cfg.output_name

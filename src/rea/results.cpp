@@ -86,6 +86,19 @@ std::string meanTriple(const io::Storage& s, int c) {
   return "[" + num(m[0], 4) + ", " + num(m[1], 4) + ", " + num(m[2], 4) + "]";
 }
 
+/// {program, version, commit, files: [{role, path, sha256}]}: what the result was made from.
+std::string provenanceJson(const Provenance& p) {
+  std::ostringstream o;
+  o << "{\"program\": " << quoted(p.program) << ", \"version\": " << quoted(p.version)
+    << ", \"commit\": " << quoted(p.commit) << ", \"files\": [";
+  for (size_t k = 0; k < p.files.size(); ++k)
+    o << (k ? ", " : "") << "{\"role\": " << quoted(p.files[k].role)
+      << ", \"path\": " << quoted(p.files[k].path) << ", \"sha256\": " << quoted(p.files[k].sha256)
+      << "}";
+  o << "]}";
+  return o.str();
+}
+
 }  // namespace
 
 std::string formatSummaryJson(const RunConfig& cfg, const RunResult& r) {
@@ -164,7 +177,8 @@ std::string formatSummaryJson(const RunConfig& cfg, const RunResult& r) {
     first = false;
   }
   if (first) o << "\"all\": " << num(cfg.gains.fixed_kp, 6);
-  o << "}\n}\n";
+  o << "},\n";
+  o << "  \"provenance\": " << provenanceJson(cfg.provenance) << "\n}\n";
   return o.str();
 }
 
@@ -337,7 +351,7 @@ std::string formatJointSummaryJson(const RunConfig& cfg, const std::vector<RunRe
   o << "  \"rms_mm_all\": [";
   for (size_t k = 0; k < results.size(); ++k)
     o << (k ? ", " : "") << num(1000 * prep::groupStats(results[k].rea, "all").rms, 5);
-  o << "]\n}\n";
+  o << "],\n  \"provenance\": " << provenanceJson(cfg.provenance) << "\n}\n";
   return o.str();
 }
 

@@ -32,7 +32,8 @@ class Args {
   std::map<std::string, std::string> values_;
 };
 
-/// Parses arguments and runs `body`; prints usage for --help, reports ArgError with the usage
+/// Parses arguments and runs `body`; prints usage for --help and the version line for
+/// --version (cli/version.hpp), reports ArgError with the usage
 /// and any other exception as "error: ..." (both exit 2). Never lets an exception escape.
 int runMain(int argc, char** argv, const char* usage, const std::vector<std::string>& allowed,
             const std::function<int(const Args&)>& body);

@@ -94,6 +94,10 @@ struct Trial {
 /// Reads and conditions the trial the `trial:` config node describes.
 Trial loadTrial(const config::ConfigNode& trial_node, io::Warnings* warnings = nullptr);
 
+/// The files a `trial:` node reads, as (role, resolved path): markers, then forces.mot and
+/// forces.external_loads, or forces.c3d (for provenance; the node is not otherwise checked).
+std::vector<std::pair<std::string, std::string>> trialFiles(const config::ConfigNode& trial_node);
+
 /// Parses the settings part of a `trial:` node (not the file paths).
 TrialSettings parseTrialSettings(const config::ConfigNode& trial_node);
 

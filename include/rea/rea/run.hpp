@@ -59,8 +59,19 @@ struct LoadRegistrationOptions {
   std::string where;            ///< file:line of the config key, for messages
 };
 
+/// What a result was made from (summary.json `provenance`): the program, its version and
+/// commit, and every input file and the config with their SHA-256.
+struct Provenance {
+  struct File {
+    std::string role, path, sha256;
+  };
+  std::string program, version, commit;
+  std::vector<File> files;
+};
+
 struct RunConfig {
   std::string config_file;
+  Provenance provenance;  ///< filled by the command after the run (rea/rea/command.hpp)
   std::string model_path, marker_set_path, initial_motion;
   prep::MarkerWeights ik_weights;
   ModSwitches mods;
