@@ -79,6 +79,7 @@ rea_module(dynamics rea_lib_model Ceres::ceres)
 rea_module(config yaml-cpp)
 rea_module(prep rea_lib_io rea_lib_config rea_lib_dynamics rea_lib_model Ceres::ceres)
 find_package(Threads REQUIRED)
+rea_module(batch rea_lib_config rea_lib_io yaml-cpp)
 rea_module(rea rea_lib_cli rea_lib_prep rea_lib_io rea_lib_config rea_lib_dynamics rea_lib_model Ceres::ceres
            Threads::Threads)
 # CVODES (SUNDIALS 6, Debian's libsundials-dev ships the CMake package): the REA's second
@@ -88,7 +89,7 @@ target_link_libraries(rea_lib_rea PRIVATE SUNDIALS::cvodes SUNDIALS::nvecserial)
 
 add_library(rea INTERFACE)
 target_link_libraries(rea INTERFACE rea_lib_cli rea_lib_io rea_lib_model rea_lib_dynamics
-                      rea_lib_config rea_lib_prep rea_lib_rea)
+                      rea_lib_config rea_lib_prep rea_lib_rea rea_lib_batch)
 target_compile_definitions(rea INTERFACE REA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # Thin command-line programs: one per file in apps/.
@@ -126,6 +127,8 @@ if(REA_BUILD_TESTS)
   endforeach()
   # The URDF writer's test checks the written model's dynamics, one module up.
   target_link_libraries(test_model_urdf_writer PRIVATE rea_lib_dynamics)
+  # The manifest's moved configs are checked with the real rea_scale, rea_ik and REA parsers.
+  target_link_libraries(test_batch_manifest PRIVATE rea)
   # The provenance test reads summary.json (JSON is YAML) back.
   target_link_libraries(test_cli_rea_trials PRIVATE yaml-cpp)
 endif()
@@ -147,6 +150,9 @@ if(REA_BUILD_TESTS)
   add_test(NAME crosscheck_pinocchio
            COMMAND ${CMAKE_SOURCE_DIR}/scripts/run-crosscheck.sh $<TARGET_FILE:rea_dynamics>)
   set_tests_properties(crosscheck_pinocchio PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+  # scripts/rea-batch.sh end to end on the synthetic subject (its programs from this build).
+  add_test(NAME batch_end_to_end COMMAND ${CMAKE_SOURCE_DIR}/tests/batch/test_batch.sh ${CMAKE_BINARY_DIR})
+  set_tests_properties(batch_end_to_end PROPERTIES TIMEOUT 600)
 endif()
 
 # The Jet instantiations: GCC's default inlining budget leaves Eigen's 8/32-wide derivative

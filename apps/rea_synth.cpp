@@ -10,6 +10,7 @@
 
 #include "rea/cli/args.hpp"
 #include "rea/io/error.hpp"
+#include "rea/io/trc.hpp"
 #include "rea/model/marker_set.hpp"
 #include "rea/model/urdf_loader.hpp"
 #include "rea/prep/scale.hpp"
@@ -45,8 +46,8 @@ const char* kUsage =
     "  walk_track (1.2 m/s, 1.15 s, seed + 1), each from 0.1 s before a right heel strike\n"
     "  for 1.6 cycles. Writes DIR/<trial>.trc (100 Hz, mm), <trial>_grf.mot (1000 Hz, OpenSim\n"
     "  columns, right foot ground_*, left 1_ground_*), <trial>_grf.xml (ExternalLoads: calcn_r,\n"
-    "  calcn_l, in ground), <trial>_truth.mot, true_model.urdf, truth_parameters.csv and\n"
-    "  markers.yaml, and prints each trial's largest COP offset and root residual.\n";
+    "  calcn_l, in ground), <trial>_truth.mot, true_model.urdf, truth_parameters.csv,\n"
+    "  markers.yaml and static.trc (standing, every marker, 100 frames), and prints each trial's largest COP offset and root residual.\n";
 
 using rea::cli::ArgError;
 
@@ -102,8 +103,17 @@ int runRea(const rea::cli::Args& args, const rea::prep::SyntheticOptions& o) {
     std::cerr << "rea_synth: " << e.what() << "\n";
     return kBadInput;
   }
+  rea::io::MarkerTable standing;
+  try {
+    // A standing trial of the true model (every marker), for rea_scale in a full pipeline.
+    standing = rea::prep::generateSyntheticTrials(truth, set, o).static_trial;
+  } catch (const std::exception& e) {
+    std::cerr << "rea_synth: " << e.what() << "\n";
+    return kBadInput;
+  }
   try {
     rea::prep::writeReaSubject(nominal, truth.parameters, trials, dir);
+    rea::io::writeTrc(dir + "/static.trc", standing, 5);
     rea::model::saveMarkerSet(set, dir + "/markers.yaml",
                               "the REA synthetic subject's markers (rea_synth --rea, from " + markers + ")");
   } catch (const std::exception& e) {
@@ -119,8 +129,8 @@ int runRea(const rea::cli::Args& args, const rea::prep::SyntheticOptions& o) {
                 t.heel_strike_s + t.period_s, 1000 * t.max_cop_offset_m, t.max_root_residual);
   std::printf("noise %.2f mm per axis (seeds %llu, %llu)\n", o.noise_mm,
               static_cast<unsigned long long>(o.seed), static_cast<unsigned long long>(o.seed + 1));
-  std::printf("wrote %s/{walk_calib,walk_track}{.trc,_grf.mot,_grf.xml,_truth.mot}, true_model.urdf, "
-              "truth_parameters.csv, markers.yaml\n", dir.c_str());
+  std::printf("wrote %s/{walk_calib,walk_track}{.trc,_grf.mot,_grf.xml,_truth.mot}, static.trc, "
+              "true_model.urdf, truth_parameters.csv, markers.yaml\n", dir.c_str());
   return 0;
 }
 

@@ -1,0 +1,219 @@
+#!/usr/bin/env bash
+# Every trial of every subject of a manifest, one command: per subject rea_scale on the static
+# trial, rea_ik on each trial, rea_calibrate on the calibration trial(s), rea_track on every
+# other trial (rea_manifest writes each step's config and the plan; rea/batch/manifest.hpp).
+# Steps run in dependency order, up to --jobs at once. A step is skipped when its outputs are
+# complete for the same key: the SHA-256 of its program's --version line, its config and every
+# file it reads (so a changed config, input or upstream output re-runs it and what depends on
+# it, and a new build of the program re-runs its steps); --force runs every selected step.
+# The key is recorded only after the step succeeded and its outputs exist, and removed before
+# it starts, so a step killed mid-run is never taken as complete. A failing step never stops
+# the others; the steps that need its outputs are "blocked". Progress on stderr; at the end a
+# summary of every failure with its reason and log, OUTPUT_DIR/batch.json (the report's input:
+# scripts/rea-report.py batch OUTPUT_DIR) and exit status 0 only if every selected step
+# succeeded or was up to date (1 otherwise, 2 for a bad manifest or arguments).
+#
+#   scripts/rea-batch.sh MANIFEST.yaml [--jobs N] [--force] [--only SUBJECT[/TRIAL]] [--bin DIR]
+#     --jobs N      steps at once (default: the number of cores)
+#     --only S[/T]  only subject S (or its trial T) and the steps those need
+#     --bin DIR     the rea_* programs (default: build/, brought up to date first)
+# Layout under the manifest's output_dir: <subject>/{configs,scale,ik/<trial>,calibrate,
+# track/<trial>}, logs/<step>.log, .batch/{plan.tsv,status,keys}, batch.json.
+set -uo pipefail
+caller=$(pwd)
+cd "$(dirname "$0")/.."
+root=$(pwd)
+
+usage() {
+  sed -n 's/^#   \(scripts\/rea-batch.sh.*\)$/usage: \1/p; s/^#     //p' "$0" >&2
+  exit 2
+}
+
+manifest="" jobs=$(nproc) force=0 only="" bin=""
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --jobs) [ $# -ge 2 ] || usage; jobs=$2; shift 2 ;;
+    --force) force=1; shift ;;
+    --only) [ $# -ge 2 ] || usage; only=$2; shift 2 ;;
+    --bin) [ $# -ge 2 ] || usage; bin=$2; shift 2 ;;
+    -h|--help) usage ;;
+    -*) echo "rea-batch: unknown option $1" >&2; usage ;;
+    *) [ -z "$manifest" ] || usage; manifest=$1; shift ;;
+  esac
+done
+[ -n "$manifest" ] || usage
+case "$manifest" in /*) ;; *) manifest=$caller/$manifest ;; esac   # paths as the caller gave them
+if [ -n "$bin" ]; then case "$bin" in /*) ;; *) bin=$caller/$bin ;; esac; fi
+case "$jobs" in ''|*[!0-9]*|0) echo "rea-batch: --jobs expects a whole number >= 1, got '$jobs'" >&2; exit 2 ;; esac
+if [ -z "$bin" ]; then
+  bin=$root/build
+  cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null &&
+    cmake --build build -j "$(nproc)" --target rea_manifest rea_scale rea_ik rea_calibrate rea_track >/dev/null ||
+    { echo "rea-batch: building the rea_* programs in build/ failed" >&2; exit 2; }
+fi
+bin=$(cd "$bin" && pwd) || exit 2
+out=$("$bin/rea_manifest" --plan "$manifest") || exit 2
+state=$out/.batch
+mkdir -p "$state/status" "$state/keys" "$out/logs"
+started=$(date -u +%Y-%m-%dT%H:%M:%SZ)
+t0=$(date +%s)
+
+# The plan: one step per line (rea_manifest's columns).
+ids=() kinds=() subjects=() trials=() deps=() programs=() configs=() dones=() inputs=()
+declare -A index=() status=()
+while IFS=$'\t' read -r id kind subject trial task dep program config outdir done input; do
+  [ "$trial" = - ] && trial=""; [ "$dep" = - ] && dep=""; [ "$input" = - ] && input=""
+  index[$id]=${#ids[@]}
+  ids+=("$id"); kinds+=("$kind"); subjects+=("$subject"); trials+=("$trial"); deps+=("$dep")
+  programs+=("$program"); configs+=("$config"); dones+=("$done"); inputs+=("$input")
+done <"$state/plan.tsv"
+
+fileName() { printf '%s' "${1//\//__}"; }
+
+# --only: the named subject or trial, and every step it needs.
+declare -A selected=()
+select_with_deps() {
+  local id=$1 d
+  [ -n "${selected[$id]:-}" ] && return
+  selected[$id]=1
+  IFS=',' read -ra ds <<<"${deps[${index[$id]}]}"
+  for d in "${ds[@]}"; do [ -n "$d" ] && select_with_deps "$d"; done
+}
+for k in "${!ids[@]}"; do
+  id=${ids[$k]}
+  if [ -z "$only" ]; then selected[$id]=1; continue; fi
+  case "$only" in
+    */*) [ "${subjects[$k]}/${trials[$k]}" = "$only" ] && select_with_deps "$id" ;;
+    *) [ "${subjects[$k]}" = "$only" ] && select_with_deps "$id" ;;
+  esac
+done
+[ ${#selected[@]} -gt 0 ] || { echo "rea-batch: --only '$only' names no subject or trial of $manifest" >&2; exit 2; }
+
+# The step's key: its program's build, its config and every file it reads.
+stepKey() {
+  local k=$1 f
+  {
+    "$bin/${programs[$k]}" --version
+    sha256sum "${configs[$k]}"
+    IFS='|' read -ra fs <<<"${inputs[$k]}"
+    for f in "${fs[@]}"; do sha256sum "$f"; done   # a missing one changes the key too
+  } 2>/dev/null | sha256sum | cut -c1-64
+}
+
+# The last line of the log that says what went wrong, else the exit status.
+failureReason() {
+  local log=$1 rc=$2 line
+  line=$(grep -iE '(^|[^a-z])(error|failed|cannot|no such)' "$log" | tail -n 1 | cut -c1-400)
+  [ -n "$line" ] && printf '%s' "$line" || printf 'exit status %s (see the log)' "$rc"
+}
+
+setStatus() {  # id status reason seconds
+  status[$1]=$2
+  printf '%s\t%s\t%s\n' "$2" "${3//$'\t'/ }" "$4" >"$state/status/$(fileName "$1").tsv"
+}
+
+declare -A pid_of=() start_of=()
+running=0 done_n=0 failed_n=0 left_n=${#selected[@]} total=${#selected[@]} busy=0 ran_n=0
+
+progress() {
+  local now elapsed est=""
+  now=$(date +%s); elapsed=$((now - t0))
+  if [ $ran_n -gt 0 ] && [ $left_n -gt 0 ]; then  # the mean time of the steps run so far
+    est=", about $(( busy * left_n / ran_n / jobs + 1 )) s left"
+  fi
+  printf '[%s] done %d / running %d / failed %d / left %d, %d s elapsed%s\n' \
+    "$(date +%H:%M:%S)" "$done_n" "$running" "$failed_n" "$left_n" "$elapsed" "$est" >&2
+}
+
+# Starts step k in the background, or settles it at once (skipped, blocked).
+launch() {
+  local k=$1 id=${ids[$1]} d key keyfile log
+  IFS=',' read -ra ds <<<"${deps[$k]}"
+  for d in "${ds[@]}"; do
+    [ -z "$d" ] && continue
+    case "${status[$d]:-}" in
+      done|skipped) ;;
+      *) setStatus "$id" blocked "needs $d, which ${status[$d]:-did not run}" 0
+         left_n=$((left_n - 1)); failed_n=$((failed_n + 1)); echo "blocked  $id (needs $d)" >&2; return ;;
+    esac
+  done
+  keyfile=$state/keys/$(fileName "$id")
+  key=$(stepKey "$k") || key=""
+  if [ $force -eq 0 ] && [ -n "$key" ] && [ -f "${dones[$k]}" ] && [ "$(cat "$keyfile" 2>/dev/null)" = "$key" ]; then
+    setStatus "$id" skipped "" 0
+    left_n=$((left_n - 1)); done_n=$((done_n + 1)); echo "up to date $id" >&2; return
+  fi
+  rm -f "$keyfile"
+  log=$out/logs/$(fileName "$id").log
+  echo "start    $id" >&2
+  ( "$bin/${programs[$k]}" --config "${configs[$k]}" >"$log" 2>&1; rc=$?
+    if [ $rc -eq 0 ] && [ -f "${dones[$k]}" ]; then
+      key=$(stepKey "$k") && printf '%s\n' "$key" >"$keyfile.tmp" && mv "$keyfile.tmp" "$keyfile"
+    fi
+    exit $rc ) &
+  pid_of[$id]=$!
+  start_of[$id]=$(date +%s)
+  running=$((running + 1))
+}
+
+# Waits for one running step and settles it.
+reap() {
+  local id pid rc secs k
+  wait -n -p pid; rc=$?
+  for id in "${!pid_of[@]}"; do [ "${pid_of[$id]}" = "$pid" ] && break; done
+  k=${index[$id]}
+  unset "pid_of[$id]"
+  secs=$(( $(date +%s) - start_of[$id] ))
+  running=$((running - 1)); left_n=$((left_n - 1)); busy=$((busy + secs)); ran_n=$((ran_n + 1))
+  local log=$out/logs/$(fileName "$id").log
+  if [ $rc -eq 0 ] && [ -f "${dones[$k]}" ]; then
+    setStatus "$id" done "" "$secs"; done_n=$((done_n + 1)); echo "done     $id (${secs} s)" >&2
+  else
+    [ $rc -eq 0 ] && rc="0 but ${dones[$k]} is missing"
+    setStatus "$id" failed "$(failureReason "$log" "$rc")" "$secs"
+    failed_n=$((failed_n + 1)); echo "FAILED   $id (see $log)" >&2
+  fi
+  progress
+}
+
+# A step is ready when each of its dependencies has settled (or it has none).
+ready() {
+  local d
+  IFS=',' read -ra ds <<<"${deps[$1]}"
+  for d in "${ds[@]}"; do
+    [ -z "$d" ] && continue
+    [ -n "${selected[$d]:-}" ] || continue
+    case "${status[$d]:-}" in done|skipped|failed|blocked) ;; *) return 1 ;; esac
+  done
+}
+
+# This run's statuses replace the last run's for the selected steps only (batch.json keeps the
+# others' last outcome).
+for id in "${!selected[@]}"; do rm -f "$state/status/$(fileName "$id").tsv"; done
+progress
+while :; do
+  for k in "${!ids[@]}"; do
+    id=${ids[$k]}
+    [ -n "${selected[$id]:-}" ] && [ -z "${status[$id]:-}" ] && [ -z "${pid_of[$id]:-}" ] || continue
+    [ $running -lt "$jobs" ] || break
+    ready "$k" && launch "$k"
+  done
+  [ $running -gt 0 ] || break
+  reap
+done
+
+"$bin/rea_manifest" --status "$manifest" --started "$started" --finished "$(date -u +%Y-%m-%dT%H:%M:%SZ)" >/dev/null ||
+  echo "rea-batch: could not write $out/batch.json" >&2
+failures=0
+for k in "${!ids[@]}"; do
+  id=${ids[$k]}
+  case "${status[$id]:-}" in
+    failed|blocked)
+      [ $failures -eq 0 ] && echo "failures:" >&2
+      failures=$((failures + 1))
+      printf '  %s: %s (log %s)\n' "$id" "$(cut -f2 "$state/status/$(fileName "$id").tsv")" \
+        "$out/logs/$(fileName "$id").log" >&2 ;;
+  esac
+done
+echo "rea-batch: $done_n of $total steps done or up to date, $failures failed or blocked; $out/batch.json" >&2
+[ $failures -eq 0 ]
