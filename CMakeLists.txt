@@ -153,6 +153,9 @@ if(REA_BUILD_TESTS)
   # scripts/rea-batch.sh end to end on the synthetic subject (its programs from this build).
   add_test(NAME batch_end_to_end COMMAND ${CMAKE_SOURCE_DIR}/tests/batch/test_batch.sh ${CMAKE_BINARY_DIR})
   set_tests_properties(batch_end_to_end PROPERTIES TIMEOUT 600)
+  # The same through a real single-node Slurm that the test starts and stops (77: not root).
+  add_test(NAME batch_slurm COMMAND ${CMAKE_SOURCE_DIR}/tests/batch/test_batch.sh ${CMAKE_BINARY_DIR} --slurm)
+  set_tests_properties(batch_slurm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 endif()
 
 # The Jet instantiations: GCC's default inlining budget leaves Eigen's 8/32-wide derivative

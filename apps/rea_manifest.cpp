@@ -11,15 +11,22 @@ namespace {
 
 const char* kUsage =
     "usage: rea_manifest --plan MANIFEST.yaml\n"
+    "       rea_manifest --where MANIFEST.yaml\n"
     "       rea_manifest --status MANIFEST.yaml --started TIME --finished TIME\n"
     "  --plan checks the manifest, writes each step's run config under its output_dir\n"
     "  (<subject>/configs/) and <output_dir>/.batch/plan.tsv, and prints output_dir.\n"
+    "  --where checks the manifest and prints output_dir, writing nothing (for the Slurm jobs,\n"
+    "  which run the plan their submission wrote).\n"
     "  --status writes <output_dir>/batch.json from the plan and the steps' status files\n"
     "  (.batch/status/<step>.tsv, written by scripts/rea-batch.sh).\n";
 
 int run(const rea::cli::Args& args) {
-  if (args.has("plan") == args.has("status"))
-    throw rea::cli::ArgError("expected exactly one of --plan and --status");
+  if (int(args.has("plan")) + int(args.has("status")) + int(args.has("where")) != 1)
+    throw rea::cli::ArgError("expected exactly one of --plan, --where and --status");
+  if (args.has("where")) {
+    std::cout << rea::batch::planBatch(args.required("where")).output_dir << "\n";
+    return 0;
+  }
   if (args.has("plan")) {
     const rea::batch::Plan plan = rea::batch::planBatch(args.required("plan"));
     rea::batch::writePlan(plan);
@@ -37,5 +44,5 @@ int run(const rea::cli::Args& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return rea::cli::runMain(argc, argv, kUsage, {"plan", "status", "started", "finished"}, run);
+  return rea::cli::runMain(argc, argv, kUsage, {"plan", "where", "status", "started", "finished"}, run);
 }

@@ -13,10 +13,17 @@
 # scripts/rea-report.py batch OUTPUT_DIR) and exit status 0 only if every selected step
 # succeeded or was up to date (1 otherwise, 2 for a bad manifest or arguments).
 #
-#   scripts/rea-batch.sh MANIFEST.yaml [--jobs N] [--force] [--only SUBJECT[/TRIAL]] [--bin DIR]
+#   scripts/rea-batch.sh MANIFEST.yaml [--jobs N] [--force] [--only SUBJECT[/TRIAL]] [--bin DIR] [--slurm [--wait] [--partition P] [--time T] [--mem M]]
 #     --jobs N      steps at once (default: the number of cores)
 #     --only S[/T]  only subject S (or its trial T) and the steps those need
 #     --bin DIR     the rea_* programs (default: build/, brought up to date first)
+#     --slurm       submit to Slurm instead: one array task per subject for its scale, IK and
+#                   calibration, then per subject an array of its tracking trials
+#                   (--dependency=afterok on that subject's task), and a last job that writes
+#                   batch.json and the summary (afterany); the same keys skip finished steps.
+#                   Job logs in OUTPUT_DIR/logs/slurm/. Prints the job ids and returns.
+#     --wait        with --slurm: wait for the last job; its exit status is the batch's
+#     --partition P, --time T, --mem M: passed to sbatch (--partition, --time, --mem)
 # Layout under the manifest's output_dir: <subject>/{configs,scale,ik/<trial>,calibrate,
 # track/<trial>}, logs/<step>.log, .batch/{plan.tsv,status,keys}, batch.json.
 set -uo pipefail
@@ -29,13 +36,21 @@ usage() {
   exit 2
 }
 
-manifest="" jobs=$(nproc) force=0 only="" bin=""
+manifest="" jobs=$(nproc) force=0 only="" bin="" steps="" report=1 finish=0
+slurm=0 wait_slurm=0 sbatch_opts=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --jobs) [ $# -ge 2 ] || usage; jobs=$2; shift 2 ;;
     --force) force=1; shift ;;
     --only) [ $# -ge 2 ] || usage; only=$2; shift 2 ;;
     --bin) [ $# -ge 2 ] || usage; bin=$2; shift 2 ;;
+    --slurm) slurm=1; shift ;;
+    --wait) wait_slurm=1; shift ;;
+    --partition|--time|--mem) [ $# -ge 2 ] || usage; sbatch_opts+=("$1=$2"); shift 2 ;;
+    # Internal, for the Slurm jobs: exactly these steps, one after the other, no batch.json
+    # (--steps); the last job's marking of what never ran, batch.json and summary (--finish).
+    --steps) [ $# -ge 2 ] || usage; steps=$2; jobs=1; report=0; shift 2 ;;
+    --finish) finish=1; shift ;;
     -h|--help) usage ;;
     -*) echo "rea-batch: unknown option $1" >&2; usage ;;
     *) [ -z "$manifest" ] || usage; manifest=$1; shift ;;
@@ -52,7 +67,13 @@ if [ -z "$bin" ]; then
     { echo "rea-batch: building the rea_* programs in build/ failed" >&2; exit 2; }
 fi
 bin=$(cd "$bin" && pwd) || exit 2
-out=$("$bin/rea_manifest" --plan "$manifest") || exit 2
+if [ -n "$steps" ] || [ $finish -eq 1 ]; then
+  # A Slurm job: the plan its submission wrote (jobs running at once must not rewrite it).
+  out=$("$bin/rea_manifest" --where "$manifest") || exit 2
+  [ -f "$out/.batch/plan.tsv" ] || { echo "rea-batch: no plan in $out/.batch (submit with --slurm)" >&2; exit 2; }
+else
+  out=$("$bin/rea_manifest" --plan "$manifest") || exit 2
+fi
 state=$out/.batch
 mkdir -p "$state/status" "$state/keys" "$out/logs"
 started=$(date -u +%Y-%m-%dT%H:%M:%SZ)
@@ -87,6 +108,14 @@ for k in "${!ids[@]}"; do
     *) [ "${subjects[$k]}" = "$only" ] && select_with_deps "$id" ;;
   esac
 done
+if [ -n "$steps" ]; then
+  selected=()
+  IFS=',' read -ra wanted <<<"$steps"
+  for id in "${wanted[@]}"; do
+    [ -n "${index[$id]:-}" ] || { echo "rea-batch: --steps: no step '$id' in the plan" >&2; exit 2; }
+    selected[$id]=1
+  done
+fi
 [ ${#selected[@]} -gt 0 ] || { echo "rea-batch: --only '$only' names no subject or trial of $manifest" >&2; exit 2; }
 
 # The step's key: its program's build, its config and every file it reads.
@@ -131,6 +160,10 @@ launch() {
   IFS=',' read -ra ds <<<"${deps[$k]}"
   for d in "${ds[@]}"; do
     [ -z "$d" ] && continue
+    # A dependency outside this run (another Slurm job ran it) counts when it is complete.
+    if [ -z "${selected[$d]:-}" ] && [ -f "$state/keys/$(fileName "$d")" ] && [ -f "${dones[${index[$d]}]}" ]; then
+      continue
+    fi
     case "${status[$d]:-}" in
       done|skipped) ;;
       *) setStatus "$id" blocked "needs $d, which ${status[$d]:-did not run}" 0
@@ -187,9 +220,115 @@ ready() {
   done
 }
 
+# --slurm: the job scripts and their submission (each job runs this script with --steps).
+submitSlurm() {
+  local dir=$state/slurm logs=$out/logs/slurm k id sub
+  command -v sbatch >/dev/null || { echo "rea-batch: --slurm needs sbatch (Slurm) on PATH" >&2; exit 2; }
+  mkdir -p "$dir" "$logs"
+  date -u +%Y-%m-%dT%H:%M:%SZ >"$dir/started"
+  local subs=()
+  declare -A prep=() track=() calib=()
+  for k in "${!ids[@]}"; do
+    id=${ids[$k]}; [ -n "${selected[$id]:-}" ] || continue
+    sub=${subjects[$k]}
+    [ -n "${prep[$sub]+x}${track[$sub]+x}" ] || subs+=("$sub")
+    if [ "${kinds[$k]}" = track ]; then track[$sub]+="${track[$sub]:+,}$id"
+    else prep[$sub]+="${prep[$sub]:+,}$id"; fi
+    [ "${kinds[$k]}" = calibrate ] && calib[$sub]=$id
+  done
+  local self common lists="" calibs=""
+  self=$(printf '%q' "$root/scripts/rea-batch.sh")
+  common="$(printf '%q' "$manifest") --bin $(printf '%q' "$bin")"
+  [ $force -eq 1 ] && common+=" --force"
+  for sub in "${subs[@]}"; do lists+=" \"${prep[$sub]:-}\""; calibs+=" \"${calib[$sub]:-}\""; done
+  # A subject's task fails only when its calibration failed, so that its tracking array
+  # (afterok) runs whenever there is a calibrated model; a trial whose own IK failed is then
+  # blocked inside its tracking task.
+  {
+    echo '#!/usr/bin/env bash'
+    echo "lists=($lists)"
+    echo "calib=($calibs)"
+    echo "$self $common --steps \"\${lists[\$SLURM_ARRAY_TASK_ID]}\""
+    echo "c=\${calib[\$SLURM_ARRAY_TASK_ID]}"
+    echo '[ -n "$c" ] || exit 0'
+    echo "case \"\$(cut -f1 $(printf '%q' "$state/status")/\${c//\\//__}.tsv 2>/dev/null)\" in done|skipped) exit 0 ;; esac"
+    echo 'exit 1'
+  } >"$dir/prep.sh"
+  local jid deps_all i=0 tid
+  jid=$(sbatch --parsable --array=0-$((${#subs[@]} - 1)) --job-name=rea-prep \
+        --output="$logs/prep_%A_%a.out" "${sbatch_opts[@]}" "$dir/prep.sh") || exit 2
+  jid=${jid%%;*}
+  echo "submitted rea-prep array $jid (${#subs[@]} subjects: ${subs[*]})" >&2
+  deps_all="afterany:$jid"
+  for sub in "${subs[@]}"; do
+    if [ -n "${track[$sub]:-}" ]; then
+      IFS=',' read -ra tl <<<"${track[$sub]}"
+      {
+        echo '#!/usr/bin/env bash'
+        echo "list=(${tl[*]})"
+        echo "$self $common --steps \"\${list[\$SLURM_ARRAY_TASK_ID]}\""
+      } >"$dir/track_$sub.sh"
+      tid=$(sbatch --parsable --array=0-$((${#tl[@]} - 1)) --job-name="rea-track-$sub" \
+            --dependency="afterok:${jid}_$i" --kill-on-invalid-dep=yes \
+            --output="$logs/track_${sub}_%A_%a.out" "${sbatch_opts[@]}" "$dir/track_$sub.sh") || exit 2
+      tid=${tid%%;*}
+      echo "submitted rea-track-$sub array $tid (${#tl[@]} trials, after ${jid}_$i)" >&2
+      deps_all+=":$tid"
+    fi
+    i=$((i + 1))
+  done
+  local only_arg=""
+  [ -n "$only" ] && only_arg="--only $(printf '%q' "$only")"
+  printf '#!/usr/bin/env bash\nexec %s %s --finish %s\n' "$self" "$common" "$only_arg" >"$dir/finish.sh"
+  local wait_flag=() fid rc=0
+  [ $wait_slurm -eq 1 ] && wait_flag=(--wait)
+  fid=$(sbatch --parsable --job-name=rea-finish --dependency="$deps_all" \
+        --output="$logs/finish_%j.out" "${sbatch_opts[@]}" "${wait_flag[@]}" "$dir/finish.sh") || rc=$?
+  fid=${fid%%;*}
+  echo "submitted rea-finish $fid (after every job above): batch.json and the summary in $logs/finish_$fid.out" >&2
+  if [ $wait_slurm -eq 1 ]; then
+    cat "$logs/finish_$fid.out" >&2 2>/dev/null
+    exit $rc
+  fi
+  exit 0
+}
+
+# The end: batch.json (unless this is one Slurm job's part) and every failure with its reason.
+summarize() {
+  if [ $report -eq 1 ]; then
+    "$bin/rea_manifest" --status "$manifest" --started "$started" --finished "$(date -u +%Y-%m-%dT%H:%M:%SZ)" >/dev/null ||
+      echo "rea-batch: could not write $out/batch.json" >&2
+  fi
+  local failures=0 k id
+  for k in "${!ids[@]}"; do
+    id=${ids[$k]}
+    case "${status[$id]:-}" in
+      failed|blocked)
+        [ $failures -eq 0 ] && echo "failures:" >&2
+        failures=$((failures + 1))
+        printf '  %s: %s (log %s)\n' "$id" "$(cut -f2 "$state/status/$(fileName "$id").tsv")" \
+          "$out/logs/$(fileName "$id").log" >&2 ;;
+    esac
+  done
+  echo "rea-batch: $done_n of $total steps done or up to date, $failures failed or blocked; $out/batch.json" >&2
+  [ $failures -eq 0 ]
+}
+
+if [ $finish -eq 1 ]; then  # the Slurm batch's last job: a step that never ran was blocked
+  started=$(cat "$state/slurm/started" 2>/dev/null || echo "$started")
+  for id in "${!selected[@]}"; do
+    f=$state/status/$(fileName "$id").tsv
+    if [ -f "$f" ]; then status[$id]=$(cut -f1 "$f")
+    else setStatus "$id" blocked "its Slurm job did not run (a step it needs failed)" 0; fi
+    case "${status[$id]}" in done|skipped) done_n=$((done_n + 1)) ;; esac
+  done
+  summarize; exit $?
+fi
+
 # This run's statuses replace the last run's for the selected steps only (batch.json keeps the
 # others' last outcome).
 for id in "${!selected[@]}"; do rm -f "$state/status/$(fileName "$id").tsv"; done
+[ $slurm -eq 1 ] && submitSlurm
 progress
 while :; do
   for k in "${!ids[@]}"; do
@@ -201,19 +340,4 @@ while :; do
   [ $running -gt 0 ] || break
   reap
 done
-
-"$bin/rea_manifest" --status "$manifest" --started "$started" --finished "$(date -u +%Y-%m-%dT%H:%M:%SZ)" >/dev/null ||
-  echo "rea-batch: could not write $out/batch.json" >&2
-failures=0
-for k in "${!ids[@]}"; do
-  id=${ids[$k]}
-  case "${status[$id]:-}" in
-    failed|blocked)
-      [ $failures -eq 0 ] && echo "failures:" >&2
-      failures=$((failures + 1))
-      printf '  %s: %s (log %s)\n' "$id" "$(cut -f2 "$state/status/$(fileName "$id").tsv")" \
-        "$out/logs/$(fileName "$id").log" >&2 ;;
-  esac
-done
-echo "rea-batch: $done_n of $total steps done or up to date, $failures failed or blocked; $out/batch.json" >&2
-[ $failures -eq 0 ]
+summarize

@@ -1,19 +1,36 @@
 #!/usr/bin/env bash
 # ctest: scripts/rea-batch.sh end to end on a small manifest over the built-in synthetic
-# subject — two subjects (s1 scaled from its static trial: scale -> ik -> calibrate -> track;
-# s2 with a given model and the REA's own IK: calibrate -> track), one deliberately broken
-# trial (a truncated TRC). Checks: the broken trial fails with its reason while every other
-# step finishes, exit status 1; a re-run skips every finished step; a changed override re-runs
-# only the step it configures, a changed input only the steps that read it; a run killed while
-# a step runs leaves nothing a re-run takes as complete; a bad manifest is an error naming the
-# file, line and key (exit 2).
-#   tests/batch/test_batch.sh BIN_DIR
+# subject — s1 scaled from its standing trial (scale -> ik -> calibrate -> track), s2 with a
+# given model and the REA's own IK (calibrate -> track), one deliberately broken tracking trial
+# (a truncated TRC), and s3 whose calibration trial is that broken file. Checks: the broken
+# steps fail with their reason and s3's tracking is blocked while every other step finishes,
+# exit status 1; a re-run skips every finished step; a changed override re-runs only the step
+# it configures, a changed input only the steps that read it; a run killed while a step runs
+# leaves nothing a re-run takes as complete; a bad manifest is an error naming the file, line
+# and key (exit 2). With --slurm the first two checks run through a real single-node Slurm
+# (tests/batch/slurm-single-node.sh: job arrays, afterok dependencies, per-job logs).
+#   tests/batch/test_batch.sh BIN_DIR [--slurm]
 set -uo pipefail
 bin=$(cd "$1" && pwd)
+mode=${2:-local}
 src=$(cd "$(dirname "$0")/../.." && pwd)
 work=$(mktemp -d /tmp/rea_batch_test.XXXXXX)
-trap 'rm -rf "$work"' EXIT
+cleanup() {
+  [ "$mode" = --slurm ] && "$src/tests/batch/slurm-single-node.sh" stop "$work/slurm"
+  rm -rf "$work"
+}
+trap cleanup EXIT
 cd "$work"
+extra=()
+if [ "$mode" = --slurm ]; then
+  conf=$("$src/tests/batch/slurm-single-node.sh" start "$work/slurm"); rc=$?
+  if [ $rc -ne 0 ]; then
+    [ $rc -eq 77 ] && { echo "no Slurm daemons here (they need root): skipped"; exit 77; }
+    echo "could not start the single-node Slurm (exit $rc)"; cat "$work"/slurm/*.log 2>/dev/null; exit 1
+  fi
+  export SLURM_CONF=$conf
+  extra=(--slurm --wait --time 30)
+fi
 fails=0
 check() {  # description, then a command that must succeed
   local what=$1; shift
@@ -62,9 +79,16 @@ subjects:
       - {name: calib, task: walking, trial: $(trial s2 walk_calib)}
       - {name: track, task: walking, trial: $(trial s2 walk_track)}
       - {name: broken, task: walking, trial: {markers: s2/broken.trc, forces: {mot: s2/walk_track_grf.mot, external_loads: s2/walk_track_grf.xml}, window: {gait_cycle: right}}}
+  - name: s3
+    model: $src/models/rea_1bjm.urdf
+    marker_set: s2/markers.yaml
+    configs: {ik: none}
+    trials:
+      - {name: calib, task: walking, trial: {markers: s2/broken.trc, forces: {mot: s2/walk_calib_grf.mot, external_loads: s2/walk_calib_grf.xml}, window: {gait_cycle: right}}}
+      - {name: track, task: walking, trial: $(trial s2 walk_track)}
 EOF
 }
-batch() { "$src/scripts/rea-batch.sh" manifest.yaml --bin "$bin" "$@" >batch.log 2>&1; }
+batch() { "$src/scripts/rea-batch.sh" manifest.yaml --bin "$bin" "${extra[@]}" "$@" >batch.log 2>&1; }
 
 # 1. The first run: everything but the broken trial finishes.
 write_manifest ""
@@ -73,6 +97,8 @@ check "first run exits 1 (one trial failed)" test $rc -eq 1
 check "the broken trial failed" test "$(status_of s2/track/broken)" = failed
 check "its reason names the file" grep -q '"reason": "[^"]*broken.trc: truncated TRC file' out/batch.json
 check "the end summary lists it with its log" grep -q "s2/track/broken: .*broken.trc.*(log .*s2__track__broken.log)" batch.log
+check "the broken calibration failed" test "$(status_of s3/calibrate)" = failed
+check "what needs it is blocked" test "$(status_of s3/track/track)" = blocked
 check "the seven other steps finished" test "$(count_status done)" -eq 7
 for f in s1/scale/s1.urdf s1/ik/calib/calib_ik.mot s1/calibrate/summary.json s1/track/track/summary.json \
          s2/calibrate/s2_calibrated.urdf s2/track/track/summary.json; do
@@ -84,6 +110,15 @@ check "no output of the broken trial" test ! -e out/s2/track/broken/summary.json
 batch; rc=$?
 check "re-run: every finished step up to date" test "$(count_status skipped)" -eq 7
 check "re-run: the broken trial failed again, exit 1" test "$(status_of s2/track/broken)" = failed -a $rc -eq 1
+
+if [ "$mode" = --slurm ]; then
+  prep=$(sed -n 's/^submitted rea-prep array \([0-9]*\) .*/\1/p' batch.log)
+  check "Slurm: one log per subject's array task" test "$(ls out/logs/slurm/prep_"$prep"_*.out | wc -l)" -eq 3
+  check "Slurm: s3's tracking array never ran (afterok)" test ! -e out/logs/slurm/track_s3_*.out
+  [ $fails -eq 0 ] || { echo "$fails checks failed; batch log:"; cat batch.log; exit 1; }
+  echo "all batch checks passed (Slurm)"
+  exit 0
+fi
 
 # 3. A changed override re-runs only the step it configures.
 write_manifest ", overrides: {track: {rea: {solver: {max_iterations: 1}}}}"
