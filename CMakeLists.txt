@@ -150,6 +150,11 @@ if(REA_BUILD_TESTS)
   add_test(NAME crosscheck_pinocchio
            COMMAND ${CMAKE_SOURCE_DIR}/scripts/run-crosscheck.sh $<TARGET_FILE:rea_dynamics>)
   set_tests_properties(crosscheck_pinocchio PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+  # The .osim export against OpenSim (pip opensim), through rea_model, rea_dynamics, rea_synth
+  # and rea_calibrate (all in one build directory).
+  add_test(NAME crosscheck_opensim
+           COMMAND ${CMAKE_SOURCE_DIR}/scripts/run-crosscheck-opensim.sh $<TARGET_FILE_DIR:rea_model>)
+  set_tests_properties(crosscheck_opensim PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
   # scripts/rea-batch.sh end to end on the synthetic subject (its programs from this build).
   add_test(NAME batch_end_to_end COMMAND ${CMAKE_SOURCE_DIR}/tests/batch/test_batch.sh ${CMAKE_BINARY_DIR})
   set_tests_properties(batch_end_to_end PROPERTIES TIMEOUT 600)

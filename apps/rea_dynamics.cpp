@@ -11,15 +11,18 @@
 
 #include "rea/cli/args.hpp"
 #include "rea/dynamics/algorithms.hpp"
+#include "rea/model/marker_set.hpp"
 #include "rea/model/urdf_loader.hpp"
 
 namespace {
 
 const char* kUsage =
     "usage: rea_dynamics --urdf FILE [--gravity=gx,gy,gz] [--q=v,...] [--qd=v,...]\n"
-    "                    [--coordinates=name,...] [--bench N] [--summary] [--large-output]\n"
+    "                    [--coordinates=name,...] [--markers=FILE.yaml] [--bench N] [--summary]\n"
+    "                    [--large-output]\n"
     "  Prints JSON: coordinates, mass_matrix, bias (generalized forces at zero acceleration)\n"
-    "  and root_rows (A, b with root residual = A qdd + b) when the model has a 6-DOF root.\n"
+    "  and root_rows (A, b with root residual = A qdd + b) when the model has a 6-DOF root;\n"
+    "  with --markers, each marker's world position at q as markers: {name: [x, y, z]}.\n"
     "  --q/--qd are joint values in the order of --coordinates (default: the model's order);\n"
     "  gravity defaults to 0,-9.81,0 (Y up). --bench N adds crba_us and bias_us, the median\n"
     "  time per call over N calls. --summary prints a readable digest instead of JSON, timing\n"
@@ -105,6 +108,23 @@ std::string jsonVector(const V& v, const std::vector<int>& idx) {
   std::string s = "[";
   for (size_t k = 0; k < idx.size(); ++k) s += (k ? ", " : "") + number(v[idx[k]]);
   return s + "]";
+}
+
+/// World positions of a marker set's markers at the state forwardKinematics left in `data`.
+std::string jsonMarkers(const rea::model::Model& model, const rea::dynamics::Data<double>& data,
+                        const std::string& path) {
+  const rea::model::MarkerSet set = rea::model::loadMarkerSet(path);
+  set.checkAgainst(model);
+  std::string s = "{";
+  for (size_t k = 0; k < set.markers.size(); ++k) {
+    const rea::model::MarkerDef& m = set.markers[k];
+    const rea::model::LinkFrame& f = model.link(m.body);
+    const rea::Vec3<double> local = f.pose_in_body.R * m.offset + f.pose_in_body.p;
+    const rea::Vec3<double> x = rea::dynamics::pointPosition(data, f.body, local);
+    s += (k ? ",\n    " : "\n    ") + jsonString(m.name) + ": [" + number(x.x()) + ", " +
+         number(x.y()) + ", " + number(x.z()) + "]";
+  }
+  return s + "}";
 }
 
 struct Timing {
@@ -209,6 +229,10 @@ int run(const rea::cli::Args& args) {
     out << "],\n    \"A\": " << jsonMatrix(data.root_A, root, order)
         << ",\n    \"b\": " << jsonVector(data.root_b, root) << "}";
   }
+  if (args.has("markers")) {
+    rea::dynamics::forwardKinematics(model, model.parameters, data, q);
+    out << ",\n  \"markers\": " << jsonMarkers(model, data, args.required("markers"));
+  }
   if (args.has("bench")) {
     const double n = args.number("bench");
     if (!(n >= 1 && n <= 1e9) || n != std::floor(n))
@@ -232,7 +256,7 @@ int run(const rea::cli::Args& args) {
 
 int main(int argc, char** argv) {
   return rea::cli::runMain(argc, argv, kUsage,
-                           {"urdf", "gravity", "q", "qd", "coordinates", "bench", "summary",
-                            "large-output"},
+                           {"urdf", "gravity", "q", "qd", "coordinates", "markers", "bench",
+                            "summary", "large-output"},
                            run);
 }

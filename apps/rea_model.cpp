@@ -6,9 +6,13 @@
 #include <map>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "rea/cli/version.hpp"
 #include "rea/model/full_body_generator.hpp"
+#include "rea/model/marker_set.hpp"
+#include "rea/model/osim_writer.hpp"
+#include "rea/model/urdf_loader.hpp"
 
 namespace {
 
@@ -18,15 +22,18 @@ constexpr int kIoError = 1;
 const char* kUsage =
     "usage: rea_model --height M --mass KG --sex male|female --back 1bjm|2bjm-d|2bjm-i\n"
     "                 --out FILE.urdf [--markers FILE.yaml] [--name NAME]\n"
+    "       rea_model --osim OUT.osim --urdf IN.urdf [--markers M.yaml]\n"
     "Writes the enhanced-REA full-body model (de Leva 1996 anthropometry, OpenSim joint\n"
-    "geometry) for one subject, and optionally its 41-marker set.\n";
+    "geometry) for one subject, and optionally its 41-marker set. With --osim: converts a\n"
+    "URDF (and its marker set) to an OpenSim 4 model.\n";
 
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
 std::map<std::string, std::string> parseFlags(int argc, char** argv) {
-  static const char* kKnown[] = {"--height", "--mass", "--sex", "--back", "--out", "--markers", "--name"};
+  static const char* kKnown[] = {"--height", "--mass", "--sex",  "--back", "--out",
+                                 "--markers", "--name", "--osim", "--urdf"};
   std::map<std::string, std::string> flags;
   for (int i = 1; i < argc; ++i) {
     const std::string flag = argv[i];
@@ -38,9 +45,18 @@ std::map<std::string, std::string> parseFlags(int argc, char** argv) {
     if (flags.count(flag)) throw UsageError(flag + " given twice");
     flags[flag] = argv[++i];
   }
-  for (const char* required : {"--height", "--mass", "--sex", "--back", "--out"}) {
-    if (!flags.count(required)) throw UsageError(std::string("missing ") + required);
-  }
+  const bool osim = flags.count("--osim") > 0;
+  const std::vector<const char*> required =
+      osim ? std::vector<const char*>{"--urdf"}
+           : std::vector<const char*>{"--height", "--mass", "--sex", "--back", "--out"};
+  for (const char* r : required)
+    if (!flags.count(r)) throw UsageError(std::string("missing ") + r);
+  const std::vector<const char*> other_mode =
+      osim ? std::vector<const char*>{"--height", "--mass", "--sex", "--back", "--out", "--name"}
+           : std::vector<const char*>{"--urdf"};
+  for (const char* f : other_mode)
+    if (flags.count(f))
+      throw UsageError(std::string(f) + (osim ? " does not go with --osim" : " needs --osim"));
   return flags;
 }
 
@@ -89,6 +105,37 @@ void printSummary(const rea::model::FullBodyDescription& d, const std::string& o
             << "  markers: " << d.markers.size() << "\n";
 }
 
+/// --osim mode: bad model or marker input exits 2 (the loaders name file and field), a failed
+/// write 1.
+int convertToOsim(const std::map<std::string, std::string>& flags) {
+  namespace m = rea::model;
+  const std::string urdf = flags.at("--urdf"), out = flags.at("--osim");
+  m::Model model;
+  m::MarkerSet markers;
+  std::string text;
+  try {
+    model = m::loadUrdfFile(urdf);
+    if (flags.count("--markers")) {
+      markers = m::loadMarkerSet(flags.at("--markers"));
+      markers.checkAgainst(model);
+    }
+    text = m::toOsim(model, model.parameters, markers, "converted by rea_model from " + urdf);
+  } catch (const std::exception& e) {
+    std::cerr << "rea_model: " << e.what() << "\n";
+    return kBadInput;
+  }
+  try {
+    m::saveText(text, out);
+  } catch (const std::exception& e) {
+    std::cerr << "rea_model: " << e.what() << "\n";
+    return kIoError;
+  }
+  std::cout << "rea_model: wrote " << out << " (" << model.name << ": " << model.nv()
+            << " coordinates, " << model.couplings.size() << " coupled, "
+            << markers.markers.size() << " markers, " << model.totalMass() << " kg)\n";
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -102,6 +149,7 @@ int main(int argc, char** argv) {
   m::FullBodyDescription description;
   try {
     flags = parseFlags(argc, argv);
+    if (flags.count("--osim")) return convertToOsim(flags);
     m::SubjectSpec spec;
     spec.height_m = parseNumber("--height", flags["--height"]);
     spec.mass_kg = parseNumber("--mass", flags["--mass"]);

@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
-# Installs the Python packages that the Pinocchio cross-check and benchmark need
-# (scripts/crosscheck_pinocchio.py, scripts/bench_pinocchio.py): pin (Pinocchio), numpy and
-# example-robot-data, into a virtual environment of the project's own (.venv-test, or
-# REA_VENV), so a Debian Python that refuses pip installs (PEP 668, externally managed) works
-# as well as any other. Creates the environment with PYTHON (default: python3 on PATH), installs
-# Debian's python3-venv first if that Python cannot make one. Idempotent: only what is missing
-# is installed. scripts/test-python prints the environment's interpreter for the scripts.
+# Installs the Python packages that the Pinocchio and OpenSim cross-checks and the benchmark need
+# (scripts/crosscheck_pinocchio.py, scripts/crosscheck_opensim.py, scripts/bench_pinocchio.py):
+# pin (Pinocchio), numpy, example-robot-data and opensim (4.6, the OpenSim API), into a
+# virtual environment of the project's own (.venv-test, or REA_VENV), so a Debian Python that
+# refuses pip installs (PEP 668, externally managed) works as well as any other. Creates the
+# environment with PYTHON (default: python3 on PATH), installs Debian's python3-venv first if
+# that Python cannot make one. Idempotent: only what is missing is installed.
+# scripts/test-python prints the environment's interpreter for the scripts.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 base="${PYTHON:-python3}"
@@ -38,6 +39,7 @@ missing=()
 have_module pinocchio || missing+=(pin)
 have_module numpy || missing+=(numpy)
 have_dist example-robot-data || missing+=(example-robot-data)
+have_module opensim || missing+=(opensim==4.6)
 if [ ${#missing[@]} -eq 0 ]; then
   exit 0
 fi
@@ -46,7 +48,7 @@ if ! "$py" -m pip install --quiet --disable-pip-version-check "${missing[@]}"; t
   echo "install-test-deps: 'pip install ${missing[*]}' into $venv failed" >&2
   exit 1
 fi
-have_module pinocchio && have_module numpy && have_dist example-robot-data || {
+have_module pinocchio && have_module numpy && have_dist example-robot-data && have_module opensim || {
   echo "install-test-deps: installed ${missing[*]} but they still cannot be imported by $py" >&2
   exit 1
 }

@@ -7,7 +7,9 @@
 
 #include "rea/io/atomic_file.hpp"
 #include "rea/io/output_set.hpp"
+#include "rea/model/osim_writer.hpp"
 #include "rea/model/urdf_writer.hpp"
+#include "rea/rea/osim_export.hpp"
 
 namespace rea::rea {
 
@@ -286,6 +288,9 @@ void writeTrialFiles(io::OutputSet& out, const RunConfig& cfg, const RunResult& 
   io::writeStorage(out.add(stem + "_residuals.sto"), r.residuals);
   io::writeStorage(out.add(stem + "_ik_residuals.sto"), r.initial_residuals);
   io::writeStorage(out.add(stem + "_grf.sto"), r.ground_reactions);
+  // For OpenSim's tools: the REA's exact motion (q, u, u̇) and the loads of <stem>_grf.sto.
+  io::writeStorage(out.add(stem + "_rea_states.sto"), reaStates(r), 17);
+  writeText(out.add(stem + "_grf_external_loads.xml"), reaExternalLoadsXml(r, stem + "_grf.sto"));
   writeText(out.add(stem + "_report.txt"), formatReport(cfg, r));
 }
 
@@ -300,6 +305,9 @@ void writeModelFiles(io::OutputSet& out, const RunConfig& cfg, const RunResult& 
   model::saveMarkerSet(set, out.add(stem + "_calibrated_markers.yaml"),
                        "marker set of " + urdf_name + " (offsets as given to rea_calibrate)");
   writeText(out.add(stem + "_parameters.csv"), formatParameterTable(r));
+  // The same model for OpenSim (each trial's motion and loads are in its trial files).
+  model::saveOsim(r.model, r.final_point.params, set, out.add(stem + "_calibrated.osim"),
+                  "calibrated by rea_calibrate (mods " + cfg.mods.label() + ") on " + trials);
 }
 
 /// Output stems of several trials: <name>_<label or trial>, numbered where two would be equal.

@@ -260,7 +260,8 @@ prep::IkSequence sequenceFrom(const model::Model& model, const std::vector<Track
 
 /// Residual load (dynamics::rootWrench of A q̈ + b) and applied ground reactions at every frame.
 void frameLoads(const ClosedLoopModel& cl, const DesignPoint& point, const Eigen::VectorXd& times,
-                double t0, const Rollout& ro, io::Storage& residuals, io::Storage& loads) {
+                double t0, const Rollout& ro, io::Storage& residuals, io::Storage& loads,
+                Eigen::MatrixXd& accelerations) {
   const int frames = int(times.size()), n = cl.n();
   ClosedLoopWork<double> work(cl);
   CurvePoint ref(n);
@@ -280,10 +281,12 @@ void frameLoads(const ClosedLoopModel& cl, const DesignPoint& point, const Eigen
   loads.time = residuals.time;
   loads.data.resize(frames, loads.labels.size());
   dynamics::Wrenches<double> w(cl.loads.tracks.size());
+  accelerations.resize(frames, n);
   for (int f = 0; f < frames; ++f) {
     const Eigen::VectorXd q = ro.q.row(f).transpose(), v = ro.v.row(f).transpose();
     point.curves.evaluate(times[f], ref);
     closedLoopAcceleration<double>(cl, point.params, times[f], q, v, ref, point.kp, point.kv, work, qdd);
+    accelerations.row(f) = qdd.transpose();
     const Vec6<double> r = work.A * qdd + work.b;
     const Vec6<double> wr = dynamics::rootWrench(work.data, r);
     residuals.data.block<1, 3>(f, 0) = wr.tail<3>().transpose();
@@ -509,7 +512,8 @@ RunResult finishTrial(const RunConfig& cfg, TrialSetup& setup, const Eigen::Vect
     red.expandPositions(Eigen::VectorXd(res.rollout.q.row(f).transpose()), qf);
     q_full.row(f) = qf.transpose();
   }
-  frameLoads(cl, res.final_point, frame_times, setup.t0, res.rollout, res.residuals, res.ground_reactions);
+  frameLoads(cl, res.final_point, frame_times, setup.t0, res.rollout, res.residuals, res.ground_reactions,
+             res.accelerations);
   res.initial_residuals = initialMotionResiduals(cl, res.initial, frame_times, setup.t0);
   model::Model calibrated = model;
   calibrated.parameters = res.final_point.params;

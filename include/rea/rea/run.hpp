@@ -113,6 +113,7 @@ struct RunResult {
   io::Storage residuals;          ///< pelvis residual force and moment at every frame
   io::Storage initial_residuals;  ///< the same for the initial (IK) motion, moment about the COM
   io::Storage ground_reactions;   ///< the applied loads at every frame
+  Eigen::MatrixXd accelerations;  ///< the closed loop's q̈ at every frame (frames x reduced n)
   /// rea.load_registration's result, when applied (the loads above are then the registered ones)
   std::optional<LoadRegistration> registration;
   Eigen::Vector3d unregistered_mean_moment = Eigen::Vector3d::Zero();  ///< before it, about the COM
