@@ -185,3 +185,11 @@ if(REA_FUZZ)
   add_executable(make_seeds ${CMAKE_SOURCE_DIR}/fuzz/make_seeds.cpp)
   target_link_libraries(make_seeds PRIVATE rea_lib_io)
 endif()
+
+# The visual reports (scripts/rea-report.py) on a real REA run of the synthetic subject, loaded
+# in headless Chromium; skipped (77) without the report dependencies, unless CI=true.
+if(REA_BUILD_TESTS)
+  add_test(NAME report_pages COMMAND ${CMAKE_SOURCE_DIR}/tests/report/test_reports.sh
+           $<TARGET_FILE:rea_synth> $<TARGET_FILE:rea_calibrate>)
+  set_tests_properties(report_pages PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+endif()

@@ -5,6 +5,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
+scripts/install-report-deps.sh || { [ "${CI:-}" != "true" ] || exit 1; echo "test.sh: warning: the report dependencies are missing; report_pages will be skipped" >&2; }
 if ! scripts/install-test-deps.sh; then
   if [ "${CI:-}" = "true" ]; then
     echo "test.sh: the cross-check's Python packages could not be installed" >&2

@@ -326,6 +326,10 @@ class Planner {
       for (const TrialSpec& t : s.trials)
         if (t.name == c) calib.push_back(&t);
     if (calib.size() == 1) only = calib.front();
+    // The calibration's task, when its trials share one (the report groups by task).
+    st.task = calib.front()->task;
+    for (const TrialSpec* t : calib)
+      if (t->task != st.task) st.task.clear();
     const std::string first = calib.front()->name;
     const std::string set = refined.count(first) && !refined.at(first).empty() ? refined.at(first) : markers;
     YAML::Node owned;

@@ -101,6 +101,7 @@ check "the broken calibration failed" test "$(status_of s3/calibrate)" = failed
 check "what needs it is blocked" test "$(status_of s3/track/track)" = blocked
 check "the seven other steps finished" test "$(count_status done)" -eq 7
 for f in s1/scale/s1.urdf s1/ik/calib/calib_ik.mot s1/calibrate/summary.json s1/track/track/summary.json \
+         s1/calibrate/s1_calibrated.osim s1/track/track/track_rea_states.sto s1/track/track/track_grf_external_loads.xml \
          s2/calibrate/s2_calibrated.urdf s2/track/track/summary.json; do
   check "output $f" test -s "out/$f"
 done

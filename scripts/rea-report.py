@@ -1,0 +1,1236 @@
+#!/usr/bin/python3
+"""Reports to look at, for the REA's outputs (run with Debian's /usr/bin/python3 + matplotlib).
+
+  rea-report.py trial RUN_DIR [--out DIR] [--summary FILE] [--ik-motion MOT]
+      PNG plots and one self-contained HTML page (default RUN_DIR/report/index.html) of one
+      rea_calibrate / rea_track run: marker error per segment over the cycle, the pelvis residual
+      against the one a plain inverse dynamics of the initial IK motion leaves, initial IK vs REA
+      joint angles, ground reactions with the gait events, and for a calibration the parameter
+      changes within their bounds.
+  rea-report.py batch BATCH_DIR
+      BATCH_DIR/index.html (Table 2 layout: mean +- SD of the RMS marker error per segment and
+      task, a grouped bar chart of it, every failure with its reason and log, links to each
+      trial's page, generated where missing) and BATCH_DIR/summaries.csv (one row per trial).
+  rea-report.py table3 DIR
+      From scripts/rea-table3.sh's folder: DIR/table3.md, DIR/table3_report.csv and
+      DIR/table3.png (the 16 combinations of the mods per segment).
+
+Exit status: 0 done, 2 a missing or malformed input (the message names the file and what was
+expected), 1 anything else. Outputs are written whole or not at all.
+"""
+
+import argparse
+import base64
+import csv
+import html
+import io
+import json
+import math
+import os
+import re
+import shutil
+import sys
+import tempfile
+
+SEGMENTS = ["pelvis", "thigh", "shank", "foot", "hindfoot", "arm", "trunk"]
+ALL_GROUPS = SEGMENTS + ["leg", "all"]
+MAIN_COORDS = [
+    ("pelvis_tilt", None), ("pelvis_list", None), ("pelvis_rotation", None),
+    ("hip_flexion", "rl"), ("hip_adduction", "rl"), ("hip_rotation", "rl"),
+    ("knee_angle", "rl"), ("ankle_angle", "rl"), ("subtalar_angle", "rl"),
+]
+# Contact threshold on the vertical ground reaction for the gait events (N).
+CONTACT_N = 20.0
+
+
+class InputError(Exception):
+    """A missing or malformed input: exit status 2."""
+
+
+def need(cond, path, what):
+    if not cond:
+        raise InputError(f"{path}: {what}")
+
+
+# --------------------------------------------------------------------------- readers
+
+def read_json(path):
+    need(os.path.isfile(path), path, "missing (expected a JSON file)")
+    try:
+        with open(path, encoding="utf-8") as f:
+            return json.load(f)
+    except (ValueError, UnicodeDecodeError) as e:
+        raise InputError(f"{path}: not valid JSON ({e})")
+
+
+def read_storage(path):
+    """An OpenSim .sto/.mot: header lines up to 'endheader', a tab-separated column line, rows.
+    Returns (columns, rows as lists of floats, header dict)."""
+    need(os.path.isfile(path), path, "missing (expected an OpenSim storage file)")
+    with open(path, encoding="utf-8", errors="replace") as f:
+        lines = f.read().splitlines()
+    header = {}
+    end = None
+    for i, line in enumerate(lines):
+        if line.strip().lower() == "endheader":
+            end = i
+            break
+        if "=" in line:
+            k, v = line.split("=", 1)
+            header[k.strip()] = v.strip()
+    need(end is not None, path, "no 'endheader' line (expected an OpenSim .sto/.mot header)")
+    body = [l for l in lines[end + 1:] if l.strip()]
+    need(body, path, "no column line after 'endheader'")
+    cols = body[0].split()
+    need(cols and cols[0] == "time", path, f"first column is '{cols[0] if cols else ''}', expected 'time'")
+    rows = []
+    for n, line in enumerate(body[1:], start=end + 3):
+        parts = line.split()
+        need(len(parts) == len(cols), path,
+             f"line {n}: {len(parts)} values, expected {len(cols)} (one per column)")
+        try:
+            rows.append([float(p) for p in parts])
+        except ValueError:
+            raise InputError(f"{path}: line {n}: a value is not a number")
+    need(rows, path, "no data rows")
+    return cols, rows, header
+
+
+def read_csv_table(path, first_col=None, allow_empty=False):
+    need(os.path.isfile(path), path, "missing (expected a CSV file)")
+    with open(path, encoding="utf-8", errors="replace", newline="") as f:
+        rows = list(csv.reader(f))
+    rows = [r for r in rows if r]
+    need(len(rows) >= (1 if allow_empty else 2), path,
+         "expected a header line" + ("" if allow_empty else " and at least one row"))
+    if first_col is not None:
+        need(rows[0][0] == first_col, path, f"first column is '{rows[0][0]}', expected '{first_col}'")
+    for n, r in enumerate(rows[1:], start=2):
+        need(len(r) == len(rows[0]), path, f"line {n}: {len(r)} fields, expected {len(rows[0])}")
+    return rows[0], rows[1:]
+
+
+def to_float(path, line, text):
+    try:
+        return float(text)
+    except ValueError:
+        raise InputError(f"{path}: line {line}: '{text}' is not a number")
+
+
+def column(cols, rows, name):
+    i = cols.index(name)
+    return [r[i] for r in rows]
+
+
+# --------------------------------------------------------------------------- marker groups
+
+def marker_groups_from_yaml(path):
+    """{marker: group} from a marker set YAML (markers: NAME: {body, offset, group})."""
+    try:
+        import yaml  # Debian's python3-yaml; optional
+        with open(path, encoding="utf-8") as f:
+            doc = yaml.safe_load(f)
+        out = {}
+        for name, m in (doc or {}).get("markers", {}).items():
+            if isinstance(m, dict):
+                g = m.get("group") or group_of_body(str(m.get("body", "")))
+                if g:
+                    out[str(name)] = g
+        return out
+    except ImportError:
+        pass
+    out = {}
+    with open(path, encoding="utf-8", errors="replace") as f:
+        for line in f:
+            m = re.match(r"\s+([^:#\s]+):\s*\{(.*)\}", line)
+            if not m:
+                continue
+            g = re.search(r"group:\s*([A-Za-z_]+)", m.group(2))
+            b = re.search(r"body:\s*([A-Za-z0-9_]+)", m.group(2))
+            grp = g.group(1) if g else group_of_body(b.group(1) if b else "")
+            if grp:
+                out[m.group(1)] = grp
+    return out
+
+
+def group_of_body(body):
+    for prefix, g in [("pelvis", "pelvis"), ("femur", "thigh"), ("tibia", "shank"), ("talus", "foot"),
+                      ("calcn", "foot"), ("toes", "foot"), ("humerus", "arm"), ("ulna", "arm"),
+                      ("radius", "arm"), ("hand", "arm"), ("torso", "trunk"), ("lower_torso", "trunk")]:
+        if body.startswith(prefix):
+            return g
+    return ""
+
+
+def group_of_name(name):
+    """A guess from the marker's name, used only when no marker set is at hand."""
+    n = name.lower()
+    # Full names (R.ASIS, L.Thigh.Upper) and Plug-in-Gait's (LASI, LTHI, LKNE, LANK, LHEE).
+    rules = [("asi", "pelvis"), ("psi", "pelvis"), ("sacr", "pelvis"), ("pelvis", "pelvis"),
+             ("thigh", "thigh"), ("thi", "thigh"), ("kne", "thigh"), ("shank", "shank"), ("tib", "shank"),
+             ("ank", "shank"), ("heel", "foot"), ("hee", "foot"), ("toe", "foot"), ("midfoot", "foot"),
+             ("foot", "foot"), ("calc", "foot"), ("mt", "foot"), ("bicep", "arm"), ("upa", "arm"),
+             ("elb", "arm"), ("frm", "arm"), ("forearm", "arm"), ("wrist", "arm"), ("wr", "arm"),
+             ("fin", "arm"), ("hand", "arm"), ("arm", "arm"), ("acrom", "trunk"), ("sho", "trunk"),
+             ("stern", "trunk"), ("strn", "trunk"), ("clav", "trunk"), ("c7", "trunk"), ("t10", "trunk"),
+             ("bak", "trunk"), ("head", "trunk"), ("hd", "trunk"), ("temple", "trunk"), ("trunk", "trunk")]
+    for key, g in rules:
+        if key in n:
+            return g
+    return ""
+
+
+def segment_members(markers, groups):
+    """{segment: [marker]} with hindfoot = foot markers whose name has no 'toe' (rea's roles)."""
+    out = {s: [] for s in SEGMENTS}
+    for m in markers:
+        g = groups.get(m, "")
+        if g in out:
+            out[g].append(m)
+        if g == "foot" and "toe" not in m.lower():
+            out["hindfoot"].append(m)
+    return out
+
+
+# --------------------------------------------------------------------------- helpers
+
+def rms(values):
+    values = [v for v in values if v == v]
+    return math.sqrt(sum(v * v for v in values) / len(values)) if values else float("nan")
+
+
+def fmt(v, digits=3):
+    if v is None or isinstance(v, bool):
+        return "—" if v is None else str(v)
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
+        if math.isnan(v) or math.isinf(v):
+            return "—"
+        a = abs(v)
+        if a != 0 and (a < 1e-3 or a >= 1e6):
+            return f"{v:.{digits - 1}e}"
+        return f"{v:#.{digits}g}".rstrip(".")
+    return str(v)
+
+
+def esc(s):
+    return html.escape(str(s), quote=True)
+
+
+def gait_events(times, fy):
+    """Heel strikes (contact starts) and toe-offs (contact ends) from one side's vertical load."""
+    strikes, offs = [], []
+    for k in range(1, len(times)):
+        a, b = fy[k - 1] > CONTACT_N, fy[k] > CONTACT_N
+        if b and not a:
+            strikes.append(times[k - 1] + (times[k] - times[k - 1]) * (CONTACT_N - fy[k - 1]) / (fy[k] - fy[k - 1]))
+        elif a and not b:
+            offs.append(times[k - 1] + (times[k] - times[k - 1]) * (fy[k - 1] - CONTACT_N) / (fy[k - 1] - fy[k]))
+    return strikes, offs
+
+
+def png_bytes(fig):
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=100)
+    import matplotlib.pyplot as plt
+    plt.close(fig)
+    return buf.getvalue()
+
+
+def mpl():
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        return plt
+    except ImportError:
+        sys.stderr.write("rea-report: matplotlib is missing for this Python "
+                         f"({sys.executable}); run scripts/install-report-deps.sh\n")
+        sys.exit(1)
+
+
+class Staging:
+    """A folder written next to the target and renamed into place: whole or not at all."""
+
+    def __init__(self, target):
+        self.target = os.path.abspath(target)
+        parent = os.path.dirname(self.target)
+        os.makedirs(parent, exist_ok=True)
+        self.dir = tempfile.mkdtemp(prefix="." + os.path.basename(self.target) + ".tmp-", dir=parent)
+
+    def path(self, name):
+        return os.path.join(self.dir, name)
+
+    def commit(self):
+        old = None
+        if os.path.lexists(self.target):
+            old = self.target + ".old-" + os.path.basename(self.dir)
+            os.rename(self.target, old)
+        os.chmod(self.dir, 0o755)
+        os.rename(self.dir, self.target)
+        if old:
+            shutil.rmtree(old, ignore_errors=True) if os.path.isdir(old) else os.remove(old)
+
+    def abort(self):
+        shutil.rmtree(self.dir, ignore_errors=True)
+
+
+def write_files_atomically(files):
+    """{path: bytes}: each written to a temp file beside it, then all renamed (after all wrote)."""
+    temps = []
+    try:
+        for path, data in files.items():
+            fd, tmp = tempfile.mkstemp(prefix="." + os.path.basename(path) + ".tmp-",
+                                       dir=os.path.dirname(os.path.abspath(path)))
+            with os.fdopen(fd, "wb") as f:
+                f.write(data)
+            os.chmod(tmp, 0o644)
+            temps.append((tmp, path))
+        for tmp, path in temps:
+            os.replace(tmp, path)
+    except BaseException:
+        for tmp, _ in temps:
+            if os.path.exists(tmp):
+                os.remove(tmp)
+        raise
+
+
+PAGE_CSS = """
+body{font-family:DejaVu Sans,Arial,sans-serif;margin:1.5em auto;max-width:1250px;color:#222}
+h1{font-size:1.5em}h2{font-size:1.2em;border-bottom:1px solid #ccc;padding-bottom:.2em;margin-top:1.6em}
+table{border-collapse:collapse;margin:.5em 0}td,th{border:1px solid #bbb;padding:.2em .6em;text-align:right}
+th{background:#eee}td.l,th.l{text-align:left}img{max-width:100%;border:1px solid #ddd}
+.note{color:#555;font-size:.92em}.fail{color:#a00}.ok{color:#070}code{background:#f3f3f3}
+"""
+
+
+def page(title, body):
+    return ("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
+            f"<title>{esc(title)}</title><style>{PAGE_CSS}</style></head>\n<body>\n"
+            f"<h1>{esc(title)}</h1>\n{body}\n</body></html>\n")
+
+
+def img_tag(name, data, alt):
+    uri = "data:image/png;base64," + base64.b64encode(data).decode("ascii")
+    return f'<p><img src="{uri}" alt="{esc(alt)}" data-plot="{esc(name)}"></p>'
+
+
+def cell(key, value, digits=3):
+    """A table cell with the exact figure in data-value (for checks) and a rounded one shown."""
+    dv = "" if value is None else repr(float(value)) if isinstance(value, (int, float)) else str(value)
+    return f'<td data-key="{esc(key)}" data-value="{esc(dv)}">{esc(fmt(value, digits))}</td>'
+
+
+# --------------------------------------------------------------------------- trial report
+
+class Trial:
+    """One run's files: summary, stem and what it holds."""
+
+    def __init__(self, run_dir, summary_file=None, ik_motion=None):
+        self.run_dir = os.path.abspath(run_dir)
+        need(os.path.isdir(self.run_dir), run_dir, "missing (expected an rea_calibrate / rea_track output folder)")
+        spath = os.path.join(self.run_dir, summary_file) if summary_file else os.path.join(self.run_dir, "summary.json")
+        self.summary_path = spath
+        s = read_json(spath)
+        need(isinstance(s, dict), spath, "expected a JSON object")
+        if "trial_summaries" in s and summary_file is None:
+            names = ", ".join(str(t) for t in s.get("trial_summaries", []))
+            raise InputError(f"{spath}: a joint summary of several trials ({names}); "
+                             "pick one with --summary <name>_<trial>_summary.json")
+        for key in ("trial", "mods", "rms_mm", "residual_max_force_N", "residual_max_moment_Nm"):
+            need(key in s, spath, f"no '{key}' (expected an rea_calibrate / rea_track summary.json)")
+        need(isinstance(s["rms_mm"], dict), spath, "'rms_mm' is not an object {segment: mm}")
+        self.s = s
+        # The files' stem: from the summary's own name in a joint set, else the one *_rea.mot.
+        base = os.path.basename(spath)
+        if base.endswith("_summary.json"):
+            self.stem = base[: -len("_summary.json")]
+        else:
+            mots = sorted(f[: -len("_rea.mot")] for f in os.listdir(self.run_dir) if f.endswith("_rea.mot"))
+            need(mots, self.run_dir, "no <name>_rea.mot (expected the REA's motion beside summary.json)")
+            if len(mots) > 1:
+                pick = [m for m in mots if m == s["trial"] or m.endswith("_" + str(s["trial"]))]
+                need(len(pick) == 1, self.run_dir, f"several <name>_rea.mot ({', '.join(mots)}); pass --summary")
+                mots = pick
+            self.stem = mots[0]
+        self.files = {}
+        for suffix in ("_rea.mot", "_rea_errors.csv", "_residuals.sto", "_grf.sto", "_ik_residuals.sto",
+                       "_rea_markers.trc", "_report.txt", "_parameters.csv", "_calibrated.urdf",
+                       "_calibrated_markers.yaml"):
+            p = os.path.join(self.run_dir, self.stem + suffix)
+            if os.path.isfile(p):
+                self.files[suffix] = p
+            elif suffix in ("_parameters.csv", "_calibrated.urdf", "_calibrated_markers.yaml"):
+                # A joint set's one calibrated model: <name><suffix> where the stem is <name>_<trial>.
+                shared = [f for f in os.listdir(self.run_dir) if f.endswith(suffix)
+                          and self.stem.startswith(f[: -len(suffix)] + "_")]
+                if len(shared) == 1:
+                    self.files[suffix] = os.path.join(self.run_dir, shared[0])
+        for suffix in ("_rea.mot", "_rea_errors.csv", "_residuals.sto", "_grf.sto"):
+            need(suffix in self.files, os.path.join(self.run_dir, self.stem + suffix),
+                 "missing (every rea_calibrate / rea_track run writes it)")
+        prov = s.get("provenance") or {}
+        self.program = prov.get("program") if isinstance(prov, dict) else None
+        self.calibration = "_parameters.csv" in self.files or self.program == "rea_calibrate"
+        if self.calibration:
+            need("_parameters.csv" in self.files, os.path.join(self.run_dir, self.stem + "_parameters.csv"),
+                 "missing (a calibration run writes its parameter table)")
+        self.prov_files = {}
+        for f in (prov.get("files") or []) if isinstance(prov, dict) else []:
+            if isinstance(f, dict) and "role" in f and "path" in f:
+                self.prov_files[f["role"]] = f["path"]
+        self.ik_motion = None
+        self.ik_motion_note = ""
+        cand = ik_motion
+        # In a joint set, trial k's initial motion is role trials[k].initial_motion (k from the
+        # joint summary's list), else the config's own initial_motion.
+        k = None
+        joint_path = os.path.join(self.run_dir, "summary.json")
+        if base.endswith("_summary.json") and os.path.isfile(joint_path):
+            try:
+                names = json.load(open(joint_path, encoding="utf-8")).get("trial_summaries") or []
+                k = [str(n) for n in names].index(base)
+            except (ValueError, AttributeError):
+                k = None
+        if cand is None:
+            cand = self.prov_files.get(f"trials[{k}].initial_motion") if k is not None else None
+        if cand is None:
+            cand = self.prov_files.get("initial_motion")
+        if cand is not None:
+            resolved = self.resolve(cand)
+            if resolved:
+                self.ik_motion = resolved
+            elif ik_motion is not None:
+                raise InputError(f"{ik_motion}: missing (expected the initial IK motion .mot)")
+            else:
+                self.ik_motion_note = f"the initial motion named in summary.json ({cand}) is not found"
+        else:
+            self.ik_motion_note = ("summary.json names no initial motion (the run solved its own IK "
+                                   "and keeps no motion file of it), so the REA's angles are shown alone")
+
+    def resolve(self, p):
+        """A provenance path: as given (relative to the working directory the run had, usually
+        the project root), or relative to the run folder, or to the folders above it."""
+        if os.path.isabs(p):
+            return p if os.path.isfile(p) else None
+        tries = [os.path.abspath(p), os.path.join(self.run_dir, p)]
+        d = self.run_dir
+        for _ in range(6):
+            d = os.path.dirname(d)
+            tries.append(os.path.join(d, p))
+        for t in tries:
+            if os.path.isfile(t):
+                return t
+        return None
+
+    def marker_groups(self, markers):
+        for src in (self.files.get("_calibrated_markers.yaml"),
+                    self.resolve(self.prov_files["marker_set"]) if "marker_set" in self.prov_files else None):
+            if src and os.path.isfile(src):
+                g = marker_groups_from_yaml(src)
+                if any(m in g for m in markers):
+                    return {m: g.get(m, group_of_name(m)) for m in markers}, os.path.basename(src)
+        return {m: group_of_name(m) for m in markers}, "marker names (no marker set found)"
+
+
+def load_trial_data(t):
+    d = {}
+    cols, rows, hdr = read_storage(t.files["_rea.mot"])
+    d["mot"] = (cols, rows, hdr)
+    d["time"] = column(cols, rows, "time")
+    ecols, erows = read_csv_table(t.files["_rea_errors.csv"], "time")
+    path = t.files["_rea_errors.csv"]
+    etab = [[to_float(path, n + 2, v) for v in r] for n, r in enumerate(erows)]
+    markers = [c[:-3] if c.endswith("_mm") else c for c in ecols[1:]]
+    d["errors"] = (markers, [r[0] for r in etab], [r[1:] for r in etab])
+    d["res"] = read_storage(t.files["_residuals.sto"])
+    d["grf"] = read_storage(t.files["_grf.sto"])
+    for name, (c, _, _) in (("_residuals.sto", d["res"]),):
+        need(len(c) >= 7, t.files[name], "expected time and 6 residual columns (force x y z, moment x y z)")
+    d["ik_res"] = read_storage(t.files["_ik_residuals.sto"]) if "_ik_residuals.sto" in t.files else None
+    if d["ik_res"]:
+        need(len(d["ik_res"][0]) >= 7, t.files["_ik_residuals.sto"], "expected time and 6 residual columns")
+    gc = d["grf"][0]
+    d["loads"] = [c[: -len("_force_vy")] for c in gc if c.endswith("_force_vy")]
+    need(d["loads"], t.files["_grf.sto"], "no '<load>_force_vy' column (expected the vertical load, y up)")
+    # "ExternalForce_1 on calcn_r" in load_registration names the body a load acts on.
+    bodies = {}
+    for tr in ((t.s.get("load_registration") or {}).get("tracks") or []):
+        m = re.match(r"(\S+) on (\S+)", str(tr.get("load", "")) if isinstance(tr, dict) else "")
+        if m:
+            bodies[m.group(1)] = m.group(2)
+    d["load_label"] = {l: (f"{l} ({bodies[l]})" if l in bodies else l) for l in d["loads"]}
+    if t.ik_motion:
+        d["ik_mot"] = read_storage(t.ik_motion)
+    if t.calibration:
+        pcols, prows = read_csv_table(t.files["_parameters.csv"], "variable", allow_empty=True)
+        path = t.files["_parameters.csv"]
+        for k in ("group", "initial", "calibrated", "lower", "upper", "percent_of_bound_used"):
+            need(k in pcols, path, f"no '{k}' column")
+        ix = {k: pcols.index(k) for k in pcols}
+        params = []
+        for n, r in enumerate(prows, start=2):
+            params.append({"variable": r[0], "group": r[ix["group"]],
+                           **{k: to_float(path, n, r[ix[k]]) for k in
+                              ("initial", "calibrated", "lower", "upper", "percent_of_bound_used")}})
+        d["params"] = params
+    return d
+
+
+def plot_markers(plt, t, d, events):
+    markers, times, vals = d["errors"]
+    groups, source = t.marker_groups(markers)
+    members = segment_members(markers, groups)
+    fig, ax = plt.subplots(figsize=(11, 4.8))
+    stats = {}
+    colors = plt.get_cmap("tab10")
+    for k, seg in enumerate(SEGMENTS):
+        idx = [markers.index(m) for m in members[seg]]
+        if not idx:
+            continue
+        per_frame = [rms([row[i] for i in idx]) for row in vals]
+        stats[seg] = rms([row[i] for row in vals for i in idx])
+        ax.plot(times, per_frame, color=colors(k), lw=1.6 if seg != "hindfoot" else 2.2,
+                ls="-" if seg != "hindfoot" else "--", label=f"{seg} (RMS {stats[seg]:.2f} mm)")
+    add_events(ax, events)
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("marker distance error, RMS over the segment's markers (mm)")
+    ax.set_title(f"{t.s['trial']}: REA marker error per segment over the cycle (mods {t.s['mods']})")
+    ax.set_ylim(bottom=0)
+    ax.grid(alpha=0.3)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=9, title="segment")
+    fig.tight_layout()
+    return png_bytes(fig), stats, members, source
+
+
+LOAD_COLORS = ["tab:red", "tab:blue", "tab:green", "tab:orange", "tab:purple", "tab:brown"]
+
+
+def add_events(ax, events, label=True):
+    """Vertical lines at the heel strikes (solid) and toe-offs (dotted), one colour per load."""
+    first = set()
+    for k, (side, (hs, to)) in enumerate(events.items()):
+        color = LOAD_COLORS[k % len(LOAD_COLORS)]
+        for kind, xs, ls in (("heel strike", hs, "-"), ("toe-off", to, ":")):
+            for x in xs:
+                key = f"{side} {kind}"
+                ax.axvline(x, color=color, ls=ls, lw=0.9, alpha=0.6,
+                           label=key if label and key not in first else None)
+                first.add(key)
+
+
+def plot_residuals(plt, t, d, events):
+    cols, rows, _ = d["res"]
+    time = column(cols, rows, "time")
+    fig, axes = plt.subplots(2, 1, figsize=(11, 7), sharex=True)
+    comp = ["x", "y", "z"]
+    colors = ["tab:red", "tab:green", "tab:blue"]
+    for a, (ax, unit, what, off) in enumerate(((axes[0], "N", "force", 1), (axes[1], "N·m", "moment", 4))):
+        if d["ik_res"]:
+            ic, ir, _ = d["ik_res"]
+            it = column(ic, ir, "time")
+            for j in range(3):
+                ax.plot(it, [r[off + j] for r in ir], color=colors[j], lw=1.2, ls="--",
+                        label=f"inverse dynamics of the IK motion, {what} {comp[j]}")
+        rea_max = max(math.sqrt(sum(r[off + j] ** 2 for j in range(3))) for r in rows)
+        for j in range(3):
+            ax.plot(time, [r[off + j] for r in rows], color=colors[j], lw=2.2, label=f"REA, {what} {comp[j]}")
+        key = "residual_max_force_N" if off == 1 else "residual_max_moment_Nm"
+        text = f"REA: max |{what[0].upper()}| {rea_max:.2g} {unit} at the frames"
+        if isinstance(t.s.get(key), (int, float)):
+            text += f", {t.s[key]:.2g} {unit} at every integrator stage (summary.json)"
+        if d["ik_res"]:
+            ik_rms = math.sqrt(sum(sum(r[off + j] ** 2 for j in range(3)) for r in ir) / len(ir))
+            text += f"\nIK motion's inverse dynamics: RMS |{what[0].upper()}| {ik_rms:.3g} {unit}"
+        ax.text(0.01, 0.97, text, transform=ax.transAxes, va="top", fontsize=8,
+                bbox=dict(boxstyle="round", fc="white", ec="0.7", alpha=0.9))
+        add_events(ax, events, label=False)
+        ax.axhline(0, color="black", lw=0.6)
+        ax.set_ylabel(f"pelvis residual {what} ({unit})")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    axes[1].set_xlabel("time (s)")
+    axes[0].set_title(f"{t.s['trial']}: pelvis residual load — REA (solid, zero) vs plain inverse dynamics "
+                      "of the initial IK motion (dashed)" if d["ik_res"] else
+                      f"{t.s['trial']}: pelvis residual load of the REA (no _ik_residuals.sto in this run)",
+                      fontsize=10)
+    fig.tight_layout()
+    return png_bytes(fig)
+
+
+def plot_angles(plt, t, d, events):
+    cols, rows, _ = d["mot"]
+    time = column(cols, rows, "time")
+    ik = d.get("ik_mot")
+    t0, t1 = time[0], time[-1]
+    if ik:
+        ic, ir, ih = ik
+        in_deg = ih.get("inDegrees", "yes").lower() != "no"
+        keep = [r for r in ir if t0 - 1e-9 <= r[0] <= t1 + 1e-9]
+        need(keep, t.ik_motion, f"no frame inside the REA's window {t0}–{t1} s")
+        ik_time = [r[0] for r in keep]
+    fig, axes = plt.subplots(3, 3, figsize=(13, 10), sharex=True)
+    shown = []
+    for ax, (base, sides) in zip(axes.flat, MAIN_COORDS):
+        names = [base] if sides is None else [f"{base}_r", f"{base}_l"]
+        for name, color in zip(names, ["tab:red", "tab:blue"] if sides else ["black"]):
+            lab = "" if sides is None else (" right" if name.endswith("_r") else " left")
+            if name in cols:
+                ax.plot(time, column(cols, rows, name), color=color, lw=2, label="REA" + lab)
+                shown.append(name)
+            if ik and name in ic:
+                j = ic.index(name)
+                f = 1.0 if in_deg else 180.0 / math.pi
+                ax.plot(ik_time, [r[j] * f for r in keep], color=color, lw=1.2, ls="--", alpha=0.8,
+                        label="initial IK" + lab)
+        add_events(ax, events, label=False)
+        ax.set_title(base.replace("_", " "), fontsize=10)
+        ax.set_ylabel("angle (deg)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    for ax in axes[-1]:
+        ax.set_xlabel("time (s)")
+    fig.suptitle(f"{t.s['trial']}: joint angles, " + ("initial IK (dashed) vs REA (solid)" if ik else
+                 "REA (no initial IK motion at hand)") + "; vertical lines: heel strike (solid), toe-off (dotted)",
+                 fontsize=11)
+    fig.tight_layout()
+    return png_bytes(fig), shown
+
+
+def plot_grf(plt, t, d):
+    cols, rows, _ = d["grf"]
+    time = column(cols, rows, "time")
+    events = {}
+    fig, axes = plt.subplots(2, 1, figsize=(11, 7), sharex=True, gridspec_kw={"height_ratios": [2, 1]})
+    for k, side in enumerate(d["loads"]):
+        color = LOAD_COLORS[k % len(LOAD_COLORS)]
+        fy = column(cols, rows, f"{side}_force_vy")
+        events[side] = gait_events(time, fy)
+        side = d["load_label"][side]
+        events[side] = events.pop(d["loads"][k])
+        axes[0].plot(time, fy, color=color, lw=2, label=f"{side} vertical (y)")
+        for comp, ls in (("vx", "--"), ("vz", ":")):
+            name = f"{d['loads'][k]}_force_{comp}"
+            if name in cols:
+                axes[1].plot(time, column(cols, rows, name), color=color, ls=ls, lw=1.4,
+                             label=f"{side} {'anterior-posterior (x)' if comp == 'vx' else 'medio-lateral (z)'}")
+        hs, to = events[side]
+        axes[0].plot(hs, [CONTACT_N] * len(hs), "v", color=color, ms=9, label=f"{side} heel strike")
+        axes[0].plot(to, [CONTACT_N] * len(to), "^", color=color, ms=9, mfc="white", label=f"{side} toe-off")
+    for ax in axes:
+        add_events(ax, events, label=False)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    axes[0].axhline(CONTACT_N, color="gray", lw=0.8, ls="--")
+    axes[0].set_ylabel("vertical ground reaction (N)")
+    axes[1].set_ylabel("horizontal ground reaction (N)")
+    axes[1].set_xlabel("time (s)")
+    axes[0].set_title(f"{t.s['trial']}: ground reactions the REA applies; gait events where the vertical "
+                      f"load crosses {CONTACT_N:g} N", fontsize=10)
+    fig.tight_layout()
+    return png_bytes(fig), events
+
+
+def signed_percent(p):
+    half = 0.5 * (p["upper"] - p["lower"])
+    return 100.0 * (p["calibrated"] - p["initial"]) / half if half > 0 else 0.0
+
+
+def plot_params(plt, t, d):
+    params = d["params"]
+    groups = []
+    for p in params:
+        if p["group"] not in groups:
+            groups.append(p["group"])
+    fig, axes = plt.subplots(len(groups), 1, figsize=(12, 2.3 * len(groups) + 1), squeeze=False)
+    cmap = plt.get_cmap("tab10")
+    for k, (ax, g) in enumerate(zip(axes[:, 0], groups)):
+        ps = [p for p in params if p["group"] == g]
+        ys = [signed_percent(p) for p in ps]
+        ax.bar(range(len(ps)), ys, color=cmap(k % 10), width=0.8)
+        ax.axhline(100, color="black", ls="--", lw=0.9)
+        ax.axhline(-100, color="black", ls="--", lw=0.9)
+        ax.axhline(0, color="gray", lw=0.6)
+        ax.set_ylim(-115, 115)
+        ax.set_xlim(-0.7, len(ps) - 0.3)
+        ax.set_ylabel("change (% of\nhalf the bound range)", fontsize=8)
+        ax.set_title(f"{g}: {len(ps)} parameters, largest |change| {max(abs(y) for y in ys):.1f} % "
+                     f"({ps[max(range(len(ps)), key=lambda i: abs(ys[i]))]['variable']})", fontsize=9)
+        if len(ps) <= 45:
+            ax.set_xticks(range(len(ps)))
+            ax.set_xticklabels([p["variable"] for p in ps], rotation=60, ha="right", fontsize=6)
+        else:
+            ax.set_xlabel("parameter (in the order of the table)", fontsize=8)
+        ax.grid(alpha=0.3, axis="y")
+    fig.suptitle(f"{t.s['trial']}: calibrated parameters, change from the initial model; dashed lines = bounds",
+                 fontsize=11)
+    fig.tight_layout()
+    return png_bytes(fig)
+
+
+def summary_table(s):
+    rms_mm, ik = s.get("rms_mm", {}), s.get("ik_rms_mm", {}) or {}
+    rows = ["<table><tr><th class=l>segment</th><th>REA RMS (mm)</th><th>initial IK RMS (mm)</th></tr>"]
+    for g in ALL_GROUPS:
+        if g in rms_mm:
+            rows.append(f"<tr><td class=l>{g}</td>{cell('rms_mm.' + g, rms_mm.get(g))}"
+                        f"{cell('ik_rms_mm.' + g, ik.get(g)) if g in ik else '<td>—</td>'}</tr>")
+    rows.append("</table>")
+    return "\n".join(rows)
+
+
+def figures_table(s):
+    items = [("max_mm", "largest marker error (mm)"),
+             ("residual_max_force_N", "REA pelvis residual, max |F| (N)"),
+             ("residual_max_moment_Nm", "REA pelvis residual, max |M| (N·m)"),
+             ("ik_residual_rms_force_N", "inverse dynamics of the IK motion: residual RMS |F| (N)"),
+             ("ik_residual_rms_moment_Nm", "inverse dynamics of the IK motion: residual RMS |M| (N·m)"),
+             ("iterations", "solver iterations"), ("warm_start_iterations", "warm start iterations"),
+             ("wall_time_s", "wall time (s)"), ("design_variables", "design variables"),
+             ("frames", "frames"), ("dof", "degrees of freedom"), ("initial_cost", "initial cost"),
+             ("final_cost", "final cost")]
+    rows = ["<table><tr><th class=l>figure</th><th>value</th></tr>"]
+    for key, label in items:
+        if key in s:
+            rows.append(f"<tr><td class=l>{esc(label)}</td>{cell(key, s[key], 4)}</tr>")
+    for side, v in (s.get("hindfoot_best_case_rms_mm") or {}).items():
+        rows.append(f"<tr><td class=l>hindfoot free-body best case, {esc(side)} (mm)</td>"
+                    f"{cell('hindfoot_best_case_rms_mm.' + side, v, 4)}</tr>")
+    for name, v in (s.get("hindfoot_rms_mm") or {}).items():
+        rows.append(f"<tr><td class=l>{esc(name)} RMS (mm)</td>{cell('hindfoot_rms_mm.' + name, v, 4)}</tr>")
+    if "termination" in s:
+        rows.append(f"<tr><td class=l>termination</td><td class=l>{esc(s['termination'])}</td></tr>")
+    rows.append("</table>")
+    return "\n".join(rows)
+
+
+FILE_ROLES = {
+    "_report.txt": "the run's text report", "_rea.mot": "REA coordinates (OpenSim, degrees)",
+    "_rea_markers.trc": "model markers of the REA motion", "_rea_errors.csv": "marker errors per frame (mm)",
+    "_residuals.sto": "REA pelvis residual", "_ik_residuals.sto": "pelvis residual of the IK motion's inverse dynamics",
+    "_grf.sto": "applied ground reactions", "_parameters.csv": "calibrated parameters and bounds",
+    "_calibrated.urdf": "calibrated model", "_calibrated_markers.yaml": "marker set of the calibrated model"}
+
+
+def trial_report(run_dir, out_dir=None, summary_file=None, ik_motion=None):
+    """Writes the trial's page and plots (for a joint run of several trials: one page per trial
+    in OUT/<stem>/ and an index of them); returns the index.html path."""
+    need(os.path.isdir(run_dir), run_dir, "missing (expected an rea_calibrate / rea_track output folder)")
+    run_dir = os.path.abspath(run_dir)
+    out_dir = os.path.abspath(out_dir or os.path.join(run_dir, "report"))
+    spath = os.path.join(run_dir, summary_file or "summary.json")
+    joint = read_json(spath) if summary_file is None else {}
+    if isinstance(joint, dict) and "trial_summaries" in joint:
+        need(isinstance(joint["trial_summaries"], list) and joint["trial_summaries"], spath,
+             "'trial_summaries' is not a non-empty list of file names")
+        need(ik_motion is None, spath, "--ik-motion with a joint run of several trials: pick one with --summary")
+        pages = []
+        for name in joint["trial_summaries"]:
+            name = str(name)
+            need(name.endswith("_summary.json") and "/" not in name, spath,
+                 f"trial summary '{name}' is not a <name>_<trial>_summary.json beside it")
+            stem = name[: -len("_summary.json")]
+            pages.append((stem, render_trial(Trial(run_dir, name), os.path.join(out_dir, stem))))
+        rows = ["<table id=trials><tr><th class=l>trial</th><th>all-marker RMS (mm)</th><th class=l>page</th></tr>"]
+        for stem, (title, files, s) in pages:
+            rows.append(f"<tr><td class=l>{esc(s['trial'])}</td>{cell('rms_mm.all', s['rms_mm'].get('all'))}"
+                        f'<td class=l><a href="{esc(stem)}/index.html">{esc(title)}</a></td></tr>')
+        body = (f"<p class=note>Joint run of {len(pages)} trials (mods {esc(joint.get('mods'))}, shared parameters "
+                f"{esc(joint.get('shared_parameters'))}, {esc(joint.get('iterations'))} iterations, "
+                f"{esc(joint.get('wall_time_s'))} s).</p>" + "\n".join(rows) + "</table>"
+                f'<p class=note><a href="{esc(os.path.relpath(spath, out_dir))}">summary.json</a></p>')
+        stage = Staging(out_dir)
+        try:
+            for stem, (_, files, _) in pages:
+                os.makedirs(stage.path(stem))
+                for name, data in files.items():
+                    with open(os.path.join(stage.path(stem), name), "wb") as f:
+                        f.write(data)
+            with open(stage.path("index.html"), "w", encoding="utf-8") as f:
+                f.write(page(f"REA joint run: {len(pages)} trials", body))
+            stage.commit()
+        except BaseException:
+            stage.abort()
+            raise
+        return os.path.join(out_dir, "index.html")
+    title, files, _ = render_trial(Trial(run_dir, summary_file, ik_motion), out_dir)
+    stage = Staging(out_dir)
+    try:
+        for name, data in files.items():
+            with open(stage.path(name), "wb") as f:
+                f.write(data)
+        stage.commit()
+    except BaseException:
+        stage.abort()
+        raise
+    return os.path.join(out_dir, "index.html")
+
+
+def render_trial(t, out_dir):
+    """The page and plots of one trial, as {file name: bytes}; links relative to out_dir."""
+    d = load_trial_data(t)
+    plt = mpl()
+    grf_png, events = plot_grf(plt, t, d)
+    markers_png, seg_stats, members, group_source = plot_markers(plt, t, d, events)
+    res_png = plot_residuals(plt, t, d, events)
+    angles_png, shown = plot_angles(plt, t, d, events)
+    plots = [("markers.png", markers_png, "marker error per segment over the cycle"),
+             ("residuals.png", res_png, "pelvis residual force and moment"),
+             ("angles.png", angles_png, "joint angles, initial IK vs REA"),
+             ("grf.png", grf_png, "ground reactions and gait events")]
+    if t.calibration and d["params"]:
+        plots.append(("parameters.png", plot_params(plt, t, d), "parameter changes within their bounds"))
+
+    s = t.s
+    title = f"REA {'calibration' if t.calibration else 'tracking'}: {s['trial']} (mods {s['mods']})"
+    b = []
+    b.append(f'<p class=note>Run folder <code>{esc(t.run_dir)}</code>; model {esc(s.get("model", "?"))}, '
+             f'{esc(s.get("dof", "?"))} DOF, window {esc(s.get("window_s", "?"))} s, '
+             f'{esc(s.get("frames", "?"))} frames; program {esc(t.program or "not recorded")}.</p>')
+    b.append(f'<div id="summary" data-trial="{esc(s["trial"])}" data-mods="{esc(s["mods"])}" '
+             f'data-calibration="{str(t.calibration).lower()}"></div>')
+    b.append("<h2>Marker error per segment</h2>" + summary_table(s))
+    b.append('<table><tr><th class=l>segment (from the errors file)</th><th>markers</th><th>RMS over the '
+             'cycle (mm)</th></tr>' + "".join(
+                 f"<tr><td class=l>{g}</td><td>{len(members[g])}</td>{cell('errors_rms_mm.' + g, seg_stats.get(g))}</tr>"
+                 for g in SEGMENTS) + "</table>")
+    b.append(f"<p class=note>Segments of the markers from {esc(group_source)}; hindfoot = the foot markers "
+             "other than the toe markers. The plot's lines are the RMS over each segment's markers at "
+             "each frame.</p>")
+    b.append(img_tag(*plots[0]))
+    b.append("<h2>Pelvis residuals</h2>" + figures_table(s))
+    rr = ['<table><tr><th class=l>from the .sto files</th><th>REA</th><th>inverse dynamics of the IK motion</th></tr>']
+    for what, off, unit in (("force", 1, "N"), ("moment", 4, "N·m")):
+        rea_max = max(math.sqrt(sum(r[off + j] ** 2 for j in range(3))) for r in d["res"][1])
+        ik_rms = (math.sqrt(sum(sum(r[off + j] ** 2 for j in range(3)) for r in d["ik_res"][1]) / len(d["ik_res"][1]))
+                  if d["ik_res"] else None)
+        rr.append(f"<tr><td class=l>{what}: REA max |·| at the frames, IK RMS |·| ({unit})</td>"
+                  f"{cell('sto.residual_max_' + what, rea_max)}{cell('sto.ik_residual_rms_' + what, ik_rms)}</tr>")
+    b.append("\n".join(rr) + "</table>")
+    if not d["ik_res"]:
+        b.append("<p class=note>This run has no <code>_ik_residuals.sto</code> (made by an older rea); "
+                 "the comparison with inverse dynamics of the IK motion is missing.</p>")
+    b.append(img_tag(*plots[1]))
+    b.append("<h2>Joint angles</h2>")
+    if t.ik_motion:
+        b.append(f"<p class=note>Initial IK motion: <code>{esc(t.ik_motion)}</code></p>")
+    else:
+        b.append(f"<p class=note>{esc(t.ik_motion_note)}.</p>")
+    b.append(img_tag(*plots[2]))
+    b.append("<h2>Ground reactions and gait events</h2>")
+    ev = ["<table><tr><th class=l>load</th><th>heel strikes (s)</th><th>toe-offs (s)</th></tr>"]
+    for side, (hs, to) in events.items():
+        ev.append(f'<tr><td class=l>{side}</td><td data-key="events.{side}.heel_strike" data-value="'
+                  f'{esc(" ".join(f"{x:.4f}" for x in hs))}">{esc(", ".join(f"{x:.3f}" for x in hs) or "—")}</td>'
+                  f'<td data-key="events.{side}.toe_off" data-value="{esc(" ".join(f"{x:.4f}" for x in to))}">'
+                  f'{esc(", ".join(f"{x:.3f}" for x in to) or "—")}</td></tr>')
+    b.append("\n".join(ev) + "</table>")
+    b.append(img_tag(*plots[3]))
+    if t.calibration and not d["params"]:
+        b.append("<h2>Calibrated parameters</h2><p class=note>The parameter table is empty: these mods "
+                 "calibrate no model parameter (Mod 4 is off).</p>")
+    if t.calibration and d["params"]:
+        params = d["params"]
+        b.append("<h2>Calibrated parameters</h2>")
+        gt = ["<table><tr><th class=l>group</th><th>parameters</th><th>mean % of bound used</th>"
+              "<th>max % of bound used</th><th>at the bound (≥ 99 %)</th></tr>"]
+        for g in dict.fromkeys(p["group"] for p in params):
+            ps = [p["percent_of_bound_used"] for p in params if p["group"] == g]
+            gt.append(f"<tr><td class=l>{esc(g)}</td><td>{len(ps)}</td>{cell('params.' + g + '.mean', sum(ps) / len(ps))}"
+                      f"{cell('params.' + g + '.max', max(ps))}<td>{sum(1 for x in ps if x >= 99)}</td></tr>")
+        b.append("\n".join(gt) + "</table>")
+        b.append(img_tag(*plots[4]))
+        rows = ["<details><summary>every parameter</summary><table><tr><th class=l>variable</th><th class=l>group</th>"
+                "<th>initial</th><th>calibrated</th><th>lower</th><th>upper</th><th>% of bound used</th></tr>"]
+        for p in params:
+            rows.append(f"<tr><td class=l>{esc(p['variable'])}</td><td class=l>{esc(p['group'])}</td>"
+                        + "".join(f"<td>{p[k]:.6g}</td>" for k in ("initial", "calibrated", "lower", "upper"))
+                        + f"<td>{p['percent_of_bound_used']:.3g}</td></tr>")
+        b.append("\n".join(rows) + "</table></details>")
+    # Links to the trial's files, relative to the page.
+    links = []
+    entries = [(t.summary_path, "the run's figures")] + [(t.files[suf], role) for suf, role in FILE_ROLES.items()
+                                                         if suf in t.files]
+    known = {os.path.basename(p) for p, _ in entries}
+    # Any other file of this trial (<stem>_*), and in a joint set the shared model's (<name>_calibrated*).
+    prefixes = [t.stem + "_"]
+    if "_parameters.csv" in t.files:
+        prefixes.append(os.path.basename(t.files["_parameters.csv"])[: -len("_parameters.csv")] + "_calibrated")
+    entries += [(os.path.join(t.run_dir, f), "") for f in sorted(os.listdir(t.run_dir))
+                if any(f.startswith(x) for x in prefixes) and f not in known and not f.endswith("_summary.json")
+                and os.path.isfile(os.path.join(t.run_dir, f))]
+    for p, role in entries:
+        rel = os.path.relpath(p, out_dir)
+        links.append(f'<li><a href="{esc(rel)}" data-file="{esc(os.path.basename(p))}">{esc(os.path.basename(p))}</a>'
+                     + (f" — {esc(role)}" if role else "") + "</li>")
+    if t.ik_motion:
+        links.append(f'<li><a href="{esc(os.path.relpath(t.ik_motion, out_dir))}">initial IK motion '
+                     f'({esc(os.path.basename(t.ik_motion))})</a></li>')
+    b.append("<h2>Files</h2><ul>" + "".join(links) + "</ul>")
+    b.append("<p class=note>Plots as PNG beside this page: " + ", ".join(
+        f'<a href="{n}">{n}</a>' for n, _, _ in plots) + ".</p>")
+
+    files = {name: data for name, data, _ in plots}
+    files["index.html"] = page(title, "\n".join(b)).encode("utf-8")
+    return title, files, s
+
+
+# --------------------------------------------------------------------------- batch index
+
+STEP_KEYS = {"id": str, "subject": str, "step": str, "status": str}
+
+
+def read_batch(batch_dir):
+    path = os.path.join(batch_dir, "batch.json")
+    b = read_json(path)
+    need(isinstance(b, dict), path, "expected a JSON object {manifest, started, finished, steps}")
+    need(isinstance(b.get("steps"), list), path, "no 'steps' list")
+    for k, st in enumerate(b["steps"]):
+        where = f"steps[{k}]"
+        need(isinstance(st, dict), path, f"{where} is not an object")
+        for key, typ in STEP_KEYS.items():
+            need(isinstance(st.get(key), typ), path, f"{where}: '{key}' missing or not a string")
+        need(st["step"] in ("scale", "ik", "calibrate", "track"), path,
+             f"{where}: step '{st['step']}', expected scale, ik, calibrate or track")
+        need(st["status"] in ("done", "skipped", "failed", "blocked", "not_run"), path,
+             f"{where}: status '{st['status']}', expected done, skipped, failed, blocked or not_run")
+        for key in ("trial", "task", "reason", "log", "out_dir", "summary"):
+            need(st.get(key) is None or isinstance(st.get(key), str), path, f"{where}: '{key}' is not a string or null")
+        need(st.get("seconds") is None or isinstance(st.get("seconds"), (int, float)), path,
+             f"{where}: 'seconds' is not a number")
+    return path, b
+
+
+def infer_trial_task(batch_dir, steps, st, summary, k):
+    prov = summary.get("provenance") or {}
+    files = {f.get("role"): f.get("path") for f in prov.get("files") or [] if isinstance(f, dict)}
+    motion = files.get(f"trials[{k}].initial_motion" if k is not None else "initial_motion")
+    if motion:
+        where = os.path.dirname(os.path.abspath(os.path.join(batch_dir, motion)))
+        for other in steps:
+            if other["step"] == "ik" and other.get("out_dir") and \
+                    os.path.abspath(os.path.join(batch_dir, other["out_dir"])) == where:
+                return other.get("trial"), other.get("task")
+    tasks = {o.get("task") for o in steps if o["subject"] == st["subject"] and o.get("task")}
+    return None, (tasks.pop() if len(tasks) == 1 else None)
+
+
+def mean_sd(xs):
+    xs = [x for x in xs if isinstance(x, (int, float)) and x == x]
+    if not xs:
+        return None, None, 0
+    m = sum(xs) / len(xs)
+    sd = math.sqrt(sum((x - m) ** 2 for x in xs) / (len(xs) - 1)) if len(xs) > 1 else None
+    return m, sd, len(xs)
+
+
+CSV_FIELDS = (["id", "trial", "subject", "task", "step", "status", "mods"]
+              + [f"rms_mm_{g}" for g in ALL_GROUPS] + ["max_mm"]
+              + [f"ik_rms_mm_{g}" for g in ALL_GROUPS]
+              + ["residual_max_force_N", "residual_max_moment_Nm", "ik_residual_rms_force_N",
+                 "ik_residual_rms_moment_Nm", "iterations", "warm_start_iterations", "wall_time_s",
+                 "hindfoot_best_case_right_mm", "hindfoot_best_case_left_mm",
+                 "right_hindfoot_rms_mm", "left_hindfoot_rms_mm", "seconds", "summary"])
+
+
+def csv_row(st, s):
+    row = {"id": st["id"], "trial": st.get("trial") or s.get("trial", ""), "subject": st["subject"],
+           "task": st.get("task") or "", "step": st["step"], "status": st["status"], "mods": s.get("mods", ""),
+           "summary": st.get("summary") or "", "seconds": st.get("seconds", "")}
+    for g in ALL_GROUPS:
+        row[f"rms_mm_{g}"] = (s.get("rms_mm") or {}).get(g)
+        row[f"ik_rms_mm_{g}"] = (s.get("ik_rms_mm") or {}).get(g)
+    for k in ("max_mm", "residual_max_force_N", "residual_max_moment_Nm", "ik_residual_rms_force_N",
+              "ik_residual_rms_moment_Nm", "iterations", "warm_start_iterations", "wall_time_s"):
+        row[k] = s.get(k)
+    bc = s.get("hindfoot_best_case_rms_mm") or {}
+    row["hindfoot_best_case_right_mm"], row["hindfoot_best_case_left_mm"] = bc.get("right"), bc.get("left")
+    hr = s.get("hindfoot_rms_mm") or {}
+    row["right_hindfoot_rms_mm"], row["left_hindfoot_rms_mm"] = hr.get("right_hindfoot"), hr.get("left_hindfoot")
+    return {k: ("" if v is None else v) for k, v in row.items()}
+
+
+def batch_report(batch_dir):
+    batch_dir = os.path.abspath(batch_dir)
+    need(os.path.isdir(batch_dir), batch_dir, "missing (expected a batch folder with batch.json)")
+    bpath, b = read_batch(batch_dir)
+    plt = mpl()
+    trials = []  # (step, summary dict, trial page path or None, page error or None)
+    problems = []
+    for st in b["steps"]:
+        # done, or skipped because its outputs were complete and up to date: both have a summary.
+        if st["step"] not in ("calibrate", "track") or st["status"] not in ("done", "skipped"):
+            continue
+        if not st.get("summary"):
+            if st["status"] == "done":
+                problems.append((st, "done, but batch.json names no summary"))
+            continue
+        spath = os.path.join(batch_dir, st["summary"])
+        try:
+            s = read_json(spath)
+            need(isinstance(s, dict), spath, "expected a JSON object")
+            if "trial_summaries" in s:  # a joint run over several trials: one entry per trial
+                need(isinstance(s["trial_summaries"], list), spath, "'trial_summaries' is not a list")
+                parts = [os.path.join(os.path.dirname(spath), str(n)) for n in s["trial_summaries"]]
+            else:
+                parts = [spath]
+            loaded = []
+            for part in parts:
+                ps = read_json(part)
+                need(isinstance(ps, dict) and isinstance(ps.get("rms_mm"), dict), part,
+                     "expected an REA summary.json with 'rms_mm'")
+                loaded.append((part, ps))
+        except InputError as e:
+            problems.append((st, str(e)))
+            continue
+        for k, (part, ps) in enumerate(loaded):
+            entry = dict(st)
+            if len(loaded) > 1 or not entry.get("trial") or not entry.get("task"):
+                # A calibrate step names no trial or task in batch.json: the IK step whose
+                # output folder holds the run's initial motion does, else the subject's one task.
+                ik_trial, ik_task = infer_trial_task(batch_dir, b["steps"], st, ps, k if len(loaded) > 1 else None)
+                entry["trial"] = entry.get("trial") if len(loaded) == 1 and entry.get("trial") else \
+                    (ik_trial or str(ps.get("trial", "")))
+                entry["task"] = entry.get("task") or ik_task
+                entry["id"] = st["id"] + ("" if len(loaded) == 1 else "/" + entry["trial"])
+            run_dir = os.path.dirname(part)
+            sname = os.path.basename(part)
+            page_path = os.path.join(run_dir, "report", "index.html") if sname == "summary.json" else \
+                os.path.join(run_dir, "report", sname[: -len("_summary.json")], "index.html")
+            err = None
+            if not os.path.isfile(page_path):
+                try:
+                    trial_report(run_dir, os.path.dirname(page_path), None if sname == "summary.json" else sname)
+                except InputError as e:
+                    err = str(e)
+                    page_path = None
+            trials.append((entry, ps, page_path, err))
+
+    # The paper's order: walking, running, then any other task.
+    tasks = sorted({st.get("task") or "(no task)" for st, _, _, _ in trials},
+                   key=lambda x: ({"walking": 0, "running": 1}.get(x, 2), x))
+    table = {}
+    for task in tasks:
+        for g in SEGMENTS + ["all"]:
+            table[(task, g)] = mean_sd([(s["rms_mm"] or {}).get(g) for st, s, _, _ in trials
+                                        if (st.get("task") or "(no task)") == task])
+    # Table 2 layout: segments down, tasks across, mean ± SD (n trials).
+    h = ["<p class=note>Mean ± SD across trials (sample SD) of the RMS marker error per segment (mm), "
+         "from the calibrate and track steps' summary.json files.</p>",
+         "<table id=table2><tr><th class=l>segment</th>" + "".join(f"<th>{esc(t)}</th>" for t in tasks) + "</tr>"]
+    for g in SEGMENTS + ["all"]:
+        tds = []
+        for task in tasks:
+            m, sd, n = table[(task, g)]
+            txt = "—" if m is None else f"{m:.2f} ± {sd:.2f}" if sd is not None else f"{m:.2f} (n=1)"
+            tds.append(f'<td data-task="{esc(task)}" data-segment="{g}" data-mean="{"" if m is None else repr(m)}" '
+                       f'data-sd="{"" if sd is None else repr(sd)}" data-n="{n}">{esc(txt)}</td>')
+        h.append(f"<tr><td class=l>{g}</td>{''.join(tds)}</tr>")
+    h.append("<tr><td class=l>trials</td>" + "".join(
+        f'<td data-task="{esc(t)}" data-trials="{sum(1 for st, _, _, _ in trials if (st.get("task") or "(no task)") == t)}">'
+        f'{sum(1 for st, _, _, _ in trials if (st.get("task") or "(no task)") == t)}</td>' for t in tasks) + "</tr></table>")
+
+    # Fig. 4 style: grouped bars per segment, one bar per task, SD as error bars.
+    fig, ax = plt.subplots(figsize=(11, 5))
+    width = 0.8 / max(1, len(tasks))
+    cmap = plt.get_cmap("tab10")
+    for k, task in enumerate(tasks):
+        xs = [i + (k - (len(tasks) - 1) / 2) * width for i in range(len(SEGMENTS))]
+        ms = [table[(task, g)][0] or 0 for g in SEGMENTS]
+        sds = [table[(task, g)][1] if table[(task, g)][1] is not None else float("nan") for g in SEGMENTS]
+        n = max(table[(task, g)][2] for g in SEGMENTS)
+        low = [min(m, sd) if sd == sd else float("nan") for m, sd in zip(ms, sds)]  # no bar below 0 mm
+        ax.bar(xs, ms, width, yerr=[low, sds], capsize=3, color=cmap(k), label=f"{task} (n = {n} trials)")
+    ax.set_xticks(range(len(SEGMENTS)))
+    ax.set_xticklabels(SEGMENTS)
+    ax.set_xlabel("segment")
+    ax.set_ylabel("RMS marker error (mm), mean ± SD across trials")
+    ax.set_ylim(bottom=0)
+    ax.set_title("RMS marker error of the REA per segment and task")
+    ax.grid(alpha=0.3, axis="y")
+    if tasks:
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), title="task")
+    fig.tight_layout()
+    bars = png_bytes(fig)
+
+    title = "REA batch: " + os.path.basename(batch_dir)
+    body = [f'<p class=note>Manifest <code>{esc(b.get("manifest"))}</code>; started {esc(b.get("started"))}, '
+            f'finished {esc(b.get("finished"))}; {len(b["steps"])} steps: '
+            + ", ".join(f"{n} {k}" for k in ("done", "skipped", "failed", "blocked", "not_run")
+                        for n in [sum(1 for st in b["steps"] if st["status"] == k)] if n)
+            + " (skipped: up to date).</p>",
+            "<h2>RMS marker error per segment (Table 2 layout)</h2>", *h,
+            img_tag("segments.png", bars, "RMS marker error per segment and task")]
+    fails = [st for st in b["steps"] if st["status"] in ("failed", "blocked")]
+    body.append(f"<h2>Failures ({len(fails)})</h2>")
+    if fails or problems:
+        rows = ["<table id=failures><tr><th class=l>step</th><th class=l>status</th><th class=l>reason</th>"
+                "<th class=l>log</th></tr>"]
+        for st in fails:
+            log = (f'<a href="{esc(st["log"])}">{esc(st["log"])}</a>' if st.get("log") else "—")
+            rows.append(f'<tr class=fail data-step="{esc(st["id"])}"><td class=l>{esc(st["id"])}</td>'
+                        f'<td class=l>{esc(st["status"])}</td><td class=l>{esc(st.get("reason") or "(no reason given)")}</td>'
+                        f"<td class=l>{log}</td></tr>")
+        for st, why in problems:
+            rows.append(f'<tr class=fail data-step="{esc(st["id"])}"><td class=l>{esc(st["id"])}</td>'
+                        f"<td class=l>done (unusable)</td><td class=l>{esc(why)}</td><td class=l>"
+                        + (f'<a href="{esc(st["log"])}">{esc(st["log"])}</a>' if st.get("log") else "—") + "</td></tr>")
+        body.append("\n".join(rows) + "</table>")
+    else:
+        body.append("<p class=ok>No step failed.</p>")
+    body.append("<h2>Trials</h2><table id=trials><tr><th class=l>trial</th><th class=l>subject</th><th class=l>task</th>"
+                "<th class=l>step</th><th>mods</th><th>all RMS (mm)</th><th>hindfoot RMS (mm)</th>"
+                "<th>max residual |F| (N)</th><th>time (s)</th><th class=l>page</th></tr>")
+    for st, s, page_path, err in trials:
+        link = (f'<a href="{esc(os.path.relpath(page_path, batch_dir))}">report</a>' if page_path
+                else f'<span class=fail>no page: {esc(err)}</span>')
+        body.append(f'<tr data-step="{esc(st["id"])}"><td class=l>{esc(st.get("trial") or s.get("trial"))}</td>'
+                    f'<td class=l>{esc(st["subject"])}</td><td class=l>{esc(st.get("task") or "—")}</td>'
+                    f'<td class=l>{esc(st["step"])}</td><td>{esc(s.get("mods", ""))}</td>'
+                    f'{cell("rms_mm.all", (s.get("rms_mm") or {}).get("all"))}'
+                    f'{cell("rms_mm.hindfoot", (s.get("rms_mm") or {}).get("hindfoot"))}'
+                    f'{cell("residual_max_force_N", s.get("residual_max_force_N"))}'
+                    f'{cell("wall_time_s", s.get("wall_time_s"))}<td class=l>{link}</td></tr>')
+    body.append("</table>")
+    body.append("<h2>All steps</h2><table id=steps><tr><th class=l>step</th><th class=l>status</th>"
+                "<th>seconds</th><th class=l>log</th></tr>" + "".join(
+                    f'<tr><td class=l>{esc(st["id"])}</td><td class=l>{esc(st["status"])}</td>'
+                    f'<td>{esc(fmt(st.get("seconds")))}</td><td class=l>'
+                    + (f'<a href="{esc(st["log"])}">log</a>' if st.get("log") else "—") + "</td></tr>"
+                    for st in b["steps"]) + "</table>")
+    body.append('<p class=note><a href="summaries.csv">summaries.csv</a>: every summary figure, one row per trial; '
+                '<a href="batch.json">batch.json</a>.</p>')
+
+    out = io.StringIO()
+    w = csv.DictWriter(out, fieldnames=CSV_FIELDS, lineterminator="\n")
+    w.writeheader()
+    for st, s, _, _ in trials:
+        w.writerow(csv_row(st, s))
+    write_files_atomically({os.path.join(batch_dir, "index.html"): page(title, "\n".join(body)).encode("utf-8"),
+                            os.path.join(batch_dir, "summaries.csv"): out.getvalue().encode("utf-8")})
+    return os.path.join(batch_dir, "index.html")
+
+
+# --------------------------------------------------------------------------- Table 3
+
+TABLE3_ORDER = ["none", "1", "2", "3", "4", "12", "13", "14", "23", "24", "34", "123", "124", "134", "234", "1234"]
+
+
+def table3_report(d):
+    d = os.path.abspath(d)
+    path = os.path.join(d, "table3.csv")
+    head, rows = read_csv_table(path, "mods")
+    for g in ALL_GROUPS:
+        need(g in head, path, f"no '{g}' column (expected scripts/rea-table3.sh's table3.csv)")
+    data = {}
+    for n, r in enumerate(rows, start=2):
+        rec = dict(zip(head, r))
+        mods = rec["mods"]
+        vals = {g: to_float(path, n, rec[g]) for g in ALL_GROUPS}
+        extra = {k: rec.get(k, "") for k in ("residual_force_N", "residual_moment_Nm", "iterations", "time_s")}
+        # The summary's unrounded figures where its folder is there (the CSV has 0.1 mm).
+        spath = os.path.join(d, f"mods-{mods}", "summary.json")
+        source = "table3.csv"
+        if os.path.isfile(spath):
+            s = read_json(spath)
+            need(isinstance(s.get("rms_mm"), dict), spath, "no 'rms_mm' object")
+            for g in ALL_GROUPS:
+                v = s["rms_mm"].get(g)
+                if isinstance(v, (int, float)):
+                    need(abs(v - vals[g]) <= 0.051, spath,
+                         f"rms_mm.{g} = {v} disagrees with table3.csv's {vals[g]} (line {n}); stale folder?")
+                    vals[g] = float(v)
+            source = f"mods-{mods}/summary.json"
+        data[mods] = (vals, extra, source)
+    order = [m for m in TABLE3_ORDER if m in data] + [m for m in data if m not in TABLE3_ORDER]
+    missing = [m for m in TABLE3_ORDER if m not in data]
+
+    md = ["Table 3 layout: RMS marker error (mm) per segment for each combination of the mods "
+          "(from table3.csv, unrounded figures from mods-*/summary.json where present).", "",
+          "| mods | " + " | ".join(ALL_GROUPS) + " | max residual N / N·m | iterations | time s |",
+          "|---|" + "---|" * (len(ALL_GROUPS) + 3)]
+    # The best of a column, as shown (0.1 mm): ties are all bold.
+    best = {g: min(round(data[m][0][g], 1) for m in order) for g in ALL_GROUPS} if order else {}
+    for m in order:
+        vals, ex, _ = data[m]
+        cells = [(f"**{vals[g]:.1f}**" if round(vals[g], 1) == best[g] else f"{vals[g]:.1f}") for g in ALL_GROUPS]
+        md.append(f"| {m} | " + " | ".join(cells) + f" | {ex['residual_force_N']} / {ex['residual_moment_Nm']} | "
+                  f"{ex['iterations']} | {ex['time_s']} |")
+    md.append("")
+    md.append("Bold: the lowest of the column.")
+    if missing:
+        md.append(f"Missing combinations (failed or not run; see DIR/mods-*.log): {', '.join(missing)}.")
+    out = io.StringIO()
+    w = csv.writer(out, lineterminator="\n")
+    w.writerow(["mods"] + [f"rms_mm_{g}" for g in ALL_GROUPS] +
+               ["residual_force_N", "residual_moment_Nm", "iterations", "time_s", "source"])
+    for m in order:
+        vals, ex, src = data[m]
+        w.writerow([m] + [f"{vals[g]:.5g}" for g in ALL_GROUPS] +
+                   [ex["residual_force_N"], ex["residual_moment_Nm"], ex["iterations"], ex["time_s"], src])
+
+    plt = mpl()
+    segs = SEGMENTS + ["all"]
+    fig, ax = plt.subplots(figsize=(10, 0.45 * len(order) + 2.2))
+    import numpy as np
+    grid = np.array([[data[m][0][g] for g in segs] for m in order]) if order else np.zeros((0, len(segs)))
+    im = ax.imshow(grid, aspect="auto", cmap="viridis_r")
+    for i in range(grid.shape[0]):
+        for j in range(grid.shape[1]):
+            v = grid[i, j]
+            bold = round(v, 1) == round(min(grid[:, j]), 1)
+            ax.text(j, i, f"{v:.1f}", ha="center", va="center", fontsize=9,
+                    color="white" if v > grid.min() + 0.6 * (grid.max() - grid.min()) else "black",
+                    fontweight="bold" if bold else "normal")
+    ax.set_xticks(range(len(segs)))
+    ax.set_xticklabels(segs)
+    ax.set_yticks(range(len(order)))
+    ax.set_yticklabels([("original REA (none)" if m == "none" else f"mods {m}") for m in order])
+    ax.set_xlabel("segment")
+    ax.set_ylabel("combination of the mods")
+    ax.set_title("RMS marker error (mm) for the 16 combinations of the mods (bold: best of the segment)")
+    fig.colorbar(im, ax=ax, label="RMS marker error (mm)")
+    fig.tight_layout()
+    png = png_bytes(fig)
+    write_files_atomically({os.path.join(d, "table3.md"): ("\n".join(md) + "\n").encode("utf-8"),
+                            os.path.join(d, "table3_report.csv"): out.getvalue().encode("utf-8"),
+                            os.path.join(d, "table3.png"): png})
+    return [os.path.join(d, n) for n in ("table3.md", "table3_report.csv", "table3.png")]
+
+
+# --------------------------------------------------------------------------- main
+
+def main(argv):
+    ap = argparse.ArgumentParser(prog="rea-report.py", description=__doc__.split("\n")[0],
+                                 formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__)
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    p = sub.add_parser("trial", help="one run's page and plots")
+    p.add_argument("run_dir")
+    p.add_argument("--out", help="output folder (default RUN_DIR/report)")
+    p.add_argument("--summary", help="a trial's summary in a joint set (<name>_<trial>_summary.json)")
+    p.add_argument("--ik-motion", help="the initial IK motion .mot (default: from summary.json's provenance)")
+    p = sub.add_parser("batch", help="a batch run's index page and summaries.csv")
+    p.add_argument("batch_dir")
+    p = sub.add_parser("table3", help="scripts/rea-table3.sh's table as markdown, CSV and a plot")
+    p.add_argument("dir")
+    a = ap.parse_args(argv)
+    try:
+        if a.cmd == "trial":
+            print(trial_report(a.run_dir, a.out, a.summary, a.ik_motion))
+        elif a.cmd == "batch":
+            print(batch_report(a.batch_dir))
+        else:
+            for f in table3_report(a.dir):
+                print(f)
+    except InputError as e:
+        sys.stderr.write(f"rea-report: error: {e}\n")
+        return 2
+    except OSError as e:
+        sys.stderr.write(f"rea-report: error: {e.filename or ''}: {e.strerror or e}\n")
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

@@ -1,0 +1,278 @@
+"""Loads the report pages in headless Chromium (chromedriver + Selenium) and checks them:
+every image decoded (complete, naturalWidth > 0), every relative link and image file present,
+no console errors; and the figures on the pages (data-key / data-value cells, the Table 2
+cells' data-mean / data-sd) and in summaries.csv against the summary.json files.
+  check_pages.py --trial RUN_DIR --batch BATCH_DIR --table3 DIR --work TMP"""
+import argparse
+import csv
+import json
+import math
+import os
+import sys
+from urllib.parse import unquote, urlparse
+
+from selenium import webdriver
+from selenium.webdriver.chrome.service import Service
+from selenium.webdriver.common.by import By
+
+SEGMENTS = ["pelvis", "thigh", "shank", "foot", "hindfoot", "arm", "trunk"]
+GROUPS = SEGMENTS + ["leg", "all"]
+failures = []
+checks = 0
+
+
+def check(cond, what):
+    global checks
+    checks += 1
+    if not cond:
+        failures.append(what)
+        print("FAIL:", what)
+
+
+def close(a, b, rel=1e-9, abs_=0.0):
+    return a is not None and b is not None and abs(a - b) <= max(abs_, rel * max(abs(a), abs(b)))
+
+
+def browser(work):
+    opts = webdriver.ChromeOptions()
+    for a in ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
+              "--allow-file-access-from-files", f"--user-data-dir={work}/profile"):
+        opts.add_argument(a)
+    opts.binary_location = "/usr/bin/chromium"
+    opts.set_capability("goog:loggingPrefs", {"browser": "ALL"})
+    return webdriver.Chrome(service=Service("/usr/bin/chromedriver"), options=opts)
+
+
+def load(drv, path, min_images):
+    """Opens a page; checks its images and relative links; returns the driver at that page."""
+    path = os.path.abspath(path)
+    drv.get("file://" + path)
+    state = drv.execute_script(
+        "return Array.from(document.images).map(i => [i.getAttribute('src').slice(0, 30), i.complete, i.naturalWidth])")
+    check(len(state) >= min_images, f"{path}: {len(state)} images, expected at least {min_images}")
+    for src, complete, width in state:
+        check(complete and width > 0, f"{path}: image {src}... not decoded (complete {complete}, width {width})")
+    srcs = drv.execute_script("return Array.from(document.images).map(i => i.getAttribute('src'))")
+    hrefs = drv.execute_script("return Array.from(document.links).map(a => a.getAttribute('href'))")
+    for ref in srcs + hrefs:
+        u = urlparse(ref)
+        if u.scheme in ("data", "http", "https") or ref.startswith("#"):
+            continue
+        target = os.path.normpath(os.path.join(os.path.dirname(path), unquote(u.path)))
+        check(os.path.exists(target), f"{path}: link or image '{ref}' points at nothing ({target})")
+    for entry in drv.get_log("browser"):
+        check(entry.get("level") != "SEVERE", f"{path}: console: {entry.get('message')}")
+    return drv
+
+
+def cells(drv):
+    out = {}
+    for td in drv.find_elements(By.CSS_SELECTOR, "td[data-key]"):
+        out.setdefault(td.get_attribute("data-key"), []).append((td.get_attribute("data-value"), td.text))
+    return out
+
+
+def num(v):
+    return float(v) if v not in (None, "") else None
+
+
+def check_trial(drv, run, summary="summary.json", page=None, motion="walk_calib_truth.mot",
+                params="walk_calib_parameters.csv"):
+    s = json.load(open(os.path.join(run, summary)))
+    page = page or os.path.join(run, "report", "index.html")
+    load(drv, page, 5)
+    c = cells(drv)
+    expect = {f"rms_mm.{g}": s["rms_mm"][g] for g in GROUPS}
+    expect.update({f"ik_rms_mm.{g}": s["ik_rms_mm"][g] for g in GROUPS})
+    for k in ("max_mm", "residual_max_force_N", "residual_max_moment_Nm", "ik_residual_rms_force_N",
+              "ik_residual_rms_moment_Nm", "iterations", "wall_time_s"):
+        expect[k] = s[k]
+    for side, v in s["hindfoot_best_case_rms_mm"].items():
+        expect[f"hindfoot_best_case_rms_mm.{side}"] = v
+    for k, v in expect.items():
+        check(k in c, f"trial page: no cell {k}")
+        if k in c:
+            shown, text = c[k][0]
+            check(close(num(shown), float(v)), f"trial page: {k} = {shown}, summary.json {v}")
+            try:  # the rounded figure shown agrees with the exact one
+                check(close(float(text), float(v), rel=5e-3, abs_=1e-15), f"trial page: {k} shows '{text}' for {v}")
+            except ValueError:
+                check(False, f"trial page: {k} shows '{text}', not a number")
+    # Segment RMS recomputed by the report from _rea_errors.csv: the marker grouping must give
+    # summary.json's figures (5 significant digits there).
+    for g in SEGMENTS:
+        v = num(c.get(f"errors_rms_mm.{g}", [(None, "")])[0][0])
+        check(close(v, s["rms_mm"][g], rel=1e-4), f"trial page: errors_rms_mm.{g} = {v}, summary.json {s['rms_mm'][g]}")
+    v = num(c.get("sto.ik_residual_rms_force", [(None, "")])[0][0])
+    check(close(v, s["ik_residual_rms_force_N"], rel=1e-3), f"IK residual RMS |F| from the .sto {v} vs summary {s['ik_residual_rms_force_N']}")
+    v = num(c.get("sto.ik_residual_rms_moment", [(None, "")])[0][0])
+    check(close(v, s["ik_residual_rms_moment_Nm"], rel=1e-3), f"IK residual RMS |M| from the .sto {v} vs summary {s['ik_residual_rms_moment_Nm']}")
+    v = num(c.get("sto.residual_max_force", [(None, "")])[0][0])
+    check(v is not None and v <= s["residual_max_force_N"] * (1 + 1e-6) + 1e-15 and v < 1e-6,
+          f"REA residual max |F| at the frames {v} vs summary {s['residual_max_force_N']}")
+    # Gait events: inside the window, both sides in contact some time.
+    t0, t1 = s["window_s"]
+    ev = {k: v for k, v in c.items() if k.startswith("events.")}
+    check(len(ev) == 4, f"trial page: {len(ev)} gait event cells, expected 4 (two loads)")
+    n_events = 0
+    for k, vals in ev.items():
+        for x in vals[0][0].split():
+            n_events += 1
+            check(t0 <= float(x) <= t1, f"trial page: {k} at {x} s outside the window {t0}-{t1}")
+    check(n_events >= 3, f"trial page: {n_events} gait events in a gait cycle, expected at least 3")
+    # Calibration: the parameter groups' largest % of bound used, from the CSV.
+    rows = list(csv.DictReader(open(os.path.join(run, params))))
+    for g in {r["group"] for r in rows}:
+        mx = max(float(r["percent_of_bound_used"]) for r in rows if r["group"] == g)
+        v = num(c.get(f"params.{g}.max", [(None, "")])[0][0])
+        check(close(v, mx), f"trial page: params.{g}.max = {v}, parameters.csv {mx}")
+    # Links to every file of the run (all but the report itself).
+    linked = {a.get_attribute("data-file") for a in drv.find_elements(By.CSS_SELECTOR, "a[data-file]")}
+    if summary == "summary.json":
+        files = {f for f in os.listdir(run) if os.path.isfile(os.path.join(run, f))}
+    else:  # a joint set: this trial's files and the one calibrated model
+        stem = summary[: -len("_summary.json")]
+        name = params[: -len("_parameters.csv")]
+        files = {f for f in os.listdir(run) if f.startswith(stem + "_") or f.startswith(name + "_calibrated")} | \
+            {name + "_parameters.csv"}
+    check(linked == files, f"trial page: links {sorted(linked)}, the run has {sorted(files)}")
+    info = drv.find_element(By.ID, "summary")
+    check(info.get_attribute("data-calibration") == "true", "trial page: not marked as a calibration")
+    check(info.get_attribute("data-mods") == s["mods"], "trial page: mods differ from summary.json")
+    text = drv.find_element(By.TAG_NAME, "body").text
+    check("initial IK" in text and motion in text and
+          all(other not in text for other in ("walk_calib_truth.mot", "walk_track_truth.mot") if other != motion),
+          "trial page: the initial motion named in the provenance is not shown")
+    print(f"trial page: {page} checked")
+
+
+def check_joint(drv, run):
+    joint = json.load(open(os.path.join(run, "summary.json")))
+    load(drv, os.path.join(run, "report", "index.html"), 0)
+    rows = drv.find_elements(By.CSS_SELECTOR, "#trials tr td a")
+    check(len(rows) == len(joint["trial_summaries"]) == 2, f"joint page: {len(rows)} trial links, expected 2")
+    for name, motion in zip(joint["trial_summaries"], ("walk_calib_truth.mot", "walk_track_truth.mot")):
+        stem = name[: -len("_summary.json")]
+        check_trial(drv, run, name, os.path.join(run, "report", stem, "index.html"), motion, "joint_parameters.csv")
+
+
+def mean_sd(xs):
+    m = sum(xs) / len(xs)
+    return m, (math.sqrt(sum((x - m) ** 2 for x in xs) / (len(xs) - 1)) if len(xs) > 1 else None)
+
+
+def check_batch(drv, b):
+    batch = json.load(open(os.path.join(b, "batch.json")))
+    done = [st for st in batch["steps"] if st["status"] in ("done", "skipped") and st["summary"]
+            and st["step"] in ("calibrate", "track")]
+    check(len(done) == 5, f"batch.json: {len(done)} trials with a summary, the test writes 5")
+    sums = {st["id"]: json.load(open(os.path.join(b, st["summary"]))) for st in done}
+    page = os.path.join(b, "index.html")
+    load(drv, page, 1)
+    tasks = sorted({st["task"] for st in done})
+    for task in tasks:
+        for g in SEGMENTS + ["all"]:
+            xs = [sums[st["id"]]["rms_mm"][g] for st in done if st["task"] == task]
+            m, sd = mean_sd(xs)
+            tds = drv.find_elements(By.CSS_SELECTOR, f'#table2 td[data-task="{task}"][data-segment="{g}"]')
+            check(len(tds) == 1, f"batch page: Table 2 has {len(tds)} cells for {task}/{g}")
+            if tds:
+                td = tds[0]
+                check(close(num(td.get_attribute("data-mean")), m), f"batch page: {task}/{g} mean {td.get_attribute('data-mean')} vs {m}")
+                check(td.get_attribute("data-n") == str(len(xs)), f"batch page: {task}/{g} n {td.get_attribute('data-n')} vs {len(xs)}")
+                if sd is None:
+                    check(td.get_attribute("data-sd") == "", f"batch page: {task}/{g} SD of one trial shown")
+                else:
+                    check(close(num(td.get_attribute("data-sd")), sd), f"batch page: {task}/{g} SD {td.get_attribute('data-sd')} vs {sd}")
+                    check(f"{m:.2f} ± {sd:.2f}" == td.text, f"batch page: {task}/{g} shows '{td.text}'")
+    check(tasks == ["running", "walking"], f"batch: tasks {tasks}")
+    heads = [th.text for th in drv.find_elements(By.CSS_SELECTOR, "#table2 th")]
+    check(heads == ["segment", "walking", "running"], f"batch page: Table 2 columns {heads}, expected walking, running")
+    fails = [st for st in batch["steps"] if st["status"] in ("failed", "blocked")]
+    rows = drv.find_elements(By.CSS_SELECTOR, "#failures tr[data-step]")
+    check(len(rows) == len(fails), f"batch page: {len(rows)} failure rows, expected {len(fails)}")
+    for st in fails:
+        r = [x for x in rows if x.get_attribute("data-step") == st["id"]]
+        check(len(r) == 1 and st["reason"] in r[0].text and st["status"] in r[0].text,
+              f"batch page: failure {st['id']} not shown with its status and reason")
+        if r:
+            links = [a.get_attribute("href") for a in r[0].find_elements(By.TAG_NAME, "a")]
+            check(any(l.endswith(st["log"]) for l in links), f"batch page: failure {st['id']} has no link to {st['log']}")
+    trial_rows = drv.find_elements(By.CSS_SELECTOR, "#trials tr[data-step]")
+    check(len(trial_rows) == len(done), f"batch page: {len(trial_rows)} trial rows, expected {len(done)}")
+    pages = []
+    for r in trial_rows:
+        a = r.find_elements(By.TAG_NAME, "a")
+        check(len(a) == 1, f"batch page: trial {r.get_attribute('data-step')} has no page link")
+        if a:
+            pages.append(unquote(urlparse(a[0].get_attribute("href")).path))
+    # summaries.csv: one row per trial, the figures of its summary.json.
+    rows = list(csv.DictReader(open(os.path.join(b, "summaries.csv"))))
+    check(len(rows) == len(done), f"summaries.csv: {len(rows)} rows, expected {len(done)}")
+    for row in rows:
+        st = next((x for x in done if x["id"] == row["id"]), None)
+        check(st is not None, f"summaries.csv: unknown step {row['id']}")
+        if st is None:
+            continue
+        s = sums[st["id"]]
+        for k in ("trial", "subject", "task", "step"):
+            check(row[k] == st[k], f"summaries.csv: {st['id']} {k} '{row[k]}' vs '{st[k]}'")
+        check(row["mods"] == s["mods"], f"summaries.csv: {st['id']} mods")
+        for g in GROUPS:
+            check(close(float(row[f"rms_mm_{g}"]), s["rms_mm"][g]), f"summaries.csv: {st['id']} rms_mm_{g}")
+        for k in ("max_mm", "residual_max_force_N", "residual_max_moment_Nm", "iterations", "wall_time_s"):
+            check(close(float(row[k]), float(s[k])), f"summaries.csv: {st['id']} {k} {row[k]} vs {s[k]}")
+        check(close(float(row["hindfoot_best_case_right_mm"]), s["hindfoot_best_case_rms_mm"]["right"]),
+              f"summaries.csv: {st['id']} hindfoot best case")
+    # The trial pages the index generated load too.
+    for p in pages:
+        check(os.path.isfile(p), f"batch: trial page {p} missing")
+        if os.path.isfile(p):
+            load(drv, p, 5)
+    print(f"batch page: {page} and {len(pages)} trial pages checked")
+
+
+def check_table3(drv, d):
+    s = json.load(open(os.path.join(d, "mods-1234", "summary.json")))
+    rows = list(csv.DictReader(open(os.path.join(d, "table3_report.csv"))))
+    check(len(rows) == 16, f"table3_report.csv: {len(rows)} rows, expected 16")
+    r = [x for x in rows if x["mods"] == "1234"]
+    check(len(r) == 1 and r[0]["source"] == "mods-1234/summary.json", "table3: mods 1234 not taken from its summary.json")
+    if r:
+        for g in GROUPS:
+            check(close(float(r[0][f"rms_mm_{g}"]), s["rms_mm"][g], rel=1e-4), f"table3: 1234 {g}")
+    md = open(os.path.join(d, "table3.md")).read().splitlines()
+    check(sum(1 for l in md if l.startswith("| ") and not l.startswith("| mods")) == 16, "table3.md: not 16 rows")
+    drv.get("file://" + os.path.abspath(os.path.join(d, "table3.png")))
+    w = drv.execute_script("return document.images.length ? document.images[0].naturalWidth : 0")
+    check(w > 0, "table3.png does not decode in Chromium")
+    print("table3 checked")
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--trial")
+    ap.add_argument("--joint")
+    ap.add_argument("--batch")
+    ap.add_argument("--table3")
+    ap.add_argument("--work", required=True)
+    a = ap.parse_args()
+    os.makedirs(a.work, exist_ok=True)
+    drv = browser(a.work)
+    try:
+        if a.trial:
+            check_trial(drv, a.trial)
+        if a.joint:
+            check_joint(drv, a.joint)
+        if a.batch:
+            check_batch(drv, a.batch)
+        if a.table3:
+            check_table3(drv, a.table3)
+    finally:
+        drv.quit()
+    print(f"check_pages: {checks} checks, {len(failures)} failed")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
