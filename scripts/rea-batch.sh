@@ -139,6 +139,9 @@ failureReason() {
 setStatus() {  # id status reason seconds
   status[$1]=$2
   printf '%s\t%s\t%s\n' "$2" "${3//$'\t'/ }" "$4" >"$state/status/$(fileName "$1").tsv"
+  # A step that never started still gets a log: what it waited for.
+  [ "$2" = blocked ] && printf 'rea-batch: %s not run: %s\n' "$1" "$3" >"$out/logs/$(fileName "$1").log"
+  return 0
 }
 
 declare -A pid_of=() start_of=()

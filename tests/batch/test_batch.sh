@@ -121,6 +121,17 @@ if [ "$mode" = --slurm ]; then
   exit 0
 fi
 
+# The batch's pages (scripts/rea-report.py batch) from this real run, loaded in headless
+# Chromium with their figures checked against the summaries (tests/report/check_pages.py).
+if /usr/bin/python3 -c "import matplotlib, selenium" 2>/dev/null && command -v chromedriver >/dev/null; then
+  check "report: the batch's pages are written" /usr/bin/python3 "$src/scripts/rea-report.py" batch out
+  check "report: they load, every image decodes, figures equal the summaries" \
+    /usr/bin/python3 "$src/tests/report/check_pages.py" --batch out --work "$work/chrome" \
+      --expect-trials 4 --expect-tasks walking
+else
+  echo "report dependencies missing (scripts/install-report-deps.sh): page checks skipped"
+fi
+
 # 3. A changed override re-runs only the step it configures.
 write_manifest ", overrides: {track: {rea: {solver: {max_iterations: 1}}}}"
 batch

@@ -161,11 +161,11 @@ def mean_sd(xs):
     return m, (math.sqrt(sum((x - m) ** 2 for x in xs) / (len(xs) - 1)) if len(xs) > 1 else None)
 
 
-def check_batch(drv, b):
+def check_batch(drv, b, expect_trials=5, expect_tasks=("walking", "running")):
     batch = json.load(open(os.path.join(b, "batch.json")))
     done = [st for st in batch["steps"] if st["status"] in ("done", "skipped") and st["summary"]
             and st["step"] in ("calibrate", "track")]
-    check(len(done) == 5, f"batch.json: {len(done)} trials with a summary, the test writes 5")
+    check(len(done) == expect_trials, f"batch.json: {len(done)} trials with a summary, expected {expect_trials}")
     sums = {st["id"]: json.load(open(os.path.join(b, st["summary"]))) for st in done}
     page = os.path.join(b, "index.html")
     load(drv, page, 1)
@@ -185,9 +185,9 @@ def check_batch(drv, b):
                 else:
                     check(close(num(td.get_attribute("data-sd")), sd), f"batch page: {task}/{g} SD {td.get_attribute('data-sd')} vs {sd}")
                     check(f"{m:.2f} ± {sd:.2f}" == td.text, f"batch page: {task}/{g} shows '{td.text}'")
-    check(tasks == ["running", "walking"], f"batch: tasks {tasks}")
+    check(tasks == sorted(expect_tasks), f"batch: tasks {tasks}")
     heads = [th.text for th in drv.find_elements(By.CSS_SELECTOR, "#table2 th")]
-    check(heads == ["segment", "walking", "running"], f"batch page: Table 2 columns {heads}, expected walking, running")
+    check(heads == ["segment"] + list(expect_tasks), f"batch page: Table 2 columns {heads}, expected {list(expect_tasks)}")
     fails = [st for st in batch["steps"] if st["status"] in ("failed", "blocked")]
     rows = drv.find_elements(By.CSS_SELECTOR, "#failures tr[data-step]")
     check(len(rows) == len(fails), f"batch page: {len(rows)} failure rows, expected {len(fails)}")
@@ -216,6 +216,8 @@ def check_batch(drv, b):
             continue
         s = sums[st["id"]]
         for k in ("trial", "subject", "task", "step"):
+            if st[k] is None:  # a calibration's trial: the report names it from its IK step
+                continue
             check(row[k] == st[k], f"summaries.csv: {st['id']} {k} '{row[k]}' vs '{st[k]}'")
         check(row["mods"] == s["mods"], f"summaries.csv: {st['id']} mods")
         for g in GROUPS:
@@ -228,7 +230,10 @@ def check_batch(drv, b):
     for p in pages:
         check(os.path.isfile(p), f"batch: trial page {p} missing")
         if os.path.isfile(p):
-            load(drv, p, 5)
+            # markers, residuals, angles, ground reactions; a calibration adds its parameters
+            run = os.path.dirname(os.path.dirname(p))
+            calibration = any(f.endswith("_parameters.csv") for f in os.listdir(run))
+            load(drv, p, 5 if calibration else 4)
     print(f"batch page: {page} and {len(pages)} trial pages checked")
 
 
@@ -256,6 +261,8 @@ def main():
     ap.add_argument("--batch")
     ap.add_argument("--table3")
     ap.add_argument("--work", required=True)
+    ap.add_argument("--expect-trials", type=int, default=5, help="trials with a summary in --batch")
+    ap.add_argument("--expect-tasks", default="walking,running", help="its tasks, in the page's order")
     a = ap.parse_args()
     os.makedirs(a.work, exist_ok=True)
     drv = browser(a.work)
@@ -265,7 +272,7 @@ def main():
         if a.joint:
             check_joint(drv, a.joint)
         if a.batch:
-            check_batch(drv, a.batch)
+            check_batch(drv, a.batch, a.expect_trials, tuple(a.expect_tasks.split(",")))
         if a.table3:
             check_table3(drv, a.table3)
     finally:
