@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "rea/io/atomic_file.hpp"
+#include "rea/model/xml_text.hpp"
 
 namespace rea::model {
 namespace {
@@ -17,38 +18,6 @@ constexpr double kRangeBound = 1e6;
 /// intermediate links of rea's hip and root chains). A point mass this small at the body origin
 /// passes it and changes no generalized force by more than ~1e-29 N (far below rounding).
 constexpr double kMasslessStandIn = 1e-30;
-
-std::string num(double x) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", x == 0.0 ? 0.0 : x);
-  return buf;
-}
-
-std::string vec(const Vec3<double>& v) { return num(v.x()) + " " + num(v.y()) + " " + num(v.z()); }
-
-std::string text(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
-
-std::string commentText(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '-' && !out.empty() && out.back() == '-') out += ' ';
-    out += c;
-  }
-  if (!out.empty() && out.back() == '-') out += ' ';
-  return out;
-}
 
 /// OpenSim's orientation: body-fixed X-Y-Z angles, R = Rx(a) Ry(b) Rz(c).
 Vec3<double> xyzBodyFixed(const Mat3<double>& R) {
@@ -135,20 +104,20 @@ void checkNames(const Model& model, const std::vector<std::string>& welded) {
 
 void writeBody(std::ostream& out, const std::string& name, const BodyInertia<double>* b) {
   const Mat3<double> I = b ? b->inertia : Mat3<double>::Zero();
-  out << "        <Body name=\"" << text(name) << "\">\n"
-      << "          <mass>" << num(b && b->mass != 0.0 ? b->mass : kMasslessStandIn) << "</mass>\n"
-      << "          <mass_center>" << vec(b ? b->com : Vec3<double>::Zero()) << "</mass_center>\n"
-      << "          <inertia>" << num(I(0, 0)) << " " << num(I(1, 1)) << " " << num(I(2, 2)) << " "
-      << num(I(0, 1)) << " " << num(I(0, 2)) << " " << num(I(1, 2)) << "</inertia>\n"
+  out << "        <Body name=\"" << xml::escaped(name) << "\">\n"
+      << "          <mass>" << xml::number(b && b->mass != 0.0 ? b->mass : kMasslessStandIn) << "</mass>\n"
+      << "          <mass_center>" << xml::vector(b ? b->com : Vec3<double>::Zero()) << "</mass_center>\n"
+      << "          <inertia>" << xml::number(I(0, 0)) << " " << xml::number(I(1, 1)) << " " << xml::number(I(2, 2)) << " "
+      << xml::number(I(0, 1)) << " " << xml::number(I(0, 2)) << " " << xml::number(I(1, 2)) << "</inertia>\n"
       << "        </Body>\n";
 }
 
 void writeOffsetFrame(std::ostream& out, const std::string& name, const std::string& parent,
                       const Vec3<double>& p, const Mat3<double>& R) {
-  out << "            <PhysicalOffsetFrame name=\"" << text(name) << "\">\n"
-      << "              <socket_parent>" << text(parent) << "</socket_parent>\n"
-      << "              <translation>" << vec(p) << "</translation>\n"
-      << "              <orientation>" << vec(xyzBodyFixed(R)) << "</orientation>\n"
+  out << "            <PhysicalOffsetFrame name=\"" << xml::escaped(name) << "\">\n"
+      << "              <socket_parent>" << xml::escaped(parent) << "</socket_parent>\n"
+      << "              <translation>" << xml::vector(p) << "</translation>\n"
+      << "              <orientation>" << xml::vector(xyzBodyFixed(R)) << "</orientation>\n"
       << "            </PhysicalOffsetFrame>\n";
 }
 
@@ -156,9 +125,9 @@ void writeOffsetFrame(std::ostream& out, const std::string& name, const std::str
 void writeJoint(std::ostream& out, const char* type, const std::string& name,
                 const std::string& parent, const std::string& child, const Se3<double>& X_pf,
                 const Mat3<double>& R_cf, const std::string& coordinates) {
-  out << "        <" << type << " name=\"" << text(name) << "\">\n"
-      << "          <socket_parent_frame>" << text(name) << "_parent_offset</socket_parent_frame>\n"
-      << "          <socket_child_frame>" << text(name) << "_child_offset</socket_child_frame>\n"
+  out << "        <" << type << " name=\"" << xml::escaped(name) << "\">\n"
+      << "          <socket_parent_frame>" << xml::escaped(name) << "_parent_offset</socket_parent_frame>\n"
+      << "          <socket_child_frame>" << xml::escaped(name) << "_child_offset</socket_child_frame>\n"
       << coordinates << "          <frames>\n";
   writeOffsetFrame(out, name + "_parent_offset", parent, X_pf.p, X_pf.R);
   writeOffsetFrame(out, name + "_child_offset", child, Vec3<double>::Zero(), R_cf);
@@ -169,9 +138,9 @@ std::string coordinateXml(const Joint& j) {
   const double lo = std::max(j.lower, -kRangeBound), hi = std::min(j.upper, kRangeBound);
   std::ostringstream c;
   c << "          <coordinates>\n"
-    << "            <Coordinate name=\"" << text(j.name) << "\">\n"
+    << "            <Coordinate name=\"" << xml::escaped(j.name) << "\">\n"
     << "              <default_value>0</default_value>\n"
-    << "              <range>" << num(lo) << " " << num(hi) << "</range>\n"
+    << "              <range>" << xml::number(lo) << " " << xml::number(hi) << "</range>\n"
     << "              <clamped>false</clamped>\n"
     << "              <locked>false</locked>\n"
     << "            </Coordinate>\n"
@@ -216,14 +185,14 @@ void writeConstraints(std::ostream& out, const Model& model) {
   out << "    <ConstraintSet name=\"constraintset\">\n      <objects>\n";
   for (const Coupling& c : model.couplings) {
     const std::string& dep = model.joints[c.dependent].name;
-    out << "        <CoordinateCouplerConstraint name=\"" << text(dep) << "_coupler\">\n"
+    out << "        <CoordinateCouplerConstraint name=\"" << xml::escaped(dep) << "_coupler\">\n"
         << "          <coupled_coordinates_function>\n"
-        << "            <LinearFunction><coefficients>" << num(c.multiplier) << " "
-        << num(c.offset) << "</coefficients></LinearFunction>\n"
+        << "            <LinearFunction><coefficients>" << xml::number(c.multiplier) << " "
+        << xml::number(c.offset) << "</coefficients></LinearFunction>\n"
         << "          </coupled_coordinates_function>\n"
-        << "          <independent_coordinate_names>" << text(model.joints[c.independent].name)
+        << "          <independent_coordinate_names>" << xml::escaped(model.joints[c.independent].name)
         << "</independent_coordinate_names>\n"
-        << "          <dependent_coordinate_name>" << text(dep) << "</dependent_coordinate_name>\n"
+        << "          <dependent_coordinate_name>" << xml::escaped(dep) << "</dependent_coordinate_name>\n"
         << "        </CoordinateCouplerConstraint>\n";
   }
   out << "      </objects>\n    </ConstraintSet>\n";
@@ -232,10 +201,10 @@ void writeConstraints(std::ostream& out, const Model& model) {
 void writeMarkers(std::ostream& out, const Model& model, const MarkerSet& markers) {
   out << "    <MarkerSet name=\"markerset\">\n      <objects>\n";
   for (const MarkerDef& m : markers.markers)
-    out << "        <Marker name=\"" << text(m.name) << "\">\n"
-        << "          <socket_parent_frame>" << text(framePath(model, m.body))
+    out << "        <Marker name=\"" << xml::escaped(m.name) << "\">\n"
+        << "          <socket_parent_frame>" << xml::escaped(framePath(model, m.body))
         << "</socket_parent_frame>\n"
-        << "          <location>" << vec(m.offset) << "</location>\n"
+        << "          <location>" << xml::vector(m.offset) << "</location>\n"
         << "          <fixed>false</fixed>\n"
         << "        </Marker>\n";
   out << "      </objects>\n    </MarkerSet>\n";
@@ -257,9 +226,9 @@ std::string toOsim(const Model& model, const Parameters<double>& params, const M
   checkNames(model, welded);
   std::ostringstream out;
   out << "<?xml version=\"1.0\" encoding=\"UTF-8\" ?>\n";
-  if (!comment.empty()) out << "<!-- " << commentText(comment) << " -->\n";
-  out << "<OpenSimDocument Version=\"40000\">\n  <Model name=\"" << text(model.name) << "\">\n"
-      << "    <gravity>" << vec(gravity) << "</gravity>\n"
+  if (!comment.empty()) out << "<!-- " << xml::comment(comment) << " -->\n";
+  out << "<OpenSimDocument Version=\"40000\">\n  <Model name=\"" << xml::escaped(model.name) << "\">\n"
+      << "    <gravity>" << xml::vector(gravity) << "</gravity>\n"
       << "    <length_units>meters</length_units>\n    <force_units>N</force_units>\n";
   writeBodies(out, model, params, welded);
   writeJoints(out, model, params, welded);
@@ -284,17 +253,17 @@ std::string toOsimExternalLoads(const Model& model, const std::vector<OsimExtern
       throw ModelError(model.source + ": external load '" + f.name + "': body '" + f.link +
                        "' is not a link of the model");
     const std::string body = f.link == model.root_link ? "ground" : f.link;
-    out << "      <ExternalForce name=\"" << text(f.name) << "\">\n"
-        << "        <applied_to_body>" << text(body) << "</applied_to_body>\n"
+    out << "      <ExternalForce name=\"" << xml::escaped(f.name) << "\">\n"
+        << "        <applied_to_body>" << xml::escaped(body) << "</applied_to_body>\n"
         << "        <force_expressed_in_body>ground</force_expressed_in_body>\n"
         << "        <point_expressed_in_body>ground</point_expressed_in_body>\n"
-        << "        <force_identifier>" << text(f.name) << "_force_v</force_identifier>\n"
-        << "        <point_identifier>" << text(f.name) << "_point_p</point_identifier>\n"
-        << "        <torque_identifier>" << text(f.name) << "_torque_</torque_identifier>\n"
-        << "        <data_source_name>" << text(data_file) << "</data_source_name>\n"
+        << "        <force_identifier>" << xml::escaped(f.name) << "_force_v</force_identifier>\n"
+        << "        <point_identifier>" << xml::escaped(f.name) << "_point_p</point_identifier>\n"
+        << "        <torque_identifier>" << xml::escaped(f.name) << "_torque_</torque_identifier>\n"
+        << "        <data_source_name>" << xml::escaped(data_file) << "</data_source_name>\n"
         << "      </ExternalForce>\n";
   }
-  out << "    </objects>\n    <datafile>" << text(data_file) << "</datafile>\n"
+  out << "    </objects>\n    <datafile>" << xml::escaped(data_file) << "</datafile>\n"
       << "  </ExternalLoads>\n</OpenSimDocument>\n";
   return out.str();
 }

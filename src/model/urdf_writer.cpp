@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "rea/io/atomic_file.hpp"
+#include "rea/model/xml_text.hpp"
 
 namespace rea::model {
 namespace {
@@ -15,39 +16,6 @@ namespace {
 constexpr double kLimitBound = 1e6;
 /// urdfdom requires effort and velocity; the model has no use for them.
 constexpr double kEffort = 1e4, kVelocity = 100.0;
-
-std::string num(double x) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", x == 0.0 ? 0.0 : x);  // no "-0"
-  return buf;
-}
-
-std::string vec(const Vec3<double>& v) { return num(v.x()) + " " + num(v.y()) + " " + num(v.z()); }
-
-std::string attr(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
-
-/// XML comments may not contain "--" nor end in "-".
-std::string commentText(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '-' && !out.empty() && out.back() == '-') out += ' ';
-    out += c;
-  }
-  if (!out.empty() && out.back() == '-') out += ' ';
-  return out;
-}
 
 /// R = Rz(yaw) Ry(pitch) Rx(roll): roll and pitch from the last row, yaw fitted to what they
 /// leave, which stays exact near pitch = ±90°.
@@ -59,7 +27,7 @@ Vec3<double> rpyOf(const Mat3<double>& R) {
 }
 
 std::string origin(const Vec3<double>& xyz, const Vec3<double>& rpy) {
-  return "<origin xyz=\"" + vec(xyz) + "\" rpy=\"" + vec(rpy) + "\"/>";
+  return "<origin xyz=\"" + xml::vector(xyz) + "\" rpy=\"" + xml::vector(rpy) + "\"/>";
 }
 
 double bounded(double x) { return std::clamp(x, -kLimitBound, kLimitBound); }
@@ -100,17 +68,17 @@ void checkParameters(const Model& model, const Parameters<double>& params) {
 void writeLink(std::ostream& out, const std::string& name, const BodyInertia<double>* body) {
   const bool massive = body && (body->mass != 0.0 || !body->inertia.isZero(0.0));
   if (!massive) {
-    out << "  <link name=\"" << attr(name) << "\"/>\n";
+    out << "  <link name=\"" << xml::escaped(name) << "\"/>\n";
     return;
   }
   const Mat3<double>& I = body->inertia;
-  out << "  <link name=\"" << attr(name) << "\">\n"
+  out << "  <link name=\"" << xml::escaped(name) << "\">\n"
       << "    <inertial>\n"
       << "      " << origin(body->com, Vec3<double>::Zero()) << "\n"
-      << "      <mass value=\"" << num(body->mass) << "\"/>\n"
-      << "      <inertia ixx=\"" << num(I(0, 0)) << "\" ixy=\"" << num(I(0, 1)) << "\" ixz=\""
-      << num(I(0, 2)) << "\" iyy=\"" << num(I(1, 1)) << "\" iyz=\"" << num(I(1, 2))
-      << "\" izz=\"" << num(I(2, 2)) << "\"/>\n"
+      << "      <mass value=\"" << xml::number(body->mass) << "\"/>\n"
+      << "      <inertia ixx=\"" << xml::number(I(0, 0)) << "\" ixy=\"" << xml::number(I(0, 1)) << "\" ixz=\""
+      << xml::number(I(0, 2)) << "\" iyy=\"" << xml::number(I(1, 1)) << "\" iyz=\"" << xml::number(I(1, 2))
+      << "\" izz=\"" << xml::number(I(2, 2)) << "\"/>\n"
       << "    </inertial>\n"
       << "  </link>\n";
 }
@@ -120,18 +88,18 @@ void writeMovableJoint(std::ostream& out, const Model& model, const Parameters<d
   const Joint& j = model.joints[i];
   const bool limited = !(unbounded(j.lower) && unbounded(j.upper));
   const char* type = j.type == JointType::Prismatic ? "prismatic" : limited ? "revolute" : "continuous";
-  out << "  <joint name=\"" << attr(j.name) << "\" type=\"" << type << "\">\n"
-      << "    <parent link=\"" << attr(bodyLink(model, j.parent)) << "\"/>\n"
-      << "    <child link=\"" << attr(j.child_link) << "\"/>\n"
+  out << "  <joint name=\"" << xml::escaped(j.name) << "\" type=\"" << type << "\">\n"
+      << "    <parent link=\"" << xml::escaped(bodyLink(model, j.parent)) << "\"/>\n"
+      << "    <child link=\"" << xml::escaped(j.child_link) << "\"/>\n"
       << "    " << origin(params.joints[i].xyz, params.joints[i].rpy) << "\n"
-      << "    <axis xyz=\"" << vec(j.axis) << "\"/>\n";
+      << "    <axis xyz=\"" << xml::vector(j.axis) << "\"/>\n";
   if (std::string(type) != "continuous")
-    out << "    <limit lower=\"" << num(bounded(j.lower)) << "\" upper=\"" << num(bounded(j.upper))
-        << "\" effort=\"" << num(kEffort) << "\" velocity=\"" << num(kVelocity) << "\"/>\n";
+    out << "    <limit lower=\"" << xml::number(bounded(j.lower)) << "\" upper=\"" << xml::number(bounded(j.upper))
+        << "\" effort=\"" << xml::number(kEffort) << "\" velocity=\"" << xml::number(kVelocity) << "\"/>\n";
   for (const Coupling& c : model.couplings)
     if (c.dependent == i)
-      out << "    <mimic joint=\"" << attr(model.joints[c.independent].name) << "\" multiplier=\""
-          << num(c.multiplier) << "\" offset=\"" << num(c.offset) << "\"/>\n";
+      out << "    <mimic joint=\"" << xml::escaped(model.joints[c.independent].name) << "\" multiplier=\""
+          << xml::number(c.multiplier) << "\" offset=\"" << xml::number(c.offset) << "\"/>\n";
   out << "  </joint>\n";
 }
 
@@ -147,9 +115,9 @@ void writeMergedLinks(std::ostream& out, const Model& model) {
     std::string joint = name + "_fixed";
     while (!joint_names.insert(joint).second) joint += "_";
     writeLink(out, name, nullptr);
-    out << "  <joint name=\"" << attr(joint) << "\" type=\"fixed\">\n"
-        << "    <parent link=\"" << attr(bodyLink(model, frame.body)) << "\"/>\n"
-        << "    <child link=\"" << attr(name) << "\"/>\n"
+    out << "  <joint name=\"" << xml::escaped(joint) << "\" type=\"fixed\">\n"
+        << "    <parent link=\"" << xml::escaped(bodyLink(model, frame.body)) << "\"/>\n"
+        << "    <child link=\"" << xml::escaped(name) << "\"/>\n"
         << "    " << origin(frame.pose_in_body.p, rpyOf(frame.pose_in_body.R)) << "\n"
         << "  </joint>\n";
   }
@@ -162,8 +130,8 @@ std::string toUrdf(const Model& model, const Parameters<double>& params, const s
   checkPreOrder(model);
   std::ostringstream out;
   out << "<?xml version=\"1.0\"?>\n";
-  if (!comment.empty()) out << "<!-- " << commentText(comment) << " -->\n";
-  out << "<robot name=\"" << attr(model.name) << "\">\n";
+  if (!comment.empty()) out << "<!-- " << xml::comment(comment) << " -->\n";
+  out << "<robot name=\"" << xml::escaped(model.name) << "\">\n";
   writeLink(out, model.root_link, nullptr);  // mass welded to the world takes no part
   for (int i = 0; i < model.nv(); ++i) {
     writeMovableJoint(out, model, params, i);
