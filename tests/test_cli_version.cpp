@@ -1,8 +1,10 @@
 // Every command answers --version with its name, the project version and the git commit it
-// was built from — the commit checked against git itself where the source is a checkout —
+// was built from — checked against git itself where the source is a checkout: a commit of this
+// tree (HEAD or, for a build older than the last commit, an ancestor; HEAD itself in CI) —
 // and exits 0 without doing anything else.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <regex>
 #include <string>
 
@@ -11,12 +13,20 @@
 
 namespace {
 
+std::string git(const std::string& args) {
+  return "git -C '" + std::string(REA_SOURCE_DIR) + "' " + args;
+}
+
 /// `git rev-parse --short=12 HEAD` of the source tree, or "" outside a checkout.
 std::string sourceCommit() {
-  const auto r = rea::test::runCommand("git -C '" + std::string(REA_SOURCE_DIR) +
-                                       "' rev-parse --short=12 HEAD");
+  const auto r = rea::test::runCommand(git("rev-parse --short=12 HEAD"));
   if (r.status != 0 || r.output.size() < 12) return "";
   return r.output.substr(0, 12);
+}
+
+/// Whether `commit` is HEAD or one of its ancestors (a build older than the last commit).
+bool isAncestorOfHead(const std::string& commit) {
+  return rea::test::runCommand(git("merge-base --is-ancestor " + commit + " HEAD")).status == 0;
 }
 
 TEST(CliVersion, EveryCommandNamesVersionAndCommit) {
@@ -30,8 +40,12 @@ TEST(CliVersion, EveryCommandNamesVersionAndCommit) {
     ASSERT_TRUE(std::regex_match(r.output, m, line)) << app << ": '" << r.output << "'";
     EXPECT_EQ(m[1].str(), app);
     EXPECT_EQ(m[2].str(), rea::cli::version());
-    if (!head.empty()) {
-      EXPECT_EQ(m[3].str().substr(0, 12), head) << app;
+    if (head.empty()) continue;
+    // A build made before the last commit reports that older commit; CI builds what it tests.
+    const std::string built = m[3].str().substr(0, 12);
+    EXPECT_TRUE(isAncestorOfHead(built)) << app << ": " << built << " is no commit of this tree";
+    if (std::getenv("CI") && std::string(std::getenv("CI")) == "true") {
+      EXPECT_EQ(built, head) << app;
     }
   }
 }
