@@ -47,7 +47,8 @@ const char* kUsage =
     "  for 1.6 cycles. Writes DIR/<trial>.trc (100 Hz, mm), <trial>_grf.mot (1000 Hz, OpenSim\n"
     "  columns, right foot ground_*, left 1_ground_*), <trial>_grf.xml (ExternalLoads: calcn_r,\n"
     "  calcn_l, in ground), <trial>_truth.mot, true_model.urdf, truth_parameters.csv,\n"
-    "  markers.yaml and static.trc (standing, every marker, 100 frames), and prints each trial's largest COP offset and root residual.\n";
+    "  markers.yaml and static.trc (standing, every marker, --static-frames), and prints each\n"
+    "  trial's largest COP offset and root residual.\n";
 
 using rea::cli::ArgError;
 
@@ -106,7 +107,7 @@ int runRea(const rea::cli::Args& args, const rea::prep::SyntheticOptions& o) {
   rea::io::MarkerTable standing;
   try {
     // A standing trial of the true model (every marker), for rea_scale in a full pipeline.
-    standing = rea::prep::generateSyntheticTrials(truth, set, o).static_trial;
+    standing = rea::prep::syntheticStaticTrial(truth, set, o);
   } catch (const std::exception& e) {
     std::cerr << "rea_synth: " << e.what() << "\n";
     return kBadInput;

@@ -296,13 +296,50 @@ LandmarkRules landmarkRules(const ScaleLandmarks& lm) {
   return r;
 }
 
-SyntheticTrials generateSyntheticTrials(const model::Model& model, const model::MarkerSet& set,
-                                        const SyntheticOptions& o) {
+namespace {
+
+void checkSyntheticOptions(const SyntheticOptions& o) {
   if (!(o.rate_hz > 0) || o.static_frames < 1 || !(o.period_s > 0) || !(o.cycles > 0) ||
       !(o.noise_mm >= 0) || !(o.soft_tissue_mm >= 0))
     throw std::invalid_argument(
         "synthetic trials: rate, static frames, period and cycles must be positive, noise and "
         "soft tissue non-negative");
+}
+
+/// The standing trial (all markers) with noise drawn by `gauss` from `rng` (the walking trial's
+/// noise continues the same stream); its pose into `q`.
+io::MarkerTable standingTrial(const model::Model& model, const model::MarkerSet& set,
+                              const SyntheticOptions& o, std::mt19937_64& rng,
+                              std::normal_distribution<double>& gauss, Eigen::VectorXd* q) {
+  const std::vector<int> all = markerIndices(set, true);
+  *q = standingPose(model, set, o);
+  const Eigen::Matrix3Xd standing = markerPositions(model, set, all, *q);
+  io::MarkerTable t = emptyTable(set, all, o.rate_hz, o.static_frames);
+  for (int f = 0; f < o.static_frames; ++f) {
+    Eigen::Matrix3Xd p = standing;
+    if (o.noise_mm > 0)
+      for (long c = 0; c < p.cols(); ++c)
+        for (int r = 0; r < 3; ++r) p(r, c) += gauss(rng);
+    t.frames.push_back(p);
+  }
+  return t;
+}
+
+}  // namespace
+
+io::MarkerTable syntheticStaticTrial(const model::Model& model, const model::MarkerSet& set,
+                                     const SyntheticOptions& o) {
+  checkSyntheticOptions(o);
+  set.checkAgainst(model);
+  std::mt19937_64 rng(o.seed);
+  std::normal_distribution<double> gauss(0.0, o.noise_mm * 1e-3);
+  Eigen::VectorXd q;
+  return standingTrial(model, set, o, rng, gauss, &q);
+}
+
+SyntheticTrials generateSyntheticTrials(const model::Model& model, const model::MarkerSet& set,
+                                        const SyntheticOptions& o) {
+  checkSyntheticOptions(o);
   set.checkAgainst(model);
   std::mt19937_64 rng(o.seed);
   std::normal_distribution<double> gauss(0.0, o.noise_mm * 1e-3);
@@ -315,13 +352,7 @@ SyntheticTrials generateSyntheticTrials(const model::Model& model, const model::
 
   SyntheticTrials out;
   const double height = standingPelvisHeight(model, set, o);
-
-  // Static trial: all markers.
-  const std::vector<int> all = markerIndices(set, true);
-  out.static_q = standingPose(model, set, o);
-  const Eigen::Matrix3Xd standing = markerPositions(model, set, all, out.static_q);
-  out.static_trial = emptyTable(set, all, o.rate_hz, o.static_frames);
-  for (int f = 0; f < o.static_frames; ++f) out.static_trial.frames.push_back(noisy(standing));
+  out.static_trial = standingTrial(model, set, o, rng, gauss, &out.static_q);  // all markers
 
   // Walking trial: dynamic markers only.
   const std::vector<int> dyn = markerIndices(set, false);

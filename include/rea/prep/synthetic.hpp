@@ -164,6 +164,11 @@ struct SyntheticTrials {
   io::Storage truth;              ///< true walking coordinates, degrees for revolute ones
 };
 
+/// The standing trial alone (every marker, the noise of `options.seed`): generateSyntheticTrials's
+/// static_trial without the walking one.
+io::MarkerTable syntheticStaticTrial(const model::Model& model, const model::MarkerSet& set,
+                                     const SyntheticOptions& options);
+
 /// Generates both trials. Throws model::ModelError when a marker's body is not in the model.
 SyntheticTrials generateSyntheticTrials(const model::Model& model, const model::MarkerSet& set,
                                         const SyntheticOptions& options);
