@@ -14,6 +14,7 @@
 
 #include "rea/config/config.hpp"
 #include "rea/io/atomic_file.hpp"
+#include "rea/prep/trial.hpp"
 
 namespace rea::batch {
 
@@ -123,26 +124,28 @@ std::string emit(const YAML::Node& doc, const std::string& header) {
 
 struct TrialSpec {
   std::string name, task;
-  ConfigNode where;
   YAML::Node trial;                             ///< the trial: node, paths absolute
   std::map<std::string, YAML::Node> overrides;  ///< kind -> document fragment
   std::vector<std::string> files;               ///< the trial's input files
 };
 
-/// The files a trial node names (markers, forces.*), absolute, each checked to exist.
+/// The files a trial node names (prep::trialFiles: markers, forces.*), each checked to exist.
 std::vector<std::string> trialInputs(const ConfigNode& trial) {
+  trial["markers"];  // required: names the key when it is missing
   std::vector<std::string> out;
-  out.push_back(existingFile(trial["markers"]));
-  if (trial.has("forces"))
-    for (const char* key : {"mot", "external_loads", "c3d"})
-      if (trial["forces"].has(key)) out.push_back(existingFile(trial["forces"][key]));
+  for (const auto& [role, path] : prep::trialFiles(trial)) {
+    const std::string p = absolute(".", path);
+    if (!fs::is_regular_file(p)) trial.fail(role + ": no such file: " + p);
+    if (p.find('|') != std::string::npos || p.find('\t') != std::string::npos)
+      trial.fail(role + ": a path with '|' or a tab cannot go into the plan");
+    out.push_back(p);
+  }
   return out;
 }
 
 TrialSpec readTrial(const ConfigNode& node, const std::string& dir, const YAML::Node& lab_frame) {
   node.rejectUnknownKeys({"name", "task", "trial", "overrides"});
   TrialSpec t;
-  t.where = node;
   t.name = checkedName(node["name"]);
   t.task = node.get("task", std::string());
   const ConfigNode trial = node["trial"];
@@ -159,7 +162,6 @@ TrialSpec readTrial(const ConfigNode& node, const std::string& dir, const YAML::
 /// What the subject's steps build on.
 struct SubjectSpec {
   std::string name;
-  ConfigNode where;
   Bases bases;
   std::string model, marker_set, static_trial;  ///< absolute; model empty when scaled
   YAML::Node subject, lab_frame;  ///< null when the manifest gives none
@@ -213,7 +215,6 @@ class Planner {
     node.rejectUnknownKeys({"name", "mass_kg", "height_m", "sex", "model", "marker_set",
                             "lab_frame", "static", "configs", "overrides", "calibrate", "trials"});
     SubjectSpec s;
-    s.where = node;
     s.name = checkedName(node["name"]);
     s.bases = readBases(node, defaults, dir_);
     s.marker_set = existingFile(node["marker_set"]);
