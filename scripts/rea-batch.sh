@@ -174,8 +174,8 @@ launch() {
     esac
   done
   keyfile=$state/keys/$(fileName "$id")
-  key=$(stepKey "$k") || key=""
-  if [ $force -eq 0 ] && [ -n "$key" ] && [ -f "${dones[$k]}" ] && [ "$(cat "$keyfile" 2>/dev/null)" = "$key" ]; then
+  key=$(stepKey "$k")
+  if [ $force -eq 0 ] && [ -f "${dones[$k]}" ] && [ "$(cat "$keyfile" 2>/dev/null)" = "$key" ]; then
     setStatus "$id" skipped "" 0
     left_n=$((left_n - 1)); done_n=$((done_n + 1)); echo "up to date $id" >&2; return
   fi
@@ -183,8 +183,9 @@ launch() {
   log=$out/logs/$(fileName "$id").log
   echo "start    $id" >&2
   ( "$bin/${programs[$k]}" --config "${configs[$k]}" >"$log" 2>&1; rc=$?
+    # The key of the inputs it ran on (no step writes another running step's inputs).
     if [ $rc -eq 0 ] && [ -f "${dones[$k]}" ]; then
-      key=$(stepKey "$k") && printf '%s\n' "$key" >"$keyfile.tmp" && mv "$keyfile.tmp" "$keyfile"
+      printf '%s\n' "$key" >"$keyfile.tmp" && mv "$keyfile.tmp" "$keyfile"
     fi
     exit $rc ) &
   pid_of[$id]=$!
