@@ -613,6 +613,14 @@ MatrixXd residualMomentsAboutCom(const R::ClosedLoopModel& cl, const R::DesignPo
   return R::motionResidualsAboutCom(cl, pt.curves, pt.params, times).rightCols(3);
 }
 
+/// The true parameters and the curves fitted to the true motion of the consistent trial.
+R::DesignPoint trueMotion(const Loop& s) {
+  R::DesignPoint pt;
+  pt.curves = R::fitCurves(s.w.times, s.w.q_true, s.w.times[s.w.frames - 1]);
+  pt.params = subject().truth.parameters;
+  return pt;
+}
+
 // rea.load_registration on the consistent synthetic trial: with its loads moved by a known
 // centre-of-pressure offset and a load-proportional yaw moment, the registration computed from
 // the true motion's mean residual moments undoes exactly that change (the system is linear and
@@ -620,9 +628,7 @@ MatrixXd residualMomentsAboutCom(const R::ClosedLoopModel& cl, const R::DesignPo
 TEST(ReaLoadRegistration, UndoesAKnownOffsetOnTheConsistentTrial) {
   const Subject& sub = subject();
   const Loop s(111);
-  R::DesignPoint pt;
-  pt.curves = R::fitCurves(s.w.times, s.w.q_true, s.w.times[s.w.frames - 1]);
-  pt.params = sub.truth.parameters;
+  const R::DesignPoint pt = trueMotion(s);
   const double W = sub.truth.totalMass() * s.cl.gravity.norm();
   const R::LoadRegistration shift =
       R::LoadRegistration::uniform(s.cl.loads, Eigen::Vector3d(0.008, 0.0, -0.012), 2.0, W);
@@ -661,9 +667,7 @@ TEST(ReaLoadRegistration, UndoesAKnownOffsetOnTheConsistentTrial) {
 TEST(ReaLoadRegistration, LeastSquaresUndoesADifferentOffsetPerFoot) {
   const Subject& sub = subject();
   const Loop s(111);
-  R::DesignPoint pt;
-  pt.curves = R::fitCurves(s.w.times, s.w.q_true, s.w.times[s.w.frames - 1]);
-  pt.params = sub.truth.parameters;
+  const R::DesignPoint pt = trueMotion(s);
   const double W = sub.truth.totalMass() * s.cl.gravity.norm();
   ASSERT_EQ(s.cl.loads.tracks.size(), 2u);
   R::LoadRegistration shift;
