@@ -717,12 +717,10 @@ TEST(ReaRollout, TrueParametersReproduceTheTrueMotion) {
       EXPECT_NEAR(s.w.q_true(f, i), sub.trial.truth.data(s.w.first + f, i) * (rev ? kDeg : 1.0),
                   1e-12);
     }
-  R::DesignPoint pt;
-  pt.curves = R::fitCurves(s.w.times, s.w.q_true, s.w.times[s.w.frames - 1]);
+  R::DesignPoint pt = trueMotion(s);
   const prep::GaitState g0 = sub.at(s.w.t0);
   pt.q0 = g0.q;
   pt.v0 = g0.qd;
-  pt.params = sub.truth.parameters;
   pt.kp = VectorXd::Constant(s.cl.n(), 100.0);
   pt.kv = VectorXd::Constant(s.cl.n(), 20.0);
   // The fit holds the motion: the gait is in the curves' span over one whole period.
