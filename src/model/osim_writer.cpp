@@ -6,6 +6,8 @@
 #include <set>
 #include <sstream>
 
+#include <Eigen/Geometry>
+
 #include "rea/io/atomic_file.hpp"
 #include "rea/model/xml_text.hpp"
 
@@ -27,20 +29,10 @@ Vec3<double> xyzBodyFixed(const Mat3<double>& R) {
   return Vec3<double>(std::atan2(-R(1, 2), R(2, 2)), b, std::atan2(-R(0, 1), R(0, 0)));
 }
 
-/// A rotation taking unit vector `from` onto unit vector `to` (Rodrigues; a half turn about a
-/// perpendicular axis when they are opposite).
+/// A rotation taking unit vector `from` onto unit vector `to` (Eigen's, a half turn when they
+/// are opposite).
 Mat3<double> alignRotation(const Vec3<double>& from, const Vec3<double>& to) {
-  const Vec3<double> v = from.cross(to);
-  const double c = from.dot(to);
-  if (c < -1.0 + 1e-12) {
-    Vec3<double> p = from.cross(Vec3<double>::UnitX());
-    if (p.norm() < 0.5) p = from.cross(Vec3<double>::UnitY());
-    p.normalize();
-    return 2.0 * p * p.transpose() - Mat3<double>::Identity();
-  }
-  if (v.isZero(0.0) && c > 0) return Mat3<double>::Identity();
-  const Mat3<double> K = skew(v);
-  return Mat3<double>::Identity() + K + K * K / (1.0 + c);
+  return Eigen::Quaterniond::FromTwoVectors(from, to).toRotationMatrix();
 }
 
 /// The axis OpenSim's joint turns about (PinJoint: Z) or slides along (SliderJoint: X).
