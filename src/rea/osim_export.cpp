@@ -10,7 +10,8 @@ io::Storage reaStates(const RunResult& r) {
   const int frames = int(r.rollout.q.rows()), n = r.model.nv();
   if (r.accelerations.rows() != frames || r.residuals.time.size() != frames)
     throw io::InputError("reaStates: the result has " + std::to_string(frames) + " frames but " +
-                         std::to_string(r.accelerations.rows()) + " accelerations");
+                         std::to_string(r.accelerations.rows()) + " accelerations and " +
+                         std::to_string(r.residuals.time.size()) + " residual times");
   io::Storage s;
   s.name = "REA states: coordinates, speeds and accelerations";
   for (const char* part : {"value", "speed", "acceleration"})
