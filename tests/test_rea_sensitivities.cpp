@@ -385,7 +385,7 @@ TEST(ReaSensitivities, HoldTotalMassColumnsMatchCentralDifferences) {
 /// The markers of a problem with every marker the trial has, weights of Mod 1.
 std::vector<R::TrackedMarker> markersOf(const Window& w) {
   return R::bindMarkers(subject().nominal, subject().markers, w.measured.names,
-                        R::MarkerWeighting{}, true);
+                        R::MarkerWeighting{}, true).markers;
 }
 
 // ReaProblem over a 0.3 s window: the Jacobian against central differences of the residuals

@@ -40,6 +40,14 @@ std::string reaExternalLoadsXml(const RunResult& r, const std::string& grf_file)
                              f.name + "'");
     forces.push_back({f.name, f.body});
   }
+  // Unmeasured stances' estimated loads (Eq. 1e): tracks "estimated_<foot>" on that foot.
+  const std::string prefix = "estimated_", suffix = "_force_vx";
+  for (const std::string& label : r.ground_reactions.labels)
+    if (label.rfind(prefix, 0) == 0 && label.size() > prefix.size() + suffix.size() &&
+        label.compare(label.size() - suffix.size(), suffix.size(), suffix) == 0) {
+      const std::string name = label.substr(0, label.size() - suffix.size());
+      forces.push_back({name, name.substr(prefix.size())});
+    }
   return model::toOsimExternalLoads(r.model, forces, grf_file);
 }
 

@@ -5,7 +5,6 @@
 #include <ceres/ceres.h>
 
 #include <algorithm>
-#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -16,7 +15,6 @@ namespace rea::rea {
 
 namespace {
 
-bool contains(const std::string& s, const char* part) { return s.find(part) != std::string::npos; }
 
 bool present(const Eigen::Matrix3Xd& frame, int column) { return frame.col(column).allFinite(); }
 
@@ -33,56 +31,6 @@ void parallelFrames(int count, int threads, Fn fn) {
 }
 
 }  // namespace
-
-std::string markerRole(const model::MarkerDef& def) {
-  // Case-blind: labs write R.Toe, RTOE, r_toe alike (Plug-in-Gait's RTOE would otherwise be
-  // weighted as a hindfoot marker).
-  std::string name = def.name;
-  std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  if (def.group == "foot") return contains(name, "toe") ? "toe" : "hindfoot";
-  if (def.group == "trunk" && (contains(name, "acrom") || contains(name, "sho"))) return "shoulder";
-  return def.group;
-}
-
-double MarkerWeighting::weightOf(const model::MarkerDef& def, bool mod1) const {
-  for (const auto& [name, w] : markers)
-    if (name == def.name) return w;
-  if (!mod1) {
-    const bool lower = def.group == "pelvis" || def.group == "thigh" || def.group == "shank" ||
-                       def.group == "foot";
-    return lower ? original_lower_body : original_upper_body;
-  }
-  const std::string role = markerRole(def);
-  for (const auto& [name, w] : roles)
-    if (name == role) return w;
-  return 1.0;
-}
-
-std::vector<TrackedMarker> bindMarkers(const model::Model& model, const model::MarkerSet& set,
-                                       const std::vector<std::string>& trial_names,
-                                       const MarkerWeighting& weighting, bool mod1) {
-  std::vector<TrackedMarker> out;
-  for (const model::MarkerDef& def : set.markers) {
-    if (def.static_only) continue;
-    int column = -1;
-    for (size_t k = 0; k < trial_names.size(); ++k)
-      if (trial_names[k] == def.name) column = int(k);
-    if (column < 0) continue;
-    const model::LinkFrame& link = model.link(def.body);
-    TrackedMarker m;
-    m.name = def.name;
-    m.group = def.group;
-    m.role = markerRole(def);
-    m.column = column;
-    m.body = link.body;
-    m.offset = link.pose_in_body.R * def.offset + link.pose_in_body.p;
-    m.weight = weighting.weightOf(def, mod1);
-    if (!(m.weight >= 0.0) || !std::isfinite(m.weight))
-      throw model::ModelError(set.source + ": marker '" + def.name + "': weight must be >= 0");
-    out.push_back(m);
-  }
-  return out;
-}
 
 ReaProblem::ReaProblem(const ClosedLoopModel& cl, const DesignLayout& layout,
                        std::vector<TrackedMarker> markers, const io::MarkerTable& measured,

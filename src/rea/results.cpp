@@ -37,15 +37,15 @@ std::string quoted(const std::string& s) {
   return o + "\"";
 }
 
-std::vector<std::string> namesWithRole(const RunResult& r, const std::string& role) {
+std::vector<std::string> hindfootNames(const RunResult& r) {
   std::vector<std::string> out;
   for (const TrackedMarker& m : r.markers)
-    if (m.role == role) out.push_back(m.name);
+    if (m.hindfoot) out.push_back(m.name);
   return out;
 }
 
 prep::ErrorStats statsOfGroup(const prep::IkSequence& s, const RunResult& r, const std::string& g) {
-  if (g == "hindfoot") return prep::markerStats(s, namesWithRole(r, "hindfoot"));
+  if (g == "hindfoot") return prep::markerStats(s, hindfootNames(r));
   return prep::groupStats(s, g);
 }
 

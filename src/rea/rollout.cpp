@@ -104,6 +104,8 @@ struct DerivativeWork {
   };
   std::vector<Placement> placements;
   std::vector<int> jet_only;
+  std::vector<int> jet_dirs;  ///< this stage's Jet directions: q, q̇ (0..2n−1), 2n + parameter
+  Mat6<Jet8> Djet;
   // The analytic state columns' workspace (full-model vectors, reduced 6 x n and n x n blocks).
   Eigen::VectorXd v_full, qdd_full;
   dynamics::WholeBodyForceDerivatives<double> wb;
@@ -193,11 +195,8 @@ void stageDerivatives(const ClosedLoopModel& cl, const DesignLayout& layout,
   point.curves.evaluate(arg.t, w.ref);
   closedLoopAcceleration<double>(cl, point.params, arg.t, arg.q, arg.v, w.ref, point.kp,
                                  point.kv, w.dwork, w.qdd);
-  const RootRows<double>& A = w.dwork.A;
-  rootNullProjector(A, d.P);
-  const Eigen::Matrix<double, 6, 6> AAt = A * A.transpose();
-  w.Aplus.noalias() = A.transpose() * Eigen::LLT<Eigen::Matrix<double, 6, 6>>(AAt).solve(
-                                          Eigen::Matrix<double, 6, 6>::Identity());
+  // Eq. 1's projector and A⁺ (Eq. 1e's generalisation while an estimated load is active).
+  rootNullProjector(w.dwork.A, w.dwork.D, d.P, w.Aplus);
   for (int j = 0; j < n; ++j)
     for (int k = 0; k < kCurveTerms; ++k)
       w.C0(j, k) = w.ref.phi[k] + point.kv[j] * w.ref.Phi1[k] + point.kp[j] * w.ref.Phi2[k];
@@ -222,16 +221,25 @@ void stageDerivatives(const ClosedLoopModel& cl, const DesignLayout& layout,
   // shipped model); otherwise, and for any other parameter, by Jets.
   const bool analytic = dynamics::rootChainIsMassless(w.dwork.data);
   if (analytic) analyticColumns(cl, point, arg, w, d);
-  const std::vector<int>& jet_params = analytic ? w.jet_only : w.jet_params;
-  const int dirs = 2 * n + int(jet_params.size());
-  for (int d0 = analytic ? 2 * n : 0; d0 < dirs; d0 += 8) {
+  // The analytic state columns assume A q̈ + b = 0; with an estimated load A q̈ + b = D y, and
+  // D and the root axes St move with the root coordinates: those six columns by Jets then.
+  std::vector<int>& dirs = w.jet_dirs;
+  dirs.clear();
+  if (!analytic) {
+    for (int k = 0; k < 2 * n; ++k) dirs.push_back(k);
+  } else if (w.dwork.est.any) {
+    for (int k = 0; k < 6; ++k) dirs.push_back(k);
+  }
+  for (int k : analytic ? w.jet_only : w.jet_params) dirs.push_back(2 * n + k);
+  const bool estimated = w.dwork.est.any;
+  for (size_t d0 = 0; d0 < dirs.size(); d0 += 8) {
     for (int j = 0; j < n; ++j) {
       w.q[j] = Jet8(arg.q[j]);
       w.v[j] = Jet8(arg.v[j]);
     }
     bool seeded_params = false;
-    for (int k = 0; k < 8 && d0 + k < dirs; ++k) {
-      const int dir = d0 + k;
+    for (size_t k = 0; k < 8 && d0 + k < dirs.size(); ++k) {
+      const int dir = dirs[d0 + k];
       if (dir < n) w.q[dir].v[k] = 1.0;
       else if (dir < 2 * n) w.v[dir - n].v[k] = 1.0;
       else seeded_params = true;
@@ -239,24 +247,28 @@ void stageDerivatives(const ClosedLoopModel& cl, const DesignLayout& layout,
     const model::Parameters<Jet8>* params = &w.params_plain;
     if (seeded_params) {
       for (int m = 0; m < np; ++m) w.pj[m].v.setZero();
-      for (int k = 0; k < 8 && d0 + k < dirs; ++k)
-        if (d0 + k >= 2 * n) w.pj[jet_params[d0 + k - 2 * n]].v[k] = 1.0;
+      for (size_t k = 0; k < 8 && d0 + k < dirs.size(); ++k)
+        if (dirs[d0 + k] >= 2 * n) w.pj[dirs[d0 + k] - 2 * n].v[k] = 1.0;
       layout.scatterParameters(w.pj.data(), w.flat, w.params_seeded);
       params = &w.params_seeded;
     }
     reducedRootRows<Jet8>(cl, *params, arg.t, w.q, w.v, w.jwork);
-    for (int k = 0; k < 8 && d0 + k < dirs; ++k) {
-      const int dir = d0 + k;
+    if (estimated) w.Djet = estimateMatrix<Jet8>(cl.estimated, w.dwork.est, rootSubspaces(w.jwork.data));
+    for (size_t k = 0; k < 8 && d0 + k < dirs.size(); ++k) {
+      const int dir = dirs[d0 + k];
       for (int i = 0; i < 6; ++i) {
         w.db[i] = w.jwork.b[i].v[k];
         for (int j = 0; j < n; ++j) w.dA(i, j) = w.jwork.A(i, j).v[k];
       }
       w.u.noalias() = w.dA * w.qdd;
       w.u += w.db;
+      if (estimated)  // Eq. 1e: dq̈ = P̃ (dq̈* − dAᵀy) − Ã⁺ (dA q̈ + db − dD y)
+        for (int i = 0; i < 6; ++i)
+          for (int j = 0; j < 6; ++j) w.u[i] -= w.Djet(i, j).v[k] * w.dwork.y[j];
       w.dstar.noalias() = -w.dA.transpose() * w.dwork.y;
       if (dir < n) w.dstar[dir] -= point.kp[dir];
       else if (dir < 2 * n) w.dstar[dir - n] -= point.kv[dir - n];
-      auto col = dir < 2 * n ? d.Fx.col(dir) : d.Fpi.col(jet_params[dir - 2 * n]);
+      auto col = dir < 2 * n ? d.Fx.col(dir) : d.Fpi.col(dir - 2 * n);
       col.noalias() = d.P * w.dstar;
       col.noalias() -= w.Aplus * w.u;
     }

@@ -1,13 +1,16 @@
 #include "rea/rea/run.hpp"
 
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <filesystem>
 #include <memory>
 #include <sstream>
+#include <thread>
 
 #include "rea/io/storage.hpp"
 #include "rea/model/urdf_loader.hpp"
+#include "rea/prep/trial_checks.hpp"
 
 namespace rea::rea {
 
@@ -23,7 +26,12 @@ std::vector<std::pair<std::string, double>> numberMap(const ConfigNode& node) {
 
 void parseWeights(const ConfigNode& node, MarkerWeighting& w) {
   if (!node.present()) return;
-  node.rejectUnknownKeys({"roles", "original", "markers"});
+  node.rejectUnknownKeys({"roles", "original", "markers", "promoted_fraction"});
+  if (node.has("promoted_fraction")) {
+    w.promoted_fraction = node["promoted_fraction"].number();
+    if (!(w.promoted_fraction > 0.0 && w.promoted_fraction <= 1.0))
+      node["promoted_fraction"].fail("expected a fraction in (0, 1] of the body's largest weight");
+  }
   const ConfigNode roles = node.optional("roles");
   if (roles.present()) {
     roles.rejectUnknownKeys({"hindfoot", "toe", "shoulder", "pelvis", "thigh", "shank", "arm", "trunk"});
@@ -80,8 +88,14 @@ void parseSolver(const ConfigNode& node, SolveOptions& s) {
   if (node.has("function_tolerance")) s.function_tolerance = node["function_tolerance"].positive();
   if (node.has("gradient_tolerance")) s.gradient_tolerance = node["gradient_tolerance"].positive();
   if (node.has("parameter_tolerance")) s.parameter_tolerance = node["parameter_tolerance"].positive();
-  if (node.has("threads")) s.threads = node["threads"].integer();
-  if (s.threads < 1) node["threads"].fail("expected a whole number >= 1");
+  if (node.has("threads")) {
+    s.threads = node["threads"].integer();
+    const int machine = int(std::max(1u, std::thread::hardware_concurrency()));
+    if (s.threads < 1 || s.threads > machine)
+      node["threads"].fail("expected a whole number in 1.." + std::to_string(machine) +
+                           " (this machine's hardware threads), got " + std::to_string(s.threads));
+  }
+  s.threads = std::min(s.threads, int(std::max(1u, std::thread::hardware_concurrency())));
   s.progress = node.get("progress", s.progress);
   s.projected_line_search = node.get("projected_line_search", s.projected_line_search);
   s.nonmonotonic_steps = node.get("nonmonotonic_steps", s.nonmonotonic_steps);
@@ -92,7 +106,8 @@ void parseSolver(const ConfigNode& node, SolveOptions& s) {
 RunConfig parseRunConfig(const ConfigNode& node) {
   node.rejectUnknownKeys({"model", "marker_set", "initial_motion", "ik_weights", "mods",
                           "integrator", "weights", "gains", "parameters", "cost", "solver",
-                          "best_case", "output", "warm_start", "load_registration"});
+                          "best_case", "output", "warm_start", "load_registration",
+                          "unmeasured_stance"});
   RunConfig c;
   c.config_file = node.file();
   c.model_path = node["model"].path();
@@ -154,6 +169,17 @@ RunConfig parseRunConfig(const ConfigNode& node) {
     if (r.has("max_cop_mm")) c.registration.max_cop_m = r["max_cop_mm"].positive() / 1000.0;
     if (r.has("max_free_moment_Nm")) c.registration.max_yaw_Nm = r["max_free_moment_Nm"].positive();
     c.registration.where = r.where();
+  }
+  if (node.has("unmeasured_stance")) {
+    const ConfigNode u = node["unmeasured_stance"];
+    u.rejectUnknownKeys({"mode", "cost_ratio", "ramp_s"});
+    const std::string mode = u.get("mode", std::string("estimate"));
+    if (mode != "estimate" && mode != "none")
+      u["mode"].fail("expected estimate (the foot gets the load the root equations need) or none "
+                     "(the loads as measured), got '" + mode + "'");
+    c.unmeasured.estimate = mode == "estimate";
+    if (u.has("cost_ratio")) c.unmeasured.cost_ratio = u["cost_ratio"].positive();
+    if (u.has("ramp_s")) c.unmeasured.ramp_s = u["ramp_s"].nonNegative();
   }
   c.integrator.threads = c.solver.threads;
   for (const auto& [name, list] : node.optional("best_case").entries()) {
@@ -258,7 +284,9 @@ prep::IkSequence sequenceFrom(const model::Model& model, const std::vector<Track
   return s;
 }
 
-/// Residual load (dynamics::rootWrench of A q̈ + b) and applied ground reactions at every frame.
+/// Residual load (dynamics::rootWrench of A q̈ + b − D y) and applied ground reactions at every
+/// frame: the measured (or registered) tracks, then each unmeasured stance's estimated load
+/// (Eq. 1e) as a track named "estimated_<foot>", zero outside its stance.
 void frameLoads(const ClosedLoopModel& cl, const DesignPoint& point, const Eigen::VectorXd& times,
                 double t0, const Rollout& ro, io::Storage& residuals, io::Storage& loads,
                 Eigen::MatrixXd& accelerations) {
@@ -274,12 +302,17 @@ void frameLoads(const ClosedLoopModel& cl, const DesignPoint& point, const Eigen
   residuals.data.resize(frames, 6);
   loads = io::Storage();
   loads.name = "ground reactions applied by the REA";
-  for (const GroundLoads::Track& tr : cl.loads.tracks)
+  std::vector<std::string> tracks;
+  for (const GroundLoads::Track& tr : cl.loads.tracks) tracks.push_back(tr.name);
+  for (const EstimatedStance& st : cl.estimated.stances) tracks.push_back(estimatedTrackName(st.link));
+  std::sort(tracks.begin() + cl.loads.tracks.size(), tracks.end());
+  tracks.erase(std::unique(tracks.begin() + cl.loads.tracks.size(), tracks.end()), tracks.end());
+  for (const std::string& name : tracks)
     for (const char* part : {"force_v", "point_p", "torque_"})
       for (const char* axis : {"x", "y", "z"})
-        loads.labels.push_back(tr.name + "_" + part + axis);
+        loads.labels.push_back(name + "_" + part + axis);
   loads.time = residuals.time;
-  loads.data.resize(frames, loads.labels.size());
+  loads.data.setZero(frames, loads.labels.size());
   dynamics::Wrenches<double> w(cl.loads.tracks.size());
   accelerations.resize(frames, n);
   for (int f = 0; f < frames; ++f) {
@@ -287,7 +320,7 @@ void frameLoads(const ClosedLoopModel& cl, const DesignPoint& point, const Eigen
     point.curves.evaluate(times[f], ref);
     closedLoopAcceleration<double>(cl, point.params, times[f], q, v, ref, point.kp, point.kv, work, qdd);
     accelerations.row(f) = qdd.transpose();
-    const Vec6<double> r = work.A * qdd + work.b;
+    const Vec6<double> r = work.A * qdd + work.b - work.D * work.y;
     const Vec6<double> wr = dynamics::rootWrench(work.data, r);
     residuals.data.block<1, 3>(f, 0) = wr.tail<3>().transpose();
     residuals.data.block<1, 3>(f, 3) = wr.head<3>().transpose();
@@ -298,6 +331,18 @@ void frameLoads(const ClosedLoopModel& cl, const DesignPoint& point, const Eigen
       const Eigen::Vector3d p = cl.loads.pointAt(times[f], int(k));
       loads.data.block<1, 3>(f, 9 * k + 3) = p.transpose();
       loads.data.block<1, 3>(f, 9 * k + 6) = (w[k].moment - p.cross(w[k].force)).transpose();
+    }
+    if (!work.est.any) continue;
+    const Mat6<double> St = rootSubspaces(work.data);
+    for (size_t k = 0; k < cl.estimated.stances.size(); ++k) {
+      const EstimatedStance& st = cl.estimated.stances[k];
+      const Vec6<double> wrench = estimatedWrench(cl.estimated, work.est.stances[k], St, work.y);
+      if (wrench.isZero(0.0)) continue;
+      const ContactLoad c = contactLoadOf(wrench, st.floor_height);
+      const int col = loads.columnIndex(estimatedTrackName(st.link) + "_force_vx");
+      loads.data.block<1, 3>(f, col) = c.force.transpose();
+      loads.data.block<1, 3>(f, col + 3) = c.cop.transpose();
+      loads.data(f, col + 7) = c.free_moment;
     }
   }
 }
@@ -314,17 +359,45 @@ io::Storage initialMotionResiduals(const ClosedLoopModel& cl, const DesignPoint&
   return s;
 }
 
-/// Without configured clusters: each foot's hindfoot markers (the paper's best-case reference).
-std::map<std::string, std::vector<std::string>> hindfootClusters(const model::Model& model,
-                                                                  const std::vector<TrackedMarker>& markers) {
-  std::map<std::string, std::vector<std::string>> out;
-  for (const TrackedMarker& m : markers) {
-    if (m.role != "hindfoot") continue;
-    const std::string& link = model.joints[m.body].child_link;
-    const bool right = link.size() > 2 && link.compare(link.size() - 2, 2, "_r") == 0;
-    out[right ? "right_hindfoot" : "left_hindfoot"].push_back(m.name);
+/// Stances of the window that no load measures (the foot's markers on the ground, no load on
+/// its body in that interval), as Eq. 1e's estimated contacts.
+EstimatedContacts unmeasuredStances(const RunConfig& cfg, const RunResult& res,
+                                    const Eigen::VectorXd& frame_times, double t0) {
+  EstimatedContacts ec;
+  ec.cost_ratio = cfg.unmeasured.cost_ratio;
+  ec.ramp_s = cfg.unmeasured.ramp_s;
+  ec.total_mass = res.model.totalMass();
+  ec.times = frame_times;
+  ec.markers = res.trial.markers.frames;
+  const prep::Trial& trial = res.trial;
+  for (const prep::FootTrack& foot : prep::footTracks(res.marker_set, trial.markers.names)) {
+    for (const auto& [a, b] : prep::stanceIntervals(trial.markers, foot)) {
+      bool measured = false;
+      for (size_t i = 0; i < trial.loads.forces.size() && !measured; ++i) {
+        if (trial.loads.forces[i].body != foot.body) continue;
+        for (int k = 0; k < trial.loads.numSamples() && !measured; ++k)
+          measured = trial.loads.times[k] >= a && trial.loads.times[k] <= b && trial.loaded[i][k];
+      }
+      if (measured) continue;
+      EstimatedStance st;
+      st.link = foot.body;
+      st.body = res.model.link(foot.body).body;
+      st.start = a - t0;
+      st.end = b - t0;
+      st.columns = foot.columns;
+      const double first = trial.markers.times[0], last = trial.markers.times[trial.markers.numFrames() - 1];
+      st.ramp_in = a > first + 1e-9;
+      st.ramp_out = b < last - 1e-9;
+      st.floor_height = INFINITY;
+      for (int f = 0; f < trial.markers.numFrames(); ++f)
+        if (trial.markers.times[f] >= a - 1e-9 && trial.markers.times[f] <= b + 1e-9)
+          for (int c : foot.columns)
+            if (!trial.markers.missing(f, c)) st.floor_height = std::min(st.floor_height, trial.markers.frames[f](1, c));
+      if (!std::isfinite(st.floor_height)) continue;
+      ec.stances.push_back(st);
+    }
   }
-  return out;
+  return ec;
 }
 
 /// rea.best_case's clusters, before the solve: each marker in the trial and the marker set,
@@ -426,7 +499,12 @@ std::unique_ptr<TrialSetup> prepareTrial(const RunConfig& cfg, const TrialInput&
   if (!trial.hasForces())
     throw io::InputError(trial_node.where() + ": the REA needs the trial's ground reactions (trial.forces)");
   const int frames = trial.markers.numFrames();
-  if (frames < 3) throw io::InputError(trial_node.where() + ": the window holds fewer than 3 marker frames");
+  if (frames < kMinWindowFrames) {
+    const std::string key = trial_node.has("window") ? trial_node["window"].where() : trial_node.where() + ".window";
+    throw io::InputError(key + ": the window holds " + std::to_string(frames) + " marker frame(s); the REA's tracked " +
+                         "curves (Eq. 3: 20 coefficients, an initial value and an initial rate per coordinate) need at least " +
+                         std::to_string(kMinWindowFrames) + ": widen the window");
+  }
   const double t0 = trial.markers.times[0];
   setup->t0 = t0;
   setup->frame_times = trial.markers.times.array() - t0;
@@ -437,7 +515,10 @@ std::unique_ptr<TrialSetup> prepareTrial(const RunConfig& cfg, const TrialInput&
 
   warnIfLoadsOffGrid(trial.loads.times, frame_times, t0, cfg.integrator, res.warnings);
   const model::Model& model = res.model;
-  res.markers = bindMarkers(model, res.marker_set, trial.markers.names, cfg.weighting, cfg.mods.weights);
+  BoundMarkers bound = bindMarkers(model, res.marker_set, trial.markers.names, cfg.weighting, cfg.mods.weights);
+  res.markers = std::move(bound.markers);
+  res.promotions = std::move(bound.promotions);
+  res.warnings.insert(res.warnings.end(), bound.warnings.begin(), bound.warnings.end());
   checkBestCaseClusters(cfg, res.markers);
   Eigen::MatrixXd q_ik;
   const auto ik_start = std::chrono::steady_clock::now();
@@ -452,6 +533,17 @@ std::unique_ptr<TrialSetup> prepareTrial(const RunConfig& cfg, const TrialInput&
   res.ik = sequenceFrom(model, res.markers, trial.markers, q_ik);
 
   setup->cl = std::make_unique<ClosedLoopModel>(model, GroundLoads::from(trial.loads, model, t0));
+  if (cfg.unmeasured.estimate) {
+    setup->cl->estimated = unmeasuredStances(cfg, res, frame_times, t0);
+    for (const EstimatedStance& st : setup->cl->estimated.stances) {
+      char line[256];
+      std::snprintf(line, sizeof line,
+                    "%s stands on the ground %.3f-%.3f s (its markers) where no load measures it: "
+                    "it gets the contact load the root equations need (rea.unmeasured_stance)",
+                    st.link.c_str(), st.start + t0, st.end + t0);
+      res.warnings.push_back(line);
+    }
+  }
   const ClosedLoopModel& cl = *setup->cl;
   const dynamics::CoordinateReduction& red = cl.reduction;
   Eigen::MatrixXd q_r(frames, red.nReduced());
@@ -519,7 +611,8 @@ RunResult finishTrial(const RunConfig& cfg, TrialSetup& setup, const Eigen::Vect
   calibrated.parameters = res.final_point.params;
   res.rea = sequenceFrom(calibrated, res.markers, trial.markers, q_full);
   // Free-body best case of each configured cluster, beside the REA's error for it.
-  const auto clusters = cfg.best_case.empty() ? hindfootClusters(model, res.markers) : cfg.best_case;
+  std::vector<std::pair<std::string, std::vector<std::string>>> clusters(cfg.best_case.begin(), cfg.best_case.end());
+  if (clusters.empty()) clusters = hindfootClusters(res.markers);
   if (!clusters.empty()) {
     const prep::FrameIk ik(model, res.marker_set, trial.markers.names, cfg.ik_weights);
     for (const auto& [name, list] : clusters) {

@@ -22,6 +22,7 @@
 #include "rea/model/model.hpp"
 #include "rea/rea/curves.hpp"
 #include "rea/rea/elimination.hpp"
+#include "rea/rea/estimated_loads.hpp"
 #include "rea/rea/feedback.hpp"
 
 namespace rea::rea {
@@ -111,6 +112,7 @@ struct ClosedLoopModel {
   dynamics::CoordinateReduction reduction;
   Vec3<double> gravity{0.0, -9.80665, 0.0};  ///< model frame: Y up
   GroundLoads loads;
+  EstimatedContacts estimated;  ///< unmeasured stances (Eq. 1e); empty: Eq. 1 as in the paper
 
   ClosedLoopModel(const model::Model& m, GroundLoads l)
       : model(&m), reduction(m), loads(std::move(l)) {}
@@ -126,6 +128,9 @@ struct ClosedLoopWork {
   Vec6<S> b;            ///< bias − external, root rows
   Vec6<S> y;            ///< δq̈ = −Aᵀ y
   dynamics::Wrenches<S> wrenches;
+  /// Eq. 1e's share of K (zero without an active estimated load): A q̈ + b = D y.
+  Mat6<S> D = Mat6<S>::Zero();
+  EstimateState est;    ///< the estimated loads at the last evaluation
 
   explicit ClosedLoopWork(const ClosedLoopModel& cl)
       : data(*cl.model), q_full(cl.model->nv()), v_full(cl.model->nv()), A(6, cl.n()),
@@ -141,7 +146,7 @@ void reducedRootRows(const ClosedLoopModel& cl, const model::Parameters<S>& para
 
 /// The closed-loop accelerations q̈ (reduced coordinates) at time t: Eq. 2 for q̈* from the
 /// reference `ref` (evaluated at t) and per-coordinate gains, then Eq. 1 with the ground
-/// reactions at t. On return work.A, work.b hold the root rows, so A q̈ + b is the residual
+/// reactions at t (Eq. 1e while an unmeasured stance's estimated load is active). On return work.A, work.b hold the root rows, so A q̈ + b is the residual
 /// that remains (rounding level), and work.data the kinematics at q.
 template <class S>
 void closedLoopAcceleration(const ClosedLoopModel& cl, const model::Parameters<S>& params,
@@ -157,8 +162,17 @@ Eigen::MatrixXd motionResidualsAboutCom(const ClosedLoopModel& cl, const Tracked
                                         const model::Parameters<double>& params,
                                         const Eigen::VectorXd& times);
 
+/// The six root joints' motion subspaces as rows (world frame at the origin).
+template <class S>
+Mat6<S> rootSubspaces(const dynamics::Data<S>& data) {
+  Mat6<S> St;
+  for (int j = 0; j < 6; ++j) St.row(j) = data.Sw[j].transpose();
+  return St;
+}
+
 /// The pelvis residual load left by q̈ after closedLoopAcceleration: the wrench
-/// (dynamics::rootWrench) of A q̈ + b, as |force| (N) and |moment| (N·m).
+/// (dynamics::rootWrench) of A q̈ + b − D y (the estimated loads' part removed), as |force| (N)
+/// and |moment| (N·m).
 void residualLoad(const ClosedLoopWork<double>& work, const VecX<double>& qdd, double* force,
                   double* moment);
 

@@ -27,43 +27,10 @@
 #include "rea/model/marker_set.hpp"
 #include "rea/rea/closed_loop.hpp"
 #include "rea/rea/layout.hpp"
+#include "rea/rea/marker_weighting.hpp"
 #include "rea/rea/rollout.hpp"
 
 namespace rea::rea {
-
-/// One measured marker the REA compares with the model.
-struct TrackedMarker {
-  std::string name, group;  ///< group: pelvis, thigh, shank, foot, arm, trunk
-  std::string role;         ///< pelvis, thigh, shank, hindfoot, toe, arm, shoulder, trunk
-  int column = -1;          ///< column in the measured table
-  int body = -1;            ///< dynamics body
-  Vec3<double> offset = Vec3<double>::Zero();  ///< in the body frame
-  double weight = 1.0;      ///< 0: reported, not tracked
-};
-
-/// The weight role of a marker: its group, with the foot split into hindfoot and toe (names
-/// containing "Toe") and acromion/shoulder markers of the trunk as "shoulder".
-std::string markerRole(const model::MarkerDef& def);
-
-/// Marker weights by role (Mod 1) or by body half (original REA), overridable per marker.
-struct MarkerWeighting {
-  /// Paper, calibration step: hindfoot 100, toe 0, shoulders 10, pelvis 8, thigh 2.8,
-  /// shank 1.2, arms 3, trunk 0.2.
-  std::vector<std::pair<std::string, double>> roles = {
-      {"hindfoot", 100.0}, {"toe", 0.0},   {"shoulder", 10.0}, {"pelvis", 8.0},
-      {"thigh", 2.8},      {"shank", 1.2}, {"arm", 3.0},       {"trunk", 0.2}};
-  /// Remy & Thelen's original REA: lower-body markers 5, the rest 1.
-  double original_lower_body = 5.0, original_upper_body = 1.0;
-  std::vector<std::pair<std::string, double>> markers;  ///< per-marker overrides (both modes)
-
-  double weightOf(const model::MarkerDef& def, bool mod1) const;
-};
-
-/// Binds every non-static marker of `set` that the trial has (weight 0 ones too, for the
-/// report). Throws model::ModelError for a body the model lacks.
-std::vector<TrackedMarker> bindMarkers(const model::Model& model, const model::MarkerSet& set,
-                                       const std::vector<std::string>& trial_names,
-                                       const MarkerWeighting& weighting, bool mod1);
 
 struct CostWeights {
   double periodicity = 1.0;                          ///< w_per, per rad²

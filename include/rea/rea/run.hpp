@@ -69,6 +69,17 @@ struct Provenance {
   std::vector<File> files;
 };
 
+/// Fewest marker frames a window may hold: Eq. 3's 20 coefficients and the curve's initial
+/// position and velocity are fitted to the frames, 22 unknowns per coordinate.
+constexpr int kMinWindowFrames = 22;
+
+/// `rea.unmeasured_stance`: a foot on the ground where no load measures it (estimated_loads.hpp).
+struct UnmeasuredStanceOptions {
+  bool estimate = true;      ///< estimate: Eq. 1e's contact load; none: the loads as measured
+  double cost_ratio = 100.0; ///< κ
+  double ramp_s = 0.02;
+};
+
 struct RunConfig {
   std::string config_file;
   Provenance provenance;  ///< filled by the command after the run (rea/rea/command.hpp)
@@ -82,6 +93,7 @@ struct RunConfig {
   CostWeights cost;
   SolveOptions solver;
   LoadRegistrationOptions registration;
+  UnmeasuredStanceOptions unmeasured;
   /// With Mods 2-4: solve for the initial state alone first (original-REA variables).
   bool warm_start = true;
   int warm_start_iterations = 20;
@@ -107,6 +119,7 @@ struct RunResult {
   prep::IkSequence ik;             ///< the initial inverse kinematics, same frames
   std::vector<prep::BestCaseRow> best_case;
   std::vector<TrackedMarker> markers;
+  std::vector<WeightPromotion> promotions;  ///< Mod 1's observability rule (marker_weighting.hpp)
   std::string layout_summary;
   std::vector<std::pair<std::string, int>> layout_counts;
   std::vector<DesignVariable> variables;
