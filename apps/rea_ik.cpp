@@ -56,6 +56,16 @@ void markUndetermined(rea::prep::IkRunResult& result, const rea::prep::IkRunConf
                             "; written as NaN in the .mot");
 }
 
+/// The marker set's feet, for stance detection over the whole trial and `auto` plates. A marker
+/// set that does not load gives none here: runIk reports its error.
+rea::prep::FootMarkers markerSetFeet(const rea::prep::IkRunConfig& cfg) {
+  try {
+    return rea::prep::footMarkers(rea::model::loadMarkerSet(cfg.marker_set_path));
+  } catch (const std::exception&) {
+    return {};
+  }
+}
+
 int run(const rea::cli::Args& args) {
   const rea::config::ConfigNode root = rea::config::ConfigNode::load(args.required("config"));
   root.rejectUnknownKeys({"ik", "trial"});
@@ -67,7 +77,7 @@ int run(const rea::cli::Args& args) {
     (at.present() ? at : root["ik"]).fail(e.what());
   }
   rea::io::Warnings warnings;
-  const rea::prep::Trial trial = rea::prep::loadTrial(root["trial"], &warnings);
+  const rea::prep::Trial trial = rea::prep::loadTrial(root["trial"], markerSetFeet(cfg), &warnings);
   rea::prep::IkRunResult result = rea::prep::runIk(cfg, trial);
   result.warnings.insert(result.warnings.begin(), warnings.begin(), warnings.end());
 

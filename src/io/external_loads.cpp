@@ -3,6 +3,8 @@
 #include "rea/io/xml.hpp"
 #include "text_util.hpp"
 
+#include <algorithm>
+
 namespace rea::io {
 
 using namespace detail;
@@ -138,6 +140,55 @@ GroundReactions groundReactionsFrom(const ExternalLoads& loads, const Storage& s
   }
   if (gr.forces.empty()) throw InputError(source + ": every ExternalForce is disabled");
   return gr;
+}
+
+std::vector<std::string> groundReactionPrefixes(const Storage& st) {
+  const std::string force = "ground_force_vx";
+  std::vector<std::string> out;
+  for (const std::string& label : st.labels) {
+    if (label.size() < force.size() || label.compare(label.size() - force.size(), force.size(), force) != 0)
+      continue;
+    const std::string prefix = label.substr(0, label.size() - force.size());
+    bool complete = true;
+    for (const char* rest : {"ground_force_vy", "ground_force_vz", "ground_force_px", "ground_force_py",
+                             "ground_force_pz"})
+      complete = complete && st.columnIndex(prefix + rest) >= 0;
+    if (complete) out.push_back(prefix);
+  }
+  return out;
+}
+
+namespace {
+
+std::string groupList(const std::vector<std::string>& prefixes) {
+  std::string s;
+  for (const std::string& p : prefixes) s += (s.empty() ? "" : ", ") + quote(p);
+  return s.empty() ? "none" : s;
+}
+
+}  // namespace
+
+GroundReactions groundReactionsFromPrefixes(
+    const Storage& st, const std::vector<std::pair<std::string, std::string>>& prefix_body,
+    const std::string& source) {
+  const std::vector<std::string> found = groundReactionPrefixes(st);
+  ExternalLoads loads;
+  for (const auto& [prefix, body] : prefix_body) {
+    if (std::find(found.begin(), found.end(), prefix) == found.end())
+      throw InputError(source + ": no column group with prefix " + quote(prefix) + " (expected " + prefix +
+                       "ground_force_vx/vy/vz and " + prefix + "ground_force_px/py/pz; the file's groups: " +
+                       groupList(found) + ")");
+    ExternalForceSpec spec;
+    spec.name = prefix + "ground_force";
+    spec.appliedToBody = body;
+    spec.forceIdentifier = prefix + "ground_force_v";
+    spec.pointIdentifier = prefix + "ground_force_p";
+    for (const char* axis : {"x", "y", "z"})
+      if (st.columnIndex(prefix + "ground_torque_" + axis) >= 0) spec.torqueIdentifier = prefix + "ground_torque_";
+    loads.forces.push_back(spec);
+  }
+  if (loads.forces.empty()) throw InputError(source + ": no load requested (the file's groups: " + groupList(found) + ")");
+  return groundReactionsFrom(loads, st, source);
 }
 
 GroundReactions loadGroundReactions(const std::string& external_loads_xml,

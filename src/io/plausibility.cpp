@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 namespace rea::io {
 namespace {
@@ -44,10 +45,12 @@ int maskImplausibleMarkers(MarkerTable& markers, const PlausibleRanges& ranges,
 
 namespace {
 
-/// The first column of `m` beyond `limit` (NaN counts only if !nan_ok), or -1.
-int firstBeyond(const Eigen::Matrix3Xd& m, double limit, bool nan_ok, int* row) {
+/// The first column of `m` beyond `limit` (NaN counts only if !nan_ok), or -1; columns where
+/// `checked` is false are skipped (null: all checked).
+int firstBeyond(const Eigen::Matrix3Xd& m, double limit, bool nan_ok, int* row,
+                const std::vector<bool>* checked = nullptr) {
   for (Eigen::Index s = 0; s < m.cols(); ++s)
-    for (int k = 0; k < 3; ++k)
+    for (int k = 0; k < 3 && (!checked || (*checked)[size_t(s)]); ++k)
       if (beyond(m(k, s), limit) || (!nan_ok && std::isnan(m(k, s)))) {
         *row = k;
         return int(s);
@@ -55,10 +58,15 @@ int firstBeyond(const Eigen::Matrix3Xd& m, double limit, bool nan_ok, int* row) 
   return -1;
 }
 
-}  // namespace
+// Samples of `load` whose force along `up` is at or above threshold_n (the contact threshold).
+std::vector<bool> bearing(const AppliedForce& load, const Eigen::Vector3d& up, double threshold_n) {
+  std::vector<bool> out(size_t(load.force.cols()));
+  for (Eigen::Index s = 0; s < load.force.cols(); ++s) out[size_t(s)] = up.dot(load.force.col(s)) >= threshold_n;
+  return out;
+}
 
-void checkPlausibleLoads(const GroundReactions& loads, const PlausibleRanges& ranges,
-                         const std::string& source) {
+void checkLoads(const GroundReactions& loads, const PlausibleRanges& ranges, const std::string& source,
+                const Eigen::Vector3d* up, double threshold_n) {
   struct Quantity {
     const char* what;
     const Eigen::Matrix3Xd AppliedForce::*values;
@@ -71,18 +79,33 @@ void checkPlausibleLoads(const GroundReactions& loads, const PlausibleRanges& ra
       {"centre of pressure", &AppliedForce::point, ranges.cop_m, "m", "cop_m", true},
       {"torque", &AppliedForce::torque, ranges.torque_nm, "N m", "torque_nm", false}};
   for (const AppliedForce& load : loads.forces) {
+    const std::vector<bool> loaded = up ? bearing(load, *up, threshold_n) : std::vector<bool>();
     for (const Quantity& q : quantities) {
       int row = 0;
-      const int s = firstBeyond(load.*q.values, q.limit, q.nan_ok, &row);
+      const bool cop = q.values == &AppliedForce::point;
+      const int s = firstBeyond(load.*q.values, q.limit, q.nan_ok, &row, cop && up ? &loaded : nullptr);
       if (s < 0) continue;
       const double t = s < loads.times.size() ? loads.times[s] : std::nan("");
       throw InputError(source + ": sample " + std::to_string(s + 1) + " (t = " + num(t) +
                        " s): load " + load.name + " (" + load.body + ") " + q.what + " " +
                        "xyz"[row] + " = " + num((load.*q.values)(row, s)) + " " + q.unit +
                        ", expected a finite value within +-" + num(q.limit) + " " + q.unit +
-                       " (range: trial.plausibility." + q.key + ")");
+                       " (range: trial.plausibility." + q.key + ")" +
+                       (cop && up ? "; checked where the vertical force is at least " + num(threshold_n) + " N" : ""));
     }
   }
+}
+
+}  // namespace
+
+void checkPlausibleLoads(const GroundReactions& loads, const PlausibleRanges& ranges,
+                         const std::string& source) {
+  checkLoads(loads, ranges, source, nullptr, 0.0);
+}
+
+void checkPlausibleLoads(const GroundReactions& loads, const PlausibleRanges& ranges, const std::string& source,
+                         const Eigen::Vector3d& up, double threshold_n) {
+  checkLoads(loads, ranges, source, &up, threshold_n);
 }
 
 }  // namespace rea::io

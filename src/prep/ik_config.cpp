@@ -78,13 +78,32 @@ void checkLoadBodies(const model::Model& model, const Trial& trial, const std::s
   }
 }
 
-// Force-plate mass, plate-foot assignment and lab axes, checked against the markers.
+// Force-plate mass, stances and loads, plate-foot assignment and lab axes, checked against the
+// markers. The contact check's warnings name every unmeasured stance, those plateMass leaves out
+// included, so plateMass's own warnings would repeat them.
 void checkTrial(const Trial& trial, const model::MarkerSet& set, IkRunResult& r) {
   const std::vector<FootTrack> feet = footTracks(set, trial.markers.names);
   r.plate_mass = plateMass(trial, feet);
   r.force_plate_mass = r.plate_mass.mass_kg;
-  for (const std::vector<std::string>& ws : {r.plate_mass.warnings, checkPlateFeet(trial, feet), checkLabAxes(trial, set)})
+  for (const std::vector<std::string>& ws :
+       {checkContacts(trial, feet).warnings, checkPlateFeet(trial, feet), checkLabAxes(trial, set)})
     r.warnings.insert(r.warnings.end(), ws.begin(), ws.end());
+}
+
+// The feet's stances as the markers give them, and whether a load measures each.
+std::string stanceTable(const Trial& trial, const IkRunResult& r) {
+  const ContactCheck contacts = checkContacts(trial, footTracks(r.marker_set, trial.markers.names));
+  if (contacts.stances.empty()) return "";
+  std::string s = std::string("\nstances from the foot markers (") +
+                  (trial.stancesOfWholeTrial ? "whole trial" : "window") + ")\n";
+  for (const Stance& st : contacts.stances) {
+    char line[200];
+    std::snprintf(line, sizeof line, "  %-8s %7.3f - %7.3f s  lowest marker %6.3f m  %s (%.0f %% loaded)\n",
+                  st.body.c_str(), st.start, st.end, st.floor_height, st.measured ? "measured  " : "unmeasured",
+                  100.0 * st.coverage);
+    s += line;
+  }
+  return s;
 }
 
 }  // namespace
@@ -183,7 +202,7 @@ std::string formatIkReport(const IkRunConfig& cfg, const Trial& trial, const IkR
              100.0 * r.plate_mass.samples_used / std::max(1, r.plate_mass.samples_total));
     for (const auto& [a, b] : r.plate_mass.excluded) s += fmt("\n  left out: %.3f - %.3f s (a stance off the plates)", a, b, 0);
   }
-  s += "\n";
+  s += "\n" + (trial.hasForces() ? stanceTable(trial, r) : std::string());
   if (!cfg.refine_markers.empty()) {
     s += "\nmarker distance errors with the static-trial offsets, against the IK targets (mm)\n" +
          segmentTable(r.static_offsets);

@@ -67,10 +67,31 @@ void parseFilter(const ConfigNode& node, TrialSettings& s) {
   }
 }
 
+// window: auto | {auto: cycle, gait_cycle: right|left|any|<body>} | {auto: span}.
+void parseAutoWindow(const ConfigNode& node, TrialSettings& s) {
+  s.windowKind = TrialSettings::WindowKind::Auto;
+  s.gaitFoot = "any";
+  if (node.isScalar()) {
+    if (node.string() != "auto")
+      node.fail("expected auto, {auto: cycle | span}, {start, end} or {gait_cycle: right|left|first}, got '" +
+                node.string() + "'");
+    return;
+  }
+  node.rejectUnknownKeys({"auto", "gait_cycle"});
+  const std::string mode = node["auto"].string();
+  if (mode != "cycle" && mode != "span") node["auto"].fail("expected cycle or span, got '" + mode + "'");
+  s.autoSpan = mode == "span";
+  if (node.has("gait_cycle")) {
+    if (s.autoSpan) node["gait_cycle"].fail("gait_cycle goes with auto: cycle, not span");
+    s.gaitFoot = node["gait_cycle"].string();
+  }
+}
+
 void parseWindow(const ConfigNode& node, TrialSettings& s) {
   if (!node.present()) return;
   s.windowWhere = node.where();
-  node.rejectUnknownKeys({"start", "end", "gait_cycle", "require_force_data", "events"});
+  if (node.isScalar() || node.has("auto")) return parseAutoWindow(node, s);
+  node.rejectUnknownKeys({"start", "end", "gait_cycle", "require_force_data", "events", "auto"});
   const bool explicitWindow = node.has("start") || node.has("end");
   if (explicitWindow == node.has("gait_cycle"))
     node.fail("expected either {start, end} or {gait_cycle: right|left|first}");
@@ -111,14 +132,10 @@ std::vector<std::pair<int, std::string>> parsePlates(const ConfigNode& node) {
 }
 
 // c3d_plates: auto: every plate of the file, body "auto" until conditionTrial assigns its
-// contacts to the feet named in forces.feet.
-io::GroundReactions autoPlates(const ConfigNode& node, const std::string& c3d, TrialSettings& s,
-                               io::Warnings* warnings) {
+// contacts to the feet (forces.feet or the marker set's).
+io::GroundReactions autoPlates(const ConfigNode& node, const std::string& c3d, io::Warnings* warnings) {
   const ConfigNode plates = node["c3d_plates"];
   if (plates.string() != "auto") plates.fail("expected a map of plate: body, or 'auto', got '" + plates.string() + "'");
-  const ConfigNode feet = node["feet"];
-  for (const auto& [body, markers] : feet.entries()) s.autoFeet.emplace_back(body, markers.strings());
-  if (s.autoFeet.empty()) feet.fail("expected body: [markers] entries, one per foot");
   io::C3dReadOptions options;
   options.computeForcePlates = false;
   std::vector<std::pair<int, std::string>> all;
@@ -130,26 +147,59 @@ io::GroundReactions autoPlates(const ConfigNode& node, const std::string& c3d, T
   return groundReactionsFromC3d(c3d, all, warnings);
 }
 
+void parseFeet(const ConfigNode& node, TrialSettings& s) {
+  if (!node.has("feet")) return;
+  const ConfigNode feet = node["feet"];
+  for (const auto& [body, markers] : feet.entries()) s.autoFeet.emplace_back(body, markers.strings());
+  if (s.autoFeet.empty()) feet.fail("expected body: [markers] entries, one per foot");
+}
+
+// forces.loads: {prefix: body} or auto (every column group, body "auto").
+io::GroundReactions motLoads(const ConfigNode& node, const std::string& mot, io::Warnings* warnings) {
+  const ConfigNode loads = node["loads"];
+  const io::Storage st = io::readStorage(mot, warnings);
+  std::vector<std::pair<std::string, std::string>> groups;
+  if (loads.isScalar()) {
+    if (loads.string() != "auto") loads.fail("expected a map of column prefix: body, or 'auto', got '" + loads.string() + "'");
+    for (const std::string& prefix : io::groundReactionPrefixes(st)) groups.emplace_back(prefix, "auto");
+    if (groups.empty()) {
+      std::string columns;
+      for (const std::string& l : st.labels) columns += (columns.empty() ? "" : ", ") + l;
+      throw io::InputError(mot + ": no ground-reaction column group (<prefix>ground_force_vx/vy/vz with "
+                           "<prefix>ground_force_px/py/pz) for " + loads.where() + ": auto; its columns: " +
+                           (columns.empty() ? "none" : columns));
+    }
+  } else {
+    for (const auto& [prefix, body] : loads.entries()) groups.emplace_back(prefix, body.string());
+    if (groups.empty()) loads.fail("expected column prefix: body entries, e.g. {R_: calcn_r, L_: calcn_l}");
+  }
+  return io::groundReactionsFromPrefixes(st, groups, mot + " (" + loads.where() + ")");
+}
+
 io::GroundReactions readForces(const ConfigNode& node, const std::string& markers_path,
                                TrialSettings& s, io::Warnings* warnings) {
-  node.rejectUnknownKeys({"mot", "external_loads", "c3d", "c3d_plates", "feet", "free_moments"});
+  node.rejectUnknownKeys({"mot", "external_loads", "loads", "c3d", "c3d_plates", "feet", "free_moments"});
   s.forcesWhere = node.where();
-  if (node.has("feet") && !(node.has("c3d_plates") && node["c3d_plates"].isScalar()))
-    node["feet"].fail("'feet' goes with c3d_plates: auto");
+  parseFeet(node, s);
   if (node.has("c3d_plates")) {
-    if (node.has("mot") || node.has("external_loads"))
-      node.fail("expected either {mot, external_loads} or {c3d_plates}, not both");
+    if (node.has("mot") || node.has("external_loads") || node.has("loads"))
+      node.fail("expected either {mot, external_loads}, {mot, loads} or {c3d_plates}, not two of them");
     std::string c3d = markers_path;
     if (node.has("c3d")) c3d = node["c3d"].path();
     else if (lowerExtension(c3d) != "c3d")
       node.fail("c3d_plates needs forces.c3d when the markers are not a C3D file");
     s.forcesFile = c3d;
     s.forcesWhere = node["c3d_plates"].where();
-    if (node["c3d_plates"].isScalar()) return autoPlates(node, c3d, s, warnings);
+    if (node["c3d_plates"].isScalar()) return autoPlates(node, c3d, warnings);
     return groundReactionsFromC3d(c3d, parsePlates(node["c3d_plates"]), warnings);
   }
   const std::string mot = node["mot"].path();
   s.forcesFile = mot;
+  if (node.has("loads")) {
+    if (node.has("external_loads")) node.fail("expected either {mot, external_loads} or {mot, loads}, not both");
+    s.forcesWhere = node["loads"].where();
+    return motLoads(node, mot, warnings);
+  }
   return io::loadGroundReactions(node["external_loads"].path(), mot, warnings);
 }
 
@@ -208,6 +258,16 @@ Window chooseWindow(const Trial& t, const TrialSettings& s, double mA, double mB
       checkInside(s.windowWhere, ("force data of " + s.forcesFile).c_str(), s.windowStart,
                   s.windowEnd, fA, fB);
     return {s.windowStart, s.windowEnd, "window " + range(s.windowStart, s.windowEnd)};
+  }
+  if (s.windowKind == Kind::Auto) {
+    if (!t.stancesOfWholeTrial)
+      throw ConfigError(s.windowWhere + ": auto needs the feet's markers (forces.feet, or a command with a marker "
+                        "set whose foot markers " + s.markersFile + " has)");
+    try {
+      return autoWindow(t.stances, t.events, {s.autoSpan, s.gaitFoot, std::max(mA, fA), std::min(mB, fB)});
+    } catch (const io::InputError& e) {
+      throw io::InputError(s.windowWhere + ": " + e.what());
+    }
   }
   if (s.labEvents) {
     try {
@@ -285,24 +345,41 @@ bool sideMatches(const std::string& context, const std::string& foot) {
   return foot == "first" ? (c == "right" || c == "left") : c == foot;
 }
 
+// forces.feet names markers the file must have (a typo would silently lose a foot).
+void checkConfiguredFeet(const io::MarkerTable& markers, const TrialSettings& s) {
+  for (const auto& [body, names] : s.autoFeet)
+    for (const std::string& n : names)
+      if (markers.markerIndex(n) < 0)
+        throw ConfigError(s.forcesWhere + ": feet." + body + " names marker '" + n + "', which " + s.markersFile +
+                          " does not have");
+}
+
+const FootMarkers& feetOf(const TrialSettings& s) { return s.autoFeet.empty() ? s.markerSetFeet : s.autoFeet; }
+
+bool hasAutoLoads(const io::GroundReactions& loads) {
+  return std::any_of(loads.forces.begin(), loads.forces.end(), [](const io::AppliedForce& f) { return f.body == "auto"; });
+}
+
 io::GroundReactions assignAutoPlates(const io::GroundReactions& loads, const io::MarkerTable& markers,
                                      const TrialSettings& s) {
-  std::vector<FootTrack> feet;
-  for (const auto& [body, names] : s.autoFeet) {
-    FootTrack foot{body, {}};
-    for (const std::string& n : names) {
-      const int c = markers.markerIndex(n);
-      if (c < 0) throw ConfigError(s.forcesWhere + ": feet." + body + " names marker '" + n + "', which " +
-                                   s.markersFile + " does not have");
-      foot.columns.push_back(c);
-    }
-    feet.push_back(foot);
-  }
+  const std::vector<FootTrack> feet = bindFeet(feetOf(s), markers);
+  if (feet.empty())
+    throw ConfigError(s.forcesWhere + ": auto needs the feet's markers: forces.feet {body: [markers]}, or a "
+                      "command with a marker set whose foot markers " + s.markersFile + " has");
   try {
     return assignPlatesToFeet(loads, markers, feet, s.events);
   } catch (const io::InputError& e) {
     throw io::InputError(s.forcesFile + ": " + e.what());
   }
+}
+
+// Stances over the whole trial (before cropping) from the unfiltered markers, so heel strike
+// and toe-off keep their timing, measured against the unfiltered loaded flags.
+void detectTrialStances(Trial& t, const TrialSettings& s) {
+  const std::vector<FootTrack> feet = bindFeet(feetOf(s), t.markers);
+  t.stancesOfWholeTrial = !feet.empty();
+  t.stances = detectStances(t.markers, feet);
+  measureStances(t.stances, t.loads, t.loaded);
 }
 
 }  // namespace
@@ -403,12 +480,16 @@ Trial conditionTrial(io::MarkerTable markers, io::GroundReactions loads,
   }
   rotateMarkers(markers, s.labToModel);
   rotateGroundReactions(loads, s.labToModel);
-  if (!s.autoFeet.empty()) loads = assignAutoPlates(loads, markers, s);
+  checkConfiguredFeet(markers, s);
+  if (hasAutoLoads(loads)) loads = assignAutoPlates(loads, markers, s);
   t.markers = std::move(markers);
   t.loads = std::move(loads);
+  t.markersStart = mA;
+  t.markersEnd = mB;
   // Events and loaded flags from the unfiltered force: filtering smears contact edges.
   t.loaded = loadedSamples(t.loads, s.copThreshold, 1);
   t.events = detectGaitEvents(t.loads, s.events);
+  detectTrialStances(t, s);
   const io::MarkerTable raw = t.markers;
   filterAll(t, s, warnings);
   maskUnloaded(t.loads, t.loaded, warnings);
@@ -441,8 +522,11 @@ std::vector<std::pair<std::string, std::string>> trialFiles(const ConfigNode& no
   return out;
 }
 
-Trial loadTrial(const ConfigNode& node, io::Warnings* warnings) {
+Trial loadTrial(const ConfigNode& node, io::Warnings* warnings) { return loadTrial(node, {}, warnings); }
+
+Trial loadTrial(const ConfigNode& node, const FootMarkers& marker_set_feet, io::Warnings* warnings) {
   TrialSettings s = parseTrialSettings(node);
+  s.markerSetFeet = marker_set_feet;
   const ConfigNode markersNode = node["markers"];
   s.markersFile = markersNode.path();
   const std::string ext = lowerExtension(s.markersFile);
@@ -453,7 +537,8 @@ Trial loadTrial(const ConfigNode& node, io::Warnings* warnings) {
   if (node.has("forces")) {
     loads = readForces(node["forces"], s.markersFile, s, warnings);
     dropFreeMoments(loads, s, warnings);
-    io::checkPlausibleLoads(loads, s.plausible, s.forcesFile);
+    // Before rotation: the lab's up axis is the model's Y (row 1 of labToModel).
+    io::checkPlausibleLoads(loads, s.plausible, s.forcesFile, s.labToModel.row(1).transpose(), s.copThreshold);
   }
   std::vector<io::C3dEvent> labEvents;
   if (s.labEvents) {

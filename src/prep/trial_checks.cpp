@@ -13,9 +13,8 @@ namespace rea::prep {
 
 namespace {
 
-constexpr double kContactHeight = 0.04;   // m above the marker's lowest height
-constexpr double kContactSpeed = 1.0;     // m/s, horizontal (a swinging foot moves 3-6 m/s)
-constexpr double kMinStance = 0.1;        // s
+constexpr double kOrphanMin = 0.05;       // s: a contact's part with no stance shorter than this is timing
+constexpr double kStanceSlack = 0.05;     // s: marker stances are that accurate at their ends
 constexpr double kFootReach = 0.25;       // m, COP to the foot markers' centroid
 constexpr double kWalkingSpeed = 0.3;     // m/s: slower (treadmill, standing) gives no direction
 
@@ -36,31 +35,41 @@ int nearestIndex(const Eigen::VectorXd& times, double t) {
   return int(it - begin);
 }
 
-bool footOnGround(const io::MarkerTable& m, const FootTrack& foot, const std::vector<double>& lowest, int f) {
-  const int last = m.numFrames() - 1;
-  const int a = std::max(0, f - 1), b = std::min(last, f + 1);
-  for (size_t k = 0; k < foot.columns.size(); ++k) {
-    const int c = foot.columns[k];
-    if (m.missing(f, c) || m.missing(a, c) || m.missing(b, c) || b == a) continue;
-    const Eigen::Vector3d v = (m.frames[b].col(c) - m.frames[a].col(c)) / (m.times[b] - m.times[a]);
-    if (m.frames[f](1, c) < lowest[k] + kContactHeight && std::hypot(v.x(), v.z()) < kContactSpeed) return true;
-  }
-  return false;
-}
-
 bool inAny(const std::vector<std::pair<double, double>>& intervals, double t) {
   for (const auto& [a, b] : intervals)
     if (t >= a - 1e-9 && t <= b + 1e-9) return true;
   return false;
 }
 
-bool loadedIn(const Trial& trial, const std::string& body, double a, double b) {
-  for (size_t i = 0; i < trial.loads.forces.size(); ++i) {
-    if (trial.loads.forces[i].body != body) continue;
-    for (int s = 0; s < trial.loads.numSamples(); ++s)
-      if (trial.loads.times[s] >= a && trial.loads.times[s] <= b && trial.loaded[i][s]) return true;
+// Stances of the whole trial when it has them, else detected in the window with `feet`.
+std::vector<Stance> stancesOf(const Trial& trial, const std::vector<FootTrack>& feet) {
+  if (trial.stancesOfWholeTrial) return trial.stances;
+  std::vector<Stance> out = detectStances(trial.markers, feet);
+  measureStances(out, trial.loads, trial.loaded);
+  return out;
+}
+
+std::string unmeasuredWarning(const Trial& trial, const Stance& s) {
+  std::string w = s.body + " stands on the ground " + interval(s.start, s.end) + " (foot markers; lowest marker " +
+                  num(s.floor_height, "%.3f") + " m) with no force plate under it (a load on " + s.body +
+                  " carries weight over " + num(100 * s.coverage, "%.0f") + " % of it)";
+  if (trial.hasForces() && s.end > trial.window.start && s.start < trial.window.end)
+    w += ", inside the window: those samples are left out of the force-plate mass";
+  return w;
+}
+
+// Parts of [a, b] longer than kOrphanMin that no interval of `covered` touches.
+std::vector<std::pair<double, double>> uncovered(double a, double b, std::vector<std::pair<double, double>> covered) {
+  std::sort(covered.begin(), covered.end());
+  std::vector<std::pair<double, double>> out;
+  double from = a;
+  for (const auto& [c0, c1] : covered) {
+    if (c1 < from || c0 > b) continue;
+    if (c0 - from > kOrphanMin) out.emplace_back(from, c0);
+    from = std::max(from, c1);
   }
-  return false;
+  if (b - from > kOrphanMin) out.emplace_back(from, b);
+  return out;
 }
 
 }  // namespace
@@ -79,21 +88,20 @@ std::vector<FootTrack> footTracks(const model::MarkerSet& set, const std::vector
   return out;
 }
 
-std::vector<std::pair<double, double>> stanceIntervals(const io::MarkerTable& m, const FootTrack& foot) {
-  std::vector<double> lowest(foot.columns.size(), std::numeric_limits<double>::infinity());
-  for (int f = 0; f < m.numFrames(); ++f)
-    for (size_t k = 0; k < foot.columns.size(); ++k)
-      if (!m.missing(f, foot.columns[k])) lowest[k] = std::min(lowest[k], m.frames[f](1, foot.columns[k]));
-  std::vector<std::pair<double, double>> out;
-  int start = -1;
-  for (int f = 0; f <= m.numFrames(); ++f) {
-    const bool on = f < m.numFrames() && footOnGround(m, foot, lowest, f);
-    if (on && start < 0) start = f;
-    if (!on && start >= 0) {
-      if (m.times[f - 1] - m.times[start] >= kMinStance) out.emplace_back(m.times[start], m.times[f - 1]);
-      start = -1;
-    }
+FootMarkers footMarkers(const model::MarkerSet& set) {
+  FootMarkers out;
+  for (const model::MarkerDef& m : set.markers) {
+    if (m.group != "foot" || m.static_only) continue;
+    auto it = std::find_if(out.begin(), out.end(), [&](const auto& f) { return f.first == m.body; });
+    if (it == out.end()) it = out.insert(out.end(), {m.body, {}});
+    it->second.push_back(m.name);
   }
+  return out;
+}
+
+std::vector<std::pair<double, double>> stanceIntervals(const io::MarkerTable& m, const FootTrack& foot) {
+  std::vector<std::pair<double, double>> out;
+  for (const Stance& s : detectStances(m, {foot})) out.emplace_back(s.start, s.end);
   return out;
 }
 
@@ -101,22 +109,57 @@ PlateMass plateMass(const Trial& trial, const std::vector<FootTrack>& feet, doub
   PlateMass out;
   out.samples_total = trial.loads.numSamples();
   if (trial.loads.forces.empty() || out.samples_total == 0) return out;
-  for (const FootTrack& foot : feet)
-    for (const auto& [a, b] : stanceIntervals(trial.markers, foot)) {
-      if (loadedIn(trial, foot.body, a, b)) continue;
-      out.excluded.emplace_back(a, b);
-      out.warnings.push_back(foot.body + " stands on the ground " + interval(a, b) +
-                             " (foot markers) with no force plate under it: those samples are left out of the "
-                             "force-plate mass");
-    }
+  const double first = trial.loads.times[0], last = trial.loads.times[out.samples_total - 1];
+  for (const Stance& s : stancesOf(trial, feet)) {
+    if (s.measured || s.end < first || s.start > last) continue;
+    const double a = std::max(s.start, first), b = std::min(s.end, last);
+    out.excluded.emplace_back(a, b);
+    out.warnings.push_back(s.body + " stands on the ground " + interval(a, b) +
+                           " (foot markers) with no force plate under it: those samples are left out of the "
+                           "force-plate mass");
+  }
   const Eigen::Matrix3Xd total = trial.loads.totalForce();
   double sum = 0.0;
-  for (int s = 0; s < out.samples_total; ++s) {
-    if (inAny(out.excluded, trial.loads.times[s])) continue;
-    sum += total(1, s);
+  for (int k = 0; k < out.samples_total; ++k) {
+    if (inAny(out.excluded, trial.loads.times[k])) continue;
+    sum += total(1, k);
     ++out.samples_used;
   }
   if (out.samples_used > 0) out.mass_kg = sum / out.samples_used / g;
+  return out;
+}
+
+ContactCheck checkContacts(const Trial& trial, const std::vector<FootTrack>& feet) {
+  ContactCheck out;
+  out.stances = stancesOf(trial, feet);
+  for (const Stance& s : out.stances)
+    if (!s.measured && trial.hasForces()) out.warnings.push_back(unmeasuredWarning(trial, s));
+  std::vector<std::string> tracked;
+  for (const FootTrack& f : feet) tracked.push_back(f.body);
+  for (const Stance& s : out.stances) tracked.push_back(s.body);
+  if (tracked.empty()) return out;
+  const double markersFrom = trial.stancesOfWholeTrial ? trial.markersStart : trial.markers.times[0];
+  const double markersTo = trial.stancesOfWholeTrial ? trial.markersEnd : trial.markers.times[trial.markers.numFrames() - 1];
+  for (size_t i = 0; i < trial.events.size() && i < trial.loads.forces.size(); ++i) {
+    const io::AppliedForce& load = trial.loads.forces[i];
+    if (std::find(tracked.begin(), tracked.end(), load.body) == tracked.end()) {
+      out.warnings.push_back("load " + load.name + " acts on " + load.body +
+                             ", which no foot markers track: its contacts are not checked against the markers");
+      continue;
+    }
+    std::vector<std::pair<double, double>> covered;
+    for (const Stance& s : out.stances)
+      if (s.body == load.body) covered.emplace_back(s.start - kStanceSlack, s.end + kStanceSlack);
+    for (const Contact& c : trial.events[i].contacts) {
+      const double a = std::max(c.start, markersFrom), b = std::min(c.end, markersTo);
+      if (b <= a) continue;
+      for (const auto& [u0, u1] : uncovered(a, b, covered)) {
+        out.orphans.push_back({load.name, load.body, u0, u1});
+        out.warnings.push_back("load " + load.name + " carries weight " + interval(u0, u1) + " while no foot of " +
+                               load.body + " stands on the ground (foot markers): check trial.forces");
+      }
+    }
+  }
   return out;
 }
 

@@ -70,6 +70,20 @@ struct GroundReactions {
 GroundReactions groundReactionsFrom(const ExternalLoads& loads, const Storage& storage,
                                     const std::string& source = "storage");
 
+/// The column-name prefixes of `storage` that form a ground-reaction group without an
+/// ExternalLoads file: prefix P (may be empty) with all of P ground_force_v{x,y,z} and
+/// P ground_force_p{x,y,z}; in the order of their first column.
+std::vector<std::string> groundReactionPrefixes(const Storage& storage);
+
+/// Ground reactions read by column names alone, what an ExternalLoads file would say for them:
+/// each (prefix, body) reads <prefix>ground_force_v*, <prefix>ground_force_p* and, when the file
+/// has any <prefix>ground_torque_* column, <prefix>ground_torque_{x,y,z} (else zero torque), all
+/// in ground. The load is named <prefix>ground_force. Throws InputError naming `source`, the
+/// prefix and the groups the file does have when a prefix's columns are missing.
+GroundReactions groundReactionsFromPrefixes(
+    const Storage& storage, const std::vector<std::pair<std::string, std::string>>& prefix_body,
+    const std::string& source);
+
 /// Reads the ExternalLoads XML and the .mot/.sto it refers to (mot_path; pass the data file
 /// explicitly, the XML's datafile is often a bare or stale name) and maps columns to bodies.
 GroundReactions loadGroundReactions(const std::string& external_loads_xml,

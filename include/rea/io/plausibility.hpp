@@ -32,4 +32,11 @@ int maskImplausibleMarkers(MarkerTable& markers, const PlausibleRanges& ranges,
 void checkPlausibleLoads(const GroundReactions& loads, const PlausibleRanges& ranges,
                          const std::string& source);
 
+/// The same, with the centre of pressure checked only where the load carries weight: its force
+/// along `up` (the lab's up axis, in the loads' frame) at or above `threshold_n`. A plate nobody
+/// stands on is often exported with force 0 and a junk COP (346 m, NaN); that COP is no
+/// measurement, and conditioning never reads it (prep/loads.hpp: maskUnloaded).
+void checkPlausibleLoads(const GroundReactions& loads, const PlausibleRanges& ranges,
+                         const std::string& source, const Eigen::Vector3d& up, double threshold_n);
+
 }  // namespace rea::io

@@ -17,31 +17,42 @@
 
 namespace rea::prep {
 
-/// A foot's markers: the body they are on (e.g. calcn_r) and their columns in a marker table.
-struct FootTrack {
-  std::string body;
-  std::vector<int> columns;
-};
-
 /// Feet of a marker set: markers of group "foot" grouped by body, bound to `names` (a body
 /// without a marker in the table is left out).
 std::vector<FootTrack> footTracks(const model::MarkerSet& set, const std::vector<std::string>& names);
+/// The same by name (static-only markers left out), for loadTrial before any table is read.
+FootMarkers footMarkers(const model::MarkerSet& set);
 
-/// Time intervals [start, end] (s) during which the markers put the foot on the ground: its
-/// lowest marker moves slower than 1 m/s horizontally within 40 mm of the lowest height that
-/// marker reaches in the table (model frame, Y up). Runs shorter than 0.1 s are dropped.
+/// Time intervals [start, end] (s) during which the markers put the foot on the ground
+/// (detectStances of trial_stances.hpp over this table alone).
 std::vector<std::pair<double, double>> stanceIntervals(const io::MarkerTable& markers, const FootTrack& foot);
 
 /// The subject's mass from the force plates over the samples where every foot the markers put
-/// on the ground is on a plate: a stance interval counts as on a plate when a load on that
-/// foot's body is loaded in it; the samples of a stance with no plate are left out.
+/// on the ground is on a plate: the samples of the window inside an unmeasured stance
+/// (trial.stances, or detected in the window with `feet` when the trial has none) are left out.
 struct PlateMass {
   double mass_kg = 0.0;      ///< 0 without loads or usable samples
   int samples_used = 0, samples_total = 0;
-  std::vector<std::pair<double, double>> excluded;  ///< stance intervals without a plate
-  std::vector<std::string> warnings;                ///< one per stance without a plate
+  std::vector<std::pair<double, double>> excluded;  ///< unmeasured stances, cut to the window
+  std::vector<std::string> warnings;                ///< one per excluded stance
 };
 PlateMass plateMass(const Trial& trial, const std::vector<FootTrack>& feet, double g = 9.80665);
+
+/// Markers against loads over the whole trial. A load's contact (its events) during which no
+/// foot of its body stands on the ground (for longer than 0.05 s, allowing for the stances'
+/// timing) is a load without a foot.
+struct LoadWithoutFoot {
+  std::string load, body;
+  double start = 0, end = 0;  ///< s: the part of the contact with no stance of `body`
+};
+struct ContactCheck {
+  std::vector<Stance> stances;           ///< every stance, measured or not, in time order per foot
+  std::vector<LoadWithoutFoot> orphans;
+  std::vector<std::string> warnings;     ///< one per unmeasured stance and per orphan
+};
+/// Uses trial.stances when the trial detected them over the whole trial; otherwise detects them
+/// with `feet` (columns of trial.markers) in the window, measured against the window's loads.
+ContactCheck checkContacts(const Trial& trial, const std::vector<FootTrack>& feet);
 
 /// Per load and contact: the foot whose markers lie nearest (horizontally) to the centre of
 /// pressure at mid-contact, or "" when no foot is within 0.25 m.

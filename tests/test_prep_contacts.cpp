@@ -1,0 +1,226 @@
+// Stances from the foot markers against the plates (prep/trial_stances.hpp, checkContacts of
+// prep/trial_checks.hpp) and window: auto, on synthetic feet whose contacts are known and on the
+// five shared trials. On the shared trials the plates are the reference: wherever a plate
+// measures a foot, the marker stance must start and end within 50 ms of the plate contact
+// (vertical force > 20 N), the target the stance design was made for.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "rea/config/config.hpp"
+#include "rea/prep/trial.hpp"
+#include "rea/prep/trial_checks.hpp"
+#include "support/shared_data.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace rea;
+
+constexpr double kAgreement = 0.050;  // s: marker stance vs plate contact, heel strike and toe-off
+// The treadmill trial's left foot shifts its weight off the belt (below 20 N at 12.57 s) while
+// it still rests on it, still for 50 ms more by its markers, before a shuffle step: no marker
+// sees a foot unloading, so that toe-off can only be this close.
+constexpr double kWeightShift = 0.075;
+
+// ------------------------------------------------------------------ synthetic feet
+
+struct FootPlan {
+  std::vector<std::pair<double, double>> stances;  // s
+  std::vector<double> floors;                      // m, one per stance
+};
+
+// One foot, heel and toe markers (heel 0.06 m, toe 0.03 m above the sole, 0.2 m apart): flat on
+// its floor during each stance, moving with the ground (`belt` m/s along x); between stances a
+// swing arc 0.12 m above the higher floor, forward at swing speed. Heel rises first at the end of
+// a stance and lands first at the start (the last / first 60 ms roll about the toe / heel).
+io::MarkerTable footTable(const FootPlan& plan, double belt, double z, double T, double rate = 100) {
+  io::MarkerTable m;
+  m.rate = rate;
+  m.names = {"HEEL", "TOE"};
+  const int n = int(std::round(T * rate)) + 1;
+  m.times = Eigen::VectorXd::LinSpaced(n, 0, T);
+  double x = 0.0;
+  for (int f = 0; f < n; ++f) {
+    const double t = m.times[f];
+    Eigen::Matrix3Xd p(3, 2);
+    size_t k = 0;
+    while (k < plan.stances.size() && t > plan.stances[k].second) ++k;
+    const bool on = k < plan.stances.size() && t >= plan.stances[k].first;
+    double heel_lift = 0.0, toe_lift = 0.0, floor = 0.0;
+    if (on) {
+      floor = plan.floors[k];
+      x += belt / rate;
+      const double to_end = plan.stances[k].second - t, from_start = t - plan.stances[k].first;
+      if (to_end < 0.06) heel_lift = 0.5 * (0.06 - to_end);  // heel off, rolling over the toe
+      if (from_start < 0.06) toe_lift = 0.5 * (0.06 - from_start);  // toe lands after the heel
+    } else {
+      const double a = k > 0 ? plan.stances[k - 1].second : 0.0;
+      const double b = k < plan.stances.size() ? plan.stances[k].first : T;
+      const double from = k > 0 ? plan.floors[k - 1] : plan.floors[0];
+      const double to = k < plan.stances.size() ? plan.floors[k] : from;
+      const double u = (t - a) / std::max(1e-9, b - a);
+      floor = from + (to - from) * u + (std::max(from, to) - std::min(from, to) + 0.12) * std::sin(M_PI * u);
+      x += 3.0 / rate;
+      heel_lift = 0.03 * std::sin(M_PI * u);
+    }
+    p.col(0) << x, floor + 0.06 + heel_lift, z;
+    p.col(1) << x + 0.2, floor + 0.03 + toe_lift, z;
+    m.frames.push_back(p);
+  }
+  return m;
+}
+
+void expectStances(const std::vector<prep::Stance>& found, const FootPlan& plan, double tolerance) {
+  ASSERT_EQ(found.size(), plan.stances.size());
+  for (size_t k = 0; k < found.size(); ++k) {
+    EXPECT_NEAR(found[k].start, plan.stances[k].first, tolerance) << "stance " << k;
+    EXPECT_NEAR(found[k].end, plan.stances[k].second, tolerance) << "stance " << k;
+    EXPECT_NEAR(found[k].floor_height, plan.floors[k] + 0.03, 0.005) << "stance " << k;  // the toe marker
+  }
+}
+
+TEST(Stances, FlatFloorStairsAndBeltFromMarkersAlone) {
+  const FootPlan flat{{{0.2, 0.8}, {1.3, 1.9}}, {0.0, 0.0}};
+  const FootPlan stairs{{{0.2, 0.8}, {1.3, 1.9}, {2.4, 3.0}}, {0.51, 0.34, 0.17}};  // descending
+  for (const auto& [plan, belt] : {std::make_pair(flat, 0.0), std::make_pair(stairs, 0.0),
+                                   std::make_pair(flat, -1.2), std::make_pair(flat, -3.9)}) {
+    const io::MarkerTable m = footTable(plan, belt, 0.1, plan.stances.back().second + 0.4);
+    const std::vector<prep::Stance> found = prep::detectStances(m, {{"calcn_r", {0, 1}}});
+    SCOPED_TRACE("belt " + std::to_string(belt) + " m/s, " + std::to_string(plan.stances.size()) + " stances");
+    expectStances(found, plan, 0.021);  // two frames
+    for (const prep::Stance& s : found) EXPECT_NEAR(s.ground_vx, belt, 0.05);
+  }
+}
+
+// The old rule ("within 40 mm of the lowest height of the table, slower than 1 m/s") finds
+// neither the upper steps nor a 1.2 m/s belt's stances; stanceIntervals now uses the new one.
+TEST(Stances, StanceIntervalsUsesTheNewDetection) {
+  const FootPlan stairs{{{0.2, 0.8}, {1.3, 1.9}}, {0.34, 0.17}};
+  const std::vector<std::pair<double, double>> found =
+      prep::stanceIntervals(footTable(stairs, -1.2, 0.1, 2.3), {"calcn_l", {0, 1}});
+  ASSERT_EQ(found.size(), 2u);
+  EXPECT_NEAR(found[0].first, 0.2, 0.021);
+  EXPECT_NEAR(found[1].second, 1.9, 0.021);
+}
+
+// -------------------------------------------------------------- the five shared trials
+
+struct SharedTrial {
+  const char* name;
+  const char* markers;  // under shared/
+  std::string forces;   // the forces: node, paths under shared/ written as {S}
+};
+
+std::string sharedPath(const std::string& rel) { return test::sharedDir() + "/" + rel; }
+
+std::string withShared(std::string s) {
+  for (size_t at; (at = s.find("{S}")) != std::string::npos;) s.replace(at, 3, test::sharedDir());
+  return s;
+}
+
+// The stair trial's TRC names its time column "Times", which io::readTrc refuses (it expects
+// "Time"); a copy with that one word changed goes into the build tree.
+std::string markersOf(const SharedTrial& c) {
+  const std::string path = sharedPath(c.markers);
+  if (std::string(c.name) != "stair-descent") return path;
+  std::ifstream in(path);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const size_t at = text.find("Frame#\tTimes\t");
+  if (at != std::string::npos) text.replace(at, 13, "Frame#\tTime\t");
+  const fs::path copy = fs::path(REA_BINARY_DIR) / "test_prep_contacts.d" / "stair-descent.trc";
+  fs::create_directories(copy.parent_path());
+  std::ofstream(copy) << text;
+  return copy.string();
+}
+
+prep::Trial loadShared(const SharedTrial& c, const std::string& window, io::Warnings* w = nullptr) {
+  const std::string yaml = "markers: " + markersOf(c) + "\nforces: " + withShared(c.forces) +
+                           "\n" + (window.empty() ? "" : "window: " + window + "\n");
+  return prep::loadTrial(config::ConfigNode::parse(yaml, std::string(c.name) + ".yaml"), w);
+}
+
+const char* kWalkFeet =
+    "feet: {calcn_r: [R.Heel, R.Midfoot.Sup, R.Midfoot.Lat, R.Toe.Tip, R.Toe.Lat, R.Toe.Med], "
+    "calcn_l: [L.Heel, L.Midfoot.Sup, L.Midfoot.Lat, L.Toe.Tip, L.Toe.Lat, L.Toe.Med]}";
+
+const SharedTrial kWalking{"walking-subject01", "data/walking-subject01/subject01_walk1.trc",
+                           std::string("{mot: {S}/data/walking-subject01/subject01_walk1_grf.mot, external_loads: "
+                                       "{S}/data/walking-subject01/subject01_walk1_grf.xml, ") + kWalkFeet + "}"};
+const SharedTrial kRunning{"running-subject02", "data/running-subject02/subject02_running.trc",
+                           std::string("{mot: {S}/data/running-subject02/subject02_running_grf.mot, external_loads: "
+                                       "{S}/data/running-subject02/External_Loads.xml, ") + kWalkFeet + "}"};
+const SharedTrial kOpencap{"opencap-walking", "data/opencap-walking/walking1.trc",
+                           "{mot: {S}/data/opencap-walking/walking1_grf.mot, loads: {R_: calcn_r, L_: calcn_l}, "
+                           "feet: {calcn_r: [r_calc, r_5meta, r_toe], calcn_l: [L_calc, L_5meta, L_toe]}}"};
+const SharedTrial kTreadmill{"treadmill-step-on", "data/treadmill-step-on/markers.trc",
+                             "{mot: {S}/data/treadmill-step-on/grf.mot, loads: {R_: calcn_r, L_: calcn_l}, "
+                             "feet: {calcn_r: [RHEE, RTOE, RMT5], calcn_l: [LHEE, LTOE, LMT5]}}"};
+const SharedTrial kStairs{"stair-descent", "data/stair-descent/markers.trc",
+                          "{mot: {S}/data/stair-descent/grf.mot, loads: auto, "
+                          "feet: {calcn_r: [RHEE, RTOE, RLatFoot], calcn_l: [LHEE, LTOE, LLatFoot]}}"};
+
+// Per plate contact with a heel strike or toe-off: the marker stance of its body that overlaps it
+// most, and the differences (marker - plate) in s; printed for the record.
+struct Agreement {
+  double worst_strike = 0, worst_off = 0;
+  int strikes = 0, offs = 0;
+};
+
+Agreement compareWithPlates(const prep::Trial& t, const char* name) {
+  Agreement a;
+  for (size_t i = 0; i < t.events.size(); ++i)
+    for (const prep::Contact& c : t.events[i].contacts) {
+      // A contact that the end of the data cuts within a stance's minimum length has no core
+      // (the foot has not settled yet): nothing to compare.
+      if ((!c.hasHeelStrike || !c.hasToeOff) && c.end - c.start < 0.1) continue;
+      const prep::Stance* best = nullptr;
+      double overlap = 0;
+      for (const prep::Stance& s : t.stances) {
+        const double o = std::min(s.end, c.end) - std::max(s.start, c.start);
+        if (s.body == t.loads.forces[i].body && o > overlap) overlap = o, best = &s;
+      }
+      EXPECT_NE(best, nullptr) << name << ": no marker stance of " << t.loads.forces[i].body << " in the plate contact "
+                               << c.start << "-" << c.end << " s";
+      if (!best) continue;
+      EXPECT_TRUE(best->measured) << name << " " << best->start;
+      std::printf("%s %-14s plate %.3f-%.3f s  markers %.3f-%.3f s", name, t.loads.forces[i].name.c_str(), c.start,
+                  c.end, best->start, best->end);
+      if (c.hasHeelStrike && !best->from_start) {
+        std::printf("  heel strike %+4.0f ms", 1000 * (best->start - c.start));
+        a.worst_strike = std::max(a.worst_strike, std::abs(best->start - c.start));
+        ++a.strikes;
+      }
+      if (c.hasToeOff && !best->to_end) {
+        std::printf("  toe-off %+4.0f ms", 1000 * (best->end - c.end));
+        a.worst_off = std::max(a.worst_off, std::abs(best->end - c.end));
+        ++a.offs;
+      }
+      std::printf("\n");
+    }
+  return a;
+}
+
+void printStances(const prep::Trial& t, const char* name) {
+  for (const prep::Stance& s : t.stances)
+    std::printf("%s stance %s %.3f-%.3f s lowest %.3f m belt %.2f m/s coverage %.2f %s\n", name, s.body.c_str(),
+                s.start, s.end, s.floor_height, s.ground_vx, s.coverage, s.measured ? "measured" : "UNMEASURED");
+}
+
+TEST(StancesShared, AgreeWithThePlatesOnAllFiveTrials) {
+  for (const SharedTrial* c : {&kWalking, &kRunning, &kOpencap, &kTreadmill, &kStairs}) {
+    REA_REQUIRE_SHARED(markers, c->markers);
+    const prep::Trial t = loadShared(*c, "");
+    printStances(t, c->name);
+    const Agreement a = compareWithPlates(t, c->name);
+    std::printf("%s: worst heel strike %.0f ms over %d, worst toe-off %.0f ms over %d\n", c->name,
+                1000 * a.worst_strike, a.strikes, 1000 * a.worst_off, a.offs);
+    EXPECT_LE(a.worst_strike, kAgreement) << c->name;
+    EXPECT_LE(a.worst_off, c == &kTreadmill ? kWeightShift : kAgreement) << c->name;
+  }
+}
+
+}  // namespace
