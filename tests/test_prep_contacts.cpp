@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -221,6 +222,178 @@ TEST(StancesShared, AgreeWithThePlatesOnAllFiveTrials) {
     EXPECT_LE(a.worst_strike, kAgreement) << c->name;
     EXPECT_LE(a.worst_off, c == &kTreadmill ? kWeightShift : kAgreement) << c->name;
   }
+}
+
+// ------------------------------------------------------------------- window: auto
+
+prep::Stance stance(const char* body, double a, double b, bool measured) {
+  prep::Stance s;
+  s.body = body;
+  s.start = a;
+  s.end = b;
+  s.measured = measured;
+  s.from_start = a == 0.0;
+  return s;
+}
+
+TEST(AutoWindow, LongestMeasuredCycleOrSpanOrAnErrorListingTheCandidates) {
+  // Right cycles 0.1-1.1 (left stance 0.0-0.3 unmeasured in it) and 1.1-2.2; left 0.6-1.65.
+  const std::vector<prep::Stance> stances = {
+      stance("calcn_r", 0.1, 0.7, true), stance("calcn_r", 1.1, 1.7, true), stance("calcn_r", 2.2, 2.6, true),
+      stance("calcn_l", 0.0, 0.3, false), stance("calcn_l", 0.6, 1.2, true), stance("calcn_l", 1.65, 2.3, true)};
+  prep::FootEvents plate{"calcn_r", "plate", {}, {0.12, 1.13, 2.21}, {}};  // the plates' heel strikes
+  const std::vector<prep::FootEvents> events = {plate};
+  const prep::Window any = prep::autoWindow(stances, events, {false, "any", 0.0, 2.6});
+  EXPECT_NEAR(any.start, 1.13, 1e-12);  // snapped to the plate
+  EXPECT_NEAR(any.end, 2.21, 1e-12);
+  EXPECT_NE(any.description.find("calcn_r gait cycle 1.130-2.210 s"), std::string::npos) << any.description;
+  EXPECT_NE(any.description.find("the longest of 2"), std::string::npos) << any.description;
+  const prep::Window left = prep::autoWindow(stances, events, {false, "left", 0.0, 2.6});
+  EXPECT_NEAR(left.start, 0.6, 1e-12);
+  EXPECT_NEAR(left.end, 1.65, 1e-12);
+  // The whole stretch after the unmeasured stance's end, to the end of the data.
+  const prep::Window span = prep::autoWindow(stances, events, {true, "any", 0.0, 2.6});
+  EXPECT_NEAR(span.start, 0.3, 1e-12);
+  EXPECT_NEAR(span.end, 2.6, 1e-12);
+  // Only 0-1.5 s of data: no whole measured cycle; the error lists each candidate and why.
+  try {
+    prep::autoWindow(stances, events, {false, "right", 0.0, 1.5});
+    ADD_FAILURE() << "expected an InputError";
+  } catch (const io::InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("calcn_r 0.120-1.130 s: calcn_l stance 0.000-0.300 s unmeasured"), std::string::npos) << m;
+    EXPECT_NE(m.find("calcn_r 1.130-2.210 s: outside the marker and force data"), std::string::npos) << m;
+  }
+}
+
+// The shared trials: what window: auto picks (printed), checked against the plates' contact
+// table of the data notes and the marker stances above.
+TEST(AutoWindowShared, PicksMeasuredCyclesAndSpans) {
+  REA_REQUIRE_SHARED(opencap, kOpencap.markers);
+  REA_REQUIRE_SHARED(treadmill, kTreadmill.markers);
+  REA_REQUIRE_SHARED(stairs, kStairs.markers);
+  REA_REQUIRE_SHARED(walking, kWalking.markers);
+  auto errorOf = [](const SharedTrial& c, const std::string& window) {
+    try {
+      loadShared(c, window);
+    } catch (const io::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  // walking-subject01: the right cycle of the data notes, 0.618-1.853 s, every contact on the
+  // plates (the left foot's last contact, 2.46-2.5 s, is too short for a marker stance).
+  const prep::Trial w = loadShared(kWalking, "auto");
+  std::printf("walking-subject01 window: %s\n", w.window.description.c_str());
+  EXPECT_NEAR(w.window.start, 0.618, 1e-3);
+  EXPECT_NEAR(w.window.end, 1.853, 1e-3);
+  const std::string wl = errorOf(kWalking, "{auto: cycle, gait_cycle: left}");
+  EXPECT_NE(wl.find("no two heel strikes of one foot"), std::string::npos) << wl;
+  // opencap-walking: the right cycle 0.031-1.107 s starts on an unmeasured left stance, and the
+  // left foot strikes once: no cycle; the span after that stance runs to the end of the data.
+  const std::string oc = errorOf(kOpencap, "auto");
+  std::printf("opencap-walking window auto: %s\n", oc.c_str());
+  EXPECT_NE(oc.find("opencap-walking.yaml:3: window: auto: no any gait cycle"), std::string::npos) << oc;
+  EXPECT_NE(oc.find("calcn_r 0.031-1.107 s: calcn_l stance 0.000-"), std::string::npos) << oc;
+  const prep::Trial os = loadShared(kOpencap, "{auto: span}");
+  std::printf("opencap-walking window: %s\n", os.window.description.c_str());
+  EXPECT_NEAR(os.window.start, 0.2, 0.05);   // the left foot's marker toe-off
+  EXPECT_NEAR(os.window.end, 1.35, 0.011);   // the end of the markers
+  // treadmill-step-on: after stepping on (left 11.71 s, right 12.33 s) the subject stands on the
+  // belts to the end, with no second heel strike of either foot: no cycle; the span starts when
+  // the right foot leaves the unmeasured side platform (its marker toe-off) and runs to the end.
+  const std::string tm = errorOf(kTreadmill, "auto");
+  std::printf("treadmill-step-on window auto: %s\n", tm.c_str());
+  EXPECT_NE(tm.find("no any gait cycle"), std::string::npos) << tm;
+  const prep::Trial ts = loadShared(kTreadmill, "{auto: span}");
+  std::printf("treadmill-step-on window: %s\n", ts.window.description.c_str());
+  EXPECT_NEAR(ts.window.start, 11.92, 0.05);
+  EXPECT_GT(ts.window.start, 11.71);  // the left foot is on its belt by then
+  EXPECT_NEAR(ts.window.end, 19.99, 0.011);
+  // stair-descent: the left cycle from its plate heel strike (2.015 s) to its landing on the
+  // unmeasured floor; the right cycle contains the left foot's unmeasured stance on the top.
+  const prep::Trial sc = loadShared(kStairs, "auto");
+  std::printf("stair-descent window: %s\n", sc.window.description.c_str());
+  EXPECT_NEAR(sc.window.start, 2.015, 1e-9);
+  EXPECT_NEAR(sc.window.end, 3.47, 0.05);
+  const prep::Trial ss = loadShared(kStairs, "{auto: span}");
+  std::printf("stair-descent window: %s\n", ss.window.description.c_str());
+  EXPECT_NEAR(ss.window.start, 1.34, 0.05);  // the left foot leaves the top landing
+  EXPECT_NEAR(ss.window.end, 3.47, 0.05);    // the left foot lands on the floor below the plates
+}
+
+// -------------------------------------------------- unmeasured stances and orphans
+
+bool anyContains(const std::vector<std::string>& ws, const std::string& fragment) {
+  for (const std::string& w : ws)
+    if (w.find(fragment) != std::string::npos) return true;
+  return false;
+}
+
+TEST(ContactCheckShared, UnmeasuredStancesWhereNoPlateIsAndNoOrphans) {
+  REA_REQUIRE_SHARED(opencap, kOpencap.markers);
+  REA_REQUIRE_SHARED(treadmill, kTreadmill.markers);
+  REA_REQUIRE_SHARED(stairs, kStairs.markers);
+  auto unmeasured = [](const prep::ContactCheck& c) {
+    std::vector<prep::Stance> out;
+    for (const prep::Stance& s : c.stances)
+      if (!s.measured) out.push_back(s);
+    return out;
+  };
+  // opencap-walking: the left foot stands from the start to about 0.19 s, before its plate.
+  const prep::Trial oc = loadShared(kOpencap, "");
+  const prep::ContactCheck occ = prep::checkContacts(oc, {});
+  const std::vector<prep::Stance> ou = unmeasured(occ);
+  ASSERT_EQ(ou.size(), 1u);
+  EXPECT_EQ(ou[0].body, "calcn_l");
+  EXPECT_LE(ou[0].start, 0.04);
+  EXPECT_NEAR(ou[0].end, 0.19, 0.03);
+  EXPECT_TRUE(occ.orphans.empty());
+  EXPECT_TRUE(anyContains(occ.warnings, "calcn_l stands on the ground 0.000-0.")) << occ.warnings.size();
+  // treadmill-step-on: both feet stand beside the belts until they step on.
+  const prep::Trial tm = loadShared(kTreadmill, "");
+  const prep::ContactCheck tmc = prep::checkContacts(tm, {});
+  const std::vector<prep::Stance> tu = unmeasured(tmc);
+  ASSERT_EQ(tu.size(), 2u);
+  for (const prep::Stance& s : tu) {
+    EXPECT_TRUE(s.from_start);
+    EXPECT_GT(s.end, 11.4);
+    EXPECT_LT(s.end, 12.0);
+    EXPECT_GT(s.floor_height, 0.06);  // the side platform, about 3 cm above the belts
+  }
+  EXPECT_TRUE(tmc.orphans.empty());
+  // stair-descent (loads: auto): the top landing before 1.1 s and the floor after 3.6 s are
+  // unmeasured; each plate contact went to the foot whose markers stand then.
+  const prep::Trial st = loadShared(kStairs, "");
+  const prep::ContactCheck stc = prep::checkContacts(st, {});
+  EXPECT_TRUE(stc.orphans.empty());
+  for (const prep::Stance& s : unmeasured(stc)) EXPECT_TRUE(s.end < 1.4 || s.start > 3.4) << s.start << "-" << s.end;
+  EXPECT_EQ(unmeasured(stc).size(), 4u);
+  ASSERT_EQ(st.loads.forces.size(), 2u);
+  EXPECT_EQ(st.loads.forces[0].body, "calcn_l");  // plate "" 2.015-2.909 s
+  EXPECT_EQ(st.loads.forces[1].body, "calcn_r");  // plate "1_", both its contacts
+  // Floors: the landing, three plate steps, the floor below (the lowest marker above each).
+  std::vector<double> floors;
+  for (const prep::Stance& s : stc.stances) floors.push_back(s.floor_height);
+  std::sort(floors.begin(), floors.end());
+  EXPECT_LT(floors.front(), 0.05);
+  EXPECT_GT(floors.back(), 0.6);
+}
+
+// A load on the wrong foot shows as a load without a foot where the configured foot swings.
+TEST(ContactCheckShared, SwappedLoadsAreLoadsWithoutAFoot) {
+  REA_REQUIRE_SHARED(opencap, kOpencap.markers);
+  SharedTrial swapped = kOpencap;
+  swapped.forces = "{mot: {S}/data/opencap-walking/walking1_grf.mot, loads: {R_: calcn_l, L_: calcn_r}, "
+                   "feet: {calcn_r: [r_calc, r_5meta, r_toe], calcn_l: [L_calc, L_5meta, L_toe]}}";
+  const prep::ContactCheck c = prep::checkContacts(loadShared(swapped, ""), {});
+  ASSERT_FALSE(c.orphans.empty());
+  // The right plate's 0.031-0.787 s contact, on calcn_l: the left foot swings 0.2-0.6 s.
+  EXPECT_EQ(c.orphans[0].load, "R_ground_force");
+  EXPECT_EQ(c.orphans[0].body, "calcn_l");
+  EXPECT_NEAR(c.orphans[0].start, 0.25, 0.05);
+  EXPECT_NEAR(c.orphans[0].end, 0.55, 0.05);
+  EXPECT_TRUE(anyContains(c.warnings, "while no foot of calcn_l stands on the ground"));
 }
 
 }  // namespace

@@ -69,14 +69,14 @@ Window autoCycle(const std::vector<Stance>& stances, const std::vector<FootEvent
     } else {
       ++usable;
       if (b - a > best.end - best.start)
-        best = {a, b, "auto: " + s.body + " gait cycle " + cycle + " (heel strike to heel strike)"};
+        best = {a, b, "auto: " + s.body + " gait cycle " + range(a, b) + " (heel strike to heel strike)"};
     }
   }
   if (usable == 0)
     throw io::InputError("auto: no " + r.foot + " gait cycle in which every stance is measured by a load" +
                          (rejected.empty() ? ": no two heel strikes of one foot among the marker stances (" +
                                                  stanceList(stances) + ")"
-                                           : "; candidates" + rejected));
+                                           : "; candidates: " + rejected.substr(2)));
   best.description += ", the longest of " + std::to_string(usable) + " in which every stance is measured by a load";
   return best;
 }
