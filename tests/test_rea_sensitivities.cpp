@@ -802,3 +802,128 @@ TEST(ReaGroundLoads, MomentBetweenSamplesIsTheInterpolatedMoment) {
 }
 
 }  // namespace
+
+// ---------------------------------------------------------------- estimated loads (Eq. 1e)
+
+/// The synthetic window with the left foot's load removed over its first `until` seconds and an
+/// unmeasured stance of calcn_l estimated there instead (support points: its markers).
+struct EstimatedLoop : Loop {
+  EstimatedLoop(int frames, double until) : Loop(frames) {
+    for (R::GroundLoads::Track& tr : cl.loads.tracks) {
+      if (tr.link != "calcn_l") continue;
+      for (int k = 0; k < int(cl.loads.times.size()); ++k)
+        if (cl.loads.times[k] <= until) tr.force.col(k).setZero(), tr.torque.col(k).setZero();
+    }
+    R::GroundLoads rebuilt;
+    rebuilt.times = cl.loads.times;
+    for (R::GroundLoads::Track tr : cl.loads.tracks) rebuilt.add(tr);
+    cl.loads = rebuilt;
+    R::EstimatedStance st;
+    st.link = "calcn_l";
+    st.body = cl.model->link("calcn_l").body;
+    st.start = 0.0;
+    st.end = until;
+    st.ramp_in = false;
+    st.floor_height = 1e300;
+    for (const rea::model::MarkerDef& m : subject().markers.markers) {
+      if (m.body != "calcn_l" || m.static_only) continue;
+      const auto it = std::find(w.measured.names.begin(), w.measured.names.end(), m.name);
+      if (it == w.measured.names.end()) continue;
+      st.columns.push_back(int(it - w.measured.names.begin()));
+      for (const Eigen::Matrix3Xd& f : w.measured.frames) st.floor_height = std::min(st.floor_height, f(1, st.columns.back()));
+    }
+    cl.estimated.stances.push_back(st);
+    cl.estimated.times = w.times;
+    cl.estimated.markers = w.measured.frames;
+    cl.estimated.total_mass = cl.model->totalMass();
+  }
+};
+
+// Eq. 1e at every stage of a rollout: the root rows equal the estimated load's generalized forces
+// (A q̈ + b = C c, so the residual left is rounding), every edge force c ≥ 0 (so every vertical
+// force ≥ 0 and the centre of pressure inside the support points' hull), and the load carries the
+// root residual the removed plate measured (within what the support polygon allows).
+TEST(ReaEstimatedLoads, EliminationKeepsTheContactConstraints) {
+  const EstimatedLoop s(31, 0.15);
+  ASSERT_GE(s.cl.estimated.stances[0].columns.size(), 3u);
+  R::ClosedLoopWork<double> work(s.cl);
+  R::CurvePoint ref(s.cl.n());
+  Eigen::VectorXd qdd(s.cl.n());
+  double worst_residual = 0.0, worst_negative = 0.0, largest_load = 0.0;
+  int active = 0;
+  for (double t = 0.0; t <= 0.3; t += 0.005) {
+    s.initial.curves.evaluate(t, ref);
+    R::closedLoopAcceleration<double>(s.cl, s.cl.model->parameters, t, ref.q, ref.v, ref, Eigen::VectorXd::Constant(s.cl.n(), 100.0),
+                                      Eigen::VectorXd::Constant(s.cl.n(), 20.0), work, qdd);
+    double f = 0, m = 0;
+    R::residualLoad(work, qdd, &f, &m);
+    worst_residual = std::max({worst_residual, f, m});
+    if (!work.est.any) continue;
+    ++active;
+    for (const R::EstimateState::Stance& st : work.est.stances)
+      if (st.c.size()) worst_negative = std::min(worst_negative, st.c.minCoeff());
+    const R::Mat6<double> St = R::rootSubspaces(work.data);
+    const rea::Vec6<double> wrench = R::estimatedWrench(s.cl.estimated, work.est.stances[0], St, work.y);
+    largest_load = std::max(largest_load, wrench.tail<3>().norm());
+    // The centre of pressure lies within the support points' bounding box (their hull's).
+    const R::ContactLoad c = R::contactLoadOf(wrench, s.cl.estimated.stances[0].floor_height);
+    if (wrench[4] > 1.0) {
+      double xmin = 1e9, xmax = -1e9, zmin = 1e9, zmax = -1e9;
+      for (const Eigen::Vector3d& p : work.est.stances[0].points)
+        xmin = std::min(xmin, p.x()), xmax = std::max(xmax, p.x()), zmin = std::min(zmin, p.z()), zmax = std::max(zmax, p.z());
+      EXPECT_GE(c.cop.x(), xmin - 1e-9);
+      EXPECT_LE(c.cop.x(), xmax + 1e-9);
+      EXPECT_GE(c.cop.z(), zmin - 1e-9);
+      EXPECT_LE(c.cop.z(), zmax + 1e-9);
+      EXPECT_GE(c.force.y(), 0.0);
+      EXPECT_LE(std::hypot(c.force.x(), c.force.z()), std::sqrt(2.0) * s.cl.estimated.friction * c.force.y() + 1e-9);
+    }
+  }
+  std::cout << "Eq. 1e: " << active << " evaluations with the load active, largest load " << largest_load
+            << " N, worst residual " << worst_residual << ", most negative edge force " << worst_negative << "\n";
+  EXPECT_GT(active, 20);
+  EXPECT_GT(largest_load, 50.0);  // the left foot carries body weight in double support
+  EXPECT_LT(worst_residual, 1e-9);
+  EXPECT_GE(worst_negative, 0.0);
+}
+
+// The sensitivities with an estimated load active over half of a 0.3 s window: every group's
+// sampled columns against central differences (the root coordinates' columns by Jets then, since
+// A q̈ + b ≠ 0 there; the rest analytically with Eq. 1e's K).
+TEST(ReaEstimatedLoads, SensitivitiesMatchCentralDifferences) {
+  const EstimatedLoop s(31, 0.15);
+  const R::DesignLayout layout = makeLayout(s, R::Mod4Options{});
+  const VectorXd p = designPoint(layout);
+  R::IntegratorOptions opt;
+  opt.substeps = 2;
+  opt.threads = 2;
+  std::vector<MatrixXd> Sq;
+  const R::Rollout r = R::rolloutRk4WithSensitivities(s.cl, layout, p, s.w.times, opt, Sq);
+  EXPECT_LT(r.max_residual_force, 1e-9);
+  EXPECT_LT(r.max_residual_moment, 1e-9);
+  checkGroups(s.cl, layout, p, s.w.times, opt.substeps, Sq, 5, "mods 1234, estimated load");
+  // Every state column, where the root ones differ from the analytic path.
+  double worst = 0.0;
+  for (int c = 0; c < 2 * s.cl.n(); ++c) {
+    double size = 0.0;
+    worst = std::max(worst, fdColumnError(s.cl, layout, p, s.w.times, opt.substeps, Sq, c, &size));
+  }
+  std::cout << "estimated load: every state column, worst relative FD difference " << worst << "\n";
+  EXPECT_LT(worst, 1e-6);
+}
+
+// The same with a root chain that carries mass: the Jet path, which takes Eq. 1e's dD y explicitly.
+TEST(ReaEstimatedLoads, MassiveRootChainJetsMatchCentralDifferences) {
+  EstimatedLoop s(31, 0.15);
+  s.initial.params.bodies[3].set(2.0, Eigen::Vector3d(0.02, 0.05, -0.01),
+                                 Eigen::Vector3d(0.02, 0.03, 0.01).asDiagonal());
+  const R::DesignLayout layout(subject().nominal, s.cl.reduction, R::ModSwitches::parse("0"),
+                               R::paperGainGroups(reducedNames(s.cl)), R::GainOptions{},
+                               R::Mod4Options{}, s.initial);
+  const VectorXd p = layout.initialVector();
+  R::IntegratorOptions opt;
+  opt.substeps = 2;
+  std::vector<MatrixXd> Sq;
+  R::rolloutRk4WithSensitivities(s.cl, layout, p, s.w.times, opt, Sq);
+  checkGroups(s.cl, layout, p, s.w.times, opt.substeps, Sq, 2 * s.cl.n(), "estimated load, massive root chain", false);
+}

@@ -200,16 +200,18 @@ void closedLoopAcceleration(const ClosedLoopModel& cl, const model::Parameters<S
   if (!cl.estimated.empty()) prepareEstimates(cl.estimated, t, work.est);
   if (work.est.any) {
     work.y = eliminateWithEstimates<S>(work.A, work.b, rootSubspaces(work.data), cl.estimated,
-                                       work.est, qdd, work.D);  // Eq. 1e
+                                       work.est, qdd, work.D, work.F, work.Fw);  // Eq. 1e
   } else {
     work.D.setZero();
+    work.F.resize(6, 0);
+    work.Fw.setZero();
     work.y = eliminateResiduals<S>(work.A, work.b, qdd);  // Eq. 1
   }
 }
 
 void residualLoad(const ClosedLoopWork<double>& work, const VecX<double>& qdd, double* force,
                   double* moment) {
-  const Vec6<double> r = work.A * qdd + work.b - work.D * work.y;
+  const Vec6<double> r = work.A * qdd + work.b - work.Fw;
   const Vec6<double> w = dynamics::rootWrench(work.data, r);
   *moment = w.head<3>().norm();
   *force = w.tail<3>().norm();

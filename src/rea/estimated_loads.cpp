@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+
+#include <Eigen/QR>
 
 namespace rea::rea {
 
@@ -36,55 +39,131 @@ void EstimatedContacts::supportPoints(int k, double t, std::vector<Eigen::Vector
   }
 }
 
-void buildWrenchBasis(const EstimatedContacts& ec, EstimateState::Stance& st) {
-  int active = 0;
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  for (size_t k = 0; k < st.points.size(); ++k)
-    if (st.active[k]) c += st.points[k], ++active;
-  if (active == 0) {
-    st.X.resize(6, 0);
-    return;
-  }
-  c /= active;
-  st.X.resize(6, active + 3);
-  auto column = [](const Eigen::Vector3d& p, const Eigen::Vector3d& f) {
-    Vec6<double> w;
-    w << p.cross(f), f;
-    return w;
-  };
-  int col = 0;
-  for (size_t k = 0; k < st.points.size(); ++k)
-    if (st.active[k]) st.X.col(col++) = column(st.points[k], Eigen::Vector3d::UnitY());
-  st.X.col(col++) = column(c, Eigen::Vector3d::UnitX());
-  st.X.col(col++) = column(c, Eigen::Vector3d::UnitZ());
-  Vec6<double> free_moment;
-  free_moment << ec.free_moment_arm * Eigen::Vector3d::UnitY(), Eigen::Vector3d::Zero();
-  st.X.col(col) = free_moment;
+namespace {
+
+/// The world wrench of a unit force along `f` at point p: [p × f; f].
+Vec6<double> forceWrench(const Eigen::Vector3d& p, const Eigen::Vector3d& f) {
+  Vec6<double> w;
+  w << p.cross(f), f;
+  return w;
 }
+
+}  // namespace
 
 void prepareEstimates(const EstimatedContacts& ec, double t, EstimateState& state) {
   state.stances.resize(ec.stances.size());
   state.any = false;
+  const double mu = ec.friction;
+  const Eigen::Vector3d edges[kPyramidEdges] = {{mu, 1, 0}, {-mu, 1, 0}, {0, 1, mu}, {0, 1, -mu}};
   for (int k = 0; k < int(ec.stances.size()); ++k) {
     EstimateState::Stance& st = state.stances[size_t(k)];
     st.alpha = ec.activation(k, t);
     if (st.alpha > 0.0) ec.supportPoints(k, t, st.points);
     else st.points.clear();
-    st.active.assign(st.points.size(), 1);
-    buildWrenchBasis(ec, st);
-    if (st.alpha > 0.0 && st.X.cols() > 0) state.any = true;
+    st.Xall.resize(6, kPyramidEdges * int(st.points.size()));
+    for (size_t i = 0; i < st.points.size(); ++i)
+      for (int e = 0; e < kPyramidEdges; ++e)
+        st.Xall.col(kPyramidEdges * int(i) + e) = forceWrench(st.points[i], edges[e]);
+    st.free.assign(size_t(st.Xall.cols()), 0);
+    selectFreeEdges(st);
+    if (st.alpha > 0.0 && st.Xall.cols() > 0) state.any = true;
+  }
+}
+
+void selectFreeEdges(EstimateState::Stance& st) {
+  int m = 0;
+  for (char f : st.free) m += f ? 1 : 0;
+  st.X.resize(6, m);
+  int col = 0;
+  for (int j = 0; j < int(st.free.size()); ++j)
+    if (st.free[size_t(j)]) st.X.col(col++) = st.Xall.col(j);
+}
+
+Eigen::VectorXd nonNegativeLeastSquares(const Eigen::MatrixXd& E, const Eigen::VectorXd& f,
+                                        std::vector<char>& passive) {
+  const int n = int(E.cols());
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
+  passive.assign(size_t(n), 0);
+  const double tol = 1e-13 * std::max(1e-300, E.norm() * f.norm());
+  // The unconstrained least-squares solution on the passive set (zero elsewhere).
+  auto solvePassive = [&]() {
+    std::vector<int> idx;
+    for (int j = 0; j < n; ++j)
+      if (passive[size_t(j)]) idx.push_back(j);
+    Eigen::MatrixXd Ep(E.rows(), idx.size());
+    for (size_t k = 0; k < idx.size(); ++k) Ep.col(Eigen::Index(k)) = E.col(idx[k]);
+    const Eigen::VectorXd zp = Ep.colPivHouseholderQr().solve(f);
+    Eigen::VectorXd z = Eigen::VectorXd::Zero(n);
+    for (size_t k = 0; k < idx.size(); ++k) z[idx[k]] = zp[Eigen::Index(k)];
+    return z;
+  };
+  for (int outer = 0; outer < 3 * n + 3; ++outer) {
+    const Eigen::VectorXd w = E.transpose() * (f - E * x);
+    int t = -1;
+    double best = tol;
+    for (int j = 0; j < n; ++j)
+      if (!passive[size_t(j)] && w[j] > best) best = w[j], t = j;
+    if (t < 0) break;
+    passive[size_t(t)] = 1;
+    for (int inner = 0; inner <= n; ++inner) {
+      const Eigen::VectorXd z = solvePassive();
+      double alpha = std::numeric_limits<double>::infinity();
+      int blocking = -1;
+      for (int j = 0; j < n; ++j)
+        if (passive[size_t(j)] && z[j] <= 0.0 && x[j] / (x[j] - z[j]) < alpha) alpha = x[j] / (x[j] - z[j]), blocking = j;
+      if (blocking < 0) {
+        x = z;
+        break;
+      }
+      // Step to the first bound on the way to z, and move every variable now at 0 out.
+      x += alpha * (z - x);
+      const double floor = 1e-12 * x.cwiseAbs().maxCoeff();
+      x[blocking] = 0.0;
+      for (int j = 0; j < n; ++j)
+        if (passive[size_t(j)] && x[j] <= floor) passive[size_t(j)] = 0, x[j] = 0.0;
+    }
+  }
+  return x;
+}
+
+void chooseFreeEdges(const EstimatedContacts& ec, const Mat6<double>& St, const Eigen::Matrix<double, 6, 6>& L,
+                     const Vec6<double>& r, EstimateState& state) {
+  int m = 0;
+  for (const EstimateState::Stance& st : state.stances)
+    if (st.alpha > 0.0) m += int(st.Xall.cols());
+  // min |L⁻¹ (r − C c)|² + Σ |c|² / (α s²) over c ≥ 0: Eq. 1e with δq̈ eliminated.
+  Eigen::MatrixXd E = Eigen::MatrixXd::Zero(6 + m, m);
+  Eigen::VectorXd f = Eigen::VectorXd::Zero(6 + m);
+  const auto lower = L.triangularView<Eigen::Lower>();
+  f.head<6>() = lower.solve(r);
+  int col = 0;
+  for (const EstimateState::Stance& st : state.stances) {
+    if (st.alpha <= 0.0) continue;
+    const int k = int(st.Xall.cols());
+    E.block(0, col, 6, k) = lower.solve(Eigen::MatrixXd(St * st.Xall));
+    E.block(6 + col, col, k, k).diagonal().setConstant(1.0 / (std::sqrt(st.alpha) * ec.scale()));
+    col += k;
+  }
+  std::vector<char> passive;
+  nonNegativeLeastSquares(E, f, passive);
+  col = 0;
+  for (EstimateState::Stance& st : state.stances) {
+    if (st.alpha <= 0.0) continue;
+    for (int j = 0; j < int(st.Xall.cols()); ++j) st.free[size_t(j)] = passive[size_t(col + j)];
+    col += int(st.Xall.cols());
+    selectFreeEdges(st);
   }
 }
 
 Vec6<double> estimatedWrench(const EstimatedContacts& ec, const EstimateState::Stance& st,
-                             const Mat6<double>& St, const Vec6<double>& y, Eigen::VectorXd* u) {
+                             const Mat6<double>& St, const Vec6<double>& y, Eigen::VectorXd* c) {
   if (st.alpha <= 0.0 || st.X.cols() == 0) {
-    if (u) u->resize(0);
+    if (c) c->resize(0);
     return Vec6<double>::Zero();
   }
   const double s2 = ec.scale() * ec.scale();
   const Eigen::VectorXd coords = (st.alpha * s2) * (st.X.transpose() * (St.transpose() * y));
-  if (u) *u = coords;
+  if (c) *c = coords;
   return st.X * coords;
 }
 

@@ -196,7 +196,7 @@ void stageDerivatives(const ClosedLoopModel& cl, const DesignLayout& layout,
   closedLoopAcceleration<double>(cl, point.params, arg.t, arg.q, arg.v, w.ref, point.kp,
                                  point.kv, w.dwork, w.qdd);
   // Eq. 1's projector and A⁺ (Eq. 1e's generalisation while an estimated load is active).
-  rootNullProjector(w.dwork.A, w.dwork.D, d.P, w.Aplus);
+  rootNullProjector(w.dwork.A, w.dwork.F, d.P, w.Aplus);
   for (int j = 0; j < n; ++j)
     for (int k = 0; k < kCurveTerms; ++k)
       w.C0(j, k) = w.ref.phi[k] + point.kv[j] * w.ref.Phi1[k] + point.kp[j] * w.ref.Phi2[k];
@@ -221,15 +221,15 @@ void stageDerivatives(const ClosedLoopModel& cl, const DesignLayout& layout,
   // shipped model); otherwise, and for any other parameter, by Jets.
   const bool analytic = dynamics::rootChainIsMassless(w.dwork.data);
   if (analytic) analyticColumns(cl, point, arg, w, d);
-  // The analytic state columns assume A q̈ + b = 0; with an estimated load A q̈ + b = D y, and
-  // D and the root axes St move with the root coordinates: those six columns by Jets then.
+  // With an estimated load (Eq. 1e) A q̈ + b = Fw ≠ 0, so the analytic columns leave out dSt's
+  // terms; but those cancel: the load's wrench basis X is fixed in the world, so with D =
+  // α s² St X Xᵀ Stᵀ the dSt parts of dA q̈ + db − dD y and of P̃ dAᵀy are equal and opposite,
+  // and the analytic columns hold with K's P̃ and Ã⁺ (tested against central differences). The
+  // Jet path (massive root chains) takes dD y explicitly.
   std::vector<int>& dirs = w.jet_dirs;
   dirs.clear();
-  if (!analytic) {
+  if (!analytic)
     for (int k = 0; k < 2 * n; ++k) dirs.push_back(k);
-  } else if (w.dwork.est.any) {
-    for (int k = 0; k < 6; ++k) dirs.push_back(k);
-  }
   for (int k : analytic ? w.jet_only : w.jet_params) dirs.push_back(2 * n + k);
   const bool estimated = w.dwork.est.any;
   for (size_t d0 = 0; d0 < dirs.size(); d0 += 8) {

@@ -320,7 +320,7 @@ void frameLoads(const ClosedLoopModel& cl, const DesignPoint& point, const Eigen
     point.curves.evaluate(times[f], ref);
     closedLoopAcceleration<double>(cl, point.params, times[f], q, v, ref, point.kp, point.kv, work, qdd);
     accelerations.row(f) = qdd.transpose();
-    const Vec6<double> r = work.A * qdd + work.b - work.D * work.y;
+    const Vec6<double> r = work.A * qdd + work.b - work.Fw;
     const Vec6<double> wr = dynamics::rootWrench(work.data, r);
     residuals.data.block<1, 3>(f, 0) = wr.tail<3>().transpose();
     residuals.data.block<1, 3>(f, 3) = wr.head<3>().transpose();
@@ -359,10 +359,39 @@ io::Storage initialMotionResiduals(const ClosedLoopModel& cl, const DesignPoint&
   return s;
 }
 
-/// Stances of the window that no load measures (the foot's markers on the ground, no load on
-/// its body in that interval), as Eq. 1e's estimated contacts.
-EstimatedContacts unmeasuredStances(const RunConfig& cfg, const RunResult& res,
-                                    const Eigen::VectorXd& frame_times, double t0) {
+/// Sub-intervals of [a, b] in which no load on `body` is loaded (a stance a plate measures only
+/// in part is estimated only where it does not).
+std::vector<std::pair<double, double>> unloadedParts(const prep::Trial& trial, const std::string& body,
+                                                     double a, double b) {
+  std::vector<std::pair<double, double>> out;
+  const io::GroundReactions& loads = trial.loads;
+  auto loadedAt = [&](int k) {
+    for (size_t i = 0; i < loads.forces.size(); ++i)
+      if (loads.forces[i].body == body && trial.loaded[i][size_t(k)]) return true;
+    return false;
+  };
+  double open = a;
+  bool inside = true;  // inside an unloaded part
+  for (int k = 0; k < loads.numSamples(); ++k) {
+    const double t = loads.times[k];
+    if (t < a || t > b) continue;
+    const bool loaded = loadedAt(k);
+    if (loaded && inside) {
+      if (t > open) out.emplace_back(open, t);
+      inside = false;
+    } else if (!loaded && !inside) {
+      open = t;
+      inside = true;
+    }
+  }
+  if (inside && b > open) out.emplace_back(open, b);
+  return out;
+}
+
+/// Stances in the window that no load measures (prep::Trial::stances, from the feet's markers
+/// over the whole trial), as Eq. 1e's estimated contacts; each with a warning.
+EstimatedContacts unmeasuredStances(const RunConfig& cfg, RunResult& res, const Eigen::VectorXd& frame_times,
+                                    double t0) {
   EstimatedContacts ec;
   ec.cost_ratio = cfg.unmeasured.cost_ratio;
   ec.ramp_s = cfg.unmeasured.ramp_s;
@@ -370,31 +399,33 @@ EstimatedContacts unmeasuredStances(const RunConfig& cfg, const RunResult& res,
   ec.times = frame_times;
   ec.markers = res.trial.markers.frames;
   const prep::Trial& trial = res.trial;
-  for (const prep::FootTrack& foot : prep::footTracks(res.marker_set, trial.markers.names)) {
-    for (const auto& [a, b] : prep::stanceIntervals(trial.markers, foot)) {
-      bool measured = false;
-      for (size_t i = 0; i < trial.loads.forces.size() && !measured; ++i) {
-        if (trial.loads.forces[i].body != foot.body) continue;
-        for (int k = 0; k < trial.loads.numSamples() && !measured; ++k)
-          measured = trial.loads.times[k] >= a && trial.loads.times[k] <= b && trial.loaded[i][k];
-      }
-      if (measured) continue;
+  const double first = trial.markers.times[0], last = trial.markers.times[trial.markers.numFrames() - 1];
+  const std::vector<prep::FootTrack> feet = prep::footTracks(res.marker_set, trial.markers.names);
+  for (const prep::Stance& stance : trial.stances) {
+    if (stance.measured || stance.end < first || stance.start > last) continue;
+    const auto foot = std::find_if(feet.begin(), feet.end(), [&](const prep::FootTrack& f) { return f.body == stance.body; });
+    if (foot == feet.end()) continue;
+    for (const auto& [a0, b0] : unloadedParts(trial, stance.body, stance.start, stance.end)) {
+      const double a = std::max(a0, first), b = std::min(b0, last);
+      if (b - a < 1e-9) continue;
       EstimatedStance st;
-      st.link = foot.body;
-      st.body = res.model.link(foot.body).body;
+      st.link = stance.body;
+      st.body = res.model.link(stance.body).body;
       st.start = a - t0;
       st.end = b - t0;
-      st.columns = foot.columns;
-      const double first = trial.markers.times[0], last = trial.markers.times[trial.markers.numFrames() - 1];
-      st.ramp_in = a > first + 1e-9;
-      st.ramp_out = b < last - 1e-9;
-      st.floor_height = INFINITY;
-      for (int f = 0; f < trial.markers.numFrames(); ++f)
-        if (trial.markers.times[f] >= a - 1e-9 && trial.markers.times[f] <= b + 1e-9)
-          for (int c : foot.columns)
-            if (!trial.markers.missing(f, c)) st.floor_height = std::min(st.floor_height, trial.markers.frames[f](1, c));
-      if (!std::isfinite(st.floor_height)) continue;
+      st.columns = foot->columns;
+      st.floor_height = stance.floor_height;
+      // The load ramps in and out where the foot lands or lifts, not where the window (or a
+      // measured part of the stance) cuts it.
+      st.ramp_in = a == stance.start && a > first;
+      st.ramp_out = b == stance.end && b < last;
       ec.stances.push_back(st);
+      char line[320];
+      std::snprintf(line, sizeof line,
+                    "%s stands on the ground %.3f-%.3f s (its markers) where no load measures it: it "
+                    "gets the contact load the root equations need (Eq. 1e; rea.unmeasured_stance)",
+                    st.link.c_str(), a, b);
+      res.warnings.push_back(line);
     }
   }
   return ec;
@@ -491,7 +522,7 @@ std::unique_ptr<TrialSetup> prepareTrial(const RunConfig& cfg, const TrialInput&
   res.marker_set = model::loadMarkerSet(cfg.marker_set_path);
   res.marker_set.checkAgainst(res.model);
   io::Warnings warnings;
-  res.trial = prep::loadTrial(trial_node, &warnings);
+  res.trial = prep::loadTrial(trial_node, prep::footMarkers(res.marker_set), &warnings);
   res.warnings.assign(warnings.begin(), warnings.end());
   const prep::Trial& trial = res.trial;
   res.trial_name = std::filesystem::path(trial.settings.markersFile).stem().string();
@@ -533,17 +564,7 @@ std::unique_ptr<TrialSetup> prepareTrial(const RunConfig& cfg, const TrialInput&
   res.ik = sequenceFrom(model, res.markers, trial.markers, q_ik);
 
   setup->cl = std::make_unique<ClosedLoopModel>(model, GroundLoads::from(trial.loads, model, t0));
-  if (cfg.unmeasured.estimate) {
-    setup->cl->estimated = unmeasuredStances(cfg, res, frame_times, t0);
-    for (const EstimatedStance& st : setup->cl->estimated.stances) {
-      char line[256];
-      std::snprintf(line, sizeof line,
-                    "%s stands on the ground %.3f-%.3f s (its markers) where no load measures it: "
-                    "it gets the contact load the root equations need (rea.unmeasured_stance)",
-                    st.link.c_str(), st.start + t0, st.end + t0);
-      res.warnings.push_back(line);
-    }
-  }
+  if (cfg.unmeasured.estimate) setup->cl->estimated = unmeasuredStances(cfg, res, frame_times, t0);
   const ClosedLoopModel& cl = *setup->cl;
   const dynamics::CoordinateReduction& red = cl.reduction;
   Eigen::MatrixXd q_r(frames, red.nReduced());

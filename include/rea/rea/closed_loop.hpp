@@ -130,6 +130,8 @@ struct ClosedLoopWork {
   dynamics::Wrenches<S> wrenches;
   /// Eq. 1e's share of K (zero without an active estimated load): A q̈ + b = D y.
   Mat6<S> D = Mat6<S>::Zero();
+  Eigen::Matrix<S, 6, Eigen::Dynamic> F;  ///< D = F Fᵀ (no columns without an active load)
+  Vec6<S> Fw = Vec6<S>::Zero();           ///< the estimated loads' root rows: A q̈ + b = Fw
   EstimateState est;    ///< the estimated loads at the last evaluation
 
   explicit ClosedLoopWork(const ClosedLoopModel& cl)
@@ -171,7 +173,7 @@ Mat6<S> rootSubspaces(const dynamics::Data<S>& data) {
 }
 
 /// The pelvis residual load left by q̈ after closedLoopAcceleration: the wrench
-/// (dynamics::rootWrench) of A q̈ + b − D y (the estimated loads' part removed), as |force| (N)
+/// (dynamics::rootWrench) of A q̈ + b − Fw (the estimated loads' part removed), as |force| (N)
 /// and |moment| (N·m).
 void residualLoad(const ClosedLoopWork<double>& work, const VecX<double>& qdd, double* force,
                   double* moment);

@@ -4,6 +4,9 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <Eigen/QR>
+
+#include <type_traits>
 
 #include "rea/dynamics/spatial.hpp"
 #include "rea/rea/estimated_loads.hpp"
@@ -39,70 +42,101 @@ double valueOf(const J& x) {
   return x.a;
 }
 
+/// The upper-triangular R with Rᵀ R = A Aᵀ + F Fᵀ, from the QR factorization of [Aᵀ; Fᵀ].
+inline Mat6<double> rootFactor(const RootRows<double>& A, const Eigen::Matrix<double, 6, Eigen::Dynamic>& F) {
+  Eigen::Matrix<double, Eigen::Dynamic, 6> stacked(A.cols() + F.cols(), 6);
+  stacked.topRows(A.cols()) = A.transpose();
+  stacked.bottomRows(F.cols()) = F.transpose();
+  const Eigen::HouseholderQR<Eigen::Matrix<double, Eigen::Dynamic, 6>> qr(stacked);
+  return qr.matrixQR().topRows<6>().triangularView<Eigen::Upper>();
+}
+
+/// y = K⁻¹ r with K = Rᵀ R.
+inline Vec6<double> solveFactored(const Mat6<double>& R, const Vec6<double>& r) {
+  Vec6<double> y = R.transpose().triangularView<Eigen::Lower>().solve(r);
+  R.triangularView<Eigen::Upper>().solveInPlace(y);
+  return y;
+}
+
 /// Eq. 1e (estimated_loads.hpp): Eq. 1 with the unmeasured stances' contact loads sharing the
-/// root residual: y = (A Aᵀ + D)⁻¹ (A q̈* + b), q̈ = q̈* − Aᵀ y, D = estimateMatrix(St). `qdd`
-/// holds q̈* on entry and q̈ on return; `D` receives the estimates' share of K and `state` the
-/// support points that carry load (a point whose vertical share would be negative is dropped,
-/// one at a time, and the solve repeated from q̈*) and each load's coordinates u. Two refinement
-/// passes; then A q̈ + b = D y to rounding.
+/// root residual. The edges that carry load are chosen first (chooseFreeEdges, on the values);
+/// then y = (A Aᵀ + F Fᵀ)⁻¹ (A q̈* + b), q̈ = q̈* − Aᵀ y with F = estimateFactor(St). `qdd` holds
+/// q̈* on entry and q̈ on return; `D` = F Fᵀ and `F` receive the estimates' share of K, `Fw`
+/// their part of the root rows (A q̈ + b = Fw: the load's generalized forces), `state` the free
+/// edges and their forces c. K is factored by QR in double (rootFactor), by Cholesky for other
+/// scalars; two refinement passes.
 template <class S>
 Vec6<S> eliminateWithEstimates(const RootRows<S>& A, const Vec6<S>& b, const Mat6<S>& St,
                                const EstimatedContacts& ec, EstimateState& state, VecX<S>& qdd,
-                               Mat6<S>& D) {
-  const VecX<S> desired = qdd;
-  const Eigen::Matrix<S, 6, 6> AAt = A * A.transpose();
-  Mat6<double> St_value;
-  for (int i = 0; i < 6; ++i)
+                               Mat6<S>& D, Eigen::Matrix<S, 6, Eigen::Dynamic>& F, Vec6<S>& Fw) {
+  Mat6<double> St_value, AAt_value;
+  RootRows<double> A_value(6, A.cols());
+  Vec6<double> r_value;
+  const Vec6<S> r = A * qdd + b;
+  for (int i = 0; i < 6; ++i) {
+    r_value[i] = valueOf(r[i]);
     for (int j = 0; j < 6; ++j) St_value(i, j) = valueOf(St(i, j));
-  for (;;) {
-    D = estimateMatrix<S>(ec, state, St);
-    const Eigen::LLT<Eigen::Matrix<S, 6, 6>> llt(Eigen::Matrix<S, 6, 6>(AAt + D));
-    Vec6<S> y_total = Vec6<S>::Zero();
-    qdd = desired;
-    for (int pass = 0; pass < 3; ++pass) {  // K is less well conditioned than A Aᵀ: one more pass
-      const Vec6<S> r = A * qdd + b - D * y_total;
-      const Vec6<S> y = llt.solve(r);
+    for (int j = 0; j < A.cols(); ++j) A_value(i, j) = valueOf(A(i, j));
+  }
+  AAt_value = A_value * A_value.transpose();
+  const Eigen::Matrix<double, 6, 6> L = Eigen::LLT<Eigen::Matrix<double, 6, 6>>(AAt_value).matrixL();
+  chooseFreeEdges(ec, St_value, L, r_value, state);
+  F = estimateFactor<S>(ec, state, St);
+  D = F * F.transpose();
+  // The refinement iterates on q̈ and the load's scaled coordinates w = Fᵀ y, not on y: y has
+  // large components that F maps to nearly nothing, and F (Fᵀ y) recomputed from them would
+  // carry their rounding (1e-9 N on the root rows) into every pass.
+  Vec6<S> y_total = Vec6<S>::Zero();
+  Eigen::Matrix<S, Eigen::Dynamic, 1> w = Eigen::Matrix<S, Eigen::Dynamic, 1>::Zero(F.cols());
+  if constexpr (std::is_same_v<S, double>) {
+    const Mat6<double> R = rootFactor(A, F);
+    for (int pass = 0; pass < 3; ++pass) {
+      const Vec6<double> y = solveFactored(R, A * qdd + b - F * w);
       qdd.noalias() -= A.transpose() * y;
+      w.noalias() += F.transpose() * y;
       y_total += y;
     }
-    Vec6<double> y_value;
-    for (int i = 0; i < 6; ++i) y_value[i] = valueOf(y_total[i]);
-    bool dropped = false;
-    for (EstimateState::Stance& st : state.stances) {
-      estimatedWrench(ec, st, St_value, y_value, &st.u);
-      int worst = -1, col = 0;
-      double most_negative = -1e-9 * ec.scale();
-      for (size_t k = 0; k < st.points.size(); ++k) {
-        if (!st.active[k]) continue;
-        if (st.u[col] < most_negative) most_negative = st.u[col], worst = int(k);
-        ++col;
-      }
-      if (worst < 0) continue;
-      st.active[size_t(worst)] = 0;
-      buildWrenchBasis(ec, st);
-      dropped = true;
-      break;  // one point at a time: dropping one changes every other share
+  } else {
+    const Eigen::LLT<Eigen::Matrix<S, 6, 6>> llt(Eigen::Matrix<S, 6, 6>(A * A.transpose() + D));
+    for (int pass = 0; pass < 3; ++pass) {
+      const Vec6<S> y = llt.solve(Vec6<S>(A * qdd + b - F * w));
+      qdd.noalias() -= A.transpose() * y;
+      w.noalias() += F.transpose() * y;
+      y_total += y;
     }
-    if (!dropped) return y_total;
   }
+  Fw = F * w;
+  Vec6<double> y_value;
+  for (int i = 0; i < 6; ++i) y_value[i] = valueOf(y_total[i]);
+  for (EstimateState::Stance& st : state.stances) estimatedWrench(ec, st, St_value, y_value, &st.c);
+  return y_total;
 }
 
 /// The projector P = I − Aᵀ (A Aᵀ)⁻¹ A onto the null space of the root rows (P² = P, A P = 0):
-/// ∂q̈/∂q̈* of Eq. 1, the factor of every analytic sensitivity column. With estimated loads
-/// (Eq. 1e) the same with K = A Aᵀ + D in place of A Aᵀ (then no longer a projector), and
-/// `Aplus` = Aᵀ K⁻¹ (A⁺ without them).
-inline void rootNullProjector(const RootRows<double>& A, const Mat6<double>& D, Eigen::MatrixXd& P,
-                              Eigen::Matrix<double, Eigen::Dynamic, 6>& Aplus) {
-  const Eigen::Matrix<double, 6, 6> K = A * A.transpose() + D;
-  const Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt(K);
+/// ∂q̈/∂q̈* of Eq. 1, the factor of every analytic sensitivity column, and `Aplus` = A⁺ =
+/// Aᵀ (A Aᵀ)⁻¹. With estimated loads (Eq. 1e) the same with K = A Aᵀ + F Fᵀ in place of A Aᵀ
+/// (then no longer a projector), K factored by QR (rootFactor): P = I − Zᵀ Z, Aplus = Zᵀ R⁻ᵀ
+/// with Z = R⁻ᵀ A.
+inline void rootNullProjector(const RootRows<double>& A, const Eigen::Matrix<double, 6, Eigen::Dynamic>& F,
+                              Eigen::MatrixXd& P, Eigen::Matrix<double, Eigen::Dynamic, 6>& Aplus) {
+  if (F.cols() == 0) {
+    const Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt(A * A.transpose());
+    P.setIdentity(A.cols(), A.cols());
+    for (int j = 0; j < A.cols(); ++j)  // column by column: no 6 x n temporary
+      P.col(j).noalias() -= A.transpose() * llt.solve(A.col(j));
+    Aplus.noalias() = A.transpose() * llt.solve(Eigen::Matrix<double, 6, 6>::Identity());
+    return;
+  }
+  const Mat6<double> R = rootFactor(A, F);
+  const RootRows<double> Z = R.transpose().triangularView<Eigen::Lower>().solve(A);
   P.setIdentity(A.cols(), A.cols());
-  for (int j = 0; j < A.cols(); ++j)  // column by column: no 6 x n temporary
-    P.col(j).noalias() -= A.transpose() * llt.solve(A.col(j));
-  Aplus.noalias() = A.transpose() * llt.solve(Eigen::Matrix<double, 6, 6>::Identity());
+  P.noalias() -= Z.transpose() * Z;
+  const Mat6<double> Rinv_t = R.transpose().triangularView<Eigen::Lower>().solve(Mat6<double>::Identity());
+  Aplus.noalias() = Z.transpose() * Rinv_t;
 }
 inline void rootNullProjector(const RootRows<double>& A, Eigen::MatrixXd& P) {
   Eigen::Matrix<double, Eigen::Dynamic, 6> Aplus(A.cols(), 6);
-  rootNullProjector(A, Mat6<double>::Zero(), P, Aplus);
+  rootNullProjector(A, Eigen::Matrix<double, 6, Eigen::Dynamic>(6, 0), P, Aplus);
 }
 
 }  // namespace rea::rea

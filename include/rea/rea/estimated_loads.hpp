@@ -3,27 +3,30 @@
 // the foot gets the contact load the six root equations need, and Eq. 1 is generalised to share
 // the root residual between that load and δq̈ in minimum norm:
 //
-//   min ½|δq̈|² + ½|u|² / (α s²)   subject to   A (q̈* + δq̈) + b − C u = 0,        (Eq. 1e)
+//   min ½|δq̈|² + ½|c|² / (α s²)   subject to   A (q̈* + δq̈) + b − C c = 0,  c ≥ 0   (Eq. 1e)
 //
-//   u = (vertical forces at the foot's support points, the horizontal force at their centroid,
-//        the vertical free moment / L),   C = St X (6 × m),
+// The load is a contact load: at each of the foot's support points a force inside a friction
+// pyramid, f_i = Σ_j c_ij e_j with e_j = (±μ, 1, 0), (0, 1, ±μ) and c_ij ≥ 0. So every vertical
+// force is ≥ 0, every horizontal force within μ of it, the centre of pressure within the convex
+// hull of the support points, and the free moment what horizontal forces at those points make.
+// C = St X (6 × m): X the world wrench (at the origin, [moment; force]) of each edge force and St
+// the six root joints' motion subspaces, so C c is what the load adds to the root rows.
 //
-// X the world wrench (at the origin, [moment; force]) of each unit of u and St the six root
-// joints' motion subspaces, so C u is what the load adds to the root rows. The solution is
+// With the edges that carry load (c > 0) fixed, the solution is Eq. 1's with K = A Aᵀ + α s² C Cᵀ:
 //
-//   K = A Aᵀ + α s² C Cᵀ,   y = K⁻¹ (A q̈* + b),   δq̈ = −Aᵀ y,   u = α s² Cᵀ y,
+//   y = K⁻¹ (A q̈* + b),   δq̈ = −Aᵀ y,   c = α s² Cᵀ y,   A q̈ + b = C c,
 //
-// and A q̈ + b = C u: the residual is exactly the estimated load's. s = κ M (M the model's mass,
-// κ = `cost_ratio`, 100): per unit of the acceleration it would give the whole body, the load is
-// κ times cheaper than δq̈, so it carries all but about 1/κ² of what it can represent, and δq̈
-// what it cannot (a foot on two support points cannot hold a moment about the line through
-// them). α ∈ [0, 1] ramps the load in and out over `ramp_s` at the ends of the stance. The
-// support points are the foot's measured markers at time t dropped onto the stance's floor, so
-// the load acts where that foot stands; a support point whose vertical share comes out negative
-// is dropped and the solve repeated, so every vertical force is ≥ 0 and the centre of pressure
-// lies within the convex hull of the support points that remain.
+// so the residual is exactly the estimated load's. Which edges carry load is a non-negative
+// least-squares problem in c alone (δq̈ eliminated: min |L⁻¹(A q̈* + b − C c)|² + |c|²/(α s²),
+// A Aᵀ = L Lᵀ), solved by Lawson and Hanson's active-set algorithm; its solution is unique and
+// continuous in the state. s = κ M (M the model's mass, κ = `cost_ratio`, 100): per unit of the
+// acceleration it would give the whole body, the load is κ times cheaper than δq̈, so it carries
+// all but about 1/κ² of what it can, and δq̈ the rest (a pull, or a moment two support points
+// cannot hold). α ∈ [0, 1] ramps the load in and out over `ramp_s` at the ends of the stance.
+// The support points are the foot's measured markers at time t dropped onto the stance's floor.
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -56,7 +59,7 @@ struct EstimatedContacts {
   double cost_ratio = 100.0;              ///< κ
   double total_mass = 0.0;                ///< M (kg); s = κ M
   double ramp_s = 0.02;
-  double free_moment_arm = 0.1;           ///< L (m): the free moment's unit is a force over L
+  double friction = 1.0;                  ///< μ of the friction pyramid
 
   bool empty() const { return stances.empty(); }
   double scale() const { return cost_ratio * total_mass; }
@@ -66,45 +69,72 @@ struct EstimatedContacts {
   void supportPoints(int k, double t, std::vector<Eigen::Vector3d>& out) const;
 };
 
-/// The estimated loads at one evaluation: per stance, its activation, support points, which of
-/// them carry load, and X (6 × m, the world wrench per unit of u); decided in double and then
+/// Edges of the friction pyramid per support point.
+constexpr int kPyramidEdges = 4;
+
+/// The estimated loads at one evaluation: per stance, its activation, support points, the world
+/// wrench of every edge force (Xall) and which edges carry load; decided in double and then
 /// shared by the Jet evaluations of the same stage.
 struct EstimateState {
   struct Stance {
     double alpha = 0.0;
     std::vector<Eigen::Vector3d> points;
-    std::vector<char> active;  ///< per support point
-    Eigen::Matrix<double, 6, Eigen::Dynamic> X;
-    Eigen::VectorXd u;         ///< the load's coordinates (double), after the solve
+    Eigen::Matrix<double, 6, Eigen::Dynamic> Xall;  ///< 6 × kPyramidEdges·points
+    std::vector<char> free;                          ///< per edge: carries load
+    Eigen::Matrix<double, 6, Eigen::Dynamic> X;      ///< Xall's free columns
+    Eigen::VectorXd c;                               ///< the free edges' forces (double)
   };
   std::vector<Stance> stances;
   bool any = false;  ///< some stance has α > 0
 };
 
-/// Sets each stance's activation and support points at t (all points active) and X.
+/// Sets each stance's activation, support points and edge wrenches at t (no edge free yet).
 void prepareEstimates(const EstimatedContacts& ec, double t, EstimateState& state);
 
-/// X of one stance from its active points (columns: vertical force per active point, the two
-/// horizontal forces at their centroid, the free moment over L).
-void buildWrenchBasis(const EstimatedContacts& ec, EstimateState::Stance& st);
+/// X of one stance from its free edges.
+void selectFreeEdges(EstimateState::Stance& st);
 
-/// α s² St (X Xᵀ) Stᵀ summed over the active stances: the estimated loads' share of K.
+/// Which edges carry load (Eq. 1e's sign constraints, Lawson–Hanson NNLS on the root residual
+/// r = A q̈* + b with δq̈ eliminated; `L` the Cholesky factor of A Aᵀ); sets each stance's free
+/// edges and X.
+void chooseFreeEdges(const EstimatedContacts& ec, const Mat6<double>& St, const Eigen::Matrix<double, 6, 6>& L,
+                     const Vec6<double>& r, EstimateState& state);
+
+/// Lawson and Hanson's non-negative least squares: min |E x − f| subject to x ≥ 0. Returns x;
+/// `passive` marks the entries left free (x > 0).
+Eigen::VectorXd nonNegativeLeastSquares(const Eigen::MatrixXd& E, const Eigen::VectorXd& f,
+                                        std::vector<char>& passive);
+
+/// F with F Fᵀ = α s² St X Xᵀ Stᵀ summed over the active stances (6 × Σm, columns √α s St X):
+/// K = A Aᵀ + F Fᵀ is factored from [Aᵀ; Fᵀ] by QR, which keeps the factor's conditioning that
+/// of the square root of K's (with s = κ M, K's condition number reaches 1e9).
 template <class S>
-Mat6<S> estimateMatrix(const EstimatedContacts& ec, const EstimateState& state, const Mat6<S>& St) {
-  Mat6<S> D = Mat6<S>::Zero();
-  const double s2 = ec.scale() * ec.scale();
+Eigen::Matrix<S, 6, Eigen::Dynamic> estimateFactor(const EstimatedContacts& ec, const EstimateState& state,
+                                                  const Mat6<S>& St) {
+  int m = 0;
+  for (const EstimateState::Stance& st : state.stances)
+    if (st.alpha > 0.0) m += int(st.X.cols());
+  Eigen::Matrix<S, 6, Eigen::Dynamic> F(6, m);
+  int col = 0;
   for (const EstimateState::Stance& st : state.stances) {
     if (st.alpha <= 0.0 || st.X.cols() == 0) continue;
-    const Mat6<double> E = st.X * st.X.transpose();
-    D += (st.alpha * s2) * (St * E.cast<S>() * St.transpose());
+    F.middleCols(col, st.X.cols()) = (std::sqrt(st.alpha) * ec.scale()) * (St * st.X.cast<S>());
+    col += int(st.X.cols());
   }
-  return D;
+  return F;
+}
+
+/// α s² St X Xᵀ Stᵀ over the active stances: the estimated loads' share of K (F Fᵀ).
+template <class S>
+Mat6<S> estimateMatrix(const EstimatedContacts& ec, const EstimateState& state, const Mat6<S>& St) {
+  const Eigen::Matrix<S, 6, Eigen::Dynamic> F = estimateFactor<S>(ec, state, St);
+  return F * F.transpose();
 }
 
 /// The estimated load of stance k as a world wrench at the origin, [moment; force], from the
-/// multiplier y of Eq. 1e: X u with u = α s² Xᵀ Stᵀ y.
+/// multiplier y of Eq. 1e: X c with c = α s² Xᵀ Stᵀ y (into `c` when given).
 Vec6<double> estimatedWrench(const EstimatedContacts& ec, const EstimateState::Stance& st,
-                             const Mat6<double>& St, const Vec6<double>& y, Eigen::VectorXd* u = nullptr);
+                             const Mat6<double>& St, const Vec6<double>& y, Eigen::VectorXd* c = nullptr);
 
 /// The load track an unmeasured stance's estimated load is reported as ("estimated_calcn_l").
 inline std::string estimatedTrackName(const std::string& link) { return "estimated_" + link; }
