@@ -1,6 +1,6 @@
 // rea_scale: static calibration. Reads a config's `scale:` section, fits the subject's model to
-// the static trial, writes the URDF, the calibrated marker set and a report as one result set
-// (io::OutputSet: all replace the previous run's, or none do).
+// the static trial (or to a motion trial), writes the URDF, the calibrated marker set and a
+// report as one result set (io::OutputSet: all replace the previous run's, or none do).
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -24,7 +24,9 @@ const char* kUsage =
     "usage: rea_scale --config FILE.yaml\n"
     "Static calibration from the config's `scale:` section: joint centres (hip by Harrington\n"
     "et al. 2007), segment lengths, mass, a de Leva full-body model for them, and marker offsets\n"
-    "from a pose fit to the static trial. Writes scale.output.{urdf, markers, report}.\n";
+    "from a pose fit to the static trial. Without one (scale.motion_trial): a standing span of\n"
+    "the motion trial, or else medians of per-frame lengths and a multi-frame pose fit with\n"
+    "offsets shared by all frames. Writes scale.output.{urdf, markers, report}.\n";
 
 void ensureParent(const std::string& path) {
   const std::filesystem::path parent = std::filesystem::path(path).parent_path();
@@ -83,7 +85,7 @@ int run(const rea::cli::Args& args) {
   Outputs out;
   writeText(out.stage(config.output_urdf), result.urdf);
   rea::model::saveMarkerSet(result.markers, out.stage(config.output_markers),
-                            "calibrated by rea_scale from " + config.static_trial);
+                            "calibrated by rea_scale from " + prep::calibrationTrial(config));
   writeText(out.stage(config.output_report), report);
   out.commit();
   std::cout << report;

@@ -18,11 +18,9 @@
 
 namespace rea::prep {
 
-namespace {
+namespace detail {
 
 using Eigen::Vector3d;
-constexpr const char* kJointCentreGroup = "joint_centre";
-constexpr const char* kFootLandmarkGroup = "foot_landmark";
 
 void rotateToWorld(io::MarkerTable& table, const Eigen::Matrix3d& R) {
   for (Eigen::Matrix3Xd& f : table.frames) f = R * f;
@@ -93,12 +91,6 @@ model::SubjectMeasurements measuredDimensions(const ScaleResult& r, const Pelvis
 // the model (hip, knee, knee epicondyles, ankle, heel, toe tip, shoulder, elbow, wrist), their
 // measured positions appended to the averaged frame. With these the skeleton's pose follows
 // the measured joint centres, whatever the prior offsets.
-struct FitTargets {
-  model::MarkerSet set;
-  std::vector<std::string> names;
-  Eigen::Matrix3Xd frame;
-};
-
 FitTargets fitTargets(const model::MarkerSet& prior_set, const model::FullBodyDescription& d,
                       const StaticLandmarks& lm, const io::MarkerTable& table, const Eigen::Matrix3Xd& mean) {
   FitTargets t;
@@ -214,18 +206,11 @@ std::string mm(double metres) {
   return buf;
 }
 
-// A static trial read, rotated into the model world and averaged over its frames.
-struct StaticTrial {
-  io::MarkerTable table;
-  detail::AveragedFrame avg;
-  double heading_deg = 0.0;  ///< as recorded, before turning to face forward
-};
-
 // The heading rule (rea/prep/heading.hpp) on a static trial: a subject facing more than 45 deg
 // away from the configured forward axis is turned about the vertical to face it. Nothing
 // rea_scale computes depends on the heading, but the pose fit's pelvis_rotation is limited.
 void faceForward(StaticTrial& s, const ScaleConfig& c, const std::string& path, std::vector<std::string>& warnings) {
-  const detail::LandmarkInput in{s.table, s.avg.mean, path};
+  const LandmarkInput in{s.table, s.avg.mean, path};
   const ScaleLandmarks& lm = c.landmarks;
   const Vector3d sacrum =
       lm.sacrum.given() ? in.point(lm.sacrum) : Vector3d(0.5 * (in.point(lm.right_psis) + in.point(lm.left_psis)));
@@ -248,7 +233,7 @@ StaticTrial readStatic(const std::string& path, const ScaleConfig& c, double sta
   StaticTrial s;
   s.table = readMarkerFile(path, &warnings);
   rotateToWorld(s.table, c.lab.worldFromLab());
-  s.avg = detail::averageFrames(s.table, start, end, where, path);
+  s.avg = averageFrames(s.table, start, end, where, path);
   faceForward(s, c, path, warnings);
   return s;
 }
@@ -257,7 +242,7 @@ StaticTrial readStatic(const std::string& path, const ScaleConfig& c, double sta
 // subject who shifted; averaging them shortens segments.
 void warnStaticMotion(const StaticTrial& s, const std::string& path, const std::string& where, double warn_mm,
                       ScaleResult& r) {
-  const std::vector<double> motion = detail::staticMotion(s.table, s.avg);
+  const std::vector<double> motion = staticMotion(s.table, s.avg);
   std::vector<std::pair<double, std::string>> moving;
   for (int m = 0; m < s.table.numMarkers(); ++m) {
     if (!std::isfinite(motion[m])) continue;
@@ -297,14 +282,14 @@ void listUnusedMarkers(const io::MarkerTable& table, const model::MarkerSet& set
   for (const std::string& name : table.names)
     if (!used.count(name) && set.find(name) < 0) r.unused_markers.push_back(name);
   if (r.unused_markers.empty()) return;
-  std::string w = c.static_trial + ": " + std::to_string(r.unused_markers.size()) +
+  std::string w = calibrationTrial(c) + ": " + std::to_string(r.unused_markers.size()) +
                   " static markers are neither landmarks nor in the marker set " + c.marker_set + ", ignored:";
   for (const std::string& n : r.unused_markers) w += " " + n;
   r.warnings.push_back(w);
 }
 
 void checkPlausibility(const ScaleConfig& c, ScaleResult& r) {
-  r.plausibility = detail::plausibilityChecks(c.subject, r.lengths, c.plausible_fraction);
+  r.plausibility = plausibilityChecks(c.subject, r.lengths, c.plausible_fraction);
   for (const PlausibilityCheck& p : r.plausibility) {
     if (p.plausible) continue;
     char buf[320];
@@ -347,8 +332,8 @@ void placeMarkers(const model::Model& model, const ScaleConfig& c, const model::
                   const StaticTrial& p, VecX<double>& q, std::vector<double>& errors, std::vector<IkMarker>& fitted,
                   ScaleResult& r) {
   const model::MarkerSet from_dimensions = r.markers;
-  const detail::LandmarkInput in{p.table, p.avg.mean, c.placement_trial};
-  const StaticLandmarks lm = detail::computeLandmarks(in, c.landmarks);
+  const LandmarkInput in{p.table, p.avg.mean, c.placement_trial};
+  const StaticLandmarks lm = computeLandmarks(in, c.landmarks);
   q = fitStaticPose(model, c, prior_set, r.description, lm, p, &errors, &fitted);
   const std::vector<std::string> measured_before = r.moved;
   r.markers = prior_set;
@@ -370,25 +355,22 @@ void placeMarkers(const model::Model& model, const ScaleConfig& c, const model::
   r.placement_frames = int(p.avg.frames.size());
 }
 
-}  // namespace
-
-ScaleResult calibrate(const ScaleConfig& c) {
-  ScaleResult r;
-  const StaticTrial dims = readStatic(c.static_trial, c, c.start_s, c.end_s, c.frames_where, r.warnings);
+ScaleResult calibrateStatic(const ScaleConfig& c, const StaticTrial& dims, const std::string& path,
+                            ScaleResult r) {
   r.heading_deg = dims.heading_deg;
   const io::MarkerTable& table = dims.table;
-  const detail::AveragedFrame& avg = dims.avg;
+  const AveragedFrame& avg = dims.avg;
   r.frames_averaged = int(avg.frames.size());
-  warnStaticMotion(dims, c.static_trial, c.frames_where, c.static_motion_warn_mm, r);
+  warnStaticMotion(dims, path, c.frames_where, c.static_motion_warn_mm, r);
   const model::MarkerSet prior_set = model::loadMarkerSet(c.marker_set);
   listUnusedMarkers(table, prior_set, c, r);
-  subjectMass(c, table, avg.frames, r);
+  if (r.mass_kg <= 0.0) subjectMass(c, table, avg.frames, r);
 
   model::SubjectSpec spec = c.subject;
   spec.mass_kg = r.mass_kg;
-  const detail::LandmarkInput in{table, avg.mean, c.static_trial};
-  r.landmarks = detail::computeLandmarks(in, c.landmarks);
-  r.lengths = detail::segmentLengths(r.landmarks);
+  const LandmarkInput in{table, avg.mean, path};
+  r.landmarks = computeLandmarks(in, c.landmarks);
+  r.lengths = segmentLengths(r.landmarks);
   checkPlausibility(c, r);
   spec.measured = measuredDimensions(r, priorPelvisFrame(prior_set, c.landmarks));
   r.description = model::describeFullBody(spec);
@@ -421,6 +403,17 @@ ScaleResult calibrate(const ScaleConfig& c) {
     r.residuals.push_back({m.name, errors[k], it != after.end() ? it->second : std::nan(""), virt});
   }
   return r;
+}
+
+}  // namespace detail
+
+std::string calibrationTrial(const ScaleConfig& c) { return c.motion ? c.motion->markers : c.static_trial; }
+
+ScaleResult calibrate(const ScaleConfig& c) {
+  if (c.motion) return detail::calibrateFromMotion(c);
+  ScaleResult r;
+  const detail::StaticTrial dims = detail::readStatic(c.static_trial, c, c.start_s, c.end_s, c.frames_where, r.warnings);
+  return detail::calibrateStatic(c, dims, c.static_trial, std::move(r));
 }
 
 }  // namespace rea::prep

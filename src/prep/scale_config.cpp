@@ -168,6 +168,68 @@ void parseWarnings(const ConfigNode& n, ScaleConfig& c) {
   }
 }
 
+// forces: {mot: grf.mot, loads: {R_: calcn_r, L_: calcn_l} | auto, cop_threshold_n: 20}
+MotionForces parseMotionForces(const ConfigNode& n) {
+  n.rejectUnknownKeys({"mot", "loads", "cop_threshold_n"});
+  MotionForces f;
+  f.mot = n["mot"].path();
+  f.where = n.where();
+  const ConfigNode loads = n["loads"];
+  if (loads.isScalar()) {
+    if (loads.string() != "auto") loads.fail("expected a map of column prefix: body, or 'auto', got '" + loads.string() + "'");
+  } else {
+    for (const auto& [prefix, body] : loads.entries()) f.loads.emplace_back(prefix, body.string());
+    if (f.loads.empty()) loads.fail("expected column prefix: body entries (e.g. R_: calcn_r), or 'auto'");
+  }
+  if (n.has("cop_threshold_n")) f.cop_threshold_n = n["cop_threshold_n"].nonNegative();
+  return f;
+}
+
+// motion_trial: {markers, frames: {start, end}, standing: auto | off, standing_min_s,
+// standing_motion_mm, max_frames, iterations, tolerance_mm, forces}
+MotionTrial parseMotionTrial(const ConfigNode& n) {
+  n.rejectUnknownKeys({"markers", "frames", "standing", "standing_min_s", "standing_motion_mm", "max_frames",
+                       "iterations", "tolerance_mm", "forces"});
+  MotionTrial m;
+  m.markers = n["markers"].path();
+  m.where = n["markers"].where();
+  m.frames_where = n.where();
+  if (n.has("frames")) parseFrames(n["frames"], m.start_s, m.end_s, m.frames_where);
+  if (n.has("standing")) {
+    const std::string v = n["standing"].string();
+    if (v != "auto" && v != "off") n["standing"].fail("expected 'auto' (use a still span if the trial has one) or 'off', got '" + v + "'");
+    m.standing_auto = v == "auto";
+  }
+  if (n.has("standing_min_s")) m.standing_min_s = n["standing_min_s"].positive();
+  if (n.has("standing_motion_mm")) m.standing_motion_mm = n["standing_motion_mm"].positive();
+  if (n.has("max_frames")) {
+    m.max_frames = n["max_frames"].integer();
+    if (m.max_frames < 3) n["max_frames"].fail("expected at least 3 frames");
+  }
+  if (n.has("iterations")) {
+    m.iterations = n["iterations"].integer();
+    if (m.iterations < 1) n["iterations"].fail("expected at least 1 iteration");
+  }
+  if (n.has("tolerance_mm")) m.tolerance_mm = n["tolerance_mm"].positive();
+  if (n.has("forces")) m.forces = parseMotionForces(n["forces"]);
+  return m;
+}
+
+// Exactly one of static_trial and motion_trial; frames and placement_trial go with a static.
+void parseTrialSource(const ConfigNode& s, ScaleConfig& c) {
+  if (s.has("static_trial") == s.has("motion_trial"))
+    s.fail("expected either 'static_trial' (a standing trial) or 'motion_trial' (a walking or other motion trial)");
+  if (s.has("static_trial")) {
+    c.static_trial = s["static_trial"].path();
+    c.frames_where = s["static_trial"].where();
+    return;
+  }
+  c.motion = parseMotionTrial(s["motion_trial"]);
+  c.frames_where = c.motion->frames_where;
+  for (const char* key : {"frames", "placement_trial", "placement_frames"})
+    if (s.has(key)) s[key].fail("goes with 'static_trial'; with 'motion_trial' use motion_trial.frames");
+}
+
 void parseOutput(const ConfigNode& n, ScaleConfig& c) {
   n.rejectUnknownKeys({"urdf", "markers", "report"});
   c.output_urdf = n["urdf"].path();
@@ -179,13 +241,12 @@ void parseOutput(const ConfigNode& n, ScaleConfig& c) {
 
 ScaleConfig parseScaleConfig(const ConfigNode& root) {
   const ConfigNode s = root["scale"];
-  s.rejectUnknownKeys({"static_trial", "marker_set", "subject", "forces", "back_model", "lab_frame", "frames",
+  s.rejectUnknownKeys({"static_trial", "motion_trial", "marker_set", "subject", "forces", "back_model", "lab_frame", "frames",
                        "placement_trial", "placement_frames", "warnings", "landmarks", "fit", "output",
                        "reference"});
   ScaleConfig c;
   c.source = root.file();
-  c.static_trial = s["static_trial"].path();
-  c.frames_where = s["static_trial"].where();
+  parseTrialSource(s, c);
   if (s.has("placement_trial")) {
     c.placement_trial = s["placement_trial"].path();
     c.placement_frames_where = s["placement_trial"].where();
@@ -198,8 +259,9 @@ ScaleConfig parseScaleConfig(const ConfigNode& root) {
   c.marker_set = s["marker_set"].path();
   parseSubject(s["subject"], c);
   if (s.has("forces")) c.force_plates = parseForces(s["forces"]);
-  if (!c.mass_kg && !c.force_plates)
-    s["subject"]["mass_kg"].fail("'force_plates' needs a 'forces' section (file, vertical columns)");
+  if (!c.mass_kg && !c.force_plates && !(c.motion && c.motion->forces))
+    s["subject"]["mass_kg"].fail(c.motion ? "'force_plates' needs motion_trial.forces (mot, loads) or a 'forces' section"
+                                          : "'force_plates' needs a 'forces' section (file, vertical columns)");
   if (s.has("back_model")) {
     try {
       c.subject.back = model::parseBackModel(s["back_model"].string());

@@ -8,6 +8,9 @@
 #include <Eigen/Core>
 
 #include "rea/io/marker_table.hpp"
+#include "rea/model/model.hpp"
+#include "rea/dynamics/data.hpp"
+#include "rea/prep/ik.hpp"
 #include "rea/prep/scale.hpp"
 
 namespace rea::prep::detail {
@@ -44,5 +47,54 @@ struct LandmarkInput {
 
 StaticLandmarks computeLandmarks(const LandmarkInput& in, const ScaleLandmarks& landmarks);
 std::map<std::string, double> segmentLengths(const StaticLandmarks& landmarks);
+
+// ------------------------------------------- pieces of the calibration, shared with the motion fit
+
+constexpr const char* kJointCentreGroup = "joint_centre";
+constexpr const char* kFootLandmarkGroup = "foot_landmark";
+
+/// A static trial (or a standing span of a motion trial) read, rotated into the model world and
+/// averaged over its frames.
+struct StaticTrial {
+  io::MarkerTable table;
+  AveragedFrame avg;
+  double heading_deg = 0.0;  ///< as recorded, before turning to face forward
+};
+
+void rotateToWorld(io::MarkerTable& table, const Eigen::Matrix3d& R);
+/// Mean summed vertical force / g of a static's force file over [start_s, end_s].
+double forcePlateMass(const ForcePlateMass& fp, double start_s, double end_s);
+/// Turns s (table and mean) about the vertical to face forward when its heading exceeds 45 deg.
+void faceForward(StaticTrial& s, const ScaleConfig& c, const std::string& path, std::vector<std::string>& warnings);
+
+/// The pelvis anatomical frame of the prior pelvis markers, in the model's pelvis frame.
+PelvisFrame priorPelvisFrame(const model::MarkerSet& set, const ScaleLandmarks& lm);
+/// r.lengths and the hip centres of r.landmarks (in its pelvis frame) as model measurements.
+model::SubjectMeasurements measuredDimensions(const ScaleResult& r, const PelvisFrame& prior_pelvis);
+
+/// The pose-fit targets: the prior dynamic markers plus virtual joint-centre markers fixed in
+/// the model ("@hip_r", ...), their measured positions appended to `mean`.
+struct FitTargets {
+  model::MarkerSet set;
+  std::vector<std::string> names;
+  Eigen::Matrix3Xd frame;
+};
+FitTargets fitTargets(const model::MarkerSet& prior_set, const model::FullBodyDescription& d,
+                      const StaticLandmarks& lm, const io::MarkerTable& table, const Eigen::Matrix3Xd& mean);
+MarkerWeights fitWeights(const ScaleConfig& c);
+/// Offset in its link's frame of a point at `world`, the model at data's pose.
+Eigen::Vector3d linkOffset(const model::Model& model, const dynamics::Data<double>& data, const std::string& link,
+                           const Eigen::Vector3d& world);
+
+void listUnusedMarkers(const io::MarkerTable& table, const model::MarkerSet& set, const ScaleConfig& c, ScaleResult& r);
+void checkPlausibility(const ScaleConfig& c, ScaleResult& r);
+
+/// The static calibration of `dims` (path: its file, for messages), adding to `r` (whose
+/// mass, if already positive, is kept).
+ScaleResult calibrateStatic(const ScaleConfig& c, const StaticTrial& dims, const std::string& path, ScaleResult r);
+
+/// Calibration from c.motion (scale_motion.cpp): a standing span if there is one, else the
+/// multi-frame fit.
+ScaleResult calibrateFromMotion(const ScaleConfig& c);
 
 }  // namespace rea::prep::detail

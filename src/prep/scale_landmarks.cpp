@@ -143,10 +143,32 @@ void centreMarker(const LandmarkInput& in, const JointMarkers& j, const std::str
   out.notes.push_back(note);
 }
 
+// The joint centre `half_width` medial of its lateral marker. The medial direction is the pelvis
+// lateral axis made perpendicular to the segment ending at the joint (proximal joint -> this
+// centre), found by fixed-point iteration: the epicondylar and malleolar axes are perpendicular
+// to their segment, so an abducted leg (a wide stance) keeps its centre on the segment instead
+// of half a width times the abduction angle along it. Legs parallel to the pelvis's vertical
+// give the pelvis axis itself.
+Eigen::Vector3d medialOf(const Eigen::Vector3d& lateral_marker, double half_width, const Eigen::Vector3d& lateral_dir,
+                         const Eigen::Vector3d* proximal) {
+  Eigen::Vector3d centre = lateral_marker - half_width * lateral_dir;
+  if (!proximal) return centre;
+  for (int k = 0; k < 5; ++k) {
+    const Eigen::Vector3d axis = *proximal - centre;
+    if (axis.norm() < 1e-3) break;
+    const Eigen::Vector3d u = axis.normalized();
+    const Eigen::Vector3d dir = lateral_dir - lateral_dir.dot(u) * u;
+    if (dir.norm() < 0.5) break;  // segment within 30 deg of the pelvis axis: no medial direction left
+    centre = lateral_marker - half_width * dir.normalized();
+  }
+  return centre;
+}
+
 // Centre and width of a joint from its lateral marker and the medial marker or the width;
-// `lateral_dir` points from the body's midline out through this side.
+// `lateral_dir` points from the body's midline out through this side, `proximal` is the joint
+// centre at the other end of the segment (nullptr: none).
 void jointCentre(const LandmarkInput& in, const JointMarkers& j, const std::string& joint, const std::string& sx,
-                 const Eigen::Vector3d& lateral_dir, StaticLandmarks& out) {
+                 const Eigen::Vector3d& lateral_dir, StaticLandmarks& out, const Eigen::Vector3d* proximal = nullptr) {
   const std::string key = joint + sx;
   if (j.centre.given()) return centreMarker(in, j, key, out);
   const Eigen::Vector3d lat = in.point(j.lateral);
@@ -160,10 +182,11 @@ void jointCentre(const LandmarkInput& in, const JointMarkers& j, const std::stri
     return;
   }
   const double w = *j.width_m;  // the config requires medial or width_m
-  out.points[key] = lat - 0.5 * w * lateral_dir;
+  out.points[key] = medialOf(lat, 0.5 * w, lateral_dir, proximal);
   out.widths[key] = w;
   std::ostringstream note;
-  note << key << ": " << j.lateral.marker << " moved medially (pelvis Z) by half the configured width " << w << " m";
+  note << key << ": " << j.lateral.marker << " moved medially by half the configured width " << w
+       << " m (pelvis Z made perpendicular to the segment" << (proximal ? "" : "; no proximal joint: pelvis Z") << ")";
   out.notes.push_back(note.str());
 }
 
@@ -217,8 +240,10 @@ void sideLandmarks(const LandmarkInput& in, const SideLandmarks& s, bool right, 
   const std::string sx = right ? "_r" : "_l";
   const double sign = right ? 1.0 : -1.0;
   const Eigen::Vector3d lateral = sign * out.pelvis.R.col(2);
-  jointCentre(in, s.knee, "knee", sx, lateral, out);
-  jointCentre(in, s.ankle, "ankle", sx, lateral, out);
+  const Eigen::Vector3d hip = out.points.at("hip" + sx);
+  jointCentre(in, s.knee, "knee", sx, lateral, out, &hip);
+  const Eigen::Vector3d knee = out.points.at("knee" + sx);
+  jointCentre(in, s.ankle, "ankle", sx, lateral, out, &knee);
   out.points["heel" + sx] = in.point(s.heel);
   out.points["toe" + sx] = in.point(s.toe);
   if (s.shoulder_centre.given()) {

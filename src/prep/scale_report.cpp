@@ -68,9 +68,15 @@ void lengthSection(std::ostream& out, const ScaleConfig& c, const ScaleResult& r
 }
 
 void residualSection(std::ostream& out, const ScaleResult& r) {
-  out << "pose fit residuals (mm)\n"
-      << "  before: scaled model with the prior offsets, pose fitted to the averaged static frame\n"
-      << "  after:  calibrated offsets, RMS over " << r.frames_refit << " static frames each fitted\n";
+  const bool multi = r.motion && r.motion->source == MotionFit::Source::Motion;
+  out << "pose fit residuals (mm)\n";
+  if (multi)
+    out << "  before: scaled model with the prior offsets, RMS over the " << r.frames_refit
+        << " fitted frames (first alternation)\n"
+        << "  after:  calibrated (shared) offsets, markers only as rea_ik tracks them, RMS over the same frames\n";
+  else
+    out << "  before: scaled model with the prior offsets, pose fitted to the averaged static frame\n"
+        << "  after:  calibrated offsets, RMS over " << r.frames_refit << " static frames each fitted\n";
   char line[160];
   std::snprintf(line, sizeof line, "  %-18s %8s %8s\n", "marker", "before", "after");
   out << line;
@@ -81,7 +87,8 @@ void residualSection(std::ostream& out, const ScaleResult& r) {
   }
   std::snprintf(line, sizeof line, "  %-18s %8.2f %8.2f\n", "RMS (markers)", 1000 * rms(r.residuals, false, false),
                 1000 * rms(r.residuals, true, false));
-  out << line << "  joint-centre targets of the pose fit (model joint centre vs measured):\n";
+  out << line << "  joint-centre targets of the pose fit (model joint centre vs measured" << (multi ? ", RMS over the frames" : "")
+      << "):\n";
   for (const MarkerResidual& m : r.residuals) {
     if (!m.virtual_marker) continue;
     std::snprintf(line, sizeof line, "  %-18s %8.2f\n", m.name.c_str(), 1000 * m.before);
@@ -130,6 +137,40 @@ void stillnessLine(std::ostream& out, const ScaleResult& r) {
       << " deg from the configured forward axis (pelvis anterior axis)\n\n";
 }
 
+std::string frameList(const std::vector<double>& times) {
+  if (times.empty()) return "none";
+  std::string out = std::to_string(times.size()) + " frames, " + fixed(times.front(), 3) + " - " + fixed(times.back(), 3) + " s";
+  if (times.size() > 1) out += ", every " + fixed((times.back() - times.front()) / double(times.size() - 1), 3) + " s on average";
+  return out;
+}
+
+void motionSection(std::ostream& out, const ScaleResult& r) {
+  if (!r.motion) return;
+  const MotionFit& m = *r.motion;
+  out << "motion trial\n  standing search: " << m.standing_note << "\n";
+  if (!m.mass_note.empty()) out << "  force-plate mass: " << m.mass_note << "\n";
+  if (m.source == MotionFit::Source::Standing) {
+    out << "\n";
+    return;
+  }
+  out << "  frames fitted: " << frameList(m.frame_times) << "; " << m.frames_skipped
+      << " frames of the span lacked a landmark marker\n"
+      << "  pose/offset alternations: " << m.iterations << ", last largest offset change " << fixed(1000.0 * m.last_offset_change_m, 3)
+      << " mm (" << (m.converged ? "converged" : "NOT converged") << ")\n"
+      << "  per-frame landmark lengths (m): the median is the value used\n";
+  char line[160];
+  std::snprintf(line, sizeof line, "  %-16s %9s %9s %9s %8s %7s\n", "name", "median", "q25", "q75", "IQR mm", "frames");
+  out << line;
+  for (const auto& [name, l] : m.lengths) {
+    std::snprintf(line, sizeof line, "  %-16s %9.4f %9.4f %9.4f %8.1f %7d\n", name.c_str(), l.median, l.q25, l.q75,
+                  1000.0 * (l.q75 - l.q25), l.frames);
+    out << line;
+  }
+  out << "  marker RMS per segment group with the calibrated offsets (mm, markers only, as rea_ik):";
+  for (const auto& [group, v] : m.group_rms) out << " " << group << " " << fixed(1000.0 * v, 2);
+  out << "\n\n";
+}
+
 void listSection(std::ostream& out, const char* title, const std::vector<std::string>& names) {
   out << title << " (" << names.size() << "):";
   for (const std::string& n : names) out << " " << n;
@@ -140,21 +181,33 @@ void listSection(std::ostream& out, const char* title, const std::vector<std::st
 
 std::string formatReport(const ScaleConfig& c, const ScaleResult& r) {
   std::ostringstream out;
-  out << "rea_scale: static calibration\n"
-      << "config: " << c.source << "\n"
-      << "static trial: " << c.static_trial << " (" << r.frames_averaged << " frames averaged)\n"
-      << "lab frame: up " << c.lab.up << ", forward " << c.lab.forward << "\n"
+  const bool multi = r.motion && r.motion->source == MotionFit::Source::Motion;
+  out << (c.motion ? "rea_scale: calibration from a motion trial\n" : "rea_scale: static calibration\n")
+      << "config: " << c.source << "\n";
+  if (!c.motion)
+    out << "static trial: " << c.static_trial << " (" << r.frames_averaged << " frames averaged)\n";
+  else if (!multi)
+    out << "motion trial: " << c.motion->markers << ", its standing span " << fixed(r.motion->span_start, 2) << " - "
+        << fixed(r.motion->span_end, 2) << " s as the static trial (" << r.frames_averaged << " frames averaged)\n";
+  else
+    out << "motion trial: " << c.motion->markers << ", multi-frame fit over " << r.frames_refit << " frames ("
+        << fixed(r.motion->span_start, 2) << " - " << fixed(r.motion->span_end, 2) << " s)\n";
+  out << "lab frame: up " << c.lab.up << ", forward " << c.lab.forward << "\n"
       << "prior marker set: " << c.marker_set << "\n\n";
   subjectSection(out, c, r);
-  stillnessLine(out, r);
+  if (!multi) stillnessLine(out, r);
+  motionSection(out, r);
   landmarkSection(out, r);
   lengthSection(out, c, r);
   plausibilitySection(out, c, r);
   placementSection(out, c, r);
   residualSection(out, r);
-  listSection(out, "markers moved (offset re-measured in the static pose)", r.moved);
-  listSection(out, "markers kept (not in the static trial: prior offsets)", r.kept);
-  listSection(out, "static markers not used (neither landmarks nor in the marker set)", r.unused_markers);
+  listSection(out, multi ? "markers moved (offset re-measured over the fitted frames)"
+                          : "markers moved (offset re-measured in the static pose)", r.moved);
+  listSection(out, multi ? "markers kept (not in the motion trial: prior offsets)"
+                         : "markers kept (not in the static trial: prior offsets)", r.kept);
+  listSection(out, multi ? "trial markers not used (neither landmarks nor in the marker set)"
+                         : "static markers not used (neither landmarks nor in the marker set)", r.unused_markers);
   if (!r.warnings.empty()) {
     out << "\nwarnings:\n";
     for (const std::string& w : r.warnings) out << "  " << w << "\n";

@@ -3,6 +3,14 @@
 // masses and inertias); and each marker's offset in its body, from a weighted least-squares
 // pose fit of that model to the averaged static frame.
 //
+// Without a static trial (scale.motion_trial instead of scale.static_trial): a standing span
+// found in the motion trial (every marker still for standing_min_s) is used as the static
+// trial; without one, the dimensions are the medians over the fitted frames of the per-frame
+// landmark lengths (a segment length is invariant over a rigid motion), and the offsets come
+// from a multi-frame pose fit in which each marker's body-frame offset is shared by all frames
+// (per-frame poses and shared offsets alternated until the offsets settle: each step lowers
+// the same weighted least-squares cost).
+//
 // Which markers define which landmark comes from the config (ScaleConfig), so a trial with
 // another lab's marker names works given a marker-set file and a config. All geometry is done
 // in the model's world convention (X forward, Y up, Z right); the lab frame of the trial is
@@ -20,12 +28,15 @@
 
 #include <map>
 #include <optional>
+#include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "rea/config/config.hpp"
+#include "rea/io/marker_table.hpp"
 #include "rea/model/full_body_generator.hpp"
 #include "rea/model/marker_set.hpp"
 
@@ -96,9 +107,37 @@ struct ForcePlateMass {
   std::string where;
 };
 
+/// Force plates of a motion trial, for the subject's mass by prep::plateMass (the mean vertical
+/// force over the samples where every foot the markers put on the ground is on a plate).
+struct MotionForces {
+  std::string mot;  ///< .mot/.sto, lab frame like the markers
+  /// Column prefix -> body: "R_" -> calcn_r reads R_ground_force_v{x,y,z}, R_ground_force_p{x,y,z}
+  /// and R_ground_torque_{x,y,z}. Empty: `auto`, every <prefix>ground_force_vx plate of the file,
+  /// each contact put on the foot (the marker set's foot markers) over its centre of pressure.
+  std::vector<std::pair<std::string, std::string>> loads;
+  double cop_threshold_n = 20.0;
+  std::string where;
+};
+
+/// scale.motion_trial: calibration from a motion trial (see the file comment).
+struct MotionTrial {
+  std::string markers;  ///< .trc / .c3d
+  std::string where;    ///< config location of motion_trial.markers
+  double start_s = -1e300, end_s = 1e300;  ///< span searched and fitted (frames: {start, end})
+  std::string frames_where;
+  bool standing_auto = true;       ///< standing: auto (default) | off
+  double standing_min_s = 1.0;     ///< shortest still span used as the static
+  double standing_motion_mm = 5.0; ///< stillness: every marker's RMS motion over the span
+  int max_frames = 60;             ///< frames of the multi-frame fit, evenly spread over the span
+  int iterations = 8;              ///< at most this many pose/offset alternations
+  double tolerance_mm = 0.1;       ///< stop once no offset moves more than this
+  std::optional<MotionForces> forces;
+};
+
 struct ScaleConfig {
   std::string source;  ///< config file
-  std::string static_trial;
+  std::string static_trial;  ///< empty with a motion trial
+  std::optional<MotionTrial> motion;
   std::string marker_set;
   model::SubjectSpec subject;          ///< height, sex, back model, name (mass below)
   std::optional<double> mass_kg;       ///< given in the config, else force plates
@@ -197,6 +236,28 @@ struct PlausibilityCheck {
   bool width = false;
 };
 
+/// A length measured in every fitted frame of a motion trial: its median (the value used),
+/// quartiles and count.
+struct LengthSpread {
+  double median = 0.0, q25 = 0.0, q75 = 0.0;
+  int frames = 0;
+};
+
+/// What a motion-trial calibration used and how well it fitted.
+struct MotionFit {
+  enum class Source { Standing, Motion } source = Source::Motion;
+  double span_start = 0.0, span_end = 0.0;  ///< the standing span, or the frames fitted
+  std::vector<double> frame_times;          ///< times of the frames fitted (multi-frame fit)
+  int frames_skipped = 0;                   ///< frames in the span lacking a landmark marker
+  std::map<std::string, LengthSpread> lengths;  ///< per-frame landmark lengths
+  int iterations = 0;
+  double last_offset_change_m = 0.0;  ///< largest offset change in the last alternation
+  bool converged = false;
+  std::string standing_note;          ///< the standing search's outcome
+  std::map<std::string, double> group_rms;  ///< after: RMS per segment group (reportGroups)
+  std::string mass_note;              ///< plate mass: samples used, stances left out
+};
+
 struct ScaleResult {
   double mass_kg = 0.0;
   std::string mass_source;
@@ -217,8 +278,22 @@ struct ScaleResult {
   std::map<std::string, double> static_motion_mm;  ///< RMS motion per marker, averaged frames
   int frames_averaged = 0;
   int frames_refit = 0;
+  std::optional<MotionFit> motion;  ///< set by a motion-trial calibration
   std::vector<std::string> warnings;
 };
+
+/// The longest span inside [start, end] over which every marker's RMS motion about its mean
+/// stays at most `motion_mm`, if it lasts at least `min_s`; start = end = 0 when none does.
+struct StandingSpan {
+  double start = 0.0, end = 0.0;
+  int frames = 0;
+  double worst_mm = 0.0;  ///< largest RMS marker motion over the span
+  bool found() const { return frames > 0; }
+};
+StandingSpan findStandingSpan(const io::MarkerTable& table, double start, double end, double min_s, double motion_mm);
+
+/// Where the calibration's markers came from (static trial, or motion trial), for messages.
+std::string calibrationTrial(const ScaleConfig& config);
 
 /// Runs the whole calibration. Throws config::ConfigError (naming the field) for a landmark
 /// marker the trial lacks, ScaleError / io::InputError / model::ModelError for bad input.
