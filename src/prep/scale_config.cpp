@@ -22,9 +22,20 @@ MarkerField requiredMarker(const ConfigNode& parent, const std::string& key) {
 
 // {marker: R_KJC} (the centre itself), or {lateral, medial | width_m}; with a centre marker the
 // lateral/medial pair is optional and only gives the width.
-JointMarkers jointMarkers(const ConfigNode& n, bool needs_medial_or_width) {
-  n.rejectUnknownKeys({"marker", "lateral", "medial", "width_m"});
+JointMarkers jointMarkers(const ConfigNode& n, bool needs_medial_or_width, bool may_be_functional = false) {
+  n.rejectUnknownKeys({"marker", "lateral", "medial", "width_m", "functional"});
   JointMarkers j;
+  if (n.has("functional")) {
+    if (!may_be_functional) n["functional"].fail("only a knee or an ankle can be functional");
+    j.functional = n["functional"].boolean();
+    j.functional_where = n["functional"].where();
+  }
+  if (j.functional) {
+    for (const char* key : {"marker", "lateral", "medial"})
+      if (n.has(key)) n[key].fail("a functional joint centre comes from the motion, not from a '" + std::string(key) + "' marker");
+    if (n.has("width_m")) j.width_m = n["width_m"].positive();
+    return j;
+  }
   j.centre = markerField(n, "marker");
   j.lateral = j.centre.given() ? markerField(n, "lateral") : requiredMarker(n, "lateral");
   j.medial = markerField(n, "medial");
@@ -41,8 +52,8 @@ void finishSide(const ConfigNode& lm, const std::string& sx, SideLandmarks& side
 }
 
 void parseSide(const ConfigNode& lm, const std::string& sx, SideLandmarks& side) {
-  side.knee = jointMarkers(lm["knee" + sx], true);
-  side.ankle = jointMarkers(lm["ankle" + sx], true);
+  side.knee = jointMarkers(lm["knee" + sx], true, true);
+  side.ankle = jointMarkers(lm["ankle" + sx], true, true);
   const ConfigNode foot = lm["foot" + sx];
   foot.rejectUnknownKeys({"heel", "toe"});
   side.heel = requiredMarker(foot, "heel");
@@ -285,6 +296,12 @@ ScaleConfig parseScaleConfig(const ConfigNode& root) {
   if (s.has("fit")) parseFit(s["fit"], c);
   parseOutput(s["output"], c);
   if (s.has("reference")) parseReference(s["reference"], c);
+  if (!c.motion)
+    for (const SideLandmarks* side : {&c.landmarks.right, &c.landmarks.left})
+      for (const JointMarkers* j : {&side->knee, &side->ankle})
+        if (j->functional)
+          throw config::ConfigError(j->functional_where + ": a functional joint centre needs the motion of a "
+                                    "'motion_trial' (a static trial has none)");
   return c;
 }
 

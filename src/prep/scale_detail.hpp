@@ -93,6 +93,17 @@ void checkPlausibility(const ScaleConfig& c, ScaleResult& r);
 /// mass, if already positive, is kept).
 ScaleResult calibrateStatic(const ScaleConfig& c, const StaticTrial& dims, const std::string& path, ScaleResult r);
 
+/// How far along a hinge axis the second target of a functional joint lies (m).
+constexpr double kAxisTargetM = 0.05;
+/// A knee's or ankle's axis in the model (in the proximal body's frame at q = 0), pointing to
+/// this side's lateral.
+Eigen::Vector3d lateralJointAxis(const model::FullBodyDescription& d, const std::string& joint, const std::string& sx);
+/// Functional knee and ankle centres (scale_functional.cpp): for each joint the config marks
+/// functional, the centre (points[joint + sx]) and a point kAxisTargetM along its lateral axis
+/// (points[joint + "_axis" + sx]) in every frame's landmarks; a row per joint in fit.functional.
+void functionalJoints(const io::MarkerTable& table, const std::vector<int>& frames, const ScaleConfig& c,
+                      const model::MarkerSet& set, std::vector<StaticLandmarks>& lms, MotionFit& fit);
+
 /// Calibration from c.motion (scale_motion.cpp): a standing span if there is one, else the
 /// multi-frame fit.
 ScaleResult calibrateFromMotion(const ScaleConfig& c);

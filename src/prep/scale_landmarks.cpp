@@ -170,6 +170,7 @@ Eigen::Vector3d medialOf(const Eigen::Vector3d& lateral_marker, double half_widt
 void jointCentre(const LandmarkInput& in, const JointMarkers& j, const std::string& joint, const std::string& sx,
                  const Eigen::Vector3d& lateral_dir, StaticLandmarks& out, const Eigen::Vector3d* proximal = nullptr) {
   const std::string key = joint + sx;
+  if (j.functional) return;  // from the motion (scale_functional.cpp), after the landmarks
   if (j.centre.given()) return centreMarker(in, j, key, out);
   const Eigen::Vector3d lat = in.point(j.lateral);
   if (j.medial.given()) {
@@ -242,8 +243,8 @@ void sideLandmarks(const LandmarkInput& in, const SideLandmarks& s, bool right, 
   const Eigen::Vector3d lateral = sign * out.pelvis.R.col(2);
   const Eigen::Vector3d hip = out.points.at("hip" + sx);
   jointCentre(in, s.knee, "knee", sx, lateral, out, &hip);
-  const Eigen::Vector3d knee = out.points.at("knee" + sx);
-  jointCentre(in, s.ankle, "ankle", sx, lateral, out, &knee);
+  const auto knee = out.points.find("knee" + sx);  // absent while a functional knee is still to come
+  jointCentre(in, s.ankle, "ankle", sx, lateral, out, knee != out.points.end() ? &knee->second : nullptr);
   out.points["heel" + sx] = in.point(s.heel);
   out.points["toe" + sx] = in.point(s.toe);
   if (s.shoulder_centre.given()) {

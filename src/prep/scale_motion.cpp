@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <set>
 #include <sstream>
@@ -315,6 +314,55 @@ void medianDimensions(const std::vector<StaticLandmarks>& lms, ScaleResult& r, M
 
 // ------------------------------------------------------------------------ multi-frame fit
 
+// Measured points the gauge targets need besides the landmarks: the sacrum (or mid-PSIS) and
+// the lateral markers of joints placed by a width.
+void addGaugePoints(const io::MarkerTable& table, const Eigen::Matrix3Xd& frame, const ScaleConfig& c,
+                    StaticLandmarks& lm) {
+  const LandmarkInput in{table, frame, c.motion->markers};
+  const ScaleLandmarks& l = c.landmarks;
+  lm.points["sacrum_mid"] = l.sacrum.given() ? in.point(l.sacrum) : Vector3d(0.5 * (in.point(l.right_psis) + in.point(l.left_psis)));
+  for (const std::string sx : {"_r", "_l"}) {
+    const SideLandmarks& side = sx == "_r" ? l.right : l.left;
+    for (const auto& [joint, j] : {std::pair<std::string, const JointMarkers*>{"knee", &side.knee}, {"ankle", &side.ankle}})
+      if (!j->functional && !j->centre.given() && !j->medial.given()) lm.points[joint + "_lateral_marker" + sx] = in.point(j->lateral);
+  }
+}
+
+// Targets that fix what the joint centres leave free when every offset is fitted: without them
+// a segment could turn about the line through its joint centres, its markers' offsets turning
+// with it, at no cost (the alternation then drifts instead of converging). The pelvis's
+// anatomical frame sits where the prior marker set puts it (as the hip placement assumes); a
+// femur or tibia turns so that the lateral marker of a width-placed joint lies on the model's
+// joint axis, or so that the model's axis is the functional one.
+void addGaugeTargets(const model::FullBodyDescription& d, const StaticLandmarks& lm, const PelvisFrame& prior_pelvis,
+                     const Vector3d& prior_sacrum, const ScaleConfig& c, FitTargets& t) {
+  std::vector<std::pair<model::MarkerDef, Vector3d>> extra;
+  auto add = [&](const std::string& name, const std::string& body, const Vector3d& local, const std::string& measured) {
+    if (lm.points.count(measured)) extra.push_back({{"@" + name, body, local, kJointCentreGroup, false}, lm.points.at(measured)});
+  };
+  add("asis_mid", "pelvis", prior_pelvis.origin, "asis_mid");
+  add("sacrum_mid", "pelvis", prior_sacrum, "sacrum_mid");
+  for (const std::string sx : {"_r", "_l"}) {
+    const SideLandmarks& side = sx == "_r" ? c.landmarks.right : c.landmarks.left;
+    const double sign = sx == "_r" ? 1.0 : -1.0;
+    for (const auto& [joint, j] : {std::pair<std::string, const JointMarkers*>{"knee", &side.knee}, {"ankle", &side.ankle}}) {
+      const model::Landmark& centre = d.landmarks.at(joint + sx);
+      if (j->functional)
+        add(joint + "_axis" + sx, centre.body, centre.position + kAxisTargetM * lateralJointAxis(d, joint, sx), joint + "_axis" + sx);
+      else if (j->width_m && !j->medial.given() && !j->centre.given())
+        add(joint + "_lateral" + sx, centre.body, centre.position + Vector3d(0.0, 0.0, sign * 0.5 * *j->width_m),
+            joint + "_lateral_marker" + sx);
+    }
+  }
+  const long n0 = t.frame.cols();
+  t.frame.conservativeResize(3, n0 + long(extra.size()));
+  for (size_t i = 0; i < extra.size(); ++i) {
+    t.set.markers.push_back(extra[i].first);
+    t.names.push_back(extra[i].first.name);
+    t.frame.col(n0 + long(i)) = extra[i].second;
+  }
+}
+
 // The fit's state: per-frame poses and the shared offsets (r.markers), and the residuals.
 struct MultiFrame {
   std::vector<FitTargets> targets;  // per fitted frame: measured positions incl. joint centres
@@ -369,7 +417,6 @@ double updateOffsets(const model::Model& model, const io::MarkerTable& table, co
     }
     if (n == 0) continue;
     const Vector3d next = sum / n;
-    if (std::getenv("REA_SCALE_DEBUG") && (next - m.offset).norm() > change) std::fprintf(stderr, "  %s %.3f\n", m.name.c_str(), 1000*(next - m.offset).norm());
     change = std::max(change, (next - m.offset).norm());
     m.offset = next;
   }
@@ -418,8 +465,14 @@ void multiFrameFit(const model::Model& model, const ScaleConfig& c, const model:
                    const io::MarkerTable& table, const std::vector<int>& frames,
                    const std::vector<StaticLandmarks>& lms, ScaleResult& r, MotionFit& fit) {
   MultiFrame mf;
-  for (size_t k = 0; k < frames.size(); ++k)
+  const PelvisFrame prior_pelvis = priorPelvisFrame(prior_set, c.landmarks);
+  auto offset = [&](const MarkerField& f) { return prior_set.markers[size_t(prior_set.find(f.marker))].offset; };
+  const ScaleLandmarks& l = c.landmarks;
+  const Vector3d prior_sacrum = l.sacrum.given() ? offset(l.sacrum) : Vector3d(0.5 * (offset(l.right_psis) + offset(l.left_psis)));
+  for (size_t k = 0; k < frames.size(); ++k) {
     mf.targets.push_back(fitTargets(prior_set, r.description, lms[k], table, table.frames[frames[k]]));
+    addGaugeTargets(r.description, lms[k], prior_pelvis, prior_sacrum, c, mf.targets.back());
+  }
   r.markers = prior_set;
   r.markers.model = std::filesystem::path(c.output_urdf).filename().string();
   std::vector<double> before;
@@ -427,7 +480,6 @@ void multiFrameFit(const model::Model& model, const ScaleConfig& c, const model:
     solvePoses(model, c, r.markers, mf);
     if (before.empty()) before = rmsPerMarker(mf.errors, mf.fitted.size());
     fit.last_offset_change_m = updateOffsets(model, table, frames, mf, r.markers);
-    if (std::getenv("REA_SCALE_DEBUG")) std::fprintf(stderr, "iteration %d: change %.3f mm\n", fit.iterations, 1000.0 * fit.last_offset_change_m);
     if (1000.0 * fit.last_offset_change_m < c.motion->tolerance_mm) {
       fit.converged = true;
       break;
@@ -483,11 +535,13 @@ ScaleResult calibrateOverMotion(const ScaleConfig& c, io::MarkerTable table, con
     pelvis.push_back(lms.back().pelvis);
   }
   r.heading_deg = faceMotionForward(table, pelvis, c, lms, r.warnings);
+  const model::MarkerSet prior_set = model::loadMarkerSet(c.marker_set);
+  for (size_t k = 0; k < frames.size(); ++k) addGaugePoints(table, table.frames[frames[k]], c, lms[k]);
+  functionalJoints(table, frames, c, prior_set, lms, fit);
   fit.source = MotionFit::Source::Motion;
   fit.span_start = table.times[frames.front()];
   fit.span_end = table.times[frames.back()];
   for (int f : frames) fit.frame_times.push_back(table.times[f]);
-  const model::MarkerSet prior_set = model::loadMarkerSet(c.marker_set);
   listUnusedMarkers(table, prior_set, c, r);
   configMass(c, r);
   if (!c.mass_kg && c.force_plates) {

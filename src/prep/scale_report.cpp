@@ -166,6 +166,12 @@ void motionSection(std::ostream& out, const ScaleResult& r) {
                   1000.0 * (l.q75 - l.q25), l.frames);
     out << line;
   }
+  for (const FunctionalJoint& f : m.functional) {
+    out << "  functional " << f.joint << ": hinge of " << f.distal.size() << " markers relative to " << f.proximal.size()
+        << " over " << f.frames << " frames; axis-point residual " << fixed(1000.0 * f.residual_m, 2)
+        << " mm RMS, singular-value ratio " << fixed(f.hinge_ratio, 3) << " (0: a perfect hinge), centre "
+        << fixed(1000.0 * f.axis_offset_m, 1) << " mm along the axis from its anchor (knee: the hip centre's foot; ankle: the point nearest the heel-toe line)\n";
+  }
   out << "  marker RMS per segment group with the calibrated offsets (mm, markers only, as rea_ik):";
   for (const auto& [group, v] : m.group_rms) out << " " << group << " " << fixed(1000.0 * v, 2);
   out << "\n\n";

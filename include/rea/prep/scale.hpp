@@ -66,6 +66,11 @@ struct JointMarkers {
   MarkerField lateral;
   MarkerField medial;
   std::optional<double> width_m;  ///< joint width between the marker centres
+  /// Knee or ankle of a motion trial (`functional: true`): the hinge axis of the distal
+  /// segment's markers relative to the proximal segment's (the marker set's markers on those
+  /// bodies), its centre where the model puts the joint on that axis (see scale_functional.cpp).
+  bool functional = false;
+  std::string functional_where;
 };
 
 enum class HipRegression { Harrington2007, Bell1990 };
@@ -244,6 +249,16 @@ struct LengthSpread {
 };
 
 /// What a motion-trial calibration used and how well it fitted.
+/// A functional hinge (knee or ankle) fitted over the frames of a motion trial.
+struct FunctionalJoint {
+  std::string joint;                 ///< knee_r, ankle_l, ...
+  std::vector<std::string> proximal, distal;  ///< the two clusters' markers
+  double residual_m = 0.0;           ///< RMS distance between the axis point seen from each cluster
+  double hinge_ratio = 0.0;          ///< smallest / second-smallest singular value: 0 = a perfect hinge
+  double axis_offset_m = 0.0;        ///< centre minus anchor along the axis (knee: the hip centre's foot on it; ankle: its point nearest the heel-toe line)
+  int frames = 0;
+};
+
 struct MotionFit {
   enum class Source { Standing, Motion } source = Source::Motion;
   double span_start = 0.0, span_end = 0.0;  ///< the standing span, or the frames fitted
@@ -256,6 +271,7 @@ struct MotionFit {
   std::string standing_note;          ///< the standing search's outcome
   std::map<std::string, double> group_rms;  ///< after: RMS per segment group (reportGroups)
   std::string mass_note;              ///< plate mass: samples used, stances left out
+  std::vector<FunctionalJoint> functional;
 };
 
 struct ScaleResult {
