@@ -159,8 +159,8 @@ io::ExternalLoads loadsFor(const MotionForces& f, const io::Storage& s) {
 }
 
 // The marker set's foot markers by body, those the trial has (for loads: auto).
-std::vector<std::pair<std::string, std::vector<std::string>>> footMarkers(const model::MarkerSet& set,
-                                                                         const io::MarkerTable& table) {
+std::vector<std::pair<std::string, std::vector<std::string>>> footMarkerNames(const model::MarkerSet& set,
+                                                                             const io::MarkerTable& table) {
   std::vector<std::pair<std::string, std::vector<std::string>>> out;
   for (const FootTrack& foot : footTracks(set, table.names)) {
     std::vector<std::string> names;
@@ -168,6 +168,21 @@ std::vector<std::pair<std::string, std::vector<std::string>>> footMarkers(const 
     out.emplace_back(foot.body, names);
   }
   return out;
+}
+
+// First and last time any load of the trial is loaded (0, 0 when none is).
+std::pair<double, double> loadedRange(const Trial& t) {
+  double first = 0.0, last = 0.0;
+  bool any = false;
+  for (const std::vector<bool>& flags : t.loaded)
+    for (size_t i = 0; i < flags.size(); ++i) {
+      if (!flags[i]) continue;
+      const double time = t.loads.times[long(i)];
+      first = any ? std::min(first, time) : time;
+      last = any ? std::max(last, time) : time;
+      any = true;
+    }
+  return {first, last};
 }
 
 // prep::plateMass over [start, end] of the motion trial (markers in the lab frame).
@@ -188,13 +203,20 @@ PlateMass motionPlateMass(const MotionForces& f, const io::MarkerTable& lab_mark
   s.labToModel = world_from_lab;
   s.copThreshold = f.cop_threshold_n;
   s.events.threshold_n = f.cop_threshold_n;
-  if (f.loads.empty()) s.autoFeet = footMarkers(set, lab_markers);
+  if (f.loads.empty()) s.autoFeet = footMarkerNames(set, lab_markers);
   s.windowKind = TrialSettings::WindowKind::Explicit;
   const double t0 = std::max({start, lab_markers.times[0], loads.times[0]});
   const double t1 = std::min({end, lab_markers.times[lab_markers.numFrames() - 1], loads.times[loads.numSamples() - 1]});
   s.windowStart = t0;
   s.windowEnd = t1;
   io::Warnings trial_warnings;
+  const Trial span = conditionTrial(lab_markers, loads, s, &trial_warnings);
+  // Before the first and after the last contact on any plate the subject stands where no plate
+  // measures (beside a treadmill's belts, on a staircase's upper steps): those samples are cut
+  // off here, because plateMass's stance rule (within 40 mm of the lowest height a foot reaches)
+  // does not see a stance on a higher step. Measured on stair-descent: 41.4 kg without the cut.
+  const auto [first, last] = loadedRange(span);
+  if (first < last) s.windowStart = first, s.windowEnd = last;
   const Trial trial = conditionTrial(lab_markers, loads, s, &trial_warnings);
   PlateMass pm = plateMass(trial, footTracks(set, trial.markers.names));
   if (pm.mass_kg <= 0.0)

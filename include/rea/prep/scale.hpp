@@ -134,7 +134,7 @@ struct MotionTrial {
   double standing_min_s = 1.0;     ///< shortest still span used as the static
   double standing_motion_mm = 5.0; ///< stillness: every marker's RMS motion over the span
   int max_frames = 60;             ///< frames of the multi-frame fit, evenly spread over the span
-  int iterations = 8;              ///< at most this many pose/offset alternations
+  int iterations = 30;             ///< at most this many pose/offset alternations
   double tolerance_mm = 0.1;       ///< stop once no offset moves more than this
   std::optional<MotionForces> forces;
 };
