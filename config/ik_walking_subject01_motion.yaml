@@ -1,5 +1,6 @@
 # Inverse kinematics of OpenSim example subject01, treadmill walking, one gait cycle (right heel
-# strike to right heel strike), with the model rea_scale calibrated from the static trial.
+# strike to right heel strike), with the model rea_scale calibrated from the motion trial
+# (config/scale_walking_subject01_motion.yaml) instead of the static one.
 # Run: rea_scale --config config/scale_walking_subject01_motion.yaml
 #      rea_ik --config config/ik_walking_subject01_motion.yaml
 ik:
@@ -9,11 +10,8 @@ ik:
   # (largest soft-tissue motion) below the shank, pelvis and feet.
   weights: {default: 1, groups: {foot: 10, pelvis: 5, shank: 3, thigh: 1.5, arm: 0.5, trunk: 0.5}}
   joint_limits: true
-  # The static trial is a T-pose: abducted arms lift and retract the scapulae, so the acromion
-  # markers' static placement on the rigid torso (and the shoulder centres derived from them)
-  # does not hold with the arms down. Their offsets, the arm markers' and the head markers'
-  # (the head is rigid on the torso) are re-estimated from this trial; the report shows the
-  # errors before and after.
+  # The same refinement as config/ik_walking_subject01.yaml, so that the two models are compared
+  # with the same IK; the report's first table is without it.
   refine_offsets:
     markers: [R.Acromium, L.Acromium, R.Bicep, L.Bicep, R.Elbow, L.Elbow, R.Wrist.Med, L.Wrist.Med,
               R.Wrist.Lat, L.Wrist.Lat, R.Temple, L.Temple, Top.Head]

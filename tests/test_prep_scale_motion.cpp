@@ -10,8 +10,11 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <tuple>
+#include <algorithm>
 
 #include "rea/config/config.hpp"
+#include "rea/io/storage.hpp"
 #include "rea/io/trc.hpp"
 #include "rea/model/urdf_loader.hpp"
 #include "rea/prep/ik_config.hpp"
@@ -219,6 +222,271 @@ TEST(ScaleMotionRoundTrip, TracksTheTrialNearTheNoise) {
   const std::string report = prep::formatReport(roundTrip().config, r);
   EXPECT_NE(report.find("multi-frame fit over 60 frames"), std::string::npos);
   EXPECT_NE(report.find("functional"), std::string::npos);
+}
+
+// ---------------------------------------------------------------------- standing-span search
+
+// Half a second of walking, then 1.5 s of the synthetic standing trial (1 mm noise): the span
+// found is the standing part, to the frame; walking alone has none.
+TEST(ScaleStandingSpan, FindsTheStillStretchAndNoneInWalking) {
+  const Subject subject = makeSubject();
+  const model::Model model = model::loadUrdfString(model::toUrdf(subject.truth), "truth");
+  prep::SyntheticOptions o;
+  o.static_frames = 150;
+  const prep::SyntheticTrials trials = prep::generateSyntheticTrials(model, subject.truth_set, o);
+  io::MarkerTable t = trials.walk;
+  t.frames.resize(50);
+  t.times.conservativeResize(50);
+  const io::MarkerTable& st = trials.static_trial;
+  for (int f = 0; f < st.numFrames(); ++f) {
+    Eigen::Matrix3Xd frame(3, t.numMarkers());
+    for (int m = 0; m < t.numMarkers(); ++m) frame.col(m) = st.frames[size_t(f)].col(st.markerIndex(t.names[size_t(m)]));
+    t.frames.push_back(frame);
+  }
+  t.times = Eigen::VectorXd::LinSpaced(t.numFrames(), 0.0, (t.numFrames() - 1) / 100.0);
+  const prep::StandingSpan span = prep::findStandingSpan(t, -1e9, 1e9, 1.0, 5.0);
+  ASSERT_TRUE(span.found());
+  EXPECT_NEAR(span.start, 0.50, 1e-9);
+  EXPECT_NEAR(span.end, 1.99, 1e-9);
+  EXPECT_EQ(span.frames, 150);
+  EXPECT_LT(span.worst_mm, 2.0);  // 1 mm per axis: 1.7 mm RMS in 3D
+  EXPECT_FALSE(prep::findStandingSpan(trials.walk, -1e9, 1e9, 1.0, 5.0).found());
+  EXPECT_FALSE(prep::findStandingSpan(t, -1e9, 1e9, 1.6, 5.0).found()) << "1.5 s is shorter than 1.6 s";
+}
+
+// ----------------------------------------------------------------------------- config errors
+
+const char* kMotion = R"(scale:
+  motion_trial:
+    markers: walk.trc
+    frames: {start: 0.0, end: 1.1}
+  marker_set: markers.yaml
+  subject: {mass_kg: 70, height_m: 1.8, sex: male}
+  landmarks:
+    pelvis: {right_asis: R.ASIS, left_asis: L.ASIS, sacrum: V.Sacral}
+    knee_r: {functional: true}
+    knee_l: {lateral: L.Knee.Lat, width_m: 0.1}
+    ankle_r: {functional: true}
+    ankle_l: {lateral: L.Ankle.Lat, width_m: 0.07}
+    foot_r: {heel: R.Heel, toe: R.Toe.Tip}
+    foot_l: {heel: L.Heel, toe: L.Toe.Tip}
+  output: {urdf: a.urdf, markers: a.yaml, report: a.txt}
+)";
+
+std::string errorOf(const std::string& text) {
+  try {
+    prep::parseScaleConfig(config::ConfigNode::parse(text, "bad.yaml", "/tmp"));
+  } catch (const config::ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return text.replace(at, from.size(), to);
+}
+
+void expectError(const std::string& text, const std::vector<std::string>& fragments) {
+  const std::string e = errorOf(text);
+  ASSERT_FALSE(e.empty()) << "no error";
+  for (const std::string& f : fragments) EXPECT_NE(e.find(f), std::string::npos) << "'" << f << "' not in: " << e;
+}
+
+TEST(ScaleMotionConfig, GoodConfigParses) {
+  EXPECT_EQ(errorOf(kMotion), "");
+  const prep::ScaleConfig c = prep::parseScaleConfig(config::ConfigNode::parse(kMotion, "good.yaml", "/data"));
+  ASSERT_TRUE(c.motion);
+  EXPECT_TRUE(c.static_trial.empty());
+  EXPECT_EQ(c.motion->markers, "/data/walk.trc");
+  EXPECT_DOUBLE_EQ(c.motion->end_s, 1.1);
+  EXPECT_TRUE(c.motion->standing_auto);
+  EXPECT_TRUE(c.landmarks.right.knee.functional);
+  EXPECT_FALSE(c.landmarks.left.knee.functional);
+  EXPECT_EQ(prep::calibrationTrial(c), "/data/walk.trc");
+}
+
+TEST(ScaleMotionConfig, ErrorsNameTheKey) {
+  expectError(replaced(kMotion, "  marker_set:", "  static_trial: s.trc\n  marker_set:"),
+              {"bad.yaml:2: scale", "'static_trial'", "'motion_trial'"});
+  expectError(replaced(kMotion, "  motion_trial:\n    markers: walk.trc\n    frames: {start: 0.0, end: 1.1}\n", ""),
+              {"bad.yaml:2: scale", "either 'static_trial'"});
+  expectError(replaced(kMotion, "    frames: {start: 0.0, end: 1.1}\n", "    frames: {start: 0.0, end: 1.1}\n    standing: maybe\n"),
+              {"bad.yaml:5", "motion_trial.standing", "'auto'"});
+  expectError(replaced(kMotion, "    frames: {start: 0.0, end: 1.1}\n", "    frames: {start: 0.0, end: 1.1}\n    max_frames: 2\n"),
+              {"bad.yaml:5", "motion_trial.max_frames", "at least 3"});
+  expectError(replaced(kMotion, "  marker_set:", "  frames: {start: 0, end: 1}\n  marker_set:"),
+              {"bad.yaml:5", "frames", "motion_trial.frames"});
+  expectError(replaced(kMotion, "    frames: {start: 0.0, end: 1.1}\n",
+                       "    frames: {start: 0.0, end: 1.1}\n    forces: {mot: g.mot, loads: feet}\n"),
+              {"bad.yaml:5", "motion_trial.forces.loads", "'auto'"});
+  expectError(replaced(kMotion, "mass_kg: 70", "mass_kg: force_plates"),
+              {"bad.yaml:6", "mass_kg", "motion_trial.forces"});
+  expectError(replaced(kMotion, "knee_r: {functional: true}", "knee_r: {functional: true, lateral: R.Knee.Lat}"),
+              {"bad.yaml:9", "knee_r.lateral", "functional"});
+  expectError(replaced(kMotion, "    foot_r:", "    elbow_r: {functional: true}\n    foot_r:"),
+              {"bad.yaml:13", "elbow_r.functional", "knee or an ankle"});
+  // A static trial has no motion to find a hinge in.
+  const std::string as_static =
+      replaced(kMotion, "  motion_trial:\n    markers: walk.trc\n    frames: {start: 0.0, end: 1.1}\n", "  static_trial: s.trc\n");
+  expectError(as_static, {"bad.yaml:7", "knee_r.functional", "motion_trial"});
+}
+
+// ------------------------------------------------------------------------ the shared trials
+
+prep::ScaleConfig projectConfig(const std::string& name) {
+  return prep::loadScaleConfig(std::string(REA_SOURCE_DIR) + "/config/" + name);
+}
+
+double mean(const std::vector<double>& v) {
+  double s = 0.0;
+  for (double x : v) s += x;
+  return v.empty() ? 0.0 : s / double(v.size());
+}
+
+// Mean over [a, b] of the summed vertical plate forces / g, outside the `skip` intervals.
+double meanVerticalMass(const std::string& mot, const std::vector<std::string>& columns, double a, double b,
+                        const std::vector<std::pair<double, double>>& skip = {}) {
+  const io::Storage s = io::readStorage(mot);
+  std::vector<double> fy;
+  for (int r = 0; r < s.numRows(); ++r) {
+    const double t = s.time[r];
+    if (t < a || t > b) continue;
+    bool skipped = false;
+    for (const auto& [x, y] : skip) skipped = skipped || (t >= x && t <= y);
+    if (skipped) continue;
+    double sum = 0.0;
+    for (const std::string& c : columns) sum += s.data(r, s.columnIndex(c));
+    fy.push_back(sum);
+  }
+  return mean(fy) / 9.80665;
+}
+
+// OpenCap: no still span; every thigh is the median over the frames of the hip-centre marker
+// to the knee centre half a width medial of r_knee perpendicular to the thigh, so its length
+// follows from the marker distance alone: sqrt(d^2 - (w/2)^2), d the median of |R_HJC - r_knee|
+// (computed here from the file; 1 mm: a median of a function is not the function of the median).
+TEST(ScaleMotionSharedData, OpencapWalking) {
+  REA_REQUIRE_SHARED(trc, "data/opencap-walking/walking1.trc");
+  const prep::ScaleConfig c = projectConfig("scale_opencap_walking.yaml");
+  const prep::ScaleResult r = prep::calibrate(c);
+  ASSERT_TRUE(r.motion);
+  EXPECT_EQ(r.motion->source, prep::MotionFit::Source::Motion);
+  EXPECT_TRUE(r.motion->converged);
+  EXPECT_EQ(r.frames_refit, 60);
+  EXPECT_NEAR(r.mass_kg, 75.7, 1e-12);
+  const io::MarkerTable t = io::readTrc(trc);
+  for (const auto& [side, hjc, knee] : {std::tuple<std::string, std::string, std::string>{"_r", "R_HJC", "r_knee"},
+                                        {"_l", "L_HJC", "L_knee"}}) {
+    std::vector<double> d;
+    const int h = t.markerIndex(hjc), k = t.markerIndex(knee);
+    for (int f = 0; f < t.numFrames(); ++f) d.push_back((t.frames[size_t(f)].col(h) - t.frames[size_t(f)].col(k)).norm());
+    std::sort(d.begin(), d.end());
+    const double median = d[d.size() / 2];
+    EXPECT_NEAR(r.lengths.at("thigh" + side), std::sqrt(median * median - 0.05 * 0.05), 0.001) << side;
+  }
+  EXPECT_NEAR(r.lengths.at("hip_separation"), 0.2070, 0.0005);  // |R_HJC - L_HJC|, 0.2069-0.2070 m
+  // Tracking with the calibrated offsets, measured 7.5 mm RMS over all markers (leg 8.2 mm).
+  EXPECT_LT(r.motion->group_rms.at("all"), 0.009);
+  EXPECT_LT(r.motion->group_rms.at("pelvis"), 0.004);
+  // The _reg hip markers are not used, and said so.
+  EXPECT_NE(std::find(r.unused_markers.begin(), r.unused_markers.end(), "R_HJC_reg"), r.unused_markers.end());
+}
+
+// Treadmill step-on: the still span on the belts is found and used as the static; the mass is
+// the plates' mean over 12.5-20 s (every sample on the belts, computed here from the file).
+TEST(ScaleMotionSharedData, TreadmillStepOn) {
+  REA_REQUIRE_SHARED(mot, "data/treadmill-step-on/grf.mot");
+  const prep::ScaleConfig c = projectConfig("scale_treadmill_step_on.yaml");
+  const prep::ScaleResult r = prep::calibrate(c);
+  ASSERT_TRUE(r.motion);
+  EXPECT_EQ(r.motion->source, prep::MotionFit::Source::Standing) << r.motion->standing_note;
+  EXPECT_GT(r.motion->span_start, 16.0);
+  EXPECT_NEAR(r.motion->span_end, 19.99, 0.011);
+  EXPECT_GE(r.frames_averaged, 100);
+  EXPECT_NEAR(r.mass_kg, meanVerticalMass(mot, {"R_ground_force_vy", "L_ground_force_vy"}, 12.5, 20.0), 0.05);
+  EXPECT_NEAR(r.mass_kg, 63.2, 0.1);
+  double sum = 0.0;
+  int n = 0;
+  for (const prep::MarkerResidual& m : r.residuals)
+    if (!m.virtual_marker) sum += m.after * m.after, ++n;
+  EXPECT_LT(std::sqrt(sum / n), 0.003);  // a still span: near the markers' noise (measured 1.2 mm)
+  // The straddle before step-on is the longest still span of the whole trial.
+  const io::MarkerTable t = io::readTrc(rea::test::sharedDir() + "/data/treadmill-step-on/markers.trc");
+  const prep::StandingSpan straddle = prep::findStandingSpan(t, -1e9, 1e9, 1.0, 5.0);
+  EXPECT_LT(straddle.start, 0.1);
+  EXPECT_GT(straddle.end, 10.5);
+  EXPECT_LT(straddle.end, 11.7);
+}
+
+// Stair descent: the marker file's column header says "Times" (io::readTrc wants "Time"): the
+// calibration runs on a copy with that one word changed. Mass: the plates' mean vertical force
+// between the first and last plate contact outside the left foot's stance on an unmeasured step
+// (3.42-3.61 s), computed here from the file.
+TEST(ScaleMotionSharedData, StairDescent) {
+  REA_REQUIRE_SHARED(trc, "data/stair-descent/markers.trc");
+  REA_REQUIRE_SHARED(mot, "data/stair-descent/grf.mot");
+  TempDir dir;
+  {
+    std::ifstream in(trc);
+    std::ofstream out(dir.file("markers.trc"));
+    std::string line;
+    for (int n = 1; std::getline(in, line); ++n) {
+      if (n == 4) line = replaced(line, "Frame#\tTimes\t", "Frame#\tTime\t");
+      out << line << "\n";
+    }
+  }
+  prep::ScaleConfig c = projectConfig("scale_stair_descent.yaml");
+  c.motion->markers = dir.file("markers.trc");
+  for (std::string* o : {&c.output_urdf, &c.output_markers, &c.output_report}) *o = dir.file(fs::path(*o).filename().string());
+  const prep::ScaleResult r = prep::calibrate(c);
+  ASSERT_TRUE(r.motion);
+  EXPECT_EQ(r.motion->source, prep::MotionFit::Source::Motion);
+  EXPECT_TRUE(r.motion->converged) << r.motion->last_offset_change_m;
+  const double plates = meanVerticalMass(mot, {"ground_force_vy", "1_ground_force_vy"}, 1.108, 3.617, {{3.42, 3.61}});
+  EXPECT_NEAR(r.mass_kg, plates, 0.3);
+  EXPECT_NEAR(r.mass_kg, 60.9, 0.5);
+  EXPECT_LT(r.motion->group_rms.at("all"), 0.007);  // measured 5.3 mm
+  for (const std::string sx : {"_r", "_l"}) {
+    // Lateral knee to ankle marker distance, 0.438-0.446 m (medians), minus the widths' effect.
+    EXPECT_NEAR(r.lengths.at("shank" + sx), 0.437, 0.008) << sx;
+    EXPECT_NEAR(r.lengths.at("thigh" + sx), 0.452, 0.005) << sx;
+  }
+}
+
+// The example subjects' motion trials (no knee or ankle markers: functional joints) against
+// their static calibrations: thighs within 10 mm of the static's (measured: 0-6 mm); shanks
+// longer by 0-35 mm (measured 0-31 mm: the functional ankle lies on the talocrural axis,
+// below the malleoli midpoint the static uses); tracking over the fitted frames within 9 mm
+// RMS (measured 8.1 and 8.0 mm).
+void compareWithStatic(const char* motion_config, const char* static_config, const char* static_trial) {
+  const prep::ScaleResult m = prep::calibrate(projectConfig(motion_config));
+  prep::ScaleConfig sc = projectConfig(static_config);
+  sc.static_trial = rea::test::sharedDir() + "/" + static_trial;
+  const prep::ScaleResult s = prep::calibrate(sc);
+  ASSERT_TRUE(m.motion);
+  EXPECT_TRUE(m.motion->converged);
+  EXPECT_EQ(m.motion->functional.size(), 4u);
+  for (const std::string sx : {"_r", "_l"}) {
+    EXPECT_NEAR(m.lengths.at("thigh" + sx), s.lengths.at("thigh" + sx), 0.010) << sx;
+    const double shank = m.lengths.at("shank" + sx) - s.lengths.at("shank" + sx);
+    EXPECT_GT(shank, -0.002) << sx;
+    EXPECT_LT(shank, 0.035) << sx;
+  }
+  EXPECT_LT(m.motion->group_rms.at("all"), 0.009);
+}
+
+TEST(ScaleMotionSharedData, WalkingSubject01AgainstItsStatic) {
+  REA_REQUIRE_SHARED(trial, "data/walking-subject01/subject01_walk1.trc");
+  compareWithStatic("scale_walking_subject01_motion.yaml", "scale_walking_subject01.yaml",
+                    "data/walking-subject01/subject01_static.trc");
+}
+
+TEST(ScaleMotionSharedData, RunningSubject02AgainstItsStatic) {
+  REA_REQUIRE_SHARED(trial, "data/running-subject02/subject02_running.trc");
+  compareWithStatic("scale_running_subject02_motion.yaml", "scale_running_subject02.yaml",
+                    "data/running-subject02/subject02_static.trc");
 }
 
 }  // namespace

@@ -541,6 +541,12 @@ void warnLengthSpread(const MotionFit& fit, ScaleResult& r) {
   }
 }
 
+bool anyFunctional(const ScaleLandmarks& lm) {
+  for (const SideLandmarks* s : {&lm.right, &lm.left})
+    if (s->knee.functional || s->ankle.functional) return true;
+  return false;
+}
+
 void configMass(const ScaleConfig& c, ScaleResult& r) {
   if (!c.mass_kg) return;
   r.mass_kg = *c.mass_kg;
@@ -597,6 +603,10 @@ ScaleResult calibrateFromMotion(const ScaleConfig& c) {
   rotateToWorld(table, c.lab.worldFromLab());
   MotionFit fit;
   StaticTrial standing;
+  if (m.standing_auto && anyFunctional(c.landmarks)) {
+    fit.standing_note = "not searched: a functional joint centre needs the motion, a standing span has none";
+    return calibrateOverMotion(c, std::move(table), lab_markers, std::move(r), std::move(fit));
+  }
   if (m.standing_auto) {
     const StandingSpan span = findStandingSpan(table, m.start_s, m.end_s, m.standing_min_s, m.standing_motion_mm);
     if (!span.found()) {
