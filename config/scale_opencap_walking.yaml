@@ -2,14 +2,14 @@
 # stride, OpenCap validation session; Uhlrich et al. 2023). The lab's motion-capture set
 # (models/opencap_markers.yaml): lateral knee and ankle markers only (r_knee, r_ankle), thigh
 # and shank clusters, medial and lateral elbow and wrist markers, and the lab's hip-joint-centre
-# points R_HJC / L_HJC. No still span (walking throughout): the multi-frame fit over the stride.
+# points R_HJC / L_HJC. No still span (walking throughout): the multi-frame fit over the stride,
+# the knee and ankle centres functional (no standing search is needed for those).
 # Run: rea_scale --config config/scale_opencap_walking.yaml
 # Relative paths resolve against this file's directory.
 scale:
   motion_trial:
     markers: ../../shared/data/opencap-walking/walking1.trc
     frames: {start: 0.0, end: 1.35}   # the whole stride
-    standing: auto                    # none found: the report says so
     max_frames: 60
     forces: {mot: ../../shared/data/opencap-walking/walking1_grf.mot, loads: {R_: calcn_r, L_: calcn_l}}
   marker_set: ../models/opencap_markers.yaml
@@ -22,10 +22,14 @@ scale:
     # 0.167 m against 0.207 m); docs/scale-without-static.md compares the choices.
     hip_r: {marker: R_HJC}
     hip_l: {marker: L_HJC}
-    knee_r: {lateral: r_knee, width_m: 0.10}   # no medial markers, no caliper widths: typical
-    knee_l: {lateral: L_knee, width_m: 0.10}   # adult widths
-    ankle_r: {lateral: r_ankle, width_m: 0.07}
-    ankle_l: {lateral: L_ankle, width_m: 0.07}
+    # No medial markers and no caliper widths. Functional knees and ankles (the clusters' hinge
+    # axes) track the stride better than the lateral markers moved by typical widths
+    # ({lateral: r_knee, width_m: 0.10}, {lateral: r_ankle, width_m: 0.07}): rea_ik RMS over the
+    # cycle 6.4 mm against 7.6 mm, legs 6.4 against 8.1 mm (docs/scale-without-static.md).
+    knee_r: {functional: true}
+    knee_l: {functional: true}
+    ankle_r: {functional: true}
+    ankle_l: {functional: true}
     foot_r: {heel: r_calc, toe: r_toe}
     foot_l: {heel: L_calc, toe: L_toe}
     shoulder_r: {acromion: R_Shoulder}

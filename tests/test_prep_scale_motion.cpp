@@ -363,16 +363,31 @@ double meanVerticalMass(const std::string& mot, const std::vector<std::string>& 
   return mean(fy) / 9.80665;
 }
 
-// OpenCap: no still span; every thigh is the median over the frames of the hip-centre marker
-// to the knee centre half a width medial of r_knee perpendicular to the thigh, so its length
-// follows from the marker distance alone: sqrt(d^2 - (w/2)^2), d the median of |R_HJC - r_knee|
-// (computed here from the file; 1 mm: a median of a function is not the function of the median).
+// OpenCap with the knees placed from r_knee and a 0.10 m width: every thigh is the median over
+// the frames of the hip-centre marker to the knee centre half a width medial of r_knee
+// perpendicular to the thigh, so its length follows from the marker distance alone:
+// sqrt(d^2 - (w/2)^2), d the median of |R_HJC - r_knee| (computed here from the file; 1 mm: a
+// median of a function is not the function of the median). The shipped config's functional
+// knees are checked against these below.
+prep::ScaleConfig opencapWithWidths() {
+  prep::ScaleConfig c = projectConfig("scale_opencap_walking.yaml");
+  for (auto [side, knee, ankle] : {std::tuple<prep::SideLandmarks*, const char*, const char*>{&c.landmarks.right, "r_knee", "r_ankle"},
+                                   {&c.landmarks.left, "L_knee", "L_ankle"}}) {
+    side->knee = {};
+    side->knee.lateral = {knee, "test: knee"};
+    side->knee.width_m = 0.10;
+    side->ankle = {};
+    side->ankle.lateral = {ankle, "test: ankle"};
+    side->ankle.width_m = 0.07;
+  }
+  return c;
+}
+
 TEST(ScaleMotionSharedData, OpencapWalking) {
   REA_REQUIRE_SHARED(trc, "data/opencap-walking/walking1.trc");
-  const prep::ScaleConfig c = projectConfig("scale_opencap_walking.yaml");
-  const prep::ScaleResult r = prep::calibrate(c);
+  const prep::ScaleResult r = prep::calibrate(opencapWithWidths());
   ASSERT_TRUE(r.motion);
-  EXPECT_EQ(r.motion->source, prep::MotionFit::Source::Motion);
+  EXPECT_EQ(r.motion->source, prep::MotionFit::Source::Motion) << r.motion->standing_note;
   EXPECT_TRUE(r.motion->converged);
   EXPECT_EQ(r.frames_refit, 60);
   EXPECT_NEAR(r.mass_kg, 75.7, 1e-12);
@@ -392,6 +407,25 @@ TEST(ScaleMotionSharedData, OpencapWalking) {
   EXPECT_LT(r.motion->group_rms.at("pelvis"), 0.004);
   // The _reg hip markers are not used, and said so.
   EXPECT_NE(std::find(r.unused_markers.begin(), r.unused_markers.end(), "R_HJC_reg"), r.unused_markers.end());
+
+  // The shipped config (functional knees and ankles): a knee 15-20 mm more distal than the
+  // width rule's (thighs longer by that, measured +17.5 and +11.0 mm), hinge-like knees, and
+  // tracking better than with the widths (measured 6.5 against 7.5 mm).
+  const prep::ScaleResult f = prep::calibrate(projectConfig("scale_opencap_walking.yaml"));
+  ASSERT_TRUE(f.motion);
+  EXPECT_TRUE(f.motion->converged);
+  ASSERT_EQ(f.motion->functional.size(), 4u);
+  for (const std::string sx : {"_r", "_l"}) {
+    const double longer = f.lengths.at("thigh" + sx) - r.lengths.at("thigh" + sx);
+    EXPECT_GT(longer, 0.005) << sx;
+    EXPECT_LT(longer, 0.025) << sx;
+  }
+  for (const prep::FunctionalJoint& j : f.motion->functional) {
+    if (j.joint.rfind("knee", 0) == 0) {
+      EXPECT_LT(j.hinge_ratio, 0.3) << j.joint;
+    }
+  }
+  EXPECT_LT(f.motion->group_rms.at("all"), r.motion->group_rms.at("all"));
 }
 
 // Treadmill step-on: the still span on the belts is found and used as the static; the mass is
