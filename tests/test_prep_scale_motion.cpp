@@ -523,4 +523,36 @@ TEST(ScaleMotionSharedData, RunningSubject02AgainstItsStatic) {
                     "data/running-subject02/subject02_static.trc");
 }
 
+// The running subject's two models through rea_ik's library with the shipped IK configs (the
+// outputs written and read back as rea_ik reads them): calibrated on four other strides, the
+// motion model tracks the IK cycle better than the static model, legs and all markers
+// (measured 6.1 against 10.1 mm and 8.1 against 12.1 mm, docs/scale-without-static.md).
+prep::ErrorStats ikWith(const prep::ScaleResult& scaled, const std::string& ik_config, const std::string& dir,
+                        const std::string& group) {
+  fs::create_directories(dir);
+  std::ofstream(dir + "/model.urdf") << scaled.urdf;
+  model::saveMarkerSet(scaled.markers, dir + "/markers.yaml");
+  const config::ConfigNode root = config::ConfigNode::load(std::string(REA_SOURCE_DIR) + "/config/" + ik_config);
+  prep::IkRunConfig cfg = prep::parseIkConfig(root["ik"]);
+  cfg.model_path = dir + "/model.urdf";
+  cfg.marker_set_path = dir + "/markers.yaml";
+  const prep::IkRunResult r = prep::runIk(cfg, prep::loadTrial(root["trial"]));
+  return prep::groupStats(r.raw, group);
+}
+
+TEST(ScaleMotionSharedData, RunningSubject02MotionModelTracksBetterInIk) {
+  REA_REQUIRE_SHARED(trial, "data/running-subject02/subject02_running.trc");
+  TempDir dir;
+  const prep::ScaleResult motion = prep::calibrate(projectConfig("scale_running_subject02_motion.yaml"));
+  prep::ScaleConfig sc = projectConfig("scale_running_subject02.yaml");
+  sc.static_trial = rea::test::sharedDir() + "/data/running-subject02/subject02_static.trc";
+  const prep::ScaleResult stat = prep::calibrate(sc);
+  for (const char* group : {"leg", "all"}) {
+    const prep::ErrorStats m = ikWith(motion, "ik_running_subject02_motion.yaml", dir.file("motion"), group);
+    const prep::ErrorStats s = ikWith(stat, "ik_running_subject02.yaml", dir.file("static"), group);
+    EXPECT_LT(m.rms, s.rms - 0.002) << group;
+    EXPECT_LT(m.rms, 0.009) << group;
+  }
+}
+
 }  // namespace

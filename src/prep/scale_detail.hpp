@@ -2,6 +2,7 @@
 // Internal pieces of the static calibration (not installed).
 
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -86,6 +87,8 @@ MarkerWeights fitWeights(const ScaleConfig& c);
 Eigen::Vector3d linkOffset(const model::Model& model, const dynamics::Data<double>& data, const std::string& link,
                            const Eigen::Vector3d& world);
 
+/// Every marker the landmarks name.
+std::set<std::string> landmarkMarkers(const ScaleLandmarks& lm);
 void listUnusedMarkers(const io::MarkerTable& table, const model::MarkerSet& set, const ScaleConfig& c, ScaleResult& r);
 void checkPlausibility(const ScaleConfig& c, ScaleResult& r);
 

@@ -111,21 +111,6 @@ namespace detail {
 
 namespace {
 
-std::set<std::string> landmarkMarkerNames(const ScaleLandmarks& lm) {
-  std::set<std::string> out;
-  auto add = [&](const MarkerField& f) {
-    if (f.given()) out.insert(f.marker);
-  };
-  for (const MarkerField* f : {&lm.right_asis, &lm.left_asis, &lm.sacrum, &lm.right_psis, &lm.left_psis, &lm.head_top})
-    add(*f);
-  for (const SideLandmarks* s : {&lm.right, &lm.left}) {
-    for (const MarkerField* f : {&s->hip_centre, &s->shoulder_centre, &s->heel, &s->toe, &s->acromion}) add(*f);
-    for (const JointMarkers* j : {&s->knee, &s->ankle, &s->elbow, &s->wrist})
-      for (const MarkerField* f : {&j->centre, &j->lateral, &j->medial}) add(*f);
-  }
-  return out;
-}
-
 // ------------------------------------------------------------------------- force-plate mass
 
 // Every plate the file holds: the prefixes P of its P + "ground_force_vx" columns.
@@ -249,7 +234,7 @@ void massFromPlates(const ScaleConfig& c, const io::MarkerTable& lab_markers, co
 std::vector<int> fitFrames(const io::MarkerTable& table, const ScaleConfig& c, MotionFit& fit) {
   const MotionTrial& m = *c.motion;
   std::vector<int> cols;
-  for (const std::string& name : landmarkMarkerNames(c.landmarks)) {
+  for (const std::string& name : landmarkMarkers(c.landmarks)) {
     const int i = table.markerIndex(name);
     if (i >= 0) cols.push_back(i);  // a marker the trial lacks: ConfigError from computeLandmarks
   }
