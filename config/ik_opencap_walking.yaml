@@ -1,9 +1,8 @@
 # Inverse kinematics of the shared opencap-walking trial with the model rea_scale calibrated from
 # the motion trial itself (config/scale_opencap_walking.yaml).
 # One gait cycle, the trial's only complete one.
-# The force file has no ExternalLoads XML; until trial.forces accepts column prefixes
-# (forces: {mot: ..., loads: {R_: calcn_r, L_: calcn_l}} / loads: auto, on another branch), this
-# config reads no forces and the window is explicit, from the data README's contact table.
+# The force file has no ExternalLoads XML: trial.forces names its column groups (loads:
+# docs/trial-data.md). The window is explicit, from the data README's contact table.
 # Run: rea_scale --config config/scale_opencap_walking.yaml
 #      rea_ik --config config/ik_opencap_walking.yaml
 ik:
@@ -18,6 +17,7 @@ ik:
   output: {dir: ../out/opencap_walking/ik, name: opencap_walking}
 trial:
   markers: ../../shared/data/opencap-walking/walking1.trc
+  forces: {mot: ../../shared/data/opencap-walking/walking1_grf.mot, loads: {R_: calcn_r, L_: calcn_l}}
   lab_frame: {up: Y, forward: X}
-  filter: {markers_hz: 6, order: 4}
+  filter: {markers_hz: 6, forces_hz: 6, order: 4}
   window: {start: 0.031, end: 1.107}   # right heel strike to right heel strike (plates: right 0.031-0.787, 1.107-1.359 s)

@@ -3,9 +3,9 @@
 # One right gait cycle down the stairs.
 # Like rea_scale, rea_ik stops at line 4 of markers.trc ("Times" where io::readTrc expects
 # "Time") until the reader accepts that header.
-# The force file has no ExternalLoads XML; until trial.forces accepts column prefixes
-# (forces: {mot: ..., loads: {R_: calcn_r, L_: calcn_l}} / loads: auto, on another branch), this
-# config reads no forces and the window is explicit, from the data README's contact table.
+# The force file has no ExternalLoads XML and names its plates by plate, not by foot:
+# loads: auto puts each contact on the foot over it (docs/trial-data.md). The window is explicit,
+# from the data README's contact table.
 # Run: rea_scale --config config/scale_stair_descent.yaml
 #      rea_ik --config config/ik_stair_descent.yaml
 ik:
@@ -20,6 +20,7 @@ ik:
   output: {dir: ../out/stair_descent/ik, name: stair_descent}
 trial:
   markers: ../../shared/data/stair-descent/markers.trc
+  forces: {mot: ../../shared/data/stair-descent/grf.mot, loads: auto}
   lab_frame: {up: Y, forward: X}
-  filter: {markers_hz: 6, order: 4}
+  filter: {markers_hz: 6, forces_hz: 6, order: 4}
   window: {start: 1.108, end: 2.708}    # right foot strike to right foot strike (plate 1_: 1.108-2.209 and 2.708-3.617 s, both under the right foot)

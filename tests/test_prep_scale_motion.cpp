@@ -345,17 +345,13 @@ double mean(const std::vector<double>& v) {
   return v.empty() ? 0.0 : s / double(v.size());
 }
 
-// Mean over [a, b] of the summed vertical plate forces / g, outside the `skip` intervals.
-double meanVerticalMass(const std::string& mot, const std::vector<std::string>& columns, double a, double b,
-                        const std::vector<std::pair<double, double>>& skip = {}) {
+// Mean over [a, b] of the summed vertical plate forces / g.
+double meanVerticalMass(const std::string& mot, const std::vector<std::string>& columns, double a, double b) {
   const io::Storage s = io::readStorage(mot);
   std::vector<double> fy;
   for (int r = 0; r < s.numRows(); ++r) {
     const double t = s.time[r];
     if (t < a || t > b) continue;
-    bool skipped = false;
-    for (const auto& [x, y] : skip) skipped = skipped || (t >= x && t <= y);
-    if (skipped) continue;
     double sum = 0.0;
     for (const std::string& c : columns) sum += s.data(r, s.columnIndex(c));
     fy.push_back(sum);
@@ -455,9 +451,9 @@ TEST(ScaleMotionSharedData, TreadmillStepOn) {
 }
 
 // Stair descent: the marker file's column header says "Times" (io::readTrc wants "Time"): the
-// calibration runs on a copy with that one word changed. Mass: the plates' mean vertical force
-// between the first and last plate contact outside the left foot's stance on an unmeasured step
-// (3.42-3.61 s), computed here from the file.
+// calibration runs on a copy with that one word changed. Mass: plateMass leaves out the stances
+// on the unmeasured steps (left foot until 1.34 s and from 3.47 s, the markers say), so it is
+// the plates' mean vertical force over 1.34-3.47 s, computed here from the file.
 TEST(ScaleMotionSharedData, StairDescent) {
   REA_REQUIRE_SHARED(trc, "data/stair-descent/markers.trc");
   REA_REQUIRE_SHARED(mot, "data/stair-descent/grf.mot");
@@ -478,9 +474,9 @@ TEST(ScaleMotionSharedData, StairDescent) {
   ASSERT_TRUE(r.motion);
   EXPECT_EQ(r.motion->source, prep::MotionFit::Source::Motion);
   EXPECT_TRUE(r.motion->converged) << r.motion->last_offset_change_m;
-  const double plates = meanVerticalMass(mot, {"ground_force_vy", "1_ground_force_vy"}, 1.108, 3.617, {{3.42, 3.61}});
-  EXPECT_NEAR(r.mass_kg, plates, 0.3);
-  EXPECT_NEAR(r.mass_kg, 60.9, 0.5);
+  const double plates = meanVerticalMass(mot, {"ground_force_vy", "1_ground_force_vy"}, 1.34, 3.47);
+  EXPECT_NEAR(r.mass_kg, plates, 0.05);
+  EXPECT_NEAR(r.mass_kg, 63.7, 0.1);
   EXPECT_LT(r.motion->group_rms.at("all"), 0.007);  // measured 5.3 mm
   for (const std::string sx : {"_r", "_l"}) {
     // Lateral knee to ankle marker distance, 0.438-0.446 m (medians), minus the widths' effect.

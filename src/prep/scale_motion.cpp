@@ -113,74 +113,27 @@ namespace {
 
 // ------------------------------------------------------------------------- force-plate mass
 
-// Every plate the file holds: the prefixes P of its P + "ground_force_vx" columns.
-std::vector<std::string> platePrefixes(const io::Storage& s) {
-  static const std::string kForce = "ground_force_vx";
-  std::vector<std::string> out;
-  for (const std::string& label : s.labels)
-    if (label.size() >= kForce.size() && label.compare(label.size() - kForce.size(), kForce.size(), kForce) == 0)
-      out.push_back(label.substr(0, label.size() - kForce.size()));
-  return out;
-}
-
-io::ExternalLoads loadsFor(const MotionForces& f, const io::Storage& s) {
-  io::ExternalLoads el;
-  el.name = f.mot;
+// The plates of the file: the configured (prefix, body) pairs, or for `auto` every ground-
+// reaction column group with body "auto" (each contact then goes to the foot over it).
+io::GroundReactions plateLoads(const MotionForces& f, const io::Storage& s) {
   std::vector<std::pair<std::string, std::string>> plates = f.loads;
   if (plates.empty())
-    for (const std::string& p : platePrefixes(s)) plates.emplace_back(p, "auto");
+    for (const std::string& p : io::groundReactionPrefixes(s)) plates.emplace_back(p, "auto");
   if (plates.empty())
-    throw config::ConfigError(f.where + ": " + f.mot + " has no <prefix>ground_force_vx column (loads: auto)");
-  for (const auto& [prefix, body] : plates) {
-    io::ExternalForceSpec spec;
-    spec.name = prefix.empty() ? "plate" : prefix + "plate";
-    spec.appliedToBody = body;
-    spec.forceIdentifier = prefix + "ground_force_v";
-    spec.pointIdentifier = prefix + "ground_force_p";
-    if (s.columnIndex(prefix + "ground_torque_x") >= 0) spec.torqueIdentifier = prefix + "ground_torque_";
-    el.forces.push_back(spec);
+    throw config::ConfigError(f.where + ": " + f.mot + " has no ground-reaction column group (<prefix>ground_force_v*, " +
+                              "<prefix>ground_force_p*) for loads: auto");
+  try {
+    return io::groundReactionsFromPrefixes(s, plates, f.mot);
+  } catch (const io::InputError& e) {
+    throw config::ConfigError(f.where + ": " + e.what());
   }
-  return el;
-}
-
-// The marker set's foot markers by body, those the trial has (for loads: auto).
-std::vector<std::pair<std::string, std::vector<std::string>>> footMarkerNames(const model::MarkerSet& set,
-                                                                             const io::MarkerTable& table) {
-  std::vector<std::pair<std::string, std::vector<std::string>>> out;
-  for (const FootTrack& foot : footTracks(set, table.names)) {
-    std::vector<std::string> names;
-    for (int c : foot.columns) names.push_back(table.names[size_t(c)]);
-    out.emplace_back(foot.body, names);
-  }
-  return out;
-}
-
-// First and last time any load of the trial is loaded (0, 0 when none is).
-std::pair<double, double> loadedRange(const Trial& t) {
-  double first = 0.0, last = 0.0;
-  bool any = false;
-  for (const std::vector<bool>& flags : t.loaded)
-    for (size_t i = 0; i < flags.size(); ++i) {
-      if (!flags[i]) continue;
-      const double time = t.loads.times[long(i)];
-      first = any ? std::min(first, time) : time;
-      last = any ? std::max(last, time) : time;
-      any = true;
-    }
-  return {first, last};
 }
 
 // prep::plateMass over [start, end] of the motion trial (markers in the lab frame).
 PlateMass motionPlateMass(const MotionForces& f, const io::MarkerTable& lab_markers, const std::string& markers_file,
                           const Eigen::Matrix3d& world_from_lab, const model::MarkerSet& set, double start, double end,
                           std::vector<std::string>& warnings) {
-  const io::Storage storage = io::readStorage(f.mot);
-  io::GroundReactions loads;
-  try {
-    loads = io::groundReactionsFrom(loadsFor(f, storage), storage, f.mot);
-  } catch (const io::InputError& e) {
-    throw config::ConfigError(f.where + ": " + e.what());
-  }
+  const io::GroundReactions loads = plateLoads(f, io::readStorage(f.mot));
   TrialSettings s;
   s.markersFile = markers_file;
   s.forcesFile = f.mot;
@@ -188,20 +141,15 @@ PlateMass motionPlateMass(const MotionForces& f, const io::MarkerTable& lab_mark
   s.labToModel = world_from_lab;
   s.copThreshold = f.cop_threshold_n;
   s.events.threshold_n = f.cop_threshold_n;
-  if (f.loads.empty()) s.autoFeet = footMarkerNames(set, lab_markers);
+  // The marker set's feet: for the stances over the whole trial and, with loads: auto, the foot
+  // over each contact.
+  s.markerSetFeet = footMarkers(set);
   s.windowKind = TrialSettings::WindowKind::Explicit;
   const double t0 = std::max({start, lab_markers.times[0], loads.times[0]});
   const double t1 = std::min({end, lab_markers.times[lab_markers.numFrames() - 1], loads.times[loads.numSamples() - 1]});
   s.windowStart = t0;
   s.windowEnd = t1;
   io::Warnings trial_warnings;
-  const Trial span = conditionTrial(lab_markers, loads, s, &trial_warnings);
-  // Before the first and after the last contact on any plate the subject stands where no plate
-  // measures (beside a treadmill's belts, on a staircase's upper steps): those samples are cut
-  // off here, because plateMass's stance rule (within 40 mm of the lowest height a foot reaches)
-  // does not see a stance on a higher step. Measured on stair-descent: 41.4 kg without the cut.
-  const auto [first, last] = loadedRange(span);
-  if (first < last) s.windowStart = first, s.windowEnd = last;
   const Trial trial = conditionTrial(lab_markers, loads, s, &trial_warnings);
   PlateMass pm = plateMass(trial, footTracks(set, trial.markers.names));
   if (pm.mass_kg <= 0.0)
