@@ -213,6 +213,23 @@ TEST(ScaleMotionRoundTrip, RecoversMarkerOffsets) {
 }
 
 // The calibrated offsets track the trial the way rea_ik will: every group near the noise.
+// A span outside the data names the config line and the trial's time range.
+TEST(ScaleMotionRoundTrip, SpanOutsideTheDataNamesLineAndRange) {
+  const RoundTrip& rt = roundTrip();
+  prep::ScaleConfig c = rt.config;
+  c.motion->start_s = 5.0;
+  c.motion->end_s = 6.0;
+  try {
+    prep::calibrate(c);
+    FAIL() << "no error";
+  } catch (const config::ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("scale.yaml:4: scale.motion_trial.frames"), std::string::npos) << m;
+    EXPECT_NE(m.find("5 - 6 s"), std::string::npos) << m;
+    EXPECT_NE(m.find("221 frames at 0 - 2.2 s"), std::string::npos) << m;
+  }
+}
+
 TEST(ScaleMotionRoundTrip, TracksTheTrialNearTheNoise) {
   const prep::ScaleResult& r = roundTrip().result;
   for (const char* g : {"pelvis", "thigh", "shank", "foot", "arm", "trunk"}) {
@@ -549,6 +566,26 @@ TEST(ScaleMotionSharedData, RunningSubject02MotionModelTracksBetterInIk) {
     EXPECT_LT(m.rms, s.rms - 0.002) << group;
     EXPECT_LT(m.rms, 0.009) << group;
   }
+}
+
+// A lab_frame whose forward is the walking direction's opposite: the subject walks 180 deg from
+// it, which is warned, and the trial is turned about the vertical (the pose fit's
+// pelvis_rotation is limited); the lengths do not depend on it.
+TEST(ScaleMotionSharedData, OpencapFacingBackwardsIsTurnedAndWarned) {
+  REA_REQUIRE_SHARED(trc, "data/opencap-walking/walking1.trc");
+  const prep::ScaleResult ahead = prep::calibrate(projectConfig("scale_opencap_walking.yaml"));
+  prep::ScaleConfig c = projectConfig("scale_opencap_walking.yaml");
+  c.lab.forward = "-X";
+  const prep::ScaleResult back = prep::calibrate(c);
+  EXPECT_GT(std::abs(back.heading_deg), 170.0);
+  bool warned = false;
+  for (const std::string& w : back.warnings) warned = warned || w.find("turns the trial about the vertical") != std::string::npos;
+  EXPECT_TRUE(warned);
+  ASSERT_TRUE(back.motion);
+  EXPECT_TRUE(back.motion->converged);
+  for (const char* name : {"thigh_r", "thigh_l", "shank_r", "shank_l", "foot_r", "hip_separation"})
+    EXPECT_NEAR(back.lengths.at(name), ahead.lengths.at(name), 1e-6) << name;
+  EXPECT_NEAR(back.motion->group_rms.at("all"), ahead.motion->group_rms.at("all"), 2e-4);
 }
 
 }  // namespace

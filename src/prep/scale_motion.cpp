@@ -194,6 +194,14 @@ std::vector<int> fitFrames(const io::MarkerTable& table, const ScaleConfig& c, M
     if (std::all_of(cols.begin(), cols.end(), [&](int i) { return !table.missing(f, i); })) usable.push_back(f);
   }
   fit.frames_skipped = in_span - int(usable.size());
+  if (in_span == 0) {
+    std::ostringstream msg;
+    msg << m.frames_where << ": no frame of " << m.markers << " lies in the configured span " << m.start_s << " - "
+        << m.end_s << " s; the trial holds " << table.numFrames() << " frames at "
+        << (table.numFrames() ? table.times[0] : 0.0) << " - "
+        << (table.numFrames() ? table.times[table.numFrames() - 1] : 0.0) << " s";
+    throw config::ConfigError(msg.str());
+  }
   if (usable.empty())
     throw config::ConfigError(m.frames_where + ": no frame of " + m.markers + " in the configured span has every " +
                               "landmark marker (" + std::to_string(in_span) + " frames in the span)");

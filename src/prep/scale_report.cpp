@@ -144,6 +144,13 @@ std::string frameList(const std::vector<double>& times) {
   return out;
 }
 
+// Every fitted frame's time, ten to a line.
+std::string frameTimes(const std::vector<double>& times) {
+  std::string out;
+  for (size_t k = 0; k < times.size(); ++k) out += (k % 10 == 0 && k ? "\n                  " : " ") + fixed(times[k], 3);
+  return out;
+}
+
 void motionSection(std::ostream& out, const ScaleResult& r) {
   if (!r.motion) return;
   const MotionFit& m = *r.motion;
@@ -155,6 +162,7 @@ void motionSection(std::ostream& out, const ScaleResult& r) {
   }
   out << "  frames fitted: " << frameList(m.frame_times) << "; " << m.frames_skipped
       << " frames of the span lacked a landmark marker\n"
+      << "  frame times (s):" << frameTimes(m.frame_times) << "\n"
       << "  pose/offset alternations: " << m.iterations << ", last largest offset change " << fixed(1000.0 * m.last_offset_change_m, 3)
       << " mm (" << (m.converged ? "converged" : "NOT converged") << ")\n"
       << "  per-frame landmark lengths (m): the median is the value used\n";
