@@ -1,6 +1,7 @@
 // The static-calibration report: plain text a person reads beside the outputs.
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <sstream>
 
 #include "rea/prep/scale.hpp"
@@ -67,6 +68,22 @@ void lengthSection(std::ostream& out, const ScaleConfig& c, const ScaleResult& r
   out << "\n";
 }
 
+// The after-calibration RMS per segment group (the marker set's groups), in rea_ik's order.
+std::string groupLine(const ScaleResult& r) {
+  std::map<std::string, std::pair<double, int>> sums;
+  for (const MarkerResidual& m : r.residuals) {
+    const int i = r.markers.find(m.name);
+    if (m.virtual_marker || i < 0 || !std::isfinite(m.after)) continue;
+    auto& [sum, n] = sums[r.markers.markers[size_t(i)].group];
+    sum += m.after * m.after;
+    ++n;
+  }
+  std::string out = "  RMS per segment group (after, mm):";
+  for (const char* g : {"pelvis", "thigh", "shank", "foot", "arm", "trunk"})
+    if (sums.count(g)) out += std::string(" ") + g + " " + fixed(1000.0 * std::sqrt(sums[g].first / sums[g].second), 2);
+  return out + "\n";
+}
+
 void residualSection(std::ostream& out, const ScaleResult& r) {
   const bool multi = r.motion && r.motion->source == MotionFit::Source::Motion;
   out << "pose fit residuals (mm)\n";
@@ -87,7 +104,7 @@ void residualSection(std::ostream& out, const ScaleResult& r) {
   }
   std::snprintf(line, sizeof line, "  %-18s %8.2f %8.2f\n", "RMS (markers)", 1000 * rms(r.residuals, false, false),
                 1000 * rms(r.residuals, true, false));
-  out << line << "  joint-centre targets of the pose fit (model joint centre vs measured" << (multi ? ", RMS over the frames" : "")
+  out << line << groupLine(r) << "  joint-centre targets of the pose fit (model joint centre vs measured" << (multi ? ", RMS over the frames" : "")
       << "):\n";
   for (const MarkerResidual& m : r.residuals) {
     if (!m.virtual_marker) continue;
