@@ -17,7 +17,10 @@ ik:
   output: {dir: ../out/opencap_walking/ik, name: opencap_walking}
 trial:
   markers: ../../shared/data/opencap-walking/walking1.trc
-  forces: {mot: ../../shared/data/opencap-walking/walking1_grf.mot, loads: {R_: calcn_r, L_: calcn_l}}
+  forces:
+    mot: ../../shared/data/opencap-walking/walking1_grf.mot
+    loads: {R_: calcn_r, L_: calcn_l}
   lab_frame: {up: Y, forward: X}
   filter: {markers_hz: 6, forces_hz: 6, order: 4}
-  window: {start: 0.031, end: 1.107}   # right heel strike to right heel strike (plates: right 0.031-0.787, 1.107-1.359 s)
+  # Right heel strike to right heel strike (plates: right 0.031-0.787, 1.107-1.359 s).
+  window: {start: 0.031, end: 1.107}

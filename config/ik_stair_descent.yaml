@@ -23,4 +23,6 @@ trial:
   forces: {mot: ../../shared/data/stair-descent/grf.mot, loads: auto}
   lab_frame: {up: Y, forward: X}
   filter: {markers_hz: 6, forces_hz: 6, order: 4}
-  window: {start: 1.108, end: 2.708}    # right foot strike to right foot strike (plate 1_: 1.108-2.209 and 2.708-3.617 s, both under the right foot)
+  # Right foot strike to right foot strike (plate 1_: 1.108-2.209 and 2.708-3.617 s, both under
+  # the right foot).
+  window: {start: 1.108, end: 2.708}

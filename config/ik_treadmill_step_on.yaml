@@ -1,7 +1,7 @@
 # Inverse kinematics of the shared treadmill-step-on trial with the model rea_scale calibrated from
 # the motion trial itself (config/scale_treadmill_step_on.yaml).
-# The trial holds no gait cycle (the
-# subject straddles the belts, steps on and stands): the window is the step-on.
+# The trial holds no gait cycle (the subject straddles the belts, steps on and stands): the
+# window is the step-on.
 # The force file has no ExternalLoads XML: trial.forces names its column groups (loads:
 # docs/trial-data.md). The window is explicit, from the data README's contact table.
 # Run: rea_scale --config config/scale_treadmill_step_on.yaml
@@ -21,4 +21,5 @@ trial:
   forces: {mot: ../../shared/data/treadmill-step-on/grf.mot, loads: {R_: calcn_r, L_: calcn_l}}
   lab_frame: {up: Y, forward: -Z}
   filter: {markers_hz: 6, forces_hz: 6, order: 4}
-  window: {start: 11.0, end: 14.0}     # the step onto the belts (left belt loaded from 11.71 s, right from 12.33 s) and the settling
+  # The step onto the belts (left belt loaded from 11.71 s, right from 12.33 s) and the settling.
+  window: {start: 11.0, end: 14.0}

@@ -11,7 +11,9 @@ scale:
     markers: ../../shared/data/opencap-walking/walking1.trc
     frames: {start: 0.0, end: 1.35}   # the whole stride
     max_frames: 60
-    forces: {mot: ../../shared/data/opencap-walking/walking1_grf.mot, loads: {R_: calcn_r, L_: calcn_l}}
+    forces:
+      mot: ../../shared/data/opencap-walking/walking1_grf.mot
+      loads: {R_: calcn_r, L_: calcn_l}
   marker_set: ../models/opencap_markers.yaml
   subject: {mass_kg: 75.7, height_m: 1.85, sex: male, name: opencap_walking}   # the data's README
   back_model: 1bjm

@@ -1,15 +1,17 @@
-# Calibration of OpenSim example subject02 (Hamner et al. 2010, treadmill running) from its motion trial instead of the static one, to
-# compare with config/scale_running_subject02.yaml (docs/scale-without-static.md). The motion trial
-# has no knee, ankle or medial markers: the knee and ankle centres are functional (the hinge axis
-# of the shank's markers relative to the thigh's, of the foot's relative to the shank's). The
-# elbow, with one lateral marker and flexed in gait, is placed by a typical width.
+# Calibration of OpenSim example subject02 (Hamner et al. 2010, treadmill running) from its
+# motion trial instead of the static one, to compare with config/scale_running_subject02.yaml
+# (docs/scale-without-static.md).
+# The motion trial has no knee, ankle or medial markers: the knee and ankle centres are
+# functional (the hinge axis of the shank's markers relative to the thigh's, of the foot's
+# relative to the shank's). The elbow, with one lateral marker and flexed in gait, is placed by
+# a typical width.
 # Run: rea_scale --config config/scale_running_subject02_motion.yaml
 #      rea_ik --config config/ik_running_subject02_motion.yaml
 # Relative paths resolve against this file's directory.
 scale:
   motion_trial:
     markers: ../../shared/data/running-subject02/subject02_running.trc
-    frames: {start: 2.5, end: 5.0}     # four strides, none of them the IK cycle 1.117-1.783 s
+    frames: {start: 2.5, end: 5.0}     # four strides, not the IK cycle 1.117-1.783 s
   marker_set: ../models/rea_1bjm_markers.yaml   # prior marker -> body mapping and offsets
   subject: {mass_kg: 65.9, height_m: 1.83, sex: male, name: subject02}    # as the static config
   back_model: 1bjm

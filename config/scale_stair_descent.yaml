@@ -8,7 +8,8 @@
 # Subject: no mass, height or sex stated.
 #  * Mass from the plates (prep::plateMass): the plates are named by plate, not by foot, so
 #    `loads: auto` puts each contact on the foot over its centre of pressure; the stances on
-#    the unmeasured steps (before 1.1 s, after 3.6 s) are left out.
+#    the unmeasured steps (left foot until 1.34 s and from 3.47 s, right until 0.48 s and from
+#    4.19 s) are left out: 63.7 kg from the 2129 samples of 1.34-3.47 s.
 #  * Height from the leg (docs/scale-without-static.md): thigh + shank of the calibration
 #    (means of both sides: 0.4523 + 0.4365 m, each a median over the frames; they do not depend
 #    on the height given) over de Leva's male (422.2 + 440.3) / 1741 mm: 1.79 m.

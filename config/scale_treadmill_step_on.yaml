@@ -1,8 +1,9 @@
 # Calibration without a static trial: the shared treadmill-step-on trial (an instrumented
 # treadmill; the subject straddles the belts, feet on the side rails, for the first ~11 s, steps
-# on at about 11.7 s and then stands on the belts), from a standing span found in it. A 47-marker Vicon set with anatomical
-# markers (models/vicon47_markers.yaml): lateral knee and ankle markers only, medial and lateral
-# elbow and wrist markers. Lab: Y up, the subject faces lab -Z (toe minus heel), right = lab +X.
+# on at about 11.7 s and then stands on the belts), from a standing span found in it. A
+# 47-marker Vicon set with anatomical markers (models/vicon47_markers.yaml): lateral knee and
+# ankle markers only, medial and lateral elbow and wrist markers. Lab: Y up, the subject faces
+# lab -Z (toe minus heel), right = lab +X.
 # Run: rea_scale --config config/scale_treadmill_step_on.yaml
 # Relative paths resolve against this file's directory.
 # Subject: no mass or height stated.

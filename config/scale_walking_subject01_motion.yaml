@@ -1,15 +1,18 @@
-# Calibration of OpenSim example subject01 (treadmill walking) from its motion trial instead of the static one, to
-# compare with config/scale_walking_subject01.yaml (docs/scale-without-static.md). The motion trial
-# has no knee, ankle or medial markers: the knee and ankle centres are functional (the hinge axis
-# of the shank's markers relative to the thigh's, of the foot's relative to the shank's). The
-# elbow, with one lateral marker and flexed in gait, is placed by a typical width.
+# Calibration of OpenSim example subject01 (treadmill walking) from its motion trial instead of
+# the static one, to compare with config/scale_walking_subject01.yaml
+# (docs/scale-without-static.md).
+# The motion trial has no knee, ankle or medial markers: the knee and ankle centres are
+# functional (the hinge axis of the shank's markers relative to the thigh's, of the foot's
+# relative to the shank's). The elbow, with one lateral marker and flexed in gait, is placed by
+# a typical width.
 # Run: rea_scale --config config/scale_walking_subject01_motion.yaml
 #      rea_ik --config config/ik_walking_subject01_motion.yaml
 # Relative paths resolve against this file's directory.
 scale:
   motion_trial:
     markers: ../../shared/data/walking-subject01/subject01_walk1.trc
-    frames: {start: 0.0, end: 2.5}     # the whole trial (two strides; includes the IK cycle 0.618-1.853 s)
+    # The whole trial: two strides, the IK cycle 0.618-1.853 s among them (no other full one).
+    frames: {start: 0.0, end: 2.5}
   marker_set: ../models/rea_1bjm_markers.yaml   # prior marker -> body mapping and offsets
   subject: {mass_kg: 72.6, height_m: 1.803, sex: male, name: subject01}   # as the static config
   back_model: 1bjm
