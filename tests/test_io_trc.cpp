@@ -266,3 +266,25 @@ TEST(TrcOtherExporters, RefusalsQuoteWhatWasFound) {
                                      "3\t0.4\t1\t2\t3\t4\t5\t6\n"));
   EXPECT_INPUT_ERROR(readTrc(p), p + ":9:", "Time 0.4", "does not increase");
 }
+
+// Exporters label the time column Time, time or Times (the stair-descent trial's); all read
+// alike, and any other label is still refused naming line 4.
+TEST(TrcRead, TimeColumnLabelsAsExportersWriteThem) {
+  TempDir tmp;
+  const MarkerTable ref = readTrc(tmp.write("ref.trc", smallTrc()));
+  for (const char* label : {"Times", "time", "TIME"}) {
+    std::string text = smallTrc();
+    text.replace(text.find("Frame#\tTime\t"), 12, std::string("Frame#\t") + label + "\t");
+    const MarkerTable t = readTrc(tmp.write(std::string("t_") + label + ".trc", text));
+    EXPECT_EQ(t.names, ref.names) << label;
+    EXPECT_EQ(t.times, ref.times) << label;
+  }
+  std::string bad = smallTrc();
+  bad.replace(bad.find("Frame#\tTime\t"), 12, "Frame#\tStamp\t");
+  try {
+    readTrc(tmp.write("bad.trc", bad));
+    FAIL() << "a time column labelled Stamp was read";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(":4:"), std::string::npos) << e.what();
+  }
+}

@@ -123,20 +123,8 @@ std::string withShared(std::string s) {
   return s;
 }
 
-// The stair trial's TRC names its time column "Times", which io::readTrc refuses (it expects
-// "Time"); a copy with that one word changed goes into the build tree.
-std::string markersOf(const SharedTrial& c) {
-  const std::string path = sharedPath(c.markers);
-  if (std::string(c.name) != "stair-descent") return path;
-  std::ifstream in(path);
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const size_t at = text.find("Frame#\tTimes\t");
-  if (at != std::string::npos) text.replace(at, 13, "Frame#\tTime\t");
-  const fs::path copy = fs::path(REA_BINARY_DIR) / "test_prep_contacts.d" / "stair-descent.trc";
-  fs::create_directories(copy.parent_path());
-  std::ofstream(copy) << text;
-  return copy.string();
-}
+// The stair trial's TRC names its time column "Times"; io::readTrc reads it as it is.
+std::string markersOf(const SharedTrial& c) { return sharedPath(c.markers); }
 
 prep::Trial loadShared(const SharedTrial& c, const std::string& window, io::Warnings* w = nullptr) {
   const std::string yaml = "markers: " + markersOf(c) + "\nforces: " + withShared(c.forces) +

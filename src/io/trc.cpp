@@ -1,10 +1,13 @@
 #include "rea/io/trc.hpp"
 
+#include <cctype>
+
 #include "rea/io/atomic_file.hpp"
 
 #include "text_util.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -103,7 +106,12 @@ MarkerTable readTrc(const std::string& path, Warnings* warnings) {
   // Names are tab-separated (they may contain spaces); a line without tabs is split on spaces.
   const auto nameCells = lines[3].find('\t') == std::string::npos ? splitWhitespace(lines[3])
                                                                     : splitTabs(lines[3]);
-  if (nameCells.size() < 2 || trim(nameCells[0]) != "Frame#" || trim(nameCells[1]) != "Time")
+  // Exporters write the time column's label as Time, time or Times (OpenSim reads any).
+  auto isTimeLabel = [](std::string label) {
+    for (char& c : label) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return label == "time" || label == "times";
+  };
+  if (nameCells.size() < 2 || trim(nameCells[0]) != "Frame#" || !isTimeLabel(trim(nameCells[1])))
     throw InputError(at(path, 4) + "expected the column header \"Frame#<tab>Time<tab>names...\", "
                      "found " + quote(lines[3]));
   MarkerTable table;
