@@ -402,7 +402,8 @@ TEST(ReaProblem, JacobianMatchesCentralDifferencesAndNormalEquations) {
   const VectorXd p = designPoint(layout);
   R::IntegratorOptions opt;
   opt.substeps = 2;
-  const R::CostWeights weights;
+  R::CostWeights weights;
+  weights.joint_limits = 0.0;  // their rows: ReaProblem.JointLimitRowsMatchCentralDifferences
   const R::ReaProblem problem(s.cl, layout, markersOf(s.w), s.w.measured, s.w.times, opt, weights);
   VectorXd r, r_plain;
   MatrixXd J;
@@ -840,9 +841,8 @@ struct EstimatedLoop : Loop {
 };
 
 // Eq. 1e at every stage of a rollout: the root rows equal the estimated load's generalized forces
-// (A q̈ + b = C c, so the residual left is rounding), every edge force c ≥ 0 (so every vertical
-// force ≥ 0 and the centre of pressure inside the support points' hull), and the load carries the
-// root residual the removed plate measured (within what the support polygon allows).
+// (A q̈ + b = C c, so the residual left is rounding), every vertical force ≥ 0 and the centre of
+// pressure inside the support points' hull, and the load carries body weight in double support.
 TEST(ReaEstimatedLoads, EliminationKeepsTheContactConstraints) {
   const EstimatedLoop s(31, 0.15);
   ASSERT_GE(s.cl.estimated.stances[0].columns.size(), 3u);
@@ -876,7 +876,6 @@ TEST(ReaEstimatedLoads, EliminationKeepsTheContactConstraints) {
       EXPECT_GE(c.cop.z(), zmin - 1e-9);
       EXPECT_LE(c.cop.z(), zmax + 1e-9);
       EXPECT_GE(c.force.y(), 0.0);
-      EXPECT_LE(std::hypot(c.force.x(), c.force.z()), std::sqrt(2.0) * s.cl.estimated.friction * c.force.y() + 1e-9);
     }
   }
   std::cout << "Eq. 1e: " << active << " evaluations with the load active, largest load " << largest_load
@@ -926,4 +925,63 @@ TEST(ReaEstimatedLoads, MassiveRootChainJetsMatchCentralDifferences) {
   std::vector<MatrixXd> Sq;
   R::rolloutRk4WithSensitivities(s.cl, layout, p, s.w.times, opt, Sq);
   checkGroups(s.cl, layout, p, s.w.times, opt.substeps, Sq, 2 * s.cl.n(), "estimated load, massive root chain", false);
+}
+
+// The joint-limit rows (a soft bound: √w_lim · (q − limit) beyond it) on a model whose knee and
+// hip limits are drawn into the motion's range: rows active in some frames and not others, their
+// Jacobian against central differences of residuals(), H and g against JᵀJ and Jᵀr.
+TEST(ReaProblem, JointLimitRowsMatchCentralDifferences) {
+  const Window w = window(31);
+  rea::model::Model tight = subject().nominal;
+  for (rea::model::Joint& j : tight.joints) {
+    if (j.name == "knee_angle_r") j.upper = 0.3;      // the motion flexes the knee beyond 17°
+    if (j.name == "hip_flexion_l") j.lower = -0.05;
+  }
+  R::ClosedLoopModel cl(tight, R::GroundLoads::from(subject().trial.loads, tight, w.t0));
+  const R::DesignPoint initial = initialPoint(cl, w);
+  const R::DesignLayout layout(tight, cl.reduction, R::ModSwitches::parse("1234"), R::paperGainGroups(reducedNames(cl)),
+                               R::GainOptions{}, R::Mod4Options{}, initial);
+  const VectorXd p = designPoint(layout);
+  R::IntegratorOptions opt;
+  opt.substeps = 2;
+  R::CostWeights weights;
+  weights.periodicity = 0.0;
+  weights.parameter_deviation = 0.0;
+  weights.gain_deviation = 0.0;
+  const R::ReaProblem problem(cl, layout, R::bindMarkers(tight, subject().markers, w.measured.names, R::MarkerWeighting{}, true).markers,
+                              w.measured, w.times, opt, weights);
+  VectorXd r, rn, g;
+  MatrixXd J, H;
+  problem.jacobian(p, r, J);
+  const int rows_m = problem.numMarkerResiduals();
+  const VectorXd limit_rows = r.tail(problem.numResiduals() - rows_m);
+  int active = 0;
+  for (int i = 0; i < limit_rows.size(); ++i) active += limit_rows[i] != 0.0;
+  std::cout << "joint limits: " << limit_rows.size() << " rows, " << active << " active, largest "
+            << limit_rows.cwiseAbs().maxCoeff() << "\n";
+  ASSERT_GT(active, 3);
+  ASSERT_LT(active, limit_rows.size());
+  double worst = 0.0;
+  for (int c : {0, 7, 40, layout.offset(R::VarGroup::Curve) + 3, layout.offset(R::VarGroup::Gain), layout.paramOffset() + 5}) {
+    const double h = fdStep(layout, c, std::max(1e-12, J.col(c).cwiseAbs().maxCoeff()));
+    VectorXd pp = p, pm = p, rp, rm;
+    pp[c] += h;
+    pm[c] -= h;
+    problem.residuals(pp, rp);
+    problem.residuals(pm, rm);
+    const VectorXd fd = ((rp - rm) / (2 * h)).tail(limit_rows.size());
+    const VectorXd an = J.col(c).tail(limit_rows.size());
+    if (an.cwiseAbs().maxCoeff() == 0.0) continue;
+    worst = std::max(worst, (fd - an).cwiseAbs().maxCoeff() / an.cwiseAbs().maxCoeff());
+  }
+  std::cout << "joint-limit rows: worst relative FD difference " << worst << "\n";
+  EXPECT_LT(worst, 1e-6);
+  problem.normalEquations(p, rn, H, g);
+  const MatrixXd JtJ = J.transpose() * J;
+  double worst_h = 0.0;
+  for (int j = 0; j < layout.size(); ++j)
+    for (int i = 0; i < layout.size(); ++i)
+      worst_h = std::max(worst_h, std::abs(H(i, j) - JtJ(i, j)) / std::sqrt(JtJ(i, i) * JtJ(j, j) + 1e-300));
+  EXPECT_LT(worst_h, 1e-9);
+  EXPECT_LT((g - J.transpose() * r).cwiseAbs().maxCoeff(), 1e-9 * (J.transpose() * r).cwiseAbs().maxCoeff());
 }

@@ -219,14 +219,25 @@ void residualLoad(const ClosedLoopWork<double>& work, const VecX<double>& qdd, d
 
 Eigen::MatrixXd motionResidualsAboutCom(const ClosedLoopModel& cl, const TrackedCurves& curves,
                                         const model::Parameters<double>& params,
-                                        const Eigen::VectorXd& times) {
+                                        const Eigen::VectorXd& times, bool with_estimates) {
   ClosedLoopWork<double> work(cl);
   CurvePoint ref(cl.n());
   Eigen::MatrixXd out(times.size(), 6);
+  VecX<double> qdd(cl.n());
   for (int f = 0; f < times.size(); ++f) {
     curves.evaluate(times[f], ref);
     reducedRootRows<double>(cl, params, times[f], ref.q, ref.v, work);
-    const Vec6<double> w = dynamics::rootWrench(work.data, Vec6<double>(work.A * ref.a + work.b));
+    Vec6<double> r = work.A * ref.a + work.b;
+    work.est.any = false;
+    if (with_estimates && !cl.estimated.empty()) prepareEstimates(cl.estimated, times[f], work.est);
+    if (work.est.any) {
+      // The estimated loads take what Eq. 1e gives them for the motion's own accelerations.
+      qdd = ref.a;
+      eliminateWithEstimates<double>(work.A, work.b, rootSubspaces(work.data), cl.estimated, work.est,
+                                     qdd, work.D, work.F, work.Fw);
+      r -= work.Fw;
+    }
+    const Vec6<double> w = dynamics::rootWrench(work.data, r);
     const Vec3<double> c = dynamics::centerOfMass(*cl.model, params, work.data);
     out.block<1, 3>(f, 0) = w.tail<3>().transpose();
     out.block<1, 3>(f, 3) = (w.head<3>() - c.cross(Vec3<double>(w.tail<3>()))).transpose();

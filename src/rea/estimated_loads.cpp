@@ -53,21 +53,58 @@ Vec6<double> forceWrench(const Eigen::Vector3d& p, const Eigen::Vector3d& f) {
 void prepareEstimates(const EstimatedContacts& ec, double t, EstimateState& state) {
   state.stances.resize(ec.stances.size());
   state.any = false;
-  const double mu = ec.friction;
-  const Eigen::Vector3d edges[kPyramidEdges] = {{mu, 1, 0}, {-mu, 1, 0}, {0, 1, mu}, {0, 1, -mu}};
   for (int k = 0; k < int(ec.stances.size()); ++k) {
     EstimateState::Stance& st = state.stances[size_t(k)];
     st.alpha = ec.activation(k, t);
     if (st.alpha > 0.0) ec.supportPoints(k, t, st.points);
     else st.points.clear();
-    st.Xall.resize(6, kPyramidEdges * int(st.points.size()));
-    for (size_t i = 0; i < st.points.size(); ++i)
-      for (int e = 0; e < kPyramidEdges; ++e)
-        st.Xall.col(kPyramidEdges * int(i) + e) = forceWrench(st.points[i], edges[e]);
+    const int np = int(st.points.size());
+    st.Xall.resize(6, np == 0 ? 0 : np + 6);
+    if (np > 0) {
+      Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+      for (const Eigen::Vector3d& p : st.points) centroid += p;
+      centroid /= double(np);
+      for (int i = 0; i < np; ++i) st.Xall.col(i) = forceWrench(st.points[size_t(i)], Eigen::Vector3d::UnitY());
+      // Horizontal force at the centroid and the free moment, each either way (two columns of
+      // opposite sign: at most one carries load, and the split is as smooth as a free variable).
+      Vec6<double> moment;
+      moment << ec.free_moment_arm * Eigen::Vector3d::UnitY(), Eigen::Vector3d::Zero();
+      const Vec6<double> signed_columns[3] = {forceWrench(centroid, Eigen::Vector3d::UnitX()),
+                                              forceWrench(centroid, Eigen::Vector3d::UnitZ()), moment};
+      for (int j = 0; j < 3; ++j) {
+        st.Xall.col(np + 2 * j) = signed_columns[j];
+        st.Xall.col(np + 2 * j + 1) = -signed_columns[j];
+      }
+    }
     st.free.assign(size_t(st.Xall.cols()), 0);
     selectFreeEdges(st);
     if (st.alpha > 0.0 && st.Xall.cols() > 0) state.any = true;
   }
+  state.frozen = false;
+  const int sample = ec.schedule.nearest(t);
+  if (sample < 0 || ec.schedule.free[size_t(sample)].size() != state.stances.size()) return;
+  for (size_t k = 0; k < state.stances.size(); ++k)
+    if (ec.schedule.free[size_t(sample)][k].size() != state.stances[k].free.size()) return;  // a marker gap
+  for (size_t k = 0; k < state.stances.size(); ++k) {
+    state.stances[k].free = ec.schedule.free[size_t(sample)][k];
+    selectFreeEdges(state.stances[k]);
+  }
+  state.frozen = true;
+}
+
+int EdgeSchedule::nearest(double t) const {
+  if (times.empty()) return -1;
+  const auto it = std::lower_bound(times.begin(), times.end(), t);
+  if (it == times.end()) return int(times.size()) - 1;
+  if (it != times.begin() && t - *(it - 1) < *it - t) return int(it - times.begin()) - 1;
+  return int(it - times.begin());
+}
+
+int EdgeSchedule::differences(const EdgeSchedule& other) const {
+  if (times != other.times) return int(std::max(times.size(), other.times.size()));
+  int n = 0;
+  for (size_t i = 0; i < times.size(); ++i) n += free[i] != other.free[i] ? 1 : 0;
+  return n;
 }
 
 void selectFreeEdges(EstimateState::Stance& st) {

@@ -313,6 +313,85 @@ void parameterColumns(const DesignLayout& layout, const StageDerivatives& d, int
 
 }  // namespace
 
+std::vector<double> stageTimes(const Eigen::VectorXd& frame_times, int substeps) {
+  std::vector<double> out;
+  for (int fr = 0; fr + 1 < int(frame_times.size()); ++fr) {
+    const double h = (frame_times[fr + 1] - frame_times[fr]) / substeps;
+    for (int s = 0; s < substeps; ++s) {
+      const double t = frame_times[fr] + s * h;
+      out.push_back(t);
+      out.push_back(t + 0.5 * h);
+    }
+  }
+  if (frame_times.size()) out.push_back(frame_times[frame_times.size() - 1]);
+  return out;
+}
+
+namespace {
+
+/// The free edges of every stance of `state`, for a schedule sample.
+std::vector<std::vector<char>> freeEdgesOf(const EstimateState& state) {
+  std::vector<std::vector<char>> out;
+  for (const EstimateState::Stance& st : state.stances) out.push_back(st.free);
+  return out;
+}
+
+/// Records samples at `times` (a stage time seen twice keeps its last evaluation's edges).
+struct ScheduleRecorder {
+  EdgeSchedule schedule;
+  void add(double t, const EstimateState& state) {
+    if (!schedule.times.empty() && std::abs(schedule.times.back() - t) < 1e-12) {
+      schedule.free.back() = freeEdgesOf(state);
+      return;
+    }
+    if (!schedule.times.empty() && t < schedule.times.back()) {  // the RK4 order revisits t + h/2
+      const int k = schedule.nearest(t);
+      if (std::abs(schedule.times[size_t(k)] - t) < 1e-12) schedule.free[size_t(k)] = freeEdgesOf(state);
+      return;
+    }
+    schedule.times.push_back(t);
+    schedule.free.push_back(freeEdgesOf(state));
+  }
+};
+
+}  // namespace
+
+EdgeSchedule edgeScheduleOf(const ClosedLoopModel& cl_in, const DesignPoint& point,
+                            const Eigen::VectorXd& frame_times, int substeps) {
+  if (cl_in.estimated.empty()) return {};
+  ClosedLoopModel cl = cl_in;
+  cl.estimated.schedule = EdgeSchedule();
+  ClosedLoopWork<double> work(cl);
+  CurvePoint ref(cl.n());
+  Eigen::VectorXd qdd(cl.n());
+  ScheduleRecorder rec;
+  rk4Loop(cl, point, frame_times, substeps, [&](double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
+    point.curves.evaluate(t, ref);
+    closedLoopAcceleration<double>(cl, point.params, t, q, v, ref, point.kp, point.kv, work, qdd);
+    rec.add(t, work.est);
+  });
+  return rec.schedule;
+}
+
+EdgeSchedule edgeScheduleOfCurves(const ClosedLoopModel& cl_in, const TrackedCurves& curves,
+                                  const model::Parameters<double>& params,
+                                  const Eigen::VectorXd& frame_times, int substeps) {
+  if (cl_in.estimated.empty()) return {};
+  ClosedLoopModel cl = cl_in;
+  cl.estimated.schedule = EdgeSchedule();
+  ClosedLoopWork<double> work(cl);
+  CurvePoint ref(cl.n());
+  Eigen::VectorXd qdd(cl.n());
+  const Eigen::VectorXd gains = Eigen::VectorXd::Zero(cl.n());  // exact tracking: q̈* = q̈'
+  ScheduleRecorder rec;
+  for (double t : stageTimes(frame_times, substeps)) {
+    curves.evaluate(t, ref);
+    closedLoopAcceleration<double>(cl, params, t, ref.q, ref.v, ref, gains, gains, work, qdd);
+    rec.add(t, work.est);
+  }
+  return rec.schedule;
+}
+
 Rollout rolloutRk4(const ClosedLoopModel& cl, const DesignPoint& point,
                    const Eigen::VectorXd& frame_times, int substeps) {
   return rk4Loop(cl, point, frame_times, substeps,

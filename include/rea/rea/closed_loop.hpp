@@ -160,9 +160,11 @@ void closedLoopAcceleration(const ClosedLoopModel& cl, const model::Parameters<S
 /// leaves under the loop's loads with the point's parameters, at each of `times`: frames x 6,
 /// force then moment about the whole-body centre of mass, lab axes. For the initial (IK)
 /// motion it is the inconsistency between kinematics, model and loads that the REA removes.
+/// With `with_estimates`, the unmeasured stances' estimated loads (Eq. 1e for the motion's own
+/// accelerations) are applied too: what is left is what δq̈ must absorb.
 Eigen::MatrixXd motionResidualsAboutCom(const ClosedLoopModel& cl, const TrackedCurves& curves,
                                         const model::Parameters<double>& params,
-                                        const Eigen::VectorXd& times);
+                                        const Eigen::VectorXd& times, bool with_estimates = true);
 
 /// The six root joints' motion subspaces as rows (world frame at the origin).
 template <class S>

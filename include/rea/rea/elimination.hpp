@@ -59,7 +59,8 @@ inline Vec6<double> solveFactored(const Mat6<double>& R, const Vec6<double>& r) 
 }
 
 /// Eq. 1e (estimated_loads.hpp): Eq. 1 with the unmeasured stances' contact loads sharing the
-/// root residual. The edges that carry load are chosen first (chooseFreeEdges, on the values);
+/// root residual. The edges that carry load come from the schedule, or are chosen first
+/// (chooseFreeEdges, on the values);
 /// then y = (A Aᵀ + F Fᵀ)⁻¹ (A q̈* + b), q̈ = q̈* − Aᵀ y with F = estimateFactor(St). `qdd` holds
 /// q̈* on entry and q̈ on return; `D` = F Fᵀ and `F` receive the estimates' share of K, `Fw`
 /// their part of the root rows (A q̈ + b = Fw: the load's generalized forces), `state` the free
@@ -69,18 +70,21 @@ template <class S>
 Vec6<S> eliminateWithEstimates(const RootRows<S>& A, const Vec6<S>& b, const Mat6<S>& St,
                                const EstimatedContacts& ec, EstimateState& state, VecX<S>& qdd,
                                Mat6<S>& D, Eigen::Matrix<S, 6, Eigen::Dynamic>& F, Vec6<S>& Fw) {
-  Mat6<double> St_value, AAt_value;
-  RootRows<double> A_value(6, A.cols());
-  Vec6<double> r_value;
-  const Vec6<S> r = A * qdd + b;
-  for (int i = 0; i < 6; ++i) {
-    r_value[i] = valueOf(r[i]);
+  Mat6<double> St_value;
+  for (int i = 0; i < 6; ++i)
     for (int j = 0; j < 6; ++j) St_value(i, j) = valueOf(St(i, j));
-    for (int j = 0; j < A.cols(); ++j) A_value(i, j) = valueOf(A(i, j));
+  if (!state.frozen) {
+    RootRows<double> A_value(6, A.cols());
+    Vec6<double> r_value;
+    const Vec6<S> r = A * qdd + b;
+    for (int i = 0; i < 6; ++i) {
+      r_value[i] = valueOf(r[i]);
+      for (int j = 0; j < A.cols(); ++j) A_value(i, j) = valueOf(A(i, j));
+    }
+    const Eigen::Matrix<double, 6, 6> L =
+        Eigen::LLT<Eigen::Matrix<double, 6, 6>>(A_value * A_value.transpose()).matrixL();
+    chooseFreeEdges(ec, St_value, L, r_value, state);
   }
-  AAt_value = A_value * A_value.transpose();
-  const Eigen::Matrix<double, 6, 6> L = Eigen::LLT<Eigen::Matrix<double, 6, 6>>(AAt_value).matrixL();
-  chooseFreeEdges(ec, St_value, L, r_value, state);
   F = estimateFactor<S>(ec, state, St);
   D = F * F.transpose();
   // The refinement iterates on q̈ and the load's scaled coordinates w = Fᵀ y, not on y: y has

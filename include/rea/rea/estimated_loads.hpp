@@ -5,10 +5,13 @@
 //
 //   min ½|δq̈|² + ½|c|² / (α s²)   subject to   A (q̈* + δq̈) + b − C c = 0,  c ≥ 0   (Eq. 1e)
 //
-// The load is a contact load: at each of the foot's support points a force inside a friction
-// pyramid, f_i = Σ_j c_ij e_j with e_j = (±μ, 1, 0), (0, 1, ±μ) and c_ij ≥ 0. So every vertical
-// force is ≥ 0, every horizontal force within μ of it, the centre of pressure within the convex
-// hull of the support points, and the free moment what horizontal forces at those points make.
+// The load is a contact load with m = n + 6 columns for n support points: a vertical force
+// c_i ≥ 0 at each support point, and at their centroid a horizontal force along x and along z
+// and a free moment about the vertical, each as a pair of columns of opposite sign (c ≥ 0 on
+// both; at most one carries load). So every vertical force is ≥ 0 and the centre of pressure
+// stays within the convex hull of the support points; the horizontal force and the free moment
+// are as free as the root rows need (a friction pyramid per point was tried first: its edges
+// switching on and off put kinks into the cost at every switching state).
 // C = St X (6 × m): X the world wrench (at the origin, [moment; force]) of each edge force and St
 // the six root joints' motion subspaces, so C c is what the load adds to the root rows.
 //
@@ -51,6 +54,22 @@ struct EstimatedStance {
   std::vector<int> columns;       ///< the foot's markers in `EstimatedContacts::markers`
 };
 
+/// Which edges carry load, frozen over the window between two Jacobians of the solve: the loop is
+/// then smooth in the state and the design variables within an iteration (an edge switching on or
+/// off inside a rollout puts a kink into the cost at every switching state, and Levenberg–
+/// Marquardt crawled over them: 200 iterations on a walking cycle instead of 65). Each Jacobian
+/// takes the edges its own point's rollout chooses (ReaProblem::normalEquations), so the cost
+/// there is the true one and a trial step is judged with the edges of the point it starts from.
+struct EdgeSchedule {
+  std::vector<double> times;                          ///< sample times, ascending
+  std::vector<std::vector<std::vector<char>>> free;   ///< per sample, per stance, per edge
+  bool empty() const { return times.empty(); }
+  /// The sample nearest t (-1 when empty).
+  int nearest(double t) const;
+  /// Samples whose free edges differ from `other`'s at the same time (all when the times differ).
+  int differences(const EdgeSchedule& other) const;
+};
+
 /// Every unmeasured stance of a run and what its support points are made of.
 struct EstimatedContacts {
   std::vector<EstimatedStance> stances;
@@ -59,7 +78,10 @@ struct EstimatedContacts {
   double cost_ratio = 100.0;              ///< κ
   double total_mass = 0.0;                ///< M (kg); s = κ M
   double ramp_s = 0.02;
-  double friction = 1.0;                  ///< μ of the friction pyramid
+  double free_moment_arm = 0.1;           ///< L (m): the free moment's unit is a force over L
+  /// Empty: each evaluation chooses its edges (NNLS). A cache of the solve (mutable: the problem
+  /// refreshes it at each Jacobian, before the stages are evaluated in parallel).
+  mutable EdgeSchedule schedule;
 
   bool empty() const { return stances.empty(); }
   double scale() const { return cost_ratio * total_mass; }
@@ -69,9 +91,6 @@ struct EstimatedContacts {
   void supportPoints(int k, double t, std::vector<Eigen::Vector3d>& out) const;
 };
 
-/// Edges of the friction pyramid per support point.
-constexpr int kPyramidEdges = 4;
-
 /// The estimated loads at one evaluation: per stance, its activation, support points, the world
 /// wrench of every edge force (Xall) and which edges carry load; decided in double and then
 /// shared by the Jet evaluations of the same stage.
@@ -79,16 +98,18 @@ struct EstimateState {
   struct Stance {
     double alpha = 0.0;
     std::vector<Eigen::Vector3d> points;
-    Eigen::Matrix<double, 6, Eigen::Dynamic> Xall;  ///< 6 × kPyramidEdges·points
+    Eigen::Matrix<double, 6, Eigen::Dynamic> Xall;  ///< 6 × (points + 6): the contact load's columns
     std::vector<char> free;                          ///< per edge: carries load
     Eigen::Matrix<double, 6, Eigen::Dynamic> X;      ///< Xall's free columns
     Eigen::VectorXd c;                               ///< the free edges' forces (double)
   };
   std::vector<Stance> stances;
-  bool any = false;  ///< some stance has α > 0
+  bool any = false;     ///< some stance has α > 0
+  bool frozen = false;  ///< the free edges came from the schedule, not from NNLS
 };
 
-/// Sets each stance's activation, support points and edge wrenches at t (no edge free yet).
+/// Sets each stance's activation, support points and edge wrenches at t, and its free edges from
+/// the schedule when there is one (else none yet: chooseFreeEdges).
 void prepareEstimates(const EstimatedContacts& ec, double t, EstimateState& state);
 
 /// X of one stance from its free edges.
