@@ -14,6 +14,7 @@
 #include "rea/model/urdf_loader.hpp"
 #include "rea/prep/ik_config.hpp"
 #include "rea/prep/undetermined.hpp"
+#include "rea/rea/initial_motion.hpp"
 
 namespace {
 
@@ -83,6 +84,11 @@ int run(const rea::cli::Args& args) {
 
   requireFiniteCoordinates(result.sequence, trial.settings.markersFile);
   markUndetermined(result, cfg, trial);
+  // The residual the IK motion leaves under the loads, over the window (what the REA removes).
+  const rea::rea::InitialResidualCheck check = rea::rea::checkIkMotion(
+      rea::model::loadUrdfFile(cfg.model_path), result.marker_set, trial, result.sequence.q,
+      result.plate_mass.mass_kg);
+  result.warnings.insert(result.warnings.end(), check.warnings.begin(), check.warnings.end());
   // One result set: all of it replaces the previous run's outputs, or none of it does.
   rea::io::OutputSet out(cfg.output_dir);
   const std::string name = cfg.output_name + "_ik";

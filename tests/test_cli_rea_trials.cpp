@@ -4,6 +4,8 @@
 // any data is read, and nothing is written.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -84,10 +86,11 @@ void writeSyntheticSubject(const fs::path& dir) {
   ASSERT_EQ(synth.status, 0) << synth.output;
 }
 
-// A registration beyond its limits is refused before the solve: exit 2, the config key's file
-// and line, the offset asked for and the limits, nothing written (the synthetic subject's
-// trial with the nominal model, whose mean residuals ask for a small but nonzero offset).
-TEST(ReaLoadRegistrationConfig, OffsetBeyondTheLimitIsRefusedNamingTheKey) {
+// A registration beyond its limits is not applied: the per-track fit gives way to the one
+// registration of all tracks, that to the loads as measured, each step a warning in the log and
+// in summary.json naming the key's file and line, the offset asked for and the limits (the
+// synthetic subject's trial with the nominal model, whose residuals ask a small nonzero offset).
+TEST(ReaLoadRegistrationConfig, OffsetBeyondTheLimitLeavesTheLoadsAsMeasuredAndSaysSo) {
   const rea::test::ScratchDir dir("rea_registration_limit");
   const std::string models = std::string(REA_SOURCE_DIR) + "/models/";
   ASSERT_NO_FATAL_FAILURE(writeSyntheticSubject(dir.path() / "subject"));
@@ -97,18 +100,29 @@ TEST(ReaLoadRegistrationConfig, OffsetBeyondTheLimitIsRefusedNamingTheKey) {
                                "  model: " + models + "rea_1bjm.urdf\n"
                                "  marker_set: subject/markers.yaml\n"
                                "  load_registration: {mode: " + mode + ", max_cop_mm: 0.001}\n"
-                               "  output: {dir: out}\n"
+                               "  mods: '0'\n"
+                               "  solver: {max_iterations: 2, progress: false}\n"
+                               "  output: {dir: out_" + mode + "}\n"
                                "trial:\n"
                                "  markers: subject/walk_calib.trc\n"
                                "  forces: {mot: subject/walk_calib_grf.mot, external_loads: subject/walk_calib_grf.xml}\n"
                                "  window: {gait_cycle: right}\n"
                                "  resample_forces: markers\n");
     const auto r = runCommand(rea::test::binary("rea_calibrate") + " --config " + file);
-    EXPECT_EQ(r.status, 2) << mode << ": " << r.output;
+    ASSERT_EQ(r.status, 0) << mode << ": " << r.output;
     EXPECT_NE(r.output.find("run.yaml:4"), std::string::npos) << mode << ": " << r.output;
-    EXPECT_NE(r.output.find("centre-of-pressure offset of"), std::string::npos) << r.output;
-    EXPECT_NE(r.output.find("max_cop_mm 0.001"), std::string::npos) << r.output;
-    EXPECT_FALSE(fs::exists(dir.path() / "out")) << mode;
+    EXPECT_NE(r.output.find("the loads are used as measured"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("one registration of all tracks") != std::string::npos, mode == "least_squares") << r.output;
+    std::ifstream in(dir.path() / ("out_" + mode) / "summary.json");
+    const nlohmann::json j = nlohmann::json::parse(in);
+    int registration_warnings = 0;
+    for (const auto& w : j.at("warnings"))
+      if (w.at("code") == "registration") {
+        ++registration_warnings;
+        EXPECT_NE(w.at("message").get<std::string>().find("max_cop_mm 0.001"), std::string::npos) << w;
+      }
+    EXPECT_EQ(registration_warnings, mode == "least_squares" ? 2 : 1);
+    for (const auto& l : j.at("loads")) EXPECT_EQ(l.at("kind"), "measured") << l;
   }
 }
 

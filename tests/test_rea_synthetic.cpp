@@ -4,6 +4,8 @@
 // it) starts from the nominal model and IK of the trial.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -116,10 +118,12 @@ std::pair<double, double> groupError(const R::RunResult& r, const Subject& s, R:
 // Noise-free markers, started from the nominal model: below 0.1 mm, and the parameters the
 // markers can observe much closer to the truth. The parameter-deviation weight is 1e-4 instead
 // of the default 1e-3: with no noise to guard against, the pull toward the nominal values is
-// what is left of the error (1e-3: 0.3 mm; README, the REA's solve).
+// what is left of the error (1e-3: 0.3 mm; README, the REA's solve). The default cap of 200
+// iterations: from the converged warm start the whole-window solve needs about 100 (capped at
+// 40 it stopped at 0.19 mm).
 TEST(ReaSynthetic, EnhancedReaOnNoiseFreeMarkersReachesATenthOfAMillimetreAndRecoversParameters) {
   const Subject& s = subject();
-  const R::RunResult r = run(configFor(s, "clean", "1234", 40, 5e-5));
+  const R::RunResult r = run(configFor(s, "clean", "1234", 200, 5e-5));
   const R::RunResult original = run(configFor(s, "clean", "none", 30));
   std::cout << r.layout_summary << "iterations " << r.warm_start.iterations << " + "
             << r.solve.iterations << ", all-marker RMS " << rmsMm(r, "all") << " mm (original REA "
@@ -258,8 +262,11 @@ TEST(ReaSynthetic, ResultSetIsWrittenWhole) {
     EXPECT_TRUE(fs::exists(fs::path(cfg.output_dir) / f)) << f;
   // Without Mod 3 the summary names the fixed gain the loop ran with.
   std::ifstream summary(fs::path(cfg.output_dir) / "summary.json");
-  const std::string text((std::istreambuf_iterator<char>(summary)), std::istreambuf_iterator<char>());
-  EXPECT_NE(text.find("\"gains_kp\": {\"all\": 100}"), std::string::npos) << text;
+  const nlohmann::json j = nlohmann::json::parse(summary);
+  EXPECT_EQ(j.at("gains_kp"), nlohmann::json({{"all", 100.0}})) << j.at("gains_kp");
+  // The files map names every file of the set, and each exists.
+  for (const auto& [role, name] : j.at("files").items())
+    EXPECT_TRUE(fs::exists(fs::path(cfg.output_dir) / name.get<std::string>())) << role << " " << name;
   // The calibrated model loads back and carries the run's parameters.
   const rea::model::Model back = rea::model::loadUrdfFile((fs::path(cfg.output_dir) / "rea_calibrated.urdf").string());
   EXPECT_NEAR(back.totalMass(), r.model.totalMass(), 1e-9);

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 #include <thread>
 
@@ -32,6 +33,26 @@ void parallelFrames(int count, int threads, Fn fn) {
 
 }  // namespace
 
+void ReaProblem::setHorizon(int frames) const {
+  horizon_ = std::clamp(frames, 2, int(times_.size()));
+  horizon_times_ = times_.head(horizon_);
+  rows_markers_ = 3 * int(tracked_.size()) * horizon_;
+  rows_limits_ = int(limits_.size()) * horizon_;
+}
+
+std::vector<ReaProblem::LimitRow> ReaProblem::limitRows(const Rollout& rollout) const {
+  std::vector<LimitRow> out;
+  const double s = std::sqrt(weights_.joint_limits);
+  for (int f = 0; f < int(rollout.q.rows()); ++f)
+    for (size_t k = 0; k < limits_.size(); ++k) {
+      const Limit& l = limits_[k];
+      const double q = rollout.q(f, l.coordinate);
+      if (q > l.upper) out.push_back({f, int(k), s * (q - l.upper), s});
+      else if (q < l.lower) out.push_back({f, int(k), s * (q - l.lower), s});
+    }
+  return out;
+}
+
 ReaProblem::ReaProblem(const ClosedLoopModel& cl, const DesignLayout& layout,
                        std::vector<TrackedMarker> markers, const io::MarkerTable& measured,
                        Eigen::VectorXd frame_times, IntegratorOptions integrator,
@@ -40,7 +61,9 @@ ReaProblem::ReaProblem(const ClosedLoopModel& cl, const DesignLayout& layout,
       times_(std::move(frame_times)), integrator_(integrator), weights_(weights) {
   for (size_t k = 0; k < markers_.size(); ++k)
     if (markers_[k].weight > 0.0) tracked_.push_back(int(k));
-  rows_markers_ = 3 * int(tracked_.size()) * int(times_.size());
+  horizon_ = int(times_.size());
+  horizon_times_ = times_;
+  rows_markers_ = 3 * int(tracked_.size()) * horizon_;
   const std::vector<int>& independent = cl.reduction.independent();
   for (int j = 6; j < cl.n(); ++j)
     if (cl.model->joints[independent[j]].type == model::JointType::Revolute) rotational_.push_back(j);
@@ -52,6 +75,12 @@ ReaProblem::ReaProblem(const ClosedLoopModel& cl, const DesignLayout& layout,
     const VarGroup g = layout.variables()[i].group;
     if (g == VarGroup::JointPosition || g == VarGroup::JointOrientation) joint_params_.push_back(i);
   }
+  if (weights_.joint_limits > 0.0)
+    for (int j = 6; j < cl.n(); ++j) {  // the pelvis's six are the body's place in the lab
+      const model::Joint& joint = cl.model->joints[independent[j]];
+      if (joint.lower > -1e299 || joint.upper < 1e299) limits_.push_back({j, joint.lower, joint.upper});
+    }
+  rows_limits_ = int(limits_.size()) * horizon_;
 }
 
 void ReaProblem::otherResiduals(const Eigen::VectorXd& p, const Rollout& rollout,
@@ -59,12 +88,14 @@ void ReaProblem::otherResiduals(const Eigen::VectorXd& p, const Rollout& rollout
   int row = rows_markers_;
   const double sp = std::sqrt(weights_.periodicity), tol = weights_.periodicity_tolerance_rad;
   const int last = int(rollout.q.rows()) - 1;
+  const bool whole = horizon_ == int(times_.size());  // periodicity: only over the whole window
   for (int i = 0; i < rows_periodicity_; ++i, ++row) {
     const int j = rotational_[i];
     const double d = rollout.q(last, j) - rollout.q(0, j);
-    r[row] = std::abs(d) > tol ? sp * (d - std::copysign(tol, d)) : 0.0;
+    r[row] = whole && std::abs(d) > tol ? sp * (d - std::copysign(tol, d)) : 0.0;
   }
   for (const DeviationRow& d : deviationRows(p)) r[row++] = d.residual;
+  for (const LimitRow& l : limitRows(rollout)) r[row + l.frame * int(limits_.size()) + l.coordinate] = l.residual;
 }
 
 std::vector<ReaProblem::DeviationRow> ReaProblem::deviationRows(const Eigen::VectorXd& p) const {
@@ -111,14 +142,45 @@ Eigen::MatrixXd ReaProblem::markerErrors(const Rollout& rollout,
   return e;
 }
 
+namespace {
+constexpr double kFrozenSlack = 0.1;
+}  // namespace
+
 Rollout ReaProblem::residuals(const Eigen::VectorXd& p, Eigen::VectorXd& r) const {
+  if (cl_.estimated.schedule.empty()) return residualsOf(p, r);
+  // A trial step is judged with the edges of the point it starts from (the smooth model the last
+  // Jacobian belongs to), unless its own edges (the true cost) make it more than kFrozenSlack
+  // worse: far from its start the frozen edges can carry loads no contact gives (a pull), and LM
+  // must not accept a step only the frozen model likes. Judged by the true cost alone, LM
+  // crawled over the kinks the edges' switching puts into it (the opencap walking cycle: 200+
+  // iterations unconverged at 8.1 mm; this way 108 to convergence at 7.3 mm).
+  Rollout frozen = residualsOf(p, r);
+  EdgeSchedule kept;
+  std::swap(kept, cl_.estimated.schedule);
+  Eigen::VectorXd r_true;
+  Rollout ro;
+  try {
+    ro = residualsOf(p, r_true);
+  } catch (...) {
+    std::swap(kept, cl_.estimated.schedule);
+    throw;
+  }
+  std::swap(kept, cl_.estimated.schedule);
+  if (r_true.squaredNorm() > (1.0 + kFrozenSlack) * r.squaredNorm()) {
+    r = std::move(r_true);
+    return ro;
+  }
+  return frozen;
+}
+
+Rollout ReaProblem::residualsOf(const Eigen::VectorXd& p, Eigen::VectorXd& r) const {
   DesignPoint point;
   layout_.scatter(p, point);
-  Rollout ro = rollout(cl_, point, times_, integrator_);
+  Rollout ro = rollout(cl_, point, horizon_times_, integrator_);
   r.setZero(numResiduals());
   const std::vector<Eigen::Matrix3Xd> mm = modelMarkers(ro, point.params);
   int row = 0;
-  for (int f = 0; f < int(times_.size()); ++f)
+  for (int f = 0; f < horizon_; ++f)
     for (int k : tracked_) {
       const TrackedMarker& m = markers_[k];
       if (present(measured_[f], m.column))
@@ -190,7 +252,13 @@ void ReaProblem::frameRows(int f, const Eigen::VectorXd& q, const model::Paramet
 
 Rollout ReaProblem::sensitivities(const Eigen::VectorXd& p, std::vector<Eigen::MatrixXd>& Sq,
                                   DesignPoint& point, std::vector<Jet8>& p_jet) const {
-  Rollout ro = rolloutRk4WithSensitivities(cl_, layout_, p, times_, integrator_, Sq);
+  if (!cl_.estimated.empty()) {  // Eq. 1e's edges of this point, frozen until the next Jacobian
+    DesignPoint here;
+    layout_.scatter(p, here);
+    cl_.estimated.schedule = EdgeSchedule();
+    cl_.estimated.schedule = edgeScheduleOf(cl_, here, horizon_times_, integrator_.substeps);
+  }
+  Rollout ro = rolloutRk4WithSensitivities(cl_, layout_, p, horizon_times_, integrator_, Sq);
   layout_.scatter(p, point);
   p_jet.resize(layout_.paramCount());
   for (int k = 0; k < layout_.paramCount(); ++k) p_jet[k] = Jet8(p[layout_.paramOffset() + k]);
@@ -200,7 +268,7 @@ Rollout ReaProblem::sensitivities(const Eigen::VectorXd& p, std::vector<Eigen::M
 Rollout ReaProblem::normalEquations(const Eigen::VectorXd& p, Eigen::VectorXd& r,
                                     Eigen::MatrixXd& H, Eigen::VectorXd& g) const {
   const int N = layout_.size(), n = cl_.n(), nj = int(joint_params_.size());
-  const int frames = int(times_.size()), rows = 3 * int(tracked_.size());
+  const int frames = horizon_, rows = 3 * int(tracked_.size());
   std::vector<Eigen::MatrixXd> Sq;
   DesignPoint point;
   std::vector<Jet8> p_jet;
@@ -269,6 +337,17 @@ Rollout ReaProblem::normalEquations(const Eigen::VectorXd& p, Eigen::VectorXd& r
     H(d.column, d.column) += d.derivative * d.derivative;
     g[d.column] += d.derivative * d.residual;
   }
+  // The joint-limit rows beyond a limit: one rank update of them all.
+  const std::vector<LimitRow> active = limitRows(ro);
+  if (!active.empty()) {
+    Eigen::MatrixXd Jl(active.size(), N);
+    for (size_t k = 0; k < active.size(); ++k) {
+      const LimitRow& l = active[k];
+      Jl.row(Eigen::Index(k)) = l.sign * Sq[size_t(l.frame)].row(limits_[size_t(l.coordinate)].coordinate);
+      g.noalias() += Jl.row(Eigen::Index(k)).transpose() * l.residual;
+    }
+    H.selfadjointView<Eigen::Lower>().rankUpdate(Jl.transpose());
+  }
   H.triangularView<Eigen::StrictlyUpper>() = H.transpose();  // exactly symmetric
   return ro;
 }
@@ -276,7 +355,7 @@ Rollout ReaProblem::normalEquations(const Eigen::VectorXd& p, Eigen::VectorXd& r
 Rollout ReaProblem::jacobian(const Eigen::VectorXd& p, Eigen::VectorXd& r,
                              Eigen::MatrixXd& J) const {
   const int N = layout_.size(), n = cl_.n(), nj = int(joint_params_.size());
-  const int frames = int(times_.size()), rows = 3 * int(tracked_.size());
+  const int frames = horizon_, rows = 3 * int(tracked_.size());
   std::vector<Eigen::MatrixXd> Sq;
   DesignPoint point;
   std::vector<Jet8> p_jet;
@@ -298,6 +377,9 @@ Rollout ReaProblem::jacobian(const Eigen::VectorXd& p, Eigen::VectorXd& r,
     if (r[row] != 0.0)
       J.row(row) = sp * (Sq[frames - 1].row(rotational_[i]) - Sq[0].row(rotational_[i]));
   for (const DeviationRow& d : deviationRows(p)) J(row++, d.column) = d.derivative;
+  for (const LimitRow& l : limitRows(ro))
+    J.row(row + l.frame * int(limits_.size()) + l.coordinate) =
+        l.sign * Sq[size_t(l.frame)].row(limits_[size_t(l.coordinate)].coordinate);
   return ro;
 }
 
@@ -310,7 +392,7 @@ void addMarkerSquares(const ReaProblem& problem, const Eigen::VectorXd& r, long 
   std::vector<double> w;
   for (const TrackedMarker& m : problem.markers())
     if (m.weight > 0.0) w.push_back(m.weight);
-  const int frames = int(problem.frameTimes().size());
+  const int frames = problem.horizon();
   for (int f = 0; f < frames; ++f)
     for (double wk : w) {
       const double d2 = r.segment<3>(row).squaredNorm() / wk;
@@ -571,8 +653,10 @@ class CompressedCost : public ceres::CostFunction {
 
 class Progress : public ceres::IterationCallback {
  public:
-  Progress(const CompressedCost& cost, bool print) : cost_(cost), print_(print) {}
+  Progress(const CompressedCost& cost, bool print, SolveSummary& summary)
+      : cost_(cost), print_(print), summary_(summary) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    summary_.costs.push_back(s.cost);
     if (print_)
       std::fprintf(stderr, "  iter %3d  cost %.6e  marker RMS %8.3f mm  |step| %.2e  radius %.1e  %s  at bounds %3d  rho %6.3f  %6.2f s\n",
                    s.iteration, s.cost, cost_.last_rms_mm, s.step_norm, s.trust_region_radius,
@@ -583,6 +667,7 @@ class Progress : public ceres::IterationCallback {
  private:
   const CompressedCost& cost_;
   bool print_;
+  SolveSummary& summary_;
 };
 
 }  // namespace
@@ -621,7 +706,8 @@ SolveSummary solve(const LeastSquares& problem, const Eigen::VectorXd& p0,
   o.num_threads = options.threads;
   o.minimizer_progress_to_stdout = false;
   o.logging_type = ceres::SILENT;
-  Progress progress(*cost, options.progress);
+  Progress progress(*cost, options.progress, summary);
+  summary.max_iterations = options.max_iterations;
   o.callbacks.push_back(&progress);
   ceres::Solver::Summary s;
   const auto start = std::chrono::steady_clock::now();

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <limits>
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -11,6 +12,7 @@
 #include "rea/io/storage.hpp"
 #include "rea/model/urdf_loader.hpp"
 #include "rea/prep/trial_checks.hpp"
+#include "rea/rea/initial_motion.hpp"
 
 namespace rea::rea {
 
@@ -82,7 +84,7 @@ void parseSolver(const ConfigNode& node, SolveOptions& s) {
   if (!node.present()) return;
   node.rejectUnknownKeys({"max_iterations", "function_tolerance", "gradient_tolerance",
                           "parameter_tolerance", "threads", "progress", "projected_line_search",
-                          "nonmonotonic_steps"});
+                          "nonmonotonic_steps", "horizon"});
   if (node.has("max_iterations")) s.max_iterations = node["max_iterations"].integer();
   if (s.max_iterations < 0) node["max_iterations"].fail("expected a whole number >= 0");
   if (node.has("function_tolerance")) s.function_tolerance = node["function_tolerance"].positive();
@@ -99,6 +101,15 @@ void parseSolver(const ConfigNode& node, SolveOptions& s) {
   s.progress = node.get("progress", s.progress);
   s.projected_line_search = node.get("projected_line_search", s.projected_line_search);
   s.nonmonotonic_steps = node.get("nonmonotonic_steps", s.nonmonotonic_steps);
+  if (node.has("horizon")) {
+    const ConfigNode h = node["horizon"];
+    h.rejectUnknownKeys({"start_s", "growth"});
+    if (h.has("start_s")) s.horizon_start_s = h["start_s"].nonNegative();
+    if (h.has("growth")) {
+      s.horizon_growth = h["growth"].number();
+      if (!(s.horizon_growth > 1.0)) h["growth"].fail("expected a factor above 1");
+    }
+  }
 }
 
 }  // namespace
@@ -145,7 +156,9 @@ RunConfig parseRunConfig(const ConfigNode& node) {
   parseParameters(node.optional("parameters"), c.mod4);
   if (node.has("cost")) {
     const ConfigNode k = node["cost"];
-    k.rejectUnknownKeys({"periodicity", "periodicity_tolerance_deg", "parameter_deviation", "gain_deviation"});
+    k.rejectUnknownKeys({"periodicity", "periodicity_tolerance_deg", "parameter_deviation", "gain_deviation",
+                         "joint_limits"});
+    if (k.has("joint_limits")) c.cost.joint_limits = k["joint_limits"].nonNegative();
     if (k.has("periodicity")) c.cost.periodicity = k["periodicity"].nonNegative();
     if (k.has("periodicity_tolerance_deg"))
       c.cost.periodicity_tolerance_rad = k["periodicity_tolerance_deg"].nonNegative() * M_PI / 180.0;
@@ -219,41 +232,6 @@ Eigen::MatrixXd motionAt(const std::string& path, const model::Model& model,
     }
   }
   return q;
-}
-
-/// Coordinates the initial motion leaves without values (rea_ik writes nan where no marker
-/// sees a coordinate, e.g. the arms of a lower-body marker set): the loop needs a whole-body
-/// motion, so a coordinate with no value at all is held at 0 (the model's reference pose) and
-/// gaps are bridged linearly (held at the ends), each with a warning.
-void fillUnobservedCoordinates(const model::Model& model, Eigen::MatrixXd& q,
-                               std::vector<std::string>& warnings) {
-  const int frames = int(q.rows());
-  for (int j = 0; j < q.cols(); ++j) {
-    std::vector<int> known;
-    for (int f = 0; f < frames; ++f)
-      if (std::isfinite(q(f, j))) known.push_back(f);
-    if (int(known.size()) == frames) continue;
-    const std::string& name = model.joints[j].name;
-    if (known.empty()) {
-      q.col(j).setZero();
-      warnings.push_back("initial motion: coordinate '" + name +
-                         "' has no value in the window (no marker observes it): held at 0");
-      continue;
-    }
-    for (int f = 0; f < frames; ++f) {
-      if (std::isfinite(q(f, j))) continue;
-      const auto next = std::lower_bound(known.begin(), known.end(), f);
-      if (next == known.begin()) q(f, j) = q(*next, j);
-      else if (next == known.end()) q(f, j) = q(known.back(), j);
-      else {
-        const int a = *(next - 1), b = *next;
-        q(f, j) = q(a, j) + (q(b, j) - q(a, j)) * double(f - a) / double(b - a);
-      }
-    }
-    warnings.push_back("initial motion: coordinate '" + name + "' has no value at " +
-                       std::to_string(frames - int(known.size())) + " of " + std::to_string(frames) +
-                       " frames: bridged linearly");
-  }
 }
 
 prep::IkSequence sequenceFrom(const model::Model& model, const std::vector<TrackedMarker>& markers,
@@ -359,78 +337,6 @@ io::Storage initialMotionResiduals(const ClosedLoopModel& cl, const DesignPoint&
   return s;
 }
 
-/// Sub-intervals of [a, b] in which no load on `body` is loaded (a stance a plate measures only
-/// in part is estimated only where it does not).
-std::vector<std::pair<double, double>> unloadedParts(const prep::Trial& trial, const std::string& body,
-                                                     double a, double b) {
-  std::vector<std::pair<double, double>> out;
-  const io::GroundReactions& loads = trial.loads;
-  auto loadedAt = [&](int k) {
-    for (size_t i = 0; i < loads.forces.size(); ++i)
-      if (loads.forces[i].body == body && trial.loaded[i][size_t(k)]) return true;
-    return false;
-  };
-  double open = a;
-  bool inside = true;  // inside an unloaded part
-  for (int k = 0; k < loads.numSamples(); ++k) {
-    const double t = loads.times[k];
-    if (t < a || t > b) continue;
-    const bool loaded = loadedAt(k);
-    if (loaded && inside) {
-      if (t > open) out.emplace_back(open, t);
-      inside = false;
-    } else if (!loaded && !inside) {
-      open = t;
-      inside = true;
-    }
-  }
-  if (inside && b > open) out.emplace_back(open, b);
-  return out;
-}
-
-/// Stances in the window that no load measures (prep::Trial::stances, from the feet's markers
-/// over the whole trial), as Eq. 1e's estimated contacts; each with a warning.
-EstimatedContacts unmeasuredStances(const RunConfig& cfg, RunResult& res, const Eigen::VectorXd& frame_times,
-                                    double t0) {
-  EstimatedContacts ec;
-  ec.cost_ratio = cfg.unmeasured.cost_ratio;
-  ec.ramp_s = cfg.unmeasured.ramp_s;
-  ec.total_mass = res.model.totalMass();
-  ec.times = frame_times;
-  ec.markers = res.trial.markers.frames;
-  const prep::Trial& trial = res.trial;
-  const double first = trial.markers.times[0], last = trial.markers.times[trial.markers.numFrames() - 1];
-  const std::vector<prep::FootTrack> feet = prep::footTracks(res.marker_set, trial.markers.names);
-  for (const prep::Stance& stance : trial.stances) {
-    if (stance.measured || stance.end < first || stance.start > last) continue;
-    const auto foot = std::find_if(feet.begin(), feet.end(), [&](const prep::FootTrack& f) { return f.body == stance.body; });
-    if (foot == feet.end()) continue;
-    for (const auto& [a0, b0] : unloadedParts(trial, stance.body, stance.start, stance.end)) {
-      const double a = std::max(a0, first), b = std::min(b0, last);
-      if (b - a < 1e-9) continue;
-      EstimatedStance st;
-      st.link = stance.body;
-      st.body = res.model.link(stance.body).body;
-      st.start = a - t0;
-      st.end = b - t0;
-      st.columns = foot->columns;
-      st.floor_height = stance.floor_height;
-      // The load ramps in and out where the foot lands or lifts, not where the window (or a
-      // measured part of the stance) cuts it.
-      st.ramp_in = a == stance.start && a > first;
-      st.ramp_out = b == stance.end && b < last;
-      ec.stances.push_back(st);
-      char line[320];
-      std::snprintf(line, sizeof line,
-                    "%s stands on the ground %.3f-%.3f s (its markers) where no load measures it: it "
-                    "gets the contact load the root equations need (Eq. 1e; rea.unmeasured_stance)",
-                    st.link.c_str(), a, b);
-      res.warnings.push_back(line);
-    }
-  }
-  return ec;
-}
-
 /// rea.best_case's clusters, before the solve: each marker in the trial and the marker set,
 /// all of a cluster on one body (the free-body fit after the solve needs that).
 void checkBestCaseClusters(const RunConfig& cfg, const std::vector<TrackedMarker>& markers) {
@@ -468,6 +374,9 @@ void warnIfLoadsOffGrid(const Eigen::VectorXd& load_times, const Eigen::VectorXd
                        "markers, or rea.integrator.substeps to a multiple of the force rate / marker rate");
 }
 
+/// Above this peak (in body weights) an estimated foot load is flagged as implausible.
+constexpr double kPlausibleFootLoadBw = 3.0;
+
 /// One trial between loading and writing: what the solve of it (alone or with others) needs.
 /// Heap-held and never moved: the closed loop, layout and problem point into `res.model`.
 struct TrialSetup {
@@ -479,9 +388,26 @@ struct TrialSetup {
   std::unique_ptr<ReaProblem> problem;
 };
 
+/// The first track of `r` beyond the limits, in words ("" when none is).
+std::string beyondRegistrationLimits(const LoadRegistrationOptions& o, const LoadRegistration& r) {
+  for (const TrackRegistration& t : r.tracks) {
+    const double cop = t.cop_offset.norm(), yaw = t.yaw_moment_at_weight;
+    if (cop <= o.max_cop_m && std::abs(yaw) <= o.max_yaw_Nm) continue;
+    std::ostringstream m;
+    m << "a centre-of-pressure offset of " << 1000.0 * cop << " mm and a yaw moment of " << yaw
+      << " N m at body weight on " << t.load << " (limits: max_cop_mm " << 1000.0 * o.max_cop_m
+      << ", max_free_moment_Nm " << o.max_yaw_Nm << ")";
+    return m.str();
+  }
+  return "";
+}
+
 /// rea.load_registration: the registration that zeroes the initial motion's mean residual
-/// moment (and in mode least_squares fits its time series per track), refused beyond the
-/// configured limits; the loop's loads are then the registered ones.
+/// moment (and in mode least_squares fits its time series per track); the loop's loads are then
+/// the registered ones. Beyond the configured limits the per-track fit gives way to the one
+/// registration of all tracks, and that to the loads as measured, each step warned: a fit
+/// that far off is a data problem to report, not a reason to refuse the trial (a running cycle
+/// whose last frames hold the onset of a stance asked a 587 mm offset of that track).
 void registerLoads(const LoadRegistrationOptions& o, const Eigen::VectorXd& frame_times,
                    ClosedLoopModel& cl, RunResult& res) {
   const Eigen::MatrixXd moments =
@@ -489,23 +415,151 @@ void registerLoads(const LoadRegistrationOptions& o, const Eigen::VectorXd& fram
   res.unregistered_mean_moment = moments.colwise().mean().transpose();
   res.unregistered_rms_moment = std::sqrt(moments.rowwise().squaredNorm().mean());
   const double weight = cl.model->totalMass() * cl.gravity.norm();
-  const LoadRegistration r =
-      o.mode == "least_squares"
-          ? registrationFromResidualSeries(cl.loads, frame_times, moments, weight)
-          : registrationFromMeanResiduals(cl.loads, frame_times, moments, weight);
-  for (size_t k = 0; k < r.tracks.size(); ++k) {
-    const double cop = r.tracks[k].cop_offset.norm(), yaw = r.tracks[k].yaw_moment_at_weight;
-    if (cop <= o.max_cop_m && std::abs(yaw) <= o.max_yaw_Nm) continue;
-    std::ostringstream m;
-    m << o.where << ": the residuals ask for a centre-of-pressure offset of " << 1000.0 * cop
-      << " mm and a yaw moment of " << yaw << " N m at body weight on "
-      << r.tracks[k].load << "; the limits are max_cop_mm " << 1000.0 * o.max_cop_m
-      << " and max_free_moment_Nm " << o.max_yaw_Nm
-      << " (loads and markers this far apart need checking, not registering)";
-    throw io::InputError(m.str());
+  LoadRegistration r = o.mode == "least_squares"
+                           ? registrationFromResidualSeries(cl.loads, frame_times, moments, weight)
+                           : registrationFromMeanResiduals(cl.loads, frame_times, moments, weight);
+  std::string beyond = beyondRegistrationLimits(o, r);
+  if (!beyond.empty() && o.mode == "least_squares") {
+    res.warnings.push_back({"registration", o.where + ": the per-track fit asks " + beyond +
+                                                ": one registration of all tracks (mode mean) instead"});
+    r = registrationFromMeanResiduals(cl.loads, frame_times, moments, weight);
+    beyond = beyondRegistrationLimits(o, r);
+  }
+  if (!beyond.empty()) {
+    res.warnings.push_back({"registration", o.where + ": the residuals ask " + beyond +
+                                                ": the loads are used as measured (check the plates' placement)"});
+    return;
   }
   res.registration = r;
   cl.loads = registeredLoads(cl.loads, r);
+}
+
+/// A solve resumed (the next horizon stage) adds to the one before it.
+void accumulate(SolveSummary& total, const SolveSummary& next) {
+  const int iterations = total.iterations + next.iterations;
+  const double wall = total.wall_time_s + next.wall_time_s, jac = total.jacobian_time_s + next.jacobian_time_s;
+  const int evals = total.jacobian_evaluations + next.jacobian_evaluations;
+  const double initial = total.initial_cost, ridge = std::max(total.ridge, next.ridge);
+  total = next;
+  total.iterations = iterations;
+  total.wall_time_s = wall;
+  total.jacobian_time_s = jac;
+  total.jacobian_evaluations = evals;
+  total.initial_cost = initial;
+  total.ridge = ridge;
+}
+
+/// The frames of each stage of a growing horizon: from `start_s` of the window, `growth` times
+/// longer each stage, the last the whole window (a stage within 25 % of it is merged into it).
+std::vector<int> horizonStages(const Eigen::VectorXd& frame_times, double start_s, double growth) {
+  const int frames = int(frame_times.size());
+  std::vector<int> out;
+  if (start_s > 0.0 && growth > 1.0)
+    for (double h = start_s; h < 0.75 * frame_times[frames - 1]; h *= growth) {
+      const int k = int(std::upper_bound(frame_times.data(), frame_times.data() + frames, h) - frame_times.data());
+      if (k >= kMinWindowFrames && (out.empty() || k > out.back())) out.push_back(k);
+    }
+  out.push_back(frames);
+  return out;
+}
+
+/// Levenberg–Marquardt over a growing horizon (ReaProblem::setHorizon): each stage starts where
+/// the last ended; the last covers the whole window. Stages before the last stop at a looser
+/// function tolerance (each only prepares the next) and within `stage_iterations`. A stage
+/// whose start diverges over its longer horizon ends the attempt: `usable` false, `strategy` says
+/// where (curves fitted over a short horizon are free beyond it).
+SolveSummary solveOverHorizon(const ReaProblem& problem, const Eigen::VectorXd& p0, const SolveOptions& options) {
+  const std::vector<int> stages = horizonStages(problem.frameTimes(), options.horizon_start_s, options.horizon_growth);
+  SolveSummary total;
+  Eigen::VectorXd p = p0;
+  for (size_t k = 0; k < stages.size(); ++k) {
+    problem.setHorizon(stages[k]);
+    SolveOptions o = options;
+    if (k + 1 < stages.size()) {
+      o.max_iterations = std::min(options.max_iterations, options.horizon_stage_iterations);
+      o.function_tolerance = std::max(options.function_tolerance, options.horizon_stage_tolerance);
+    }
+    SolveSummary stage;
+    try {
+      stage = solve(problem, p, o);
+    } catch (const DivergenceError&) {
+      problem.setHorizon(int(problem.frameTimes().size()));
+      total.usable = false;
+      total.solution = p;
+      total.strategy = "growing horizon: the start of stage " + std::to_string(k + 1) + " of " +
+                       std::to_string(stages.size()) + " diverged over its longer horizon";
+      return total;
+    }
+    p = stage.solution;
+    if (k == 0) total = stage;
+    else accumulate(total, stage);
+  }
+  problem.setHorizon(int(problem.frameTimes().size()));
+  total.horizon_stages = int(stages.size());
+  total.strategy = stages.size() > 1 ? "growing horizon (" + std::to_string(stages.size()) + " stages)" : "whole window";
+  return total;
+}
+
+void addWarnings(std::vector<RunWarning>& to, const std::string& code, const std::vector<std::string>& from) {
+  for (const std::string& m : from) to.push_back({code, m});
+}
+
+/// ½|r|² at p, each evaluation with its own Eq. 1e edges (no schedule frozen by a Jacobian).
+double trueCost(const ReaProblem& problem, const Eigen::VectorXd& p) {
+  problem.closedLoop().estimated.schedule = EdgeSchedule();
+  Eigen::VectorXd r;
+  try {
+    problem.residuals(p, r);
+  } catch (const DivergenceError&) {
+    return std::numeric_limits<double>::infinity();
+  }
+  return 0.5 * r.squaredNorm();
+}
+
+/// The enhanced REA holds every variable of the original REA, so it must not end above the cost
+/// those alone reach (the warm start's, over the whole window); where it would (a solve stopped
+/// by its cap, a poor start), the state-only solution is the result, with a warning saying so.
+void keepTheBetterOfStateOnly(TrialSetup& s, SolveSummary& summary) {
+  RunResult& res = s.res;
+  res.final_true_cost = trueCost(*s.problem, summary.solution);
+  if (res.state_only.size() == 0) return;
+  res.state_only_cost = trueCost(*s.problem, res.state_only);
+  if (res.final_true_cost <= res.state_only_cost) return;
+  char line[400];
+  std::snprintf(line, sizeof line,
+                "the enhanced solve ended at cost %.6g, above the %.6g the original REA's variables reach alone "
+                "(%s): the result is that state-only solution",
+                res.final_true_cost, res.state_only_cost, summary.termination.c_str());
+  res.warnings.push_back({"solve", line});
+  res.fell_back_to_state_only = true;
+  summary.solution = res.state_only;
+  res.final_true_cost = res.state_only_cost;
+}
+
+/// The enhanced solve: over the whole window from the warm start (the paper's solve); where that
+/// stops at its cap or ends above the state-only cost, again over a growing horizon from the same
+/// start, the lower true cost kept. Each strategy wins somewhere: the noise-free synthetic
+/// subject converges over the whole window to 0.1 mm while the growing horizon's short stages
+/// leave it in an optimum at 1.7 mm; the shared stair descent over the whole window was still at
+/// 14.9 mm after 200 iterations, over the growing horizon it converged at 7.5 mm.
+SolveSummary solveMain(TrialSetup& s, const SolveOptions& options) {
+  const double inf = std::numeric_limits<double>::infinity();
+  SolveSummary whole = solve(*s.problem, s.res.p0, options);
+  whole.strategy = "whole window";
+  const double whole_cost = trueCost(*s.problem, whole.solution);
+  const double bar = s.res.state_only.size() ? trueCost(*s.problem, s.res.state_only) : inf;
+  const bool single = horizonStages(s.problem->frameTimes(), options.horizon_start_s, options.horizon_growth).size() <= 1;
+  if (single || (whole_cost <= bar && stopReason(whole, options).converged)) return whole;
+  SolveSummary grown = solveOverHorizon(*s.problem, s.res.p0, options);
+  const double grown_cost = grown.usable ? trueCost(*s.problem, grown.solution) : inf;
+  const std::string why = whole_cost > bar ? "the whole window ended above the state-only cost"
+                                           : "the whole window stopped at its iteration cap";
+  SolveSummary& best = grown_cost < whole_cost ? grown : whole;
+  const SolveSummary& other = grown_cost < whole_cost ? whole : grown;
+  best.strategy += " (" + why + "; kept the lower cost of both: " + other.strategy + " ended higher)";
+  best.wall_time_s += other.wall_time_s;
+  best.iterations += other.iterations;
+  return best;
 }
 
 /// Loads the trial and its initial motion, fits the curves, builds layout and problem and runs
@@ -544,12 +598,14 @@ std::unique_ptr<TrialSetup> prepareTrial(const RunConfig& cfg, const TrialInput&
   if (trial.loads.times[0] > t0 + 1e-6 || trial.loads.times[trial.loads.numSamples() - 1] < t0 + T - 1e-6)
     throw io::InputError(trial.settings.forcesFile + ": ground reactions do not cover the window");
 
-  warnIfLoadsOffGrid(trial.loads.times, frame_times, t0, cfg.integrator, res.warnings);
+  std::vector<std::string> notes;
+  warnIfLoadsOffGrid(trial.loads.times, frame_times, t0, cfg.integrator, notes);
+  addWarnings(res.warnings, "integrator", notes);
   const model::Model& model = res.model;
   BoundMarkers bound = bindMarkers(model, res.marker_set, trial.markers.names, cfg.weighting, cfg.mods.weights);
   res.markers = std::move(bound.markers);
   res.promotions = std::move(bound.promotions);
-  res.warnings.insert(res.warnings.end(), bound.warnings.begin(), bound.warnings.end());
+  addWarnings(res.warnings, "mod1", bound.warnings);
   checkBestCaseClusters(cfg, res.markers);
   Eigen::MatrixXd q_ik;
   const auto ik_start = std::chrono::steady_clock::now();
@@ -560,11 +616,16 @@ std::unique_ptr<TrialSetup> prepareTrial(const RunConfig& cfg, const TrialInput&
     q_ik = prep::solveSequence(ik, trial.markers).q;
   }
   res.ik_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - ik_start).count();
-  fillUnobservedCoordinates(model, q_ik, res.warnings);
+  notes.clear();
+  fillUnobservedCoordinates(model, q_ik, notes);
+  addWarnings(res.warnings, "initial_motion", notes);
   res.ik = sequenceFrom(model, res.markers, trial.markers, q_ik);
 
   setup->cl = std::make_unique<ClosedLoopModel>(model, GroundLoads::from(trial.loads, model, t0));
-  if (cfg.unmeasured.estimate) setup->cl->estimated = unmeasuredStances(cfg, res, frame_times, t0);
+  notes.clear();
+  setup->cl->estimated = estimatedContactsOf(res.trial, model, res.marker_set, frame_times, t0, cfg.unmeasured,
+                                             notes);
+  addWarnings(res.warnings, "stance", notes);
   const ClosedLoopModel& cl = *setup->cl;
   const dynamics::CoordinateReduction& red = cl.reduction;
   Eigen::MatrixXd q_r(frames, red.nReduced());
@@ -573,6 +634,12 @@ std::unique_ptr<TrialSetup> prepareTrial(const RunConfig& cfg, const TrialInput&
   res.initial.q0 = res.initial.curves.q0;
   res.initial.v0 = res.initial.curves.v0;
   res.initial.params = model.parameters;
+  // The data checked before the solve: the residual the initial motion leaves (means over the
+  // window, with the unmeasured stances' estimated loads), before any registration of the loads.
+  const prep::PlateMass plates = prep::plateMass(trial, prep::footTracks(res.marker_set, trial.markers.names));
+  res.initial_check = checkInitialResiduals(*setup->cl, res.initial.curves, res.initial.params, frame_times,
+                                            plates.mass_kg);
+  addWarnings(res.warnings, "initial_residuals", res.initial_check.warnings);
   if (cfg.registration.enabled()) registerLoads(cfg.registration, frame_times, *setup->cl, res);
   std::vector<std::string> names;
   for (int i : red.independent()) names.push_back(model.joints[i].name);
@@ -597,10 +664,20 @@ std::unique_ptr<TrialSetup> prepareTrial(const RunConfig& cfg, const TrialInput&
                                    cfg.integrator, cost);
     SolveOptions o = cfg.solver;
     o.max_iterations = cfg.warm_start_iterations;
-    res.warm_start = solve(state_problem, state_layout.initialVector(), o);
+    // Over the whole window (growing horizon) to convergence: the cost the original REA's
+    // variables alone reach, which the enhanced solve must not end above, and the enhanced
+    // solve's start (over the whole window at once: from the first stage's state instead, the
+    // synthetic subject ended at 6.2 mm against 1.8 mm and one run diverged).
+    res.warm_start = solveOverHorizon(state_problem, state_layout.initialVector(), o);
+    if (!res.warm_start.usable && res.warm_start.strategy.find("diverged") != std::string::npos) {
+      const std::string why = res.warm_start.strategy;
+      res.warm_start = solve(state_problem, state_layout.initialVector(), o);
+      res.warm_start.strategy = "whole window (" + why + ")";
+    }
     const int n = red.nReduced();
     res.p0.segment(layout.offset(VarGroup::InitialQ), n) = res.warm_start.solution.head(n);
     res.p0.segment(layout.offset(VarGroup::InitialV), n) = res.warm_start.solution.segment(n, n);
+    res.state_only = res.p0;
   }
   return setup;
 }
@@ -618,6 +695,8 @@ RunResult finishTrial(const RunConfig& cfg, TrialSetup& setup, const Eigen::Vect
   res.solve = summary;
   res.solution = solution;
   setup.layout->scatter(res.solution, res.final_point);
+  // The result's own free edges (Eq. 1e), not the schedule the last Jacobian froze.
+  cl.estimated.schedule = EdgeSchedule();
   res.rollout = rollout(cl, res.final_point, frame_times, cfg.integrator);
   Eigen::MatrixXd q_full(frames, model.nv());
   Eigen::VectorXd qf;
@@ -631,6 +710,47 @@ RunResult finishTrial(const RunConfig& cfg, TrialSetup& setup, const Eigen::Vect
   model::Model calibrated = model;
   calibrated.parameters = res.final_point.params;
   res.rea = sequenceFrom(calibrated, res.markers, trial.markers, q_full);
+  // How good it is, in words: convergence, bounds, joint limits, accelerations.
+  res.solve_stop = stopReason(res.solve, cfg.solver);
+  if (res.warm_start.iterations > 0 || !res.warm_start.termination.empty()) {
+    SolveOptions o = cfg.solver;
+    o.max_iterations = cfg.warm_start_iterations;
+    res.warm_start_stop = stopReason(res.warm_start, o);
+  }
+  res.on_bounds = variablesOnBounds(res.variables, res.solution);
+  Eigen::MatrixXd qdd_full(frames, model.nv());
+  for (int f = 0; f < frames; ++f) {
+    red.expandVelocities(Eigen::VectorXd(res.accelerations.row(f).transpose()), qf);
+    qdd_full.row(f) = qf.transpose();
+  }
+  res.quality = qualityOf(model, trial.markers.times, q_full, qdd_full);
+  for (const EstimatedStance& st : cl.estimated.stances) {
+    EstimatedStanceReport e{st.link, st.start + setup.t0, st.end + setup.t0, 0.0, 0.0};
+    const int col = res.ground_reactions.columnIndex(estimatedTrackName(st.link) + "_force_vy");
+    int count = 0;
+    for (int f = 0; f < frames && col >= 0; ++f) {
+      if (frame_times[f] < st.start || frame_times[f] > st.end) continue;
+      const double fy = res.ground_reactions.data(f, col);
+      e.max_vertical_N = std::max(e.max_vertical_N, fy);
+      e.mean_vertical_N += fy;
+      ++count;
+    }
+    if (count) e.mean_vertical_N /= count;
+    res.estimated.push_back(e);
+    // Walking and running feet carry at most about 3 body weights; more is the elimination
+    // putting a drift of the motion into the load (a stance the markers see too briefly).
+    const double weight = model.totalMass() * cl.gravity.norm();
+    if (e.max_vertical_N > kPlausibleFootLoadBw * weight) {
+      char line[300];
+      std::snprintf(line, sizeof line,
+                    "the estimated load on %s (%.2f-%.2f s) peaks at %.0f N, %.1f body weights: implausible for one foot; "
+                    "check that stance against the markers and the plates",
+                    e.link.c_str(), e.start_s, e.end_s, e.max_vertical_N, e.max_vertical_N / weight);
+      res.quality.flags.push_back(line);
+    }
+  }
+  if (!res.solve_stop.converged) res.warnings.push_back({"solve", "the solve " + res.solve_stop.words});
+  addWarnings(res.warnings, "quality", res.quality.flags);
   // Free-body best case of each configured cluster, beside the REA's error for it.
   std::vector<std::pair<std::string, std::vector<std::string>>> clusters(cfg.best_case.begin(), cfg.best_case.end());
   if (clusters.empty()) clusters = hindfootClusters(res.markers);
@@ -638,13 +758,14 @@ RunResult finishTrial(const RunConfig& cfg, TrialSetup& setup, const Eigen::Vect
     const prep::FrameIk ik(model, res.marker_set, trial.markers.names, cfg.ik_weights);
     for (const auto& [name, list] : clusters) {
       if (list.size() < 3) {  // the automatic clusters of a marker set with few foot markers
-        res.warnings.push_back(name + ": " + std::to_string(list.size()) +
+        res.warnings.push_back({"best_case", name + ": " + std::to_string(list.size()) +
                                " hindfoot marker(s); the free-body best case needs 3, not reported " +
-                               "(name three with rea.best_case)");
+                               "(name three with rea.best_case)"});
         continue;
       }
       prep::BestCaseRow row;
       row.name = name;
+      row.markers = list;
       row.best = prep::statsOf(prep::freeBodyErrors(ik, trial.markers, list));
       row.ik = prep::markerStats(res.rea, list);
       res.best_case.push_back(row);
@@ -665,7 +786,8 @@ std::vector<RunResult> runReaTrials(const RunConfig& cfg, const std::vector<Tria
   std::vector<RunResult> out;
   if (!shared) {
     for (auto& s : setups) {
-      const SolveSummary summary = solve(*s->problem, s->res.p0, cfg.solver);
+      SolveSummary summary = solveMain(*s, cfg.solver);
+      keepTheBetterOfStateOnly(*s, summary);
       out.push_back(finishTrial(cfg, *s, summary.solution, summary));
     }
     return out;

@@ -45,6 +45,7 @@ IkRunConfig parseIkConfig(const config::ConfigNode& ik_node);
 struct BestCaseRow {
   std::string name;
   ErrorStats best, ik;
+  std::vector<std::string> markers;  ///< the cluster
 };
 
 struct IkRunResult {

@@ -52,8 +52,10 @@ struct MarkerWeighting {
   double original_lower_body = 5.0, original_upper_body = 1.0;
   std::vector<std::pair<std::string, double>> markers;  ///< per-marker overrides (both modes)
   /// Weight of a marker promoted to keep its body's weighted markers non-collinear, as a
-  /// fraction of that body's largest weight (a foot: 10 against the hindfoot's 100).
-  double promoted_fraction = 0.1;
+  /// fraction of that body's largest weight. 1: a three-marker foot's toe then counts like its
+  /// heel (at 0.1 its hindfoot stayed 2.6-2.8 mm above the free-body best case on the opencap
+  /// walking cycle, at 1 within 0.7 mm).
+  double promoted_fraction = 1.0;
 
   double weightOf(const model::MarkerDef& def, bool mod1) const;
 };

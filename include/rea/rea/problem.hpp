@@ -9,6 +9,7 @@
 //                d = q(T) − q(0), tol = 5° (paper: "within five degrees"), else 0
 //   parameters   Mod 4: √w_dev · (π − π0) / half-width of the bound, per model parameter
 //   gains        Mod 3: √w_gain · ln(kp / kp0), per gain group (cost.gain_deviation > 0)
+//   limits       √w_lim · (q − q_limit) per frame and limited coordinate beyond its limit, else 0
 //
 // Ceres sees a compressed problem with the same Levenberg–Marquardt steps: the normal
 // equations H = JᵀJ and g = Jᵀr are formed here (frame by frame from the sensitivities, never
@@ -41,6 +42,10 @@ struct CostWeights {
   /// that optimum where it is, and keeps Mod 3's gains from wandering over decades where
   /// the markers barely see them (README, the REA's solve).
   double gain_deviation = 1e-4;
+  /// w_lim, per rad² (m² for a translation): √w_lim · (q − limit) per frame and coordinate beyond
+  /// the model's joint limits (URDF <limit>), a soft bound keeping the motion one a body makes
+  /// (not in the paper; 0: off).
+  double joint_limits = 10.0;
 };
 
 class ReaProblem {
@@ -51,7 +56,14 @@ class ReaProblem {
              std::vector<TrackedMarker> markers, const io::MarkerTable& measured,
              Eigen::VectorXd frame_times, IntegratorOptions integrator, CostWeights weights);
 
-  int numResiduals() const { return rows_markers_ + rows_periodicity_ + rows_parameters_ + rows_gains_; }
+  int numResiduals() const {
+    return rows_markers_ + rows_periodicity_ + rows_parameters_ + rows_gains_ + rows_limits_;
+  }
+  /// The frames the cost and its rollouts cover: the first `frames` of the window (a growing
+  /// horizon, the solve's continuation over the window: shorter rollouts drift less), or all.
+  /// Periodicity counts only over the whole window.
+  void setHorizon(int frames) const;
+  int horizon() const { return horizon_; }
   int numMarkerResiduals() const { return rows_markers_; }
   const DesignLayout& layout() const { return layout_; }
   const std::vector<TrackedMarker>& markers() const { return markers_; }
@@ -59,7 +71,9 @@ class ReaProblem {
   const ClosedLoopModel& closedLoop() const { return cl_; }
   const IntegratorOptions& integrator() const { return integrator_; }
 
-  /// Residuals at p (the configured integrator). Throws DivergenceError.
+  /// Residuals at p (the configured integrator). Throws DivergenceError. With estimated loads
+  /// (Eq. 1e) and an edge schedule frozen by the last Jacobian, the residuals with that schedule,
+  /// or with p's own edges where those make the cost more than 10 % higher.
   Rollout residuals(const Eigen::VectorXd& p, Eigen::VectorXd& r) const;
   /// Residuals with H = JᵀJ, g = Jᵀr (RK4 sensitivities; lower triangle of H filled too).
   Rollout normalEquations(const Eigen::VectorXd& p, Eigen::VectorXd& r, Eigen::MatrixXd& H,
@@ -76,6 +90,8 @@ class ReaProblem {
 
  private:
   void otherResiduals(const Eigen::VectorXd& p, const Rollout& rollout, Eigen::VectorXd& r) const;
+  /// The residuals with whatever schedule the loop holds.
+  Rollout residualsOf(const Eigen::VectorXd& p, Eigen::VectorXd& r) const;
   /// A row after periodicity's (parameter and gain deviation): one variable, in closed form.
   struct DeviationRow {
     int column;
@@ -100,11 +116,27 @@ class ReaProblem {
   CostWeights weights_;
   std::vector<int> rotational_;         ///< reduced coordinates that are revolute
   std::vector<int> joint_params_;       ///< design variables that move markers (joint origins)
-  int rows_markers_ = 0, rows_periodicity_ = 0, rows_parameters_ = 0, rows_gains_ = 0;
+  mutable int rows_markers_ = 0;
+  int rows_periodicity_ = 0, rows_parameters_ = 0, rows_gains_ = 0;
+  mutable int horizon_ = 0;
+  /// The limited coordinates (reduced index, lower, upper) and their rows: one per frame each.
+  struct Limit {
+    int coordinate;
+    double lower, upper;
+  };
+  std::vector<Limit> limits_;
+  mutable int rows_limits_ = 0;
+  /// The limit rows' residual and the row of Sq that is its derivative's (sign folded in).
+  struct LimitRow {
+    int frame, coordinate;
+    double residual, sign;
+  };
+  std::vector<LimitRow> limitRows(const Rollout& rollout) const;
+  mutable Eigen::VectorXd horizon_times_;
 };
 
 struct SolveOptions {
-  int max_iterations = 50;
+  int max_iterations = 200;
   /// Ceres's own defaults. The walking cycle's enhanced solve converges linearly (each
   /// iteration takes about 0.67 of the last one's relative decrease), so at 1e-6 it stops
   /// about 13 iterations before 1e-9 would, for a marker RMS within 0.001 mm of it.
@@ -122,6 +154,12 @@ struct SolveOptions {
   /// it): lower final costs on the shared trials, a higher one on the noise-free synthetic
   /// subject (README, the REA's status); off by default.
   bool nonmonotonic_steps = false;
+  /// A growing horizon (ReaProblem::setHorizon): the first stage covers `horizon_start_s` of the
+  /// window, each next `horizon_growth` times more, the last all of it. 0: the whole window at once.
+  double horizon_start_s = 0.25;
+  double horizon_growth = 2.0;
+  int horizon_stage_iterations = 50;       ///< cap of each stage before the last
+  double horizon_stage_tolerance = 1e-4;   ///< function tolerance of each stage before the last
 };
 
 struct SolveSummary {
@@ -134,6 +172,10 @@ struct SolveSummary {
   double jacobian_time_s = 0.0;         ///< time spent forming H and g
   int jacobian_evaluations = 0;
   double ridge = 0.0;                   ///< largest ridge added to factor H (0: none)
+  int horizon_stages = 1;               ///< stages of a growing horizon (1: the whole window)
+  std::string strategy;                 ///< how the solution was reached, in words (run.cpp)
+  std::vector<double> costs;            ///< the cost after each iteration of the (last) solve
+  int max_iterations = 0;               ///< the cap the (last) solve ran with
 };
 
 /// What the compressed solve needs: the design variables (bounds, scales) and, at a point, the

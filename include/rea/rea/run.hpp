@@ -41,8 +41,10 @@
 #include "rea/prep/ik_config.hpp"
 #include "rea/prep/ik_run.hpp"
 #include "rea/prep/trial.hpp"
+#include "rea/rea/initial_motion.hpp"
 #include "rea/rea/layout.hpp"
 #include "rea/rea/problem.hpp"
+#include "rea/rea/quality.hpp"
 #include "rea/rea/rollout.hpp"
 
 namespace rea::rea {
@@ -59,6 +61,22 @@ struct LoadRegistrationOptions {
   std::string where;            ///< file:line of the config key, for messages
 };
 
+/// An unmeasured stance's estimated load (Eq. 1e) as the result applied it.
+struct EstimatedStanceReport {
+  std::string link;
+  double start_s = 0.0, end_s = 0.0;  ///< trial time
+  double max_vertical_N = 0.0, mean_vertical_N = 0.0;
+};
+
+/// A warning the run printed: what it concerns (a short code: data, stance, initial_residuals,
+/// mod1, solve, quality, registration) and the message.
+struct RunWarning {
+  std::string code = "data", message;
+  RunWarning(std::string m) : message(std::move(m)) {}  // NOLINT: plain messages are data warnings
+  RunWarning(const char* m) : message(m) {}              // NOLINT
+  RunWarning(std::string c, std::string m) : code(std::move(c)), message(std::move(m)) {}
+};
+
 /// What a result was made from (summary.json `provenance`): the program, its version and
 /// commit, and every input file and the config with their SHA-256.
 struct Provenance {
@@ -72,13 +90,6 @@ struct Provenance {
 /// Fewest marker frames a window may hold: Eq. 3's 20 coefficients and the curve's initial
 /// position and velocity are fitted to the frames, 22 unknowns per coordinate.
 constexpr int kMinWindowFrames = 22;
-
-/// `rea.unmeasured_stance`: a foot on the ground where no load measures it (estimated_loads.hpp).
-struct UnmeasuredStanceOptions {
-  bool estimate = true;      ///< estimate: Eq. 1e's contact load; none: the loads as measured
-  double cost_ratio = 100.0; ///< κ
-  double ramp_s = 0.02;
-};
 
 struct RunConfig {
   std::string config_file;
@@ -96,7 +107,7 @@ struct RunConfig {
   UnmeasuredStanceOptions unmeasured;
   /// With Mods 2-4: solve for the initial state alone first (original-REA variables).
   bool warm_start = true;
-  int warm_start_iterations = 20;
+  int warm_start_iterations = 500;  ///< a cap only: the warm start runs to its own convergence
   std::map<std::string, std::vector<std::string>> best_case;
   std::string output_dir, output_name = "rea";
 };
@@ -111,6 +122,12 @@ struct RunResult {
   model::MarkerSet marker_set;
   prep::Trial trial;
   Eigen::VectorXd p0, solution;
+  /// The warm start's solution in the full layout (the original REA's variables alone, the rest at
+  /// their initial values): the enhanced solve must end at or below its cost (empty: no warm start).
+  Eigen::VectorXd state_only;
+  double state_only_cost = NAN;        ///< ½|r|² at state_only (NaN without a warm start)
+  double final_true_cost = NAN;        ///< ½|r|² at the solution
+  bool fell_back_to_state_only = false;
   DesignPoint initial, final_point;
   SolveSummary warm_start;        ///< the initial-state stage (iterations 0 when skipped)
   SolveSummary solve;
@@ -132,7 +149,12 @@ struct RunResult {
   Eigen::Vector3d unregistered_mean_moment = Eigen::Vector3d::Zero();  ///< before it, about the COM
   double unregistered_rms_moment = 0.0;  ///< the IK motion's RMS |moment| before it, about the COM
   double ik_seconds = 0.0;
-  std::vector<std::string> warnings;
+  InitialResidualCheck initial_check;  ///< the initial motion's mean residuals, before registration
+  StopReason warm_start_stop, solve_stop;  ///< why each solve stopped, in words
+  std::vector<std::string> on_bounds;      ///< design variables on a bound at the solution
+  QualityFlags quality;                    ///< joint limits and accelerations of the REA's motion
+  std::vector<EstimatedStanceReport> estimated;  ///< the unmeasured stances' loads
+  std::vector<RunWarning> warnings;
 };
 
 /// Loads model, marker set, trial and initial motion, builds the problem and solves it.
