@@ -40,6 +40,7 @@ find_package(Ceres REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(tinyxml2 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
 # The library, one static library per module (src/<module>/ mirrors include/rea/<module>/), so
 # a module builds and tests without the ones above it. `rea` links them all.
@@ -81,7 +82,7 @@ rea_module(prep rea_lib_io rea_lib_config rea_lib_dynamics rea_lib_model Ceres::
 find_package(Threads REQUIRED)
 rea_module(batch rea_lib_prep rea_lib_config rea_lib_io yaml-cpp)
 rea_module(rea rea_lib_cli rea_lib_prep rea_lib_io rea_lib_config rea_lib_dynamics rea_lib_model Ceres::ceres
-           Threads::Threads)
+           Threads::Threads nlohmann_json::nlohmann_json)
 # CVODES (SUNDIALS 6, Debian's libsundials-dev ships the CMake package): the REA's second
 # integrator, private to rollout_cvodes.cpp.
 find_package(SUNDIALS 6 REQUIRED COMPONENTS cvodes nvecserial)
@@ -130,7 +131,7 @@ if(REA_BUILD_TESTS)
   # The manifest's moved configs are checked with the real rea_scale, rea_ik and REA parsers.
   target_link_libraries(test_batch_manifest PRIVATE rea)
   # The provenance test reads summary.json (JSON is YAML) back.
-  target_link_libraries(test_cli_rea_trials PRIVATE yaml-cpp)
+  target_link_libraries(test_cli_rea_trials PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
 endif()
 
 if(REA_BUILD_BENCH)

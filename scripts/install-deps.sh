@@ -3,7 +3,8 @@
 # missing is installed, and nothing is fetched when everything is present.
 set -euo pipefail
 packages=(build-essential cmake ninja-build pkg-config libeigen3-dev libceres-dev libsundials-dev
-          liburdfdom-dev libtinyxml2-dev libyaml-cpp-dev libgtest-dev libbenchmark-dev)
+          liburdfdom-dev libtinyxml2-dev libyaml-cpp-dev libgtest-dev libbenchmark-dev
+          nlohmann-json3-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -10,6 +10,9 @@
 #include "rea/model/osim_writer.hpp"
 #include "rea/model/urdf_writer.hpp"
 #include "rea/rea/osim_export.hpp"
+#include "rea/rea/outputs.hpp"
+
+#include <nlohmann/json.hpp>
 
 namespace rea::rea {
 
@@ -22,20 +25,6 @@ std::string num(double v, int digits = 6) {
   return b;
 }
 
-std::string quoted(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) {
-      char b[8];
-      std::snprintf(b, sizeof b, "\\u%04x", c);
-      o += b;
-      continue;
-    }
-    o += c;
-  }
-  return o + "\"";
-}
 
 std::vector<std::string> hindfootNames(const RunResult& r) {
   std::vector<std::string> out;
@@ -53,17 +42,6 @@ std::vector<std::string> summaryGroups() {
   return {"pelvis", "thigh", "shank", "foot", "hindfoot", "arm", "trunk", "leg", "all"};
 }
 
-std::string rmsObject(const prep::IkSequence& s, const RunResult& r) {
-  std::ostringstream o;
-  o << "{";
-  bool first = true;
-  for (const std::string& g : summaryGroups()) {
-    const prep::ErrorStats st = statsOfGroup(s, r, g);
-    o << (first ? "" : ", ") << quoted(g) << ": " << (st.samples ? num(1000 * st.rms, 5) : "null");
-    first = false;
-  }
-  return o.str() + "}";
-}
 
 double bestCaseRms(const RunResult& r, const std::string& name) {
   for (const prep::BestCaseRow& b : r.best_case)
@@ -83,105 +61,189 @@ Eigen::RowVector3d meanOf(const io::Storage& s, int c) {
   return s.data.middleCols(c, 3).colwise().mean();
 }
 
-std::string meanTriple(const io::Storage& s, int c) {
-  const Eigen::RowVector3d m = meanOf(s, c);
-  return "[" + num(m[0], 4) + ", " + num(m[1], 4) + ", " + num(m[2], 4) + "]";
+
+
+}  // namespace
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+/// A number as JSON, null when not finite (JSON has no NaN).
+Json number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+
+Json triple(const Eigen::Vector3d& v) { return Json::array({number(v.x()), number(v.y()), number(v.z())}); }
+
+Json rmsJson(const prep::IkSequence& s, const RunResult& r) {
+  Json o = Json::object();
+  for (const std::string& g : summaryGroups()) {
+    const prep::ErrorStats st = statsOfGroup(s, r, g);
+    o[g] = st.samples ? number(1000 * st.rms) : Json(nullptr);
+  }
+  return o;
 }
 
-/// {program, version, commit, files: [{role, path, sha256}]}: what the result was made from.
-std::string provenanceJson(const Provenance& p) {
-  std::ostringstream o;
-  o << "{\"program\": " << quoted(p.program) << ", \"version\": " << quoted(p.version)
-    << ", \"commit\": " << quoted(p.commit) << ", \"files\": [";
-  for (size_t k = 0; k < p.files.size(); ++k)
-    o << (k ? ", " : "") << "{\"role\": " << quoted(p.files[k].role)
-      << ", \"path\": " << quoted(p.files[k].path) << ", \"sha256\": " << quoted(p.files[k].sha256)
-      << "}";
-  o << "]}";
-  return o.str();
+Json solveJson(const SolveSummary& s, const StopReason& stop) {
+  return {{"converged", stop.converged},
+          {"stop_reason", stop.words},
+          {"termination", s.termination},
+          {"iterations", s.iterations},
+          {"horizon_stages", s.horizon_stages},
+          {"strategy", s.strategy},
+          {"wall_time_s", number(s.wall_time_s)},
+          {"initial_cost", number(s.initial_cost)},
+          {"final_cost", number(s.final_cost)}};
+}
+
+Json markersJson(const RunResult& r) {
+  Json a = Json::array();
+  for (const TrackedMarker& m : r.markers)
+    a.push_back({{"name", m.name}, {"segment", m.group}, {"body", m.link}, {"role", m.role},
+                 {"weight", number(m.weight)}, {"mod1_weight", number(m.mod1_weight)},
+                 {"weight_source", m.weight_source}, {"hindfoot", m.hindfoot}});
+  return a;
+}
+
+/// Every load track of ground_reactions: measured (or registered) plates, then estimated stances.
+Json loadsJson(const RunConfig& cfg, const RunResult& r) {
+  Json a = Json::array();
+  for (const io::AppliedForce& f : r.trial.loads.forces)
+    a.push_back({{"name", f.name}, {"body", f.body}, {"kind", r.registration ? "registered" : "measured"},
+                 {"registration", r.registration ? cfg.registration.mode : "none"}});
+  for (const EstimatedStanceReport& e : r.estimated)
+    a.push_back({{"name", estimatedTrackName(e.link)}, {"body", e.link}, {"kind", "estimated"},
+                 {"interval_s", Json::array({number(e.start_s), number(e.end_s)})},
+                 {"max_vertical_N", number(e.max_vertical_N)}, {"mean_vertical_N", number(e.mean_vertical_N)}});
+  return a;
+}
+
+Json qualityJson(const RunResult& r) {
+  Json limits = Json::array(), accelerations = Json::array();
+  for (const LimitExcursion& e : r.quality.beyond_limits)
+    limits.push_back({{"coordinate", e.coordinate}, {"unit", e.revolute ? "deg" : "m"}, {"limit", number(e.limit)},
+                      {"worst_beyond", number(e.worst_beyond)}, {"start_s", number(e.start_s)},
+                      {"end_s", number(e.end_s)}, {"frames", e.frames}});
+  for (const AccelerationPeak& p : r.quality.largest_accelerations)
+    accelerations.push_back({{"coordinate", p.coordinate}, {"unit", p.revolute ? "rad/s^2" : "m/s^2"},
+                             {"value", number(p.value)}, {"time_s", number(p.time_s)}, {"implausible", p.implausible}});
+  return {{"converged", r.solve_stop.converged},
+          {"variables_on_bounds", r.on_bounds.size()},
+          {"on_bounds", r.on_bounds},
+          {"beyond_limits", limits},
+          {"largest_accelerations", accelerations},
+          {"fell_back_to_state_only", r.fell_back_to_state_only},
+          {"flags", r.quality.flags}};
+}
+
+Json initialCheckJson(const InitialResidualCheck& c) {
+  return {{"mean_force_N", triple(c.mean_force)},
+          {"mean_force_fraction_of_weight", number(c.mean_force_fraction)},
+          {"mean_moment_com_Nm", triple(c.mean_moment_com)},
+          {"com_offset_mm", number(1000.0 * c.com_offset_m)},
+          {"mean_force_measured_loads_only_N", triple(c.mean_force_measured)},
+          {"rms_force_N", number(c.rms_force)},
+          {"rms_moment_Nm", number(c.rms_moment)}};
+}
+
+Json provenanceJsonOf(const Provenance& p) {
+  Json files = Json::array();
+  for (const Provenance::File& f : p.files) files.push_back({{"role", f.role}, {"path", f.path}, {"sha256", f.sha256}});
+  return {{"program", p.program}, {"version", p.version}, {"commit", p.commit}, {"files", files}};
 }
 
 }  // namespace
 
-std::string formatSummaryJson(const RunConfig& cfg, const RunResult& r) {
-  std::ostringstream o;
-  o << "{\n  \"trial\": " << quoted(r.trial_name) << ",\n";
-  o << "  \"mods\": " << quoted(cfg.mods.label()) << ",\n";
-  o << "  \"model\": " << quoted(r.model.name) << ",\n";
-  o << "  \"model_file\": " << quoted(cfg.model_path) << ",\n";
-  o << "  \"dof\": " << r.model.nv() << ",\n";
-  o << "  \"dof_independent\": " << r.initial.q0.size() << ",\n";
-  o << "  \"window_s\": [" << num(r.trial.markers.times[0], 8) << ", "
-    << num(r.trial.markers.times[r.trial.markers.numFrames() - 1], 8) << "],\n";
-  o << "  \"frames\": " << r.trial.markers.numFrames() << ",\n";
-  o << "  \"integrator\": " << quoted(cfg.integrator.kind == Integrator::Rk4 ? "rk4" : "cvodes") << ",\n";
-  o << "  \"rk4_substeps\": " << cfg.integrator.substeps << ",\n";
-  o << "  \"rhs_evaluations\": " << r.rollout.stages << ",\n";
-  o << "  \"ik_time_s\": " << num(r.ik_seconds, 4) << ",\n";
-  o << "  \"design_variables\": " << r.variables.size() << ",\n";
-  o << "  \"design_variables_per_group\": {";
-  for (size_t i = 0; i < r.layout_counts.size(); ++i)
-    o << (i ? ", " : "") << quoted(r.layout_counts[i].first) << ": " << r.layout_counts[i].second;
-  o << "},\n";
-  o << "  \"iterations\": " << r.solve.iterations << ",\n";
-  o << "  \"warm_start_iterations\": " << r.warm_start.iterations << ",\n";
-  o << "  \"warm_start_time_s\": " << num(r.warm_start.wall_time_s, 4) << ",\n";
-  o << "  \"termination\": " << quoted(r.solve.termination) << ",\n";
-  o << "  \"wall_time_s\": " << num(r.warm_start.wall_time_s + r.solve.wall_time_s, 4) << ",\n";
-  o << "  \"jacobian_s_per_iteration\": "
-    << num(r.solve.jacobian_evaluations ? r.solve.jacobian_time_s / r.solve.jacobian_evaluations : 0.0, 4)
-    << ",\n";
-  o << "  \"jacobian_share_of_wall_time\": "
-    << num(r.solve.wall_time_s > 0 ? r.solve.jacobian_time_s / r.solve.wall_time_s : 0.0, 3) << ",\n";
-  o << "  \"initial_cost\": " << num(r.solve.initial_cost, 8) << ",\n";
-  o << "  \"final_cost\": " << num(r.solve.final_cost, 8) << ",\n";
-  o << "  \"residual_max_force_N\": " << num(r.rollout.max_residual_force, 3) << ",\n";
-  o << "  \"residual_max_moment_Nm\": " << num(r.rollout.max_residual_moment, 3) << ",\n";
-  o << "  \"ik_residual_rms_force_N\": " << num(normRms(r.initial_residuals, 0), 4) << ",\n";
-  o << "  \"ik_residual_rms_moment_Nm\": " << num(normRms(r.initial_residuals, 3), 4) << ",\n";
-  o << "  \"ik_residual_mean_force_N\": " << meanTriple(r.initial_residuals, 0) << ",\n";
-  o << "  \"ik_residual_mean_moment_com_Nm\": " << meanTriple(r.initial_residuals, 3) << ",\n";
-  o << "  \"load_registration\": ";
+std::string formatSummaryJson(const RunConfig& cfg, const RunResult& r, const SummaryFiles& names) {
+  Json o;
+  o["schema_version"] = kSummarySchemaVersion;
+  o["trial"] = r.trial_name;
+  o["label"] = r.label;
+  o["mods"] = cfg.mods.label();
+  o["model"] = r.model.name;
+  o["model_file"] = cfg.model_path;
+  o["dof"] = r.model.nv();
+  o["dof_independent"] = r.initial.q0.size();
+  o["window_s"] = Json::array({number(r.trial.markers.times[0]), number(r.trial.markers.times[r.trial.markers.numFrames() - 1])});
+  o["window"] = r.trial.window.description;
+  o["frames"] = r.trial.markers.numFrames();
+  o["integrator"] = cfg.integrator.kind == Integrator::Rk4 ? "rk4" : "cvodes";
+  o["rk4_substeps"] = cfg.integrator.substeps;
+  o["rhs_evaluations"] = r.rollout.stages;
+  o["ik_time_s"] = number(r.ik_seconds);
+  o["design_variables"] = r.variables.size();
+  Json groups = Json::object();
+  for (const auto& [name, count] : r.layout_counts) groups[name] = count;
+  o["design_variables_per_group"] = groups;
+  o["iterations"] = r.solve.iterations;
+  o["warm_start_iterations"] = r.warm_start.iterations;
+  o["warm_start_time_s"] = number(r.warm_start.wall_time_s);
+  o["termination"] = r.solve.termination;
+  o["converged"] = r.solve_stop.converged;
+  o["stop_reason"] = r.solve_stop.words;
+  o["solve"] = solveJson(r.solve, r.solve_stop);
+  o["warm_start"] = solveJson(r.warm_start, r.warm_start_stop);
+  o["state_only_cost"] = number(r.state_only_cost);
+  o["final_true_cost"] = number(r.final_true_cost);
+  o["wall_time_s"] = number(r.warm_start.wall_time_s + r.solve.wall_time_s);
+  o["jacobian_s_per_iteration"] = number(r.solve.jacobian_evaluations ? r.solve.jacobian_time_s / r.solve.jacobian_evaluations : 0.0);
+  o["jacobian_share_of_wall_time"] = number(r.solve.wall_time_s > 0 ? r.solve.jacobian_time_s / r.solve.wall_time_s : 0.0);
+  o["initial_cost"] = number(r.solve.initial_cost);
+  o["final_cost"] = number(r.solve.final_cost);
+  o["residual_max_force_N"] = number(r.rollout.max_residual_force);
+  o["residual_max_moment_Nm"] = number(r.rollout.max_residual_moment);
+  o["ik_residual_rms_force_N"] = number(normRms(r.initial_residuals, 0));
+  o["ik_residual_rms_moment_Nm"] = number(normRms(r.initial_residuals, 3));
+  const Eigen::RowVector3d mf = meanOf(r.initial_residuals, 0), mm = meanOf(r.initial_residuals, 3);
+  o["ik_residual_mean_force_N"] = triple(mf.transpose());
+  o["ik_residual_mean_moment_com_Nm"] = triple(mm.transpose());
+  o["initial_residuals"] = initialCheckJson(r.initial_check);
   if (r.registration) {
-    const Eigen::Vector3d& u = r.unregistered_mean_moment;
-    o << "{\"mode\": " << quoted(cfg.registration.mode) << ", \"tracks\": [";
-    for (size_t k = 0; k < r.registration->tracks.size(); ++k) {
-      const TrackRegistration& g = r.registration->tracks[k];
-      const Eigen::Vector3d d = 1000.0 * g.cop_offset;
-      o << (k ? ", " : "") << "{\"load\": " << quoted(g.load) << ", \"cop_offset_mm\": ["
-        << num(d.x(), 4) << ", " << num(d.y(), 4) << ", " << num(d.z(), 4)
-        << "], \"yaw_moment_at_weight_Nm\": " << num(g.yaw_moment_at_weight, 4) << "}";
-    }
-    o << "], \"unregistered_ik_residual_mean_moment_com_Nm\": [" << num(u.x(), 4) << ", "
-      << num(u.y(), 4) << ", " << num(u.z(), 4) << "], \"unregistered_ik_residual_rms_moment_Nm\": "
-      << num(r.unregistered_rms_moment, 4) << "},\n";
+    Json tracks = Json::array();
+    for (const TrackRegistration& g : r.registration->tracks)
+      tracks.push_back({{"load", g.load}, {"cop_offset_mm", triple(1000.0 * g.cop_offset)},
+                        {"yaw_moment_at_weight_Nm", number(g.yaw_moment_at_weight)}});
+    o["load_registration"] = {{"mode", cfg.registration.mode},
+                              {"tracks", tracks},
+                              {"unregistered_ik_residual_mean_moment_com_Nm", triple(r.unregistered_mean_moment)},
+                              {"unregistered_ik_residual_rms_moment_Nm", number(r.unregistered_rms_moment)}};
   } else {
-    o << "{\"mode\": \"none\"},\n";
+    o["load_registration"] = {{"mode", "none"}};
   }
-  o << "  \"rms_mm\": " << rmsObject(r.rea, r) << ",\n";
-  o << "  \"max_mm\": " << num(1000 * prep::groupStats(r.rea, "all").max, 5) << ",\n";
-  o << "  \"ik_rms_mm\": " << rmsObject(r.ik, r) << ",\n";
-  o << "  \"hindfoot_best_case_rms_mm\": {\"right\": " << num(bestCaseRms(r, "right_hindfoot"), 5)
-    << ", \"left\": " << num(bestCaseRms(r, "left_hindfoot"), 5) << "},\n";
-  o << "  \"hindfoot_rms_mm\": {";
-  bool first = true;
+  o["loads"] = loadsJson(cfg, r);
+  o["markers"] = markersJson(r);
+  o["rms_mm"] = rmsJson(r.rea, r);
+  o["max_mm"] = number(1000 * prep::groupStats(r.rea, "all").max);
+  o["ik_rms_mm"] = rmsJson(r.ik, r);
+  o["hindfoot_best_case_rms_mm"] = {{"right", number(bestCaseRms(r, "right_hindfoot"))},
+                                     {"left", number(bestCaseRms(r, "left_hindfoot"))}};
+  Json hind = Json::object(), clusters = Json::object();
   for (const prep::BestCaseRow& b : r.best_case) {
-    o << (first ? "" : ", ") << quoted(b.name) << ": " << num(1000 * b.ik.rms, 5);
-    first = false;
+    hind[b.name] = number(1000 * b.ik.rms);
+    clusters[b.name] = b.markers;
   }
-  o << "},\n";
+  o["hindfoot_rms_mm"] = hind;
+  o["best_case_markers"] = clusters;
   // The position gains the loop ran with: Mod 3's calibrated groups, else the fixed kp.
-  o << "  \"gains_kp\": {";
-  first = true;
-  for (size_t i = 0; i < r.variables.size() && i < size_t(r.solution.size()); ++i) {
-    if (r.variables[i].group != VarGroup::Gain) continue;
-    o << (first ? "" : ", ") << quoted(r.variables[i].name.substr(r.variables[i].name.find(':') + 1)) << ": " << num(r.solution[i], 6);
-    first = false;
-  }
-  if (first) o << "\"all\": " << num(cfg.gains.fixed_kp, 6);
-  o << "},\n";
-  o << "  \"provenance\": " << provenanceJson(cfg.provenance) << "\n}\n";
-  return o.str();
+  Json gains = Json::object();
+  for (size_t i = 0; i < r.variables.size() && i < size_t(r.solution.size()); ++i)
+    if (r.variables[i].group == VarGroup::Gain)
+      gains[r.variables[i].name.substr(r.variables[i].name.find(':') + 1)] = number(r.solution[Eigen::Index(i)]);
+  if (gains.empty()) gains["all"] = number(cfg.gains.fixed_kp);
+  o["gains_kp"] = gains;
+  o["quality"] = qualityJson(r);
+  Json warnings = Json::array();
+  for (const RunWarning& w : r.warnings) warnings.push_back({{"code", w.code}, {"message", w.message}});
+  o["warnings"] = warnings;
+  Json files = Json::object();
+  files["summary"] = names.summary;
+  for (const OutputFile& f : outputFiles())
+    if (!f.calibration) files[f.role] = outputName(f.role, names.stem);
+  if (!names.model_stem.empty())
+    for (const OutputFile& f : outputFiles())
+      if (f.calibration) files[f.role] = outputName(f.role, names.model_stem);
+  o["files"] = files;
+  o["provenance"] = provenanceJsonOf(cfg.provenance);
+  return o.dump(2) + "\n";
 }
 
 std::string formatReport(const RunConfig& cfg, const RunResult& r) {
@@ -253,7 +315,7 @@ std::string formatReport(const RunConfig& cfg, const RunResult& r) {
                   1000 * a.rms, 1000 * b.rms, r.markers[k].weight);
     o << line;
   }
-  for (const std::string& w : r.warnings) o << "warning: " << w << "\n";
+  for (const RunWarning& w : r.warnings) o << "warning: " << w.message << "\n";
   return o.str();
 }
 
@@ -279,34 +341,35 @@ void writeText(const std::string& path, const std::string& text) {
   f.commit();
 }
 
-void writeTrialFiles(io::OutputSet& out, const RunConfig& cfg, const RunResult& r,
-                     const std::string& stem, const std::string& summary_name) {
-  writeText(out.add(summary_name), formatSummaryJson(cfg, r));
-  prep::writeIkMot(r.rea, out.add(stem + "_rea.mot"));
-  prep::writeIkErrorsCsv(r.rea, out.add(stem + "_rea_errors.csv"));
-  prep::writeModelMarkersTrc(r.rea, r.trial.markers.rate, out.add(stem + "_rea_markers.trc"));
-  io::writeStorage(out.add(stem + "_residuals.sto"), r.residuals);
-  io::writeStorage(out.add(stem + "_ik_residuals.sto"), r.initial_residuals);
-  io::writeStorage(out.add(stem + "_grf.sto"), r.ground_reactions);
-  // For OpenSim's tools: the REA's exact motion (q, u, u̇) and the loads of <stem>_grf.sto.
-  io::writeStorage(out.add(stem + "_rea_states.sto"), reaStates(r), 17);
-  writeText(out.add(stem + "_grf_external_loads.xml"), reaExternalLoadsXml(r, stem + "_grf.sto"));
-  writeText(out.add(stem + "_report.txt"), formatReport(cfg, r));
+void writeTrialFiles(io::OutputSet& out, const RunConfig& cfg, const RunResult& r, const SummaryFiles& names) {
+  const std::string& stem = names.stem;
+  auto file = [&](const char* role) { return out.add(outputName(role, stem)); };
+  writeText(out.add(names.summary), formatSummaryJson(cfg, r, names));
+  prep::writeIkMot(r.rea, file("motion"));
+  prep::writeIkErrorsCsv(r.rea, file("marker_errors"));
+  prep::writeModelMarkersTrc(r.rea, r.trial.markers.rate, file("model_markers"));
+  io::writeStorage(file("residuals"), r.residuals);
+  io::writeStorage(file("ik_residuals"), r.initial_residuals);
+  io::writeStorage(file("ground_reactions"), r.ground_reactions);
+  // For OpenSim's tools: the REA's exact motion (q, u, u̇) and the loads of the ground reactions.
+  io::writeStorage(file("states"), reaStates(r), 17);
+  writeText(file("external_loads"), reaExternalLoadsXml(r, outputName("ground_reactions", stem)));
+  writeText(file("report"), formatReport(cfg, r));
 }
 
 void writeModelFiles(io::OutputSet& out, const RunConfig& cfg, const RunResult& r,
                      const std::string& stem, const std::string& trials) {
-  const std::string urdf_name = stem + "_calibrated.urdf";
+  const std::string urdf_name = outputName("calibrated_urdf", stem);
   model::saveUrdf(r.model, r.final_point.params, out.add(urdf_name),
                   "calibrated by rea_calibrate (mods " + cfg.mods.label() + ") on " + trials +
                       " from " + cfg.model_path);
   model::MarkerSet set = r.marker_set;
   set.model = urdf_name;
-  model::saveMarkerSet(set, out.add(stem + "_calibrated_markers.yaml"),
+  model::saveMarkerSet(set, out.add(outputName("calibrated_markers", stem)),
                        "marker set of " + urdf_name + " (offsets as given to rea_calibrate)");
-  writeText(out.add(stem + "_parameters.csv"), formatParameterTable(r));
+  writeText(out.add(outputName("parameters", stem)), formatParameterTable(r));
   // The same model for OpenSim (each trial's motion and loads are in its trial files).
-  model::saveOsim(r.model, r.final_point.params, set, out.add(stem + "_calibrated.osim"),
+  model::saveOsim(r.model, r.final_point.params, set, out.add(outputName("calibrated_osim", stem)),
                   "calibrated by rea_calibrate (mods " + cfg.mods.label() + ") on " + trials);
 }
 
@@ -337,35 +400,37 @@ std::string formatJointSummaryJson(const RunConfig& cfg, const std::vector<RunRe
   const VariableCount count = countVariables(cfg, results);
   double warm = 0.0, solves = joint ? r0.solve.wall_time_s : 0.0;  // one joint solve, or one per trial
   int iterations = joint ? r0.solve.iterations : 0;
+  Json trials = Json::array(), rms = Json::array();
   for (const RunResult& r : results) {
     warm += r.warm_start.wall_time_s;
     if (!joint) {
       solves += r.solve.wall_time_s;
       iterations += r.solve.iterations;
     }
+    trials.push_back(r.trial_name);
+    rms.push_back(number(1000 * prep::groupStats(r.rea, "all").rms));
   }
-  std::ostringstream o;
-  o << "{\n  \"trials\": [";
-  for (size_t k = 0; k < results.size(); ++k) o << (k ? ", " : "") << quoted(results[k].trial_name);
-  o << "],\n  \"trial_summaries\": [";
-  for (size_t k = 0; k < summary_files.size(); ++k) o << (k ? ", " : "") << quoted(summary_files[k]);
-  o << "],\n  \"mods\": " << quoted(cfg.mods.label()) << ",\n";
-  o << "  \"shared_parameters\": " << (joint ? "true" : "false") << ",\n";
-  o << "  \"shared_parameter_variables\": " << count.shared << ",\n";
-  o << "  \"design_variables\": " << count.total << ",\n";
-  o << "  \"iterations\": " << iterations << ",\n";
-  o << "  \"termination\": " << quoted(r0.solve.termination) << ",\n";
-  o << "  \"wall_time_s\": " << num(warm + solves, 4) << ",\n";
-  o << "  \"rms_mm_all\": [";
-  for (size_t k = 0; k < results.size(); ++k)
-    o << (k ? ", " : "") << num(1000 * prep::groupStats(results[k].rea, "all").rms, 5);
-  o << "],\n  \"provenance\": " << provenanceJson(cfg.provenance) << "\n}\n";
-  return o.str();
+  Json o;
+  o["schema_version"] = kSummarySchemaVersion;
+  o["trials"] = trials;
+  o["trial_summaries"] = summary_files;
+  o["mods"] = cfg.mods.label();
+  o["shared_parameters"] = joint;
+  o["shared_parameter_variables"] = count.shared;
+  o["design_variables"] = count.total;
+  o["iterations"] = iterations;
+  o["termination"] = r0.solve.termination;
+  o["converged"] = r0.solve_stop.converged;
+  o["stop_reason"] = r0.solve_stop.words;
+  o["wall_time_s"] = number(warm + solves);
+  o["rms_mm_all"] = rms;
+  o["provenance"] = provenanceJsonOf(cfg.provenance);
+  return o.dump(2) + "\n";
 }
 
 void writeResults(const RunConfig& cfg, const RunResult& r, bool calibrated) {
   io::OutputSet out(cfg.output_dir);
-  writeTrialFiles(out, cfg, r, cfg.output_name, "summary.json");
+  writeTrialFiles(out, cfg, r, {"summary.json", cfg.output_name, calibrated ? cfg.output_name : ""});
   if (calibrated) writeModelFiles(out, cfg, r, cfg.output_name, r.trial_name);
   out.commit();
 }
@@ -378,7 +443,7 @@ void writeResults(const RunConfig& cfg, const std::vector<RunResult>& results, b
   std::string names;
   for (size_t k = 0; k < results.size(); ++k) {
     summaries.push_back(stems[k] + "_summary.json");
-    writeTrialFiles(out, cfg, results[k], stems[k], summaries.back());
+    writeTrialFiles(out, cfg, results[k], {summaries.back(), stems[k], calibrated ? cfg.output_name : ""});
     names += (k ? ", " : "") + results[k].trial_name;
   }
   writeText(out.add("summary.json"), formatJointSummaryJson(cfg, results, summaries));

@@ -18,7 +18,14 @@
 
 namespace rea::rea {
 
-std::string formatSummaryJson(const RunConfig& cfg, const RunResult& r);
+/// The names a trial's summary lists under `files`: its own file, its stem, and the calibrated
+/// model's stem (empty: rea_track, no model files).
+struct SummaryFiles {
+  std::string summary, stem, model_stem;
+};
+
+/// summary.json (nlohmann::json, schema kSummarySchemaVersion; the keys: docs/outputs.md).
+std::string formatSummaryJson(const RunConfig& cfg, const RunResult& r, const SummaryFiles& names);
 std::string formatReport(const RunConfig& cfg, const RunResult& r);
 /// The parameter table: one row per Mod 4 variable.
 std::string formatParameterTable(const RunResult& r);

@@ -1,0 +1,30 @@
+// The output contract of an REA run (rea_calibrate, rea_track), declared once: every file a run
+// writes, by role, with its name and what it holds. The writer (results.cpp) writes exactly these
+// files, summary.json lists them under `files` (role → name), and every reader — the report, the
+// batch, the tests — asks summary.json for a role instead of guessing names. docs/outputs.md
+// describes the same table (a test checks it against this one).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace rea::rea {
+
+/// Version of summary.json's layout: raised whenever a key changes meaning or goes away.
+constexpr int kSummarySchemaVersion = 2;
+
+struct OutputFile {
+  const char* role;     ///< the key in summary.json `files`
+  const char* suffix;   ///< appended to the run's (or trial's) stem
+  bool calibration;     ///< written by rea_calibrate only (the calibrated model)
+  const char* content;  ///< one line: what the file holds
+};
+
+/// Every file of a trial's result (stem = output.name, or <name>_<trial> with several trials), then
+/// the calibrated model's (stem = output.name). The trial's summary is "summary.json" for one trial.
+const std::vector<OutputFile>& outputFiles();
+
+/// The file name of `role` for `stem` (throws std::out_of_range for an unknown role).
+std::string outputName(const std::string& role, const std::string& stem);
+
+}  // namespace rea::rea
