@@ -8,11 +8,14 @@
 #include <fstream>
 #include <functional>
 
+#include <Eigen/Geometry>
+
 #include "rea/config/config.hpp"
 #include "rea/io/external_loads.hpp"
 #include "rea/io/plausibility.hpp"
 #include "rea/io/storage.hpp"
 #include "rea/io/trc.hpp"
+#include "rea/prep/loads.hpp"
 #include "rea/prep/trial.hpp"
 #include "support/shared_data.hpp"
 
@@ -207,7 +210,83 @@ TEST(UnloadedCop, JunkCopIsNeverPropagated) {
   }
 }
 
+/// One load of `n` samples with a vertical force, a moving COP and a free moment about the
+/// vertical; `about_origin` adds p x f to the torque, as plate software that exports the moment
+/// about the lab origin does.
+io::GroundReactions oneLoad(int n, bool about_origin) {
+  io::GroundReactions g;
+  g.times = Eigen::VectorXd::LinSpaced(n, 0.0, 1.0);
+  io::AppliedForce f;
+  f.name = "plate";
+  f.body = "calcn_r";
+  f.force.resize(3, n);
+  f.point.resize(3, n);
+  f.torque.resize(3, n);
+  for (int s = 0; s < n; ++s) {
+    const double t = g.times[s];
+    f.force.col(s) << 30.0 * std::sin(6 * t), 700.0 + 100.0 * std::cos(5 * t), -20.0 * t;
+    f.point.col(s) << 0.4 + 0.2 * t, 0.0, -0.3 + 0.05 * t;
+    f.torque.col(s) << 0.0, 3.0 * std::sin(4 * t), 0.0;
+    if (about_origin)
+      f.torque.col(s) += Eigen::Vector3d(f.point.col(s)).cross(Eigen::Vector3d(f.force.col(s)));
+  }
+  g.forces.push_back(f);
+  return g;
+}
+
+// Torque about the lab origin is converted to the free moment at the COP (exactly: T - p x f),
+// with a warning; a free moment is left alone without one; a horizontal torque that is neither
+// is warned and left alone.
+TEST(FreeMoments, TorqueAboutTheOriginBecomesTheFreeMomentAtTheCop) {
+  const io::GroundReactions truth = oneLoad(200, false);
+  io::GroundReactions g = oneLoad(200, true);
+  const prep::LoadedFlags loaded(1, std::vector<bool>(200, true));
+  io::Warnings w;
+  prep::freeMomentsAtCop(g, loaded, "grf.mot", &w);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NE(w[0].find("grf.mot: load plate's torque columns hold the moment about the lab origin"), std::string::npos) << w[0];
+  EXPECT_LT((g.forces[0].torque - truth.forces[0].torque).cwiseAbs().maxCoeff(), 1e-9);
+  io::GroundReactions free = oneLoad(200, false);
+  w.clear();
+  prep::freeMomentsAtCop(free, loaded, "grf.mot", &w);
+  EXPECT_TRUE(w.empty());
+  EXPECT_EQ(free.forces[0].torque, truth.forces[0].torque);
+  io::GroundReactions odd = oneLoad(200, false);
+  odd.forces[0].torque.row(0).setConstant(40.0);  // 40 N m about x at the COP: neither convention
+  w.clear();
+  prep::freeMomentsAtCop(odd, loaded, "grf.mot", &w);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NE(w[0].find("a free moment at the centre of pressure has none"), std::string::npos) << w[0];
+  EXPECT_EQ(odd.forces[0].torque(0, 5), 40.0);
+}
+
 // -------------------------------------------------------------- the shared trials
+
+// The treadmill's torque columns are the moment about the lab origin (horizontal components equal
+// p x f); the opencap and stair plates' are free moments. Only the treadmill's are converted.
+TEST(FreeMomentsShared, TreadmillTorqueIsAboutTheOriginTheOthersAreFreeMoments) {
+  REA_REQUIRE_SHARED(treadmill, "data/treadmill-step-on/grf.mot");
+  REA_REQUIRE_SHARED(opencap, "data/opencap-walking/walking1_grf.mot");
+  REA_REQUIRE_SHARED(stairs, "data/stair-descent/grf.mot");
+  const std::pair<std::string, std::vector<std::pair<std::string, std::string>>> files[] = {
+      {treadmill, {{"R_", "calcn_r"}, {"L_", "calcn_l"}}},
+      {opencap, {{"R_", "calcn_r"}, {"L_", "calcn_l"}}},
+      {stairs, {{"", "calcn_r"}, {"1_", "calcn_l"}}}};
+  for (const auto& [file, prefixes] : files) {
+    io::GroundReactions g = io::groundReactionsFromPrefixes(io::readStorage(file), prefixes, file);
+    const prep::LoadedFlags loaded = prep::loadedSamples(g, 20.0, 1);  // all three: Y up
+    io::Warnings w;
+    prep::freeMomentsAtCop(g, loaded, file, &w);
+    const bool is_treadmill = file == treadmill;
+    EXPECT_EQ(w.size(), is_treadmill ? 2u : 0u) << file << (w.empty() ? "" : ": " + w[0]);
+    for (size_t i = 0; i < g.forces.size() && is_treadmill; ++i) {
+      double horizontal = 0.0;
+      for (int s = 0; s < g.numSamples(); ++s)
+        if (loaded[i][s]) horizontal = std::max(horizontal, std::hypot(g.forces[i].torque(0, s), g.forces[i].torque(2, s)));
+      EXPECT_LT(horizontal, 1.0) << g.forces[i].name;  // was up to about 100 N m
+    }
+  }
+}
 
 TEST(ForcesMotShared, OpencapAndTreadmillByPrefixStairsByPlate) {
   REA_REQUIRE_SHARED(opencap, "data/opencap-walking/walking1_grf.mot");

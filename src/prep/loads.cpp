@@ -2,6 +2,8 @@
 
 #include "rea/prep/filter.hpp"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -41,6 +43,44 @@ LoadedFlags loadedSamples(const io::GroundReactions& loads, double threshold_n, 
     out.push_back(std::move(flags));
   }
   return out;
+}
+
+void freeMomentsAtCop(io::GroundReactions& loads, const LoadedFlags& loaded, const std::string& file,
+                      Warnings* warnings) {
+  constexpr double kMinHorizontalRms = 2.0, kMatch = 0.1;
+  for (std::size_t i = 0; i < loads.forces.size(); ++i) {
+    io::AppliedForce& load = loads.forces[i];
+    double torque2 = 0.0, mismatch2 = 0.0;
+    int count = 0;
+    for (int s = 0; s < loads.numSamples(); ++s) {
+      if (!loaded[i][s] || !load.point.col(s).allFinite() || !load.torque.col(s).allFinite()) continue;
+      const Eigen::Vector3d m = Eigen::Vector3d(load.point.col(s)).cross(Eigen::Vector3d(load.force.col(s)));
+      const Eigen::Vector3d t = load.torque.col(s);
+      torque2 += t.x() * t.x() + t.z() * t.z();
+      mismatch2 += std::pow(t.x() - m.x(), 2) + std::pow(t.z() - m.z(), 2);
+      ++count;
+    }
+    if (count == 0) continue;
+    const double rms = std::sqrt(torque2 / count), ratio = std::sqrt(mismatch2 / std::max(torque2, 1e-300));
+    if (rms <= kMinHorizontalRms) continue;
+    char line[400];
+    if (ratio < kMatch) {
+      for (int s = 0; s < loads.numSamples(); ++s)
+        if (load.point.col(s).allFinite())
+          load.torque.col(s) -= Eigen::Vector3d(load.point.col(s)).cross(Eigen::Vector3d(load.force.col(s)));
+      std::snprintf(line, sizeof line,
+                    "%s: load %s's torque columns hold the moment about the lab origin, not the free moment at "
+                    "the centre of pressure (their horizontal components, %.1f N m RMS, equal those of p x f to "
+                    "%.1f %%): converted to torque - p x f",
+                    file.c_str(), load.name.c_str(), rms, 100.0 * ratio);
+    } else {
+      std::snprintf(line, sizeof line,
+                    "%s: load %s's torque has horizontal components of %.1f N m RMS over its loaded samples; a "
+                    "free moment at the centre of pressure has none (check the torque columns' convention)",
+                    file.c_str(), load.name.c_str(), rms);
+    }
+    if (warnings) warnings->push_back(line);
+  }
 }
 
 void maskUnloaded(io::GroundReactions& loads, const LoadedFlags& loaded, Warnings* warnings) {

@@ -488,6 +488,7 @@ Trial conditionTrial(io::MarkerTable markers, io::GroundReactions loads,
   t.markersEnd = mB;
   // Events and loaded flags from the unfiltered force: filtering smears contact edges.
   t.loaded = loadedSamples(t.loads, s.copThreshold, 1);
+  freeMomentsAtCop(t.loads, t.loaded, s.forcesFile, warnings);
   t.events = detectGaitEvents(t.loads, s.events);
   detectTrialStances(t, s);
   const io::MarkerTable raw = t.markers;

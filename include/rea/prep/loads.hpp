@@ -23,6 +23,15 @@ using LoadedFlags = std::vector<std::vector<bool>>;
 /// and NaN are unloaded.
 LoadedFlags loadedSamples(const io::GroundReactions& loads, double threshold_n, int up_axis = 1);
 
+/// A free moment at the centre of pressure acts about the vertical alone; torque columns whose
+/// horizontal components equal those of p × f (to 10 % RMS over the loaded samples, and above
+/// 2 N m RMS) hold the moment about the lab origin instead, as some plate software exports it.
+/// Those loads get torque − p × f, with a warning naming the file, the load and the match; a
+/// load whose horizontal torque is large and unlike p × f is warned as such, unchanged. Loads in
+/// the model frame (Y up); call before maskUnloaded.
+void freeMomentsAtCop(io::GroundReactions& loads, const LoadedFlags& loaded, const std::string& file,
+                      Warnings* warnings = nullptr);
+
 /// Sets force and torque to zero where unloaded, and the COP to the last loaded COP (before
 /// the first contact: the first loaded COP). A NaN COP at a loaded sample (e.g. a C3D plate
 /// below its own threshold) is held the same way. A load never loaded gets COP 0 and a warning.
