@@ -705,6 +705,40 @@ def figures_table(s):
     return "\n".join(rows)
 
 
+def quality_section(s):
+    """Convergence in words, variables on bounds, estimated loads, quality flags and every warning
+    the run printed (summary.json schema 2; older summaries show what they have)."""
+    out = ['<h2 id="quality">How good the result is</h2><table><tr><th class=l>item</th><th class=l>value</th></tr>']
+    for key, label in (("warm_start", "warm start (the original REA's variables)"), ("solve", "enhanced solve")):
+        v = s.get(key)
+        if isinstance(v, dict):
+            state = "converged" if v.get("converged") else "NOT converged"
+            out.append(f"<tr><td class=l>{esc(label)}</td><td class=l>{state}: {esc(v.get('stop_reason', ''))}; "
+                       f"{esc(v.get('iterations', '?'))} iterations, {esc(v.get('strategy', ''))}</td></tr>")
+    q = s.get("quality") or {}
+    if q:
+        on = q.get("on_bounds", [])
+        out.append(f"<tr><td class=l>variables on a bound</td><td class=l>{esc(q.get('variables_on_bounds', 0))}"
+                   f"{': ' + esc(', '.join(on)) if on else ''}</td></tr>")
+        if q.get("fell_back_to_state_only"):
+            out.append("<tr><td class=l>result</td><td class=l>the state-only (original REA) solution: the "
+                       "enhanced solve ended above its cost</td></tr>")
+    for l in s.get("loads", []):
+        if l.get("kind") == "estimated":
+            out.append(f"<tr><td class=l>estimated load (unmeasured stance)</td><td class=l>{esc(l['body'])} "
+                       f"{l['interval_s'][0]:.2f}-{l['interval_s'][1]:.2f} s, mean vertical "
+                       f"{l['mean_vertical_N']:.0f} N, peak {l['max_vertical_N']:.0f} N</td></tr>")
+    out.append("</table>")
+    flags = q.get("flags", [])
+    out.append(f"<h3>Quality flags ({len(flags)})</h3>" + ("<ul>" + "".join(f"<li>{esc(f)}</li>" for f in flags) + "</ul>"
+                                                          if flags else "<p class=note>none</p>"))
+    warnings = s.get("warnings", [])
+    out.append(f"<h3>Warnings the run printed ({len(warnings)})</h3>" + (
+        "<ul>" + "".join(f"<li><code>{esc(w.get('code', ''))}</code> {esc(w.get('message', ''))}</li>" for w in warnings)
+        + "</ul>" if warnings else "<p class=note>none</p>"))
+    return "\n".join(out)
+
+
 FILE_ROLES = {
     "_report.txt": "the run's text report", "_rea.mot": "REA coordinates (OpenSim, degrees)",
     "_rea_markers.trc": "model markers of the REA motion", "_rea_errors.csv": "marker errors per frame (mm)",
@@ -790,6 +824,7 @@ def render_trial(t, out_dir):
              f'{esc(s.get("frames", "?"))} frames; program {esc(t.program or "not recorded")}.</p>')
     b.append(f'<div id="summary" data-trial="{esc(s["trial"])}" data-mods="{esc(s["mods"])}" '
              f'data-calibration="{str(t.calibration).lower()}"></div>')
+    b.append(quality_section(s))
     b.append("<h2>Marker error per segment</h2>" + summary_table(s))
     b.append('<table><tr><th class=l>segment (from the errors file)</th><th>markers</th><th>RMS over the '
              'cycle (mm)</th></tr>' + "".join(

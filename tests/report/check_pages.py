@@ -98,6 +98,13 @@ def check_trial(drv, run, summary="summary.json", page=None, motion="walk_calib_
                 check(close(float(text), float(v), rel=5e-3, abs_=1e-15), f"trial page: {k} shows '{text}' for {v}")
             except ValueError:
                 check(False, f"trial page: {k} shows '{text}', not a number")
+    # How good the result is: the solve's stop reason in words, and every warning the run printed.
+    if s.get("schema_version", 1) >= 2:
+        q = drv.find_element(By.ID, "quality").find_element(By.XPATH, "..").text
+        check(s["solve"]["stop_reason"] in q, f"trial page: the solve's stop reason '{s['solve']['stop_reason']}' not shown")
+        for w in s["warnings"]:
+            check(w["message"] in q, f"trial page: warning '{w['message'][:60]}' not shown")
+        check(f"Quality flags ({len(s['quality']['flags'])})" in q, "trial page: quality flag count not shown")
     # Segment RMS recomputed by the report from _rea_errors.csv: the marker grouping must give
     # summary.json's figures (5 significant digits there).
     for g in SEGMENTS:
