@@ -130,7 +130,7 @@ TEST(OutputSet, KilledRunWithoutJournalIsRemovedByTheNextRun) {
   const fs::path dir = previousSet(tmp);
   // What a run killed while writing leaves: a staging directory of a process that is gone
   // (pid 2^22 + 1 is above Linux's default pid_max) and an AtomicFile temporary.
-  const fs::path stale = dir.parent_path() / ".out.rea-stage-4194305-0";
+  const fs::path stale = dir / ".rea-stage-4194305-0";
   fs::create_directory(stale);
   write((stale / "a.mot").string(), "half");
   write((dir / "a.mot.tmp").string(), "half");
@@ -145,7 +145,7 @@ TEST(OutputSet, KilledCommitIsFinishedByTheNextRun) {
   TempDir tmp;
   const fs::path dir = previousSet(tmp);
   // Killed after moving a.mot into place, before b.csv: the journal lists both.
-  const fs::path stale = dir.parent_path() / ".out.rea-stage-4194305-0";
+  const fs::path stale = dir / ".rea-stage-4194305-0";
   fs::create_directories(stale / ".old");
   write((dir / "a.mot").string(), "new a");
   write((stale / "b.csv").string(), "new b");
@@ -154,6 +154,36 @@ TEST(OutputSet, KilledCommitIsFinishedByTheNextRun) {
   EXPECT_EQ(readBytes((dir / "a.mot").string()), "new a");
   EXPECT_EQ(readBytes((dir / "b.csv").string()), "new b");
   EXPECT_FALSE(fs::exists(stale));
+}
+
+// A kill at every point of a commit (before the journal's first move, between any two renames,
+// after the last) leaves a state the next OutputSet turns into one complete set: the old one
+// when no move had begun, else the new one; never a mix, and nothing of the staging left.
+TEST(OutputSet, AKillAtEveryRenameIsRecoveredToOneCompleteSet) {
+  for (int k = 0; k <= 6; ++k) {  // a.mot, b.csv: save old + place new each; c.txt new; d removed
+    SCOPED_TRACE("killed after rename " + std::to_string(k));
+    TempDir tmp;
+    const fs::path dir = previousSet(tmp);
+    write((dir / "d.old").string(), "old d");
+    {
+      OutputSet set(dir.string());
+      write(set.add("a.mot"), "new a");
+      write(set.add("b.csv"), "new b");
+      write(set.add("c.txt"), "new c");
+      set.remove("d.old");
+      set.simulateKillDuringCommit(k);
+    }
+    // The killed process is gone: its staging directory now names a pid that does not run.
+    for (const auto& e : fs::directory_iterator(dir))
+      if (e.path().filename().string().rfind(".rea-stage-", 0) == 0)
+        fs::rename(e.path(), dir / ".rea-stage-4194305-0");
+    { OutputSet next(dir.string()); }
+    EXPECT_EQ(readBytes((dir / "a.mot").string()), "new a");
+    EXPECT_EQ(readBytes((dir / "b.csv").string()), "new b");
+    EXPECT_EQ(readBytes((dir / "c.txt").string()), "new c");
+    EXPECT_FALSE(fs::exists(dir / "d.old"));
+    EXPECT_EQ(leftovers(dir), 0);
+  }
 }
 
 TEST(ErrorMessages, ControlBytesAreEscapedSoANulDoesNotCutTheMessage) {

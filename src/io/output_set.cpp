@@ -23,9 +23,9 @@ fs::path normalDir(const std::string& dir) {
   return p;
 }
 
-std::string stagePrefix(const fs::path& dir) {
-  return "." + dir.filename().string() + ".rea-stage-";
-}
+/// Staging lives inside the output directory, so every move is a rename within one filesystem
+/// (a directory that is a mount point can be written into).
+constexpr const char* kStagePrefix = ".rea-stage-";
 
 bool processRuns(long pid) { return pid > 0 && (::kill(pid_t(pid), 0) == 0 || errno == EPERM); }
 
@@ -71,10 +71,10 @@ void rollForward(const fs::path& stage, const fs::path& dir) {
 
 /// Staging directories of processes that no longer run: finish journaled commits, drop the rest.
 void recoverStale(const fs::path& dir) {
-  const std::string prefix = stagePrefix(dir);
+  const std::string prefix = kStagePrefix;
   std::error_code ec;
   std::vector<fs::path> stale;
-  for (const auto& e : fs::directory_iterator(dir.parent_path(), ec)) {
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
     const std::string name = e.path().filename().string();
     if (name.rfind(prefix, 0) != 0) continue;
     const long pid = std::atol(name.c_str() + prefix.size());
@@ -114,8 +114,8 @@ OutputSet::OutputSet(const std::string& dir) {
   if (ec || !fs::is_directory(d))
     throw InputError(dir_ + ": cannot create the output directory" + (ec ? ": " + reason(ec) : ""));
   recoverStale(d);
-  const fs::path stage = d.parent_path() / (stagePrefix(d) + std::to_string(::getpid()) + "-" +
-                                            std::to_string(g_sets++));
+  const fs::path stage = d / (std::string(kStagePrefix) + std::to_string(::getpid()) + "-" +
+                              std::to_string(g_sets++));
   fs::remove_all(stage, ec);
   fs::create_directory(stage, ec);
   if (ec) throw InputError(stage.string() + ": cannot create the staging directory: " + reason(ec));
@@ -181,7 +181,11 @@ void undo(const fs::path& dir, const fs::path& stage, std::vector<Move>& moves) 
 
 }  // namespace
 
-void OutputSet::commit() {
+void OutputSet::commit() { commitMoves(-1); }
+
+void OutputSet::simulateKillDuringCommit(int renames) { commitMoves(renames); }
+
+void OutputSet::commitMoves(int kill_after) {
   if (committed_) throw InputError(dir_ + ": result set committed twice");
   const fs::path dir(dir_), stage(stage_), old = fs::path(stage_) / kOld;
   checkNothingInTheWay(dir, stage, names_);
@@ -195,16 +199,25 @@ void OutputSet::commit() {
     throw InputError((dir / name).string() + ": cannot move into place: " + reason(why) +
                      " (the previous result set was kept)");
   };
+  int renames = 0;
+  auto killed = [&] {  // a test's simulated kill: stop as the process would, leaving everything
+    if (kill_after < 0 || renames++ < kill_after) return false;
+    committed_ = true;  // nothing is discarded: the next OutputSet recovers
+    return true;
+  };
+  if (killed()) return;
   for (const auto& n : names_) {
     moves.push_back({n});
     if (fs::exists(dir / n, ec)) {
       fs::rename(dir / n, old / n, ec);
       if (ec) fail(n, ec);
       moves.back().old_saved = true;
+      if (killed()) return;
     }
     fs::rename(stage / n, dir / n, ec);
     if (ec) fail(n, ec);
     moves.back().new_placed = true;
+    if (killed()) return;
   }
   for (const auto& n : removed_) {
     if (!fs::exists(dir / n, ec)) continue;
@@ -212,6 +225,7 @@ void OutputSet::commit() {
     fs::rename(dir / n, old / n, ec);
     if (ec) fail(n, ec);
     moves.back().old_saved = true;
+    if (killed()) return;
   }
   committed_ = true;
   discard();

@@ -1,8 +1,9 @@
 // A run's output files as one set: after a run there is either its complete previous set or
 // its complete new one in the output directory, never a new .mot beside an old or missing .csv.
 //
-// How: every file is written into a staging directory beside the output directory
-// (`<parent>/.<dir>.rea-stage-<pid>-<n>`); commit() moves them into place. Before the first
+// How: every file is written into a staging directory inside the output directory
+// (`<dir>/.rea-stage-<pid>-<n>`, so every move is a rename within one filesystem, also where
+// the directory is a mount point); commit() moves them into place. Before the first
 // move it checks that nothing is in the way and writes a journal; if a move fails the moves
 // done so far are undone, and if the process is killed while moving, the next OutputSet for
 // the same directory finishes the journal's moves. Staging directories of processes that no
@@ -44,6 +45,10 @@ class OutputSet {
   /// InputError naming the file in the way or the failed move; dir() then holds the old set.
   void commit();
 
+  /// For tests: the first `renames` moves of commit(), then a stop as a killed process would
+  /// make (staging directory and journal left for the next OutputSet to recover).
+  void simulateKillDuringCommit(int renames);
+
   const std::string& dir() const { return dir_; }
   /// The final path of `name` in dir().
   std::string finalPath(const std::string& name) const;
@@ -51,6 +56,7 @@ class OutputSet {
 
  private:
   void discard() noexcept;
+  void commitMoves(int kill_after);
 
   std::string dir_, stage_;
   std::vector<std::string> names_, removed_;
