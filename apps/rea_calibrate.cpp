@@ -12,11 +12,13 @@ const char* kUsage =
     "  model of its `rea:` section; --mods picks the modifications (any of 1 marker weights,\n"
     "  2 tracked curves, 3 gains, 4 model parameters; 0 or none = the original REA) over the\n"
     "  config's rea.mods. Writes summary.json, .mot, .trc, .sto, errors and a report, and the\n"
-    "  calibrated URDF, its marker set and the parameter table, into rea.output.dir.\n";
+    "  calibrated URDF, its marker set and the parameter table, into rea.output.dir.\n"
+    "  --print-config prints the effective rea: section (defaults filled) and exits;\n"
+    "  --config-docs prints the reference of every rea: key (docs/config.md).\n";
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  return rea::cli::runMain(argc, argv, kUsage, {"config", "mods", "out", "max-iterations"},
+  return rea::cli::runMain(argc, argv, kUsage, {"config", "mods", "out", "max-iterations", "print-config", "config-docs"},
                            [](const rea::cli::Args& a) { return rea::rea::runCommand(a, true); });
 }

@@ -10,11 +10,12 @@ const char* kUsage =
     "  Runs the residual elimination algorithm on the trial of the config's `trial:` section\n"
     "  with the model of its `rea:` section; --mods picks the modifications (any of 1 marker\n"
     "  weights, 2 tracked curves, 3 gains; 0 or none = the original REA) over\n"
-    "  the config's rea.mods. Writes summary.json, .mot, .trc, .sto, errors and a report into rea.output.dir.\n";
+    "  the config's rea.mods. Writes summary.json, .mot, .trc, .sto, errors and a report into rea.output.dir.\n\n"
+    "  --print-config prints the effective rea: section and exits; --config-docs its reference.";
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  return rea::cli::runMain(argc, argv, kUsage, {"config", "mods", "out", "max-iterations"},
+  return rea::cli::runMain(argc, argv, kUsage, {"config", "mods", "out", "max-iterations", "print-config", "config-docs"},
                            [](const rea::cli::Args& a) { return rea::rea::runCommand(a, false); });
 }

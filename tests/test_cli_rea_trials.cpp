@@ -63,6 +63,41 @@ TEST(ReaTrialsConfig, MalformedTrialListsAreInputErrorsNamingFileLineAndKey) {
   }
 }
 
+// Values that parse but mean nothing are refused at the door, each naming file, line and key:
+// a negative iteration cap, integrator tolerances of 1e10, bounds that would let a mass or an
+// inertia go negative (or be zero: an infeasible box), a centre-of-mass bound of a kilometre, a
+// best case naming one marker three times, an empty output name.
+TEST(ReaRunConfig, MeaninglessValuesAreInputErrorsNamingFileLineAndKey) {
+  const rea::test::ScratchDir dir("rea_config_values");
+  const std::string rea =
+      "rea:\n"
+      "  model: model.urdf\n"
+      "  marker_set: markers.yaml\n";
+  const Case cases[] = {
+      {"warm start cap", "  warm_start: {max_iterations: -5}\n", "expected a whole number >= 0", 4},
+      {"rtol", "  integrator: {type: cvodes, rtol: 1e10}\n", "expected a number in (0, 0.01]", 4},
+      {"atol", "  integrator: {type: cvodes, atol: 1e10}\n", "expected a number in (0, 0.01]", 4},
+      {"mass fraction 1.5", "  parameters: {mass_fraction: 1.5}\n", "keeps every mass and inertia positive", 4},
+      {"mass fraction 0", "  parameters: {mass_fraction: 0}\n", "expected a number in (0, 0.9]", 4},
+      {"inertia fraction", "  parameters: {inertia_fraction: 2}\n", "expected a number in (0, 0.9]", 4},
+      {"com", "  parameters: {com_mm: 1e6}\n", "expected a number in (0, 100]", 4},
+      {"best case", "  best_case: {foot: [R.Heel, R.Heel, R.Heel]}\n", "at least 3 distinct markers", 4},
+      {"best case repeat", "  best_case: {foot: [R.Heel, R.Toe, R.Mid, R.Heel]}\n", "more than once", 4},
+      {"empty name", "  output: {dir: out, name: ''}\n", "expected a plain, non-empty file name stem", 4},
+  };
+  for (const Case& c : cases) {
+    const std::string file = (dir.path() / "run.yaml").string();
+    std::string body = rea + c.body;
+    if (std::string(c.body).find("output:") == std::string::npos) body += "  output: {dir: out}\n";
+    rea::test::writeFile(file, body + "trial: {markers: a.trc}\n");
+    const auto r = runCommand(rea::test::binary("rea_calibrate") + " --config " + file);
+    EXPECT_EQ(r.status, 2) << c.what << ": " << r.output;
+    EXPECT_NE(r.output.find(c.expect), std::string::npos) << c.what << ": " << r.output;
+    EXPECT_NE(r.output.find("run.yaml:" + std::to_string(c.line)), std::string::npos) << c.what << ": " << r.output;
+    EXPECT_FALSE(fs::exists(dir.path() / "out")) << c.what;
+  }
+}
+
 // rea.load_registration: a mode it does not know is a config error naming file, line and key.
 TEST(ReaLoadRegistrationConfig, UnknownModeIsAnInputError) {
   const rea::test::ScratchDir dir("rea_registration_mode");

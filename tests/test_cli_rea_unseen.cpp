@@ -14,6 +14,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <unistd.h>
 #include <vector>
 
 #include "support/hostile.hpp"
@@ -25,7 +26,8 @@ namespace fs = std::filesystem;
 
 /// rea_synth's noise-free REA subject (nominal 1BJM model), written once per test binary.
 const fs::path& subjectDir() {
-  static const rea::test::ScratchDir dir("rea_unseen_subject");
+  // Per process: ctest runs each test of this file as its own process, several at once.
+  static const rea::test::ScratchDir dir("rea_unseen_subject_" + std::to_string(::getpid()));
   static const bool written = [] {
     const std::string models = std::string(REA_SOURCE_DIR) + "/models/";
     const auto r = runCommand(rea::test::binary("rea_synth") + " --urdf " + models + "rea_1bjm.urdf --markers " +
@@ -106,6 +108,42 @@ TEST(ReaUnseenData, ThreadsBeyondTheMachineAreAnInputError) {
   EXPECT_NE(r.output.find("threads"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find(std::to_string(std::thread::hardware_concurrency())), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir.path() / "out"));
+}
+
+// A Mod 4 joint list naming a joint the model lacks (a typo) is an error naming the key, not a
+// silent drop of its variables; an initial motion with a repeated time is an error naming the
+// row.
+TEST(ReaUnseenData, MisspeltJointsAndRepeatedTimesAreInputErrors) {
+  const rea::test::ScratchDir dir("rea_unseen_joints");
+  std::string file = config(dir.path(), "  parameters: {joints: [hip_flexion_r, knee_angel_r]}\n", "{gait_cycle: right}");
+  auto r = runCommand(rea::test::binary("rea_calibrate") + " --config " + file);
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("run.yaml:5"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("joint 'knee_angel_r' is not a coordinate of the model"), std::string::npos) << r.output;
+  // The truth motion with its third row's time repeated.
+  std::ifstream in(subjectDir() / "walk_calib_truth.mot");
+  std::stringstream text;
+  std::string line, prev_time;
+  int row = 0;
+  bool data = false;
+  while (std::getline(in, line)) {
+    if (data && ++row == 3) line = prev_time + line.substr(line.find('\t'));
+    if (data) prev_time = line.substr(0, line.find('\t'));
+    if (line == "endheader") {
+      text << line << "\n";
+      std::getline(in, line);
+      data = true;
+    }
+    text << line << "\n";
+  }
+  const std::string mot = (dir.path() / "repeated.mot").string();
+  rea::test::writeFile(mot, text.str());
+  file = config(dir.path(), "  initial_motion: " + mot + "\n", "{gait_cycle: right}");
+  r = runCommand(rea::test::binary("rea_calibrate") + " --config " + file);
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("repeated.mot: data row 3"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("expected strictly increasing times"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir.path() / "out" / "summary.json"));
 }
 
 /// The synthetic loads with the left foot's (group `1_`) zeroed from `from` to `to` s: a stance

@@ -10,6 +10,7 @@
 #include "rea/io/output_set.hpp"
 #include "rea/io/sha256.hpp"
 #include "rea/rea/results.hpp"
+#include "rea/rea/run_schema.hpp"
 
 namespace rea::rea {
 
@@ -75,6 +76,10 @@ Provenance provenanceOf(const std::string& program, const RunConfig& cfg,
 
 int runCommand(const cli::Args& args, bool calibrate) {
   keepLargeBuffersInTheHeap();
+  if (args.has("config-docs")) {
+    std::cout << runConfigMarkdown();
+    return 0;
+  }
   const config::ConfigNode root = config::ConfigNode::load(args.required("config"));
   root.rejectUnknownKeys({"rea", "trial", "trials"});
   const std::vector<TrialInput> trials = trialInputs(root);
@@ -91,6 +96,10 @@ int runCommand(const cli::Args& args, bool calibrate) {
     const double k = args.number("max-iterations");
     if (k < 0 || k != std::floor(k) || k > 100000) throw cli::ArgError("--max-iterations must be a whole number in 0..100000");
     cfg.solver.max_iterations = int(k);
+  }
+  if (args.has("print-config")) {
+    std::cout << printRunConfig(cfg);
+    return 0;
   }
   if (!calibrate && cfg.mods.parameters)
     throw cli::ArgError("rea_track keeps the model's parameters: --mods/mods may hold 1, 2 and 3 "

@@ -1,5 +1,7 @@
 #include "rea/rea/layout.hpp"
 
+#include "rea/io/error.hpp"
+
 #include <Eigen/LU>
 #include <Eigen/SVD>
 
@@ -140,6 +142,8 @@ DesignLayout::DesignLayout(const model::Model& model,
           joints.push_back(i);
           found = true;
         }
+      if (!found && !mod4.joints_where.empty())
+        throw io::InputError(mod4.joints_where + ": joint '" + name + "' is not a coordinate of the model");
       if (!found) continue;  // a model without that joint (the list is the paper's default)
     }
   mark(VarGroup::JointPosition);

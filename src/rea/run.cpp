@@ -1,5 +1,6 @@
 #include "rea/rea/run.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <limits>
@@ -9,6 +10,7 @@
 #include <sstream>
 #include <thread>
 
+#include "rea/io/output_set.hpp"
 #include "rea/io/storage.hpp"
 #include "rea/model/urdf_loader.hpp"
 #include "rea/prep/trial_checks.hpp"
@@ -16,195 +18,7 @@
 
 namespace rea::rea {
 
-namespace {
-
 using config::ConfigNode;
-
-std::vector<std::pair<std::string, double>> numberMap(const ConfigNode& node) {
-  std::vector<std::pair<std::string, double>> out;
-  for (const auto& [key, value] : node.entries()) out.emplace_back(key, value.nonNegative());
-  return out;
-}
-
-void parseWeights(const ConfigNode& node, MarkerWeighting& w) {
-  if (!node.present()) return;
-  node.rejectUnknownKeys({"roles", "original", "markers", "promoted_fraction"});
-  if (node.has("promoted_fraction")) {
-    w.promoted_fraction = node["promoted_fraction"].number();
-    if (!(w.promoted_fraction > 0.0 && w.promoted_fraction <= 1.0))
-      node["promoted_fraction"].fail("expected a fraction in (0, 1] of the body's largest weight");
-  }
-  const ConfigNode roles = node.optional("roles");
-  if (roles.present()) {
-    roles.rejectUnknownKeys({"hindfoot", "toe", "shoulder", "pelvis", "thigh", "shank", "arm", "trunk"});
-    for (const auto& [role, value] : numberMap(roles))
-      for (auto& entry : w.roles)
-        if (entry.first == role) entry.second = value;
-  }
-  const ConfigNode original = node.optional("original");
-  if (original.present()) {
-    original.rejectUnknownKeys({"lower_body", "upper_body"});
-    w.original_lower_body = original.get("lower_body", w.original_lower_body);
-    w.original_upper_body = original.get("upper_body", w.original_upper_body);
-  }
-  if (node.has("markers")) w.markers = numberMap(node["markers"]);
-}
-
-void parseIntegrator(const ConfigNode& node, IntegratorOptions& o) {
-  if (!node.present()) return;
-  node.rejectUnknownKeys({"type", "substeps", "rtol", "atol", "threads"});
-  const std::string type = node.get("type", "rk4");
-  if (type == "rk4") o.kind = Integrator::Rk4;
-  else if (type == "cvodes") o.kind = Integrator::Cvodes;
-  else node["type"].fail("expected rk4 or cvodes, got '" + type + "'");
-  if (node.has("substeps")) {
-    o.substeps = node["substeps"].integer();
-    if (o.substeps < 1 || o.substeps > 1000) node["substeps"].fail("expected a whole number in 1..1000");
-  }
-  if (node.has("rtol")) o.rtol = node["rtol"].positive();
-  if (node.has("atol")) o.atol = node["atol"].positive();
-}
-
-void parseParameters(const ConfigNode& node, Mod4Options& m) {
-  if (!node.present()) return;
-  node.rejectUnknownKeys({"mass_fraction", "inertia_fraction", "com_mm", "joint_position_mm",
-                          "joint_orientation_deg", "joints", "hold_total_mass", "total_mass_kg"});
-  if (node.has("mass_fraction")) m.mass_fraction = node["mass_fraction"].nonNegative();
-  if (node.has("inertia_fraction")) m.inertia_fraction = node["inertia_fraction"].nonNegative();
-  if (node.has("com_mm")) m.com_m = node["com_mm"].nonNegative() / 1000.0;
-  if (node.has("joint_position_mm")) m.joint_position_m = node["joint_position_mm"].nonNegative() / 1000.0;
-  if (node.has("joint_orientation_deg"))
-    m.joint_orientation_rad = node["joint_orientation_deg"].nonNegative() * M_PI / 180.0;
-  if (node.has("joints")) m.joints = node["joints"].strings();
-  m.hold_total_mass = node.get("hold_total_mass", m.hold_total_mass);
-  if (node.has("total_mass_kg")) m.total_mass_kg = node["total_mass_kg"].positive();
-}
-
-void parseSolver(const ConfigNode& node, SolveOptions& s) {
-  if (!node.present()) return;
-  node.rejectUnknownKeys({"max_iterations", "function_tolerance", "gradient_tolerance",
-                          "parameter_tolerance", "threads", "progress", "projected_line_search",
-                          "nonmonotonic_steps", "horizon"});
-  if (node.has("max_iterations")) s.max_iterations = node["max_iterations"].integer();
-  if (s.max_iterations < 0) node["max_iterations"].fail("expected a whole number >= 0");
-  if (node.has("function_tolerance")) s.function_tolerance = node["function_tolerance"].positive();
-  if (node.has("gradient_tolerance")) s.gradient_tolerance = node["gradient_tolerance"].positive();
-  if (node.has("parameter_tolerance")) s.parameter_tolerance = node["parameter_tolerance"].positive();
-  if (node.has("threads")) {
-    s.threads = node["threads"].integer();
-    const int machine = int(std::max(1u, std::thread::hardware_concurrency()));
-    if (s.threads < 1 || s.threads > machine)
-      node["threads"].fail("expected a whole number in 1.." + std::to_string(machine) +
-                           " (this machine's hardware threads), got " + std::to_string(s.threads));
-  }
-  s.threads = std::min(s.threads, int(std::max(1u, std::thread::hardware_concurrency())));
-  s.progress = node.get("progress", s.progress);
-  s.projected_line_search = node.get("projected_line_search", s.projected_line_search);
-  s.nonmonotonic_steps = node.get("nonmonotonic_steps", s.nonmonotonic_steps);
-  if (node.has("horizon")) {
-    const ConfigNode h = node["horizon"];
-    h.rejectUnknownKeys({"start_s", "growth"});
-    if (h.has("start_s")) s.horizon_start_s = h["start_s"].nonNegative();
-    if (h.has("growth")) {
-      s.horizon_growth = h["growth"].number();
-      if (!(s.horizon_growth > 1.0)) h["growth"].fail("expected a factor above 1");
-    }
-  }
-}
-
-}  // namespace
-
-RunConfig parseRunConfig(const ConfigNode& node) {
-  node.rejectUnknownKeys({"model", "marker_set", "initial_motion", "ik_weights", "mods",
-                          "integrator", "weights", "gains", "parameters", "cost", "solver",
-                          "best_case", "output", "warm_start", "load_registration",
-                          "unmeasured_stance"});
-  RunConfig c;
-  c.config_file = node.file();
-  c.model_path = node["model"].path();
-  c.marker_set_path = node["marker_set"].path();
-  if (node.has("initial_motion")) c.initial_motion = node["initial_motion"].path();
-  if (node.has("ik_weights")) {
-    const ConfigNode w = node["ik_weights"];
-    w.rejectUnknownKeys({"default", "groups", "markers"});
-    c.ik_weights.default_weight = w.get("default", 1.0);
-    for (const auto& [k, v] : numberMap(w.optional("groups"))) c.ik_weights.groups[k] = v;
-    for (const auto& [k, v] : numberMap(w.optional("markers"))) c.ik_weights.markers[k] = v;
-  }
-  if (node.has("mods")) {
-    try {
-      c.mods = ModSwitches::parse(node["mods"].string());
-    } catch (const std::invalid_argument& e) {
-      node["mods"].fail(e.what());
-    }
-  }
-  parseIntegrator(node.optional("integrator"), c.integrator);
-  parseWeights(node.optional("weights"), c.weighting);
-  if (node.has("gains")) {
-    const ConfigNode g = node["gains"];
-    g.rejectUnknownKeys({"fixed_kp", "fixed_kv", "initial_kp", "kp_bounds"});
-    c.gains.fixed_kp = g.get("fixed_kp", c.gains.fixed_kp);
-    c.gains.fixed_kv = g.get("fixed_kv", c.gains.fixed_kv);
-    c.gains.initial_kp = g.get("initial_kp", c.gains.initial_kp);
-    if (g.has("kp_bounds")) {
-      const std::vector<double> b = g["kp_bounds"].numbers(2);
-      if (!(b[0] > 0 && b[0] < b[1])) g["kp_bounds"].fail("expected [lower, upper] with 0 < lower < upper");
-      c.gains.lower_kp = b[0];
-      c.gains.upper_kp = b[1];
-    }
-  }
-  parseParameters(node.optional("parameters"), c.mod4);
-  if (node.has("cost")) {
-    const ConfigNode k = node["cost"];
-    k.rejectUnknownKeys({"periodicity", "periodicity_tolerance_deg", "parameter_deviation", "gain_deviation",
-                         "joint_limits"});
-    if (k.has("joint_limits")) c.cost.joint_limits = k["joint_limits"].nonNegative();
-    if (k.has("periodicity")) c.cost.periodicity = k["periodicity"].nonNegative();
-    if (k.has("periodicity_tolerance_deg"))
-      c.cost.periodicity_tolerance_rad = k["periodicity_tolerance_deg"].nonNegative() * M_PI / 180.0;
-    if (k.has("parameter_deviation")) c.cost.parameter_deviation = k["parameter_deviation"].nonNegative();
-    if (k.has("gain_deviation")) c.cost.gain_deviation = k["gain_deviation"].nonNegative();
-  }
-  parseSolver(node.optional("solver"), c.solver);
-  if (node.has("warm_start")) {
-    const ConfigNode ws = node["warm_start"];
-    ws.rejectUnknownKeys({"enabled", "max_iterations"});
-    c.warm_start = ws.get("enabled", c.warm_start);
-    if (ws.has("max_iterations")) c.warm_start_iterations = ws["max_iterations"].integer();
-  }
-  if (node.has("load_registration")) {
-    const ConfigNode r = node["load_registration"];
-    r.rejectUnknownKeys({"mode", "max_cop_mm", "max_free_moment_Nm"});
-    const std::string mode = r.get("mode", std::string("none"));
-    if (mode != "none" && mode != "mean_residuals" && mode != "least_squares")
-      r["mode"].fail("expected none, mean_residuals or least_squares, got '" + mode + "'");
-    c.registration.mode = mode;
-    if (r.has("max_cop_mm")) c.registration.max_cop_m = r["max_cop_mm"].positive() / 1000.0;
-    if (r.has("max_free_moment_Nm")) c.registration.max_yaw_Nm = r["max_free_moment_Nm"].positive();
-    c.registration.where = r.where();
-  }
-  if (node.has("unmeasured_stance")) {
-    const ConfigNode u = node["unmeasured_stance"];
-    u.rejectUnknownKeys({"mode", "cost_ratio", "ramp_s"});
-    const std::string mode = u.get("mode", std::string("estimate"));
-    if (mode != "estimate" && mode != "none")
-      u["mode"].fail("expected estimate (the foot gets the load the root equations need) or none "
-                     "(the loads as measured), got '" + mode + "'");
-    c.unmeasured.estimate = mode == "estimate";
-    if (u.has("cost_ratio")) c.unmeasured.cost_ratio = u["cost_ratio"].positive();
-    if (u.has("ramp_s")) c.unmeasured.ramp_s = u["ramp_s"].nonNegative();
-  }
-  c.integrator.threads = c.solver.threads;
-  for (const auto& [name, list] : node.optional("best_case").entries()) {
-    std::vector<std::string>& markers = c.best_case[name] = list.strings();
-    if (markers.size() < 3) list.fail("expected at least 3 markers (a rigid-body fit)");
-  }
-  const ConfigNode out = node["output"];
-  out.rejectUnknownKeys({"dir", "name"});
-  c.output_dir = out["dir"].path();
-  c.output_name = out.get("name", c.output_name);
-  return c;
-}
 
 namespace {
 
@@ -212,6 +26,12 @@ namespace {
 Eigen::MatrixXd motionAt(const std::string& path, const model::Model& model,
                          const Eigen::VectorXd& times) {
   const io::Storage s = io::readStorage(path);
+  for (int i = 1; i < s.numRows(); ++i)
+    if (!(s.time[i] > s.time[i - 1]))
+      throw io::InputError(path + ": data row " + std::to_string(i + 1) + " has time " + std::to_string(s.time[i]) +
+                           " s, not after the row before it (" + std::to_string(s.time[i - 1]) +
+                           " s): expected strictly increasing times");
+  if (s.numRows() < 2) throw io::InputError(path + ": fewer than two rows (expected a motion over the window)");
   Eigen::MatrixXd q(times.size(), model.nv());
   for (int j = 0; j < model.nv(); ++j) {
     const std::string& name = model.joints[j].name;
@@ -536,27 +356,27 @@ void keepTheBetterOfStateOnly(TrialSetup& s, SolveSummary& summary) {
   res.final_true_cost = res.state_only_cost;
 }
 
-/// The enhanced solve: over the whole window from the warm start (the paper's solve); where that
-/// stops at its cap or ends above the state-only cost, again over a growing horizon from the same
-/// start, the lower true cost kept. Each strategy wins somewhere: the noise-free synthetic
-/// subject converges over the whole window to 0.1 mm while the growing horizon's short stages
-/// leave it in an optimum at 1.7 mm; the shared stair descent over the whole window was still at
-/// 14.9 mm after 200 iterations, over the growing horizon it converged at 7.5 mm.
+/// The enhanced solve, from the warm start, both over the whole window (the paper's solve) and
+/// over a growing horizon; the lower true cost is kept. Neither wins everywhere, converged or
+/// not: the noise-free synthetic subject converges over the whole window to 0.1 mm and over the
+/// growing horizon to an optimum at 1.7 mm; the shared walking cycle converges over the whole
+/// window at 12.8 mm and over the growing horizon at 11.0 mm; the stair descent was still at
+/// 14.9 mm after 200 iterations over the whole window and converged at 7.5 mm over the horizon.
 SolveSummary solveMain(TrialSetup& s, const SolveOptions& options) {
   const double inf = std::numeric_limits<double>::infinity();
   SolveSummary whole = solve(*s.problem, s.res.p0, options);
   whole.strategy = "whole window";
+  if (horizonStages(s.problem->frameTimes(), options.horizon_start_s, options.horizon_growth).size() <= 1)
+    return whole;
   const double whole_cost = trueCost(*s.problem, whole.solution);
-  const double bar = s.res.state_only.size() ? trueCost(*s.problem, s.res.state_only) : inf;
-  const bool single = horizonStages(s.problem->frameTimes(), options.horizon_start_s, options.horizon_growth).size() <= 1;
-  if (single || (whole_cost <= bar && stopReason(whole, options).converged)) return whole;
   SolveSummary grown = solveOverHorizon(*s.problem, s.res.p0, options);
   const double grown_cost = grown.usable ? trueCost(*s.problem, grown.solution) : inf;
-  const std::string why = whole_cost > bar ? "the whole window ended above the state-only cost"
-                                           : "the whole window stopped at its iteration cap";
   SolveSummary& best = grown_cost < whole_cost ? grown : whole;
   const SolveSummary& other = grown_cost < whole_cost ? whole : grown;
-  best.strategy += " (" + why + "; kept the lower cost of both: " + other.strategy + " ended higher)";
+  char costs[160];
+  std::snprintf(costs, sizeof costs, " (kept: cost %.6g; %s: %.6g)", std::min(whole_cost, grown_cost),
+                other.strategy.c_str(), std::max(whole_cost, grown_cost));
+  best.strategy += costs;
   best.wall_time_s += other.wall_time_s;
   best.iterations += other.iterations;
   return best;
@@ -573,6 +393,12 @@ std::unique_ptr<TrialSetup> prepareTrial(const RunConfig& cfg, const TrialInput&
   res.model = model::loadUrdfFile(cfg.model_path);
   if (!res.model.hasSixDofRoot())
     throw model::ModelError(cfg.model_path + ": the REA needs a 6-DOF pelvis root (3 prismatic + 3 revolute joints first)");
+  if (!cfg.mod4.joints_where.empty())
+    for (const std::string& name : cfg.mod4.joints)
+      if (std::none_of(res.model.joints.begin(), res.model.joints.end(),
+                       [&](const model::Joint& j) { return j.name == name; }))
+        throw io::InputError(cfg.mod4.joints_where + ": joint '" + name + "' is not a coordinate of the model " +
+                             cfg.model_path);
   res.marker_set = model::loadMarkerSet(cfg.marker_set_path);
   res.marker_set.checkAgainst(res.model);
   io::Warnings warnings;

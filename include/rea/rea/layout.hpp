@@ -61,6 +61,9 @@ struct Mod4Options {
   std::vector<std::string> joints = {"hip_flexion_r", "knee_angle_r", "ankle_angle_r",
                                      "subtalar_angle_r", "hip_flexion_l", "knee_angle_l",
                                      "ankle_angle_l", "subtalar_angle_l"};
+  /// Where a config named `joints` (file:line: key): then each must be a joint of the model;
+  /// empty (the paper's default list) lets a model without some of them go without.
+  std::string joints_where;
   bool hold_total_mass = false;
   double total_mass_kg = 0.0;      ///< with hold_total_mass; 0: the model's own total
 };

@@ -1,0 +1,35 @@
+#include "rea/config/schema.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+
+namespace rea::config {
+
+std::string show(double v) {
+  if (std::isinf(v)) return v > 0 ? ".inf" : "-.inf";
+  if (v == std::floor(v) && std::abs(v) < 1e15) return std::to_string(static_cast<long long>(v));
+  char buf[64];
+  for (int digits = 1; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
+  return buf;
+}
+
+std::string show(int v) { return std::to_string(v); }
+std::string show(bool v) { return v ? "true" : "false"; }
+
+std::string quoted(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
+  return out + "'";
+}
+
+std::string Range::text() const {
+  if (std::isinf(lo) && std::isinf(hi)) return "any";
+  if (std::isinf(hi)) return std::string(lo_open ? "> " : ">= ") + show(lo);
+  if (std::isinf(lo)) return std::string(hi_open ? "< " : "<= ") + show(hi);
+  return std::string(lo_open ? "(" : "[") + show(lo) + ", " + show(hi) + (hi_open ? ")" : "]");
+}
+
+}  // namespace rea::config
