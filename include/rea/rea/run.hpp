@@ -1,33 +1,9 @@
 // One REA run (rea_calibrate, rea_track): the `rea:` section of a run config, the trial, the
 // initial curves from inverse kinematics, the solve, and everything the outputs are made of.
 //
-//   rea:
-//     model: subject.urdf                    # required: rea_scale's model, or a calibrated one
-//     marker_set: subject_markers.yaml       # required
-//     initial_motion: walk_ik.mot            # rea_ik's result for this trial (else IK here,
-//     ik_weights: {default: 1, groups: {foot: 10}}   #  with these weights)
-//     mods: 1234                             # 1 weights, 2 curves, 3 gains, 4 parameters;
-//                                            # none / 0 = the original REA (--mods overrides)
-//     integrator: {type: rk4, substeps: 2}   # or {type: cvodes, rtol: 1e-10, atol: 1e-12}
-//     weights:                               # Mod 1 roles (paper calibration weights) and
-//       roles: {hindfoot: 100, toe: 0, shoulder: 10, pelvis: 8, thigh: 2.8, shank: 1.2,
-//               arm: 3, trunk: 0.2}
-//       original: {lower_body: 5, upper_body: 1}   # without Mod 1 (Remy & Thelen 2009)
-//       markers: {R.Heel: 100}               # per-marker overrides, both modes
-//     gains: {fixed_kp: 100, fixed_kv: 20, initial_kp: 100, kp_bounds: [1, 10000]}
-//     parameters: {mass_fraction: 0.10, inertia_fraction: 0.10, com_mm: 5,
-//                  joint_position_mm: 5, joint_orientation_deg: 5, joints: [...],
-//                  hold_total_mass: false, total_mass_kg: 0}
-//     cost: {periodicity: 1, periodicity_tolerance_deg: 5, parameter_deviation: 0.001,
-//            gain_deviation: 0.0001}         # ln(kp / kp0)², Mod 3 (not in the paper)
-//     solver: {max_iterations: 50, function_tolerance: 1e-6, gradient_tolerance: 1e-10,
-//              parameter_tolerance: 1e-8, threads: 2, progress: true,
-//              projected_line_search: false,  # true: Ceres's line search after bounded steps
-//              nonmonotonic_steps: false}
-//     warm_start: {enabled: true, max_iterations: 20}   # initial state alone first (Mods 2-4)
-//     best_case: {right_hindfoot: [R.Heel, ...], left_hindfoot: [...]}
-//     output: {dir: out/rea/walk, name: walk}
-//   trial: {...}                             # rea/prep/trial.hpp
+// The `rea:` section's keys, defaults and ranges are declared once, in src/rea/run_schema.cpp
+// (reference: docs/config.md, generated from it; `rea_calibrate --config F --print-config`
+// prints a config's effective values). The trial: section: rea/prep/trial.hpp.
 #pragma once
 
 #include <map>
