@@ -121,13 +121,13 @@ int convertToOsim(const std::map<std::string, std::string>& flags) {
     }
     text = m::toOsim(model, model.parameters, markers, "converted by rea_model from " + urdf);
   } catch (const std::exception& e) {
-    std::cerr << "rea_model: " << e.what() << "\n";
+    std::cerr << "rea_model: error: " << e.what() << "\n";
     return kBadInput;
   }
   try {
     m::saveText(text, out);
   } catch (const std::exception& e) {
-    std::cerr << "rea_model: " << e.what() << "\n";
+    std::cerr << "rea_model: error: " << e.what() << "\n";
     return kIoError;
   }
   std::cout << "rea_model: wrote " << out << " (" << model.name << ": " << model.nv()
@@ -140,11 +140,17 @@ int convertToOsim(const std::map<std::string, std::string>& flags) {
 
 int main(int argc, char** argv) {
   namespace m = rea::model;
-  for (int i = 1; i < argc; ++i)
-    if (std::string(argv[i]) == "--version") {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--version") {
       std::cout << rea::cli::versionLine(argv[0]) << "\n";
       return 0;
     }
+    if (a == "--help" || a == "-h") {
+      std::cout << kUsage;
+      return 0;
+    }
+  }
   std::map<std::string, std::string> flags;
   m::FullBodyDescription description;
   try {
@@ -158,11 +164,11 @@ int main(int argc, char** argv) {
     if (flags.count("--name")) spec.name = flags["--name"];
     description = m::describeFullBody(spec);
   } catch (const UsageError& e) {
-    if (e.what()[0] != '\0') std::cerr << "rea_model: " << e.what() << "\n";
+    if (e.what()[0] != '\0') std::cerr << "rea_model: error: " << e.what() << "\n";
     std::cerr << kUsage;
     return kBadInput;
   } catch (const std::invalid_argument& e) {
-    std::cerr << "rea_model: " << e.what() << "\n";
+    std::cerr << "rea_model: error: " << e.what() << "\n";
     return kBadInput;
   }
   try {
@@ -174,7 +180,7 @@ int main(int argc, char** argv) {
     }
     printSummary(description, out_path);
   } catch (const std::exception& e) {
-    std::cerr << "rea_model: " << e.what() << "\n";
+    std::cerr << "rea_model: error: " << e.what() << "\n";
     return kIoError;
   }
   return 0;

@@ -31,10 +31,12 @@ caller=$(pwd)
 cd "$(dirname "$0")/.."
 root=$(pwd)
 
-usage() {
-  sed -n 's/^#   \(scripts\/rea-batch.sh.*\)$/usage: \1/p; s/^#     //p' "$0" >&2
+usage_text() { sed -n 's/^#   \(scripts\/rea-batch.sh.*\)$/usage: \1/p; s/^#     //p' "$0"; }
+usage() {  # a usage error: the usage on stderr, exit 2
+  usage_text >&2
   exit 2
 }
+fail() { echo "rea-batch: error: $*" >&2; exit 2; }
 
 manifest="" jobs=$(nproc) force=0 only="" bin="" steps="" report=1 finish=0
 slurm=0 wait_slurm=0 sbatch_opts=()
@@ -51,15 +53,18 @@ while [ $# -gt 0 ]; do
     # (--steps); the last job's marking of what never ran, batch.json and summary (--finish).
     --steps) [ $# -ge 2 ] || usage; steps=$2; jobs=1; report=0; shift 2 ;;
     --finish) finish=1; shift ;;
-    -h|--help) usage ;;
-    -*) echo "rea-batch: unknown option $1" >&2; usage ;;
+    -h|--help) usage_text; exit 0 ;;
+    --version) "$root/build/rea_manifest" --version 2>/dev/null | sed 's/^rea_manifest/rea-batch/' || echo "rea-batch (not built)"; exit 0 ;;
+    -*) echo "rea-batch: error: unknown option $1" >&2; usage ;;
     *) [ -z "$manifest" ] || usage; manifest=$1; shift ;;
   esac
 done
 [ -n "$manifest" ] || usage
 case "$manifest" in /*) ;; *) manifest=$caller/$manifest ;; esac   # paths as the caller gave them
 if [ -n "$bin" ]; then case "$bin" in /*) ;; *) bin=$caller/$bin ;; esac; fi
-case "$jobs" in ''|*[!0-9]*|0) echo "rea-batch: --jobs expects a whole number >= 1, got '$jobs'" >&2; exit 2 ;; esac
+# A whole number 1..4096 (longer digit strings overflow the shell's arithmetic).
+case "$jobs" in ''|*[!0-9]*|0|0*) fail "--jobs expects a whole number in 1..4096, got '$jobs'" ;; esac
+[ ${#jobs} -le 4 ] && [ "$jobs" -le 4096 ] || fail "--jobs expects a whole number in 1..4096, got '$jobs'"
 if [ -z "$bin" ]; then
   bin=$root/build
   cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null &&

@@ -74,7 +74,7 @@ TEST(ReaRunConfig, MeaninglessValuesAreInputErrorsNamingFileLineAndKey) {
       "  model: model.urdf\n"
       "  marker_set: markers.yaml\n";
   const Case cases[] = {
-      {"warm start cap", "  warm_start: {max_iterations: -5}\n", "expected a whole number >= 0", 4},
+      {"warm start cap", "  warm_start: {max_iterations: -5}\n", "expected a whole number in 0..100000", 4},
       {"rtol", "  integrator: {type: cvodes, rtol: 1e10}\n", "expected a number in (0, 0.01]", 4},
       {"atol", "  integrator: {type: cvodes, atol: 1e10}\n", "expected a number in (0, 0.01]", 4},
       {"mass fraction 1.5", "  parameters: {mass_fraction: 1.5}\n", "keeps every mass and inertia positive", 4},
@@ -227,7 +227,7 @@ TEST(ReaInitialMotion, UnobservedCoordinatesAreHeldAndBestCaseClustersChecked) {
     const char* best_case;
     const char* expect;
   } bad[] = {
-      {"two markers", "  best_case: {right_hindfoot: [R.Heel, R.Midfoot.Sup]}\n", "expected at least 3 markers"},
+      {"two markers", "  best_case: {right_hindfoot: [R.Heel, R.Midfoot.Sup]}\n", "expected at least 3 distinct markers"},
       {"not in the trial", "  best_case: {right_hindfoot: [R.Heel, R.Midfoot.Sup, R.Nowhere]}\n",
        "rea.best_case.right_hindfoot: marker 'R.Nowhere' is not in both"},
       {"two bodies", "  best_case: {right_hindfoot: [R.Heel, R.Midfoot.Sup, L.Heel]}\n",

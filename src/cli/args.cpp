@@ -5,13 +5,48 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <algorithm>
 #include <iostream>
+#include <new>
+#include <stdexcept>
+#include <vector>
 
 namespace rea::cli {
+
+namespace {
+
+size_t editDistance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diag = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+/// "; did you mean --x?" for the nearest allowed option within two edits, else "".
+std::string suggestion(const std::string& key, const std::vector<std::string>& allowed) {
+  std::string best;
+  size_t distance = 3;
+  for (const std::string& a : allowed) {
+    const size_t d = editDistance(key, a);
+    if (d < distance) distance = d, best = a;
+  }
+  return best.empty() ? "" : "; did you mean --" + best + "?";
+}
+
+}  // namespace
 
 Args::Args(int argc, char** argv, const std::vector<std::string>& allowed) {
   for (int i = 1; i < argc; ++i) {
     std::string arg = argv[i];
+    if (arg == "-h") arg = "--help";
     if (arg.rfind("--", 0) != 0) throw ArgError("unexpected argument '" + arg + "'");
     arg = arg.substr(2);
     std::string key = arg, val;
@@ -24,7 +59,7 @@ Args::Args(int argc, char** argv, const std::vector<std::string>& allowed) {
     }
     bool known = key == "help" || key == "version";
     for (const auto& a : allowed) known = known || a == key;
-    if (!known) throw ArgError("unknown option --" + key);
+    if (!known) throw ArgError("unknown option --" + key + suggestion(key, allowed));
     values_[key] = val;
   }
 }
@@ -73,35 +108,49 @@ std::vector<double> Args::numbers(const std::string& key, const std::vector<doub
   return out;
 }
 
+std::string programName(const std::string& argv0) {
+  const size_t slash = argv0.find_last_of('/');
+  return slash == std::string::npos ? argv0 : argv0.substr(slash + 1);
+}
+
 int runMain(int argc, char** argv, const char* usage, const std::vector<std::string>& allowed,
             const std::function<int(const Args&)>& body) {
-  const std::string prog = argc > 0 ? argv[0] : "rea";
+  const std::string prog = programName(argc > 0 ? argv[0] : "rea");
   try {
     const Args args(argc, argv, allowed);
     if (args.has("help")) {
       std::cout << usage;
-      return 0;
+      return kExitOk;
     }
     if (args.has("version")) {
       std::cout << versionLine(prog) << "\n";
-      return 0;
+      return kExitOk;
     }
     return body(args);
   } catch (const ArgError& e) {
-    std::cerr << prog << ": " << e.what() << "\n" << usage;
-    return 2;
+    std::cerr << prog << ": error: " << e.what() << "\n" << usage;
+    return kExitInput;
+  } catch (const std::out_of_range& e) {
+    // An index or a lookup past what exists (vector::at, map::at, an unknown output role): a
+    // broken invariant of the program, not of the input (whose errors name file and field).
+    std::cerr << prog << ": internal error: " << e.what() << "\n";
+    return kExitInternal;
+  } catch (const std::length_error& e) {
+    std::cerr << prog << ": internal error: " << e.what() << "\n";
+    return kExitInternal;
+  } catch (const std::bad_alloc&) {
+    std::cerr << prog << ": internal error: out of memory\n";
+    return kExitInternal;
   } catch (const std::exception& e) {
-    // Everything the library throws names bad input (file, line or field): exit 2 as for
-    // bad arguments, so scripts can tell input problems from crashes.
+    // The library's errors name bad input (file, line or field): exit 2 as for bad arguments,
+    // so scripts can tell input problems from failed solves (1) and crashes.
     std::cerr << prog << ": error: " << e.what() << "\n";
-    return 2;
+    return kExitInput;
   }
 }
 
 std::string versionLine(const std::string& program) {
-  const size_t slash = program.find_last_of('/');
-  const std::string name = slash == std::string::npos ? program : program.substr(slash + 1);
-  return name + " " + version() + " (commit " + commit() + ")";
+  return programName(program) + " " + version() + " (commit " + commit() + ")";
 }
 
 }  // namespace rea::cli

@@ -32,9 +32,20 @@ class Args {
   std::map<std::string, std::string> values_;
 };
 
-/// Parses arguments and runs `body`; prints usage for --help and the version line for
-/// --version (cli/version.hpp), reports ArgError with the usage
-/// and any other exception as "error: ..." (both exit 2). Never lets an exception escape.
+/// Exit codes of every command (docs/commands.md).
+constexpr int kExitOk = 0;        ///< success
+constexpr int kExitFailed = 1;    ///< the solve failed or diverged, a write failed
+constexpr int kExitInput = 2;     ///< bad input or arguments: the message names file, line or field
+constexpr int kExitInternal = 70; ///< a broken invariant of the program (EX_SOFTWARE): a bug
+
+/// The program's name without its directory.
+std::string programName(const std::string& argv0);
+
+/// Parses arguments and runs `body`; prints usage on stdout for --help / -h (exit 0) and the
+/// version line for --version (cli/version.hpp). Errors go to stderr as "program: error: ...":
+/// ArgError (with the usage; unknown options with the nearest allowed one) and input errors exit
+/// 2; std::out_of_range, length_error and bad_alloc (lookups past what exists, a bug) are
+/// "program: internal error: ..." with exit 70. Never lets an exception escape.
 int runMain(int argc, char** argv, const char* usage, const std::vector<std::string>& allowed,
             const std::function<int(const Args&)>& body);
 
