@@ -144,6 +144,13 @@ InitialResidualCheck checkInitialResiduals(const ClosedLoopModel& cl, const Trac
   out.mean_force_fraction = out.mean_force.norm() / out.weight_N;
   out.com_offset_m = std::hypot(out.mean_moment_com.x(), out.mean_moment_com.z()) / out.weight_N;
   const Eigen::Vector3d& F = out.mean_force;
+  const double T = frame_times.size() ? frame_times[frame_times.size() - 1] : 0.0;
+  out.predicted_drift_m = 0.5 * F.norm() / mass * T * T;
+  if (out.predicted_drift_m > limits.drift_m)
+    out.warnings.push_back(fmt("over this %.2f s window the mean residual force of %.1f N alone would move the "
+                               "whole-body centre of mass by %.0f mm (1/2 F/m T^2) in the REA's rollout: a "
+                               "window of one gait cycle, or loads and mass that agree better, keep it small",
+                               T, F.norm(), 1000.0 * out.predicted_drift_m));
   if (out.mean_force_fraction > limits.force_fraction) {
     std::string causes = "a stance no plate measures (see the stances above), loads on the wrong foot or "
                          "a plate's zero offset";

@@ -49,16 +49,21 @@ struct InitialResidualCheck {
   /// |mean force| / weight, and the horizontal mean moment as the COM offset it would take,
   /// |(Mx, Mz)| / weight (m).
   double mean_force_fraction = 0.0, com_offset_m = 0.0;
+  /// ½ |mean force| / mass · T²: how far the mean residual force alone would move the
+  /// whole-body centre of mass over the window (T) in a single-shooting rollout (m). The
+  /// initial velocity absorbs a linear drift, nothing absorbs this one but the loads or the mass.
+  double predicted_drift_m = 0.0;
   std::vector<std::string> warnings;
 };
 
 /// Thresholds of the warnings: a mean residual force above 5 % of body weight, a mean moment that
 /// would need the whole-body centre of mass 10 mm or more from where model and markers put it,
-/// a mean yaw moment above 3 N·m.
+/// a mean yaw moment above 3 N·m, a predicted drift above 50 mm.
 struct InitialResidualLimits {
   double force_fraction = 0.05;
   double com_offset_m = 0.010;
   double yaw_Nm = 3.0;
+  double drift_m = 0.05;
 };
 
 /// The check of a motion given by its curves under `cl`'s loads (and estimated contacts);
