@@ -237,6 +237,31 @@ def root_residuals(model_path, loads_path, labels, data):
     return worst, om.model.getTotalMass(om.state) * 9.80665, names[:6]
 
 
+def joint_moments_against_opensim(model_path, loads_path, labels, data, moments_path):
+    """Largest |rea's joint moment − OpenSim's InverseDynamicsSolver| over frames and coordinates,
+    relative to the largest |moment| of the frame (at least 1 N m)."""
+    om = OsimModel(model_path, loads_path)
+    names = [l.split("/")[2] for l in labels if l.endswith("/value")]
+    n = len(names)
+    mlabels, mdata = read_sto(moments_path)
+    column = {}
+    for k, l in enumerate(mlabels[1:]):
+        for suffix in ("_moment", "_force"):
+            if l.endswith(suffix):
+                column[l[: -len(suffix)]] = k + 1
+    missing = [c for c in names if c not in column]
+    if missing:
+        return float("inf"), "no column for " + ", ".join(missing)
+    worst = 0.0
+    for row, mrow in zip(data, mdata):
+        t, q, u, a = row[0], row[1:1 + n], row[1 + n:1 + 2 * n], row[1 + 2 * n:1 + 3 * n]
+        om.set(names, q, u, t)
+        tau = np.asarray(om.inverse_dynamics(names, a))
+        ours = np.array([mrow[column[c]] for c in names])
+        worst = max(worst, float(np.max(np.abs(tau - ours)) / max(1.0, float(np.max(np.abs(tau))))))
+    return worst, "%d frames, %d coordinates" % (len(data), n)
+
+
 def check_rea(args):
     stem = os.path.join(args.rea, args.name)
     labels, data = read_sto(stem + "_rea_states.sto")
@@ -257,7 +282,13 @@ def check_rea(args):
     same = wm <= args.tol and wf <= args.tol
     print("    %s: markers %.2e  inverse dynamics %.2e  %s" %
           (os.path.basename(model), wm, wf, "ok" if same else "FAIL"))
-    return not (ok and seen and same)
+    # The joint moments rea_calibrate wrote against OpenSim's inverse dynamics of the same states.
+    jm, what = joint_moments_against_opensim(model, stem + "_grf_external_loads.xml", labels, data,
+                                             stem + "_joint_moments.sto")
+    jm_ok = jm <= args.tol
+    print("    joint moments (%s): max relative difference %.2e against OpenSim's InverseDynamicsSolver  %s" %
+          (what, jm, "ok" if jm_ok else "FAIL"))
+    return not (ok and seen and same and jm_ok)
 
 
 def main():

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <iterator>
 
+#include "rea/io/storage.hpp"
 #include "rea/model/marker_set.hpp"
 #include "rea/model/urdf_loader.hpp"
 #include "rea/prep/synthetic_rea.hpp"
@@ -258,7 +259,9 @@ TEST(ReaSynthetic, ResultSetIsWrittenWhole) {
   R::writeResults(cfg, r, true);
   for (const char* f : {"summary.json", "rea_rea.mot", "rea_rea_errors.csv", "rea_rea_markers.trc",
                         "rea_residuals.sto", "rea_ik_residuals.sto", "rea_grf.sto", "rea_report.txt", "rea_calibrated.urdf",
-                        "rea_calibrated_markers.yaml", "rea_parameters.csv"})
+                        "rea_calibrated_markers.yaml", "rea_parameters.csv", "rea_joint_moments.sto",
+                        "rea_joint_moments_per_kg.sto", "rea_joint_powers.sto", "rea_ik_joint_moments.sto",
+                        "rea_ik_joint_moments_per_kg.sto", "rea_ik_joint_powers.sto"})
     EXPECT_TRUE(fs::exists(fs::path(cfg.output_dir) / f)) << f;
   // Without Mod 3 the summary names the fixed gain the loop ran with.
   std::ifstream summary(fs::path(cfg.output_dir) / "summary.json");
@@ -267,6 +270,25 @@ TEST(ReaSynthetic, ResultSetIsWrittenWhole) {
   // The files map names every file of the set, and each exists.
   for (const auto& [role, name] : j.at("files").items())
     EXPECT_TRUE(fs::exists(fs::path(cfg.output_dir) / name.get<std::string>())) << role << " " << name;
+  // Joint moments and powers: OpenSim's column names; the root rows are the eliminated residual
+  // (rounding), while plain inverse dynamics of the IK motion leaves a pelvis load; P = τ q̇.
+  const rea::io::Storage tau = rea::io::readStorage((fs::path(cfg.output_dir) / "rea_joint_moments.sto").string());
+  const rea::io::Storage power = rea::io::readStorage((fs::path(cfg.output_dir) / "rea_joint_powers.sto").string());
+  const rea::io::Storage ik_tau = rea::io::readStorage((fs::path(cfg.output_dir) / "rea_ik_joint_moments.sto").string());
+  ASSERT_GE(tau.columnIndex("knee_angle_r_moment"), 0);
+  ASSERT_GE(tau.columnIndex("pelvis_ty_force"), 0);
+  EXPECT_LT(j.at("joint_kinetics").at("root_rows_max").get<double>(), 1e-9);
+  EXPECT_GT(j.at("joint_kinetics").at("ik_root_rows_max").get<double>(), 1.0);
+  double root = 0.0, ik_root = 0.0;
+  for (const char* c : {"pelvis_tx_force", "pelvis_ty_force", "pelvis_tz_force"}) {
+    root = std::max(root, tau.column(c).cwiseAbs().maxCoeff());
+    ik_root = std::max(ik_root, ik_tau.column(c).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(root, 1e-9);
+  EXPECT_GT(ik_root, 1.0);
+  const Eigen::VectorXd qd = r.rollout.v.col(0);  // reduced coordinate 0 is pelvis_tx (never coupled)
+  const Eigen::VectorXd p = power.column("pelvis_tx_power"), t = tau.column("pelvis_tx_force");
+  for (int f = 0; f < tau.numRows(); ++f) EXPECT_NEAR(p[f], t[f] * qd[f], 1e-9 * (1 + std::abs(p[f])));
   // The calibrated model loads back and carries the run's parameters.
   const rea::model::Model back = rea::model::loadUrdfFile((fs::path(cfg.output_dir) / "rea_calibrated.urdf").string());
   EXPECT_NEAR(back.totalMass(), r.model.totalMass(), 1e-9);

@@ -232,6 +232,10 @@ std::string formatSummaryJson(const RunConfig& cfg, const RunResult& r, const Su
   if (gains.empty()) gains["all"] = number(cfg.gains.fixed_kp);
   o["gains_kp"] = gains;
   o["quality"] = qualityJson(r);
+  // The root rows of the REA's joint moments are its eliminated residual; the IK motion's are
+  // what a lab's inverse dynamics leaves at the pelvis.
+  o["joint_kinetics"] = {{"root_rows_max", number(r.root_rows_max)}, {"ik_root_rows_max", number(r.ik_root_rows_max)},
+                         {"mass_kg", number(r.model.totalMass())}};
   Json warnings = Json::array();
   for (const RunWarning& w : r.warnings) warnings.push_back({{"code", w.code}, {"message", w.message}});
   o["warnings"] = warnings;
@@ -352,6 +356,12 @@ void writeTrialFiles(io::OutputSet& out, const RunConfig& cfg, const RunResult& 
   io::writeStorage(file("residuals"), r.residuals);
   io::writeStorage(file("ik_residuals"), r.initial_residuals);
   io::writeStorage(file("ground_reactions"), r.ground_reactions);
+  io::writeStorage(file("joint_moments"), r.joint_moments);
+  io::writeStorage(file("joint_moments_per_kg"), r.joint_moments_per_kg);
+  io::writeStorage(file("joint_powers"), r.joint_powers);
+  io::writeStorage(file("ik_joint_moments"), r.ik_joint_moments);
+  io::writeStorage(file("ik_joint_moments_per_kg"), r.ik_joint_moments_per_kg);
+  io::writeStorage(file("ik_joint_powers"), r.ik_joint_powers);
   // For OpenSim's tools: the REA's exact motion (q, u, u̇) and the loads of the ground reactions.
   io::writeStorage(file("states"), reaStates(r), 17);
   writeText(file("external_loads"), reaExternalLoadsXml(r, outputName("ground_reactions", stem)));

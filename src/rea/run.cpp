@@ -15,6 +15,7 @@
 #include "rea/model/urdf_loader.hpp"
 #include "rea/prep/trial_checks.hpp"
 #include "rea/rea/initial_motion.hpp"
+#include "rea/rea/joint_kinetics.hpp"
 
 namespace rea::rea {
 
@@ -87,7 +88,7 @@ prep::IkSequence sequenceFrom(const model::Model& model, const std::vector<Track
 /// (Eq. 1e) as a track named "estimated_<foot>", zero outside its stance.
 void frameLoads(const ClosedLoopModel& cl, const DesignPoint& point, const Eigen::VectorXd& times,
                 double t0, const Rollout& ro, io::Storage& residuals, io::Storage& loads,
-                Eigen::MatrixXd& accelerations) {
+                Eigen::MatrixXd& accelerations, std::vector<dynamics::Wrenches<double>>& wrenches) {
   const int frames = int(times.size()), n = cl.n();
   ClosedLoopWork<double> work(cl);
   CurvePoint ref(n);
@@ -113,6 +114,7 @@ void frameLoads(const ClosedLoopModel& cl, const DesignPoint& point, const Eigen
   loads.data.setZero(frames, loads.labels.size());
   dynamics::Wrenches<double> w(cl.loads.tracks.size());
   accelerations.resize(frames, n);
+  wrenches.assign(size_t(frames), {});
   for (int f = 0; f < frames; ++f) {
     const Eigen::VectorXd q = ro.q.row(f).transpose(), v = ro.v.row(f).transpose();
     point.curves.evaluate(times[f], ref);
@@ -123,6 +125,7 @@ void frameLoads(const ClosedLoopModel& cl, const DesignPoint& point, const Eigen
     residuals.data.block<1, 3>(f, 0) = wr.tail<3>().transpose();
     residuals.data.block<1, 3>(f, 3) = wr.head<3>().transpose();
     cl.loads.at(times[f], w);
+    wrenches[size_t(f)] = w;
     for (size_t k = 0; k < w.size(); ++k) {
       loads.data.block<1, 3>(f, 9 * k) = w[k].force.transpose();
       // Reported as the data are: force at the centre of pressure plus the free moment.
@@ -136,6 +139,11 @@ void frameLoads(const ClosedLoopModel& cl, const DesignPoint& point, const Eigen
       const EstimatedStance& st = cl.estimated.stances[k];
       const Vec6<double> wrench = estimatedWrench(cl.estimated, work.est.stances[k], St, work.y);
       if (wrench.isZero(0.0)) continue;
+      dynamics::ExternalWrench<double> e;  // at the origin: [moment about it; force]
+      e.body = st.body;
+      e.force = wrench.tail<3>();
+      e.moment = wrench.head<3>();
+      wrenches[size_t(f)].push_back(e);
       const ContactLoad c = contactLoadOf(wrench, st.floor_height);
       const int col = loads.columnIndex(estimatedTrackName(st.link) + "_force_vx");
       loads.data.block<1, 3>(f, col) = c.force.transpose();
@@ -204,6 +212,7 @@ struct TrialSetup {
   Eigen::VectorXd frame_times;
   double t0 = 0.0;
   std::unique_ptr<ClosedLoopModel> cl;
+  GroundLoads measured_loads;  ///< before any registration: a lab's plain inverse dynamics uses these
   std::unique_ptr<DesignLayout> layout;
   std::unique_ptr<ReaProblem> problem;
 };
@@ -466,6 +475,7 @@ std::unique_ptr<TrialSetup> prepareTrial(const RunConfig& cfg, const TrialInput&
   res.initial_check = checkInitialResiduals(*setup->cl, res.initial.curves, res.initial.params, frame_times,
                                             plates.mass_kg);
   addWarnings(res.warnings, "initial_residuals", res.initial_check.warnings);
+  setup->measured_loads = setup->cl->loads;
   if (cfg.registration.enabled()) registerLoads(cfg.registration, frame_times, *setup->cl, res);
   std::vector<std::string> names;
   for (int i : red.independent()) names.push_back(model.joints[i].name);
@@ -508,6 +518,49 @@ std::unique_ptr<TrialSetup> prepareTrial(const RunConfig& cfg, const TrialInput&
   return setup;
 }
 
+/// Joint moments and powers of the REA's motion (calibrated model, the loads it applied) and of
+/// the initial motion (the Eq. 3 fit of IK, the model as given, the loads as measured): what a
+/// lab gets with the REA and without it. The root rows of the first are the eliminated residual.
+void jointKineticsOf(TrialSetup& setup, const Eigen::MatrixXd& q_full, const Eigen::MatrixXd& qdd_full,
+                     const std::vector<dynamics::Wrenches<double>>& wrenches) {
+  RunResult& res = setup.res;
+  const ClosedLoopModel& cl = *setup.cl;
+  const dynamics::CoordinateReduction& red = cl.reduction;
+  const int frames = int(q_full.rows()), nv = res.model.nv(), n = red.nReduced();
+  const Eigen::VectorXd times = setup.frame_times.array() + setup.t0;
+  const double mass = res.model.totalMass();
+  Eigen::MatrixXd qd_full(frames, nv), q0(frames, nv), v0(frames, nv), a0(frames, nv);
+  Eigen::VectorXd x;
+  CurvePoint ref(n);
+  dynamics::Wrenches<double> w(setup.measured_loads.tracks.size());
+  std::vector<dynamics::Wrenches<double>> measured(static_cast<size_t>(frames));
+  for (int f = 0; f < frames; ++f) {
+    red.expandVelocities(Eigen::VectorXd(res.rollout.v.row(f).transpose()), x);
+    qd_full.row(f) = x.transpose();
+    res.initial.curves.evaluate(setup.frame_times[f], ref);
+    red.expandPositions(ref.q, x);
+    q0.row(f) = x.transpose();
+    red.expandVelocities(ref.v, x);
+    v0.row(f) = x.transpose();
+    red.expandVelocities(ref.a, x);
+    a0.row(f) = x.transpose();
+    setup.measured_loads.at(setup.frame_times[f], w);
+    measured[size_t(f)] = w;
+  }
+  const JointKinetics rea = jointKinetics(res.model, res.final_point.params, q_full, qd_full, qdd_full, wrenches, cl.gravity);
+  const JointKinetics ik = jointKinetics(res.model, res.initial.params, q0, v0, a0, measured, cl.gravity);
+  res.root_rows_max = rea.tau.leftCols(6).cwiseAbs().maxCoeff();
+  res.ik_root_rows_max = ik.tau.leftCols(6).cwiseAbs().maxCoeff();
+  const std::string of_rea = "of the REA's motion (inverse dynamics, calibrated model, the loads it applied)";
+  const std::string of_ik = "of the initial IK motion (inverse dynamics, the model as given, the loads as measured)";
+  res.joint_moments = jointMomentsStorage(res.model, times, rea.tau, "net joint moments " + of_rea);
+  res.joint_moments_per_kg = jointMomentsStorage(res.model, times, rea.tau, "net joint moments per kg " + of_rea, mass);
+  res.joint_powers = jointPowersStorage(res.model, times, rea.power, "joint powers " + of_rea);
+  res.ik_joint_moments = jointMomentsStorage(res.model, times, ik.tau, "net joint moments " + of_ik);
+  res.ik_joint_moments_per_kg = jointMomentsStorage(res.model, times, ik.tau, "net joint moments per kg " + of_ik, mass);
+  res.ik_joint_powers = jointPowersStorage(res.model, times, ik.power, "joint powers " + of_ik);
+}
+
 /// The rollout at the solution and everything the outputs are made of.
 RunResult finishTrial(const RunConfig& cfg, TrialSetup& setup, const Eigen::VectorXd& solution,
                       const SolveSummary& summary) {
@@ -530,8 +583,9 @@ RunResult finishTrial(const RunConfig& cfg, TrialSetup& setup, const Eigen::Vect
     red.expandPositions(Eigen::VectorXd(res.rollout.q.row(f).transpose()), qf);
     q_full.row(f) = qf.transpose();
   }
+  std::vector<dynamics::Wrenches<double>> wrenches;
   frameLoads(cl, res.final_point, frame_times, setup.t0, res.rollout, res.residuals, res.ground_reactions,
-             res.accelerations);
+             res.accelerations, wrenches);
   res.initial_residuals = initialMotionResiduals(cl, res.initial, frame_times, setup.t0);
   model::Model calibrated = model;
   calibrated.parameters = res.final_point.params;
@@ -550,6 +604,7 @@ RunResult finishTrial(const RunConfig& cfg, TrialSetup& setup, const Eigen::Vect
     qdd_full.row(f) = qf.transpose();
   }
   res.quality = qualityOf(model, trial.markers.times, q_full, qdd_full);
+  jointKineticsOf(setup, q_full, qdd_full, wrenches);
   for (const EstimatedStance& st : cl.estimated.stances) {
     EstimatedStanceReport e{st.link, st.start + setup.t0, st.end + setup.t0, 0.0, 0.0};
     const int col = res.ground_reactions.columnIndex(estimatedTrackName(st.link) + "_force_vy");

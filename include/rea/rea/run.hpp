@@ -119,6 +119,11 @@ struct RunResult {
   io::Storage residuals;          ///< pelvis residual force and moment at every frame
   io::Storage initial_residuals;  ///< the same for the initial (IK) motion, moment about the COM
   io::Storage ground_reactions;   ///< the applied loads at every frame
+  /// Net joint moments (N·m, N), per kg, and joint powers (W) of the REA's motion and of the
+  /// initial IK motion (rea/rea/joint_kinetics.hpp); the root rows' largest |τ| of each.
+  io::Storage joint_moments, joint_moments_per_kg, joint_powers;
+  io::Storage ik_joint_moments, ik_joint_moments_per_kg, ik_joint_powers;
+  double root_rows_max = 0.0, ik_root_rows_max = 0.0;
   Eigen::MatrixXd accelerations;  ///< the closed loop's q̈ at every frame (frames x reduced n)
   /// rea.load_registration's result, when applied (the loads above are then the registered ones)
   std::optional<LoadRegistration> registration;
