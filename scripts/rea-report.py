@@ -342,9 +342,19 @@ class Trial:
             need(key in s, spath, f"no '{key}' (expected an rea_calibrate / rea_track summary.json)")
         need(isinstance(s["rms_mm"], dict), spath, "'rms_mm' is not an object {segment: mm}")
         self.s = s
-        # The files' stem: from the summary's own name in a joint set, else the one *_rea.mot.
+        # The files: summary.json's `files` map (the output contract, docs/outputs.md) when it
+        # has one; older summaries: the stem from the summary's name or the one *_rea.mot.
         base = os.path.basename(spath)
-        if base.endswith("_summary.json"):
+        contract = s.get("files") if s.get("schema_version", 1) >= 2 else None
+        if isinstance(contract, dict) and "motion" in contract:
+            self.files = {}
+            for role, name in contract.items():
+                suffix = CONTRACT_SUFFIX.get(role)
+                path = os.path.join(self.run_dir, str(name))
+                if suffix and os.path.isfile(path):
+                    self.files[suffix] = path
+            self.stem = str(contract["motion"])[: -len("_rea.mot")]
+        elif base.endswith("_summary.json"):
             self.stem = base[: -len("_summary.json")]
         else:
             mots = sorted(f[: -len("_rea.mot")] for f in os.listdir(self.run_dir) if f.endswith("_rea.mot"))
@@ -354,7 +364,16 @@ class Trial:
                 need(len(pick) == 1, self.run_dir, f"several <name>_rea.mot ({', '.join(mots)}); pass --summary")
                 mots = pick
             self.stem = mots[0]
-        self.files = {}
+        if not (isinstance(contract, dict) and "motion" in contract):
+            self.files = {}
+            self.find_files_by_suffix()
+        for suffix in ("_rea.mot", "_rea_errors.csv", "_residuals.sto", "_grf.sto"):
+            need(suffix in self.files, os.path.join(self.run_dir, self.stem + suffix),
+                 "missing (every rea_calibrate / rea_track run writes it)")
+        self.init_rest(s, base, ik_motion)
+
+    def find_files_by_suffix(self):
+        """Summaries before the output contract (schema 1): the files by their suffixes."""
         for suffix in ("_rea.mot", "_rea_errors.csv", "_residuals.sto", "_grf.sto", "_ik_residuals.sto",
                        "_rea_markers.trc", "_report.txt", "_parameters.csv", "_calibrated.urdf",
                        "_calibrated_markers.yaml"):
@@ -367,9 +386,8 @@ class Trial:
                           and self.stem.startswith(f[: -len(suffix)] + "_")]
                 if len(shared) == 1:
                     self.files[suffix] = os.path.join(self.run_dir, shared[0])
-        for suffix in ("_rea.mot", "_rea_errors.csv", "_residuals.sto", "_grf.sto"):
-            need(suffix in self.files, os.path.join(self.run_dir, self.stem + suffix),
-                 "missing (every rea_calibrate / rea_track run writes it)")
+
+    def init_rest(self, s, base, ik_motion):
         prov = s.get("provenance") or {}
         self.program = prov.get("program") if isinstance(prov, dict) else None
         self.calibration = "_parameters.csv" in self.files or self.program == "rea_calibrate"
@@ -425,6 +443,10 @@ class Trial:
         return None
 
     def marker_groups(self, markers):
+        # summary.json's own marker list (segment of every marker: the run's, schema 2).
+        listed = {m.get("name"): m.get("segment") for m in self.s.get("markers", []) if isinstance(m, dict)}
+        if listed and any(m in listed for m in markers):
+            return {m: listed.get(m) or group_of_name(m) for m in markers}, "summary.json (the run's own marker roles)"
         for src in (self.files.get("_calibrated_markers.yaml"),
                     self.resolve(self.prov_files["marker_set"]) if "marker_set" in self.prov_files else None):
             if src and os.path.isfile(src):
@@ -738,6 +760,13 @@ def quality_section(s):
         + "</ul>" if warnings else "<p class=note>none</p>"))
     return "\n".join(out)
 
+
+# summary.json `files` roles (include/rea/rea/outputs.hpp) to the suffixes this script keys by.
+CONTRACT_SUFFIX = {
+    "motion": "_rea.mot", "model_markers": "_rea_markers.trc", "marker_errors": "_rea_errors.csv",
+    "residuals": "_residuals.sto", "ik_residuals": "_ik_residuals.sto", "ground_reactions": "_grf.sto",
+    "report": "_report.txt", "parameters": "_parameters.csv", "calibrated_urdf": "_calibrated.urdf",
+    "calibrated_markers": "_calibrated_markers.yaml"}
 
 FILE_ROLES = {
     "_report.txt": "the run's text report", "_rea.mot": "REA coordinates (OpenSim, degrees)",

@@ -1,0 +1,19 @@
+# running_subject02_cycle2: config/new_lab.yaml with this trial's files, axes and window (scripts/new-lab-table.sh).
+rea:
+  model: ../../out/scale/subject02_motion.urdf
+  marker_set: ../../out/scale/subject02_motion_markers.yaml
+  # No initial_motion: the REA solves the window's inverse kinematics itself, lower body first.
+  ik_weights: {default: 1, groups: {foot: 10, pelvis: 5, shank: 3, thigh: 1.5, arm: 0.5, trunk: 0.5}}
+  mods: 1234
+  integrator: {type: rk4, substeps: 3}
+  # Plates and markers disagree by millimetres and a few degrees in most labs: one rigid
+  # transform of the loads fitted to the motion (refused, with the reason, beyond its limits).
+  load_registration: {mode: least_squares}
+  output: {dir: ../../out/new_lab/running_subject02_cycle2, name: running_subject02_cycle2}
+trial:
+  markers: ../../../shared/data/running-subject02/subject02_running.trc
+  forces: {mot: ../../../shared/data/running-subject02/subject02_running_grf.mot, external_loads: ../../../shared/data/running-subject02/External_Loads.xml}
+  lab_frame: {up: Y, forward: X}
+  filter: {markers_hz: 6, forces_hz: 6, order: 4}
+  window: {start: 1.783, end: 2.483}
+  resample_forces: markers
