@@ -39,7 +39,7 @@ for ((i = 1; i <= runs; i++)); do
       tail -n 20 "$tmp/log"; exit 1; }
     end=$(date +%s.%N)
     wall=$(echo "$end - $start" | bc -l)
-    all=$(sed -n 's/.*"rms_mm": {[^}]*"all": \([0-9.]*\)}.*/\1/p' "$out/summary.json")
+    all=$(awk '/^  "rms_mm": [{]/ {f = 1; next} f && /^  [}]/ {f = 0} f && /"all":/ {v = $2; gsub(/[^0-9.eE+-]/, "", v); print v}' "$out/summary.json")
     printf "%-9s %3d %10.2f %10.2f %6s %14s %7s %8s  %s\n" "$mods" "$i" "$(field "$out" wall_time_s)" "$wall" \
       "$(field "$out" iterations)" "$(field "$out" jacobian_s_per_iteration)" \
       "$(field "$out" jacobian_share_of_wall_time)" "$all" "$(field "$out" termination | cut -c1-40)"

@@ -57,8 +57,16 @@ rm -rf "$rea_dir"
 build/rea_synth --urdf "$out/subject_1bjm.urdf" --markers "$out/subject_1bjm_markers.yaml" \
   --rea "$rea_dir" --noise-mm 1.0 --seed 1
 
-summary() {  # the figures of a summary.json, one line each
-  sed -n 's/^  "\(mods\|design_variables\|iterations\|wall_time_s\|residual_max_force_N\|residual_max_moment_Nm\|rms_mm\|hindfoot_best_case_rms_mm\|hindfoot_rms_mm\)": /  \1: /p' "$1" | sed 's/,$//'
+summary() {  # the figures of a summary.json, one line each (its top-level keys, two spaces in)
+  awk -v want="mods design_variables iterations wall_time_s residual_max_force_N residual_max_moment_Nm rms_mm hindfoot_best_case_rms_mm hindfoot_rms_mm converged stop_reason" '
+    BEGIN { n = split(want, w, " "); for (i = 1; i <= n; i++) keep[w[i]] = 1 }
+    /^  "[a-z_]+": / { key = $1; gsub(/[":]/, "", key); inside = ""; line = $0; sub(/^  "[a-z_]+": /, "", line)
+      if (!(key in keep)) next
+      if (line == "{") { inside = key; text = ""; next }
+      sub(/,$/, "", line); print "  " key ": " line; next }
+    inside != "" && /^    "/ { item = $0; sub(/^    /, "", item); sub(/,$/, "", item); gsub(/"/, "", item)
+      text = text (text == "" ? "" : ", ") item; next }
+    inside != "" && /^  }/ { print "  " inside ": " text; inside = "" }' "$1"
 }
 
 echo

@@ -28,16 +28,17 @@ for mods in none 1 2 3 4 12 13 14 23 24 34 123 124 134 234 1234; do
   "$bin/rea_calibrate" --config "$config" --mods "$mods" --out "$dir" >"$out/mods-$mods.log" 2>&1 || {
     echo "| $mods | failed: see $out/mods-$mods.log |"; continue; }
   s="$dir/summary.json"
-  rms=$(sed -n 's/.*"rms_mm": {\(.*\)},*$/\1/p' "$s")
+  # summary.json's top-level keys sit two spaces in, the rms_mm object one per line below.
+  rms=$(awk '/^  "rms_mm": [{]/ {f = 1; next} f && /^  [}]/ {f = 0} f {print}' "$s" | tr -d '\n')
   vals=""
   for g in $groups; do
     v=$(echo "$rms" | sed -n "s/.*\"$g\": \([0-9.na]*\).*/\1/p")
     vals="$vals $(printf '%.1f' "${v:-nan}")"
   done
-  f=$(sed -n 's/.*"residual_max_force_N": \([^,]*\),/\1/p' "$s")
-  m=$(sed -n 's/.*"residual_max_moment_Nm": \([^,]*\),/\1/p' "$s")
-  it=$(sed -n 's/.*"iterations": \([^,]*\),/\1/p' "$s")
-  t=$(sed -n 's/.*"wall_time_s": \([^,]*\),/\1/p' "$s")
+  f=$(sed -n 's/^  "residual_max_force_N": \([^,]*\),/\1/p' "$s")
+  m=$(sed -n 's/^  "residual_max_moment_Nm": \([^,]*\),/\1/p' "$s")
+  it=$(sed -n 's/^  "iterations": \([^,]*\),/\1/p' "$s")
+  t=$(sed -n 's/^  "wall_time_s": \([^,]*\),/\1/p' "$s")
   echo "$mods,$(echo $vals | tr ' ' ','),$f,$m,$it,$t" >>"$csv"
   echo "| $mods | $(echo $vals | sed 's/ / | /g') | $f / $m | $it | $t |"
 done
