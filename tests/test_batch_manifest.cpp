@@ -171,6 +171,9 @@ TEST(BatchManifest, BadManifestsNameFileLineAndKey) {
       {"  - name: s1\n    model: m.urdf\n    marker_set: set.yaml\n    calibrate: [c]\n"
        "    trials: [{name: a, trial: {markers: a.trc}}]\n",
        "subjects[0].calibrate: no trial named 'c'"},
+      {"  - name: s1\n    model: m.urdf\n    marker_set: set.yaml\n    calibrate: [a, a]\n"
+       "    trials: [{name: a, trial: {markers: a.trc}}]\n",
+       "subjects[0].calibrate: trial 'a' listed twice"},
       {"  - name: s1\n    model: m.urdf\n    marker_set: set.yaml\n"
        "    trials: [{name: a, trial: {markers: a.trc}}, {name: a, trial: {markers: b.trc}}]\n",
        "trial listed twice"},

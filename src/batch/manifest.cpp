@@ -246,8 +246,11 @@ class Planner {
     s.calibrate = node.has("calibrate") ? node["calibrate"].strings()
                                         : std::vector<std::string>{s.trials.front().name};
     if (s.calibrate.empty()) node["calibrate"].fail("expected at least one calibration trial");
-    for (const std::string& c : s.calibrate)
+    std::set<std::string> listed;
+    for (const std::string& c : s.calibrate) {
       if (!seen.count(c)) node["calibrate"].fail("no trial named '" + c + "' in subject " + s.name);
+      if (!listed.insert(c).second) node["calibrate"].fail("trial '" + c + "' listed twice (each calibration trial once)");
+    }
     return s;
   }
 
