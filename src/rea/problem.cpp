@@ -8,7 +8,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <stdexcept>
 #include <thread>
 
@@ -255,7 +254,6 @@ Rollout ReaProblem::sensitivities(const Eigen::VectorXd& p, std::vector<Eigen::M
   if (!cl_.estimated.empty()) {  // Eq. 1e's edges of this point, frozen until the next Jacobian
     DesignPoint here;
     layout_.scatter(p, here);
-    cl_.estimated.schedule = EdgeSchedule();
     cl_.estimated.schedule = edgeScheduleOf(cl_, here, horizon_times_, integrator_.substeps);
   }
   Rollout ro = rolloutRk4WithSensitivities(cl_, layout_, p, horizon_times_, integrator_, Sq);

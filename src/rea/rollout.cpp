@@ -313,20 +313,6 @@ void parameterColumns(const DesignLayout& layout, const StageDerivatives& d, int
 
 }  // namespace
 
-std::vector<double> stageTimes(const Eigen::VectorXd& frame_times, int substeps) {
-  std::vector<double> out;
-  for (int fr = 0; fr + 1 < int(frame_times.size()); ++fr) {
-    const double h = (frame_times[fr + 1] - frame_times[fr]) / substeps;
-    for (int s = 0; s < substeps; ++s) {
-      const double t = frame_times[fr] + s * h;
-      out.push_back(t);
-      out.push_back(t + 0.5 * h);
-    }
-  }
-  if (frame_times.size()) out.push_back(frame_times[frame_times.size() - 1]);
-  return out;
-}
-
 namespace {
 
 /// The free edges of every stance of `state`, for a schedule sample.
@@ -370,25 +356,6 @@ EdgeSchedule edgeScheduleOf(const ClosedLoopModel& cl_in, const DesignPoint& poi
     closedLoopAcceleration<double>(cl, point.params, t, q, v, ref, point.kp, point.kv, work, qdd);
     rec.add(t, work.est);
   });
-  return rec.schedule;
-}
-
-EdgeSchedule edgeScheduleOfCurves(const ClosedLoopModel& cl_in, const TrackedCurves& curves,
-                                  const model::Parameters<double>& params,
-                                  const Eigen::VectorXd& frame_times, int substeps) {
-  if (cl_in.estimated.empty()) return {};
-  ClosedLoopModel cl = cl_in;
-  cl.estimated.schedule = EdgeSchedule();
-  ClosedLoopWork<double> work(cl);
-  CurvePoint ref(cl.n());
-  Eigen::VectorXd qdd(cl.n());
-  const Eigen::VectorXd gains = Eigen::VectorXd::Zero(cl.n());  // exact tracking: q̈* = q̈'
-  ScheduleRecorder rec;
-  for (double t : stageTimes(frame_times, substeps)) {
-    curves.evaluate(t, ref);
-    closedLoopAcceleration<double>(cl, params, t, ref.q, ref.v, ref, gains, gains, work, qdd);
-    rec.add(t, work.est);
-  }
   return rec.schedule;
 }
 

@@ -71,20 +71,10 @@ Rollout rolloutCvodes(const ClosedLoopModel& cl, const DesignPoint& point,
 Rollout rollout(const ClosedLoopModel& cl, const DesignPoint& point,
                 const Eigen::VectorXd& frame_times, const IntegratorOptions& options);
 
-/// The times of the RK4 stages over `frame_times` (each step's start, middle and end), ascending
-/// and without repeats.
-std::vector<double> stageTimes(const Eigen::VectorXd& frame_times, int substeps);
-
 /// The edges Eq. 1e's estimated loads would choose (NNLS, no schedule) at the RK4 stages of the
 /// rollout at `point`, as a schedule (estimated_loads.hpp). Empty without estimated contacts.
 EdgeSchedule edgeScheduleOf(const ClosedLoopModel& cl, const DesignPoint& point,
                             const Eigen::VectorXd& frame_times, int substeps);
-
-/// The same along a motion given by its curves, tracked exactly (q = q', q̇ = q̇', q̈* = q̈'): the
-/// schedule of the initial motion, before any rollout.
-EdgeSchedule edgeScheduleOfCurves(const ClosedLoopModel& cl, const TrackedCurves& curves,
-                                  const model::Parameters<double>& params,
-                                  const Eigen::VectorXd& frame_times, int substeps);
 
 /// RK4 rollout at design vector p with sensitivities: `Sq[f]` (n x layout.size()) is
 /// ∂q(t_f)/∂p for every frame.
