@@ -80,7 +80,7 @@ rea_module(dynamics rea_lib_model Ceres::ceres)
 rea_module(config yaml-cpp)
 rea_module(prep rea_lib_io rea_lib_config rea_lib_dynamics rea_lib_model Ceres::ceres)
 find_package(Threads REQUIRED)
-rea_module(batch rea_lib_prep rea_lib_config rea_lib_io yaml-cpp)
+rea_module(batch rea_lib_rea rea_lib_prep rea_lib_config rea_lib_io yaml-cpp)
 rea_module(rea rea_lib_cli rea_lib_prep rea_lib_io rea_lib_config rea_lib_dynamics rea_lib_model Ceres::ceres
            Threads::Threads nlohmann_json::nlohmann_json)
 # CVODES (SUNDIALS 6, Debian's libsundials-dev ships the CMake package): the REA's second

@@ -1,8 +1,7 @@
 // rea_ik: inverse kinematics of one trial from a YAML run config (see rea/prep/ik_config.hpp and
-// rea/prep/trial.hpp for the schema). Writes <name>_ik.mot, <name>_ik_errors.csv (against the
-// raw markers; with a marker filter also _errors_filtered.csv),
-// <name>_ik_markers.trc and <name>_ik_report.txt into output.dir, as one set (io::OutputSet):
-// all of them replace the previous run's, or none do.
+// rea/prep/trial.hpp for the schema). Writes the files of rea::rea::ikOutputFiles() into
+// output.dir as one set (io::OutputSet): all of them replace the previous run's, or none do.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -15,6 +14,9 @@
 #include "rea/prep/ik_config.hpp"
 #include "rea/prep/undetermined.hpp"
 #include "rea/rea/initial_motion.hpp"
+#include "rea/rea/outputs.hpp"
+#include "rea/rea/step_summaries.hpp"
+#include "rea/cli/version.hpp"
 
 namespace {
 
@@ -91,21 +93,29 @@ int run(const rea::cli::Args& args) {
   result.warnings.insert(result.warnings.end(), check.warnings.begin(), check.warnings.end());
   // One result set: all of it replaces the previous run's outputs, or none of it does.
   rea::io::OutputSet out(cfg.output_dir);
-  const std::string name = cfg.output_name + "_ik";
-  const auto stem = [&](const std::string& suffix) { return out.add(name + suffix); };
-  rea::prep::writeIkMot(result.sequence, stem(".mot"));
-  rea::prep::writeIkErrorsCsv(result.raw, stem("_errors.csv"));  // against the file's markers
-  if (trial.settings.markersHz > 0)
-    rea::prep::writeIkErrorsCsv(result.sequence, stem("_errors_filtered.csv"));
-  rea::prep::writeModelMarkersTrc(result.sequence, trial.markers.rate, stem("_markers.trc"));
+  const std::string stem = cfg.output_name + "_ik";
+  const auto& files = rea::rea::ikOutputFiles();
+  rea::rea::StepFiles written;
+  const auto path = [&](const std::string& role) {
+    written.emplace_back(role, rea::rea::stepOutputName(files, role, stem));
+    return out.add(written.back().second);
+  };
+  const std::string summary_path = path("summary");
+  rea::prep::writeIkMot(result.sequence, path("motion"));
+  rea::prep::writeIkErrorsCsv(result.raw, path("marker_errors"));  // against the file's markers
+  if (trial.settings.markersHz > 0) rea::prep::writeIkErrorsCsv(result.sequence, path("marker_errors_filtered"));
+  rea::prep::writeModelMarkersTrc(result.sequence, trial.markers.rate, path("model_markers"));
   if (!cfg.refine_markers.empty())
-    rea::model::saveMarkerSet(result.marker_set, stem("_markers_refined.yaml"),
+    rea::model::saveMarkerSet(result.marker_set, path("refined_markers"),
                               "marker set with offsets of " + std::to_string(cfg.refine_markers.size()) +
                                   " markers re-estimated by rea_ik from " + trial.settings.markersFile);
   const std::string report = rea::prep::formatIkReport(cfg, trial, result);
-  writeText(stem("_report.txt"), report);
-  if (trial.settings.markersHz <= 0) out.remove(name + "_errors_filtered.csv");
-  if (cfg.refine_markers.empty()) out.remove(name + "_markers_refined.yaml");
+  writeText(path("report"), report);
+  writeText(summary_path, rea::rea::formatIkSummaryJson(cfg, trial, result, trial.hasForces() ? &check : nullptr,
+                                                        written, rea::cli::versionLine("rea_ik")));
+  for (const rea::rea::StepOutputFile& f : files)  // the previous run's optional files go
+    if (std::none_of(written.begin(), written.end(), [&](const auto& w) { return w.first == f.role; }))
+      out.remove(stem + f.suffix);
   out.commit();
   std::cout << report << "wrote " << out.names().size() << " files into " << out.dir() << ":";
   for (const std::string& n : out.names()) std::cout << " " << n;

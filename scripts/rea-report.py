@@ -7,6 +7,11 @@
       against the one a plain inverse dynamics of the initial IK motion leaves, initial IK vs REA
       joint angles, ground reactions with the gait events, and for a calibration the parameter
       changes within their bounds.
+  rea-report.py step SUMMARY [--out DIR]
+      The page of an rea_ik or rea_scale step from its summary (<name>_ik_summary.json,
+      <report stem>_summary.json): marker errors per segment over time and per marker, joint
+      angles, stances and the gait events around the window, the residual the IK motion leaves;
+      or lengths and their checks, marker residuals before and after, the motion fit.
   rea-report.py batch BATCH_DIR
       BATCH_DIR/index.html (Table 2 layout: mean +- SD of the RMS marker error per segment and
       task, a grouped bar chart of it, every failure with its reason and log, links to each
@@ -792,7 +797,8 @@ def read_trc(path):
 
 
 def view3d(t, d, events):
-    """The trial in 3D, offline: the model's markers on the REA's motion joined per body, the
+    """The trial in 3D, offline: the model's segments on the REA's motion (each body's display
+    ellipsoid at its centre of mass, lines joining the joint centres), its markers joined per body, the
     measured markers beside them, the ground reactions as arrows at their centres of pressure
     (estimated ones dashed), a time slider, play / pause and the gait events. A plain <canvas>
     and forty lines of JavaScript in the page: no library to vendor or keep up to date, and the
@@ -816,19 +822,47 @@ def view3d(t, d, events):
         loads.append({"name": d["load_label"].get(l, l), "estimated": l.startswith("estimated"),
                       "f": [[round(r[i], 2) for i in ix[:3]] for r in rows], "p": [[round(r[i], 4) for i in ix[3:]] for r in rows]})
     mix = [mnames.index(n) if n in mnames else -1 for n in names]
+    seg = segments3d(t, len(times))
     data = {"times": [round(x, 5) for x in times], "names": names,
             "model": [[None if p is None else [round(c, 5) for c in p] for p in fr] for fr in model],
             "measured": [[None if k < 0 or fr[k] is None else [round(c, 5) for c in fr[k]] for k in mix] for fr in measured],
-            "bodies": list(bodies.values()), "loads": loads,
+            "bodies": list(bodies.values()), "loads": loads, "seg": seg,
             "events": sorted(round(x, 4) for hs, to in events.values() for x in hs + to)}
     blob = json.dumps(data, separators=(",", ":")).replace("</", "<\\/")
     return VIEW3D_HTML.replace("@DATA@", blob)
 
 
+def segments3d(t, frames):
+    """The model's bodies for the 3D view: each body's origin and orientation per frame (from
+    _segments.sto) and its fixed shape (summary.json `segments`); None for an older run."""
+    shapes = t.s.get("segments")
+    if "_segments.sto" not in t.files or not isinstance(shapes, list):
+        return None
+    path = t.files["_segments.sto"]
+    cols, rows, _ = read_storage(path)
+    need(len(rows) == frames, path, f"{len(rows)} rows, the model's markers {frames} frames")
+    ix = []
+    for sh in shapes:
+        link = str(sh.get("link"))
+        need(all(f"{link}_{c}" in cols for c in ("x", "y", "z", "qw", "qx", "qy", "qz")), path,
+             f"no columns for body '{link}' of summary.json's segments")
+        ix.append([cols.index(f"{link}_{c}") for c in ("x", "y", "z", "qw", "qx", "qy", "qz")])
+    def massive_ancestor(i):  # a bone joins a body with mass to the nearest one above it
+        p = shapes[i].get("parent", -1)
+        while isinstance(p, int) and 0 <= p < len(shapes) and not shapes[p].get("semi_axes_m"):
+            p = shapes[p].get("parent", -1)
+        return p if isinstance(p, int) and 0 <= p < len(shapes) and shapes[i].get("semi_axes_m") else -1
+
+    return {"shapes": [{"parent": massive_ancestor(i), "c": sh.get("centre_m"), "A": sh.get("semi_axes_m")}
+                       for i, sh in enumerate(shapes)],
+            "frames": [[[round(r[i], 5) for i in b] for b in ix] for r in rows]}
+
+
 VIEW3D_HTML = """<div id=view3d><canvas id=view3d-canvas width=900 height=520 style="border:1px solid #ccc;cursor:grab"></canvas>
 <p><button id=view3d-play type=button>play</button> <input id=view3d-slider type=range min=0 value=0 style="width:600px">
-<span id=view3d-time></span></p><p class=note>The model's markers on the REA's motion (blue, joined per body), the
-measured markers (red), the ground reactions at their centres of pressure (green arrows, 1 mm per 1.5 N; estimated
+<span id=view3d-time></span></p><p class=note>The model's segments on the REA's motion (grey: each body's solid
+ellipsoid of its mass and inertia at its centre of mass, and lines joining the joint centres), its markers (blue,
+joined per body), the measured markers (red), the ground reactions at their centres of pressure (green arrows, 1 mm per 1.5 N; estimated
 loads dashed), the floor's 0.5 m grid; the time says when a frame is a gait event. Drag to turn the view.</p></div>
 <script id=view3d-data type="application/json">@DATA@</script>
 <script>(function(){
@@ -846,7 +880,18 @@ g.beginPath();g.moveTo(a[0],a[1]);g.lineTo(b[0],b[1]);g.stroke();}}
 function pr(p){const x=p[0]-c[0],y=p[1]-c[1],z=p[2]-c[2],ca=Math.cos(az),sa=Math.sin(az),ce=Math.cos(el),se=Math.sin(el);
 const u=ca*x-sa*z,w=sa*x+ca*z,v=ce*y-se*w;return[cv.width/2+k*u,cv.height/2-k*v];}
 function dot(p,col,r){const q=pr(p);g.fillStyle=col;g.beginPath();g.arc(q[0],q[1],r,0,7);g.fill();}
-function draw(){const f=frame;g.clearRect(0,0,cv.width,cv.height);floor();g.lineWidth=1.5;g.strokeStyle='#7aa6d6';
+function rot(q,v){const w=q[3],x=q[4],y=q[5],z=q[6],tx=2*(y*v[2]-z*v[1]),ty=2*(z*v[0]-x*v[2]),tz=2*(x*v[1]-y*v[0]);
+return[v[0]+w*tx+y*tz-z*ty,v[1]+w*ty+z*tx-x*tz,v[2]+w*tz+x*ty-y*tx];}
+function add(a,b){return[a[0]+b[0],a[1]+b[1],a[2]+b[2]];}
+function segs(f){if(!D.seg)return[];const F=D.seg.frames[f],out=[];g.strokeStyle='#999';g.lineWidth=2.5;
+D.seg.shapes.forEach((s,i)=>{const P=F[i];if(s.parent>=0){const Q=F[s.parent];
+if(Math.hypot(P[0]-Q[0],P[1]-Q[1],P[2]-Q[2])>0.005){const a=pr(Q),b=pr(P);g.beginPath();g.moveTo(a[0],a[1]);g.lineTo(b[0],b[1]);g.stroke();}}});
+g.lineWidth=1;g.strokeStyle='rgba(120,120,120,0.55)';
+D.seg.shapes.forEach((s,i)=>{if(!s.A)return;const P=F[i],C=add(P,rot(P,s.c)),A=s.A.map(a=>rot(P,a));out.push(C);
+for(const[j,k]of[[0,1],[1,2],[0,2]]){g.beginPath();for(let n=0;n<=24;n++){const t=n*Math.PI/12,
+q=pr(add(C,add(A[j].map(x=>x*Math.cos(t)),A[k].map(x=>x*Math.sin(t)))));n?g.lineTo(q[0],q[1]):g.moveTo(q[0],q[1]);}g.stroke();}});
+return out;}
+function draw(){const f=frame;g.clearRect(0,0,cv.width,cv.height);floor();const centres=segs(f);g.lineWidth=1.5;g.strokeStyle='#7aa6d6';
 for(const b of D.bodies){const pts=b.map(i=>D.model[f][i]).filter(p=>p);if(pts.length<2)continue;g.beginPath();
 pts.concat([pts[0]]).forEach((p,j)=>{const q=pr(p);j?g.lineTo(q[0],q[1]):g.moveTo(q[0],q[1]);});g.stroke();}
 D.measured[f].forEach(p=>p&&dot(p,'#d62728',2.5));D.model[f].forEach(p=>p&&dot(p,'#1f5fa8',3));
@@ -854,7 +899,7 @@ for(const l of D.loads){const F=l.f[f],P=l.p[f];if(Math.hypot(...F)<20)continue;
 b=pr([P[0]+F[0]/1500,P[1]+F[1]/1500,P[2]+F[2]/1500]);g.strokeStyle='#2ca02c';g.lineWidth=3;
 g.setLineDash(l.estimated?[6,4]:[]);g.beginPath();g.moveTo(a[0],a[1]);g.lineTo(b[0],b[1]);g.stroke();g.setLineDash([]);}
 tl.textContent=D.times[f].toFixed(3)+' s'+(D.events.some(e=>Math.abs(e-D.times[f])<0.006)?' (gait event)':'');
-cv.dataset.frame=f;cv.dataset.model=JSON.stringify(D.model[f]);}
+cv.dataset.frame=f;cv.dataset.model=JSON.stringify(D.model[f]);cv.dataset.segments=JSON.stringify(centres);}
 sl.oninput=()=>{frame=+sl.value;draw();};
 pb.onclick=()=>{if(timer){clearInterval(timer);timer=null;pb.textContent='play';return;}pb.textContent='pause';
 timer=setInterval(()=>{frame=(frame+1)%D.times.length;sl.value=frame;draw();},1000*(D.times[1]-D.times[0]||0.01));};
@@ -1076,7 +1121,8 @@ CONTRACT_SUFFIX = {
     "report": "_report.txt", "parameters": "_parameters.csv", "calibrated_urdf": "_calibrated.urdf",
     "calibrated_markers": "_calibrated_markers.yaml", "joint_moments_per_kg": "_joint_moments_per_kg.sto",
     "ik_joint_moments_per_kg": "_ik_joint_moments_per_kg.sto", "joint_powers": "_joint_powers.sto",
-    "ik_joint_powers": "_ik_joint_powers.sto", "measured_markers": "_measured_markers.trc", "ik_marker_errors": "_ik_errors.csv"}
+    "ik_joint_powers": "_ik_joint_powers.sto", "measured_markers": "_measured_markers.trc", "ik_marker_errors": "_ik_errors.csv",
+    "segment_frames": "_segments.sto"}
 
 FILE_ROLES = {
     "_report.txt": "the run's text report", "_rea.mot": "REA coordinates (OpenSim, degrees)",
@@ -1204,6 +1250,7 @@ def render_trial(t, out_dir):
                   f'<td data-key="events.{side}.toe_off" data-value="{esc(" ".join(f"{x:.4f}" for x in to))}">'
                   f'{esc(", ".join(f"{x:.3f}" for x in to) or "—")}</td></tr>')
     b.append("\n".join(ev) + "</table>")
+    b.append(events_table(s))
     b.append(img_tag(*plots[3]))
     b.append("<h2>The trial in 3D</h2>" + view3d(t, d, events))
     b.append("<h2>Joint moments and powers</h2>")
@@ -1260,6 +1307,243 @@ def render_trial(t, out_dir):
     files = {name: data for name, data, _ in plots}
     files["index.html"] = page(title, "\n".join(b), t.summary_path).encode("utf-8")
     return title, files, s
+
+
+# --------------------------------------------------------------------------- IK and scale steps
+
+def events_around_window(s):
+    """Rows (foot, event, time, time minus the window's start) of the summary's gait events: each
+    foot's last strike and last foot off at or before the window's start, and those inside it."""
+    w, ev = s.get("window_s"), s.get("gait_events")
+    if not (isinstance(w, list) and len(w) == 2 and isinstance(ev, list)):
+        return []
+    t0, t1 = w
+    rows, last = [], {}
+    for e in sorted((e for e in ev if isinstance(e, dict) and isinstance(e.get("time_s"), (int, float))),
+                    key=lambda e: e["time_s"]):
+        if e["time_s"] <= t0 + 1e-6:
+            last[(e.get("foot"), e.get("event"))] = e
+        elif e["time_s"] <= t1 + 1e-6:
+            rows.append(e)
+    return sorted(last.values(), key=lambda e: e["time_s"]) + rows
+
+
+def events_table(s):
+    """The gait events just before the window and inside it: what the window was cut from."""
+    rows = events_around_window(s)
+    if not rows:
+        return "<p class=note>No gait events from the foot markers in this summary.</p>"
+    w0 = s["window_s"][0]
+    out = ["<table id=events-around-window><tr><th class=l>foot</th><th class=l>event</th><th>time (s)</th>"
+           "<th>from the window's start (s)</th></tr>"]
+    for e in rows:
+        rel = e["time_s"] - w0
+        out.append(f'<tr class="{"before" if rel <= 1e-6 else "inside"}"><td class=l>{esc(e.get("foot"))}</td>'
+                   f'<td class=l>{esc(e.get("event"))}</td>{cell("event.time_s", e["time_s"])}'
+                   f'<td>{rel:+.3f}</td></tr>')
+    return ("<p class=note>Window " + esc(s.get("window", "")) + ". The events just before it (each foot's last "
+            "strike and foot off at or before its start) and inside it, from the feet's markers:</p>"
+            + "\n".join(out) + "</table>")
+
+
+def warnings_list(s):
+    w = s.get("warnings") or []
+    return f"<h2>Warnings the step printed ({len(w)})</h2>" + (
+        "<ul>" + "".join(f"<li><code>{esc(x.get('code', ''))}</code> {esc(x.get('message', ''))}</li>" for x in w)
+        + "</ul>" if w else "<p class=note>none</p>")
+
+
+def files_list(s, sdir, out_dir):
+    items = []
+    for role, name in (s.get("files") or {}).items():
+        path = os.path.normpath(os.path.join(sdir, str(name)))
+        items.append(f'<li><a href="{esc(os.path.relpath(path, out_dir))}" data-role="{esc(role)}">{esc(name)}</a>'
+                     f" — {esc(role)}</li>")
+    return "<h2>Files</h2><ul>" + "".join(items) + "</ul>"
+
+
+def step_file(s, sdir, role, spath):
+    files = s.get("files") or {}
+    need(isinstance(files, dict) and role in files, spath, f"'files' names no '{role}'")
+    return os.path.normpath(os.path.join(sdir, str(files[role])))
+
+
+def plot_ik_errors(plt, s, path, spath):
+    """Per-frame RMS per segment group from the errors file, the groups from the summary's markers."""
+    cols, rows = read_csv_table(path, "time")
+    seg = {m["name"]: m.get("segment") for m in s.get("markers", []) if isinstance(m, dict)}
+    t = [to_float(path, n + 2, r[0]) for n, r in enumerate(rows)]
+    fig, ax = plt.subplots(figsize=(11, 4.2))
+    for g in SEGMENTS:
+        idx = [i for i, c in enumerate(cols) if c.endswith("_mm") and seg.get(c[:-3]) == g]
+        if not idx:
+            continue
+        ys = [rms([to_float(path, n + 2, r[i]) if r[i] not in ("", "nan", "NaN") else float("nan") for i in idx])
+              for n, r in enumerate(rows)]
+        ax.plot(t, ys, label=f"{g} ({len(idx)})")
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("RMS marker error (mm)")
+    ax.set_title(f"IK marker error per segment: {os.path.basename(str(s.get('trial')))}, {s['window_s'][0]:.2f}–"
+                 f"{s['window_s'][1]:.2f} s (against the raw markers)")
+    ax.grid(alpha=0.3)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), title="segment (markers)")
+    fig.tight_layout()
+    return png_bytes(fig)
+
+
+def plot_ik_angles(plt, s, path):
+    cols, rows, _ = read_storage(path)
+    t = column(cols, rows, "time")
+    names = [(n + ("_r" if sides else ""), n) for n, sides in MAIN_COORDS if (n + ("_r" if sides else "")) in cols]
+    fig, axes = plt.subplots(3, 3, figsize=(12, 7.5), sharex=True)
+    for ax, (c, base) in zip(axes.flat, names):
+        ax.plot(t, column(cols, rows, c), label="right" if c.endswith("_r") else None)
+        left = c[:-2] + "_l"
+        if c.endswith("_r") and left in cols:
+            ax.plot(t, column(cols, rows, left), label="left")
+            ax.legend(fontsize=7)
+        ax.set_title(base, fontsize=9)
+        ax.grid(alpha=0.3)
+    fig.supxlabel("time (s)")
+    fig.supylabel("angle (deg)")
+    fig.suptitle(f"IK joint angles: {os.path.basename(str(s.get('trial')))}")
+    fig.tight_layout()
+    return png_bytes(fig)
+
+
+def render_ik(s, spath, out_dir):
+    sdir = os.path.dirname(spath)
+    plt = mpl()
+    errors_png = plot_ik_errors(plt, s, step_file(s, sdir, "marker_errors", spath), spath)
+    angles_png = plot_ik_angles(plt, s, step_file(s, sdir, "motion", spath))
+    title = f"IK: {os.path.basename(str(s.get('trial')))}, {s['window_s'][0]:.2f}–{s['window_s'][1]:.2f} s"
+    b = [f'<p class=note>{esc(s.get("program"))}; model <code>{esc(s.get("model_file"))}</code>, marker set '
+         f'<code>{esc(s.get("marker_set_file"))}</code>; {esc(s.get("frames"))} frames solved in '
+         f'{fmt(s.get("solve_time_s"))} s, {esc(s.get("unconverged_frames"))} unconverged.</p>']
+    pm = s.get("force_plate_mass") or {}
+    if pm.get("mass_kg") is not None:
+        b.append(f'<p class=note>Model mass {fmt(s.get("model_mass_kg"))} kg; the force plates say '
+                 f'{fmt(pm["mass_kg"])} kg over {pm.get("samples_used")} of {pm.get("samples_total")} samples '
+                 "(those where every foot on the ground is on a plate).</p>")
+    b.append("<h2>Marker error per segment</h2><table id=ik-segments><tr><th class=l>segment</th><th>RMS (mm)</th>"
+             "<th>max (mm)</th><th>worst frame RMS (mm)</th>" + ("<th>RMS against the filtered markers (mm)</th>"
+                                                               if s.get("target_rms_mm") else "") + "</tr>")
+    for g, v in (s.get("rms_mm") or {}).items():
+        tv = (s.get("target_rms_mm") or {}).get(g, {}).get("rms") if s.get("target_rms_mm") else None
+        b.append(f"<tr><td class=l>{esc(g)}</td>{cell('rms_mm.' + g, v.get('rms'))}{cell('max_mm.' + g, v.get('max'))}"
+                 f"{cell('worst_frame_rms_mm.' + g, v.get('worst_frame_rms'))}"
+                 + (cell('target_rms_mm.' + g, tv) if s.get("target_rms_mm") else "") + "</tr>")
+    b.append("</table>" + img_tag("ik_errors.png", errors_png, "IK marker error per segment over time"))
+    rows = ["<details><summary>every marker</summary><table id=ik-markers><tr><th class=l>marker</th>"
+            "<th class=l>segment</th><th>RMS (mm)</th><th>max (mm)</th><th>frames</th></tr>"]
+    for m in sorted(s.get("markers", []), key=lambda m: -(m.get("rms_mm") or 0)):
+        rows.append(f"<tr><td class=l>{esc(m['name'])}</td><td class=l>{esc(m.get('segment'))}</td>"
+                    f"{cell('marker.' + m['name'], m.get('rms_mm'))}{cell('marker_max.' + m['name'], m.get('max_mm'))}"
+                    f"<td>{esc(m.get('frames'))}</td></tr>")
+    b.append("\n".join(rows) + "</table></details>")
+    if s.get("best_case"):
+        named = any(c.get("markers") for c in s["best_case"])
+        b.append("<h2>Free-body best case</h2><p class=note>Each cluster's markers fitted as a free rigid body: "
+                 "the best any model could track them.</p><table><tr><th class=l>cluster</th><th>best RMS (mm)</th>"
+                 "<th>IK RMS (mm)</th>" + ("<th class=l>markers</th>" if named else "") + "</tr>" + "".join(
+                     f"<tr><td class=l>{esc(c['name'])}</td>{cell('best.' + c['name'], c.get('best_rms_mm'))}"
+                     f"{cell('best_ik.' + c['name'], c.get('ik_rms_mm'))}"
+                     + (f"<td class=l>{esc(', '.join(c.get('markers', [])))}</td>" if named else "") + "</tr>"
+                     for c in s["best_case"]) + "</table>")
+    b.append("<h2>Stances and gait events</h2>" + events_table(s))
+    st = s.get("stances") or []
+    if st:
+        b.append("<table id=stances><tr><th class=l>foot</th><th>from (s)</th><th>to (s)</th><th>lowest marker (m)</th>"
+                 "<th class=l>measured</th><th>loaded share</th></tr>" + "".join(
+                     f"<tr><td class=l>{esc(x['body'])}</td><td>{fmt(x['start_s'])}</td><td>{fmt(x['end_s'])}</td>"
+                     f"<td>{fmt(x.get('floor_height_m'))}</td><td class=l>{'yes' if x.get('measured') else 'NO'}</td>"
+                     f"<td>{fmt(x.get('loaded_share'))}</td></tr>" for x in st) + "</table>")
+    ir = s.get("initial_residuals")
+    if ir:
+        b.append("<h2>The residual the IK motion leaves</h2><p class=note>Under the loads over the window (what the "
+                 f"REA eliminates): mean force {esc(ir.get('mean_force_N'))} N "
+                 f"({fmt(100 * (ir.get('mean_force_fraction_of_weight') or 0))} % of body weight), mean moment about "
+                 f"the centre of mass {esc(ir.get('mean_moment_com_Nm'))} N·m, predicted centre-of-mass drift "
+                 f"{fmt(ir.get('predicted_com_drift_mm'))} mm.</p>")
+    b.append(img_tag("ik_angles.png", angles_png, "IK joint angles"))
+    b.append(warnings_list(s) + files_list(s, sdir, out_dir))
+    return title, {"ik_errors.png": errors_png, "ik_angles.png": angles_png,
+                   "index.html": page(title, "\n".join(b), spath).encode("utf-8")}
+
+
+def render_scale(s, spath, out_dir):
+    sdir = os.path.dirname(spath)
+    plt = mpl()
+    res = [m for m in s.get("marker_residuals", []) if isinstance(m, dict)]
+    fig, ax = plt.subplots(figsize=(11, 4.2))
+    ax.bar(range(len(res)), [m.get("before_mm") or 0 for m in res], 0.4, label="scaled model, prior offsets")
+    ax.bar([i + 0.4 for i in range(len(res))], [m.get("after_mm") or 0 for m in res], 0.4, label="calibrated")
+    ax.set_xticks([i + 0.2 for i in range(len(res))])
+    ax.set_xticklabels([m["name"] for m in res], rotation=90, fontsize=7)
+    ax.set_ylabel("marker distance (mm)")
+    ax.set_title(f"Scale: marker residuals, {os.path.basename(str(s.get('trial')))}")
+    ax.legend()
+    ax.grid(alpha=0.3, axis="y")
+    fig.tight_layout()
+    png = png_bytes(fig)
+    title = f"Scale: {os.path.basename(str(s.get('trial')))} ({s.get('source')})"
+    b = [f'<p class=note>{esc(s.get("program"))}; prior marker set <code>{esc(s.get("marker_set_file"))}</code>; '
+         f'mass {fmt(s.get("mass_kg"))} kg ({esc(s.get("mass_source"))}), height {fmt(s.get("height_m"))} m; '
+         f'{esc(s.get("frames_averaged"))} frames averaged; subject heading {fmt(s.get("heading_deg"))}° from the '
+         "configured forward axis.</p>"]
+    checks = s.get("plausibility") or []
+    bad = [c for c in checks if not c.get("plausible")]
+    b.append(f"<h2>Lengths and their checks ({len(bad)} implausible)</h2><table id=scale-lengths><tr><th class=l>length"
+             "</th><th>measured (m)</th><th>generic (m)</th><th class=l>kind</th><th class=l>plausible</th></tr>" + "".join(
+                 f'<tr class="{"ok" if c.get("plausible") else "fail"}"><td class=l>{esc(c["name"])}</td>'
+                 f"{cell('length.' + c['name'], c.get('measured_m'))}{cell('generic.' + c['name'], c.get('generic_m'))}"
+                 f"<td class=l>{esc(c.get('kind'))}</td><td class=l>{'yes' if c.get('plausible') else 'NO'}</td></tr>"
+                 for c in checks) + "</table>")
+    b.append("<h2>Marker residuals</h2>" + img_tag("scale_residuals.png", png, "marker residuals before and after"))
+    b.append("<details><summary>every marker</summary><table id=scale-markers><tr><th class=l>marker</th><th>before (mm)"
+             "</th><th>after (mm)</th><th class=l>joint-centre target</th></tr>" + "".join(
+                 f"<tr><td class=l>{esc(m['name'])}</td>{cell('before.' + m['name'], m.get('before_mm'))}"
+                 f"{cell('after.' + m['name'], m.get('after_mm'))}<td class=l>{'yes' if m.get('virtual') else ''}</td></tr>"
+                 for m in res) + "</table></details>")
+    b.append(f"<p class=note>Offsets re-measured: {esc(', '.join(s.get('offsets_moved', [])) or 'none')}; priors "
+             f"kept: {esc(', '.join(s.get('offsets_kept', [])) or 'none')}; markers of the trial not used: "
+             f"{esc(', '.join(s.get('unused_markers', [])) or 'none')}.</p>")
+    mf = s.get("motion_fit")
+    if mf:
+        b.append("<h2>Fit to the motion trial (no static trial)</h2><p class=note>"
+                 f"span {esc(mf.get('span_s'))} s, {esc(mf.get('frames'))} frames ({esc(mf.get('frames_skipped'))} "
+                 f"skipped), {esc(mf.get('iterations'))} iterations, {'converged' if mf.get('converged') else 'NOT converged'}"
+                 f"; {esc(mf.get('standing_note'))}</p><table id=scale-motion-fit><tr><th class=l>segment</th>"
+                 "<th>RMS (mm)</th></tr>" + "".join(f"<tr><td class=l>{esc(g)}</td>{cell('fit.' + g, v)}</tr>"
+                                                   for g, v in (mf.get("rms_mm") or {}).items()) + "</table>")
+    b.append("<h2>Segments</h2><table id=scale-segments><tr><th class=l>body</th><th>mass (kg)</th></tr>" + "".join(
+        f"<tr><td class=l>{esc(x['body'])}</td>{cell('mass.' + x['body'], x.get('mass_kg'))}</tr>"
+        for x in s.get("segments", [])) + "</table>")
+    b.append(warnings_list(s) + files_list(s, sdir, out_dir))
+    return title, {"scale_residuals.png": png, "index.html": page(title, "\n".join(b), spath).encode("utf-8")}
+
+
+def step_report(summary_path, out_dir=None):
+    """The page of an IK or scale step from its summary (default: a report/ folder beside it,
+    report/<summary stem>/ when the folder holds several)."""
+    spath = os.path.abspath(summary_path)
+    s = read_json(spath)
+    need(isinstance(s, dict) and s.get("step") in ("ik", "scale"), spath,
+         "expected an rea_ik or rea_scale summary ('step': ik or scale)")
+    need(isinstance(s.get("window_s"), list) or s["step"] == "scale", spath, "'window_s' missing")
+    stem = os.path.basename(spath)[: -len("_summary.json")] if spath.endswith("_summary.json") else "step"
+    out_dir = os.path.abspath(out_dir or os.path.join(os.path.dirname(spath), "report", stem))
+    title, files = (render_ik if s["step"] == "ik" else render_scale)(s, spath, out_dir)
+    stage = Staging(out_dir)
+    try:
+        for name, data in files.items():
+            with open(stage.path(name), "wb") as f:
+                f.write(data)
+        stage.commit()
+    except BaseException:
+        stage.abort()
+        raise
+    return os.path.join(out_dir, "index.html")
 
 
 # --------------------------------------------------------------------------- batch index
@@ -1443,6 +1727,21 @@ def batch_report(batch_dir):
                     page_path = None
             trials.append((entry, ps, page_path, err))
 
+    # The IK and scale steps' pages, from their summaries (rebuilt when the step's summary changed).
+    step_pages = {}
+    for st in b["steps"]:
+        if st["step"] not in ("ik", "scale") or st["status"] not in ("done", "skipped") or not st.get("summary"):
+            continue
+        spath = os.path.join(batch_dir, st["summary"])
+        stem = os.path.basename(spath)[: -len("_summary.json")]
+        page_path = os.path.join(os.path.dirname(spath), "report", stem, "index.html")
+        try:
+            if not page_is_current(page_path, spath):
+                step_report(spath, os.path.dirname(page_path))
+            step_pages[st["id"]] = page_path
+        except InputError as e:
+            problems.append((st, str(e)))
+
     # The paper's order: walking, running, then any other task.
     tasks = sorted({st.get("task") or "(no task)" for st, _, _, _ in trials},
                    key=lambda x: ({"walking": 0, "running": 1}.get(x, 2), x))
@@ -1538,11 +1837,17 @@ def batch_report(batch_dir):
                     f'<td class=l data-warnings="{len(warnings)}" data-flags="{len(flags)}">{health}</td>'
                     f'<td class=l>{link}</td></tr>')
     body.append("</table>")
+    pages = dict(step_pages)
+    for st, _, page_path, _ in trials:
+        if page_path and st["id"] not in pages:
+            pages[st["id"]] = page_path
     body.append("<h2>All steps</h2><table id=steps><tr><th class=l>step</th><th class=l>status</th>"
-                "<th>seconds</th><th class=l>log</th></tr>" + "".join(
-                    f'<tr><td class=l>{esc(st["id"])}</td><td class=l>{esc(st["status"])}</td>'
+                "<th>seconds</th><th class=l>log</th><th class=l>page</th></tr>" + "".join(
+                    f'<tr data-step="{esc(st["id"])}"><td class=l>{esc(st["id"])}</td><td class=l>{esc(st["status"])}</td>'
                     f'<td>{esc(fmt(st.get("seconds")))}</td><td class=l>'
-                    + (f'<a href="{esc(st["log"])}">log</a>' if st.get("log") else "—") + "</td></tr>"
+                    + (f'<a href="{esc(st["log"])}">log</a>' if st.get("log") else "—") + "</td><td class=l>"
+                    + (f'<a href="{esc(os.path.relpath(pages[st["id"]], batch_dir))}">{esc(st["step"])} page</a>'
+                       if st["id"] in pages else "—") + "</td></tr>"
                     for st in b["steps"]) + "</table>")
     body.append('<p class=note><a href="summaries.csv">summaries.csv</a>: every summary figure, one row per trial; '
                 '<a href="batch.json">batch.json</a>.</p>')
@@ -1655,6 +1960,9 @@ def main(argv):
     p.add_argument("--out", help="output folder (default RUN_DIR/report)")
     p.add_argument("--summary", help="a trial's summary in a joint set (<name>_<trial>_summary.json)")
     p.add_argument("--ik-motion", help="the initial IK motion .mot (default: from summary.json's provenance)")
+    p = sub.add_parser("step", help="an rea_ik or rea_scale step's page, from its summary")
+    p.add_argument("summary")
+    p.add_argument("--out", help="output folder (default: report/<summary stem> beside the summary)")
     p = sub.add_parser("batch", help="a batch run's index page and summaries.csv")
     p.add_argument("batch_dir")
     p = sub.add_parser("table3", help="scripts/rea-table3.sh's table as markdown, CSV and a plot")
@@ -1663,6 +1971,8 @@ def main(argv):
     try:
         if a.cmd == "trial":
             print(trial_report(a.run_dir, a.out, a.summary, a.ik_motion))
+        elif a.cmd == "step":
+            print(step_report(a.summary, a.out))
         elif a.cmd == "batch":
             print(batch_report(a.batch_dir))
         else:

@@ -33,4 +33,46 @@ TEST(OutputContract, DocsTableMatchesTheDeclaredFiles) {
   EXPECT_THROW(rea::rea::outputName("no_such_role", "walk"), std::out_of_range);
 }
 
+/// The rows `| `role` | `suffix` | written |` of the table after `heading` (up to the next table).
+std::vector<std::vector<std::string>> stepRows(const std::string& heading_start) {
+  std::ifstream in(std::string(REA_SOURCE_DIR) + "/docs/outputs.md");
+  const std::regex row(R"(^\| `(\w+)` \| `([^`]*)` \| ([^|]+) \|)");
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  bool after = false, in_table = false;
+  while (std::getline(in, line)) {
+    if (!after) {
+      after = line.rfind(heading_start, 0) == 0;
+      continue;
+    }
+    std::smatch m;
+    if (std::regex_search(line, m, row)) {
+      in_table = true;
+      std::string written = m[3].str();
+      written.erase(written.find_last_not_of(' ') + 1);
+      rows.push_back({m[1].str(), m[2].str(), written});
+    } else if (in_table) {
+      break;
+    }
+  }
+  return rows;
+}
+
+void expectRowsMatch(const std::string& heading, const std::vector<rea::rea::StepOutputFile>& files) {
+  const auto rows = stepRows(heading);
+  ASSERT_EQ(rows.size(), files.size()) << "docs/outputs.md, the table after '" << heading << "'";
+  for (size_t k = 0; k < rows.size(); ++k) {
+    EXPECT_EQ(rows[k][0], files[k].role);
+    EXPECT_EQ(rows[k][1], files[k].suffix) << rows[k][0];
+    EXPECT_EQ(rows[k][2], files[k].written) << rows[k][0];
+  }
+}
+
+TEST(OutputContract, DocsTablesMatchTheIkAndScaleFiles) {
+  expectRowsMatch("rea_ik writes", rea::rea::ikOutputFiles());
+  expectRowsMatch("rea_scale's model", rea::rea::scaleOutputFiles());
+  EXPECT_EQ(rea::rea::stepOutputName(rea::rea::ikOutputFiles(), "summary", "walk_ik"), "walk_ik_summary.json");
+  EXPECT_THROW(rea::rea::stepOutputName(rea::rea::ikOutputFiles(), "no_such_role", "x"), std::out_of_range);
+}
+
 }  // namespace

@@ -15,6 +15,7 @@
 #include "rea/config/config.hpp"
 #include "rea/io/atomic_file.hpp"
 #include "rea/prep/trial.hpp"
+#include "rea/rea/outputs.hpp"
 
 namespace rea::batch {
 
@@ -310,7 +311,7 @@ class Planner {
 
   void addScale(const SubjectSpec& s, const std::string& sd, std::string* model, std::string* markers,
                 std::string* id) {
-    Step st{s.name + "/scale", "scale", s.name, "", "", {}, "rea_scale", "", "", sd + "/scale", "", {}, {}};
+    Step st{s.name + "/scale", "scale", s.name, "", "", {}, "rea_scale", "", "", sd + "/scale", "", {}, {}, ""};
     YAML::Node owned;
     owned["scale"]["static_trial"] = s.static_trial;
     owned["scale"]["marker_set"] = s.marker_set;
@@ -322,6 +323,7 @@ class Planner {
     owned["scale"]["output"]["markers"] = *markers;
     owned["scale"]["output"]["report"] = st.out_dir + "/" + s.name + "_scale.txt";
     st.done_file = *model;
+    st.summary = st.out_dir + "/" + s.name + "_scale" + ::rea::rea::stepOutputName(::rea::rea::scaleOutputFiles(), "summary", "");
     st.inputs = {s.static_trial, s.marker_set};
     *id = add(st, stepConfig(s, "scale", nullptr, owned)).id;
   }
@@ -329,7 +331,7 @@ class Planner {
   void addIk(const SubjectSpec& s, const TrialSpec& t, const std::string& sd, const std::string& model,
              const std::string& markers, const std::string& scale_id, std::string* motion,
              std::string* refined) {
-    Step st{s.name + "/ik/" + t.name, "ik", s.name, t.name, t.task, {}, "rea_ik", "", "", sd + "/ik/" + t.name, "", {}, {}};
+    Step st{s.name + "/ik/" + t.name, "ik", s.name, t.name, t.task, {}, "rea_ik", "", "", sd + "/ik/" + t.name, "", {}, {}, ""};
     if (!scale_id.empty()) st.deps.push_back(scale_id);
     YAML::Node owned;
     owned["ik"]["model"] = model;
@@ -342,6 +344,7 @@ class Planner {
     // rea_ik re-estimates listed markers' offsets (ik.refine_offsets): the REA starts from those.
     if (doc["ik"]["refine_offsets"]) *refined = st.out_dir + "/" + t.name + "_ik_markers_refined.yaml";
     st.done_file = *motion;
+    st.summary = st.out_dir + "/" + ::rea::rea::stepOutputName(::rea::rea::ikOutputFiles(), "summary", t.name + "_ik");
     st.inputs = t.files;
     st.inputs.push_back(model);
     st.inputs.push_back(markers);
@@ -352,7 +355,7 @@ class Planner {
                     const std::string& markers, const std::string& scale_id,
                     const std::map<std::string, std::string>& motion,
                     const std::map<std::string, std::string>& refined) {
-    Step st{s.name + "/calibrate", "calibrate", s.name, "", "", {}, "rea_calibrate", "", "", sd + "/calibrate", "", {}, {}};
+    Step st{s.name + "/calibrate", "calibrate", s.name, "", "", {}, "rea_calibrate", "", "", sd + "/calibrate", "", {}, {}, ""};
     if (!scale_id.empty()) st.deps.push_back(scale_id);
     const TrialSpec* only = nullptr;
     std::vector<const TrialSpec*> calib;
@@ -400,13 +403,14 @@ class Planner {
       doc["trials"] = list;
     }
     st.done_file = st.out_dir + "/summary.json";
+    st.summary = st.done_file;
     add(st, doc);
   }
 
   void addTrack(const SubjectSpec& s, const TrialSpec& t, const std::string& sd,
                 const std::map<std::string, std::string>& motion) {
     Step st{s.name + "/track/" + t.name, "track", s.name, t.name, t.task, {s.name + "/calibrate"},
-            "rea_track", "", "", sd + "/track/" + t.name, "", {}, {}};
+            "rea_track", "", "", sd + "/track/" + t.name, "", {}, {}, ""};
     const std::string calib = sd + "/calibrate/" + s.name;
     YAML::Node owned;
     owned["rea"]["model"] = calib + "_calibrated.urdf";
@@ -426,6 +430,7 @@ class Planner {
       doc["rea"]["mods"] = mods.empty() ? std::string("none") : mods;
     }
     st.done_file = st.out_dir + "/summary.json";
+    st.summary = st.done_file;
     st.inputs = t.files;
     st.inputs.push_back(calib + "_calibrated.urdf");
     st.inputs.push_back(calib + "_calibrated_markers.yaml");
@@ -535,8 +540,9 @@ std::string batchJson(const Plan& plan, const std::string& started, const std::s
       std::getline(fields, reason, '\t');
       std::getline(fields, seconds, '\t');
     }
-    const bool has_summary = (st.kind == "calibrate" || st.kind == "track") &&
-                             (status == "done" || status == "skipped");
+    // A step up to date from an older build may lack its summary: named only if it exists.
+    const bool has_summary = !st.summary.empty() && (status == "done" || status == "skipped") &&
+                             std::filesystem::exists(st.summary);
     o << (k ? "," : "") << "\n    {\"id\": " << jsonString(st.id) << ", \"subject\": " << jsonString(st.subject)
       << ", \"trial\": " << (st.trial.empty() ? "null" : jsonString(st.trial))
       << ", \"task\": " << (st.task.empty() ? "null" : jsonString(st.task))
@@ -544,7 +550,7 @@ std::string batchJson(const Plan& plan, const std::string& started, const std::s
       << ", \"reason\": " << (reason.empty() ? "null" : jsonString(reason))
       << ", \"log\": " << jsonString("logs/" + stepFileName(st.id) + ".log")
       << ", \"out_dir\": " << jsonString(relative(plan, st.out_dir))
-      << ", \"summary\": " << (has_summary ? jsonString(relative(plan, st.done_file)) : "null")
+      << ", \"summary\": " << (has_summary ? jsonString(relative(plan, st.summary)) : "null")
       << ", \"seconds\": " << secondsOf(seconds);
     if (st.kind == "calibrate") {
       o << ", \"trials\": [";

@@ -13,8 +13,9 @@
 #include "rea/model/urdf_writer.hpp"
 #include "rea/rea/osim_export.hpp"
 #include "rea/rea/outputs.hpp"
+#include "rea/rea/segment_frames.hpp"
 
-#include <nlohmann/json.hpp>
+#include "summary_json.hpp"
 
 namespace rea::rea {
 
@@ -69,12 +70,10 @@ Eigen::RowVector3d meanOf(const io::Storage& s, int c) {
 
 namespace {
 
-using Json = nlohmann::ordered_json;
-
-/// A number as JSON, null when not finite (JSON has no NaN).
-Json number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
-
-Json triple(const Eigen::Vector3d& v) { return Json::array({number(v.x()), number(v.y()), number(v.z())}); }
+using summary_json::Json;
+using summary_json::number;
+using summary_json::triple;
+using summary_json::initialCheckJson;
 
 Json rmsJson(const prep::IkSequence& s, const RunResult& r) {
   Json o = Json::object();
@@ -119,6 +118,19 @@ Json loadsJson(const RunConfig& cfg, const RunResult& r) {
   return a;
 }
 
+Json segmentsJson(const RunResult& r) {
+  Json a = Json::array();
+  for (const SegmentShape& sh : segmentShapes(r.model, r.final_point.params)) {
+    Json e = {{"link", sh.link}, {"parent", sh.parent}, {"mass_kg", number(sh.mass)}};
+    if (sh.mass > 0.0) {
+      e["centre_m"] = triple(sh.centre);
+      e["semi_axes_m"] = Json::array({triple(sh.semi_axes.col(0)), triple(sh.semi_axes.col(1)), triple(sh.semi_axes.col(2))});
+    }
+    a.push_back(e);
+  }
+  return a;
+}
+
 Json qualityJson(const RunResult& r) {
   Json limits = Json::array(), accelerations = Json::array();
   for (const LimitExcursion& e : r.quality.beyond_limits)
@@ -135,17 +147,6 @@ Json qualityJson(const RunResult& r) {
           {"largest_accelerations", accelerations},
           {"fell_back_to_state_only", r.fell_back_to_state_only},
           {"flags", r.quality.flags}};
-}
-
-Json initialCheckJson(const InitialResidualCheck& c) {
-  return {{"mean_force_N", triple(c.mean_force)},
-          {"mean_force_fraction_of_weight", number(c.mean_force_fraction)},
-          {"mean_moment_com_Nm", triple(c.mean_moment_com)},
-          {"com_offset_mm", number(1000.0 * c.com_offset_m)},
-          {"predicted_com_drift_mm", number(1000.0 * c.predicted_drift_m)},
-          {"mean_force_measured_loads_only_N", triple(c.mean_force_measured)},
-          {"rms_force_N", number(c.rms_force)},
-          {"rms_moment_Nm", number(c.rms_moment)}};
 }
 
 Json provenanceJsonOf(const Provenance& p) {
@@ -168,6 +169,9 @@ std::string formatSummaryJson(const RunConfig& cfg, const RunResult& r, const Su
   o["dof_independent"] = r.initial.q0.size();
   o["window_s"] = Json::array({number(r.trial.markers.times[0]), number(r.trial.markers.times[r.trial.markers.numFrames() - 1])});
   o["window"] = r.trial.window.description;
+  // The feet's stances over the trial and the gait events they give: the report shows the ones
+  // just before the window, what the window was cut from.
+  summary_json::stancesJson(r.trial.stances, o);
   o["frames"] = r.trial.markers.numFrames();
   o["integrator"] = cfg.integrator.kind == Integrator::Rk4 ? "rk4" : "cvodes";
   o["rk4_substeps"] = cfg.integrator.substeps;
@@ -233,6 +237,7 @@ std::string formatSummaryJson(const RunConfig& cfg, const RunResult& r, const Su
       gains[r.variables[i].name.substr(r.variables[i].name.find(':') + 1)] = number(r.solution[Eigen::Index(i)]);
   if (gains.empty()) gains["all"] = number(cfg.gains.fixed_kp);
   o["gains_kp"] = gains;
+  o["segments"] = segmentsJson(r);
   o["quality"] = qualityJson(r);
   // The root rows of the REA's joint moments are its eliminated residual; the IK motion's are
   // what a lab's inverse dynamics leaves at the pelvis.
@@ -373,6 +378,7 @@ void writeTrialFiles(io::OutputSet& out, const RunConfig& cfg, const RunResult& 
   io::writeStorage(file("ik_joint_powers"), r.ik_joint_powers);
   // For OpenSim's tools: the REA's exact motion (q, u, u̇) and the loads of the ground reactions.
   io::writeStorage(file("states"), reaStates(r), 17);
+  io::writeStorage(file("segment_frames"), segmentFrames(r.model, r.final_point.params, r.rea.times, r.rea.q), 9);
   writeText(file("external_loads"), reaExternalLoadsXml(r, outputName("ground_reactions", stem)));
   writeText(file("report"), formatReport(cfg, r));
 }

@@ -2,7 +2,7 @@
 every image decoded (complete, naturalWidth > 0), every relative link and image file present,
 no console errors; and the figures on the pages (data-key / data-value cells, the Table 2
 cells' data-mean / data-sd) and in summaries.csv against the summary.json files.
-  check_pages.py --trial RUN_DIR --batch BATCH_DIR --table3 DIR --work TMP"""
+  check_pages.py --trial RUN_DIR --batch BATCH_DIR --table3 DIR [--step SUMMARY PAGE] --work TMP"""
 import argparse
 import csv
 import json
@@ -166,6 +166,13 @@ def check_trial(drv, run, summary="summary.json", page=None, motion="walk_calib_
             shown[k] = json.loads(canvas.get_attribute("data-model"))
             worst = max(abs(a - b / 1000.0) for p, q in zip(shown[k], trc[k]) if p for a, b in zip(p, q))
             check(worst < 2e-5, f"3D view: frame {k}'s markers differ from the .trc by {worst} m")
+            # The segments' ellipsoid centres: the body's origin plus its turned centre of mass,
+            # from _segments.sto and summary.json (a rotation matrix here, a quaternion product there).
+            centres = json.loads(canvas.get_attribute("data-segments"))
+            want = segment_centres(os.path.join(run, s["files"]["segment_frames"]), s["segments"], k)
+            check(len(centres) == len(want) and len(want) >= 10, f"3D view: {len(centres)} segments drawn, expected {len(want)}")
+            worst = max((abs(a - b) for p, q in zip(centres, want) for a, b in zip(p, q)), default=1.0)
+            check(worst < 2e-5, f"3D view: frame {k}'s segment centres differ from _segments.sto by {worst} m")
         moved = max(abs(a - b) for p, q in zip(shown[0], shown[len(trc) // 2]) if p and q for a, b in zip(p, q))
         check(moved > 0.05, f"3D view: the markers moved {moved} m from the first frame to the middle one")
     # Gait events: inside the window, both sides in contact some time.
@@ -202,6 +209,26 @@ def check_trial(drv, run, summary="summary.json", page=None, motion="walk_calib_
           all(other not in text for other in ("walk_calib_truth.mot", "walk_track_truth.mot") if other != motion),
           "trial page: the initial motion named in the provenance is not shown")
     print(f"trial page: {page} checked")
+
+
+def segment_centres(path, shapes, k):
+    """Each body with mass: origin + R(q) · centre of mass at row k of _segments.sto."""
+    lines = open(path).read().splitlines()
+    end = next(i for i, l in enumerate(lines) if l.strip().lower() == "endheader")
+    cols = lines[end + 1].split("\t")
+    row = [float(x) for x in lines[end + 2 + k].split("\t")]
+    out = []
+    for sh in shapes:
+        if not sh.get("semi_axes_m"):
+            continue
+        v = {c: row[cols.index(f"{sh['link']}_{c}")] for c in ("x", "y", "z", "qw", "qx", "qy", "qz")}
+        w, x, y, z = v["qw"], v["qx"], v["qy"], v["qz"]
+        R = [[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+             [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+             [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]]
+        c = sh["centre_m"]
+        out.append([v[a] + sum(R[i][j] * c[j] for j in range(3)) for i, a in enumerate("xyz")])
+    return out
 
 
 def read_trc_mm(path):
@@ -353,12 +380,46 @@ def check_table3(drv, d):
     print("table3 checked")
 
 
+def check_step(drv, summary_path, page):
+    """An IK or scale step's page: loads, and its figures are its summary's; the IK page's
+    per-segment figures are recomputed from the errors file it names, independently."""
+    s = json.load(open(summary_path))
+    load(drv, page, 1 if s["step"] == "scale" else 2)
+    c = cells(drv)
+    if s["step"] == "ik":
+        for g, v in s["rms_mm"].items():
+            check(close(num(c.get("rms_mm." + g, [(None,)])[0][0]), v["rms"]), f"IK page: rms_mm.{g}")
+        for m in s["markers"]:
+            check(close(num(c.get("marker." + m["name"], [(None,)])[0][0]), m["rms_mm"]), f"IK page: marker {m['name']}")
+        # The summary's all-marker RMS against the errors file (mm, raw markers).
+        rows = list(csv.reader(open(os.path.join(os.path.dirname(summary_path), s["files"]["marker_errors"]))))
+        cols = [i for i, n in enumerate(rows[0]) if n.endswith("_mm") and n[:-3] in {m["name"] for m in s["markers"]}]
+        vals = [float(r[i]) for r in rows[1:] for i in cols if r[i] not in ("", "nan", "NaN")]
+        check(close(math.sqrt(sum(v * v for v in vals) / len(vals)), s["rms_mm"]["all"]["rms"], rel=1e-5),
+              "IK summary: all-marker RMS differs from its errors file")
+        ev = drv.find_elements(By.CSS_SELECTOR, "#events-around-window tr.before")
+        w0 = s["window_s"][0]
+        want = {(e["foot"], e["event"]) for e in s["gait_events"] if e["time_s"] <= w0 + 1e-6}
+        check(len(ev) == len(want), f"IK page: {len(ev)} events before the window, expected {len(want)}")
+    else:
+        for x in s["plausibility"]:
+            check(close(num(c.get("length." + x["name"], [(None,)])[0][0]), x["measured_m"]), f"scale page: {x['name']}")
+        for m in s["marker_residuals"]:
+            shown = num(c.get("after." + m["name"], [("x",)])[0][0])
+            check(shown is None if m["after_mm"] is None else close(shown, m["after_mm"]), f"scale page: {m['name']}")
+        total = sum(x["mass_kg"] for x in s["segments"])
+        check(close(total, s["mass_kg"], rel=1e-6), f"scale summary: segment masses sum to {total}, mass {s['mass_kg']}")
+    print(f"{s['step']} page checked: {page}")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--trial")
     ap.add_argument("--joint")
     ap.add_argument("--batch")
     ap.add_argument("--table3")
+    ap.add_argument("--step", nargs=2, action="append", default=[], metavar=("SUMMARY", "PAGE"),
+                    help="an IK or scale step's summary and its page")
     ap.add_argument("--work", required=True)
     ap.add_argument("--expect-trials", type=int, default=5, help="trials with a summary in --batch")
     ap.add_argument("--expect-tasks", default="walking,running", help="its tasks, in the page's order")
@@ -374,6 +435,8 @@ def main():
             check_batch(drv, a.batch, a.expect_trials, tuple(a.expect_tasks.split(",")))
         if a.table3:
             check_table3(drv, a.table3)
+        for summary, page in a.step:
+            check_step(drv, summary, page)
     finally:
         drv.quit()
     print(f"check_pages: {checks} checks, {len(failures)} failed")

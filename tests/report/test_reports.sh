@@ -100,9 +100,21 @@ t3="$tmp/table3"
 "$py" "$report" table3 "$t3" >"$tmp/t3.out" 2>&1 || { cat "$tmp/t3.out"; fail "rea-report.py table3"; }
 for f in table3.md table3_report.csv table3.png; do [ -s "$t3/$f" ] || fail "no $t3/$f"; done
 
+echo "== the scale and IK steps' pages (a static and a walking trial of the synthetic subject)"
+bin="$(dirname "$calibrate")"
+"$synth" --urdf "$root/models/rea_1bjm.urdf" --markers "$root/models/rea_1bjm_markers.yaml" \
+  --out "$tmp/syn" --noise-mm 1.0 --seed 1 >"$tmp/syn.log" 2>&1 || { cat "$tmp/syn.log"; fail "rea_synth --out"; }
+sed "s#\.\./out/demo/synthetic#$tmp/syn#g" "$root/config/scale_synthetic.yaml" >"$tmp/scale.yaml"
+sed "s#\.\./out/demo/synthetic#$tmp/syn#g" "$root/config/ik_synthetic.yaml" >"$tmp/ik.yaml"
+"$bin/rea_scale" --config "$tmp/scale.yaml" >"$tmp/scale.log" 2>&1 || { tail "$tmp/scale.log"; fail "rea_scale"; }
+"$bin/rea_ik" --config "$tmp/ik.yaml" >"$tmp/ik.log" 2>&1 || { tail "$tmp/ik.log"; fail "rea_ik"; }
+scale_page=$("$py" "$report" step "$tmp/syn/subject_scale_summary.json") || fail "rea-report.py step (scale)"
+ik_page=$("$py" "$report" step "$tmp/syn/ik/walk_ik_summary.json") || fail "rea-report.py step (IK)"
+
 echo "== pages in headless Chromium, figures against summary.json"
-"$py" "$here/check_pages.py" --trial "$run" --joint "$tmp/runs/joint" --batch "$b" --table3 "$t3" --work "$tmp/chrome" ||
-  fail "page checks"
+"$py" "$here/check_pages.py" --trial "$run" --joint "$tmp/runs/joint" --batch "$b" --table3 "$t3" \
+  --step "$tmp/syn/subject_scale_summary.json" "$scale_page" --step "$tmp/syn/ik/walk_ik_summary.json" "$ik_page" \
+  --work "$tmp/chrome" || fail "page checks"
 
 echo "== a trial page whose run changed is rebuilt; a batch where nothing finished says so"
 one=$("$py" -c "import json,sys; b=json.load(open(sys.argv[1])); print(next(s['summary'] for s in b['steps'] if s['summary'] and s['step'] == 'track'))" "$b/batch.json")

@@ -38,6 +38,8 @@ struct Step {
   std::vector<std::string> inputs;  ///< every file it reads besides the config (absolute)
   /// calibrate: its trials (name, task) in the run's order (`trials:` and trial_summaries).
   std::vector<std::pair<std::string, std::string>> calibration_trials;
+  /// The step's summary (absolute): summary.json of an REA run, the IK or scale step's own.
+  std::string summary;
 };
 
 struct Plan {

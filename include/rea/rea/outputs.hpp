@@ -27,4 +27,23 @@ const std::vector<OutputFile>& outputFiles();
 /// The file name of `role` for `stem` (throws std::out_of_range for an unknown role).
 std::string outputName(const std::string& role, const std::string& stem);
 
+/// A file of the steps before the REA (rea_ik, rea_scale): role, suffix, when it is written.
+struct StepOutputFile {
+  const char* role;     ///< the key in the step's summary `files`
+  const char* suffix;   ///< appended to the stem
+  const char* written;  ///< "always", or the setting that asks for it
+  const char* content;  ///< one line: what the file holds
+};
+
+/// rea_ik's set (stem = ik.output.name + "_ik"), its summary first.
+const std::vector<StepOutputFile>& ikOutputFiles();
+/// rea_scale's set: the summary's stem is the report's name without its extension; the model,
+/// marker set and report are named by scale.output.{urdf, markers, report}.
+const std::vector<StepOutputFile>& scaleOutputFiles();
+/// The name of `role` of `files` for `stem` (throws std::out_of_range for an unknown role).
+std::string stepOutputName(const std::vector<StepOutputFile>& files, const std::string& role, const std::string& stem);
+
+/// Version of the IK and scale summaries' layout.
+constexpr int kStepSummarySchemaVersion = 1;
+
 }  // namespace rea::rea
