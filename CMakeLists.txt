@@ -80,17 +80,17 @@ rea_module(dynamics rea_lib_model Ceres::ceres)
 rea_module(config yaml-cpp)
 rea_module(prep rea_lib_io rea_lib_config rea_lib_dynamics rea_lib_model Ceres::ceres)
 find_package(Threads REQUIRED)
-rea_module(batch rea_lib_rea rea_lib_prep rea_lib_config rea_lib_io yaml-cpp)
-rea_module(rea rea_lib_cli rea_lib_prep rea_lib_io rea_lib_config rea_lib_dynamics rea_lib_model Ceres::ceres
+rea_module(batch rea_lib_elim rea_lib_prep rea_lib_config rea_lib_io yaml-cpp)
+rea_module(elim rea_lib_cli rea_lib_prep rea_lib_io rea_lib_config rea_lib_dynamics rea_lib_model Ceres::ceres
            Threads::Threads nlohmann_json::nlohmann_json)
 # CVODES (SUNDIALS 6, Debian's libsundials-dev ships the CMake package): the REA's second
 # integrator, private to rollout_cvodes.cpp.
 find_package(SUNDIALS 6 REQUIRED COMPONENTS cvodes nvecserial)
-target_link_libraries(rea_lib_rea PRIVATE SUNDIALS::cvodes SUNDIALS::nvecserial)
+target_link_libraries(rea_lib_elim PRIVATE SUNDIALS::cvodes SUNDIALS::nvecserial)
 
 add_library(rea INTERFACE)
 target_link_libraries(rea INTERFACE rea_lib_cli rea_lib_io rea_lib_model rea_lib_dynamics
-                      rea_lib_config rea_lib_prep rea_lib_rea rea_lib_batch)
+                      rea_lib_config rea_lib_prep rea_lib_elim rea_lib_batch)
 target_compile_definitions(rea INTERFACE REA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # Thin command-line programs: one per file in apps/.
@@ -167,8 +167,8 @@ endif()
 # The Jet instantiations: GCC's default inlining budget leaves Eigen's 8/32-wide derivative
 # loops as calls inside every Jet operation; a larger budget inlines them.
 set_source_files_properties(${CMAKE_SOURCE_DIR}/src/dynamics/instantiate.cpp
-  ${CMAKE_SOURCE_DIR}/src/rea/closed_loop.cpp ${CMAKE_SOURCE_DIR}/src/rea/rollout.cpp
-  ${CMAKE_SOURCE_DIR}/src/rea/inertial_columns.cpp ${CMAKE_SOURCE_DIR}/src/rea/problem.cpp PROPERTIES
+  ${CMAKE_SOURCE_DIR}/src/elim/closed_loop.cpp ${CMAKE_SOURCE_DIR}/src/elim/rollout.cpp
+  ${CMAKE_SOURCE_DIR}/src/elim/inertial_columns.cpp ${CMAKE_SOURCE_DIR}/src/elim/problem.cpp PROPERTIES
   COMPILE_OPTIONS "--param=max-inline-insns-single=1200;--param=max-inline-insns-auto=200;--param=inline-unit-growth=400"
   COMPILE_DEFINITIONS "EIGEN_STRONG_INLINE=__attribute__((always_inline)) inline")
 

@@ -1,7 +1,7 @@
 // rea_calibrate: the enhanced REA on a calibration trial, calibrating the model's joint and
-// inertial parameters (Mod 4) with Mods 1-3. Config: rea/rea/run.hpp; outputs: rea/rea/results.hpp.
+// inertial parameters (Mod 4) with Mods 1-3. Config: rea/elim/run.hpp; outputs: rea/elim/results.hpp.
 #include "rea/cli/args.hpp"
-#include "rea/rea/command.hpp"
+#include "rea/elim/command.hpp"
 
 namespace {
 
@@ -20,5 +20,5 @@ const char* kUsage =
 
 int main(int argc, char** argv) {
   return rea::cli::runMain(argc, argv, kUsage, {"config", "mods", "out", "max-iterations", "print-config", "config-docs"},
-                           [](const rea::cli::Args& a) { return rea::rea::runCommand(a, true); });
+                           [](const rea::cli::Args& a) { return rea::elim::runCommand(a, true); });
 }

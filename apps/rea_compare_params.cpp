@@ -2,7 +2,7 @@
 #include <iostream>
 
 #include "rea/cli/args.hpp"
-#include "rea/rea/truth.hpp"
+#include "rea/elim/truth.hpp"
 
 namespace {
 
@@ -15,7 +15,7 @@ const char* kUsage =
 
 int main(int argc, char** argv) {
   return rea::cli::runMain(argc, argv, kUsage, {"truth", "calibrated"}, [](const rea::cli::Args& a) {
-    std::cout << rea::rea::compareWithTruth(a.required("truth"), a.required("calibrated"));
+    std::cout << rea::elim::compareWithTruth(a.required("truth"), a.required("calibrated"));
     return 0;
   });
 }

@@ -1,5 +1,5 @@
 // rea_ik: inverse kinematics of one trial from a YAML run config (see rea/prep/ik_config.hpp and
-// rea/prep/trial.hpp for the schema). Writes the files of rea::rea::ikOutputFiles() into
+// rea/prep/trial.hpp for the schema). Writes the files of rea::elim::ikOutputFiles() into
 // output.dir as one set (io::OutputSet): all of them replace the previous run's, or none do.
 #include <algorithm>
 #include <cmath>
@@ -13,9 +13,9 @@
 #include "rea/model/urdf_loader.hpp"
 #include "rea/prep/ik_config.hpp"
 #include "rea/prep/undetermined.hpp"
-#include "rea/rea/initial_motion.hpp"
-#include "rea/rea/outputs.hpp"
-#include "rea/rea/step_summaries.hpp"
+#include "rea/elim/initial_motion.hpp"
+#include "rea/elim/outputs.hpp"
+#include "rea/elim/step_summaries.hpp"
 #include "rea/cli/version.hpp"
 
 namespace {
@@ -87,17 +87,17 @@ int run(const rea::cli::Args& args) {
   requireFiniteCoordinates(result.sequence, trial.settings.markersFile);
   markUndetermined(result, cfg, trial);
   // The residual the IK motion leaves under the loads, over the window (what the REA removes).
-  const rea::rea::InitialResidualCheck check = rea::rea::checkIkMotion(
+  const rea::elim::InitialResidualCheck check = rea::elim::checkIkMotion(
       rea::model::loadUrdfFile(cfg.model_path), result.marker_set, trial, result.sequence.q,
       result.plate_mass.mass_kg);
   result.warnings.insert(result.warnings.end(), check.warnings.begin(), check.warnings.end());
   // One result set: all of it replaces the previous run's outputs, or none of it does.
   rea::io::OutputSet out(cfg.output_dir);
   const std::string stem = cfg.output_name + "_ik";
-  const auto& files = rea::rea::ikOutputFiles();
-  rea::rea::StepFiles written;
+  const auto& files = rea::elim::ikOutputFiles();
+  rea::elim::StepFiles written;
   const auto path = [&](const std::string& role) {
-    written.emplace_back(role, rea::rea::stepOutputName(files, role, stem));
+    written.emplace_back(role, rea::elim::stepOutputName(files, role, stem));
     return out.add(written.back().second);
   };
   const std::string summary_path = path("summary");
@@ -111,9 +111,9 @@ int run(const rea::cli::Args& args) {
                                   " markers re-estimated by rea_ik from " + trial.settings.markersFile);
   const std::string report = rea::prep::formatIkReport(cfg, trial, result);
   writeText(path("report"), report);
-  writeText(summary_path, rea::rea::formatIkSummaryJson(cfg, trial, result, trial.hasForces() ? &check : nullptr,
+  writeText(summary_path, rea::elim::formatIkSummaryJson(cfg, trial, result, trial.hasForces() ? &check : nullptr,
                                                         written, rea::cli::versionLine("rea_ik")));
-  for (const rea::rea::StepOutputFile& f : files)  // the previous run's optional files go
+  for (const rea::elim::StepOutputFile& f : files)  // the previous run's optional files go
     if (std::none_of(written.begin(), written.end(), [&](const auto& w) { return w.first == f.role; }))
       out.remove(stem + f.suffix);
   out.commit();

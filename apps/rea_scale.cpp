@@ -16,8 +16,8 @@
 #include "rea/model/model.hpp"
 #include "rea/prep/scale.hpp"
 #include "rea/cli/version.hpp"
-#include "rea/rea/outputs.hpp"
-#include "rea/rea/step_summaries.hpp"
+#include "rea/elim/outputs.hpp"
+#include "rea/elim/step_summaries.hpp"
 
 namespace {
 
@@ -64,12 +64,12 @@ void writeText(const std::string& path, const std::string& text) {
 /// The summary sits beside the report: its name without the extension, then "_summary.json".
 std::string summaryPath(const std::string& report) {
   std::filesystem::path p(report);
-  return (p.parent_path() / (p.stem().string() + rea::rea::stepOutputName(rea::rea::scaleOutputFiles(), "summary", "")))
+  return (p.parent_path() / (p.stem().string() + rea::elim::stepOutputName(rea::elim::scaleOutputFiles(), "summary", "")))
       .string();
 }
 
 /// role → the file's path as seen from the summary's folder.
-rea::rea::StepFiles scaleFiles(const rea::prep::ScaleConfig& c, const std::string& summary) {
+rea::elim::StepFiles scaleFiles(const rea::prep::ScaleConfig& c, const std::string& summary) {
   const std::filesystem::path from = std::filesystem::absolute(summary).parent_path();
   const auto rel = [&](const std::string& p) {
     return std::filesystem::absolute(p).lexically_normal().lexically_relative(from).string();
@@ -108,7 +108,7 @@ int run(const rea::cli::Args& args) {
                             "calibrated by rea_scale from " + prep::calibrationTrial(config));
   writeText(out.stage(config.output_report), report);
   const std::string summary = summaryPath(config.output_report);
-  writeText(out.stage(summary), rea::rea::formatScaleSummaryJson(config, result, scaleFiles(config, summary),
+  writeText(out.stage(summary), rea::elim::formatScaleSummaryJson(config, result, scaleFiles(config, summary),
                                                                  rea::cli::versionLine("rea_scale")));
   out.commit();
   std::cout << report;

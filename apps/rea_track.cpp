@@ -1,7 +1,7 @@
 // rea_track: the REA on any trial with a (calibrated) model: Mods 1-3, the parameters fixed.
-// Config: rea/rea/run.hpp; outputs: rea/rea/results.hpp.
+// Config: rea/elim/run.hpp; outputs: rea/elim/results.hpp.
 #include "rea/cli/args.hpp"
-#include "rea/rea/command.hpp"
+#include "rea/elim/command.hpp"
 
 namespace {
 
@@ -17,5 +17,5 @@ const char* kUsage =
 
 int main(int argc, char** argv) {
   return rea::cli::runMain(argc, argv, kUsage, {"config", "mods", "out", "max-iterations", "print-config", "config-docs"},
-                           [](const rea::cli::Args& a) { return rea::rea::runCommand(a, false); });
+                           [](const rea::cli::Args& a) { return rea::elim::runCommand(a, false); });
 }

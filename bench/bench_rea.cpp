@@ -9,13 +9,13 @@
 #include "rea/dynamics/derivatives.hpp"
 #include "rea/model/urdf_loader.hpp"
 #include "rea/prep/synthetic.hpp"
-#include "rea/rea/closed_loop.hpp"
-#include "rea/rea/problem.hpp"
-#include "rea/rea/rollout.hpp"
+#include "rea/elim/closed_loop.hpp"
+#include "rea/elim/problem.hpp"
+#include "rea/elim/rollout.hpp"
 
 namespace {
 
-namespace R = rea::rea;
+namespace R = rea::elim;
 using rea::VecX;
 namespace model = rea::model;
 namespace prep = rea::prep;

@@ -1,7 +1,7 @@
 # The enhanced REA (Mods 1-4) calibrating ONE model on two consecutive running cycles of OpenSim
 # example subject02 (right heel strikes 1.117 -> 1.783 -> 2.483 s): each cycle has its own
 # initial state, tracked curves and gains, the joint and inertial parameters are shared
-# (rea/rea/run.hpp, runReaTrials). The IK of each window is solved here (no initial_motion),
+# (rea/elim/run.hpp, runReaTrials). The IK of each window is solved here (no initial_motion),
 # with rea_ik's weights and its refined marker offsets.
 # Run: rea_scale --config config/scale_running_subject02.yaml
 #      rea_ik --config config/ik_running_subject02.yaml        (the refined marker set)

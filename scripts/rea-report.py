@@ -1114,7 +1114,7 @@ def quality_section(s):
     return "\n".join(out)
 
 
-# summary.json `files` roles (include/rea/rea/outputs.hpp) to the suffixes this script keys by.
+# summary.json `files` roles (include/rea/elim/outputs.hpp) to the suffixes this script keys by.
 CONTRACT_SUFFIX = {
     "motion": "_rea.mot", "model_markers": "_rea_markers.trc", "marker_errors": "_rea_errors.csv",
     "residuals": "_residuals.sto", "ik_residuals": "_ik_residuals.sto", "ground_reactions": "_grf.sto",

@@ -17,7 +17,7 @@
 #include "rea/prep/ik_config.hpp"
 #include "rea/prep/scale.hpp"
 #include "rea/prep/trial.hpp"
-#include "rea/rea/run.hpp"
+#include "rea/elim/run.hpp"
 #include "support/hostile.hpp"
 
 namespace {
@@ -41,7 +41,7 @@ std::map<std::string, std::string> pathsRead(const std::string& file) {
     const rea::prep::IkRunConfig c = rea::prep::parseIkConfig(root["ik"]);
     out = {{"model", c.model_path}, {"markers", c.marker_set_path}, {"dir", c.output_dir}};
   } else {
-    const rea::rea::RunConfig c = rea::rea::parseRunConfig(root["rea"]);
+    const rea::elim::RunConfig c = rea::elim::parseRunConfig(root["rea"]);
     out = {{"model", c.model_path}, {"markers", c.marker_set_path}, {"motion", c.initial_motion},
            {"dir", c.output_dir}};
   }

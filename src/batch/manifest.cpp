@@ -15,7 +15,7 @@
 #include "rea/config/config.hpp"
 #include "rea/io/atomic_file.hpp"
 #include "rea/prep/trial.hpp"
-#include "rea/rea/outputs.hpp"
+#include "rea/elim/outputs.hpp"
 
 namespace rea::batch {
 
@@ -323,7 +323,7 @@ class Planner {
     owned["scale"]["output"]["markers"] = *markers;
     owned["scale"]["output"]["report"] = st.out_dir + "/" + s.name + "_scale.txt";
     st.done_file = *model;
-    st.summary = st.out_dir + "/" + s.name + "_scale" + ::rea::rea::stepOutputName(::rea::rea::scaleOutputFiles(), "summary", "");
+    st.summary = st.out_dir + "/" + s.name + "_scale" + ::rea::elim::stepOutputName(::rea::elim::scaleOutputFiles(), "summary", "");
     st.inputs = {s.static_trial, s.marker_set};
     *id = add(st, stepConfig(s, "scale", nullptr, owned)).id;
   }
@@ -344,7 +344,7 @@ class Planner {
     // rea_ik re-estimates listed markers' offsets (ik.refine_offsets): the REA starts from those.
     if (doc["ik"]["refine_offsets"]) *refined = st.out_dir + "/" + t.name + "_ik_markers_refined.yaml";
     st.done_file = *motion;
-    st.summary = st.out_dir + "/" + ::rea::rea::stepOutputName(::rea::rea::ikOutputFiles(), "summary", t.name + "_ik");
+    st.summary = st.out_dir + "/" + ::rea::elim::stepOutputName(::rea::elim::ikOutputFiles(), "summary", t.name + "_ik");
     st.inputs = t.files;
     st.inputs.push_back(model);
     st.inputs.push_back(markers);

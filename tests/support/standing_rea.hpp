@@ -1,6 +1,6 @@
 // The 1BJM model standing on its right foot (its weight under the heel, constant) and tracking
 // a few harmonics from its initial state with kp = 100, kv = 20: a small closed loop for the
-// rollout tests (test_rea_cvodes, test_rea_no_alloc).
+// rollout tests (test_elim_cvodes, test_elim_no_alloc).
 #pragma once
 
 #include <limits>
@@ -9,13 +9,13 @@
 #include <Eigen/Core>
 
 #include "rea/model/urdf_loader.hpp"
-#include "rea/rea/rollout.hpp"
+#include "rea/elim/rollout.hpp"
 
 namespace rea::test {
 
-using ::rea::rea::ClosedLoopModel;
-using ::rea::rea::DesignPoint;
-using ::rea::rea::GroundLoads;
+using ::rea::elim::ClosedLoopModel;
+using ::rea::elim::DesignPoint;
+using ::rea::elim::GroundLoads;
 
 inline constexpr double kPi = 3.14159265358979323846;
 
@@ -58,7 +58,7 @@ struct Standing {
     point.curves.omega = 2.0 * kPi;
     point.curves.q0 = point.q0;
     point.curves.v0 = point.v0;
-    point.curves.a = Eigen::MatrixXd::Zero(n, ::rea::rea::kCurveTerms);
+    point.curves.a = Eigen::MatrixXd::Zero(n, ::rea::elim::kCurveTerms);
     point.curves.a(index("hip_flexion_r"), 4) = 3.0;    // cos ωt
     point.curves.a(index("knee_angle_r"), 5) = -4.0;    // sin ωt
     point.curves.a(index("lumbar_extension"), 1) = 0.5; // t

@@ -1,0 +1,69 @@
+#include "rea/elim/curves.hpp"
+
+#include <Eigen/QR>
+#include <cmath>
+#include <stdexcept>
+
+namespace rea::elim {
+
+void curveBasis(double t, double omega, double* phi, double* Phi1, double* Phi2) {
+  // Polynomial terms: t^m -> t^(m+1)/(m+1) -> t^(m+2)/((m+1)(m+2)).
+  double tm = 1.0;
+  for (int m = 0; m < 4; ++m) {
+    phi[m] = tm;
+    Phi1[m] = tm * t / (m + 1);
+    Phi2[m] = tm * t * t / ((m + 1) * (m + 2));
+    tm *= t;
+  }
+  // cos kωt -> sin(kωt)/(kω) -> (1 − cos kωt)/(kω)²;
+  // sin kωt -> (1 − cos kωt)/(kω) -> t/(kω) − sin(kωt)/(kω)².
+  for (int k = 1; k <= 8; ++k) {
+    const double w = k * omega, c = std::cos(w * t), s = std::sin(w * t);
+    const int ic = 2 * k + 2, is = 2 * k + 3;
+    phi[ic] = c;
+    Phi1[ic] = s / w;
+    Phi2[ic] = (1.0 - c) / (w * w);
+    phi[is] = s;
+    Phi1[is] = (1.0 - c) / w;
+    Phi2[is] = t / w - s / (w * w);
+  }
+}
+
+void TrackedCurves::evaluate(double t, CurvePoint& out) const {
+  curveBasis(t, omega, out.phi.data(), out.Phi1.data(), out.Phi2.data());
+  out.a.noalias() = a * out.phi;
+  out.v.noalias() = a * out.Phi1;
+  out.v += v0;
+  out.q.noalias() = a * out.Phi2;
+  out.q += q0 + v0 * t;
+}
+
+TrackedCurves fitCurves(const Eigen::VectorXd& times, const Eigen::MatrixXd& values,
+                        double period) {
+  if (!(period > 0.0)) throw std::invalid_argument("fitCurves: the window length must be positive");
+  if (times.size() != values.rows())
+    throw std::invalid_argument("fitCurves: times and values differ in length");
+  const int frames = int(times.size());
+  TrackedCurves curves;
+  curves.omega = 2.0 * M_PI / period;
+  // Columns: q'(0), q̇'(0) t, then Phi2 of each basis term.
+  Eigen::MatrixXd X(frames, kCurveTerms + 2);
+  double phi[kCurveTerms], Phi1[kCurveTerms], Phi2[kCurveTerms];
+  for (int f = 0; f < frames; ++f) {
+    curveBasis(times[f], curves.omega, phi, Phi1, Phi2);
+    X(f, 0) = 1.0;
+    X(f, 1) = times[f];
+    for (int k = 0; k < kCurveTerms; ++k) X(f, 2 + k) = Phi2[k];
+  }
+  const Eigen::VectorXd scale = X.colwise().norm().transpose().cwiseMax(1e-300);
+  const Eigen::MatrixXd Xs = X * scale.cwiseInverse().asDiagonal();
+  Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(Xs);
+  cod.setThreshold(1e-10);
+  const Eigen::MatrixXd coef = scale.cwiseInverse().asDiagonal() * cod.solve(values);
+  curves.q0 = coef.row(0).transpose();
+  curves.v0 = coef.row(1).transpose();
+  curves.a = coef.bottomRows(kCurveTerms).transpose();
+  return curves;
+}
+
+}  // namespace rea::elim
