@@ -165,12 +165,15 @@ if(REA_BUILD_TESTS)
 endif()
 
 # The Jet instantiations: GCC's default inlining budget leaves Eigen's 8/32-wide derivative
-# loops as calls inside every Jet operation; a larger budget inlines them.
-set_source_files_properties(${CMAKE_SOURCE_DIR}/src/dynamics/instantiate.cpp
-  ${CMAKE_SOURCE_DIR}/src/elim/closed_loop.cpp ${CMAKE_SOURCE_DIR}/src/elim/rollout.cpp
-  ${CMAKE_SOURCE_DIR}/src/elim/inertial_columns.cpp ${CMAKE_SOURCE_DIR}/src/elim/problem.cpp PROPERTIES
-  COMPILE_OPTIONS "--param=max-inline-insns-single=1200;--param=max-inline-insns-auto=200;--param=inline-unit-growth=400"
-  COMPILE_DEFINITIONS "EIGEN_STRONG_INLINE=__attribute__((always_inline)) inline")
+# loops as calls inside every Jet operation; a larger budget inlines them (GCC's --param names:
+# other compilers keep their defaults).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(${CMAKE_SOURCE_DIR}/src/dynamics/instantiate.cpp
+    ${CMAKE_SOURCE_DIR}/src/elim/closed_loop.cpp ${CMAKE_SOURCE_DIR}/src/elim/rollout.cpp
+    ${CMAKE_SOURCE_DIR}/src/elim/inertial_columns.cpp ${CMAKE_SOURCE_DIR}/src/elim/problem.cpp PROPERTIES
+    COMPILE_OPTIONS "--param=max-inline-insns-single=1200;--param=max-inline-insns-auto=200;--param=inline-unit-growth=400"
+    COMPILE_DEFINITIONS "EIGEN_STRONG_INLINE=__attribute__((always_inline)) inline")
+endif()
 
 # Fuzz targets, one per reader (scripts/fuzz.sh builds and runs them with generated corpora).
 if(REA_FUZZ)

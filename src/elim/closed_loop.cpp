@@ -119,9 +119,12 @@ namespace {
 /// for d = (dx, 0, dz), plus m Fy / W about +Y. Columns: dx, dz, m.
 Eigen::Matrix3d registrationColumns(const Eigen::Vector3d& F, double weight_N) {
   Eigen::Matrix3d A;
+  // The matrix row by row:
+  // clang-format off
   A << 0.0, -F.y(), 0.0,
        -F.z(), F.x(), F.y() / weight_N,
        F.y(), 0.0, 0.0;
+  // clang-format on
   return A;
 }
 

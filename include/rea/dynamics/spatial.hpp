@@ -145,9 +145,12 @@ inline Mat3<S> rpyToMatrix(const Vec3<S>& rpy) {
   const S cp = cos(rpy.y()), sp = sin(rpy.y());
   const S cy = cos(rpy.z()), sy = sin(rpy.z());
   Mat3<S> R;
+  // The matrix row by row:
+  // clang-format off
   R << cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,
        sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,
        -sp, cp * sr, cp * cr;
+  // clang-format on
   return R;
 }
 
