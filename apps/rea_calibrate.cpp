@@ -19,6 +19,7 @@ const char* kUsage =
 }  // namespace
 
 int main(int argc, char** argv) {
-  return rea::cli::runMain(argc, argv, kUsage, {"config", "mods", "out", "max-iterations", "print-config", "config-docs"},
+  return rea::cli::runMain(argc, argv, kUsage,
+                           {"config", "mods", "out", "max-iterations", "print-config", "config-docs"},
                            [](const rea::cli::Args& a) { return rea::elim::runCommand(a, true); });
 }

@@ -38,8 +38,8 @@ int run(const rea::cli::Args& args) {
     const rea::io::Storage estimate = rea::io::readStorage(estimate_path, &warnings);
     for (const auto& w : warnings) std::cerr << "rea_compare_mot: warning: " << w << "\n";
     const auto diffs = rea::prep::compareStorages(truth, estimate, translational);
-    std::printf("%s against %s (%d common coordinates):\n", estimate_path.c_str(),
-                truth_path.c_str(), int(diffs.size()));
+    std::printf("%s against %s (%d common coordinates):\n", estimate_path.c_str(), truth_path.c_str(),
+                int(diffs.size()));
     std::fputs(rea::prep::formatDifferences(diffs).c_str(), stdout);
   } catch (const rea::io::InputError& e) {
     std::cerr << "rea_compare_mot: " << e.what() << "\n";
@@ -53,6 +53,4 @@ int run(const rea::cli::Args& args) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  return rea::cli::runMain(argc, argv, kUsage, {"truth", "estimate", "urdf"}, run);
-}
+int main(int argc, char** argv) { return rea::cli::runMain(argc, argv, kUsage, {"truth", "estimate", "urdf"}, run); }

@@ -45,8 +45,8 @@ std::vector<int> coordinateOrder(const rea::model::Model& model, const rea::cli:
   if (!args.has("coordinates")) return order;
   const std::vector<std::string> names = args.list("coordinates");
   if (int(names.size()) != model.nv())
-    throw ArgError("--coordinates lists " + std::to_string(names.size()) +
-                   " names but the model has " + std::to_string(model.nv()) + " movable joints");
+    throw ArgError("--coordinates lists " + std::to_string(names.size()) + " names but the model has " +
+                   std::to_string(model.nv()) + " movable joints");
   std::vector<bool> seen(model.nv(), false);
   for (int k = 0; k < model.nv(); ++k) {
     order[k] = model.jointIndex(names[k]);
@@ -56,8 +56,7 @@ std::vector<int> coordinateOrder(const rea::model::Model& model, const rea::cli:
   return order;
 }
 
-VecX<double> stateArgument(const rea::cli::Args& args, const std::string& key,
-                           const std::vector<int>& order) {
+VecX<double> stateArgument(const rea::cli::Args& args, const std::string& key, const std::vector<int>& order) {
   VecX<double> x = VecX<double>::Zero(int(order.size()));
   if (!args.has(key)) return x;
   const std::vector<double> values = args.numbers(key);
@@ -121,8 +120,8 @@ std::string jsonMarkers(const rea::model::Model& model, const rea::dynamics::Dat
     const rea::model::LinkFrame& f = model.link(m.body);
     const rea::Vec3<double> local = f.pose_in_body.R * m.offset + f.pose_in_body.p;
     const rea::Vec3<double> x = rea::dynamics::pointPosition(data, f.body, local);
-    s += (k ? ",\n    " : "\n    ") + jsonString(m.name) + ": [" + number(x.x()) + ", " +
-         number(x.y()) + ", " + number(x.z()) + "]";
+    s += (k ? ",\n    " : "\n    ") + jsonString(m.name) + ": [" + number(x.x()) + ", " + number(x.y()) + ", " +
+         number(x.z()) + "]";
   }
   return s + "}";
 }
@@ -165,33 +164,33 @@ int callsForBudget(double budget_s, F&& f) {
 }
 
 /// A readable digest: size, mass, centre of mass, what the root must carry at this state.
-void printSummary(const rea::model::Model& model, rea::dynamics::Data<double>& data,
-                  const VecX<double>& q, const VecX<double>& qd, const rea::Vec3<double>& g) {
+void printSummary(const rea::model::Model& model, rea::dynamics::Data<double>& data, const VecX<double>& q,
+                  const VecX<double>& qd, const rea::Vec3<double>& g) {
   rea::dynamics::forwardKinematics(model, model.parameters, data, q);
   const rea::Vec3<double> com = rea::dynamics::centerOfMass(model, model.parameters, data);
-  std::printf("model %s: %d coordinates, %zu couplings, mass %.3f kg\n", model.name.c_str(),
-              model.nv(), model.couplings.size(), model.totalMass());
+  std::printf("model %s: %d coordinates, %zu couplings, mass %.3f kg\n", model.name.c_str(), model.nv(),
+              model.couplings.size(), model.totalMass());
   std::printf("centre of mass in the world: %.4f %.4f %.4f m\n", com.x(), com.y(), com.z());
   if (!model.hasSixDofRoot()) return;
   rea::dynamics::rootRows(model, model.parameters, data, q, qd, g, {});
   const rea::Vec6<double> W = rea::dynamics::rootWrench(data, rea::Vec6<double>(data.root_b));
   const rea::Vec3<double> moment_at_com = W.head<3>() - com.cross(rea::Vec3<double>(W.tail<3>()));
   std::printf("root load needed at zero acceleration (the residual the REA eliminates):\n");
-  std::printf("  force %.3f %.3f %.3f N, moment about the COM %.4f %.4f %.4f N m\n", W[3], W[4],
-              W[5], moment_at_com.x(), moment_at_com.y(), moment_at_com.z());
+  std::printf("  force %.3f %.3f %.3f N, moment about the COM %.4f %.4f %.4f N m\n", W[3], W[4], W[5],
+              moment_at_com.x(), moment_at_com.y(), moment_at_com.z());
 }
 
 /// The digest, then the time per mass matrix and bias within the summary's time budget.
-int printSummaryAndTimes(const rea::model::Model& model, rea::dynamics::Data<double>& data,
-                         const VecX<double>& q, const VecX<double>& qd, const rea::Vec3<double>& g) {
+int printSummaryAndTimes(const rea::model::Model& model, rea::dynamics::Data<double>& data, const VecX<double>& q,
+                         const VecX<double>& qd, const rea::Vec3<double>& g) {
   printSummary(model, data, q, qd, g);
   auto crba = [&] { rea::dynamics::crba(model, model.parameters, data, q); };
   auto bias = [&] { rea::dynamics::bias(model, model.parameters, data, q, qd, g); };
   const double half = kSummaryBudgetSeconds / 2;
   const Timing tc = medianMicroseconds(callsForBudget(half, crba), half, crba);
   const Timing tb = medianMicroseconds(callsForBudget(half, bias), half, bias);
-  std::printf("mass matrix %dx%d in %.2f us (median, %d calls), bias in %.2f us (%d calls)\n",
-              model.nv(), model.nv(), tc.median_us, tc.calls, tb.median_us, tb.calls);
+  std::printf("mass matrix %dx%d in %.2f us (median, %d calls), bias in %.2f us (%d calls)\n", model.nv(), model.nv(),
+              tc.median_us, tc.calls, tb.median_us, tb.calls);
   return 0;
 }
 
@@ -206,8 +205,10 @@ int run(const rea::cli::Args& args) {
   const rea::Vec3<double> gravity(g[0], g[1], g[2]);
 
   if (!args.has("summary") && !args.has("large-output") && model.nv() > kMaxJsonCoordinates)
-    throw ArgError("the model has " + std::to_string(model.nv()) + " coordinates: its mass matrix "
-                   "would print " + std::to_string((long long)model.nv() * model.nv()) +
+    throw ArgError("the model has " + std::to_string(model.nv()) +
+                   " coordinates: its mass matrix "
+                   "would print " +
+                   std::to_string((long long)model.nv() * model.nv()) +
                    " numbers; use --summary for a digest, or --large-output to print it anyway");
   rea::dynamics::Data<double> data(model);
   if (args.has("summary")) return printSummaryAndTimes(model, data, q, qd, gravity);
@@ -239,13 +240,11 @@ int run(const rea::cli::Args& args) {
       throw ArgError("--bench needs a whole number of calls from 1 to 1e9");
     const int calls = int(n);
     const double unlimited = std::numeric_limits<double>::infinity();
-    const Timing crba = medianMicroseconds(
-        calls, unlimited, [&] { rea::dynamics::crba(model, model.parameters, data, q); });
-    const Timing bias = medianMicroseconds(calls, unlimited, [&] {
-      rea::dynamics::bias(model, model.parameters, data, q, qd, gravity);
-    });
-    out << ",\n  \"crba_us\": " << number(crba.median_us) << ",\n  \"bias_us\": "
-        << number(bias.median_us);
+    const Timing crba =
+        medianMicroseconds(calls, unlimited, [&] { rea::dynamics::crba(model, model.parameters, data, q); });
+    const Timing bias = medianMicroseconds(calls, unlimited,
+                                           [&] { rea::dynamics::bias(model, model.parameters, data, q, qd, gravity); });
+    out << ",\n  \"crba_us\": " << number(crba.median_us) << ",\n  \"bias_us\": " << number(bias.median_us);
   }
   out << "\n}\n";
   std::cout << out.str();
@@ -256,7 +255,6 @@ int run(const rea::cli::Args& args) {
 
 int main(int argc, char** argv) {
   return rea::cli::runMain(argc, argv, kUsage,
-                           {"urdf", "gravity", "q", "qd", "coordinates", "markers", "bench",
-                            "summary", "large-output"},
+                           {"urdf", "gravity", "q", "qd", "coordinates", "markers", "bench", "summary", "large-output"},
                            run);
 }

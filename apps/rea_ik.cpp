@@ -37,10 +37,10 @@ void requireFiniteCoordinates(const rea::prep::IkSequence& seq, const std::strin
   for (Eigen::Index f = 0; f < seq.q.rows(); ++f)
     for (Eigen::Index c = 0; c < seq.q.cols(); ++c)
       if (!std::isfinite(seq.q(f, c)))
-        throw rea::io::InputError(
-            markers_file + ": frame " + std::to_string(f) + " (t = " + std::to_string(seq.times[f]) +
-            " s): inverse kinematics gave a non-finite " + seq.coordinates[size_t(c)] +
-            "; the markers of that frame are not usable (nothing was written)");
+        throw rea::io::InputError(markers_file + ": frame " + std::to_string(f) +
+                                  " (t = " + std::to_string(seq.times[f]) +
+                                  " s): inverse kinematics gave a non-finite " + seq.coordinates[size_t(c)] +
+                                  "; the markers of that frame are not usable (nothing was written)");
 }
 
 /// Writes undetermined coordinates as NaN (so no tool plots them as motion) and says so.
@@ -54,9 +54,10 @@ void markUndetermined(rea::prep::IkRunResult& result, const rea::prep::IkRunConf
     names += (names.empty() ? "" : ", ") + model.joints[size_t(j)].name;
     for (auto* seq : {&result.sequence, &result.raw}) seq->q.col(j).setConstant(NAN);
   }
-  result.warnings.push_back(trial.settings.markersFile + ": coordinates undetermined (no marker "
-                            "of the segments they move is present in the window): " + names +
-                            "; written as NaN in the .mot");
+  result.warnings.push_back(trial.settings.markersFile +
+                            ": coordinates undetermined (no marker "
+                            "of the segments they move is present in the window): " +
+                            names + "; written as NaN in the .mot");
 }
 
 /// The marker set's feet, for stance detection over the whole trial and `auto` plates. A marker
@@ -88,8 +89,7 @@ int run(const rea::cli::Args& args) {
   markUndetermined(result, cfg, trial);
   // The residual the IK motion leaves under the loads, over the window (what the REA removes).
   const rea::elim::InitialResidualCheck check = rea::elim::checkIkMotion(
-      rea::model::loadUrdfFile(cfg.model_path), result.marker_set, trial, result.sequence.q,
-      result.plate_mass.mass_kg);
+      rea::model::loadUrdfFile(cfg.model_path), result.marker_set, trial, result.sequence.q, result.plate_mass.mass_kg);
   result.warnings.insert(result.warnings.end(), check.warnings.begin(), check.warnings.end());
   // One result set: all of it replaces the previous run's outputs, or none of it does.
   rea::io::OutputSet out(cfg.output_dir);
@@ -112,7 +112,7 @@ int run(const rea::cli::Args& args) {
   const std::string report = rea::prep::formatIkReport(cfg, trial, result);
   writeText(path("report"), report);
   writeText(summary_path, rea::elim::formatIkSummaryJson(cfg, trial, result, trial.hasForces() ? &check : nullptr,
-                                                        written, rea::cli::versionLine("rea_ik")));
+                                                         written, rea::cli::versionLine("rea_ik")));
   for (const rea::elim::StepOutputFile& f : files)  // the previous run's optional files go
     if (std::none_of(written.begin(), written.end(), [&](const auto& w) { return w.first == f.role; }))
       out.remove(stem + f.suffix);

@@ -35,8 +35,7 @@ int run(const rea::cli::Args& args) {
   }
   const rea::batch::Plan plan = rea::batch::planBatch(args.required("status"));
   rea::io::AtomicFile out(plan.output_dir + "/batch.json");
-  std::fputs(rea::batch::batchJson(plan, args.required("started"), args.required("finished")).c_str(),
-             out.stream());
+  std::fputs(rea::batch::batchJson(plan, args.required("started"), args.required("finished")).c_str(), out.stream());
   out.commit();
   return 0;
 }

@@ -32,7 +32,7 @@ struct UsageError : std::runtime_error {
 };
 
 std::map<std::string, std::string> parseFlags(int argc, char** argv) {
-  static const char* kKnown[] = {"--height", "--mass", "--sex",  "--back", "--out",
+  static const char* kKnown[] = {"--height",  "--mass", "--sex",  "--back", "--out",
                                  "--markers", "--name", "--osim", "--urdf"};
   std::map<std::string, std::string> flags;
   for (int i = 1; i < argc; ++i) {
@@ -55,8 +55,7 @@ std::map<std::string, std::string> parseFlags(int argc, char** argv) {
       osim ? std::vector<const char*>{"--height", "--mass", "--sex", "--back", "--out", "--name"}
            : std::vector<const char*>{"--urdf"};
   for (const char* f : other_mode)
-    if (flags.count(f))
-      throw UsageError(std::string(f) + (osim ? " does not go with --osim" : " needs --osim"));
+    if (flags.count(f)) throw UsageError(std::string(f) + (osim ? " does not go with --osim" : " needs --osim"));
   return flags;
 }
 
@@ -130,9 +129,9 @@ int convertToOsim(const std::map<std::string, std::string>& flags) {
     std::cerr << "rea_model: error: " << e.what() << "\n";
     return kIoError;
   }
-  std::cout << "rea_model: wrote " << out << " (" << model.name << ": " << model.nv()
-            << " coordinates, " << model.couplings.size() << " coupled, "
-            << markers.markers.size() << " markers, " << model.totalMass() << " kg)\n";
+  std::cout << "rea_model: wrote " << out << " (" << model.name << ": " << model.nv() << " coordinates, "
+            << model.couplings.size() << " coupled, " << markers.markers.size() << " markers, " << model.totalMass()
+            << " kg)\n";
   return 0;
 }
 

@@ -64,7 +64,8 @@ void writeText(const std::string& path, const std::string& text) {
 /// The summary sits beside the report: its name without the extension, then "_summary.json".
 std::string summaryPath(const std::string& report) {
   std::filesystem::path p(report);
-  return (p.parent_path() / (p.stem().string() + rea::elim::stepOutputName(rea::elim::scaleOutputFiles(), "summary", "")))
+  return (p.parent_path() /
+          (p.stem().string() + rea::elim::stepOutputName(rea::elim::scaleOutputFiles(), "summary", "")))
       .string();
 }
 
@@ -74,7 +75,9 @@ rea::elim::StepFiles scaleFiles(const rea::prep::ScaleConfig& c, const std::stri
   const auto rel = [&](const std::string& p) {
     return std::filesystem::absolute(p).lexically_normal().lexically_relative(from).string();
   };
-  return {{"summary", rel(summary)}, {"model", rel(c.output_urdf)}, {"markers", rel(c.output_markers)},
+  return {{"summary", rel(summary)},
+          {"model", rel(c.output_urdf)},
+          {"markers", rel(c.output_markers)},
           {"report", rel(c.output_report)}};
 }
 
@@ -109,7 +112,7 @@ int run(const rea::cli::Args& args) {
   writeText(out.stage(config.output_report), report);
   const std::string summary = summaryPath(config.output_report);
   writeText(out.stage(summary), rea::elim::formatScaleSummaryJson(config, result, scaleFiles(config, summary),
-                                                                 rea::cli::versionLine("rea_scale")));
+                                                                  rea::cli::versionLine("rea_scale")));
   out.commit();
   std::cout << report;
   return 0;

@@ -79,8 +79,7 @@ rea::model::MarkerSet subjectMarkers(const rea::cli::Args& args, const rea::mode
 
 /// --rea DIR: the true model and the two trials with consistent ground reactions.
 int runRea(const rea::cli::Args& args, const rea::prep::SyntheticOptions& o) {
-  const std::string urdf = args.required("urdf"), markers = args.required("markers"),
-                    dir = args.required("rea");
+  const std::string urdf = args.required("urdf"), markers = args.required("markers"), dir = args.required("rea");
   rea::prep::PerturbationOptions perturb;
   perturb.seed = seedArg(args, "perturb-seed", perturb.seed);
   rea::model::Model nominal, truth;
@@ -121,17 +120,20 @@ int runRea(const rea::cli::Args& args, const rea::prep::SyntheticOptions& o) {
     std::cerr << "rea_synth: " << e.what() << "\n";
     return kBadInput;
   }
-  std::printf("true model: mass %.3f kg (nominal %.3f kg), perturbation seed %llu\n",
-              truth.totalMass(), nominal.totalMass(), static_cast<unsigned long long>(perturb.seed));
+  std::printf("true model: mass %.3f kg (nominal %.3f kg), perturbation seed %llu\n", truth.totalMass(),
+              nominal.totalMass(), static_cast<unsigned long long>(perturb.seed));
   for (const rea::prep::ReaTrial& t : trials)
-    std::printf("%s: %d marker frames, %d force samples, right heel strikes at %.3f and %.3f s; "
-                "largest COP offset %.1f mm, largest root residual with the loads %.2e N/N m\n",
-                t.name.c_str(), t.markers.numFrames(), t.loads.numSamples(), t.heel_strike_s,
-                t.heel_strike_s + t.period_s, 1000 * t.max_cop_offset_m, t.max_root_residual);
-  std::printf("noise %.2f mm per axis (seeds %llu, %llu)\n", o.noise_mm,
-              static_cast<unsigned long long>(o.seed), static_cast<unsigned long long>(o.seed + 1));
-  std::printf("wrote %s/{walk_calib,walk_track}{.trc,_grf.mot,_grf.xml,_truth.mot}, static.trc, "
-              "true_model.urdf, truth_parameters.csv, markers.yaml\n", dir.c_str());
+    std::printf(
+        "%s: %d marker frames, %d force samples, right heel strikes at %.3f and %.3f s; "
+        "largest COP offset %.1f mm, largest root residual with the loads %.2e N/N m\n",
+        t.name.c_str(), t.markers.numFrames(), t.loads.numSamples(), t.heel_strike_s, t.heel_strike_s + t.period_s,
+        1000 * t.max_cop_offset_m, t.max_root_residual);
+  std::printf("noise %.2f mm per axis (seeds %llu, %llu)\n", o.noise_mm, static_cast<unsigned long long>(o.seed),
+              static_cast<unsigned long long>(o.seed + 1));
+  std::printf(
+      "wrote %s/{walk_calib,walk_track}{.trc,_grf.mot,_grf.xml,_truth.mot}, static.trc, "
+      "true_model.urdf, truth_parameters.csv, markers.yaml\n",
+      dir.c_str());
   return 0;
 }
 
@@ -148,12 +150,12 @@ int run(const rea::cli::Args& args) {
   }
   if (args.has("static-frames")) {
     const double n = args.number("static-frames");
-    if (n < 1 || n != std::floor(n) || n > 100000) throw ArgError("--static-frames must be a whole number in 1..100000");
+    if (n < 1 || n != std::floor(n) || n > 100000)
+      throw ArgError("--static-frames must be a whole number in 1..100000");
     o.static_frames = int(n);
   }
   if (args.has("rea")) return runRea(args, o);
-  const std::string urdf = args.required("urdf"), markers = args.required("markers"),
-                    out = args.required("out");
+  const std::string urdf = args.required("urdf"), markers = args.required("markers"), out = args.required("out");
 
   rea::prep::SyntheticTrials trials;
   rea::model::MarkerSet set;
@@ -188,9 +190,8 @@ int run(const rea::cli::Args& args) {
     return kBadInput;
   }
   std::printf("static trial: %d frames, %d markers; walking trial: %d frames (%.2f s), %d markers\n",
-              trials.static_trial.numFrames(), trials.static_trial.numMarkers(),
-              trials.walk.numFrames(), trials.walk.times[trials.walk.numFrames() - 1],
-              trials.walk.numMarkers());
+              trials.static_trial.numFrames(), trials.static_trial.numMarkers(), trials.walk.numFrames(),
+              trials.walk.times[trials.walk.numFrames() - 1], trials.walk.numMarkers());
   std::printf("noise %.2f mm per axis (seed %llu), soft tissue %.2f mm\n", o.noise_mm,
               static_cast<unsigned long long>(o.seed), o.soft_tissue_mm);
   if (!moved.empty()) {
@@ -206,8 +207,7 @@ int run(const rea::cli::Args& args) {
 
 int main(int argc, char** argv) {
   return rea::cli::runMain(argc, argv, kUsage,
-                           {"urdf", "markers", "out", "noise-mm", "seed", "cycles",
-                            "soft-tissue-mm", "static-frames", "keep-markers", "landmarks-from", "rea",
-                            "perturb-seed"},
+                           {"urdf", "markers", "out", "noise-mm", "seed", "cycles", "soft-tissue-mm", "static-frames",
+                            "keep-markers", "landmarks-from", "rea", "perturb-seed"},
                            run);
 }

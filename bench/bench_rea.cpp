@@ -90,8 +90,8 @@ void BM_WholeBodyForceDerivatives(benchmark::State& state) {
   R::CurvePoint ref(n);
   s.point.curves.evaluate(0.3, ref);
   VecX<double> qdd(n);
-  R::closedLoopAcceleration<double>(*s.cl, s.model.parameters, 0.3, s.point.q0, s.point.v0, ref,
-                                    s.point.kp, s.point.kv, work, qdd);
+  R::closedLoopAcceleration<double>(*s.cl, s.model.parameters, 0.3, s.point.q0, s.point.v0, ref, s.point.kp, s.point.kv,
+                                    work, qdd);
   rea::dynamics::WholeBodyForceDerivatives<double> wb(n);
   const rea::Vec6<double> y = rea::Vec6<double>::Ones();
   for (auto _ : state) {
@@ -117,8 +117,8 @@ BENCHMARK(BM_RootRowsJet8);
 
 R::DesignLayout makeLayout(const Setup& s, const char* mods) {
   std::vector<std::string> names = s.model.coordinateNames();
-  return R::DesignLayout(s.model, s.cl->reduction, R::ModSwitches::parse(mods),
-                           R::paperGainGroups(names), {}, {}, s.point);
+  return R::DesignLayout(s.model, s.cl->reduction, R::ModSwitches::parse(mods), R::paperGainGroups(names), {}, {},
+                         s.point);
 }
 
 void BM_Rollout(benchmark::State& state) {

@@ -35,8 +35,7 @@ void expectOnlyInputErrors(F&& f) {
     f();
   } catch (const rea::io::InputError&) {
   } catch (const rea::model::ModelError&) {
-  } catch (const rea::config::ConfigError&) {
-  }
+  } catch (const rea::config::ConfigError&) {}
 }
 
 }  // namespace rea_fuzz

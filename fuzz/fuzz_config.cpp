@@ -20,12 +20,24 @@ void readAll(const rea::config::ConfigNode& root) {
       for (int how = 0; how < 6; ++how) {
         rea_fuzz::expectOnlyInputErrors([&] {
           switch (how) {
-            case 0: n.number(); break;
-            case 1: n.integer(); break;
-            case 2: n.boolean(); break;
-            case 3: n.string(); break;
-            case 4: n.path(); break;
-            default: n.positive(); break;
+            case 0:
+              n.number();
+              break;
+            case 1:
+              n.integer();
+              break;
+            case 2:
+              n.boolean();
+              break;
+            case 3:
+              n.string();
+              break;
+            case 4:
+              n.path();
+              break;
+            default:
+              n.positive();
+              break;
           }
         });
       }
@@ -36,6 +48,7 @@ void readAll(const rea::config::ConfigNode& root) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  rea_fuzz::expectOnlyInputErrors([&] { readAll(rea::config::ConfigNode::parse(rea_fuzz::text(data, size), "fuzz.yaml")); });
+  rea_fuzz::expectOnlyInputErrors(
+      [&] { readAll(rea::config::ConfigNode::parse(rea_fuzz::text(data, size), "fuzz.yaml")); });
   return 0;
 }

@@ -32,8 +32,8 @@ std::map<std::string, std::string> pathsRead(const std::string& file) {
   const std::string name = fs::path(file).filename().string();
   if (name.rfind("scale_", 0) == 0) {
     const rea::prep::ScaleConfig c = rea::prep::parseScaleConfig(root);
-    out = {{"static", c.static_trial}, {"markers", c.marker_set}, {"placement", c.placement_trial},
-           {"urdf", c.output_urdf}, {"out_markers", c.output_markers}, {"report", c.output_report}};
+    out = {{"static", c.static_trial}, {"markers", c.marker_set},         {"placement", c.placement_trial},
+           {"urdf", c.output_urdf},    {"out_markers", c.output_markers}, {"report", c.output_report}};
     if (c.force_plates) out["forces"] = c.force_plates->file;
     return out;
   }
@@ -42,17 +42,15 @@ std::map<std::string, std::string> pathsRead(const std::string& file) {
     out = {{"model", c.model_path}, {"markers", c.marker_set_path}, {"dir", c.output_dir}};
   } else {
     const rea::elim::RunConfig c = rea::elim::parseRunConfig(root["rea"]);
-    out = {{"model", c.model_path}, {"markers", c.marker_set_path}, {"motion", c.initial_motion},
-           {"dir", c.output_dir}};
+    out = {
+        {"model", c.model_path}, {"markers", c.marker_set_path}, {"motion", c.initial_motion}, {"dir", c.output_dir}};
   }
   if (root.has("trial"))
     for (const auto& [role, p] : rea::prep::trialFiles(root["trial"])) out["trial." + role] = p;
   return out;
 }
 
-std::string normal(const std::string& p) {
-  return p.empty() ? p : fs::absolute(p).lexically_normal().string();
-}
+std::string normal(const std::string& p) { return p.empty() ? p : fs::absolute(p).lexically_normal().string(); }
 
 // Every shipped config, moved to another folder with absolutizePaths, reads the same files.
 TEST(BatchManifest, MovedConfigsReadTheSameFiles) {
@@ -87,16 +85,20 @@ struct Fixture {
   }
   void writeInputs() const {
     for (const char* f : {"m.urdf", "set.yaml", "a.trc", "b.trc", "a.mot", "a.xml", "static.trc"}) file(f, "x\n");
-    file("base/rea.yaml", "rea:\n  model: none.urdf\n  marker_set: none.yaml\n  mods: 1234\n"
-                          "  solver: {max_iterations: 40, threads: 2}\n  output: {dir: here, name: x}\n"
-                          "trial: {filter: {markers_hz: 6}}\n");
-    file("base/ik.yaml", "ik:\n  model: none.urdf\n  marker_set: none.yaml\n  refine_offsets: {markers: [A]}\n"
-                         "  output: {dir: here}\n");
+    file("base/rea.yaml",
+         "rea:\n  model: none.urdf\n  marker_set: none.yaml\n  mods: 1234\n"
+         "  solver: {max_iterations: 40, threads: 2}\n  output: {dir: here, name: x}\n"
+         "trial: {filter: {markers_hz: 6}}\n");
+    file("base/ik.yaml",
+         "ik:\n  model: none.urdf\n  marker_set: none.yaml\n  refine_offsets: {markers: [A]}\n"
+         "  output: {dir: here}\n");
   }
   rea::batch::Plan plan(const std::string& subjects, const std::string& defaults = "") const {
-    file("manifest.yaml", "output_dir: out\ndefaults:\n  configs: {calibrate: base/rea.yaml, ik: base/ik.yaml}\n"
-                          "  overrides: {calibrate: {rea: {solver: {max_iterations: 5}}}, track: {rea: {solver: {max_iterations: 6}}}}\n" +
-                              defaults + "subjects:\n" + subjects);
+    file("manifest.yaml",
+         "output_dir: out\ndefaults:\n  configs: {calibrate: base/rea.yaml, ik: base/ik.yaml}\n"
+         "  overrides: {calibrate: {rea: {solver: {max_iterations: 5}}}, track: {rea: {solver: {max_iterations: "
+         "6}}}}\n" +
+             defaults + "subjects:\n" + subjects);
     return rea::batch::planBatch(path("manifest.yaml"));
   }
   static const rea::batch::Step& step(const rea::batch::Plan& p, const std::string& id) {
@@ -130,7 +132,7 @@ TEST(BatchManifest, StepsDependenciesAndOverrides) {
   EXPECT_EQ(t["rea"]["output"]["dir"].as<std::string>(), fx.path("out/s1/track/b"));
   EXPECT_EQ(t["rea"]["model"].as<std::string>(), fx.path("out/s1/calibrate/s1_calibrated.urdf"));
   EXPECT_EQ(t["rea"]["initial_motion"].as<std::string>(), fx.path("out/s1/ik/b/b_ik.mot"));
-  EXPECT_EQ(t["rea"]["mods"].as<std::string>(), "123");  // rea_track: no Mod 4
+  EXPECT_EQ(t["rea"]["mods"].as<std::string>(), "123");             // rea_track: no Mod 4
   EXPECT_EQ(t["trial"]["lab_frame"]["up"].as<std::string>(), "Y");  // the trial's own
   EXPECT_EQ(t["trial"]["filter"]["markers_hz"].as<int>(), 6);       // kept from the base
   const YAML::Node c = YAML::Load(Fixture::step(plan, "s1/calibrate").config_text);
@@ -183,8 +185,10 @@ TEST(BatchManifest, BatchJsonNamesTheCalibrationTrials) {
   std::string subject = kSubject;
   subject += "    calibrate: [b, a]\n";
   const std::string json = rea::batch::batchJson(fx.plan(subject), "", "");
-  EXPECT_NE(json.find("\"trials\": [{\"trial\": \"b\", \"task\": \"running\"}, {\"trial\": \"a\", \"task\": \"walking\"}]"),
-            std::string::npos) << json;
+  EXPECT_NE(
+      json.find("\"trials\": [{\"trial\": \"b\", \"task\": \"running\"}, {\"trial\": \"a\", \"task\": \"walking\"}]"),
+      std::string::npos)
+      << json;
 }
 
 // A file named only in a base config (no IK step: the base's rea.initial_motion) is one of the
@@ -192,8 +196,9 @@ TEST(BatchManifest, BatchJsonNamesTheCalibrationTrials) {
 TEST(BatchManifest, FilesNamedInTheBaseConfigAreInputs) {
   const Fixture fx("base_files");
   fx.file("motion.mot", "x\n");
-  fx.file("base/rea.yaml", "rea:\n  model: none.urdf\n  marker_set: none.yaml\n  initial_motion: ../motion.mot\n"
-                           "  output: {dir: ../a.trc, name: x}\n");
+  fx.file("base/rea.yaml",
+          "rea:\n  model: none.urdf\n  marker_set: none.yaml\n  initial_motion: ../motion.mot\n"
+          "  output: {dir: ../a.trc, name: x}\n");
   std::string subject = kSubject;
   subject += "    configs: {ik: none}\n";
   const rea::batch::Plan plan = fx.plan(subject);
@@ -222,7 +227,8 @@ TEST(BatchManifest, BadManifestsNameFileLineAndKey) {
   const struct {
     std::string subjects, expect;
   } cases[] = {
-      {"  - name: s1\n    model: m.urdf\n    marker_set: nowhere.yaml\n    trials: [{name: a, trial: {markers: a.trc}}]\n",
+      {"  - name: s1\n    model: m.urdf\n    marker_set: nowhere.yaml\n    trials: [{name: a, trial: {markers: "
+       "a.trc}}]\n",
        "manifest.yaml:8: subjects[0].marker_set: no such file"},
       {"  - name: s1\n    modle: m.urdf\n", "manifest.yaml:7: subjects[0]: unknown key 'modle'; did you mean 'model'?"},
       {"  - name: s/1\n    model: m.urdf\n", "subjects[0].name: expected a name of letters"},

@@ -12,8 +12,8 @@ namespace {
 
 using rea::test::runCommand;
 
-const std::vector<std::string> kPrograms = {"rea_calibrate", "rea_track",      "rea_ik",          "rea_scale",
-                                            "rea_model",     "rea_synth",      "rea_dynamics",    "rea_manifest",
+const std::vector<std::string> kPrograms = {"rea_calibrate",   "rea_track",         "rea_ik",       "rea_scale",
+                                            "rea_model",       "rea_synth",         "rea_dynamics", "rea_manifest",
                                             "rea_compare_mot", "rea_compare_params"};
 
 TEST(Commands, HelpOnStdoutExitZeroForEveryCommand) {

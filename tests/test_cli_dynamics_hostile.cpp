@@ -21,7 +21,8 @@ TEST(DynamicsHostile, SummaryOfAThousandLinkChainTimesFewerCallsThanTheOldFixedC
   const auto r = runCommand(dynamics() + " --urdf " + urdf + " --summary");
   ASSERT_EQ(r.status, 0) << r.output;
   std::smatch m;
-  ASSERT_TRUE(std::regex_search(r.output, m, std::regex(R"(mass matrix 999x999 in [0-9.]+ us \(median, ([0-9]+) calls\))")))
+  ASSERT_TRUE(
+      std::regex_search(r.output, m, std::regex(R"(mass matrix 999x999 in [0-9.]+ us \(median, ([0-9]+) calls\))")))
       << r.output;
   EXPECT_GE(std::stoi(m[1]), 1);
   EXPECT_LT(std::stoi(m[1]), 20000);
@@ -51,8 +52,7 @@ TEST(DynamicsHostile, BenchCountOutOfRangeIsAnArgumentError) {
   const std::string urdf = std::string(REA_SOURCE_DIR) + "/tests/urdf/branching_tree.urdf";
   const auto r = runCommand(dynamics() + " --urdf " + urdf + " --bench 1e12");
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.output.find("--bench needs a whole number of calls from 1 to 1e9"), std::string::npos)
-      << r.output;
+  EXPECT_NE(r.output.find("--bench needs a whole number of calls from 1 to 1e9"), std::string::npos) << r.output;
 }
 
 }  // namespace

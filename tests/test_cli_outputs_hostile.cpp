@@ -15,8 +15,8 @@ rea::test::CommandResult runIk(const rea::test::ScratchDir& dir, const std::stri
   const std::string models = std::string(REA_SOURCE_DIR) + "/models/";
   const std::string config = dir.file("run.yaml");
   rea::test::writeFile(config, "ik:\n  model: " + models + "rea_1bjm.urdf\n  marker_set: " + models +
-                                   "rea_1bjm_markers.yaml\n  output:\n    dir: out\n    name: " +
-                                   name_yaml + "\ntrial:\n  markers: walk.trc\n");
+                                   "rea_1bjm_markers.yaml\n  output:\n    dir: out\n    name: " + name_yaml +
+                                   "\ntrial:\n  markers: walk.trc\n");
   return rea::test::runCommand(rea::test::binary("rea_ik") + " --config " + config);
 }
 

@@ -24,9 +24,9 @@ namespace fs = std::filesystem;
 
 struct Case {
   const char* what;
-  const char* body;     ///< the config after the rea: section
-  const char* expect;   ///< text the message must hold
-  int line;             ///< the line it must name (0: any)
+  const char* body;    ///< the config after the rea: section
+  const char* expect;  ///< text the message must hold
+  int line;            ///< the line it must name (0: any)
 };
 
 const char* kRea =
@@ -45,8 +45,7 @@ TEST(ReaTrialsConfig, MalformedTrialListsAreInputErrorsNamingFileLineAndKey) {
       {"not a list", "trials: {trial: {markers: a.trc}}\n", "expected a non-empty list", 5},
       {"unknown key", "trials:\n  - trial: {markers: a.trc}\n    initial_motoin: ik.mot\n",
        "did you mean 'initial_motion'", 7},
-      {"path in name", "trials:\n  - name: ../up\n    trial: {markers: a.trc}\n",
-       "contains a path separator", 6},
+      {"path in name", "trials:\n  - name: ../up\n    trial: {markers: a.trc}\n", "contains a path separator", 6},
   };
   for (const Case& c : cases) {
     const std::string file = (dir.path() / "run.yaml").string();
@@ -56,8 +55,7 @@ TEST(ReaTrialsConfig, MalformedTrialListsAreInputErrorsNamingFileLineAndKey) {
     EXPECT_NE(r.output.find(c.expect), std::string::npos) << c.what << ": " << r.output;
     EXPECT_NE(r.output.find("run.yaml"), std::string::npos) << c.what << ": " << r.output;
     if (c.line > 0) {
-      EXPECT_NE(r.output.find("run.yaml:" + std::to_string(c.line)), std::string::npos)
-          << c.what << ": " << r.output;
+      EXPECT_NE(r.output.find("run.yaml:" + std::to_string(c.line)), std::string::npos) << c.what << ": " << r.output;
     }
     EXPECT_FALSE(fs::exists(dir.path() / "out")) << c.what;
   }
@@ -102,8 +100,7 @@ TEST(ReaRunConfig, MeaninglessValuesAreInputErrorsNamingFileLineAndKey) {
 TEST(ReaLoadRegistrationConfig, UnknownModeIsAnInputError) {
   const rea::test::ScratchDir dir("rea_registration_mode");
   const std::string file = (dir.path() / "run.yaml").string();
-  rea::test::writeFile(file, std::string(kRea) + "  load_registration: {mode: always}\n" +
-                                 "trial: {markers: a.trc}\n");
+  rea::test::writeFile(file, std::string(kRea) + "  load_registration: {mode: always}\n" + "trial: {markers: a.trc}\n");
   const auto r = runCommand(rea::test::binary("rea_calibrate") + " --config " + file);
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("run.yaml:5"), std::string::npos) << r.output;
@@ -115,9 +112,8 @@ TEST(ReaLoadRegistrationConfig, UnknownModeIsAnInputError) {
 /// rea_synth's noise-free REA subject (nominal 1BJM model) into `dir`.
 void writeSyntheticSubject(const fs::path& dir) {
   const std::string models = std::string(REA_SOURCE_DIR) + "/models/";
-  const auto synth = runCommand(rea::test::binary("rea_synth") + " --urdf " + models +
-                                "rea_1bjm.urdf --markers " + models + "rea_1bjm_markers.yaml --rea " +
-                                dir.string() + " --noise-mm 0");
+  const auto synth = runCommand(rea::test::binary("rea_synth") + " --urdf " + models + "rea_1bjm.urdf --markers " +
+                                models + "rea_1bjm_markers.yaml --rea " + dir.string() + " --noise-mm 0");
   ASSERT_EQ(synth.status, 0) << synth.output;
 }
 
@@ -131,23 +127,31 @@ TEST(ReaLoadRegistrationConfig, OffsetBeyondTheLimitLeavesTheLoadsAsMeasuredAndS
   ASSERT_NO_FATAL_FAILURE(writeSyntheticSubject(dir.path() / "subject"));
   for (const std::string mode : {"mean_residuals", "least_squares"}) {
     const std::string file = (dir.path() / "run.yaml").string();
-    rea::test::writeFile(file, "rea:\n"
-                               "  model: " + models + "rea_1bjm.urdf\n"
-                               "  marker_set: subject/markers.yaml\n"
-                               "  load_registration: {mode: " + mode + ", max_cop_mm: 0.001}\n"
-                               "  mods: '0'\n"
-                               "  solver: {max_iterations: 2, progress: false}\n"
-                               "  output: {dir: out_" + mode + "}\n"
-                               "trial:\n"
-                               "  markers: subject/walk_calib.trc\n"
-                               "  forces: {mot: subject/walk_calib_grf.mot, external_loads: subject/walk_calib_grf.xml}\n"
-                               "  window: {gait_cycle: right}\n"
-                               "  resample_forces: markers\n");
+    rea::test::writeFile(file,
+                         "rea:\n"
+                         "  model: " +
+                             models +
+                             "rea_1bjm.urdf\n"
+                             "  marker_set: subject/markers.yaml\n"
+                             "  load_registration: {mode: " +
+                             mode +
+                             ", max_cop_mm: 0.001}\n"
+                             "  mods: '0'\n"
+                             "  solver: {max_iterations: 2, progress: false}\n"
+                             "  output: {dir: out_" +
+                             mode +
+                             "}\n"
+                             "trial:\n"
+                             "  markers: subject/walk_calib.trc\n"
+                             "  forces: {mot: subject/walk_calib_grf.mot, external_loads: subject/walk_calib_grf.xml}\n"
+                             "  window: {gait_cycle: right}\n"
+                             "  resample_forces: markers\n");
     const auto r = runCommand(rea::test::binary("rea_calibrate") + " --config " + file);
     ASSERT_EQ(r.status, 0) << mode << ": " << r.output;
     EXPECT_NE(r.output.find("run.yaml:4"), std::string::npos) << mode << ": " << r.output;
     EXPECT_NE(r.output.find("the loads are used as measured"), std::string::npos) << r.output;
-    EXPECT_EQ(r.output.find("one registration of all tracks") != std::string::npos, mode == "least_squares") << r.output;
+    EXPECT_EQ(r.output.find("one registration of all tracks") != std::string::npos, mode == "least_squares")
+        << r.output;
     std::ifstream in(dir.path() / ("out_" + mode) / "summary.json");
     const nlohmann::json j = nlohmann::json::parse(in);
     int registration_warnings = 0;
@@ -174,8 +178,7 @@ std::string withNanColumns(const std::string& mot, const std::vector<std::string
     std::stringstream ls(line);
     for (std::string f; std::getline(ls, f, '\t');) fields.push_back(f);
     if (!data && !fields.empty() && fields[0] == "time") {
-      for (const std::string& f : fields)
-        blank.push_back(std::find(names.begin(), names.end(), f) != names.end());
+      for (const std::string& f : fields) blank.push_back(std::find(names.begin(), names.end(), f) != names.end());
       data = true;
       out << line << "\n";
       continue;
@@ -198,21 +201,22 @@ TEST(ReaInitialMotion, UnobservedCoordinatesAreHeldAndBestCaseClustersChecked) {
   ASSERT_NO_FATAL_FAILURE(writeSyntheticSubject(subject));
   const std::vector<std::string> arms = {"arm_flex_r", "arm_add_r", "arm_rot_r", "elbow_flex_r",
                                          "arm_flex_l", "arm_add_l", "arm_rot_l", "elbow_flex_l"};
-  rea::test::writeFile((dir.path() / "ik.mot").string(),
-                       withNanColumns(subject + "/walk_calib_truth.mot", arms));
+  rea::test::writeFile((dir.path() / "ik.mot").string(), withNanColumns(subject + "/walk_calib_truth.mot", arms));
   auto config = [&](const std::string& extra) {
     const std::string file = (dir.path() / "run.yaml").string();
-    rea::test::writeFile(file, "rea:\n"
-                               "  model: subject/true_model.urdf\n"
-                               "  marker_set: subject/markers.yaml\n"
-                               "  initial_motion: ik.mot\n"
-                               "  mods: none\n"
-                               "  solver: {max_iterations: 2, progress: false}\n" + extra +
-                               "  output: {dir: out}\n"
-                               "trial:\n"
-                               "  markers: subject/walk_calib.trc\n"
-                               "  forces: {mot: subject/walk_calib_grf.mot, external_loads: subject/walk_calib_grf.xml}\n"
-                               "  window: {gait_cycle: right}\n");
+    rea::test::writeFile(file,
+                         "rea:\n"
+                         "  model: subject/true_model.urdf\n"
+                         "  marker_set: subject/markers.yaml\n"
+                         "  initial_motion: ik.mot\n"
+                         "  mods: none\n"
+                         "  solver: {max_iterations: 2, progress: false}\n" +
+                             extra +
+                             "  output: {dir: out}\n"
+                             "trial:\n"
+                             "  markers: subject/walk_calib.trc\n"
+                             "  forces: {mot: subject/walk_calib_grf.mot, external_loads: subject/walk_calib_grf.xml}\n"
+                             "  window: {gait_cycle: right}\n");
     return file;
   };
   const auto ok = runCommand(rea::test::binary("rea_calibrate") + " --config " + config(""));
@@ -227,7 +231,8 @@ TEST(ReaInitialMotion, UnobservedCoordinatesAreHeldAndBestCaseClustersChecked) {
     const char* best_case;
     const char* expect;
   } bad[] = {
-      {"two markers", "  best_case: {right_hindfoot: [R.Heel, R.Midfoot.Sup]}\n", "expected at least 3 distinct markers"},
+      {"two markers", "  best_case: {right_hindfoot: [R.Heel, R.Midfoot.Sup]}\n",
+       "expected at least 3 distinct markers"},
       {"not in the trial", "  best_case: {right_hindfoot: [R.Heel, R.Midfoot.Sup, R.Nowhere]}\n",
        "rea.best_case.right_hindfoot: marker 'R.Nowhere' is not in both"},
       {"two bodies", "  best_case: {right_hindfoot: [R.Heel, R.Midfoot.Sup, L.Heel]}\n",
@@ -249,17 +254,18 @@ TEST(ReaProvenance, SummaryRecordsProgramCommitAndEveryInputsHash) {
   const rea::test::ScratchDir dir("rea_provenance");
   ASSERT_NO_FATAL_FAILURE(writeSyntheticSubject(dir.path() / "subject"));
   const std::string file = (dir.path() / "run.yaml").string();
-  rea::test::writeFile(file, "rea:\n"
-                             "  model: subject/true_model.urdf\n"
-                             "  marker_set: subject/markers.yaml\n"
-                             "  initial_motion: subject/walk_calib_truth.mot\n"
-                             "  mods: none\n"
-                             "  solver: {max_iterations: 1, progress: false}\n"
-                             "  output: {dir: out}\n"
-                             "trial:\n"
-                             "  markers: subject/walk_calib.trc\n"
-                             "  forces: {mot: subject/walk_calib_grf.mot, external_loads: subject/walk_calib_grf.xml}\n"
-                             "  window: {gait_cycle: right}\n");
+  rea::test::writeFile(file,
+                       "rea:\n"
+                       "  model: subject/true_model.urdf\n"
+                       "  marker_set: subject/markers.yaml\n"
+                       "  initial_motion: subject/walk_calib_truth.mot\n"
+                       "  mods: none\n"
+                       "  solver: {max_iterations: 1, progress: false}\n"
+                       "  output: {dir: out}\n"
+                       "trial:\n"
+                       "  markers: subject/walk_calib.trc\n"
+                       "  forces: {mot: subject/walk_calib_grf.mot, external_loads: subject/walk_calib_grf.xml}\n"
+                       "  window: {gait_cycle: right}\n");
   auto run = [&] {
     const auto r = runCommand(rea::test::binary("rea_calibrate") + " --config " + file);
     EXPECT_EQ(r.status, 0) << r.output;
@@ -268,8 +274,7 @@ TEST(ReaProvenance, SummaryRecordsProgramCommitAndEveryInputsHash) {
   const YAML::Node p = run();
   ASSERT_TRUE(p.IsMap());
   const std::string version = runCommand(rea::test::binary("rea_calibrate") + " --version").output;
-  EXPECT_EQ("rea_calibrate " + p["version"].as<std::string>() + " (commit " +
-                p["commit"].as<std::string>() + ")\n",
+  EXPECT_EQ("rea_calibrate " + p["version"].as<std::string>() + " (commit " + p["commit"].as<std::string>() + ")\n",
             version);
   std::map<std::string, std::string> hashes;
   for (const YAML::Node& f : p["files"]) {
@@ -277,8 +282,8 @@ TEST(ReaProvenance, SummaryRecordsProgramCommitAndEveryInputsHash) {
     EXPECT_EQ(sha, runCommand("sha256sum '" + path + "'").output.substr(0, 64)) << path;
     hashes[f["role"].as<std::string>()] = sha;
   }
-  for (const char* role : {"config", "model", "marker_set", "initial_motion", "trial.markers",
-                           "trial.forces.mot", "trial.forces.external_loads"})
+  for (const char* role : {"config", "model", "marker_set", "initial_motion", "trial.markers", "trial.forces.mot",
+                           "trial.forces.external_loads"})
     EXPECT_EQ(hashes.count(role), 1u) << role;
   // One more line in the ground reactions' XML (a comment): its hash alone changes.
   { std::ofstream(dir.path() / "subject" / "walk_calib_grf.xml", std::ios::app) << "<!-- edited -->\n"; }

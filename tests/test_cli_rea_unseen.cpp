@@ -45,14 +45,13 @@ std::string config(const fs::path& dir, const std::string& rea_extra, const std:
                    const std::string& mot = "", const std::string& marker_set = "") {
   const fs::path s = subjectDir();
   const std::string file = (dir / "run.yaml").string();
-  rea::test::writeFile(
-      file, "rea:\n  model: " + std::string(REA_SOURCE_DIR) + "/models/rea_1bjm.urdf\n" +
-                "  marker_set: " + (marker_set.empty() ? (s / "markers.yaml").string() : marker_set) + "\n" +
-                "  output: {dir: " + (dir / "out").string() + "}\n" + rea_extra +
-                "trial:\n  markers: " + (s / "walk_calib.trc").string() + "\n" +
-                "  forces: {mot: " + (mot.empty() ? (s / "walk_calib_grf.mot").string() : mot) +
-                ", external_loads: " + (s / "walk_calib_grf.xml").string() + "}\n" +
-                "  window: " + window + "\n  resample_forces: markers\n");
+  rea::test::writeFile(file, "rea:\n  model: " + std::string(REA_SOURCE_DIR) + "/models/rea_1bjm.urdf\n" +
+                                 "  marker_set: " + (marker_set.empty() ? (s / "markers.yaml").string() : marker_set) +
+                                 "\n" + "  output: {dir: " + (dir / "out").string() + "}\n" + rea_extra +
+                                 "trial:\n  markers: " + (s / "walk_calib.trc").string() + "\n" +
+                                 "  forces: {mot: " + (mot.empty() ? (s / "walk_calib_grf.mot").string() : mot) +
+                                 ", external_loads: " + (s / "walk_calib_grf.xml").string() + "}\n" +
+                                 "  window: " + window + "\n  resample_forces: markers\n");
   return file;
 }
 
@@ -65,7 +64,8 @@ TEST(ReaUnseenData, WindowsShorterThanTheCurveBasisAreRefusedNamingTheMinimum) {
     std::ostringstream w;
     w.precision(10);
     w << "{start: " << t0 << ", end: " << t0 + (frames - 1) / rate << "}";
-    const std::string file = config(dir.path(), "  mods: '0'\n  solver: {max_iterations: 1, progress: false}\n", w.str());
+    const std::string file =
+        config(dir.path(), "  mods: '0'\n  solver: {max_iterations: 1, progress: false}\n", w.str());
     const auto r = runCommand(rea::test::binary("rea_calibrate") + " --config " + file);
     if (frames < 22) {
       EXPECT_EQ(r.status, 2) << frames << " frames: " << r.output;
@@ -116,7 +116,8 @@ TEST(ReaUnseenData, ThreadsBeyondTheMachineAreAnInputError) {
 // row.
 TEST(ReaUnseenData, MisspeltJointsAndRepeatedTimesAreInputErrors) {
   const rea::test::ScratchDir dir("rea_unseen_joints");
-  std::string file = config(dir.path(), "  parameters: {joints: [hip_flexion_r, knee_angel_r]}\n", "{gait_cycle: right}");
+  std::string file =
+      config(dir.path(), "  parameters: {joints: [hip_flexion_r, knee_angel_r]}\n", "{gait_cycle: right}");
   auto r = runCommand(rea::test::binary("rea_calibrate") + " --config " + file);
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("run.yaml:5"), std::string::npos) << r.output;
@@ -191,8 +192,8 @@ void writeWithoutLeftLoad(const fs::path& in_mot, const fs::path& out_mot, doubl
 // three body weights, and the run flags it as implausible.
 TEST(ReaUnseenData, StanceWithoutAPlateGetsTheLoadTheRootEquationsNeed) {
   const rea::test::ScratchDir dir("rea_unseen_stance");
-  const std::string probe = config(dir.path(), "  mods: '0'\n  solver: {max_iterations: 1, progress: false}\n",
-                                   "{gait_cycle: right}");
+  const std::string probe =
+      config(dir.path(), "  mods: '0'\n  solver: {max_iterations: 1, progress: false}\n", "{gait_cycle: right}");
   ASSERT_EQ(runCommand(rea::test::binary("rea_calibrate") + " --config " + probe).status, 0);
   std::ifstream s0(dir.path() / "out" / "summary.json");
   const nlohmann::json j0 = nlohmann::json::parse(s0);
@@ -204,8 +205,8 @@ TEST(ReaUnseenData, StanceWithoutAPlateGetsTheLoadTheRootEquationsNeed) {
   std::ostringstream w;
   w.precision(10);
   w << "{start: " << start << ", end: " << end << "}";
-  const std::string file = config(dir.path(), "  mods: '0'\n  solver: {max_iterations: 10, progress: false}\n",
-                                  w.str(), mot.string());
+  const std::string file =
+      config(dir.path(), "  mods: '0'\n  solver: {max_iterations: 10, progress: false}\n", w.str(), mot.string());
   const auto r = runCommand(rea::test::binary("rea_calibrate") + " --config " + file);
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("where no load measures it"), std::string::npos) << r.output;
@@ -236,9 +237,11 @@ TEST(ReaUnseenData, BothStrategiesKeepTheLowerTrueCostOfEach) {
   const rea::test::ScratchDir dir("rea_unseen_strategy");
   std::map<std::string, nlohmann::json> runs;
   for (const std::string strategy : {"whole", "horizon", "both"}) {
-    const std::string file = config(dir.path(), "  mods: '2'\n  solver: {max_iterations: 6, progress: false, strategy: " +
-                                                    strategy + "}\n  warm_start: {max_iterations: 5}\n",
-                                    "{gait_cycle: right}");
+    const std::string file =
+        config(dir.path(),
+               "  mods: '2'\n  solver: {max_iterations: 6, progress: false, strategy: " + strategy +
+                   "}\n  warm_start: {max_iterations: 5}\n",
+               "{gait_cycle: right}");
     const auto r = runCommand(rea::test::binary("rea_calibrate") + " --config " + file);
     ASSERT_EQ(r.status, 0) << r.output;
     std::ifstream in(dir.path() / "out" / "summary.json");

@@ -13,9 +13,7 @@
 
 namespace {
 
-std::string git(const std::string& args) {
-  return "git -C '" + std::string(REA_SOURCE_DIR) + "' " + args;
-}
+std::string git(const std::string& args) { return "git -C '" + std::string(REA_SOURCE_DIR) + "' " + args; }
 
 /// `git rev-parse --short=12 HEAD` of the source tree, or "" outside a checkout.
 std::string sourceCommit() {
@@ -32,8 +30,8 @@ bool isAncestorOfHead(const std::string& commit) {
 TEST(CliVersion, EveryCommandNamesVersionAndCommit) {
   const std::string head = sourceCommit();
   const std::regex line(R"(([a-z_]+) (\d+\.\d+\.\d+) \(commit ([0-9a-f]{12}(-dirty)?|unknown)\)\n)");
-  for (const char* app : {"rea_calibrate", "rea_track", "rea_scale", "rea_ik", "rea_model",
-                          "rea_synth", "rea_dynamics", "rea_compare_mot", "rea_compare_params"}) {
+  for (const char* app : {"rea_calibrate", "rea_track", "rea_scale", "rea_ik", "rea_model", "rea_synth", "rea_dynamics",
+                          "rea_compare_mot", "rea_compare_params"}) {
     const auto r = rea::test::runCommand(rea::test::binary(app) + " --version");
     EXPECT_EQ(r.status, 0) << app << ": " << r.output;
     std::smatch m;

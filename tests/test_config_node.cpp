@@ -14,18 +14,18 @@ using rea::config::ConfigNode;
 namespace {
 
 const char* kRun =
-    "trial:\n"                              // 1
-    "  markers: data/walk.trc\n"            // 2
-    "  filter:\n"                           // 3
-    "    markers_hz: six\n"                 // 4
-    "    forces_hz: 6\n"                    // 5
-    "    order: 4\n"                        // 6
-    "  cop_threshold_n: -3\n"               // 7
+    "trial:\n"                                // 1
+    "  markers: data/walk.trc\n"              // 2
+    "  filter:\n"                             // 3
+    "    markers_hz: six\n"                   // 4
+    "    forces_hz: 6\n"                      // 5
+    "    order: 4\n"                          // 6
+    "  cop_threshold_n: -3\n"                 // 7
     "  window: {start: 0.618, end: 1.853}\n"  // 8
-    "  axes: [1, 2.5, -3]\n"                // 9
-    "  names: [a, b]\n"                     // 10
-    "  flag: yes\n"                         // 11
-    "  empty:\n";                           // 12
+    "  axes: [1, 2.5, -3]\n"                  // 9
+    "  names: [a, b]\n"                       // 10
+    "  flag: yes\n"                           // 11
+    "  empty:\n";                             // 12
 
 std::string messageOf(const std::function<void()>& f) {
   try {
@@ -63,16 +63,12 @@ TEST(ConfigNode, MessagesNameFileLineAndKeyPath) {
             "run.yaml:4: trial.filter.markers_hz: expected a positive number, got 'six'");
   EXPECT_EQ(messageOf([&] { trial["cop_threshold_n"].positive(); }),
             "run.yaml:7: trial.cop_threshold_n: expected a positive number, got '-3'");
-  EXPECT_EQ(messageOf([&] { trial["filter"]["gain"]; }),
-            "run.yaml:4: trial.filter: missing required field 'gain'");
-  EXPECT_EQ(messageOf([&] { trial["empty"]; }),
-            "run.yaml:12: trial: missing required field 'empty'");
-  EXPECT_EQ(messageOf([&] { trial["axes"].numbers(2); }),
-            "run.yaml:9: trial.axes: expected 2 numbers, got 3");
+  EXPECT_EQ(messageOf([&] { trial["filter"]["gain"]; }), "run.yaml:4: trial.filter: missing required field 'gain'");
+  EXPECT_EQ(messageOf([&] { trial["empty"]; }), "run.yaml:12: trial: missing required field 'empty'");
+  EXPECT_EQ(messageOf([&] { trial["axes"].numbers(2); }), "run.yaml:9: trial.axes: expected 2 numbers, got 3");
   EXPECT_EQ(messageOf([&] { trial["axes"][1].integer(); }),
             "run.yaml:9: trial.axes[1]: expected an integer, got '2.5'");
-  EXPECT_EQ(messageOf([&] { trial["window"].number(); }),
-            "run.yaml:8: trial.window: expected a number, got a map");
+  EXPECT_EQ(messageOf([&] { trial["window"].number(); }), "run.yaml:8: trial.window: expected a number, got a map");
   EXPECT_EQ(messageOf([&] { trial["names"][0].boolean(); }),
             "run.yaml:10: trial.names[0]: expected true or false, got 'a'");
   EXPECT_EQ(messageOf([&] { trial.optional("nope").number(); }),
@@ -85,7 +81,7 @@ TEST(ConfigNode, StrictNumbers) {
   ConfigNode n = ConfigNode::parse("{a: 1e3, b: 3x, c: .inf, d: 99999999999, e: ' 2 '}");
   EXPECT_EQ(n["a"].number(), 1000.0);
   EXPECT_THROW(n["b"].number(), ConfigError);
-  EXPECT_THROW(n["c"].number(), ConfigError);  // not finite
+  EXPECT_THROW(n["c"].number(), ConfigError);   // not finite
   EXPECT_THROW(n["d"].integer(), ConfigError);  // out of int range
   EXPECT_THROW(n["a"].integer(), ConfigError);  // 1e3 is not written as an integer
   EXPECT_EQ(n["e"].number(), 2.0);
@@ -93,8 +89,7 @@ TEST(ConfigNode, StrictNumbers) {
 
 TEST(ConfigNode, RejectsUnknownKeysWithSuggestion) {
   ConfigNode f = ConfigNode::parse("filter:\n  markers_hz: 6\n  forces_hzz: 6\n", "run.yaml");
-  const std::string msg =
-      messageOf([&] { f["filter"].rejectUnknownKeys({"markers_hz", "forces_hz", "order"}); });
+  const std::string msg = messageOf([&] { f["filter"].rejectUnknownKeys({"markers_hz", "forces_hz", "order"}); });
   EXPECT_EQ(msg,
             "run.yaml:3: filter: unknown key 'forces_hzz'; did you mean 'forces_hz'? "
             "(allowed: markers_hz, forces_hz, order)");

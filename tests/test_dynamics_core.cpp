@@ -12,10 +12,10 @@
 
 namespace {
 
+using rea::MatX;
 using rea::Vec3;
 using rea::Vec6;
 using rea::VecX;
-using rea::MatX;
 using rea::dynamics::Data;
 using rea::model::Model;
 
@@ -156,15 +156,13 @@ TEST_P(Core, ExternalWrenchMapsThroughTheJacobianTranspose) {
 }
 
 INSTANTIATE_TEST_SUITE_P(RandomTrees, Core,
-                         ::testing::Values("random:1", "random:2", "random:3:root6",
-                                           "random:4:root6", "random:5:root6"));
+                         ::testing::Values("random:1", "random:2", "random:3:root6", "random:4:root6",
+                                           "random:5:root6"));
 INSTANTIATE_TEST_SUITE_P(FullBodyModels, Core,
-                         ::testing::Values("models/rea_1bjm.urdf", "models/rea_2bjm_d.urdf",
-                                           "models/rea_2bjm_i.urdf"));
+                         ::testing::Values("models/rea_1bjm.urdf", "models/rea_2bjm_d.urdf", "models/rea_2bjm_i.urdf"));
 
 /// Classical RK4 on q̈ = M⁻¹(−bias): the state is [q; q̇].
-void rk4Step(const Model& model, Data<double>& d, VecX<double>& q, VecX<double>& qd, double dt,
-             const Vec3<double>& g) {
+void rk4Step(const Model& model, Data<double>& d, VecX<double>& q, VecX<double>& qd, double dt, const Vec3<double>& g) {
   auto accel = [&](const VecX<double>& qq, const VecX<double>& vv) {
     rea::dynamics::massMatrixAndBias(model, model.parameters, d, qq, vv, g);
     return VecX<double>(d.M.llt().solve(-d.bias));
@@ -216,8 +214,8 @@ TEST(RootRows, EqualTheWholeBodyNewtonEulerBalance) {
   // Root residual wrench = dh/dt − gravity wrench − external wrenches, with dh/dt from central
   // differences of the momentum along q(t) = q + t q̇ + t²/2 q̈.
   unsigned seed = 10;
-  for (const std::string name : {"random:11:root6", "random:12:root6", "random:13:root6",
-                                 "models/rea_1bjm.urdf", "models/rea_2bjm_i.urdf"}) {
+  for (const std::string name :
+       {"random:11:root6", "random:12:root6", "random:13:root6", "models/rea_1bjm.urdf", "models/rea_2bjm_i.urdf"}) {
     const Model model = namedModel(name);
     ASSERT_TRUE(model.hasSixDofRoot()) << name;
     std::mt19937 rng(++seed);
@@ -242,8 +240,7 @@ TEST(RootRows, EqualTheWholeBodyNewtonEulerBalance) {
 
     const double h = 1e-5;
     auto hAt = [&](double t) {
-      return rea::dynamics::momentum(model, model.parameters, d, q + t * qd + 0.5 * t * t * qdd,
-                                     qd + t * qdd);
+      return rea::dynamics::momentum(model, model.parameters, d, q + t * qd + 0.5 * t * t * qdd, qd + t * qdd);
     };
     const Vec6<double> hdot = (hAt(h) - hAt(-h)) / (2 * h);
     rea::dynamics::forwardKinematics(model, model.parameters, d, q);

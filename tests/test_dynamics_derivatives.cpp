@@ -57,8 +57,10 @@ void jetDerivatives(const Model& model, const State& s, Eigen::MatrixXd& dF, Eig
     }
     for (int k = 0; k < 8 && d0 + k < 2 * n; ++k) {
       const int dir = d0 + k;
-      if (dir < n) q[dir].v[k] = 1.0;
-      else qd[dir - n].v[k] = 1.0;
+      if (dir < n)
+        q[dir].v[k] = 1.0;
+      else
+        qd[dir - n].v[k] = 1.0;
     }
     rea::dynamics::inverseDynamics(model, params, d, q, qd, qdd, kGravity, {});
     const std::vector<Vec6<Jet>> f = d.f;  // rootRows below overwrites the forces
@@ -147,8 +149,7 @@ TEST(WholeBodyForceDerivatives, PlacementDisplacementsEqualJets) {
       const std::vector<Vec6<Jet>> f = jd.f;
       rea::dynamics::rootRows(model, params, jd, q, qd, kGravity, {});
       for (int c = 0; c < 3; ++c) {
-        const Vec6<double> xi =
-            rea::dynamics::placementScrew(model, model.parameters, data, k, m0 + c);
+        const Vec6<double> xi = rea::dynamics::placementScrew(model, model.parameters, data, k, m0 + c);
         Vec6<double> dF;
         VecX<double> dAty;
         rea::dynamics::subtreeDisplacementDerivatives(model, data, wb, k, xi, s.y, dF, dAty);
@@ -166,8 +167,8 @@ TEST(WholeBodyForceDerivatives, PlacementDisplacementsEqualJets) {
       }
     }
   }
-  std::cout << checked << " placement parameters: max |analytic − Jet| " << worst
-            << " (largest derivative " << largest << ")\n";
+  std::cout << checked << " placement parameters: max |analytic − Jet| " << worst << " (largest derivative " << largest
+            << ")\n";
   EXPECT_GT(largest, 1.0);
   EXPECT_LT(worst, 1e-11 * largest);
 }

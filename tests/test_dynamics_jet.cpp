@@ -30,8 +30,7 @@ Model randomModel(unsigned seed) {
 
 /// Mass matrix, bias and root rows stacked into one vector, for comparisons.
 template <class S>
-VecX<S> dynamicsOutputs(const Model& model, const Parameters<S>& params, const VecX<S>& q,
-                        const VecX<S>& qd) {
+VecX<S> dynamicsOutputs(const Model& model, const Parameters<S>& params, const VecX<S>& q, const VecX<S>& qd) {
   Data<S> d(model);
   rea::dynamics::massMatrixAndBias(model, params, d, q, qd, kGravity);
   const int n = model.nv();
@@ -78,13 +77,12 @@ class JetPath : public ::testing::TestWithParam<unsigned> {
 
 TEST_P(JetPath, ValuesEqualTheDoublePath) {
   const VecX<double> ref = dynamicsOutputs(model, model.parameters, q, qd);
-  const VecX<Jet> jet = dynamicsOutputs(model, model.parameters.cast<Jet>(),
-                                        VecX<Jet>(q.cast<Jet>()), VecX<Jet>(qd.cast<Jet>()));
+  const VecX<Jet> jet =
+      dynamicsOutputs(model, model.parameters.cast<Jet>(), VecX<Jet>(q.cast<Jet>()), VecX<Jet>(qd.cast<Jet>()));
   EXPECT_LT(relErr(values(jet), ref), 1e-14);
-  const VecX<rea::dynamics::Jet32> jet32 =
-      dynamicsOutputs(model, model.parameters.cast<rea::dynamics::Jet32>(),
-                      VecX<rea::dynamics::Jet32>(q.cast<rea::dynamics::Jet32>()),
-                      VecX<rea::dynamics::Jet32>(qd.cast<rea::dynamics::Jet32>()));
+  const VecX<rea::dynamics::Jet32> jet32 = dynamicsOutputs(model, model.parameters.cast<rea::dynamics::Jet32>(),
+                                                           VecX<rea::dynamics::Jet32>(q.cast<rea::dynamics::Jet32>()),
+                                                           VecX<rea::dynamics::Jet32>(qd.cast<rea::dynamics::Jet32>()));
   for (int i = 0; i < ref.size(); ++i) ASSERT_NEAR(jet32[i].a, ref[i], 1e-12 * (1 + std::abs(ref[i])));
 }
 
@@ -102,8 +100,8 @@ TEST_P(JetPath, StateDerivativesMatchFiniteDifferences) {
     VecX<double> qp = q, qm = q, vp = qd, vm = qd;
     (seeds[k].first ? qp : vp)[seeds[k].second] += h;
     (seeds[k].first ? qm : vm)[seeds[k].second] -= h;
-    const VecX<double> fd = (dynamicsOutputs(model, model.parameters, qp, vp) -
-                             dynamicsOutputs(model, model.parameters, qm, vm)) / (2 * h);
+    const VecX<double> fd =
+        (dynamicsOutputs(model, model.parameters, qp, vp) - dynamicsOutputs(model, model.parameters, qm, vm)) / (2 * h);
     EXPECT_LT(relErr(derivative(out, k), fd), 1e-6) << "seed " << k;
   }
 }
@@ -137,9 +135,9 @@ TEST_P(JetPath, ParameterDerivativesMatchFiniteDifferences) {
     VecX<double> xp = x, xm = x;
     xp[index[k]] += h;
     xm[index[k]] -= h;
-    const VecX<double> fd =
-        (dynamicsOutputs(model, Parameters<double>::fromVector(xp.data(), n), q, qd) -
-         dynamicsOutputs(model, Parameters<double>::fromVector(xm.data(), n), q, qd)) / (2 * h);
+    const VecX<double> fd = (dynamicsOutputs(model, Parameters<double>::fromVector(xp.data(), n), q, qd) -
+                             dynamicsOutputs(model, Parameters<double>::fromVector(xm.data(), n), q, qd)) /
+                            (2 * h);
     EXPECT_GT(fd.cwiseAbs().maxCoeff(), 1e-6) << "parameter " << k << " has no effect";
     EXPECT_LT(relErr(derivative(out, k), fd), 1e-6) << "parameter " << k;
   }
@@ -149,8 +147,7 @@ TEST_P(JetPath, ParameterVectorRoundTrips) {
   VecX<double> x(model.parameters.size());
   model.parameters.toVector(x.data());
   const Parameters<double> back = Parameters<double>::fromVector(x.data(), model.nv());
-  EXPECT_LT(relErr(dynamicsOutputs(model, back, q, qd), dynamicsOutputs(model, model.parameters, q, qd)),
-            1e-14);
+  EXPECT_LT(relErr(dynamicsOutputs(model, back, q, qd), dynamicsOutputs(model, model.parameters, q, qd)), 1e-14);
 }
 
 INSTANTIATE_TEST_SUITE_P(RandomTrees, JetPath, ::testing::Values(21u, 22u, 23u));

@@ -36,9 +36,7 @@ long allocationsOfOneStep() {
 }
 
 TEST(NoAllocation, DoubleAlgorithmsDoNotAllocate) { EXPECT_EQ(allocationsOfOneStep<double>(), 0); }
-TEST(NoAllocation, Jet8AlgorithmsDoNotAllocate) {
-  EXPECT_EQ(allocationsOfOneStep<rea::dynamics::Jet8>(), 0);
-}
+TEST(NoAllocation, Jet8AlgorithmsDoNotAllocate) { EXPECT_EQ(allocationsOfOneStep<rea::dynamics::Jet8>(), 0); }
 TEST(NoAllocation, CounterSeesAllocations) {
   const long before = rea::test::g_allocations.load();
   void* volatile p = ::operator new(64);  // a direct call, which the compiler may not elide

@@ -61,8 +61,7 @@ void expectMergedEqualsHeldStill(const Model& merged, const Model& full, unsigne
   const double scale = std::max(1.0, dm.M.cwiseAbs().maxCoeff());
   for (int i = 0; i < merged.nv(); ++i) {
     EXPECT_NEAR(dm.bias[i], df.bias[map[i]], 1e-10 * std::max(1.0, std::abs(df.bias[map[i]])));
-    for (int j = 0; j < merged.nv(); ++j)
-      EXPECT_NEAR(dm.M(i, j), df.M(map[i], map[j]), 1e-12 * scale);
+    for (int j = 0; j < merged.nv(); ++j) EXPECT_NEAR(dm.M(i, j), df.M(map[i], map[j]), 1e-12 * scale);
   }
 }
 
@@ -97,8 +96,8 @@ TEST(UrdfLoad, EveryHandWrittenModelLoadsWithOneCoordinatePerMovableJoint) {
     ++files;
     const std::string text = readFile(entry.path().string());
     const std::regex movable("type=\"(revolute|continuous|prismatic)\"");
-    const long expected = std::distance(std::sregex_iterator(text.begin(), text.end(), movable),
-                                        std::sregex_iterator());
+    const long expected =
+        std::distance(std::sregex_iterator(text.begin(), text.end(), movable), std::sregex_iterator());
     const Model m = rea::model::loadUrdfFile(entry.path().string());
     EXPECT_EQ(m.nv(), expected) << entry.path();
     for (int i = 0; i < m.nv(); ++i) {

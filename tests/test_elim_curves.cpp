@@ -89,8 +89,7 @@ TEST(ReaCurves, BasisDerivativesMatchCentralDifferences) {
 }
 
 /// A TrackedCurves of n coordinates with random constants and coefficients `terms` (others 0).
-R::TrackedCurves randomCurves(int n, double period, const std::vector<int>& terms,
-                              std::mt19937& rng) {
+R::TrackedCurves randomCurves(int n, double period, const std::vector<int>& terms, std::mt19937& rng) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   R::TrackedCurves c;
   c.omega = 2.0 * kPi / period;
@@ -181,9 +180,8 @@ TEST(ReaCurves, FitReproducesASignalInTheSpan) {
     vscale = std::max(vscale, x.v.cwiseAbs().maxCoeff());
     ascale = std::max(ascale, x.a.cwiseAbs().maxCoeff());
   }
-  std::cout << "fit of an in-span signal: max |q error| " << eq << " (|q| " << qscale
-            << "), |v error| " << ev << " (|v| " << vscale << "), |a error| " << ea << " (|a| "
-            << ascale << ")\n";
+  std::cout << "fit of an in-span signal: max |q error| " << eq << " (|q| " << qscale << "), |v error| " << ev
+            << " (|v| " << vscale << "), |a error| " << ea << " (|a| " << ascale << ")\n";
   EXPECT_LT(eq, 1e-9 * qscale);
   EXPECT_LT(ev, 1e-9 * vscale);
   EXPECT_LT(ea, 1e-9 * ascale);
@@ -219,8 +217,7 @@ TEST(ReaCurves, FitOfAPeriodicSignalLeavesOnlyTheFourierTail) {
     worst = std::max(worst, std::abs(e));
   }
   const double rms = std::sqrt(sum / frames);
-  std::cout << "periodic fit: RMS residual " << rms << ", max " << worst << ", Fourier tail bound "
-            << tail << "\n";
+  std::cout << "periodic fit: RMS residual " << rms << ", max " << worst << ", Fourier tail bound " << tail << "\n";
   EXPECT_LT(rms, tail);
   EXPECT_GT(rms, 0.0);  // the signal is not in the span: something is left
 }

@@ -48,9 +48,8 @@ TEST(ReaCvodes, AgreesWithRk4WhichConvergesAtFourthOrder) {
   EXPECT_GT((cv.q.row(100) - cv.q.row(0)).cwiseAbs().maxCoeff(), 0.05);
   const double e4 = qDiff(rk4, ref), e8 = qDiff(rk8, ref);
   std::cout << "RK4 q error: 4 substeps " << e4 << ", 8 substeps " << e8 << ", ratio " << e4 / e8
-            << "; CVODES - RK4(8): q " << qDiff(cv, rk8) << ", v " << vDiff(cv, rk8)
-            << "; CVODES - RK4(64): q " << qDiff(cv, ref) << ", v " << vDiff(cv, ref)
-            << "; CVODES RHS evaluations " << cv.stages << "\n";
+            << "; CVODES - RK4(8): q " << qDiff(cv, rk8) << ", v " << vDiff(cv, rk8) << "; CVODES - RK4(64): q "
+            << qDiff(cv, ref) << ", v " << vDiff(cv, ref) << "; CVODES RHS evaluations " << cv.stages << "\n";
   EXPECT_GT(e4 / e8, 13.0);
   EXPECT_LT(e4 / e8, 19.0);
   EXPECT_GT(vDiff(rk4, ref) / vDiff(rk8, ref), 13.0);
@@ -63,8 +62,7 @@ TEST(ReaCvodes, AgreesWithRk4WhichConvergesAtFourthOrder) {
   tight.rtol = 1e-12;
   tight.atol = 1e-14;
   const Rollout cv_tight = rea::elim::rolloutCvodes(s.cl, s.point, s.times, tight);
-  std::cout << "CVODES (rtol 1e-12) - RK4(64): q " << qDiff(cv_tight, ref) << ", v "
-            << vDiff(cv_tight, ref) << "\n";
+  std::cout << "CVODES (rtol 1e-12) - RK4(64): q " << qDiff(cv_tight, ref) << ", v " << vDiff(cv_tight, ref) << "\n";
   EXPECT_LT(qDiff(cv_tight, ref), 1e-10);
   EXPECT_LT(vDiff(cv_tight, ref), 1e-9);
 }
@@ -73,9 +71,8 @@ TEST(ReaCvodes, ResidualLoadStaysAtRoundingLevel) {
   const Standing s;
   const Rollout cv = rea::elim::rolloutCvodes(s.cl, s.point, s.times, cvodes());
   const Rollout rk = rea::elim::rolloutRk4(s.cl, s.point, s.times, 4);
-  std::cout << "max residual: CVODES " << cv.max_residual_force << " N, "
-            << cv.max_residual_moment << " N m; RK4 " << rk.max_residual_force << " N, "
-            << rk.max_residual_moment << " N m\n";
+  std::cout << "max residual: CVODES " << cv.max_residual_force << " N, " << cv.max_residual_moment << " N m; RK4 "
+            << rk.max_residual_force << " N, " << rk.max_residual_moment << " N m\n";
   for (const Rollout* r : {&cv, &rk}) {
     EXPECT_LT(r->max_residual_force, 1e-9);
     EXPECT_LT(r->max_residual_moment, 1e-9);

@@ -26,8 +26,7 @@ struct Case {
 
 /// Scale and IK into the build tree, as rea_scale and rea_ik would; returns the directory.
 std::string prepare(const Case& c, const std::string& static_trial) {
-  rea::prep::ScaleConfig sc =
-      rea::prep::loadScaleConfig(std::string(REA_SOURCE_DIR) + "/config/" + c.scale_config);
+  rea::prep::ScaleConfig sc = rea::prep::loadScaleConfig(std::string(REA_SOURCE_DIR) + "/config/" + c.scale_config);
   sc.static_trial = static_trial;
   const rea::prep::ScaleResult scaled = rea::prep::calibrate(sc);
   const std::string dir = std::string(REA_BINARY_DIR) + "/rea_data_" + c.name;
@@ -60,9 +59,7 @@ R::RunResult runMods(const Case& c, const std::string& dir, const char* mods, in
   return R::runRea(cfg, root["trial"]);
 }
 
-double rms(const R::RunResult& r, const char* group) {
-  return 1000 * rea::prep::groupStats(r.rea, group).rms;
-}
+double rms(const R::RunResult& r, const char* group) { return 1000 * rea::prep::groupStats(r.rea, group).rms; }
 
 void runCase(const Case& c) {
   REA_REQUIRE_SHARED(static_trial, c.static_trial);
@@ -82,8 +79,8 @@ void runCase(const Case& c) {
 }
 
 TEST(ReaData, WalkingCycle) {
-  runCase({"walking", "scale_walking_subject01.yaml", "ik_walking_subject01.yaml",
-           "rea_walking_subject01.yaml", "data/walking-subject01/subject01_static.trc"});
+  runCase({"walking", "scale_walking_subject01.yaml", "ik_walking_subject01.yaml", "rea_walking_subject01.yaml",
+           "data/walking-subject01/subject01_static.trc"});
 }
 
 // The walking cycle with its loads registered to the markers (rea.load_registration, the
@@ -102,11 +99,10 @@ TEST(ReaData, WalkingCycleWithRegisteredLoads) {
   ASSERT_TRUE(enhanced.registration.has_value());
   const Eigen::RowVector3d mean = enhanced.initial_residuals.data.rightCols(3).colwise().mean();
   for (const R::TrackRegistration& g : enhanced.registration->tracks)
-    std::cout << "registered walking, " << g.load << ": COP offset "
-              << 1000 * g.cop_offset.transpose() << " mm, yaw " << g.yaw_moment_at_weight << " N m\n";
-  std::cout << "registered walking: mean moment "
-            << enhanced.unregistered_mean_moment.transpose() << " -> " << mean << " N m; all-marker RMS "
-            << rms(original, "all") << " -> " << rms(enhanced, "all") << " mm\n";
+    std::cout << "registered walking, " << g.load << ": COP offset " << 1000 * g.cop_offset.transpose() << " mm, yaw "
+              << g.yaw_moment_at_weight << " N m\n";
+  std::cout << "registered walking: mean moment " << enhanced.unregistered_mean_moment.transpose() << " -> " << mean
+            << " N m; all-marker RMS " << rms(original, "all") << " -> " << rms(enhanced, "all") << " mm\n";
   EXPECT_LE(rms(enhanced, "all"), 12.0);  // the walking target
   EXPECT_GT(enhanced.unregistered_mean_moment.norm(), 5.0);
   EXPECT_LT(mean.norm(), 1e-6);
@@ -126,8 +122,8 @@ TEST(ReaData, WalkingCycleWithRegisteredLoads) {
 }
 
 TEST(ReaData, RunningCycle) {
-  runCase({"running", "scale_running_subject02.yaml", "ik_running_subject02.yaml",
-           "rea_running_subject02.yaml", "data/running-subject02/subject02_static.trc"});
+  runCase({"running", "scale_running_subject02.yaml", "ik_running_subject02.yaml", "rea_running_subject02.yaml",
+           "data/running-subject02/subject02_static.trc"});
 }
 
 }  // namespace

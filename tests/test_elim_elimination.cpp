@@ -105,8 +105,7 @@ TEST(ReaGroundLoads, InterpolatesLinearlyAndClamps) {
     EXPECT_LT((loads.pointAt(0.025, i) - (0.75 * tr.point.col(0) + 0.25 * tr.point.col(1))).norm(), 1e-15);
   }
   loads.at(0.17, w);
-  EXPECT_LT((w[1].force - (0.3 * loads.tracks[1].force.col(1) + 0.7 * loads.tracks[1].force.col(2)))
-                .norm(), 1e-12);
+  EXPECT_LT((w[1].force - (0.3 * loads.tracks[1].force.col(1) + 0.7 * loads.tracks[1].force.col(2))).norm(), 1e-12);
   loads.at(-0.5, w);
   EXPECT_EQ(w[0].force, Eigen::Vector3d(loads.tracks[0].force.col(0)));
   loads.at(3.0, w);
@@ -129,8 +128,7 @@ TEST(ReaElimination, RootRowsSatisfiedWithMinimumNormChange1bjm) {
     SCOPED_TRACE("state " + std::to_string(trial));
     const RandomState s = randomState(cl, rng);
     VectorXd qdd(n);
-    R::closedLoopAcceleration<double>(cl, model.parameters, s.t, s.q, s.v, s.ref, s.kp, s.kv,
-                                      work, qdd);
+    R::closedLoopAcceleration<double>(cl, model.parameters, s.t, s.q, s.v, s.ref, s.kp, s.kv, work, qdd);
     const MatrixXd A = work.A;
     const Vec6<double> b = work.b;
 
@@ -138,8 +136,8 @@ TEST(ReaElimination, RootRowsSatisfiedWithMinimumNormChange1bjm) {
     cl.loads.at(s.t, wrenches);
     dyn::massMatrixAndBias(model, model.parameters, ref_data, s.q, s.v, cl.gravity);
     dyn::externalGeneralizedForces(model, ref_data, wrenches);
-    const double rows = std::max(maxAbs(A - ref_data.M.topRows(6)),
-                                 maxAbs(b - (ref_data.bias.head(6) - ref_data.Q_ext.head(6))));
+    const double rows =
+        std::max(maxAbs(A - ref_data.M.topRows(6)), maxAbs(b - (ref_data.bias.head(6) - ref_data.Q_ext.head(6))));
     EXPECT_LT(rows, 1e-10 * (1 + maxAbs(ref_data.M)));
     worst_rows = std::max(worst_rows, rows);
     EXPECT_GT(ref_data.Q_ext.head(6).norm(), 100.0);  // the loads do act
@@ -202,11 +200,10 @@ TEST(ReaElimination, RootRowsSatisfiedWithMinimumNormChange1bjm) {
     // q̈ = P q̈* − A⁺ b (the decomposition the sensitivities use).
     EXPECT_LT((qdd - (P * star - Apinv * b)).norm(), 1e-10 * qdd.norm());
   }
-  std::cout << "1BJM, 20 random states: |A q̈ + b| max " << worst_abs << " (relative to |b| "
-            << worst_rel << "), residual load max " << worst_load << " N / N m, δq̈ vs pinv "
-            << worst_pinv << ", outside range(Aᵀ) " << worst_range << ", root rows vs dynamics "
-            << worst_rows << "; smallest residual force before elimination " << smallest_star_load
-            << " N\n";
+  std::cout << "1BJM, 20 random states: |A q̈ + b| max " << worst_abs << " (relative to |b| " << worst_rel
+            << "), residual load max " << worst_load << " N / N m, δq̈ vs pinv " << worst_pinv << ", outside range(Aᵀ) "
+            << worst_range << ", root rows vs dynamics " << worst_rows
+            << "; smallest residual force before elimination " << smallest_star_load << " N\n";
   EXPECT_GT(smallest_star_load, 1.0);  // the states are not trivially balanced
 }
 
@@ -220,8 +217,7 @@ TEST(ReaElimination, JetAccelerationsEqualDoubleOnes) {
   R::ClosedLoopWork<double> work(cl);
   R::ClosedLoopWork<R::Jet8> jwork(cl);
   VectorXd qdd(n);
-  R::closedLoopAcceleration<double>(cl, model.parameters, s.t, s.q, s.v, s.ref, s.kp, s.kv, work,
-                                    qdd);
+  R::closedLoopAcceleration<double>(cl, model.parameters, s.t, s.q, s.v, s.ref, s.kp, s.kv, work, qdd);
   const rea::model::Parameters<R::Jet8> jp = model.parameters.cast<R::Jet8>();
   rea::VecX<R::Jet8> jq = s.q.cast<R::Jet8>(), jv = s.v.cast<R::Jet8>(), jqdd(n);
   R::closedLoopAcceleration<R::Jet8>(cl, jp, s.t, jq, jv, s.ref, s.kp, s.kv, jwork, jqdd);
@@ -249,8 +245,7 @@ TEST(ReaElimination, CoupledModelSatisfiesFullRootRows2bjmD) {
     SCOPED_TRACE("state " + std::to_string(trial));
     const RandomState s = randomState(cl, rng);
     VectorXd qdd(n);
-    R::closedLoopAcceleration<double>(cl, model.parameters, s.t, s.q, s.v, s.ref, s.kp, s.kv,
-                                      work, qdd);
+    R::closedLoopAcceleration<double>(cl, model.parameters, s.t, s.q, s.v, s.ref, s.kp, s.kv, work, qdd);
     VectorXd q_full, v_full;
     cl.reduction.expandPositions(s.q, q_full);
     cl.reduction.expandVelocities(s.v, v_full);
@@ -275,8 +270,7 @@ TEST(ReaElimination, CoupledModelSatisfiesFullRootRows2bjmD) {
     // Minimum norm in the reduced coordinates.
     const VectorXd star = desired(s);
     const MatrixXd Ar = work.A;
-    const VectorXd delta_ref = -Ar.completeOrthogonalDecomposition().pseudoInverse() *
-                               (Ar * star + work.b);
+    const VectorXd delta_ref = -Ar.completeOrthogonalDecomposition().pseudoInverse() * (Ar * star + work.b);
     const double e = (qdd - star - delta_ref).norm() / delta_ref.norm();
     EXPECT_LT(e, 1e-10);
     worst_pinv = std::max(worst_pinv, e);
@@ -286,8 +280,8 @@ TEST(ReaElimination, CoupledModelSatisfiesFullRootRows2bjmD) {
     EXPECT_LT(maxAbs(Ar * P), 1e-12 * maxAbs(Ar));
     EXPECT_LT(maxAbs(P - P.transpose()), 1e-14);
   }
-  std::cout << "2BJM-D, 12 random states: full root rows |A G q̈_r + b| max " << worst
-            << ", δq̈ vs pinv " << worst_pinv << "\n";
+  std::cout << "2BJM-D, 12 random states: full root rows |A G q̈_r + b| max " << worst << ", δq̈ vs pinv " << worst_pinv
+            << "\n";
 }
 
 }  // namespace

@@ -22,10 +22,9 @@ long allocationsOfRollout(const rea::test::Standing& s, int frames, int substeps
 
 TEST(ReaNoAlloc, Rk4RolloutAllocatesTheSameForAnyNumberOfSteps) {
   const rea::test::Standing s;
-  const long short_run = allocationsOfRollout(s, 11, 2);   // 20 steps, 80 stages
-  const long long_run = allocationsOfRollout(s, 61, 4);    // 240 steps, 960 stages
-  std::cout << "rolloutRk4 allocations: " << short_run << " (80 stages), " << long_run
-            << " (960 stages)\n";
+  const long short_run = allocationsOfRollout(s, 11, 2);  // 20 steps, 80 stages
+  const long long_run = allocationsOfRollout(s, 61, 4);   // 240 steps, 960 stages
+  std::cout << "rolloutRk4 allocations: " << short_run << " (80 stages), " << long_run << " (960 stages)\n";
   EXPECT_GT(short_run, 0);  // the counter sees the rollout's own outputs
   EXPECT_EQ(long_run, short_run);
 }
@@ -35,8 +34,8 @@ long allocationsOfSensitivityRollout(const rea::test::Standing& s, int substeps)
   std::vector<std::string> names;
   for (int i : s.cl.reduction.independent()) names.push_back(s.model.joints[i].name);
   const rea::elim::DesignLayout layout(s.model, s.cl.reduction, rea::elim::ModSwitches::parse("1234"),
-                                      rea::elim::paperGainGroups(names), rea::elim::GainOptions{},
-                                      rea::elim::Mod4Options{}, s.point);
+                                       rea::elim::paperGainGroups(names), rea::elim::GainOptions{},
+                                       rea::elim::Mod4Options{}, s.point);
   const Eigen::VectorXd times = Eigen::VectorXd::LinSpaced(11, 0.0, 0.1);
   rea::elim::IntegratorOptions o;
   o.substeps = substeps;
@@ -59,8 +58,7 @@ TEST(ReaNoAlloc, SensitivityRolloutAllocatesOnlyWhatItStoresPerStage) {
   const rea::test::Standing s;
   const long coarse = allocationsOfSensitivityRollout(s, 2);  // 80 stages
   const long fine = allocationsOfSensitivityRollout(s, 8);    // 320 stages
-  std::cout << "rolloutRk4WithSensitivities allocations: " << coarse << " (80 stages), " << fine
-            << " (320 stages)\n";
+  std::cout << "rolloutRk4WithSensitivities allocations: " << coarse << " (80 stages), " << fine << " (320 stages)\n";
   EXPECT_GT(coarse, 0);
   EXPECT_EQ(fine - coarse, 7 * (320 - 80));
 }

@@ -49,31 +49,29 @@ TEST(ReaModelOsim, WritesTheModelAndRefusesBadInputByName) {
   EXPECT_EQ(countOf(text, "<CoordinateCouplerConstraint "), 3);
   EXPECT_EQ(countOf(text, "<Coordinate name="), 32);
 
-  const auto bad = runCommand(binary("rea_model") + " --osim " + dir.file("x.osim") +
-                              " --urdf " + dir.file("missing.urdf"));
+  const auto bad =
+      runCommand(binary("rea_model") + " --osim " + dir.file("x.osim") + " --urdf " + dir.file("missing.urdf"));
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.output.find("missing.urdf"), std::string::npos) << bad.output;
-  const auto markers = runCommand(binary("rea_model") + " --osim " + dir.file("x.osim") +
-                                  " --urdf " + kModels + "rea_1bjm.urdf --markers " +
-                                  dir.file("none.yaml"));
+  const auto markers = runCommand(binary("rea_model") + " --osim " + dir.file("x.osim") + " --urdf " + kModels +
+                                  "rea_1bjm.urdf --markers " + dir.file("none.yaml"));
   EXPECT_EQ(markers.status, 2);
   EXPECT_NE(markers.output.find("none.yaml"), std::string::npos) << markers.output;
-  const auto unwritable = runCommand(binary("rea_model") + " --osim " + dir.file("no/x.osim") +
-                                     " --urdf " + kModels + "rea_1bjm.urdf");
+  const auto unwritable =
+      runCommand(binary("rea_model") + " --osim " + dir.file("no/x.osim") + " --urdf " + kModels + "rea_1bjm.urdf");
   EXPECT_EQ(unwritable.status, 1);
   EXPECT_NE(unwritable.output.find("no/x.osim"), std::string::npos) << unwritable.output;
   EXPECT_FALSE(fs::exists(dir.file("x.osim")));
-  const auto mixed = runCommand(binary("rea_model") + " --osim " + out + " --urdf " + kModels +
-                                "rea_1bjm.urdf --height 1.7");
+  const auto mixed =
+      runCommand(binary("rea_model") + " --osim " + out + " --urdf " + kModels + "rea_1bjm.urdf --height 1.7");
   EXPECT_EQ(mixed.status, 2);
   EXPECT_NE(mixed.output.find("--height does not go with --osim"), std::string::npos) << mixed.output;
 }
 
 /// A one-iteration rea_calibrate of rea_synth's noise-free subject into dir/out (name walk).
 void calibrate(const rea::test::ScratchDir& dir) {
-  const auto synth = runCommand(binary("rea_synth") + " --urdf " + kModels + "rea_1bjm.urdf --markers " +
-                                kModels + "rea_1bjm_markers.yaml --rea " + dir.file("subject") +
-                                " --noise-mm 0");
+  const auto synth = runCommand(binary("rea_synth") + " --urdf " + kModels + "rea_1bjm.urdf --markers " + kModels +
+                                "rea_1bjm_markers.yaml --rea " + dir.file("subject") + " --noise-mm 0");
   ASSERT_EQ(synth.status, 0) << synth.output;
   rea::test::writeFile(dir.file("run.yaml"),
                        "rea:\n"
@@ -117,14 +115,13 @@ TEST(ReaOsimExport, StatesAreTheReaMotionAndLoadsNameTheGrfColumns) {
     const double unit = slide ? 1.0 : M_PI / 180.0;  // the .mot is in degrees
     for (int f = 0; f < frames; ++f) {
       EXPECT_NEAR(st.time[f], grf.time[f], 1e-12);  // the grf .sto has 12 digits
-      worst_q = std::max(worst_q, std::abs(st.data(f, c) - unit * mot.data(f, c)) /
-                                      std::max(1.0, std::abs(st.data(f, c))));
+      worst_q =
+          std::max(worst_q, std::abs(st.data(f, c) - unit * mot.data(f, c)) / std::max(1.0, std::abs(st.data(f, c))));
       if (f + 1 == frames) continue;
       // q1 - q0 = h (u0 + u1) / 2 + h^2 (a0 - a1) / 12 + O(h^5): speeds and accelerations are
       // the motion's, not another column's.
       const double h = st.time[f + 1] - st.time[f];
-      const double step = st.data(f + 1, c) - st.data(f, c) -
-                          h * (st.data(f, n + c) + st.data(f + 1, n + c)) / 2 -
+      const double step = st.data(f + 1, c) - st.data(f, c) - h * (st.data(f, n + c) + st.data(f + 1, n + c)) / 2 -
                           h * h * (st.data(f, 2 * n + c) - st.data(f + 1, 2 * n + c)) / 12;
       worst_step = std::max(worst_step, std::abs(step));
       const double a_term = h * h * (st.data(f, 2 * n + c) - st.data(f + 1, 2 * n + c)) / 12;
@@ -136,8 +133,8 @@ TEST(ReaOsimExport, StatesAreTheReaMotionAndLoadsNameTheGrfColumns) {
   // acceleration term the same residual is ~1e-4, so both columns are what they claim.
   EXPECT_LT(worst_step, 1e-6);
   EXPECT_GT(without_a, 100 * worst_step);
-  std::printf("states vs .mot: %.2e; Hermite step residual: %.2e rad (%.2e without accelerations)\n",
-              worst_q, worst_step, without_a);
+  std::printf("states vs .mot: %.2e; Hermite step residual: %.2e rad (%.2e without accelerations)\n", worst_q,
+              worst_step, without_a);
 
   tinyxml2::XMLDocument doc;
   ASSERT_EQ(doc.LoadFile((out / "walk_grf_external_loads.xml").string().c_str()), tinyxml2::XML_SUCCESS);
@@ -145,8 +142,8 @@ TEST(ReaOsimExport, StatesAreTheReaMotionAndLoadsNameTheGrfColumns) {
   ASSERT_NE(loads, nullptr);
   EXPECT_STREQ(loads->FirstChildElement("datafile")->GetText(), "walk_grf.sto");
   int forces = 0;
-  for (const tinyxml2::XMLElement* f = loads->FirstChildElement("objects")->FirstChildElement("ExternalForce");
-       f; f = f->NextSiblingElement("ExternalForce")) {
+  for (const tinyxml2::XMLElement* f = loads->FirstChildElement("objects")->FirstChildElement("ExternalForce"); f;
+       f = f->NextSiblingElement("ExternalForce")) {
     ++forces;
     for (const char* id : {"force_identifier", "point_identifier", "torque_identifier"})
       for (const char* axis : {"x", "y", "z"})

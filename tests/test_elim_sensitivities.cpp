@@ -61,8 +61,7 @@ const Subject& subject() {
   static const Subject s = [] {
     Subject out;
     out.nominal = rea::model::loadUrdfFile(kModels + "rea_1bjm.urdf");
-    out.markers = prep::alignLandmarks(
-        out.nominal, rea::model::loadMarkerSet(kModels + "rea_1bjm_markers.yaml"));
+    out.markers = prep::alignLandmarks(out.nominal, rea::model::loadMarkerSet(kModels + "rea_1bjm_markers.yaml"));
     out.truth = out.nominal;
     out.truth.parameters = prep::perturbParameters(out.nominal);
     out.options.noise_mm = 0.0;
@@ -97,13 +96,11 @@ Window window(int frames) {
   w.t0 = s.trial.markers.times[w.first];
   w.times = s.trial.markers.times.segment(w.first, frames).array() - w.t0;
   w.q_true.resize(frames, s.nominal.nv());
-  for (int f = 0; f < frames; ++f)
-    w.q_true.row(f) = s.at(s.trial.markers.times[w.first + f]).q.transpose();
+  for (int f = 0; f < frames; ++f) w.q_true.row(f) = s.at(s.trial.markers.times[w.first + f]).q.transpose();
   w.measured.names = s.trial.markers.names;
   w.measured.rate = s.trial.markers.rate;
   w.measured.times = s.trial.markers.times.segment(w.first, frames);
-  w.measured.frames.assign(s.trial.markers.frames.begin() + w.first,
-                           s.trial.markers.frames.begin() + w.first + frames);
+  w.measured.frames.assign(s.trial.markers.frames.begin() + w.first, s.trial.markers.frames.begin() + w.first + frames);
   return w;
 }
 
@@ -134,8 +131,7 @@ R::DesignPoint initialPoint(const R::ClosedLoopModel& cl, const Window& w) {
 /// parameters moved off their initial values by a fifth of their bounds, alternating in sign.
 VectorXd designPoint(const R::DesignLayout& layout) {
   VectorXd p = layout.initialVector();
-  for (int g = 0; g < layout.count(R::VarGroup::Gain); ++g)
-    p[layout.offset(R::VarGroup::Gain) + g] = 60.0 + 10.0 * g;
+  for (int g = 0; g < layout.count(R::VarGroup::Gain); ++g) p[layout.offset(R::VarGroup::Gain) + g] = 60.0 + 10.0 * g;
   for (int k = 0; k < layout.paramCount(); ++k) {
     const R::DesignVariable& v = layout.variables()[layout.paramOffset() + k];
     p[layout.paramOffset() + k] += 0.2 * (k % 2 ? -1.0 : 1.0) * 0.5 * (v.upper - v.lower);
@@ -166,9 +162,8 @@ double fdStep(const R::DesignLayout& layout, int c, double column) {
 
 /// Largest |∂q/∂p_c − central difference| over all frames and coordinates, relative to the
 /// column's largest entry (which goes to `column_size`).
-double fdColumnError(const R::ClosedLoopModel& cl, const R::DesignLayout& layout,
-                     const VectorXd& p, const VectorXd& times, int substeps,
-                     const std::vector<MatrixXd>& Sq, int c, double* column_size) {
+double fdColumnError(const R::ClosedLoopModel& cl, const R::DesignLayout& layout, const VectorXd& p,
+                     const VectorXd& times, int substeps, const std::vector<MatrixXd>& Sq, int c, double* column_size) {
   double column = 0.0;
   for (const MatrixXd& S : Sq) column = std::max(column, S.col(c).cwiseAbs().maxCoeff());
   if (!(column > 0)) {
@@ -206,15 +201,14 @@ struct Loop {
 
 R::DesignLayout makeLayout(const Loop& s, const R::Mod4Options& mod4) {
   return R::DesignLayout(subject().nominal, s.cl.reduction, R::ModSwitches::parse("1234"),
-                         R::paperGainGroups(reducedNames(s.cl)), R::GainOptions{}, mod4,
-                         s.initial);
+                         R::paperGainGroups(reducedNames(s.cl)), R::GainOptions{}, mod4, s.initial);
 }
 
 /// FD check of sampled columns of every group (each must be present unless `every_group` is
 /// false).
-void checkGroups(const R::ClosedLoopModel& cl, const R::DesignLayout& layout, const VectorXd& p,
-                 const VectorXd& times, int substeps, const std::vector<MatrixXd>& Sq,
-                 int per_group, const char* label, bool every_group = true) {
+void checkGroups(const R::ClosedLoopModel& cl, const R::DesignLayout& layout, const VectorXd& p, const VectorXd& times,
+                 int substeps, const std::vector<MatrixXd>& Sq, int per_group, const char* label,
+                 bool every_group = true) {
   for (int g = 0; g < R::kVarGroups; ++g) {
     const R::VarGroup group = R::VarGroup(g);
     if (!every_group && layout.count(group) == 0) continue;
@@ -225,14 +219,12 @@ void checkGroups(const R::ClosedLoopModel& cl, const R::DesignLayout& layout, co
       double size = 0.0;
       const double e = fdColumnError(cl, layout, p, times, substeps, Sq, c, &size);
       EXPECT_GT(size, 0.0) << layout.variables()[c].name;
-      EXPECT_LT(e, 1e-6) << label << ": " << layout.variables()[c].name << " (|column| " << size
-                         << ")";
+      EXPECT_LT(e, 1e-6) << label << ": " << layout.variables()[c].name << " (|column| " << size << ")";
       worst = std::max(worst, e);
       smallest = std::min(smallest, size);
     }
-    std::cout << label << " " << R::groupName(group) << ": " << cols.size()
-              << " columns, worst relative FD difference " << worst << " (smallest column max "
-              << smallest << ")\n";
+    std::cout << label << " " << R::groupName(group) << ": " << cols.size() << " columns, worst relative FD difference "
+              << worst << " (smallest column max " << smallest << ")\n";
   }
 }
 
@@ -248,9 +240,12 @@ TEST(MarkerWeights, RolesAreFoundWhateverTheLabsCase) {
     d.group = group;
     return d;
   };
-  for (const char* toe : {"R.Toe.Tip", "RTOE", "l_toe", "LToe"}) EXPECT_EQ(R::markerRole(def(toe, "foot")), "toe") << toe;
-  for (const char* heel : {"R.Heel", "RHEE", "L.Midfoot.Lat"}) EXPECT_EQ(R::markerRole(def(heel, "foot")), "hindfoot") << heel;
-  for (const char* sho : {"R.Acromium", "RSHO", "L_Shoulder"}) EXPECT_EQ(R::markerRole(def(sho, "trunk")), "shoulder") << sho;
+  for (const char* toe : {"R.Toe.Tip", "RTOE", "l_toe", "LToe"})
+    EXPECT_EQ(R::markerRole(def(toe, "foot")), "toe") << toe;
+  for (const char* heel : {"R.Heel", "RHEE", "L.Midfoot.Lat"})
+    EXPECT_EQ(R::markerRole(def(heel, "foot")), "hindfoot") << heel;
+  for (const char* sho : {"R.Acromium", "RSHO", "L_Shoulder"})
+    EXPECT_EQ(R::markerRole(def(sho, "trunk")), "shoulder") << sho;
   EXPECT_EQ(R::markerRole(def("CLAV", "trunk")), "trunk");
   EXPECT_EQ(R::markerRole(def("RSHO", "arm")), "arm");  // only the trunk's are shoulders
   const R::MarkerWeighting w;
@@ -294,8 +289,7 @@ TEST(ReaSensitivities, MatchCentralDifferencesForEveryGroup) {
     diff = std::max(diff, (Sq1[f] - Sq[f]).cwiseAbs().maxCoeff());
     size = std::max(size, Sq[f].cwiseAbs().maxCoeff());
   }
-  std::cout << "sensitivities, 2 threads vs 1: max |difference| " << diff << " (max |S| " << size
-            << ")\n";
+  std::cout << "sensitivities, 2 threads vs 1: max |difference| " << diff << " (max |S| " << size << ")\n";
   EXPECT_LE(diff, 1e-12 * size);
 }
 
@@ -310,8 +304,7 @@ TEST(ReaSensitivities, CoupledCoordinatesMatchCentralDifferences) {
   for (const char* joint : {"ankle_angle_r", "ankle_angle_l", "subtalar_angle_r", "subtalar_angle_l"})
     st.point.q0[st.index(joint)] += 0.05;
   const R::DesignLayout layout(st.model, st.cl.reduction, R::ModSwitches::parse("1234"),
-                               R::paperGainGroups(reducedNames(st.cl)), R::GainOptions{},
-                               R::Mod4Options{}, st.point);
+                               R::paperGainGroups(reducedNames(st.cl)), R::GainOptions{}, R::Mod4Options{}, st.point);
   const VectorXd p = designPoint(layout);
   R::IntegratorOptions opt;
   opt.substeps = 2;
@@ -330,16 +323,14 @@ TEST(ReaSensitivities, MassiveRootChainFallsBackToJets) {
   st.point.params.bodies[3].set(2.0, Eigen::Vector3d(0.02, 0.05, -0.01),
                                 Eigen::Vector3d(0.02, 0.03, 0.01).asDiagonal());
   const R::DesignLayout layout(st.model, st.cl.reduction, R::ModSwitches::parse("0"),
-                               R::paperGainGroups(reducedNames(st.cl)), R::GainOptions{},
-                               R::Mod4Options{}, st.point);
+                               R::paperGainGroups(reducedNames(st.cl)), R::GainOptions{}, R::Mod4Options{}, st.point);
   const VectorXd p = layout.initialVector();
   R::IntegratorOptions opt;
   opt.substeps = 2;
   const VectorXd times = st.times.head(21);
   std::vector<MatrixXd> Sq;
   R::rolloutRk4WithSensitivities(st.cl, layout, p, times, opt, Sq);
-  checkGroups(st.cl, layout, p, times, opt.substeps, Sq, 2 * st.cl.n(), "massive root chain",
-              false);
+  checkGroups(st.cl, layout, p, times, opt.substeps, Sq, 2 * st.cl.n(), "massive root chain", false);
 }
 
 // With the total mass held (masses rescaled to M / Σm), the mass columns are differentiated
@@ -376,16 +367,14 @@ TEST(ReaSensitivities, HoldTotalMassColumnsMatchCentralDifferences) {
     sum_max = std::max(sum_max, sum.cwiseAbs().maxCoeff());
     abs_max = std::max(abs_max, mag.maxCoeff());
   }
-  std::cout << "hold total mass: |Σ m_i ∂q/∂m_i| " << sum_max << " vs Σ |m_i ∂q/∂m_i| " << abs_max
-            << "\n";
+  std::cout << "hold total mass: |Σ m_i ∂q/∂m_i| " << sum_max << " vs Σ |m_i ∂q/∂m_i| " << abs_max << "\n";
   EXPECT_GT(abs_max, 1e-6);
   EXPECT_LT(sum_max, 1e-10 * abs_max);
 }
 
 /// The markers of a problem with every marker the trial has, weights of Mod 1.
 std::vector<R::TrackedMarker> markersOf(const Window& w) {
-  return R::bindMarkers(subject().nominal, subject().markers, w.measured.names,
-                        R::MarkerWeighting{}, true).markers;
+  return R::bindMarkers(subject().nominal, subject().markers, w.measured.names, R::MarkerWeighting{}, true).markers;
 }
 
 // ReaProblem over a 0.3 s window: the Jacobian against central differences of the residuals
@@ -396,8 +385,7 @@ std::vector<R::TrackedMarker> markersOf(const Window& w) {
 TEST(ReaProblem, JacobianMatchesCentralDifferencesAndNormalEquations) {
   Loop s(31);
   const int missing_frame = 7, missing_marker = 0;
-  s.w.measured.frames[missing_frame].col(missing_marker).setConstant(
-      std::numeric_limits<double>::quiet_NaN());
+  s.w.measured.frames[missing_frame].col(missing_marker).setConstant(std::numeric_limits<double>::quiet_NaN());
   const R::DesignLayout layout = makeLayout(s, R::Mod4Options{});
   const VectorXd p = designPoint(layout);
   R::IntegratorOptions opt;
@@ -425,13 +413,11 @@ TEST(ReaProblem, JacobianMatchesCentralDifferencesAndNormalEquations) {
   double nearest_kink = 1e300;
   for (int i = 0; i < rows_per; ++i) active += r[rows_m + i] != 0.0;
   for (int j = 3; j < s.cl.n(); ++j)
-    nearest_kink = std::min(nearest_kink,
-                            std::abs(std::abs(ro.q(s.w.frames - 1, j) - ro.q(0, j)) -
-                                     weights.periodicity_tolerance_rad));
-  std::cout << "problem: " << problem.numResiduals() << " residuals (" << rows_m << " marker, "
-            << rows_per << " periodicity, " << active << " active, " << rows_par
-            << " parameter, " << rows_gain << " gain), |r| " << r.norm() << "; nearest |d| to the 5° kink "
-            << nearest_kink << " rad\n";
+    nearest_kink = std::min(
+        nearest_kink, std::abs(std::abs(ro.q(s.w.frames - 1, j) - ro.q(0, j)) - weights.periodicity_tolerance_rad));
+  std::cout << "problem: " << problem.numResiduals() << " residuals (" << rows_m << " marker, " << rows_per
+            << " periodicity, " << active << " active, " << rows_par << " parameter, " << rows_gain << " gain), |r| "
+            << r.norm() << "; nearest |d| to the 5° kink " << nearest_kink << " rad\n";
   EXPECT_GT(active, 0);
   EXPECT_LT(active, rows_per);
   EXPECT_GT(nearest_kink, 1e-4);  // the differences below do not cross a kink
@@ -443,8 +429,10 @@ TEST(ReaProblem, JacobianMatchesCentralDifferencesAndNormalEquations) {
   bool tracked = false;
   for (const R::TrackedMarker& m : problem.markers())
     if (m.weight > 0) {
-      if (m.column == missing_marker) tracked = true;
-      else if (!tracked) ++tracked_before;
+      if (m.column == missing_marker)
+        tracked = true;
+      else if (!tracked)
+        ++tracked_before;
     }
   ASSERT_TRUE(tracked);
   const int per_frame = rows_m / s.w.frames;
@@ -476,8 +464,7 @@ TEST(ReaProblem, JacobianMatchesCentralDifferencesAndNormalEquations) {
       }
       worst = std::max(worst, e);
     }
-    std::cout << "jacobian " << R::groupName(R::VarGroup(g)) << ": worst relative FD difference "
-              << worst << "\n";
+    std::cout << "jacobian " << R::groupName(R::VarGroup(g)) << ": worst relative FD difference " << worst << "\n";
   }
 
   // H = JᵀJ, g = Jᵀr, entry by entry relative to √(H_ii H_jj) and √H_ii |r|.
@@ -495,8 +482,8 @@ TEST(ReaProblem, JacobianMatchesCentralDifferencesAndNormalEquations) {
     for (int i = 0; i < N; ++i)
       worst_h = std::max(worst_h, std::abs(H(i, j) - JtJ(i, j)) / std::sqrt(JtJ(i, i) * JtJ(j, j)));
   }
-  std::cout << "normal equations: max |H − JᵀJ| / √(H_ii H_jj) " << worst_h
-            << ", max |g − Jᵀr| / (√H_ii |r|) " << worst_g << "\n";
+  std::cout << "normal equations: max |H − JᵀJ| / √(H_ii H_jj) " << worst_h << ", max |g − Jᵀr| / (√H_ii |r|) "
+            << worst_g << "\n";
   EXPECT_LT(worst_h, 1e-9);
   EXPECT_LT(worst_g, 1e-9);
   EXPECT_EQ(H, H.transpose());
@@ -550,8 +537,7 @@ TEST(SharedParameterProblem, NormalEquationsAreTheTrialsJacobiansScatteredAndSta
       worst_h = std::max(worst_h, std::abs(H(i, j) - JtJ(i, j)) / std::sqrt(JtJ(i, i) * JtJ(j, j)));
   }
   std::cout << "shared parameters: " << joint.size() << " joint variables (" << P
-            << " shared), max |H − JᵀJ| / √(H_ii H_jj) " << worst_h << ", max |g − Jᵀr| "
-            << worst_g << "\n";
+            << " shared), max |H − JᵀJ| / √(H_ii H_jj) " << worst_h << ", max |g − Jᵀr| " << worst_g << "\n";
   EXPECT_LT(worst_h, 1e-9);
   EXPECT_LT(worst_g, 1e-9);
   // The trials' coupling is only through the parameters: no own-own block across trials.
@@ -567,8 +553,7 @@ TEST(SharedParameterProblem, NormalEquationsAreTheTrialsJacobiansScatteredAndSta
 /// The largest marker distance (m) between two sets of model markers.
 double markerDistance(const std::vector<Eigen::Matrix3Xd>& a, const std::vector<Eigen::Matrix3Xd>& b) {
   double d = 0.0;
-  for (size_t f = 0; f < a.size(); ++f)
-    d = std::max(d, (a[f] - b[f]).colwise().norm().maxCoeff());
+  for (size_t f = 0; f < a.size(); ++f) d = std::max(d, (a[f] - b[f]).colwise().norm().maxCoeff());
   return d;
 }
 
@@ -584,21 +569,19 @@ TEST(ReaRollout, CvodesAndRk4AgreeUnderLoads) {
   pt.kp = VectorXd::Constant(s.cl.n(), 100.0);
   pt.kv = VectorXd::Constant(s.cl.n(), 20.0);
   const R::DesignLayout layout(sub.nominal, s.cl.reduction, R::ModSwitches::parse("none"),
-                               R::paperGainGroups(reducedNames(s.cl)), R::GainOptions{},
-                               R::Mod4Options{}, pt);
+                               R::paperGainGroups(reducedNames(s.cl)), R::GainOptions{}, R::Mod4Options{}, pt);
   R::IntegratorOptions cv;
   cv.kind = R::Integrator::Cvodes;
   cv.rtol = 1e-10;
   cv.atol = 1e-12;
-  const R::ReaProblem problem(s.cl, layout, markersOf(s.w), s.w.measured, s.w.times, cv,
-                              R::CostWeights{});
+  const R::ReaProblem problem(s.cl, layout, markersOf(s.w), s.w.measured, s.w.times, cv, R::CostWeights{});
   const R::Rollout a = R::rolloutCvodes(s.cl, pt, s.w.times, cv);
   const R::Rollout b = R::rolloutRk4(s.cl, pt, s.w.times, 4);
   const double d = markerDistance(problem.modelMarkers(a, pt.params), problem.modelMarkers(b, pt.params));
-  std::cout << "CVODES vs RK4(4) over one cycle: max marker distance " << d * 1e3
-            << " mm, max |Δq| " << (a.q - b.q).cwiseAbs().maxCoeff() << "; residual max CVODES "
-            << a.max_residual_force << " N " << a.max_residual_moment << " N m, RK4 "
-            << b.max_residual_force << " N " << b.max_residual_moment << " N m\n";
+  std::cout << "CVODES vs RK4(4) over one cycle: max marker distance " << d * 1e3 << " mm, max |Δq| "
+            << (a.q - b.q).cwiseAbs().maxCoeff() << "; residual max CVODES " << a.max_residual_force << " N "
+            << a.max_residual_moment << " N m, RK4 " << b.max_residual_force << " N " << b.max_residual_moment
+            << " N m\n";
   EXPECT_LT(d, 1e-6);  // well below 0.01 mm
   for (const R::Rollout* x : {&a, &b}) {
     EXPECT_LT(x->max_residual_force, 1e-9);
@@ -609,8 +592,7 @@ TEST(ReaRollout, CvodesAndRk4AgreeUnderLoads) {
 }
 
 /// Pelvis residual moments about the centre of mass (frames x 3) that a motion leaves.
-MatrixXd residualMomentsAboutCom(const R::ClosedLoopModel& cl, const R::DesignPoint& pt,
-                                 const VectorXd& times) {
+MatrixXd residualMomentsAboutCom(const R::ClosedLoopModel& cl, const R::DesignPoint& pt, const VectorXd& times) {
   return R::motionResidualsAboutCom(cl, pt.curves, pt.params, times).rightCols(3);
 }
 
@@ -640,10 +622,9 @@ TEST(ReaLoadRegistration, UndoesAKnownOffsetOnTheConsistentTrial) {
   const R::LoadRegistration r1 = R::registrationFromMeanResiduals(moved.loads, s.w.times, M1, W);
   ASSERT_EQ(r1.tracks.size(), s.cl.loads.tracks.size());
   const R::TrackRegistration &g0 = r0.tracks[0], &g1 = r1.tracks[0], &gs = shift.tracks[0];
-  std::cout << "registration: consistent trial cop " << 1e3 * g0.cop_offset.transpose()
-            << " mm, yaw " << g0.yaw_moment_at_weight << " N m; moved trial cop "
-            << 1e3 * g1.cop_offset.transpose() << " mm, yaw " << g1.yaw_moment_at_weight
-            << " N m; mean moment moved " << M1.colwise().mean() << " N m\n";
+  std::cout << "registration: consistent trial cop " << 1e3 * g0.cop_offset.transpose() << " mm, yaw "
+            << g0.yaw_moment_at_weight << " N m; moved trial cop " << 1e3 * g1.cop_offset.transpose() << " mm, yaw "
+            << g1.yaw_moment_at_weight << " N m; mean moment moved " << M1.colwise().mean() << " N m\n";
   // The consistent trial needs (almost) none; the moved one the imposed change undone.
   EXPECT_LT(g0.cop_offset.norm(), 1e-3);
   EXPECT_LT(std::abs(g0.yaw_moment_at_weight), 0.05);
@@ -683,23 +664,21 @@ TEST(ReaLoadRegistration, LeastSquaresUndoesADifferentOffsetPerFoot) {
   ASSERT_EQ(r1.tracks.size(), 2u);
   for (int k = 0; k < 2; ++k) {
     const R::TrackRegistration &g0 = r0.tracks[k], &g1 = r1.tracks[k], &gs = shift.tracks[k];
-    std::cout << "least squares, " << g1.load << ": cop " << 1e3 * g1.cop_offset.transpose()
-              << " mm, yaw " << g1.yaw_moment_at_weight << " N m\n";
+    std::cout << "least squares, " << g1.load << ": cop " << 1e3 * g1.cop_offset.transpose() << " mm, yaw "
+              << g1.yaw_moment_at_weight << " N m\n";
     EXPECT_LT(g0.cop_offset.norm(), 1e-3) << k;
     EXPECT_LT((g1.cop_offset - g0.cop_offset + gs.cop_offset).norm(), 1e-9) << k;
-    EXPECT_NEAR(g1.yaw_moment_at_weight - g0.yaw_moment_at_weight, -gs.yaw_moment_at_weight, 1e-7)
-        << k;
+    EXPECT_NEAR(g1.yaw_moment_at_weight - g0.yaw_moment_at_weight, -gs.yaw_moment_at_weight, 1e-7) << k;
   }
   const auto rms = [](const MatrixXd& M) { return std::sqrt(M.rowwise().squaredNorm().mean()); };
-  const MatrixXd M2 = residualMomentsAboutCom(
-      R::ClosedLoopModel(sub.nominal, R::registeredLoads(moved.loads, r1)), pt, s.w.times);
+  const MatrixXd M2 =
+      residualMomentsAboutCom(R::ClosedLoopModel(sub.nominal, R::registeredLoads(moved.loads, r1)), pt, s.w.times);
   const MatrixXd M3 = residualMomentsAboutCom(
-      R::ClosedLoopModel(sub.nominal,
-                         R::registeredLoads(moved.loads, R::registrationFromMeanResiduals(
-                                                             moved.loads, s.w.times, M1, W))),
+      R::ClosedLoopModel(sub.nominal, R::registeredLoads(moved.loads, R::registrationFromMeanResiduals(
+                                                                          moved.loads, s.w.times, M1, W))),
       pt, s.w.times);
-  std::cout << "residual moment RMS: consistent " << rms(M0) << ", moved " << rms(M1)
-            << ", mean_residuals " << rms(M3) << ", least_squares " << rms(M2) << " N m\n";
+  std::cout << "residual moment RMS: consistent " << rms(M0) << ", moved " << rms(M1) << ", mean_residuals " << rms(M3)
+            << ", least_squares " << rms(M2) << " N m\n";
   EXPECT_GT(rms(M1), 5.0);
   EXPECT_GT(rms(M3), 1.0);  // one registration for both feet cannot undo two
   EXPECT_LT(rms(M2), rms(M0) + 1e-6);
@@ -715,8 +694,7 @@ TEST(ReaRollout, TrueParametersReproduceTheTrueMotion) {
   for (int f = 0; f < s.w.frames; f += 10)
     for (int i = 0; i < sub.nominal.nv(); ++i) {
       const bool rev = sub.nominal.joints[i].type == rea::model::JointType::Revolute;
-      EXPECT_NEAR(s.w.q_true(f, i), sub.trial.truth.data(s.w.first + f, i) * (rev ? kDeg : 1.0),
-                  1e-12);
+      EXPECT_NEAR(s.w.q_true(f, i), sub.trial.truth.data(s.w.first + f, i) * (rev ? kDeg : 1.0), 1e-12);
     }
   R::DesignPoint pt = trueMotion(s);
   const prep::GaitState g0 = sub.at(s.w.t0);
@@ -737,25 +715,21 @@ TEST(ReaRollout, TrueParametersReproduceTheTrueMotion) {
     fit_a = std::max(fit_a, (c.a - g.qdd).cwiseAbs().maxCoeff());
   }
   const R::DesignLayout layout(sub.nominal, s.cl.reduction, R::ModSwitches::parse("none"),
-                               R::paperGainGroups(reducedNames(s.cl)), R::GainOptions{},
-                               R::Mod4Options{}, pt);
+                               R::paperGainGroups(reducedNames(s.cl)), R::GainOptions{}, R::Mod4Options{}, pt);
   R::IntegratorOptions opt;
   opt.substeps = 2;
-  const R::ReaProblem problem(s.cl, layout, markersOf(s.w), s.w.measured, s.w.times, opt,
-                              R::CostWeights{});
+  const R::ReaProblem problem(s.cl, layout, markersOf(s.w), s.w.measured, s.w.times, opt, R::CostWeights{});
   const R::Rollout ro = R::rolloutRk4(s.cl, pt, s.w.times, opt.substeps);
   const MatrixXd e = problem.markerErrors(ro, pt.params);
   const double q_err = (ro.q - s.w.q_true).cwiseAbs().maxCoeff();
-  std::cout << "true parameters over one cycle: max marker error " << e.maxCoeff() * 1e3
-            << " mm, max |q − q_true| " << q_err << ", curve fit |q| " << fit_q << " |q̈| "
-            << fit_a << ", residual " << ro.max_residual_force << " N "
-            << ro.max_residual_moment << " N m\n";
+  std::cout << "true parameters over one cycle: max marker error " << e.maxCoeff() * 1e3 << " mm, max |q − q_true| "
+            << q_err << ", curve fit |q| " << fit_q << " |q̈| " << fit_a << ", residual " << ro.max_residual_force
+            << " N " << ro.max_residual_moment << " N m\n";
   EXPECT_EQ(e.rows(), 111);
   EXPECT_LT(e.maxCoeff(), 1e-4);
   EXPECT_LT(ro.max_residual_force, 1e-9);
   EXPECT_LT(ro.max_residual_moment, 1e-9);
 }
-
 
 // Between two force samples, the loads the root rows see should be the linear interpolation of
 // the sampled loads. GroundLoads::at interpolates each track's force and point separately, so
@@ -794,9 +768,8 @@ TEST(ReaGroundLoads, MomentBetweenSamplesIsTheInterpolatedMoment) {
     const Eigen::Vector3d m_interp = 0.5 * (moment(i - 1) + moment(i));
     const Eigen::Vector3d f_interp = 0.5 * (gr.totalForce().col(i - 1) + gr.totalForce().col(i));
     std::cout << "t " << gr.times[i] << " s: applied total moment about the origin differs from "
-              << "the interpolated one by " << (m - m_interp).norm() << " N m (|moment| "
-              << m_interp.norm() << ", sampled moments differ by "
-              << (moment(i) - moment(i - 1)).norm() << " N m)\n";
+              << "the interpolated one by " << (m - m_interp).norm() << " N m (|moment| " << m_interp.norm()
+              << ", sampled moments differ by " << (moment(i) - moment(i - 1)).norm() << " N m)\n";
     EXPECT_LT((f - f_interp).norm(), 1e-9 * f_interp.norm());
     EXPECT_LT((m - m_interp).norm(), 1e-9 * m_interp.norm()) << "at t = " << gr.times[i] << " s";
   }
@@ -831,7 +804,8 @@ struct EstimatedLoop : Loop {
       const auto it = std::find(w.measured.names.begin(), w.measured.names.end(), m.name);
       if (it == w.measured.names.end()) continue;
       st.columns.push_back(int(it - w.measured.names.begin()));
-      for (const Eigen::Matrix3Xd& f : w.measured.frames) st.floor_height = std::min(st.floor_height, f(1, st.columns.back()));
+      for (const Eigen::Matrix3Xd& f : w.measured.frames)
+        st.floor_height = std::min(st.floor_height, f(1, st.columns.back()));
     }
     cl.estimated.stances.push_back(st);
     cl.estimated.times = w.times;
@@ -853,7 +827,8 @@ TEST(ReaEstimatedLoads, EliminationKeepsTheContactConstraints) {
   int active = 0;
   for (double t = 0.0; t <= 0.3; t += 0.005) {
     s.initial.curves.evaluate(t, ref);
-    R::closedLoopAcceleration<double>(s.cl, s.cl.model->parameters, t, ref.q, ref.v, ref, Eigen::VectorXd::Constant(s.cl.n(), 100.0),
+    R::closedLoopAcceleration<double>(s.cl, s.cl.model->parameters, t, ref.q, ref.v, ref,
+                                      Eigen::VectorXd::Constant(s.cl.n(), 100.0),
                                       Eigen::VectorXd::Constant(s.cl.n(), 20.0), work, qdd);
     double f = 0, m = 0;
     R::residualLoad(work, qdd, &f, &m);
@@ -870,7 +845,8 @@ TEST(ReaEstimatedLoads, EliminationKeepsTheContactConstraints) {
     if (wrench[4] > 1.0) {
       double xmin = 1e9, xmax = -1e9, zmin = 1e9, zmax = -1e9;
       for (const Eigen::Vector3d& p : work.est.stances[0].points)
-        xmin = std::min(xmin, p.x()), xmax = std::max(xmax, p.x()), zmin = std::min(zmin, p.z()), zmax = std::max(zmax, p.z());
+        xmin = std::min(xmin, p.x()), xmax = std::max(xmax, p.x()), zmin = std::min(zmin, p.z()),
+        zmax = std::max(zmax, p.z());
       EXPECT_GE(c.cop.x(), xmin - 1e-9);
       EXPECT_LE(c.cop.x(), xmax + 1e-9);
       EXPECT_GE(c.cop.z(), zmin - 1e-9);
@@ -917,8 +893,7 @@ TEST(ReaEstimatedLoads, MassiveRootChainJetsMatchCentralDifferences) {
   s.initial.params.bodies[3].set(2.0, Eigen::Vector3d(0.02, 0.05, -0.01),
                                  Eigen::Vector3d(0.02, 0.03, 0.01).asDiagonal());
   const R::DesignLayout layout(subject().nominal, s.cl.reduction, R::ModSwitches::parse("0"),
-                               R::paperGainGroups(reducedNames(s.cl)), R::GainOptions{},
-                               R::Mod4Options{}, s.initial);
+                               R::paperGainGroups(reducedNames(s.cl)), R::GainOptions{}, R::Mod4Options{}, s.initial);
   const VectorXd p = layout.initialVector();
   R::IntegratorOptions opt;
   opt.substeps = 2;
@@ -934,7 +909,7 @@ TEST(ReaProblem, JointLimitRowsMatchCentralDifferences) {
   const Window w = window(31);
   rea::model::Model tight = subject().nominal;
   for (rea::model::Joint& j : tight.joints) {
-    if (j.name == "knee_angle_r") j.upper = 0.3;      // the motion flexes the knee beyond 17°
+    if (j.name == "knee_angle_r") j.upper = 0.3;  // the motion flexes the knee beyond 17°
     if (j.name == "hip_flexion_l") j.lower = -0.05;
   }
   R::ClosedLoopModel cl(tight, R::GroundLoads::from(subject().trial.loads, tight, w.t0));
@@ -948,8 +923,9 @@ TEST(ReaProblem, JointLimitRowsMatchCentralDifferences) {
   weights.periodicity = 0.0;
   weights.parameter_deviation = 0.0;
   weights.gain_deviation = 0.0;
-  const R::ReaProblem problem(cl, layout, R::bindMarkers(tight, subject().markers, w.measured.names, R::MarkerWeighting{}, true).markers,
-                              w.measured, w.times, opt, weights);
+  const R::ReaProblem problem(
+      cl, layout, R::bindMarkers(tight, subject().markers, w.measured.names, R::MarkerWeighting{}, true).markers,
+      w.measured, w.times, opt, weights);
   VectorXd r, rn, g;
   MatrixXd J, H;
   problem.jacobian(p, r, J);
@@ -962,7 +938,8 @@ TEST(ReaProblem, JointLimitRowsMatchCentralDifferences) {
   ASSERT_GT(active, 3);
   ASSERT_LT(active, limit_rows.size());
   double worst = 0.0;
-  for (int c : {0, 7, 40, layout.offset(R::VarGroup::Curve) + 3, layout.offset(R::VarGroup::Gain), layout.paramOffset() + 5}) {
+  for (int c :
+       {0, 7, 40, layout.offset(R::VarGroup::Curve) + 3, layout.offset(R::VarGroup::Gain), layout.paramOffset() + 5}) {
     const double h = fdStep(layout, c, std::max(1e-12, J.col(c).cwiseAbs().maxCoeff()));
     VectorXd pp = p, pm = p, rp, rm;
     pp[c] += h;

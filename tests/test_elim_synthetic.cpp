@@ -74,8 +74,8 @@ const Subject& subject() {
   return s;
 }
 
-std::string configFor(const Subject& s, const std::string& trial, const std::string& mods,
-                      int iterations, double parameter_deviation = 1e-3) {
+std::string configFor(const Subject& s, const std::string& trial, const std::string& mods, int iterations,
+                      double parameter_deviation = 1e-3) {
   const fs::path file = s.dir / (trial + "_" + mods + ".yaml");
   std::ofstream(file) << "rea:\n  model: " << REA_SOURCE_DIR << "/models/rea_1bjm.urdf\n"
                       << "  marker_set: markers.yaml\n  mods: '" << mods << "'\n"
@@ -126,16 +126,15 @@ TEST(ReaSynthetic, EnhancedReaOnNoiseFreeMarkersReachesATenthOfAMillimetreAndRec
   const Subject& s = subject();
   const R::RunResult r = run(configFor(s, "clean", "1234", 200, 5e-5));
   const R::RunResult original = run(configFor(s, "clean", "none", 30));
-  std::cout << r.layout_summary << "iterations " << r.warm_start.iterations << " + "
-            << r.solve.iterations << ", all-marker RMS " << rmsMm(r, "all") << " mm (original REA "
-            << rmsMm(original, "all") << " mm, IK with the nominal model "
-            << 1000 * rea::prep::groupStats(r.ik, "all").rms << " mm)\n";
+  std::cout << r.layout_summary << "iterations " << r.warm_start.iterations << " + " << r.solve.iterations
+            << ", all-marker RMS " << rmsMm(r, "all") << " mm (original REA " << rmsMm(original, "all")
+            << " mm, IK with the nominal model " << 1000 * rea::prep::groupStats(r.ik, "all").rms << " mm)\n";
   EXPECT_EQ(r.variables.size(), 793u);  // 1BJM: 58 + 580 + 9 + 146
   EXPECT_LT(rmsMm(r, "all"), 0.1);
   EXPECT_LT(r.rollout.max_residual_force, 1e-9);
   EXPECT_LT(r.rollout.max_residual_moment, 1e-9);
-  for (R::VarGroup g : {R::VarGroup::Mass, R::VarGroup::Inertia, R::VarGroup::Com,
-                        R::VarGroup::JointPosition, R::VarGroup::JointOrientation}) {
+  for (R::VarGroup g : {R::VarGroup::Mass, R::VarGroup::Inertia, R::VarGroup::Com, R::VarGroup::JointPosition,
+                        R::VarGroup::JointOrientation}) {
     const auto [initial, calibrated] = groupError(r, s, g);
     std::cout << R::groupName(g) << ": RMS error against the truth " << initial << " -> " << calibrated << "\n";
     EXPECT_LT(calibrated, initial) << R::groupName(g);
@@ -155,9 +154,8 @@ TEST(ReaSynthetic, NoisyMarkersReachTheNoiseFloorAndBeatTheOriginalRea) {
   // 1 mm of noise per axis: the distance error of a perfect fit is about √3 mm, and fitting the
   // noise takes a little of it away; the IK of the nominal model is the comparison.
   const double floor_mm = std::sqrt(3.0);
-  std::cout << "noisy: enhanced " << rmsMm(enhanced, "all") << " mm, original "
-            << rmsMm(original, "all") << " mm, IK " << 1000 * rea::prep::groupStats(enhanced.ik, "all").rms
-            << " mm\n";
+  std::cout << "noisy: enhanced " << rmsMm(enhanced, "all") << " mm, original " << rmsMm(original, "all") << " mm, IK "
+            << 1000 * rea::prep::groupStats(enhanced.ik, "all").rms << " mm\n";
   EXPECT_LT(rmsMm(enhanced, "all"), 1.1 * floor_mm);
   EXPECT_GT(rmsMm(enhanced, "all"), 0.8 * floor_mm);  // not fitting the noise itself
   for (const char* g : {"pelvis", "thigh", "shank", "foot", "arm", "trunk"})
@@ -178,9 +176,9 @@ TEST(ReaSynthetic, TwoTrialsCalibratedTogetherShareOneParameterSet) {
                       << "  output: {dir: out_two_trials, name: joint}\n"
                       << "trials:\n";
   for (const char* t : {"clean", "clean_slow"})
-    std::ofstream(file, std::ios::app)
-        << "  - trial:\n      markers: " << t << ".trc\n      forces: {mot: " << t
-        << "_grf.mot, external_loads: " << t << "_grf.xml}\n      window: {gait_cycle: right}\n";
+    std::ofstream(file, std::ios::app) << "  - trial:\n      markers: " << t << ".trc\n      forces: {mot: " << t
+                                       << "_grf.mot, external_loads: " << t
+                                       << "_grf.xml}\n      window: {gait_cycle: right}\n";
   const rea::config::ConfigNode root = rea::config::ConfigNode::load(file.string());
   const R::RunConfig cfg = R::parseRunConfig(root["rea"]);
   std::vector<R::TrialInput> inputs;
@@ -194,22 +192,22 @@ TEST(ReaSynthetic, TwoTrialsCalibratedTogetherShareOneParameterSet) {
   EXPECT_NE(rs[0].final_point.q0, rs[1].final_point.q0);
   for (const R::RunResult& r : rs) {
     const double ik = 1000 * rea::prep::groupStats(r.ik, "all").rms;
-    std::cout << r.trial_name << ": " << rmsMm(r, "all") << " mm (IK with the nominal model " << ik
-              << " mm), " << r.solve.iterations << " joint iterations\n";
+    std::cout << r.trial_name << ": " << rmsMm(r, "all") << " mm (IK with the nominal model " << ik << " mm), "
+              << r.solve.iterations << " joint iterations\n";
     EXPECT_LT(rmsMm(r, "all"), 0.5 * ik) << r.trial_name;
     EXPECT_LT(r.rollout.max_residual_force, 1e-9);
     EXPECT_LT(r.rollout.max_residual_moment, 1e-9);
   }
   for (R::VarGroup g : {R::VarGroup::JointPosition, R::VarGroup::JointOrientation}) {
     const auto [initial, calibrated] = groupError(rs[0], s, g);
-    std::cout << R::groupName(g) << " (two trials): RMS error against the truth " << initial << " -> "
-              << calibrated << "\n";
+    std::cout << R::groupName(g) << " (two trials): RMS error against the truth " << initial << " -> " << calibrated
+              << "\n";
     EXPECT_LT(calibrated, initial) << R::groupName(g);
   }
   R::writeResults(cfg, rs, true);
-  for (const char* f : {"summary.json", "joint_clean_summary.json", "joint_clean_slow_summary.json",
-                        "joint_clean_rea.mot", "joint_clean_slow_rea.mot", "joint_calibrated.urdf",
-                        "joint_parameters.csv"})
+  for (const char* f :
+       {"summary.json", "joint_clean_summary.json", "joint_clean_slow_summary.json", "joint_clean_rea.mot",
+        "joint_clean_slow_rea.mot", "joint_calibrated.urdf", "joint_parameters.csv"})
     EXPECT_TRUE(fs::exists(fs::path(cfg.output_dir) / f)) << f;
 }
 
@@ -243,8 +241,8 @@ TEST(ReaSynthetic, InitialMotionResidualsAreSmallForTheTrueModelAndMotion) {
   ASSERT_EQ(truth.initial_residuals.data.rows(), truth.trial.markers.numFrames());
   const double fT = median(truth.initial_residuals, 0), mT = median(truth.initial_residuals, 3);
   const double fN = median(nominal.initial_residuals, 0), mN = median(nominal.initial_residuals, 3);
-  std::cout << "initial-motion residuals, median over frames: true model and motion " << fT << " N, "
-            << mT << " N m; nominal model, IK motion " << fN << " N, " << mN << " N m\n";
+  std::cout << "initial-motion residuals, median over frames: true model and motion " << fT << " N, " << mT
+            << " N m; nominal model, IK motion " << fN << " N, " << mN << " N m\n";
   EXPECT_GT(fN, 1.0);
   EXPECT_GT(mN, 0.1);
   // The truth is an Eq. 3 curve: its fit is exact, and so is the balance of loads and motion.
@@ -257,11 +255,11 @@ TEST(ReaSynthetic, ResultSetIsWrittenWhole) {
   R::RunConfig cfg;
   const R::RunResult r = run(configFor(s, "noisy", "12", 5), &cfg);
   R::writeResults(cfg, r, true);
-  for (const char* f : {"summary.json", "rea_rea.mot", "rea_rea_errors.csv", "rea_rea_markers.trc",
-                        "rea_residuals.sto", "rea_ik_residuals.sto", "rea_grf.sto", "rea_report.txt", "rea_calibrated.urdf",
-                        "rea_calibrated_markers.yaml", "rea_parameters.csv", "rea_joint_moments.sto",
-                        "rea_joint_moments_per_kg.sto", "rea_joint_powers.sto", "rea_ik_joint_moments.sto",
-                        "rea_ik_joint_moments_per_kg.sto", "rea_ik_joint_powers.sto"})
+  for (const char* f :
+       {"summary.json", "rea_rea.mot", "rea_rea_errors.csv", "rea_rea_markers.trc", "rea_residuals.sto",
+        "rea_ik_residuals.sto", "rea_grf.sto", "rea_report.txt", "rea_calibrated.urdf", "rea_calibrated_markers.yaml",
+        "rea_parameters.csv", "rea_joint_moments.sto", "rea_joint_moments_per_kg.sto", "rea_joint_powers.sto",
+        "rea_ik_joint_moments.sto", "rea_ik_joint_moments_per_kg.sto", "rea_ik_joint_powers.sto"})
     EXPECT_TRUE(fs::exists(fs::path(cfg.output_dir) / f)) << f;
   // Without Mod 3 the summary names the fixed gain the loop ran with.
   std::ifstream summary(fs::path(cfg.output_dir) / "summary.json");
@@ -274,7 +272,8 @@ TEST(ReaSynthetic, ResultSetIsWrittenWhole) {
   // (rounding), while plain inverse dynamics of the IK motion leaves a pelvis load; P = τ q̇.
   const rea::io::Storage tau = rea::io::readStorage((fs::path(cfg.output_dir) / "rea_joint_moments.sto").string());
   const rea::io::Storage power = rea::io::readStorage((fs::path(cfg.output_dir) / "rea_joint_powers.sto").string());
-  const rea::io::Storage ik_tau = rea::io::readStorage((fs::path(cfg.output_dir) / "rea_ik_joint_moments.sto").string());
+  const rea::io::Storage ik_tau =
+      rea::io::readStorage((fs::path(cfg.output_dir) / "rea_ik_joint_moments.sto").string());
   ASSERT_GE(tau.columnIndex("knee_angle_r_moment"), 0);
   ASSERT_GE(tau.columnIndex("pelvis_ty_force"), 0);
   EXPECT_LT(j.at("joint_kinetics").at("root_rows_max").get<double>(), 1e-9);

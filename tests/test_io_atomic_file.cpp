@@ -87,8 +87,7 @@ TEST(AtomicFile, AbandonedWriteLeavesNothing) {
     AtomicFile f(p.string());
     std::fputs("half", f.stream());
     throw std::runtime_error("writer failed");
-  } catch (const std::runtime_error&) {
-  }
+  } catch (const std::runtime_error&) {}
   EXPECT_FALSE(fs::exists(p));
   EXPECT_FALSE(fs::exists(p.string() + ".tmp"));
 }
@@ -134,8 +133,7 @@ TEST(AtomicFile, FailedRewriteKeepsThePreviousFile) {
   const std::string before = slurp(p);
   {
     FileSizeLimit limit(4096);
-    EXPECT_THROW(rea::io::writeCsv(p.string(), {"x"}, Eigen::MatrixXd::Ones(5000, 1)),
-                 InputError);
+    EXPECT_THROW(rea::io::writeCsv(p.string(), {"x"}, Eigen::MatrixXd::Ones(5000, 1)), InputError);
   }
   EXPECT_EQ(slurp(p), before);
   EXPECT_FALSE(fs::exists(p.string() + ".tmp"));

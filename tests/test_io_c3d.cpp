@@ -67,15 +67,17 @@ void checkAgainstExpected(const C3dFile& c, const Json& e, int processor) {
       for (int k = 0; k < 3; ++k) {
         EXPECT_NEAR(fp.force(k, s), ep["force"][s][k].num(), 2e-3) << "force s=" << s;
         EXPECT_NEAR(fp.freeMoment(k, s), ep["free_moment"][s][k].num(), 2e-4) << "Tz s=" << s;
-        if (ep["cop"][s].isNull()) EXPECT_TRUE(std::isnan(fp.cop(k, s))) << "cop s=" << s;
-        else EXPECT_NEAR(fp.cop(k, s), ep["cop"][s][k].num(), 2e-6) << "cop s=" << s;
+        if (ep["cop"][s].isNull())
+          EXPECT_TRUE(std::isnan(fp.cop(k, s))) << "cop s=" << s;
+        else
+          EXPECT_NEAR(fp.cop(k, s), ep["cop"][s][k].num(), 2e-6) << "cop s=" << s;
       }
     }
   }
 }
 
-std::string patched(const TempDir& tmp, const std::string& src, const std::string& name,
-                    std::size_t offset, unsigned char value) {
+std::string patched(const TempDir& tmp, const std::string& src, const std::string& name, std::size_t offset,
+                    unsigned char value) {
   std::string bytes = rea_io_test::readBytes(src);
   bytes[offset] = static_cast<char>(value);
   return tmp.write(name, bytes);
@@ -84,11 +86,11 @@ std::string patched(const TempDir& tmp, const std::string& src, const std::strin
 }  // namespace
 
 TEST(C3dVax, DecodesKnownBitPatterns) {
-  const unsigned char one[4] = {0x80, 0x40, 0x00, 0x00};      // 1.0
-  const unsigned char mhalf[4] = {0x00, 0xC0, 0x00, 0x00};    // -0.5
+  const unsigned char one[4] = {0x80, 0x40, 0x00, 0x00};    // 1.0
+  const unsigned char mhalf[4] = {0x00, 0xC0, 0x00, 0x00};  // -0.5
   const unsigned char zero[4] = {0x00, 0x00, 0x00, 0x00};
-  const unsigned char pi[4] = {0x49, 0x41, 0xDB, 0x0F};       // 3.14159274 (float32 pi)
-  const unsigned char big[4] = {0xFF, 0x7F, 0xFF, 0xFF};      // largest VAX F: exp 255
+  const unsigned char pi[4] = {0x49, 0x41, 0xDB, 0x0F};   // 3.14159274 (float32 pi)
+  const unsigned char big[4] = {0xFF, 0x7F, 0xFF, 0xFF};  // largest VAX F: exp 255
   EXPECT_EQ(decodeVaxFloat(one), 1.0);
   EXPECT_EQ(decodeVaxFloat(mhalf), -0.5);
   EXPECT_EQ(decodeVaxFloat(zero), 0.0);
@@ -109,14 +111,13 @@ TEST_P(C3dFixture, MatchesWriterInputs) {
   checkAgainstExpected(c, expected()[base], code);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    AllEncodings, C3dFixture,
-    ::testing::Values(std::make_tuple("float", "intel", 84), std::make_tuple("float", "dec", 85),
-                      std::make_tuple("float", "mips", 86), std::make_tuple("int", "intel", 84),
-                      std::make_tuple("int", "dec", 85), std::make_tuple("int", "mips", 86)),
-    [](const auto& info) {
-      return std::string(std::get<0>(info.param)) + "_" + std::get<1>(info.param);
-    });
+INSTANTIATE_TEST_SUITE_P(AllEncodings, C3dFixture,
+                         ::testing::Values(std::make_tuple("float", "intel", 84), std::make_tuple("float", "dec", 85),
+                                           std::make_tuple("float", "mips", 86), std::make_tuple("int", "intel", 84),
+                                           std::make_tuple("int", "dec", 85), std::make_tuple("int", "mips", 86)),
+                         [](const auto& info) {
+                           return std::string(std::get<0>(info.param)) + "_" + std::get<1>(info.param);
+                         });
 
 TEST(C3dFixtureDetails, ParametersAndSubjectPrefix) {
   const C3dFile c = readC3d(fixture("float_dec.c3d"));
@@ -137,8 +138,8 @@ TEST(C3dErrors, BadMagicProcessorAndTruncation) {
   EXPECT_INPUT_ERROR(readC3d(p), p, "byte offset 1", "magic byte 0x50", "81");
   const std::size_t paramStart = (static_cast<unsigned char>(rea_io_test::readBytes(src)[0]) - 1) * 512;
   p = patched(tmp, src, "proc.c3d", paramStart + 3, 99);
-  EXPECT_INPUT_ERROR(readC3d(p), p, "byte offset " + std::to_string(paramStart + 3),
-                     "unknown processor type 99", "84 Intel, 85 DEC or 86 MIPS");
+  EXPECT_INPUT_ERROR(readC3d(p), p, "byte offset " + std::to_string(paramStart + 3), "unknown processor type 99",
+                     "84 Intel, 85 DEC or 86 MIPS");
   const std::string bytes = rea_io_test::readBytes(src);
   // Cut inside the data block: not a whole number of frames.
   p = tmp.write("cut.c3d", bytes.substr(0, bytes.size() - 700));

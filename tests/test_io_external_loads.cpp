@@ -65,8 +65,10 @@ double meanVerticalForce(const GroundReactions& gr, double t0, double t1) {
 }  // namespace
 
 TEST(Xml, ParsesElementsTextAttributesEntities) {
-  const auto root = parseXml("<?xml version='1.0'?><a x=\"1 &amp; 2\"><b>t&lt;&#65;</b><c/>"
-                             "<b><![CDATA[<raw>]]></b></a>", "mem");
+  const auto root = parseXml(
+      "<?xml version='1.0'?><a x=\"1 &amp; 2\"><b>t&lt;&#65;</b><c/>"
+      "<b><![CDATA[<raw>]]></b></a>",
+      "mem");
   EXPECT_EQ(root->name, "a");
   EXPECT_EQ(root->attribute("x"), "1 & 2");
   ASSERT_EQ(root->childrenNamed("b").size(), 2u);
@@ -90,8 +92,8 @@ TEST(Xml, HostileInputIsRefusedBeforeParsing) {
   std::string deep = "<ExternalLoads>";
   for (int i = 0; i < 100000; ++i) deep += "<x>";
   EXPECT_INPUT_ERROR(parseXml(deep, "deep.xml"), "deep.xml: byte", "nested more than 64 deep");
-  EXPECT_INPUT_ERROR(parseXml("<!DOCTYPE a [<!ENTITY e \"x\">]>\n<a>&e;</a>", "ent.xml"),
-                     "ent.xml: byte 0 (line 1)", "entities are not accepted");
+  EXPECT_INPUT_ERROR(parseXml("<!DOCTYPE a [<!ENTITY e \"x\">]>\n<a>&e;</a>", "ent.xml"), "ent.xml: byte 0 (line 1)",
+                     "entities are not accepted");
   const std::string big = "<a>" + std::string(rea::io::XmlLimits{}.max_bytes, ' ') + "</a>";
   EXPECT_INPUT_ERROR(parseXml(big, "big.xml"), "big.xml:", "more than the limit of 16777216 bytes");
 }
@@ -111,8 +113,7 @@ TEST(ExternalLoadsRead, ForcesIdentifiersAndDatafile) {
 
 TEST(ExternalLoadsRead, MapsColumnsToBodies) {
   TempDir tmp;
-  const GroundReactions gr =
-      loadGroundReactions(tmp.write("el.xml", kXml), tmp.write("grf.mot", kMot));
+  const GroundReactions gr = loadGroundReactions(tmp.write("el.xml", kXml), tmp.write("grf.mot", kMot));
   ASSERT_EQ(gr.numSamples(), 2);
   const AppliedForce& r = gr.onBody("calcn_r");
   const AppliedForce& l = gr.onBody("calcn_l");
@@ -133,16 +134,14 @@ TEST(ExternalLoadsErrors, UnknownColumnsAndBadXml) {
   std::string xml = kXml;
   xml.replace(xml.find("1_ground_force_p<"), 16, "2_ground_force_p");
   const std::string p = tmp.write("bad.xml", xml);
-  EXPECT_INPUT_ERROR(loadGroundReactions(p, mot), "grf.mot", "left", "2_ground_force_p",
-                     "2_ground_force_px", "does not have");
+  EXPECT_INPUT_ERROR(loadGroundReactions(p, mot), "grf.mot", "left", "2_ground_force_p", "2_ground_force_px",
+                     "does not have");
   std::string noBody = kXml;
   noBody.replace(noBody.find("<applied_to_body>calcn_l</applied_to_body>"), 42, "");
-  EXPECT_INPUT_ERROR(readExternalLoads(tmp.write("nb.xml", noBody)), "nb.xml:", "left",
-                     "applied_to_body");
+  EXPECT_INPUT_ERROR(readExternalLoads(tmp.write("nb.xml", noBody)), "nb.xml:", "left", "applied_to_body");
   EXPECT_INPUT_ERROR(readExternalLoads(tmp.write("x.xml", "<OpenSimDocument><Model/></OpenSimDocument>")),
                      "x.xml:1:", "ExternalLoads");
-  EXPECT_INPUT_ERROR(readExternalLoads(tmp.write("t.xml", "<ExternalLoads><objects>")),
-                     "t.xml:1:", "not closed");
+  EXPECT_INPUT_ERROR(readExternalLoads(tmp.write("t.xml", "<ExternalLoads><objects>")), "t.xml:1:", "not closed");
   std::string local = kXml;
   local.replace(local.find("<force_expressed_in_body>ground"), 31, "<force_expressed_in_body>tibia");
   EXPECT_INPUT_ERROR(loadGroundReactions(tmp.write("loc.xml", local), mot), "tibia", "ground");

@@ -17,9 +17,7 @@ using rea::io::OutputSet;
 using rea_io_test::readBytes;
 using rea_io_test::TempDir;
 
-void write(const std::string& path, const std::string& text) {
-  std::ofstream(path, std::ios::binary) << text;
-}
+void write(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
 
 /// Files of `dir` and its parent whose names say they are staging or temporary.
 int leftovers(const fs::path& dir) {
@@ -86,8 +84,7 @@ TEST(OutputSet, DirectoryInTheWayFailsTheCommitAndKeepsThePreviousSet) {
   write(set.add("a.mot"), "new a");
   write(set.add("b.csv"), "new b");
   write(set.add("c.trc"), "new c");
-  EXPECT_INPUT_ERROR(set.commit(), (dir / "c.trc").string(), "directory", "in the way",
-                     "nothing was replaced");
+  EXPECT_INPUT_ERROR(set.commit(), (dir / "c.trc").string(), "directory", "in the way", "nothing was replaced");
   EXPECT_EQ(readBytes((dir / "a.mot").string()), "old a");
   EXPECT_EQ(readBytes((dir / "b.csv").string()), "old b");
 }
@@ -175,8 +172,7 @@ TEST(OutputSet, AKillAtEveryRenameIsRecoveredToOneCompleteSet) {
     }
     // The killed process is gone: its staging directory now names a pid that does not run.
     for (const auto& e : fs::directory_iterator(dir))
-      if (e.path().filename().string().rfind(".rea-stage-", 0) == 0)
-        fs::rename(e.path(), dir / ".rea-stage-4194305-0");
+      if (e.path().filename().string().rfind(".rea-stage-", 0) == 0) fs::rename(e.path(), dir / ".rea-stage-4194305-0");
     { OutputSet next(dir.string()); }
     EXPECT_EQ(readBytes((dir / "a.mot").string()), "new a");
     EXPECT_EQ(readBytes((dir / "b.csv").string()), "new b");

@@ -18,9 +18,7 @@ TEST(StorageRead, OpenSimHeaderAndData) {
   TempDir tmp;
   Warnings w;
   const Storage s = readStorage(
-      tmp.write("a.mot", mot("trial\nversion=1\nnRows=2\nnColumns=3\ninDegrees=yes\n",
-                             "0\t1\t2\n0.5\t3\tnan\n")),
-      &w);
+      tmp.write("a.mot", mot("trial\nversion=1\nnRows=2\nnColumns=3\ninDegrees=yes\n", "0\t1\t2\n0.5\t3\tnan\n")), &w);
   EXPECT_TRUE(w.empty());
   EXPECT_EQ(s.name, "trial");
   EXPECT_TRUE(s.inDegrees);
@@ -38,9 +36,8 @@ TEST(StorageRead, OpenSimHeaderAndData) {
 TEST(StorageRead, CountsDisagreeingAreRepairedWithWarning) {
   TempDir tmp;
   Warnings w;
-  const Storage s = readStorage(
-      tmp.write("a.mot", mot("name x\ndatacolumns 4\ndatarows 9\nrange 0 15\n", "0 1 2\n1 3 4\n")),
-      &w);
+  const Storage s =
+      readStorage(tmp.write("a.mot", mot("name x\ndatacolumns 4\ndatarows 9\nrange 0 15\n", "0 1 2\n1 3 4\n")), &w);
   EXPECT_EQ(s.numRows(), 2);
   EXPECT_FALSE(s.inDegreesGiven);
   ASSERT_EQ(w.size(), 3u);
@@ -83,8 +80,7 @@ TEST(StorageRoundTrip, WriteReadIsExact) {
   s.inDegrees = true;
   s.time = Eigen::VectorXd::LinSpaced(11, 0.0, 1.0 / 6.0);
   s.data.resize(11, 3);
-  for (int r = 0; r < 11; ++r)
-    s.data.row(r) << std::sin(r * 0.3) * 57.29577951308232, -1.0 / (r + 3), 700.0 + r * 1e-9;
+  for (int r = 0; r < 11; ++r) s.data.row(r) << std::sin(r * 0.3) * 57.29577951308232, -1.0 / (r + 3), 700.0 + r * 1e-9;
   s.data(4, 2) = std::numeric_limits<double>::quiet_NaN();
   TempDir tmp;
   const std::string p = tmp.file("rt.sto");
@@ -102,14 +98,18 @@ TEST(StorageRoundTrip, WriteReadIsExact) {
   for (int i = 0; i < 11; ++i) {
     EXPECT_EQ(r.time[i], s.time[i]);
     for (int c = 0; c < 3; ++c) {
-      if (std::isnan(s.data(i, c))) EXPECT_TRUE(std::isnan(r.data(i, c)));
-      else EXPECT_EQ(r.data(i, c), s.data(i, c));
+      if (std::isnan(s.data(i, c)))
+        EXPECT_TRUE(std::isnan(r.data(i, c)));
+      else
+        EXPECT_EQ(r.data(i, c), s.data(i, c));
     }
   }
   // The file is what the OpenSim GUI expects: header lines, then a tab-separated label row.
   const std::string text = rea_io_test::readBytes(p);
   EXPECT_EQ(text.rfind("roundtrip\nversion=1\nnRows=11\nnColumns=4\ninDegrees=yes\nendheader\n"
-                       "time\thip_flexion_r\tknee_angle_r\tground_force_vy\n", 0), 0u);
+                       "time\thip_flexion_r\tknee_angle_r\tground_force_vy\n",
+                       0),
+            0u);
   Storage bad = s;
   bad.labels.pop_back();
   EXPECT_INPUT_ERROR(writeStorage(tmp.file("bad.sto"), bad), "bad.sto", "labels");
@@ -139,8 +139,7 @@ TEST(StorageRealData, RunningGrfHeaderRepairedWithWarning) {
   EXPECT_EQ(s.labels[0], "pelvis_tx");  // padded labels are trimmed
   bool rowsWarned = false;
   for (const auto& m : w)
-    rowsWarned = rowsWarned || (m.find("901") != std::string::npos &&
-                                m.find("601") != std::string::npos &&
+    rowsWarned = rowsWarned || (m.find("901") != std::string::npos && m.find("601") != std::string::npos &&
                                 m.find("repaired") != std::string::npos);
   EXPECT_TRUE(rowsWarned);
   // The 23 joint-angle columns are all zero.

@@ -17,8 +17,7 @@ const char* kHeader =
 std::string smallTrc(const std::string& units = "mm", int numFrames = 3, int numMarkers = 2,
                      const std::string& rows = "") {
   std::string s = kHeader;
-  s += "60\t60\t" + std::to_string(numFrames) + "\t" + std::to_string(numMarkers) + "\t" + units +
-       "\t60\t1\t3\n";
+  s += "60\t60\t" + std::to_string(numFrames) + "\t" + std::to_string(numMarkers) + "\t" + units + "\t60\t1\t3\n";
   s += "Frame#\tTime\tA\t\t\tB\t\t\n\t\tX1\tY1\tZ1\tX2\tY2\tZ2\n\n";
   s += rows.empty() ? "1\t0.000\t1\t2\t3\t4\t5\t6\t\n"
                       "2\t0.017\t1.5\t2.5\t3.5\t\t\t\t\n"
@@ -39,8 +38,8 @@ TEST(TrcRead, SmallFileUnitsMissingAndRoundedTimes) {
   EXPECT_EQ(t.names[1], "B");
   EXPECT_EQ(t.sourceUnits, "mm");
   EXPECT_DOUBLE_EQ(t.frames[0](2, 1), 6e-3);
-  EXPECT_TRUE(t.missing(1, 1));   // blank cells
-  EXPECT_TRUE(t.missing(2, 0));   // exactly (0,0,0)
+  EXPECT_TRUE(t.missing(1, 1));  // blank cells
+  EXPECT_TRUE(t.missing(2, 0));  // exactly (0,0,0)
   EXPECT_FALSE(t.missing(2, 1));
   // Time column holds 3 decimals: times come from frame / rate.
   EXPECT_DOUBLE_EQ(t.times[1], 1.0 / 60.0);
@@ -67,9 +66,8 @@ TEST(TrcRead, HeaderCountsRepairedWithWarning) {
 TEST(TrcRead, TimeColumnUsedWhenItDisagreesWithRate) {
   TempDir tmp;
   Warnings w;
-  const MarkerTable t = readTrc(
-      tmp.write("a.trc", smallTrc("mm", 2, 2, "1\t0\t1\t2\t3\t4\t5\t6\n2\t0.5\t1\t2\t3\t4\t5\t6\n")),
-      &w);
+  const MarkerTable t =
+      readTrc(tmp.write("a.trc", smallTrc("mm", 2, 2, "1\t0\t1\t2\t3\t4\t5\t6\n2\t0.5\t1\t2\t3\t4\t5\t6\n")), &w);
   EXPECT_DOUBLE_EQ(t.times[1], 0.5);
   ASSERT_EQ(w.size(), 1u);
   EXPECT_NE(w[0].find("Time column"), std::string::npos);
@@ -83,8 +81,7 @@ TEST(TrcRoundTrip, WriteReadExactToPrintedPrecision) {
   const int F = 7;
   for (int f = 0; f < F; ++f) {
     Eigen::Matrix3Xd p(3, 3);
-    for (int m = 0; m < 3; ++m)
-      p.col(m) << 0.1234567891 * (m + 1) + 0.001 * f, 1.0 - 0.0123456789 * f, -0.5 + m * 1e-7;
+    for (int m = 0; m < 3; ++m) p.col(m) << 0.1234567891 * (m + 1) + 0.001 * f, 1.0 - 0.0123456789 * f, -0.5 + m * 1e-7;
     if (f == 3) p.col(1).setConstant(std::numeric_limits<double>::quiet_NaN());
     t.frames.push_back(p);
   }
@@ -153,9 +150,8 @@ TEST(TrcRealData, WalkingSubject01) {
   EXPECT_DOUBLE_EQ(t.times[0], 0.0);
   EXPECT_DOUBLE_EQ(t.times[150], 2.5);
   EXPECT_DOUBLE_EQ(t.times[1], 1.0 / 60.0);  // the file says 0.017
-  for (const char* n : {"R.ASIS", "L.ASIS", "V.Sacral", "R.Thigh.Upper", "L.Shank.Rear", "R.Heel",
-                        "L.Midfoot.Lat", "R.Toe.Med", "Sternum", "L.Acromium", "R.Bicep",
-                        "L.Wrist.Lat", "R.Temple", "Top.Head"})
+  for (const char* n : {"R.ASIS", "L.ASIS", "V.Sacral", "R.Thigh.Upper", "L.Shank.Rear", "R.Heel", "L.Midfoot.Lat",
+                        "R.Toe.Med", "Sternum", "L.Acromium", "R.Bicep", "L.Wrist.Lat", "R.Temple", "Top.Head"})
     EXPECT_GE(t.markerIndex(n), 0) << n;
   EXPECT_EQ(t.missingFraction(), 0.0);
   // Millimetres became metres: pelvis height about 1 m.
@@ -191,8 +187,7 @@ TEST(TrcRealData, RunningSubject02LBicepMissing) {
 namespace {
 
 // The body of smallTrc() (line 4 on) under another exporter's header lines 1-3.
-std::string withHeader(const std::string& line1, const std::string& line2,
-                       const std::string& line3) {
+std::string withHeader(const std::string& line1, const std::string& line2, const std::string& line3) {
   const std::string s = smallTrc();
   std::size_t body = 0;
   for (int i = 0; i < 3; ++i) body = s.find('\n', body) + 1;
@@ -212,11 +207,10 @@ void expectSmallTable(const MarkerTable& t) {
 TEST(TrcOtherExporters, SpacesAfterPathFileTypeAndInHeaderLines) {
   TempDir tmp;
   Warnings w;
-  const std::string p = tmp.write(
-      "spaces.trc",
-      withHeader("PathFileType  4  (X/Y/Z)  spaces.trc",
-                 "DataRate   CameraRate NumFrames  NumMarkers Units OrigDataRate",
-                 "60 60    3 2   mm 60"));
+  const std::string p =
+      tmp.write("spaces.trc",
+                withHeader("PathFileType  4  (X/Y/Z)  spaces.trc",
+                           "DataRate   CameraRate NumFrames  NumMarkers Units OrigDataRate", "60 60    3 2   mm 60"));
   expectSmallTable(readTrc(p, &w));
   EXPECT_TRUE(w.empty());
 }
@@ -227,10 +221,8 @@ TEST(TrcOtherExporters, EmptyCellsOnlyInTheValueLineAreIgnored) {
   // Double tabs between values and trailing tabs, keys single-tabbed: the tab positions
   // disagree, so the non-empty cells pair in order.
   const std::string p = tmp.write(
-      "tabs.trc",
-      withHeader("PathFileType\t4\t(X/Y/Z)\ttabs.trc",
-                 "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\t\t",
-                 "60\t\t60\t3\t\t2\tmm\t\t\t"));
+      "tabs.trc", withHeader("PathFileType\t4\t(X/Y/Z)\ttabs.trc",
+                             "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\t\t", "60\t\t60\t3\t\t2\tmm\t\t\t"));
   expectSmallTable(readTrc(p, &w));
   EXPECT_TRUE(w.empty()) << w.front();
 }
@@ -239,23 +231,19 @@ TEST(TrcOtherExporters, SameTabLayoutKeepsAnEmptyValueInItsColumn) {
   TempDir tmp;
   Warnings w;
   // CameraRate left empty in a consistent tab layout: NumFrames must still read 3, not shift.
-  const std::string p = tmp.write(
-      "empty.trc", withHeader("PathFileType\t4\t(X/Y/Z)\tempty.trc",
-                              "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits",
-                              "60\t\t3\t2\tmm"));
+  const std::string p =
+      tmp.write("empty.trc", withHeader("PathFileType\t4\t(X/Y/Z)\tempty.trc",
+                                        "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits", "60\t\t3\t2\tmm"));
   expectSmallTable(readTrc(p, &w));
   EXPECT_TRUE(w.empty()) << w.front();
 }
 
 TEST(TrcOtherExporters, RefusalsQuoteWhatWasFound) {
   TempDir tmp;
-  std::string p = tmp.write("nokey.trc", withHeader("PathFileType 4 (X/Y/Z) x",
-                                                    "DataRate CameraRate NumFrames Units",
-                                                    "60 60 3 mm"));
-  EXPECT_INPUT_ERROR(readTrc(p), p + ":3:", "NumMarkers is missing", "NumFrames = \"3\"",
-                     "Units = \"mm\"");
-  p = tmp.write("first.trc", withHeader("PathFile Type 4", "DataRate NumFrames NumMarkers Units",
-                                        "60 3 2 mm"));
+  std::string p = tmp.write(
+      "nokey.trc", withHeader("PathFileType 4 (X/Y/Z) x", "DataRate CameraRate NumFrames Units", "60 60 3 mm"));
+  EXPECT_INPUT_ERROR(readTrc(p), p + ":3:", "NumMarkers is missing", "NumFrames = \"3\"", "Units = \"mm\"");
+  p = tmp.write("first.trc", withHeader("PathFile Type 4", "DataRate NumFrames NumMarkers Units", "60 3 2 mm"));
   EXPECT_INPUT_ERROR(readTrc(p), p + ":1:", "\"PathFileType\"", "found \"PathFile Type 4\"");
   std::string s = smallTrc();
   s.replace(s.find("Frame#"), 6, "Frame");

@@ -19,17 +19,15 @@ namespace rea_io_test {
 
 namespace fs = std::filesystem;
 
-inline std::string fixtureDir() {
-  return fs::path(__FILE__).parent_path().string() + "/fixtures/c3d";
-}
+inline std::string fixtureDir() { return fs::path(__FILE__).parent_path().string() + "/fixtures/c3d"; }
 
 /// A fresh temporary directory per test, removed at the end.
 class TempDir {
  public:
   TempDir() {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = std::string("rea_io_") + (info ? info->test_suite_name() : "x") + "_" +
-                       (info ? info->name() : "y");
+    std::string name =
+        std::string("rea_io_") + (info ? info->test_suite_name() : "x") + "_" + (info ? info->name() : "y");
     for (auto& c : name)
       if (c == '/') c = '_';
     path_ = fs::temp_directory_path() / name;
@@ -57,16 +55,16 @@ inline std::string readBytes(const std::string& path) {
 }
 
 /// Expects `stmt` to throw rea::io::InputError whose message contains every given fragment.
-#define EXPECT_INPUT_ERROR(stmt, ...)                                                  \
-  do {                                                                                 \
-    try {                                                                              \
-      stmt;                                                                            \
-      ADD_FAILURE() << "expected rea::io::InputError from " #stmt;                     \
-    } catch (const rea::io::InputError& e) {                                           \
-      for (const std::string& frag : std::vector<std::string>{__VA_ARGS__})             \
-        EXPECT_NE(std::string(e.what()).find(frag), std::string::npos)                 \
-            << "message \"" << e.what() << "\" lacks \"" << frag << "\"";              \
-    }                                                                                  \
+#define EXPECT_INPUT_ERROR(stmt, ...)                                       \
+  do {                                                                      \
+    try {                                                                   \
+      stmt;                                                                 \
+      ADD_FAILURE() << "expected rea::io::InputError from " #stmt;          \
+    } catch (const rea::io::InputError& e) {                                \
+      for (const std::string& frag : std::vector<std::string>{__VA_ARGS__}) \
+        EXPECT_NE(std::string(e.what()).find(frag), std::string::npos)      \
+            << "message \"" << e.what() << "\" lacks \"" << frag << "\"";   \
+    }                                                                       \
   } while (0)
 
 // --- a minimal JSON reader for expected.json ------------------------------------------------
@@ -76,9 +74,7 @@ struct Json {
   double num() const { return std::get<double>(v); }
   const std::string& str() const { return std::get<std::string>(v); }
   const std::vector<Json>& arr() const { return std::get<std::vector<Json>>(v); }
-  const Json& operator[](const std::string& k) const {
-    return std::get<std::map<std::string, Json>>(v).at(k);
-  }
+  const Json& operator[](const std::string& k) const { return std::get<std::map<std::string, Json>>(v).at(k); }
   const Json& operator[](std::size_t i) const { return arr().at(i); }
   std::size_t size() const { return arr().size(); }
 };
@@ -108,7 +104,11 @@ class JsonParser {
       ++i_;
       std::map<std::string, Json> m;
       ws();
-      if (s_[i_] == '}') { ++i_; j.v = m; return j; }
+      if (s_[i_] == '}') {
+        ++i_;
+        j.v = m;
+        return j;
+      }
       while (true) {
         ws();
         std::string k = string();
@@ -123,7 +123,11 @@ class JsonParser {
       ++i_;
       std::vector<Json> a;
       ws();
-      if (s_[i_] == ']') { ++i_; j.v = a; return j; }
+      if (s_[i_] == ']') {
+        ++i_;
+        j.v = a;
+        return j;
+      }
       while (true) {
         a.push_back(value());
         ws();

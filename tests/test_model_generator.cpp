@@ -49,18 +49,13 @@ urdf::ModelInterfaceSharedPtr parse(const SubjectSpec& s) {
 Vector3d origin(const urdf::ModelInterface& m, const std::string& joint) {
   return toEigen(m.getJoint(joint)->parent_to_joint_origin_transform.position);
 }
-Vector3d axis(const urdf::ModelInterface& m, const std::string& joint) {
-  return toEigen(m.getJoint(joint)->axis);
-}
+Vector3d axis(const urdf::ModelInterface& m, const std::string& joint) { return toEigen(m.getJoint(joint)->axis); }
 Vector3d com(const urdf::ModelInterface& m, const std::string& link) {
   return toEigen(m.getLink(link)->inertial->origin.position);
 }
-double mass(const urdf::ModelInterface& m, const std::string& link) {
-  return m.getLink(link)->inertial->mass;
-}
+double mass(const urdf::ModelInterface& m, const std::string& link) { return m.getLink(link)->inertial->mass; }
 
-const std::vector<BackModel> kBacks{BackModel::OneJoint, BackModel::TwoJointDependent,
-                                    BackModel::TwoJointIndependent};
+const std::vector<BackModel> kBacks{BackModel::OneJoint, BackModel::TwoJointDependent, BackModel::TwoJointIndependent};
 const std::vector<Sex> kSexes{Sex::Male, Sex::Female};
 
 // de Leva 1996 Table 4 reference data used as expected values.
@@ -77,9 +72,9 @@ Expected deLeva(Sex sex) {
 // ---------------------------------------------------------------------------- structure
 
 TEST(ModelGenerator, MovableJointCountsPerBackModel) {
-  const std::map<BackModel, std::pair<int, int>> expected{
-      {BackModel::OneJoint, {29, 0}}, {BackModel::TwoJointDependent, {32, 3}},
-      {BackModel::TwoJointIndependent, {32, 0}}};
+  const std::map<BackModel, std::pair<int, int>> expected{{BackModel::OneJoint, {29, 0}},
+                                                          {BackModel::TwoJointDependent, {32, 3}},
+                                                          {BackModel::TwoJointIndependent, {32, 0}}};
   for (const auto& [back, counts] : expected) {
     const auto m = parse(spec(back));
     int movable = 0, mimic = 0;
@@ -107,9 +102,8 @@ TEST(ModelGenerator, DependentBackMimicsLumbarJoints) {
 }
 
 TEST(ModelGenerator, LinksAreOpenSimBodiesPlusMasslessIntermediates) {
-  const std::vector<std::string> bodies{"pelvis", "femur_r", "tibia_r", "talus_r", "calcn_r",
-                                        "femur_l", "tibia_l", "talus_l", "calcn_l", "torso",
-                                        "humerus_r", "ulna_r", "humerus_l", "ulna_l"};
+  const std::vector<std::string> bodies{"pelvis",  "femur_r", "tibia_r", "talus_r",   "calcn_r", "femur_l",   "tibia_l",
+                                        "talus_l", "calcn_l", "torso",   "humerus_r", "ulna_r",  "humerus_l", "ulna_l"};
   for (BackModel back : kBacks) {
     const auto m = parse(spec(back));
     const bool split = back != BackModel::OneJoint;
@@ -132,9 +126,8 @@ TEST(ModelGenerator, LinksAreOpenSimBodiesPlusMasslessIntermediates) {
 TEST(ModelGenerator, PelvisChainIsOpenSimGroundPelvisAtTheOrigin) {
   const auto m = parse(spec(BackModel::OneJoint));
   const std::vector<std::pair<std::string, Vector3d>> chain{
-      {"pelvis_tx", Vector3d::UnitX()},   {"pelvis_ty", Vector3d::UnitY()},
-      {"pelvis_tz", Vector3d::UnitZ()},   {"pelvis_tilt", Vector3d::UnitZ()},
-      {"pelvis_list", Vector3d::UnitX()}, {"pelvis_rotation", Vector3d::UnitY()}};
+      {"pelvis_tx", Vector3d::UnitX()},   {"pelvis_ty", Vector3d::UnitY()},   {"pelvis_tz", Vector3d::UnitZ()},
+      {"pelvis_tilt", Vector3d::UnitZ()}, {"pelvis_list", Vector3d::UnitX()}, {"pelvis_rotation", Vector3d::UnitY()}};
   std::string parent = "ground";
   for (std::size_t i = 0; i < chain.size(); ++i) {
     const auto joint = m->getJoint(chain[i].first);
@@ -151,14 +144,16 @@ TEST(ModelGenerator, PelvisChainIsOpenSimGroundPelvisAtTheOrigin) {
 
 TEST(ModelGenerator, BallJointsAreZXYChainsWithOpenSimNames) {
   const auto m = parse(spec(BackModel::TwoJointIndependent));
-  struct Triple { std::vector<std::string> joints; double sign; };
-  const std::vector<Triple> triples{
-      {{"hip_flexion_r", "hip_adduction_r", "hip_rotation_r"}, 1},
-      {{"hip_flexion_l", "hip_adduction_l", "hip_rotation_l"}, -1},
-      {{"arm_flex_r", "arm_add_r", "arm_rot_r"}, 1},
-      {{"arm_flex_l", "arm_add_l", "arm_rot_l"}, -1},
-      {{"lumbar_extension", "lumbar_bending", "lumbar_rotation"}, 1},
-      {{"thoracic_extension", "thoracic_bending", "thoracic_rotation"}, 1}};
+  struct Triple {
+    std::vector<std::string> joints;
+    double sign;
+  };
+  const std::vector<Triple> triples{{{"hip_flexion_r", "hip_adduction_r", "hip_rotation_r"}, 1},
+                                    {{"hip_flexion_l", "hip_adduction_l", "hip_rotation_l"}, -1},
+                                    {{"arm_flex_r", "arm_add_r", "arm_rot_r"}, 1},
+                                    {{"arm_flex_l", "arm_add_l", "arm_rot_l"}, -1},
+                                    {{"lumbar_extension", "lumbar_bending", "lumbar_rotation"}, 1},
+                                    {{"thoracic_extension", "thoracic_bending", "thoracic_rotation"}, 1}};
   for (const Triple& t : triples) {
     EXPECT_EQ(axis(*m, t.joints[0]), Vector3d::UnitZ()) << t.joints[0];
     EXPECT_EQ(axis(*m, t.joints[1]), t.sign * Vector3d::UnitX()) << t.joints[1];
@@ -276,8 +271,7 @@ TEST(ModelGenerator, SplitBackPreservesTheOneJointTorso) {
     EXPECT_GT(thoracic.y(), 0.1);
     const double m_low = mass(*two, "lower_torso"), m_up = mass(*two, "torso");
     EXPECT_NEAR(m_low + m_up, mass(*one, "torso"), 1e-9);
-    const Vector3d c2 = (m_low * com(*two, "lower_torso") + m_up * (com(*two, "torso") + thoracic)) /
-                        (m_low + m_up);
+    const Vector3d c2 = (m_low * com(*two, "lower_torso") + m_up * (com(*two, "torso") + thoracic)) / (m_low + m_up);
     EXPECT_LT((c2 - com(*one, "torso")).norm(), 1e-9);
     EXPECT_LT((origin(*two, "arm_flex_r") + thoracic - origin(*one, "arm_flex_r")).norm(), 1e-9);
     EXPECT_EQ(origin(*two, "lumbar_extension"), origin(*one, "lumbar_extension"));
@@ -398,8 +392,10 @@ void expectInvalid(const SubjectSpec& s, const std::string& field) {
 }
 
 TEST(ModelGenerator, ImplausibleInputsThrowNamingTheField) {
-  for (double h : {0.3, 2.6, -1.0, std::nan(""), HUGE_VAL}) expectInvalid(spec(BackModel::OneJoint, Sex::Male, h, 69), "height");
-  for (double kg : {5.0, 300.0, 0.0, std::nan("")}) expectInvalid(spec(BackModel::OneJoint, Sex::Male, 1.7, kg), "mass");
+  for (double h : {0.3, 2.6, -1.0, std::nan(""), HUGE_VAL})
+    expectInvalid(spec(BackModel::OneJoint, Sex::Male, h, 69), "height");
+  for (double kg : {5.0, 300.0, 0.0, std::nan("")})
+    expectInvalid(spec(BackModel::OneJoint, Sex::Male, 1.7, kg), "mass");
   SubjectSpec bad_name = spec(BackModel::OneJoint);
   bad_name.name = "a\"><robot";
   expectInvalid(bad_name, "name");
@@ -430,15 +426,14 @@ TEST(ModelGenerator, ParsesBackModelAndSex) {
 
 const std::vector<std::string> kDynamicMarkers{
     // The 41 markers of the OpenSim example trials (data README, subject01_walk1.trc).
-    "R.ASIS", "L.ASIS", "V.Sacral",
-    "R.Thigh.Upper", "R.Thigh.Front", "R.Thigh.Rear", "L.Thigh.Upper", "L.Thigh.Front", "L.Thigh.Rear",
-    "R.Shank.Upper", "R.Shank.Front", "R.Shank.Rear", "L.Shank.Upper", "L.Shank.Front", "L.Shank.Rear",
-    "R.Heel", "R.Midfoot.Sup", "R.Midfoot.Lat", "R.Toe.Tip", "R.Toe.Lat", "R.Toe.Med",
-    "L.Heel", "L.Midfoot.Sup", "L.Midfoot.Lat", "L.Toe.Tip", "L.Toe.Lat", "L.Toe.Med",
-    "Sternum", "R.Acromium", "L.Acromium",
-    "R.Bicep", "R.Elbow", "R.Wrist.Med", "R.Wrist.Lat", "L.Bicep", "L.Elbow", "L.Wrist.Med", "L.Wrist.Lat",
-    "R.Temple", "L.Temple", "Top.Head"};
-const std::vector<std::string> kStaticMarkers{"R.Knee.Lat", "R.Knee.Med", "L.Knee.Lat", "L.Knee.Med",
+    "R.ASIS",        "L.ASIS",        "V.Sacral",     "R.Thigh.Upper", "R.Thigh.Front", "R.Thigh.Rear",
+    "L.Thigh.Upper", "L.Thigh.Front", "L.Thigh.Rear", "R.Shank.Upper", "R.Shank.Front", "R.Shank.Rear",
+    "L.Shank.Upper", "L.Shank.Front", "L.Shank.Rear", "R.Heel",        "R.Midfoot.Sup", "R.Midfoot.Lat",
+    "R.Toe.Tip",     "R.Toe.Lat",     "R.Toe.Med",    "L.Heel",        "L.Midfoot.Sup", "L.Midfoot.Lat",
+    "L.Toe.Tip",     "L.Toe.Lat",     "L.Toe.Med",    "Sternum",       "R.Acromium",    "L.Acromium",
+    "R.Bicep",       "R.Elbow",       "R.Wrist.Med",  "R.Wrist.Lat",   "L.Bicep",       "L.Elbow",
+    "L.Wrist.Med",   "L.Wrist.Lat",   "R.Temple",     "L.Temple",      "Top.Head"};
+const std::vector<std::string> kStaticMarkers{"R.Knee.Lat",  "R.Knee.Med",  "L.Knee.Lat",  "L.Knee.Med",
                                               "R.Ankle.Lat", "R.Ankle.Med", "L.Ankle.Lat", "L.Ankle.Med"};
 
 TEST(ModelGenerator, MarkerSetParsesAndMatchesTheProtocol) {

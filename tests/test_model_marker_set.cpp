@@ -41,9 +41,9 @@ TEST(MarkerSet, ShippedSetRoundTripsAndMatchesItsModel) {
 }
 
 TEST(MarkerSet, GroupIsInferredFromTheBody) {
-  const auto set = rea::model::loadMarkerSet(writeTemp(
-      "infer.yaml", "markers:\n  LKNE: {body: femur_l, offset: [0, -0.4, -0.05]}\n"
-                    "  LHEE: {body: calcn_l, offset: [-0.02, 0.02, 0]}\n"));
+  const auto set = rea::model::loadMarkerSet(writeTemp("infer.yaml",
+                                                       "markers:\n  LKNE: {body: femur_l, offset: [0, -0.4, -0.05]}\n"
+                                                       "  LHEE: {body: calcn_l, offset: [-0.02, 0.02, 0]}\n"));
   EXPECT_EQ(set.markers[0].group, "thigh");
   EXPECT_EQ(set.markers[1].group, "foot");
 }
@@ -61,8 +61,8 @@ TEST(MarkerSet, ErrorsNameFileLineMarkerAndField) {
   EXPECT_NE(e.find("'markers' map"), std::string::npos) << e;
   e = errorOf("markers:\n  A: {body: x, offset: [0, 0, 0]\n");
   EXPECT_NE(e.find("not valid YAML"), std::string::npos) << e;
-  const auto set = rea::model::loadMarkerSet(writeTemp(
-      "unknown_body.yaml", "markers:\n  A: {body: wing, offset: [0, 0, 0]}\n"));
+  const auto set =
+      rea::model::loadMarkerSet(writeTemp("unknown_body.yaml", "markers:\n  A: {body: wing, offset: [0, 0, 0]}\n"));
   try {
     set.checkAgainst(rea::model::loadUrdfFile(std::string(REA_SOURCE_DIR) + "/models/rea_1bjm.urdf"));
     FAIL();

@@ -262,7 +262,8 @@ TEST(OsimWriter, DisplayEllipsoidHasTheBodysInertia) {
     const double m = 0.5 + 10.0 * std::uniform_real_distribution<double>(0, 1)(rng);
     const Vec3<double> r(radius(rng), radius(rng), radius(rng));
     const Mat3<double> R = (Eigen::AngleAxisd(angle(rng), Vec3<double>(0.3, 1.0, -0.2).normalized()) *
-                            Eigen::AngleAxisd(angle(rng), Vec3<double>::UnitX())).toRotationMatrix();
+                            Eigen::AngleAxisd(angle(rng), Vec3<double>::UnitX()))
+                               .toRotationMatrix();
     const Vec3<double> principal(m * (r.y() * r.y() + r.z() * r.z()) / 5, m * (r.x() * r.x() + r.z() * r.z()) / 5,
                                  m * (r.x() * r.x() + r.y() * r.y()) / 5);
     rea::model::BodyInertia<double> b;
@@ -296,7 +297,8 @@ TEST(OsimWriter, BodiesCarryTheirDisplayShape) {
                                   : nullptr;
     if (numbers(mass).at(0) < 1e-6) continue;  // massless stand-ins: no shape
     ASSERT_NE(frame, nullptr) << body->Attribute("name");
-    EXPECT_LT((vec3(frame->FirstChildElement("translation")) - vec3(body->FirstChildElement("mass_center"))).norm(), 1e-15);
+    EXPECT_LT((vec3(frame->FirstChildElement("translation")) - vec3(body->FirstChildElement("mass_center"))).norm(),
+              1e-15);
     const XMLElement* ell = frame->FirstChildElement("attached_geometry")->FirstChildElement("Ellipsoid");
     ASSERT_NE(ell, nullptr);
     EXPECT_GE(vec3(ell->FirstChildElement("radii")).minCoeff(), 0.005);
@@ -312,7 +314,9 @@ TEST(OsimWriter, BodiesCarryTheirDisplayShape) {
 // of any bytes (a model name, a comment) still makes well-formed XML.
 TEST(OsimWriter, NamesOpenSimRefusesAreRefusedAndAnyBytesMakeWellFormedXml) {
   const Model model = rea::model::loadUrdfFile(source("models/rea_1bjm.urdf"));
-  for (const std::string& bad : std::vector<std::string>{"L ASI", "L/ASI", "L*ASI", "L+ASI", "L\\ASI", "L\x01" "ASI"}) {
+  for (const std::string& bad : std::vector<std::string>{"L ASI", "L/ASI", "L*ASI", "L+ASI", "L\\ASI",
+                                                         "L\x01"
+                                                         "ASI"}) {
     rea::model::MarkerSet set;
     set.source = "m.yaml";
     set.markers.push_back({bad, "pelvis", Vec3<double>::Zero(), "pelvis", false});
@@ -340,7 +344,9 @@ TEST(OsimWriter, NamesOpenSimRefusesAreRefusedAndAnyBytesMakeWellFormedXml) {
     for (unsigned char c : p) EXPECT_TRUE(c >= 0x20 || c == '\t' || c == '\n' || c == '\r') << trial;
   }
   EXPECT_EQ(rea::model::xml::printable("R.ASIS \xc3\xa9t\xc3\xa9"), "R.ASIS \xc3\xa9t\xc3\xa9");  // UTF-8 kept
-  EXPECT_EQ(rea::model::xml::printable("a\xff" "b\xc3"), "a?b?");
+  EXPECT_EQ(rea::model::xml::printable("a\xff"
+                                       "b\xc3"),
+            "a?b?");
 }
 
 }  // namespace

@@ -20,15 +20,14 @@ std::string errorOf(const std::string& file) {
 }
 
 void expectMentions(const std::string& message, const std::vector<std::string>& parts) {
-  for (const auto& part : parts) EXPECT_NE(message.find(part), std::string::npos)
-      << "message '" << message << "' does not mention '" << part << "'";
+  for (const auto& part : parts)
+    EXPECT_NE(message.find(part), std::string::npos) << "message '" << message << "' does not mention '" << part << "'";
 }
 
 TEST(UrdfErrors, NotXml) { expectMentions(errorOf("not_xml.urdf"), {"not_xml.urdf", "XML"}); }
 
 TEST(UrdfErrors, JointWithMissingChildLink) {
-  expectMentions(errorOf("joint_missing_child_link.urdf"),
-                 {"joint_missing_child_link.urdf", "ghost", "j1"});
+  expectMentions(errorOf("joint_missing_child_link.urdf"), {"joint_missing_child_link.urdf", "ghost", "j1"});
 }
 
 TEST(UrdfErrors, TwoRootLinks) {
@@ -57,8 +56,8 @@ std::string warningsOf(const rea::model::Model& m) {
 
 TEST(UrdfWarnings, InertiaNotPositiveSemiDefiniteLoadsWithAWarning) {
   // Impossible, but common on tiny links of robot URDFs that other tools accept.
-  const rea::model::Model m = rea::model::loadUrdfFile(
-      std::string(REA_SOURCE_DIR) + "/tests/urdf/suspect/inertia_not_positive_definite.urdf");
+  const rea::model::Model m =
+      rea::model::loadUrdfFile(std::string(REA_SOURCE_DIR) + "/tests/urdf/suspect/inertia_not_positive_definite.urdf");
   ASSERT_EQ(m.warnings.size(), 1u);
   expectMentions(warningsOf(m), {"inertia_not_positive_definite.urdf", "link 'arm'", "line",
                                  "not positive semi-definite", "used as given"});
@@ -79,15 +78,20 @@ TEST(UrdfWarnings, MimicOfAnUnknownJointIsIgnoredWithAWarning) {
 }
 
 TEST(UrdfLoad, MimicChainsResolveToTheirRoot) {
-  const std::string link = R"(<inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial>)";
+  const std::string link =
+      R"(<inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial>)";
   const std::string lim = R"(<axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="0" velocity="0"/>)";
-  const std::string urdf = "<robot name='c'><link name='a'/><link name='b'>" + link +
-      "</link><link name='c'>" + link + "</link><link name='d'>" + link + "</link>"
-      "<joint name='j1' type='revolute'><parent link='a'/><child link='b'/>" + lim + "</joint>"
-      "<joint name='j2' type='revolute'><parent link='b'/><child link='c'/>" + lim +
-      "<mimic joint='j1' multiplier='2' offset='0.1'/></joint>"
-      "<joint name='j3' type='revolute'><parent link='c'/><child link='d'/>" + lim +
-      "<mimic joint='j2' multiplier='-3' offset='0.5'/></joint></robot>";
+  const std::string urdf = "<robot name='c'><link name='a'/><link name='b'>" + link + "</link><link name='c'>" + link +
+                           "</link><link name='d'>" + link +
+                           "</link>"
+                           "<joint name='j1' type='revolute'><parent link='a'/><child link='b'/>" +
+                           lim +
+                           "</joint>"
+                           "<joint name='j2' type='revolute'><parent link='b'/><child link='c'/>" +
+                           lim +
+                           "<mimic joint='j1' multiplier='2' offset='0.1'/></joint>"
+                           "<joint name='j3' type='revolute'><parent link='c'/><child link='d'/>" +
+                           lim + "<mimic joint='j2' multiplier='-3' offset='0.5'/></joint></robot>";
   const rea::model::Model m = rea::model::loadUrdfString(urdf, "chain.urdf");
   ASSERT_EQ(m.couplings.size(), 2u);
   const auto& c = m.couplings[1];  // j3 = -3 (2 j1 + 0.1) + 0.5

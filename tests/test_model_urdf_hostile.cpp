@@ -26,15 +26,14 @@ std::string errorOf(const std::string& xml) {
 
 void expectMentions(const std::string& message, const std::vector<std::string>& parts) {
   for (const auto& part : parts)
-    EXPECT_NE(message.find(part), std::string::npos)
-        << "message '" << message << "' does not mention '" << part << "'";
+    EXPECT_NE(message.find(part), std::string::npos) << "message '" << message << "' does not mention '" << part << "'";
 }
 
 const char* kLinks = "<link name=\"r\"/><link name=\"a\"/><link name=\"b\"/>\n";
 
 std::string joint(const std::string& name, const std::string& parent, const std::string& child) {
-  return "<joint name=\"" + name + "\" type=\"fixed\"><parent link=\"" + parent +
-         "\"/><child link=\"" + child + "\"/></joint>\n";
+  return "<joint name=\"" + name + "\" type=\"fixed\"><parent link=\"" + parent + "\"/><child link=\"" + child +
+         "\"/></joint>\n";
 }
 
 std::string robot(const std::string& body) {
@@ -48,8 +47,8 @@ TEST(UrdfHostile, JointCycleGivingALinkTwoParentsIsAnError) {
 }
 
 TEST(UrdfHostile, SelfLoopIsAnError) {
-  const std::string xml = robot(std::string(kLinks) + joint("ja", "r", "a") + joint("jb", "a", "b") +
-                                joint("loop", "b", "b"));
+  const std::string xml =
+      robot(std::string(kLinks) + joint("ja", "r", "a") + joint("jb", "a", "b") + joint("loop", "b", "b"));
   expectMentions(errorOf(xml), {"joint 'loop'", "line", "same link 'b'"});
 }
 
@@ -75,8 +74,7 @@ TEST(UrdfHostile, RevoluteChainKeepsFileOrderOfCoordinates) {
 }
 
 TEST(UrdfHostile, ChainAboveTheLinkLimitIsRefusedBeforeUrdfdomParsesIt) {
-  expectMentions(errorOf(chainUrdf(rea::model::kUrdfMaxLinks + 1000)),
-                 {"gen.urdf", "line", "more than 10000 links"});
+  expectMentions(errorOf(chainUrdf(rea::model::kUrdfMaxLinks + 1000)), {"gen.urdf", "line", "more than 10000 links"});
 }
 
 TEST(UrdfHostile, HundredThousandLinkChainIsRefusedByItsSize) {
@@ -85,8 +83,7 @@ TEST(UrdfHostile, HundredThousandLinkChainIsRefusedByItsSize) {
 
 TEST(UrdfHostile, TooManyJointsIsRefused) {
   std::string body = "<link name=\"r\"/>";
-  for (int i = 0; i <= rea::model::kUrdfMaxJoints; ++i)
-    body += joint("j" + std::to_string(i), "r", "r");
+  for (int i = 0; i <= rea::model::kUrdfMaxJoints; ++i) body += joint("j" + std::to_string(i), "r", "r");
   expectMentions(errorOf(robot(body)), {"more than 10000 joints"});
 }
 
@@ -99,9 +96,10 @@ TEST(UrdfHostile, DeepNestingIsRefusedWithAByteOffset) {
 }
 
 TEST(UrdfHostile, EntityDeclarationsAreRefused) {
-  const std::string xml = "<?xml version=\"1.0\"?>\n<!DOCTYPE robot [<!ENTITY a \"aaaaaaaa\">"
-                          "<!ENTITY b \"&a;&a;&a;&a;&a;&a;&a;&a;\">]>\n<robot name=\"&b;\">"
-                          "<link name=\"l\"/></robot>";
+  const std::string xml =
+      "<?xml version=\"1.0\"?>\n<!DOCTYPE robot [<!ENTITY a \"aaaaaaaa\">"
+      "<!ENTITY b \"&a;&a;&a;&a;&a;&a;&a;&a;\">]>\n<robot name=\"&b;\">"
+      "<link name=\"l\"/></robot>";
   expectMentions(errorOf(xml), {"gen.urdf", "line 2", "DOCTYPE", "entities are not accepted"});
 }
 
@@ -139,25 +137,32 @@ std::string inertialWith(const std::string& mass, const std::string& ixx) {
 INSTANTIATE_TEST_SUITE_P(
     Urdf, UrdfBadNumbers,
     ::testing::Values(
-        BadNumber{inertialWith("nan", "0.1"), goodJoint(), {"link 'arm'", "<mass> (line 5)", "value=\"nan\"", "finite"}},
+        BadNumber{
+            inertialWith("nan", "0.1"), goodJoint(), {"link 'arm'", "<mass> (line 5)", "value=\"nan\"", "finite"}},
         BadNumber{inertialWith("heavy", "0.1"), goodJoint(), {"link 'arm'", "<mass> (line 5)", "\"heavy\""}},
         BadNumber{inertialWith("-1", "0.1"), goodJoint(), {"<mass> (line 5)", "from 0"}},
         // fuzz_urdf: urdfdom fails on this and leaks what it parsed; refused before it runs.
         BadNumber{"<inertial><mass vaplue=\"1\"/><inertia ixx=\"0.1\" iyy=\"0.1\" izz=\"0.1\" ixy=\"0\" "
                   "ixz=\"0\" iyz=\"0\"/></inertial>",
-                  goodJoint(), {"link 'arm'", "<mass> (line 5)", "missing attribute value"}},
+                  goodJoint(),
+                  {"link 'arm'", "<mass> (line 5)", "missing attribute value"}},
         BadNumber{inertialWith("1", "inf"), goodJoint(), {"link 'arm'", "<inertia> (line 5)", "ixx=\"inf\""}},
-        BadNumber{goodInertial(), "<origin xyz=\"1e300 0 0\"/>" + goodJoint(),
+        BadNumber{goodInertial(),
+                  "<origin xyz=\"1e300 0 0\"/>" + goodJoint(),
                   {"joint 'j1'", "<origin> (line 9)", "xyz=\"1e300 0 0\"", "3 finite numbers"}},
-        BadNumber{goodInertial(), "<origin xyz=\"0 0 0\" rpy=\"0 nan 0\"/>" + goodJoint(),
+        BadNumber{goodInertial(),
+                  "<origin xyz=\"0 0 0\" rpy=\"0 nan 0\"/>" + goodJoint(),
                   {"joint 'j1'", "<origin> (line 9)", "rpy="}},
-        BadNumber{goodInertial(), "<axis xyz=\"0 0 nan\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/>",
+        BadNumber{goodInertial(),
+                  "<axis xyz=\"0 0 nan\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/>",
                   {"joint 'j1'", "<axis> (line 9)"}},
-        BadNumber{goodInertial(), "<axis xyz=\"0 0 1\"/><limit lower=\"1\" upper=\"-1\" effort=\"1\" velocity=\"1\"/>",
+        BadNumber{goodInertial(),
+                  "<axis xyz=\"0 0 1\"/><limit lower=\"1\" upper=\"-1\" effort=\"1\" velocity=\"1\"/>",
                   {"joint 'j1'", "<limit> (line 9)", "lower 1", "above upper -1", "lower <= upper"}},
         BadNumber{"<inertial><origin xyz=\"0 1e9 0\"/><mass value=\"1\"/><inertia ixx=\"1\" iyy=\"1\" "
                   "izz=\"1\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>",
-                  goodJoint(), {"link 'arm'", "<origin> (line 5)", "from -10000 to 10000 m"}}));
+                  goodJoint(),
+                  {"link 'arm'", "<origin> (line 5)", "from -10000 to 10000 m"}}));
 
 TEST(UrdfHostile, GoodTwoLinkModelLoads) {
   // The generator itself is sound: only the spliced element breaks the cases above.

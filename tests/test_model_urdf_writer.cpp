@@ -43,8 +43,7 @@ Parameters<double> perturbed(const Model& m, unsigned seed) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   Parameters<double> p = m.parameters;
   for (auto& j : p.joints)
-    j.set(j.xyz + 0.01 * Vec3<double>(u(rng), u(rng), u(rng)),
-          j.rpy + 0.05 * Vec3<double>(u(rng), u(rng), u(rng)));
+    j.set(j.xyz + 0.01 * Vec3<double>(u(rng), u(rng), u(rng)), j.rpy + 0.05 * Vec3<double>(u(rng), u(rng), u(rng)));
   for (auto& b : p.bodies) {
     if (b.mass <= 0) continue;
     rea::Mat3<double> I = b.inertia * (1.0 + 0.05 * u(rng));
@@ -166,8 +165,7 @@ TEST(UrdfWriter, CommentIsValidXmlAndNamesAreEscaped) {
   m.name = "a&b<\"c\">";
   const std::string text = rea::model::toUrdf(m, m.parameters, "calibrated -- by rea->REA & co-");
   // No "--" inside a comment and none before its closing "-->".
-  EXPECT_NE(text.find("<!-- calibrated - - by rea->REA & co-  -->"), std::string::npos)
-      << text.substr(0, 200);
+  EXPECT_NE(text.find("<!-- calibrated - - by rea->REA & co-  -->"), std::string::npos) << text.substr(0, 200);
   const Model back = rea::model::loadUrdfString(text);
   EXPECT_EQ(back.name, m.name);
   EXPECT_EQ(back.nv(), m.nv());

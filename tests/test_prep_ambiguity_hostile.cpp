@@ -53,13 +53,14 @@ TEST(AmbiguityHostile, TwoExternalForcesOnTheSameColumnsAreAnError) {
   const std::string path = dir.file("grf.xml");
   std::string xml = "<ExternalLoads name=\"x\"><objects>\n";
   for (const char* name : {"right", "left"})
-    xml += std::string("<ExternalForce name=\"") + name + "\"><applied_to_body>calcn_r</applied_to_body>"
+    xml += std::string("<ExternalForce name=\"") + name +
+           "\"><applied_to_body>calcn_r</applied_to_body>"
            "<force_identifier>ground_force_v</force_identifier><point_identifier>ground_force_p"
            "</point_identifier></ExternalForce>\n";
   rea::test::writeFile(path, xml + "</objects></ExternalLoads>\n");
-  expectMentions(errorOf([&] { rea::io::readExternalLoads(path); }),
-                 {path + ":3:", "\"left\" reads the same force columns (ground_force_v) as \"right\" on line 2",
-                  "applied twice"});
+  expectMentions(
+      errorOf([&] { rea::io::readExternalLoads(path); }),
+      {path + ":3:", "\"left\" reads the same force columns (ground_force_v) as \"right\" on line 2", "applied twice"});
 }
 
 TEST(AmbiguityHostile, UnknownMarkerSetGroupIsAnError) {

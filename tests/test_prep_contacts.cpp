@@ -56,7 +56,7 @@ io::MarkerTable footTable(const FootPlan& plan, double belt, double z, double T,
       floor = plan.floors[k];
       x += belt / rate;
       const double to_end = plan.stances[k].second - t, from_start = t - plan.stances[k].first;
-      if (to_end < 0.06) heel_lift = 0.5 * (0.06 - to_end);  // heel off, rolling over the toe
+      if (to_end < 0.06) heel_lift = 0.5 * (0.06 - to_end);         // heel off, rolling over the toe
       if (from_start < 0.06) toe_lift = 0.5 * (0.06 - from_start);  // toe lands after the heel
     } else {
       const double a = k > 0 ? plan.stances[k - 1].second : 0.0;
@@ -87,8 +87,8 @@ void expectStances(const std::vector<prep::Stance>& found, const FootPlan& plan,
 TEST(Stances, FlatFloorStairsAndBeltFromMarkersAlone) {
   const FootPlan flat{{{0.2, 0.8}, {1.3, 1.9}}, {0.0, 0.0}};
   const FootPlan stairs{{{0.2, 0.8}, {1.3, 1.9}, {2.4, 3.0}}, {0.51, 0.34, 0.17}};  // descending
-  for (const auto& [plan, belt] : {std::make_pair(flat, 0.0), std::make_pair(stairs, 0.0),
-                                   std::make_pair(flat, -1.2), std::make_pair(flat, -3.9)}) {
+  for (const auto& [plan, belt] : {std::make_pair(flat, 0.0), std::make_pair(stairs, 0.0), std::make_pair(flat, -1.2),
+                                   std::make_pair(flat, -3.9)}) {
     const io::MarkerTable m = footTable(plan, belt, 0.1, plan.stances.back().second + 0.4);
     const std::vector<prep::Stance> found = prep::detectStances(m, {{"calcn_r", {0, 1}}});
     SCOPED_TRACE("belt " + std::to_string(belt) + " m/s, " + std::to_string(plan.stances.size()) + " stances");
@@ -127,8 +127,8 @@ std::string withShared(std::string s) {
 std::string markersOf(const SharedTrial& c) { return sharedPath(c.markers); }
 
 prep::Trial loadShared(const SharedTrial& c, const std::string& window, io::Warnings* w = nullptr) {
-  const std::string yaml = "markers: " + markersOf(c) + "\nforces: " + withShared(c.forces) +
-                           "\n" + (window.empty() ? "" : "window: " + window + "\n");
+  const std::string yaml = "markers: " + markersOf(c) + "\nforces: " + withShared(c.forces) + "\n" +
+                           (window.empty() ? "" : "window: " + window + "\n");
   return prep::loadTrial(config::ConfigNode::parse(yaml, std::string(c.name) + ".yaml"), w);
 }
 
@@ -138,10 +138,12 @@ const char* kWalkFeet =
 
 const SharedTrial kWalking{"walking-subject01", "data/walking-subject01/subject01_walk1.trc",
                            std::string("{mot: {S}/data/walking-subject01/subject01_walk1_grf.mot, external_loads: "
-                                       "{S}/data/walking-subject01/subject01_walk1_grf.xml, ") + kWalkFeet + "}"};
+                                       "{S}/data/walking-subject01/subject01_walk1_grf.xml, ") +
+                               kWalkFeet + "}"};
 const SharedTrial kRunning{"running-subject02", "data/running-subject02/subject02_running.trc",
                            std::string("{mot: {S}/data/running-subject02/subject02_running_grf.mot, external_loads: "
-                                       "{S}/data/running-subject02/External_Loads.xml, ") + kWalkFeet + "}"};
+                                       "{S}/data/running-subject02/External_Loads.xml, ") +
+                               kWalkFeet + "}"};
 const SharedTrial kOpencap{"opencap-walking", "data/opencap-walking/walking1.trc",
                            "{mot: {S}/data/opencap-walking/walking1_grf.mot, loads: {R_: calcn_r, L_: calcn_l}, "
                            "feet: {calcn_r: [r_calc, r_5meta, r_toe], calcn_l: [L_calc, L_5meta, L_toe]}}"};
@@ -226,9 +228,9 @@ prep::Stance stance(const char* body, double a, double b, bool measured) {
 
 TEST(AutoWindow, LongestMeasuredCycleOrSpanOrAnErrorListingTheCandidates) {
   // Right cycles 0.1-1.1 (left stance 0.0-0.3 unmeasured in it) and 1.1-2.2; left 0.6-1.65.
-  const std::vector<prep::Stance> stances = {
-      stance("calcn_r", 0.1, 0.7, true), stance("calcn_r", 1.1, 1.7, true), stance("calcn_r", 2.2, 2.6, true),
-      stance("calcn_l", 0.0, 0.3, false), stance("calcn_l", 0.6, 1.2, true), stance("calcn_l", 1.65, 2.3, true)};
+  const std::vector<prep::Stance> stances = {stance("calcn_r", 0.1, 0.7, true), stance("calcn_r", 1.1, 1.7, true),
+                                             stance("calcn_r", 2.2, 2.6, true), stance("calcn_l", 0.0, 0.3, false),
+                                             stance("calcn_l", 0.6, 1.2, true), stance("calcn_l", 1.65, 2.3, true)};
   prep::FootEvents plate{"calcn_r", "plate", {}, {0.12, 1.13, 2.21}, {}};  // the plates' heel strikes
   const std::vector<prep::FootEvents> events = {plate};
   const prep::Window any = prep::autoWindow(stances, events, {false, "any", 0.0, 2.6});
@@ -250,7 +252,8 @@ TEST(AutoWindow, LongestMeasuredCycleOrSpanOrAnErrorListingTheCandidates) {
   EXPECT_NEAR(partly.end, 1.13, 1e-12);
   EXPECT_TRUE(partly.fallback);
   EXPECT_FALSE(any.fallback);
-  EXPECT_NE(partly.description.find("no gait cycle has every stance measured"), std::string::npos) << partly.description;
+  EXPECT_NE(partly.description.find("no gait cycle has every stance measured"), std::string::npos)
+      << partly.description;
   EXPECT_NE(partly.description.find("(18 % of it), calcn_l stance 0.000-0.300 s unmeasured"), std::string::npos)
       << partly.description;
   // A longer unmeasured stance (0.0-0.5 s: 38 % of the cycle) is beyond what an estimate should
@@ -302,8 +305,8 @@ TEST(AutoWindowShared, PicksMeasuredCyclesAndSpans) {
   EXPECT_NE(oc.window.description.find("calcn_l stance 0.000-"), std::string::npos) << oc.window.description;
   const prep::Trial os = loadShared(kOpencap, "{auto: span}");
   std::printf("opencap-walking window: %s\n", os.window.description.c_str());
-  EXPECT_NEAR(os.window.start, 0.2, 0.05);   // the left foot's marker toe-off
-  EXPECT_NEAR(os.window.end, 1.35, 0.011);   // the end of the markers
+  EXPECT_NEAR(os.window.start, 0.2, 0.05);  // the left foot's marker toe-off
+  EXPECT_NEAR(os.window.end, 1.35, 0.011);  // the end of the markers
   // treadmill-step-on: the subject steps on (left 11.71 s, right 12.33 s). window: auto: the left
   // foot's first cycle on its belt, 11.71-12.81 s, in which the right foot stands beside the
   // belts until 11.92 s (19 %), flagged. The span starts when the right foot leaves the
@@ -392,8 +395,9 @@ TEST(ContactCheckShared, UnmeasuredStancesWhereNoPlateIsAndNoOrphans) {
 TEST(ContactCheckShared, SwappedLoadsAreLoadsWithoutAFoot) {
   REA_REQUIRE_SHARED(opencap, kOpencap.markers);
   SharedTrial swapped = kOpencap;
-  swapped.forces = "{mot: {S}/data/opencap-walking/walking1_grf.mot, loads: {R_: calcn_l, L_: calcn_r}, "
-                   "feet: {calcn_r: [r_calc, r_5meta, r_toe], calcn_l: [L_calc, L_5meta, L_toe]}}";
+  swapped.forces =
+      "{mot: {S}/data/opencap-walking/walking1_grf.mot, loads: {R_: calcn_l, L_: calcn_r}, "
+      "feet: {calcn_r: [r_calc, r_5meta, r_toe], calcn_l: [L_calc, L_5meta, L_toe]}}";
   const prep::ContactCheck c = prep::checkContacts(loadShared(swapped, ""), {});
   ASSERT_FALSE(c.orphans.empty());
   // The right plate's 0.031-0.787 s contact, on calcn_l: the left foot swings 0.2-0.6 s.

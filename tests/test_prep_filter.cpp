@@ -18,8 +18,7 @@ Eigen::VectorXd sine(double hz, double rate, int n, double phase = 0) {
 }
 
 // Amplitude and phase of the `hz` component of y over [from, to), by least squares.
-std::pair<double, double> component(const Eigen::VectorXd& y, double hz, double rate, int from,
-                                    int to) {
+std::pair<double, double> component(const Eigen::VectorXd& y, double hz, double rate, int from, int to) {
   double s = 0, c = 0;
   for (int i = from; i < to; ++i) {
     s += y[i] * std::sin(2 * kPi * hz * i / rate);

@@ -52,8 +52,8 @@ io::Storage twoPlates(int up = 1, bool torque = true) {
   const int n = 1001;
   st.time = Eigen::VectorXd::LinSpaced(n, 0, 1);
   for (const char* p : {"R_", "L_"}) {
-    for (const char* q : {"ground_force_vx", "ground_force_vy", "ground_force_vz", "ground_force_px",
-                          "ground_force_py", "ground_force_pz"})
+    for (const char* q : {"ground_force_vx", "ground_force_vy", "ground_force_vz", "ground_force_px", "ground_force_py",
+                          "ground_force_pz"})
       st.labels.push_back(std::string(p) + q);
     if (torque)
       for (const char* q : {"ground_torque_x", "ground_torque_y", "ground_torque_z"})
@@ -186,12 +186,12 @@ TEST(UnloadedCop, JunkCopIsNeverPropagated) {
   const fs::path dir = testDir();
   io::writeStorage((dir / "grf.mot").string(), twoPlates(2));
   writeMarkers((dir / "markers.trc").string());
-  for (const std::string extra : {"", "filter: {forces_hz: 20, order: 4}\n",
-                                  "filter: {forces_hz: 20, order: 4}\nresample_forces: markers\n"}) {
+  for (const std::string extra :
+       {"", "filter: {forces_hz: 20, order: 4}\n", "filter: {forces_hz: 20, order: 4}\nresample_forces: markers\n"}) {
     SCOPED_TRACE(extra);
     io::Warnings w;
-    const prep::Trial t =
-        loadWith(dir, "{mot: grf.mot, loads: {R_: calcn_r, L_: calcn_l}}", "lab_frame: {up: Z, forward: X}\n" + extra, &w);
+    const prep::Trial t = loadWith(dir, "{mot: grf.mot, loads: {R_: calcn_r, L_: calcn_l}}",
+                                   "lab_frame: {up: Z, forward: X}\n" + extra, &w);
     ASSERT_EQ(t.loads.forces.size(), 2u);
     // Every COP the trial holds is a measured one (model frame: lab x -> x, lab y -> -z... any
     // coordinate of a real COP here is within 0.3 m of the origin), never the 346 m junk.
@@ -227,8 +227,7 @@ io::GroundReactions oneLoad(int n, bool about_origin) {
     f.force.col(s) << 30.0 * std::sin(6 * t), 700.0 + 100.0 * std::cos(5 * t), -20.0 * t;
     f.point.col(s) << 0.4 + 0.2 * t, 0.0, -0.3 + 0.05 * t;
     f.torque.col(s) << 0.0, 3.0 * std::sin(4 * t), 0.0;
-    if (about_origin)
-      f.torque.col(s) += Eigen::Vector3d(f.point.col(s)).cross(Eigen::Vector3d(f.force.col(s)));
+    if (about_origin) f.torque.col(s) += Eigen::Vector3d(f.point.col(s)).cross(Eigen::Vector3d(f.force.col(s)));
   }
   g.forces.push_back(f);
   return g;
@@ -244,7 +243,8 @@ TEST(FreeMoments, TorqueAboutTheOriginBecomesTheFreeMomentAtTheCop) {
   io::Warnings w;
   prep::freeMomentsAtCop(g, loaded, "grf.mot", &w);
   ASSERT_EQ(w.size(), 1u);
-  EXPECT_NE(w[0].find("grf.mot: load plate's torque columns hold the moment about the lab origin"), std::string::npos) << w[0];
+  EXPECT_NE(w[0].find("grf.mot: load plate's torque columns hold the moment about the lab origin"), std::string::npos)
+      << w[0];
   EXPECT_LT((g.forces[0].torque - truth.forces[0].torque).cwiseAbs().maxCoeff(), 1e-9);
   io::GroundReactions free = oneLoad(200, false);
   w.clear();
@@ -282,7 +282,8 @@ TEST(FreeMomentsShared, TreadmillTorqueIsAboutTheOriginTheOthersAreFreeMoments) 
     for (size_t i = 0; i < g.forces.size() && is_treadmill; ++i) {
       double horizontal = 0.0;
       for (int s = 0; s < g.numSamples(); ++s)
-        if (loaded[i][s]) horizontal = std::max(horizontal, std::hypot(g.forces[i].torque(0, s), g.forces[i].torque(2, s)));
+        if (loaded[i][s])
+          horizontal = std::max(horizontal, std::hypot(g.forces[i].torque(0, s), g.forces[i].torque(2, s)));
       EXPECT_LT(horizontal, 1.0) << g.forces[i].name;  // was up to about 100 N m
     }
   }

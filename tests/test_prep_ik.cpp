@@ -57,8 +57,8 @@ Eigen::Matrix3Xd markersAt(const Subject& s, const VecX<double>& q) {
   for (size_t k = 0; k < s.names.size(); ++k) {
     const auto& def = s.markers.markers[s.markers.find(s.names[k])];
     const auto& link = s.model.link(def.body);
-    out.col(k) = rea::dynamics::pointPosition(
-        d, link.body, Vec3<double>(link.pose_in_body.R * def.offset + link.pose_in_body.p));
+    out.col(k) = rea::dynamics::pointPosition(d, link.body,
+                                              Vec3<double>(link.pose_in_body.R * def.offset + link.pose_in_body.p));
   }
   return out;
 }
@@ -134,8 +134,7 @@ TEST(FrameIk, WeightsFollowMarkerThenGroupThenDefault) {
 }
 
 TEST(RigidFit, RecoversAKnownTransformAndRejectsCollinearPoints) {
-  const rea::Mat3<double> R =
-      Eigen::AngleAxisd(0.7, Vec3<double>(0.3, -0.5, 0.8).normalized()).toRotationMatrix();
+  const rea::Mat3<double> R = Eigen::AngleAxisd(0.7, Vec3<double>(0.3, -0.5, 0.8).normalized()).toRotationMatrix();
   const Vec3<double> p(1.0, 0.2, -0.4);
   std::vector<Vec3<double>> local = {{0, 0, 0}, {0.1, 0, 0}, {0.05, 0.08, 0}, {0.02, 0.03, 0.06}};
   std::vector<Vec3<double>> measured;

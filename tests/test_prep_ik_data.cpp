@@ -42,8 +42,7 @@ void runCase(const Case& c) {
   }
   model::saveMarkerSet(scaled.markers, dir + "/markers.yaml");
 
-  const config::ConfigNode root =
-      config::ConfigNode::load(std::string(REA_SOURCE_DIR) + "/config/" + c.ik_config);
+  const config::ConfigNode root = config::ConfigNode::load(std::string(REA_SOURCE_DIR) + "/config/" + c.ik_config);
   prep::IkRunConfig cfg = prep::parseIkConfig(root["ik"]);
   cfg.model_path = dir + "/model.urdf";
   cfg.marker_set_path = dir + "/markers.yaml";
@@ -72,17 +71,32 @@ void runCase(const Case& c) {
 }
 
 TEST(IkSharedData, WalkingSubject01OneGaitCycle) {
-  runCase({"scale_walking_subject01.yaml", "ik_walking_subject01.yaml",
-           "data/walking-subject01/subject01_static.trc", "walking",
-           {{"pelvis", 7.8}, {"thigh", 18.2}, {"shank", 9.4}, {"foot", 8.3}, {"trunk", 52.3},
-            {"leg", 11.4}, {"all", 21.6}}});
+  runCase({"scale_walking_subject01.yaml",
+           "ik_walking_subject01.yaml",
+           "data/walking-subject01/subject01_static.trc",
+           "walking",
+           {{"pelvis", 7.8},
+            {"thigh", 18.2},
+            {"shank", 9.4},
+            {"foot", 8.3},
+            {"trunk", 52.3},
+            {"leg", 11.4},
+            {"all", 21.6}}});
 }
 
 TEST(IkSharedData, RunningSubject02OneGaitCycle) {
-  runCase({"scale_running_subject02.yaml", "ik_running_subject02.yaml",
-           "data/running-subject02/subject02_static.trc", "running",
-           {{"pelvis", 15.4}, {"thigh", 18.3}, {"shank", 10.4}, {"foot", 8.7}, {"arm", 41.8},
-            {"trunk", 44.4}, {"leg", 12.6}, {"all", 24.6}}});
+  runCase({"scale_running_subject02.yaml",
+           "ik_running_subject02.yaml",
+           "data/running-subject02/subject02_static.trc",
+           "running",
+           {{"pelvis", 15.4},
+            {"thigh", 18.3},
+            {"shank", 10.4},
+            {"foot", 8.7},
+            {"arm", 41.8},
+            {"trunk", 44.4},
+            {"leg", 12.6},
+            {"all", 24.6}}});
 }
 
 }  // namespace

@@ -83,8 +83,7 @@ TEST(Resampling, ExactOnLinearSignals) {
   const GroundReactions r = resampleGroundReactions(g, grid, 0);
   for (int j = 0; j < grid.size(); ++j) {
     const double t = grid[j];
-    EXPECT_LT((r.forces[0].force.col(j) - Eigen::Vector3d(3 * t - 1, 700 + 50 * t, -2 * t))
-                  .norm(), 1e-9);
+    EXPECT_LT((r.forces[0].force.col(j) - Eigen::Vector3d(3 * t - 1, 700 + 50 * t, -2 * t)).norm(), 1e-9);
     EXPECT_NEAR(r.forces[0].point(0, j), 0.5 * t, 1e-12);
   }
   EXPECT_EQ(r.times, grid);
@@ -99,8 +98,7 @@ TEST(Resampling, GridOutsideTheDataIsAnError) {
   } catch (const rea::io::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("extends beyond the force data"), std::string::npos);
   }
-  EXPECT_THROW(resampleGroundReactions(g, Eigen::VectorXd::LinSpaced(5, -0.1, 0.5), 0),
-               rea::io::InputError);
+  EXPECT_THROW(resampleGroundReactions(g, Eigen::VectorXd::LinSpaced(5, -0.1, 0.5), 0), rea::io::InputError);
   EXPECT_NO_THROW(resampleGroundReactions(g, Eigen::VectorXd::LinSpaced(5, 0, 1.00005), 0));
 }
 
@@ -108,8 +106,7 @@ TEST(Resampling, CoarserGridIsLowPassedFirstUnlessAlreadyFiltered) {
   const int n = 6001;  // 10 s at 600 Hz, 50 Hz vibration on 1 Hz gait-like force
   GroundReactions g = foot(std::vector<double>(n, 0.0), 600);
   for (int s = 0; s < n; ++s)
-    g.forces[0].force(1, s) = 700 + 100 * std::sin(2 * M_PI * g.times[s]) +
-                              50 * std::sin(2 * M_PI * 50 * g.times[s]);
+    g.forces[0].force(1, s) = 700 + 100 * std::sin(2 * M_PI * g.times[s]) + 50 * std::sin(2 * M_PI * 50 * g.times[s]);
   const Eigen::VectorXd grid = Eigen::VectorXd::LinSpaced(601, 0, 10);  // 60 Hz
   Warnings w;
   const GroundReactions r = resampleGroundReactions(g, grid, 0, &w);
@@ -160,7 +157,9 @@ TEST(Frames, RoundTripOnMarkersAndLoadsForEverySignedAxisPair) {
       rotateMarkers(m, R);
       // Moments p x f rotate with the frame.
       EXPECT_LT((g.forces[0].point.col(2).cross(g.forces[0].force.col(2)) -
-                 R * g0.forces[0].point.col(2).cross(g0.forces[0].force.col(2))).norm(), 1e-9);
+                 R * g0.forces[0].point.col(2).cross(g0.forces[0].force.col(2)))
+                    .norm(),
+                1e-9);
       rotateGroundReactions(g, R.transpose());
       rotateMarkers(m, R.transpose());
       EXPECT_LT((g.forces[0].force - g0.forces[0].force).norm(), 1e-12);

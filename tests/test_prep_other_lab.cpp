@@ -122,9 +122,9 @@ TEST(OtherLabC3d, EventGroupIsReadAndGivesTheGaitCycle) {
   prep::SyntheticOptions options;
   options.cycles = 2.05;
   const prep::SyntheticTrials trials = prep::generateSyntheticTrials(model, set, options);
-  const std::vector<io::C3dEvent> events = {{"Foot Strike", "Left", "", 0.55}, {"Foot Off", "Right", "", 0.66},
+  const std::vector<io::C3dEvent> events = {{"Foot Strike", "Left", "", 0.55},  {"Foot Off", "Right", "", 0.66},
                                             {"Foot Strike", "Right", "", 1.10}, {"Foot Strike", "Left", "", 1.65},
-                                            {"Foot Off", "Right", "", 1.76},   {"Foot Strike", "Right", "", 2.20}};
+                                            {"Foot Off", "Right", "", 1.76},    {"Foot Strike", "Right", "", 2.20}};
   const std::string path = (dir / "walk_events.c3d").string();
   rea_test::writeC3d(path, trials.walk, events);
 
@@ -171,7 +171,8 @@ TEST(OtherLabIk, ErrorsAreReportedAgainstRawAndFilteredMarkers) {
   const std::string trc = (dir / "walk.trc").string();
   io::writeTrc(trc, trials.walk, 6);
   const std::string yaml = "ik: {model: " + urdf + ", marker_set: " + markers + ", output: {dir: " + dir.string() +
-                           "}}\ntrial: {markers: " + trc + ", filter: {markers_hz: 6}, window: {start: 0.3, end: 0.8}}\n";
+                           "}}\ntrial: {markers: " + trc +
+                           ", filter: {markers_hz: 6}, window: {start: 0.3, end: 0.8}}\n";
   const config::ConfigNode root = config::ConfigNode::parse(yaml, "ik.yaml", dir.string());
   const prep::Trial trial = prep::loadTrial(root["trial"]);
   const prep::IkRunConfig cfg = prep::parseIkConfig(root["ik"]);
@@ -200,7 +201,8 @@ TEST(OtherLabIk, ErrorsAreReportedAgainstRawAndFilteredMarkers) {
   EXPECT_LT(filtered.rms, 0.6 * raw.rms);
   EXPECT_GT(raw.max, filtered.max);
   const std::string report = prep::formatIkReport(cfg, trial, r);
-  const size_t raw_at = report.find("against the raw markers"), filtered_at = report.find("against the filtered markers");
+  const size_t raw_at = report.find("against the raw markers"),
+               filtered_at = report.find("against the filtered markers");
   ASSERT_NE(raw_at, std::string::npos) << report;
   ASSERT_NE(filtered_at, std::string::npos) << report;
   EXPECT_LT(raw_at, filtered_at);  // raw is the headline
@@ -220,7 +222,7 @@ TEST(OtherLabIk, WarmStartedPassReproducesTheSolution) {
   const prep::IkSequence warm = prep::solveSequence(ik, trials.walk, &cold);
   ASSERT_EQ(warm.q.rows(), cold.q.rows());
   EXPECT_EQ(cold.unconverged_frames, 0);
-  EXPECT_LT((warm.q - cold.q).cwiseAbs().maxCoeff(), 1e-5);  // rad or m
+  EXPECT_LT((warm.q - cold.q).cwiseAbs().maxCoeff(), 1e-5);            // rad or m
   EXPECT_LT((warm.errors - cold.errors).cwiseAbs().maxCoeff(), 1e-6);  // m
 }
 
@@ -251,7 +253,8 @@ TEST(OtherLabPlates, MassLeavesOutAStanceWithNoPlate) {
   // averages 0.95-1.0 body weight (single support alone: 0.955, from its formula).
   EXPECT_GT(part.mass_kg, 0.94 * 80.0);
   EXPECT_LT(part.mass_kg, 1.02 * 80.0);
-  const double kept = 1.0 - (part.excluded[0].second - part.excluded[0].first) / (missing.window.end - missing.window.start);
+  const double kept =
+      1.0 - (part.excluded[0].second - part.excluded[0].first) / (missing.window.end - missing.window.start);
   EXPECT_NEAR(double(part.samples_used) / part.samples_total, kept, 0.01);
 }
 
@@ -281,8 +284,8 @@ TEST(OtherLabPlates, UnknownBodyIsAnErrorAndAWrongFootIsWarned) {
   const model::MarkerSet set = pigMarkers();
   const prep::Trial right = lab2Trial(kPlates, kLab, &w);
   EXPECT_TRUE(prep::checkPlateFeet(right, prep::footTracks(set, right.markers.names)).empty());
-  const prep::Trial swapped = lab2Trial("{c3d_plates: {1: calcn_l, 2: calcn_r, 3: calcn_r, 4: calcn_r}}", kLab, &w,
-                                        "{start: 1.2, end: 2.1}");
+  const prep::Trial swapped =
+      lab2Trial("{c3d_plates: {1: calcn_l, 2: calcn_r, 3: calcn_r, 4: calcn_r}}", kLab, &w, "{start: 1.2, end: 2.1}");
   const auto warnings = prep::checkPlateFeet(swapped, prep::footTracks(set, swapped.markers.names));
   ASSERT_EQ(warnings.size(), 1u);
   EXPECT_NE(warnings[0].find("plate3 contact"), std::string::npos) << warnings[0];
@@ -320,7 +323,8 @@ TEST(OtherLabAxes, WrongUpOrForwardIsSaidWithWhatTheDataSuggest) {
   // Forward sign wrong: the subject faces and walks along the configured backward direction.
   const prep::Trial backwards = lab2Trial(kPlates, "{up: Z, forward: -Y}", &w);
   const auto fwd = prep::checkLabAxes(backwards, set);
-  EXPECT_TRUE(anyContains(fwd, {"the subject faces lab Y", "from the configured forward axis -Y", "lab_frame.forward: Y"}))
+  EXPECT_TRUE(
+      anyContains(fwd, {"the subject faces lab Y", "from the configured forward axis -Y", "lab_frame.forward: Y"}))
       << (fwd.empty() ? "" : fwd.front());
   EXPECT_TRUE(anyContains(fwd, {"the pelvis markers move along lab Y", "lab_frame.forward: Y"}));
   EXPECT_EQ(fwd.size(), 2u);

@@ -120,8 +120,7 @@ std::string motionConfig(const TempDir& dir, const std::string& extra_motion = "
     << "  motion_trial:\n"
     << "    markers: " << dir.file("walk.trc") << "\n"
     << "    frames: {start: 0.0, end: 1.1}\n"  // one gait cycle
-    << extra_motion
-    << "  marker_set: " << dir.file("prior.yaml") << "\n"
+    << extra_motion << "  marker_set: " << dir.file("prior.yaml") << "\n"
     << "  subject: {mass_kg: 70.0, height_m: 1.80, sex: male}\n"
     << "  landmarks:\n"
     << "    pelvis: {right_asis: R.ASIS, left_asis: L.ASIS, sacrum: V.Sacral}\n";
@@ -257,7 +256,8 @@ TEST(ScaleStandingSpan, FindsTheStillStretchAndNoneInWalking) {
   const io::MarkerTable& st = trials.static_trial;
   for (int f = 0; f < st.numFrames(); ++f) {
     Eigen::Matrix3Xd frame(3, t.numMarkers());
-    for (int m = 0; m < t.numMarkers(); ++m) frame.col(m) = st.frames[size_t(f)].col(st.markerIndex(t.names[size_t(m)]));
+    for (int m = 0; m < t.numMarkers(); ++m)
+      frame.col(m) = st.frames[size_t(f)].col(st.markerIndex(t.names[size_t(m)]));
     t.frames.push_back(frame);
   }
   t.times = Eigen::VectorXd::LinSpaced(t.numFrames(), 0.0, (t.numFrames() - 1) / 100.0);
@@ -329,9 +329,11 @@ TEST(ScaleMotionConfig, ErrorsNameTheKey) {
               {"bad.yaml:2: scale", "'static_trial'", "'motion_trial'"});
   expectError(replaced(kMotion, "  motion_trial:\n    markers: walk.trc\n    frames: {start: 0.0, end: 1.1}\n", ""),
               {"bad.yaml:2: scale", "either 'static_trial'"});
-  expectError(replaced(kMotion, "    frames: {start: 0.0, end: 1.1}\n", "    frames: {start: 0.0, end: 1.1}\n    standing: maybe\n"),
+  expectError(replaced(kMotion, "    frames: {start: 0.0, end: 1.1}\n",
+                       "    frames: {start: 0.0, end: 1.1}\n    standing: maybe\n"),
               {"bad.yaml:5", "motion_trial.standing", "'auto'"});
-  expectError(replaced(kMotion, "    frames: {start: 0.0, end: 1.1}\n", "    frames: {start: 0.0, end: 1.1}\n    max_frames: 2\n"),
+  expectError(replaced(kMotion, "    frames: {start: 0.0, end: 1.1}\n",
+                       "    frames: {start: 0.0, end: 1.1}\n    max_frames: 2\n"),
               {"bad.yaml:5", "motion_trial.max_frames", "at least 3"});
   expectError(replaced(kMotion, "  marker_set:", "  frames: {start: 0, end: 1}\n  marker_set:"),
               {"bad.yaml:5", "frames", "motion_trial.frames"});
@@ -346,7 +348,8 @@ TEST(ScaleMotionConfig, ErrorsNameTheKey) {
               {"bad.yaml:13", "elbow_r.functional", "knee or an ankle"});
   // A static trial has no motion to find a hinge in.
   const std::string as_static =
-      replaced(kMotion, "  motion_trial:\n    markers: walk.trc\n    frames: {start: 0.0, end: 1.1}\n", "  static_trial: s.trc\n");
+      replaced(kMotion, "  motion_trial:\n    markers: walk.trc\n    frames: {start: 0.0, end: 1.1}\n",
+               "  static_trial: s.trc\n");
   expectError(as_static, {"bad.yaml:7", "knee_r.functional", "motion_trial"});
 }
 
@@ -384,8 +387,9 @@ double meanVerticalMass(const std::string& mot, const std::vector<std::string>& 
 // knees are checked against these below.
 prep::ScaleConfig opencapWithWidths() {
   prep::ScaleConfig c = projectConfig("scale_opencap_walking.yaml");
-  for (auto [side, knee, ankle] : {std::tuple<prep::SideLandmarks*, const char*, const char*>{&c.landmarks.right, "r_knee", "r_ankle"},
-                                   {&c.landmarks.left, "L_knee", "L_ankle"}}) {
+  for (auto [side, knee, ankle] :
+       {std::tuple<prep::SideLandmarks*, const char*, const char*>{&c.landmarks.right, "r_knee", "r_ankle"},
+        {&c.landmarks.left, "L_knee", "L_ankle"}}) {
     side->knee = {};
     side->knee.lateral = {knee, "test: knee"};
     side->knee.width_m = 0.10;
@@ -405,11 +409,12 @@ TEST(ScaleMotionSharedData, OpencapWalking) {
   EXPECT_EQ(r.frames_refit, 60);
   EXPECT_NEAR(r.mass_kg, 75.7, 1e-12);
   const io::MarkerTable t = io::readTrc(trc);
-  for (const auto& [side, hjc, knee] : {std::tuple<std::string, std::string, std::string>{"_r", "R_HJC", "r_knee"},
-                                        {"_l", "L_HJC", "L_knee"}}) {
+  for (const auto& [side, hjc, knee] :
+       {std::tuple<std::string, std::string, std::string>{"_r", "R_HJC", "r_knee"}, {"_l", "L_HJC", "L_knee"}}) {
     std::vector<double> d;
     const int h = t.markerIndex(hjc), k = t.markerIndex(knee);
-    for (int f = 0; f < t.numFrames(); ++f) d.push_back((t.frames[size_t(f)].col(h) - t.frames[size_t(f)].col(k)).norm());
+    for (int f = 0; f < t.numFrames(); ++f)
+      d.push_back((t.frames[size_t(f)].col(h) - t.frames[size_t(f)].col(k)).norm());
     std::sort(d.begin(), d.end());
     const double median = d[d.size() / 2];
     EXPECT_NEAR(r.lengths.at("thigh" + side), std::sqrt(median * median - 0.05 * 0.05), 0.001) << side;
@@ -486,7 +491,8 @@ TEST(ScaleMotionSharedData, StairDescent) {
   }
   prep::ScaleConfig c = projectConfig("scale_stair_descent.yaml");
   c.motion->markers = dir.file("markers.trc");
-  for (std::string* o : {&c.output_urdf, &c.output_markers, &c.output_report}) *o = dir.file(fs::path(*o).filename().string());
+  for (std::string* o : {&c.output_urdf, &c.output_markers, &c.output_report})
+    *o = dir.file(fs::path(*o).filename().string());
   const prep::ScaleResult r = prep::calibrate(c);
   ASSERT_TRUE(r.motion);
   EXPECT_EQ(r.motion->source, prep::MotionFit::Source::Motion);
@@ -579,7 +585,8 @@ TEST(ScaleMotionSharedData, OpencapFacingBackwardsIsTurnedAndWarned) {
   const prep::ScaleResult back = prep::calibrate(c);
   EXPECT_GT(std::abs(back.heading_deg), 170.0);
   bool warned = false;
-  for (const std::string& w : back.warnings) warned = warned || w.find("turns the trial about the vertical") != std::string::npos;
+  for (const std::string& w : back.warnings)
+    warned = warned || w.find("turns the trial about the vertical") != std::string::npos;
   EXPECT_TRUE(warned);
   ASSERT_TRUE(back.motion);
   EXPECT_TRUE(back.motion->converged);

@@ -97,8 +97,8 @@ model::SubjectSpec truthSpec(const model::MarkerSet& prior, Synthetic& s) {
   model::SubjectSpec spec;
   spec.height_m = 1.80;
   spec.mass_kg = 70.0;
-  s.lengths = {{"thigh_r", 0.440}, {"thigh_l", 0.446}, {"shank_r", 0.418}, {"shank_l", 0.425},
-               {"foot_r", 0.262}, {"foot_l", 0.268}, {"upper_arm_r", 0.292}, {"upper_arm_l", 0.286},
+  s.lengths = {{"thigh_r", 0.440},   {"thigh_l", 0.446},  {"shank_r", 0.418},     {"shank_l", 0.425},
+               {"foot_r", 0.262},    {"foot_l", 0.268},   {"upper_arm_r", 0.292}, {"upper_arm_l", 0.286},
                {"forearm_r", 0.271}, {"forearm_l", 0.276}};
   for (const bool right : {true, false}) {
     const std::string sx = right ? "_r" : "_l";
@@ -144,12 +144,12 @@ Vector3d worldOf(const model::Model& model, const dynamics::Data<double>& data, 
 VecX<double> staticPose(const model::Model& model) {
   VecX<double> q = VecX<double>::Zero(model.nv());
   const std::map<std::string, double> angles = {
-      {"pelvis_tx", 0.4},        {"pelvis_ty", 0.93},       {"pelvis_tz", -0.2},      {"pelvis_rotation", 0.35},
-      {"pelvis_tilt", 0.05},     {"pelvis_list", -0.02},    {"hip_flexion_r", 0.15},  {"hip_flexion_l", -0.1},
-      {"hip_adduction_r", 0.03}, {"hip_rotation_l", 0.05},  {"knee_angle_r", -0.2},   {"knee_angle_l", -0.1},
-      {"ankle_angle_r", 0.1},    {"ankle_angle_l", -0.05},  {"subtalar_angle_r", 0.05}, {"lumbar_extension", -0.05},
-      {"lumbar_rotation", 0.04}, {"arm_flex_r", 0.2},       {"arm_add_r", -0.3},      {"arm_add_l", -0.25},
-      {"arm_rot_r", 0.1},        {"elbow_flex_r", 0.4},     {"elbow_flex_l", 0.3}};
+      {"pelvis_tx", 0.4},        {"pelvis_ty", 0.93},      {"pelvis_tz", -0.2},        {"pelvis_rotation", 0.35},
+      {"pelvis_tilt", 0.05},     {"pelvis_list", -0.02},   {"hip_flexion_r", 0.15},    {"hip_flexion_l", -0.1},
+      {"hip_adduction_r", 0.03}, {"hip_rotation_l", 0.05}, {"knee_angle_r", -0.2},     {"knee_angle_l", -0.1},
+      {"ankle_angle_r", 0.1},    {"ankle_angle_l", -0.05}, {"subtalar_angle_r", 0.05}, {"lumbar_extension", -0.05},
+      {"lumbar_rotation", 0.04}, {"arm_flex_r", 0.2},      {"arm_add_r", -0.3},        {"arm_add_l", -0.25},
+      {"arm_rot_r", 0.1},        {"elbow_flex_r", 0.4},    {"elbow_flex_l", 0.3}};
   for (const auto& [name, v] : angles) q[model.jointIndex(name)] = v;
   return q;
 }
@@ -162,8 +162,9 @@ struct ExtraPoint {
 
 // The static trial: every marker's world position at pose q (and the extra points), in a lab
 // whose frame is world_from_lab.
-io::MarkerTable staticTrial(const model::Model& model, const model::MarkerSet& truth_set, const Eigen::Matrix3d& world_from_lab,
-                            const VecX<double>& q, const std::vector<ExtraPoint>& extra = {}) {
+io::MarkerTable staticTrial(const model::Model& model, const model::MarkerSet& truth_set,
+                            const Eigen::Matrix3d& world_from_lab, const VecX<double>& q,
+                            const std::vector<ExtraPoint>& extra = {}) {
   dynamics::Data<double> data(model);
   dynamics::forwardKinematics(model, model.parameters, data, q);
   io::MarkerTable t;
@@ -185,7 +186,8 @@ io::MarkerTable staticTrial(const model::Model& model, const model::MarkerSet& t
   return t;
 }
 
-io::MarkerTable staticTrial(const model::Model& model, const model::MarkerSet& truth_set, const Eigen::Matrix3d& world_from_lab) {
+io::MarkerTable staticTrial(const model::Model& model, const model::MarkerSet& truth_set,
+                            const Eigen::Matrix3d& world_from_lab) {
   return staticTrial(model, truth_set, world_from_lab, staticPose(model));
 }
 
@@ -332,27 +334,28 @@ TEST(ScaleRoundTrip, RecoversLengthsOffsetsAndMass) {
   lab.forward = "-Y";
   io::writeTrc(dir.file("static.trc"), staticTrial(model, truth_set, lab.worldFromLab()), 6);
   model::saveMarkerSet(prior, dir.file("prior.yaml"));
-  {
-    std::ofstream(dir.file("scale.yaml")) << configText(dir);
-  }
+  { std::ofstream(dir.file("scale.yaml")) << configText(dir); }
 
   const prep::ScaleConfig config = prep::loadScaleConfig(dir.file("scale.yaml"));
   const prep::ScaleResult r = prep::calibrate(config);
 
   for (const auto& [name, value] : syn.lengths) EXPECT_NEAR(r.lengths.at(name), value, 1e-3) << name;
-  for (const auto& [name, value] : syn.lengths) EXPECT_NEAR(r.description.segment_lengths.at(name), value, 1e-3) << name;
+  for (const auto& [name, value] : syn.lengths)
+    EXPECT_NEAR(r.description.segment_lengths.at(name), value, 1e-3) << name;
   double mass = 0.0;
   for (const auto& l : r.description.links) mass += l.mass;
   EXPECT_NEAR(mass, 70.0, 1e-12);
   EXPECT_EQ(r.mass_kg, 70.0);
   for (const bool right : {true, false}) {
     const std::string sx = right ? "_r" : "_l";
-    EXPECT_LT((r.description.landmarks.at("hip" + sx).position - syn.truth.landmarks.at("hip" + sx).position).norm(), 1e-3);
+    EXPECT_LT((r.description.landmarks.at("hip" + sx).position - syn.truth.landmarks.at("hip" + sx).position).norm(),
+              1e-3);
   }
   ASSERT_EQ(r.markers.markers.size(), truth_set.markers.size());
   for (const model::MarkerDef& m : r.markers.markers) {
     const model::MarkerDef& t = truth_set.markers[truth_set.find(m.name)];
-    EXPECT_LT((m.offset - t.offset).norm(), 1e-3) << m.name << ": " << m.offset.transpose() << " vs " << t.offset.transpose();
+    EXPECT_LT((m.offset - t.offset).norm(), 1e-3)
+        << m.name << ": " << m.offset.transpose() << " vs " << t.offset.transpose();
   }
   EXPECT_EQ(r.moved.size(), truth_set.markers.size());
   EXPECT_TRUE(r.kept.empty());
@@ -377,16 +380,22 @@ TEST(ScaleRoundTrip, JointCentreMarkersReplaceRegressionsAndUnusedMarkersAreList
       centres.push_back({s + "_" + joint + "JC", l.body, l.position});
     }
     const std::string jc = s + "_";
-    replace.push_back({"knee" + sx + ": {lateral: " + s + ".Knee.Lat,", "knee" + sx + ": {marker: " + jc + "kneeJC, lateral: " + s + ".Knee.Lat,"});
-    replace.push_back({"ankle" + sx + ": {lateral: " + s + ".Ankle.Lat, medial: " + s + ".Ankle.Med}", "ankle" + sx + ": {marker: " + jc + "ankleJC}"});
-    replace.push_back({"shoulder" + sx + ": {acromion: " + s + ".Acromium, offset_m: ", "shoulder" + sx + ": {marker: " + jc + "shoulderJC}\n    #"});
-    replace.push_back({"elbow" + sx + ": {lateral: " + s + ".Elbow, medial: " + s + ".Elbow.Med}", "elbow" + sx + ": {marker: " + jc + "elbowJC}"});
-    replace.push_back({"wrist" + sx + ": {lateral: " + s + ".Wrist.Lat, medial: " + s + ".Wrist.Med}", "wrist" + sx + ": {marker: " + jc + "wristJC}"});
+    replace.push_back({"knee" + sx + ": {lateral: " + s + ".Knee.Lat,",
+                       "knee" + sx + ": {marker: " + jc + "kneeJC, lateral: " + s + ".Knee.Lat,"});
+    replace.push_back({"ankle" + sx + ": {lateral: " + s + ".Ankle.Lat, medial: " + s + ".Ankle.Med}",
+                       "ankle" + sx + ": {marker: " + jc + "ankleJC}"});
+    replace.push_back({"shoulder" + sx + ": {acromion: " + s + ".Acromium, offset_m: ",
+                       "shoulder" + sx + ": {marker: " + jc + "shoulderJC}\n    #"});
+    replace.push_back({"elbow" + sx + ": {lateral: " + s + ".Elbow, medial: " + s + ".Elbow.Med}",
+                       "elbow" + sx + ": {marker: " + jc + "elbowJC}"});
+    replace.push_back({"wrist" + sx + ": {lateral: " + s + ".Wrist.Lat, medial: " + s + ".Wrist.Med}",
+                       "wrist" + sx + ": {marker: " + jc + "wristJC}"});
     replace.push_back({"    foot" + sx, "    hip" + sx + ": {marker: " + jc + "hipJC}\n    foot" + sx});
   }
   centres.push_back({"LAB.REF", "pelvis", Vector3d(0.1, 0.5, 0.0)});  // in neither set nor landmarks
   const VecX<double> q = staticPose(*rt->model);
-  io::writeTrc(rt->dir.file("static.trc"), staticTrial(*rt->model, rt->truth_set, rt->lab.worldFromLab(), q, centres), 6);
+  io::writeTrc(rt->dir.file("static.trc"), staticTrial(*rt->model, rt->truth_set, rt->lab.worldFromLab(), q, centres),
+               6);
   const prep::ScaleConfig c = configWith(*rt, replace);
   const prep::ScaleResult r = prep::calibrate(c);
   for (const auto& [name, value] : rt->syn.lengths) EXPECT_NEAR(r.lengths.at(name), value, 1e-5) << name;
@@ -396,8 +405,9 @@ TEST(ScaleRoundTrip, JointCentreMarkersReplaceRegressionsAndUnusedMarkersAreList
   ASSERT_EQ(r.unused_markers.size(), 1u);
   EXPECT_EQ(r.unused_markers[0], "LAB.REF");
   EXPECT_TRUE(anyWarning(r, {"neither landmarks nor in the marker set", "LAB.REF"}));
-  EXPECT_NE(prep::formatReport(c, r).find("static markers not used (neither landmarks nor in the marker set) (1): LAB.REF"),
-            std::string::npos);
+  EXPECT_NE(
+      prep::formatReport(c, r).find("static markers not used (neither landmarks nor in the marker set) (1): LAB.REF"),
+      std::string::npos);
 }
 
 // Point 3: a second static for marker placement; a marker re-applied 15 mm away on its segment
@@ -413,7 +423,8 @@ TEST(ScaleRoundTrip, PlacementTrialReportsMarkersMovedOnTheirSegment) {
   q2[rt->model->jointIndex("pelvis_rotation")] -= 0.25;
   q2[rt->model->jointIndex("hip_flexion_r")] = -0.05;
   io::writeTrc(rt->dir.file("placement.trc"), staticTrial(*rt->model, reapplied, rt->lab.worldFromLab(), q2), 6);
-  const prep::ScaleConfig c = configWith(*rt, {}, "  placement_trial: placement.trc\n  placement_frames: {start: 0.0, end: 0.04}\n");
+  const prep::ScaleConfig c =
+      configWith(*rt, {}, "  placement_trial: placement.trc\n  placement_frames: {start: 0.0, end: 0.04}\n");
   const prep::ScaleResult r = prep::calibrate(c);
   for (const auto& [name, value] : rt->syn.lengths) EXPECT_NEAR(r.lengths.at(name), value, 1e-3) << name;
   ASSERT_FALSE(r.placement_shifts.empty());
@@ -441,16 +452,18 @@ TEST(ScaleRoundTrip, ImplausibleWidthsAndLengthsAreWarned) {
   q[rt->model->jointIndex("elbow_flex_r")] = M_PI / 2;
   io::writeTrc(rt->dir.file("static.trc"), staticTrial(*rt->model, rt->truth_set, rt->lab.worldFromLab(), q), 6);
   const prep::ScaleResult good = prep::calibrate(configWith(*rt, {}));
-  for (const prep::PlausibilityCheck& p : good.plausibility) EXPECT_TRUE(p.plausible) << p.name << " " << p.measured << " vs " << p.generic;
+  for (const prep::PlausibilityCheck& p : good.plausibility)
+    EXPECT_TRUE(p.plausible) << p.name << " " << p.measured << " vs " << p.generic;
   EXPECT_FALSE(anyWarning(good, {"generic model"}));
 
-  const prep::ScaleResult r =
-      prep::calibrate(configWith(*rt, {{"elbow_r: {lateral: R.Elbow, medial: R.Elbow.Med}", "elbow_r: {lateral: R.Elbow}"}}));
+  const prep::ScaleResult r = prep::calibrate(
+      configWith(*rt, {{"elbow_r: {lateral: R.Elbow, medial: R.Elbow.Med}", "elbow_r: {lateral: R.Elbow}"}}));
   const prep::PlausibilityCheck* width = plausibility(r, "elbow_width_r");
   ASSERT_NE(width, nullptr);
   EXPECT_FALSE(width->plausible);
   EXPECT_GT(width->measured, 0.3);  // the marker's distance to the shoulder-wrist line, doubled
-  EXPECT_TRUE(anyWarning(r, {"elbow_width_r", "generic model's segment for a 1.80 m subject", "'medial' or 'width_m'"}));
+  EXPECT_TRUE(
+      anyWarning(r, {"elbow_width_r", "generic model's segment for a 1.80 m subject", "'medial' or 'width_m'"}));
   EXPECT_TRUE(plausibility(r, "elbow_width_l")->plausible);
   // The centre on the shoulder-wrist line of a 90 deg elbow shortens both arm segments.
   const prep::PlausibilityCheck* upper = plausibility(r, "upper_arm_r");
@@ -472,7 +485,8 @@ TEST(ScaleRoundTrip, MovingStaticWarnsAndFramesOutsideTheDataNameLineAndRange) {
   io::writeTrc(rt->dir.file("static.trc"), moving, 6);
   const prep::ScaleResult r = prep::calibrate(configWith(*rt, {}));
   EXPECT_TRUE(anyWarning(r, {"markers move more than 5 mm RMS", "not a still standing pose", "frames: {start, end}"}));
-  EXPECT_NEAR(r.static_motion_mm.at("R.ASIS"), 1000 * 1.3 * 0.01 * std::sqrt(2.0), 1e-3);  // RMS of 5 frames 10 ms apart
+  EXPECT_NEAR(r.static_motion_mm.at("R.ASIS"), 1000 * 1.3 * 0.01 * std::sqrt(2.0),
+              1e-3);  // RMS of 5 frames 10 ms apart
 
   io::writeTrc(rt->dir.file("static.trc"), staticTrial(*rt->model, rt->truth_set, rt->lab.worldFromLab()), 6);
   const prep::ScaleResult still = prep::calibrate(configWith(*rt, {}));

@@ -188,7 +188,7 @@ TEST(Synthetic, CompareStoragesReportsOffsetsInDegreesAndMm) {
   est.time = Eigen::VectorXd::LinSpaced(5, 0.05, 0.45);  // between the truth's samples
   est.data = Eigen::MatrixXd(5, 2);
   est.data.col(0) = (est.time * 10.0 + Eigen::VectorXd::Constant(5, 2.0)) * M_PI / 180.0;  // radians, +2 deg
-  est.data.col(1) = Eigen::VectorXd::Constant(5, 0.003);  // +3 mm
+  est.data.col(1) = Eigen::VectorXd::Constant(5, 0.003);                                   // +3 mm
   est.inDegrees = false;
   const auto d = prep::compareStorages(truth, est);
   ASSERT_EQ(d.size(), 2u);
@@ -232,9 +232,10 @@ TEST(Synthetic, ScaleAndIkRecoverTheGeneratingModelAndItsMotion) {
   // rea_scale with the shipped config.
   const prep::ScaleConfig sc = scaleConfig(dir, dir.file("markers.yaml"));
   const prep::ScaleResult r = prep::calibrate(sc);
-  const std::map<std::string, double> truth_lengths = {
-      {"thigh_r", jointDistance(s.model, "knee_angle_r")}, {"thigh_l", jointDistance(s.model, "knee_angle_l")},
-      {"shank_r", jointDistance(s.model, "ankle_angle_r")}, {"shank_l", jointDistance(s.model, "ankle_angle_l")}};
+  const std::map<std::string, double> truth_lengths = {{"thigh_r", jointDistance(s.model, "knee_angle_r")},
+                                                       {"thigh_l", jointDistance(s.model, "knee_angle_l")},
+                                                       {"shank_r", jointDistance(s.model, "ankle_angle_r")},
+                                                       {"shank_l", jointDistance(s.model, "ankle_angle_l")}};
   for (const auto& [name, value] : truth_lengths) {
     EXPECT_NEAR(r.lengths.at(name), value, 0.01) << name;
     EXPECT_NEAR(r.description.segment_lengths.at(name), value, 0.01) << name;
@@ -304,7 +305,8 @@ TEST(Synthetic, AlignLandmarksByAScaleConfigsRules) {
       prep::landmarkRules(prep::loadScaleConfig(kSource + "/config/scale_lab2.yaml").landmarks);
   EXPECT_EQ(rules.right_psis, "RPSI");
   EXPECT_TRUE(rules.sacrum.empty());
-  const model::MarkerSet set = prep::alignLandmarks(s.model, model::loadMarkerSet(kSource + "/models/pig_markers.yaml"), rules);
+  const model::MarkerSet set =
+      prep::alignLandmarks(s.model, model::loadMarkerSet(kSource + "/models/pig_markers.yaml"), rules);
   auto offset = [&](const char* name) { return set.markers[set.find(name)].offset; };
   auto joint = [&](const char* name) { return s.model.parameters.joints[s.model.jointIndex(name)].xyz; };
   EXPECT_LT((offset("RKNE") - (joint("knee_angle_r") + Vec3<double>(0, 0, 0.05))).norm(), 1e-12);

@@ -187,8 +187,8 @@ TEST(SyntheticRea, DistributedLoadsReproduceTheWrench) {
 }
 
 /// max |A q̈ + b| of the root rows at force sample k, with the trial's loads applied (or none).
-double rootResidual(const model::Model& m, const model::Parameters<double>& params,
-                    const prep::ReaTrial& t, int k, double height, bool with_loads) {
+double rootResidual(const model::Model& m, const model::Parameters<double>& params, const prep::ReaTrial& t, int k,
+                    double height, bool with_loads) {
   prep::SyntheticOptions motion;
   motion.period_s = t.period_s;
   const prep::GaitState g = prep::gaitState(m, t.loads.times[k] - t.heel_strike_s, motion, height);
@@ -314,8 +314,7 @@ TEST(SyntheticRea, FilesLoadBackAndGiveTheExpectedGaitCycle) {
 
     // Through prep's trial reader, as the REA's configs will name these files.
     const std::string yaml = "trial:\n  markers: " + t.name + ".trc\n  forces: {mot: " + t.name +
-                             "_grf.mot, external_loads: " + t.name +
-                             "_grf.xml}\n  window: {gait_cycle: right}\n";
+                             "_grf.mot, external_loads: " + t.name + "_grf.xml}\n  window: {gait_cycle: right}\n";
     const prep::Trial trial = prep::loadTrial(config::ConfigNode::parse(yaml, "rea.yaml", dir.string())["trial"]);
     EXPECT_NEAR(trial.window.start, t.heel_strike_s, 1e-9) << trial.window.description;
     EXPECT_NEAR(trial.window.end, t.heel_strike_s + t.period_s, 1e-9) << trial.window.description;
@@ -330,8 +329,8 @@ TEST(SyntheticRea, FilesLoadBackAndGiveTheExpectedGaitCycle) {
         const io::AppliedForce &a = trial.loads.forces[i], &b = t.loads.forces[i];
         const Vec3<double> ma = a.point.col(k).cross(a.force.col(k)) + a.torque.col(k);
         const Vec3<double> mb = b.point.col(j).cross(b.force.col(j)) + b.torque.col(j);
-        worst = std::max({worst, (a.force.col(k) - b.force.col(j)).cwiseAbs().maxCoeff(),
-                          (ma - mb).cwiseAbs().maxCoeff()});
+        worst =
+            std::max({worst, (a.force.col(k) - b.force.col(j)).cwiseAbs().maxCoeff(), (ma - mb).cwiseAbs().maxCoeff()});
       }
     }
     EXPECT_LT(worst, 1e-7);

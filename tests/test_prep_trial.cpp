@@ -26,10 +26,9 @@ rea::io::GroundReactions twoFeet(double T, const std::vector<std::pair<double, d
   const int n = static_cast<int>(std::round(T * 100)) + 1;
   rea::io::GroundReactions g;
   g.times = Eigen::VectorXd::LinSpaced(n, 0, T);
-  for (const auto& [body, intervals] : {std::make_pair("calcn_r", right),
-                                        std::make_pair("calcn_l", left)}) {
-    rea::io::AppliedForce f{body, body, Eigen::Matrix3Xd::Zero(3, n),
-                            Eigen::Matrix3Xd::Zero(3, n), Eigen::Matrix3Xd::Zero(3, n)};
+  for (const auto& [body, intervals] : {std::make_pair("calcn_r", right), std::make_pair("calcn_l", left)}) {
+    rea::io::AppliedForce f{body, body, Eigen::Matrix3Xd::Zero(3, n), Eigen::Matrix3Xd::Zero(3, n),
+                            Eigen::Matrix3Xd::Zero(3, n)};
     for (int s = 0; s < n; ++s)
       for (const auto& [a, b] : intervals)
         if (g.times[s] >= a - 1e-9 && g.times[s] < b - 1e-9)
@@ -166,14 +165,15 @@ TEST(MarkerChecks, DropAndGapReport) {
   EXPECT_EQ(m.numMarkers(), 2);
   reportGaps(m, "t.trc", &w);
   ASSERT_EQ(w.size(), 2u);
-  EXPECT_EQ(w[1], "t.trc: marker A missing in 2 of 101 frames, 1 gap(s): 0.1-0.11 s "
-                  "(left missing, not interpolated)");
+  EXPECT_EQ(w[1],
+            "t.trc: marker A missing in 2 of 101 frames, 1 gap(s): 0.1-0.11 s "
+            "(left missing, not interpolated)");
 }
 
 TEST(Trial, ConditionsSyntheticDataAndCropsToTheCycle) {
   const auto g = twoFeet(3, {{0, 0.3}, {1.0, 1.6}, {2.0, 2.6}}, {{0.5, 1.1}, {1.5, 2.1}});
-  TrialSettings s = parseTrialSettings(ConfigNode::parse(
-      "{filter: {markers_hz: 6, forces_hz: 10}, window: {gait_cycle: right}}", "run.yaml"));
+  TrialSettings s = parseTrialSettings(
+      ConfigNode::parse("{filter: {markers_hz: 6, forces_hz: 10}, window: {gait_cycle: right}}", "run.yaml"));
   rea::io::Warnings w;
   const Trial t = conditionTrial(markersOver(0, 3), g, s, &w);
   EXPECT_EQ(t.window.start, 1.0);
@@ -182,8 +182,7 @@ TEST(Trial, ConditionsSyntheticDataAndCropsToTheCycle) {
   EXPECT_NEAR(t.markers.times[t.markers.numFrames() - 1], 2.0, 1e-12);
   EXPECT_EQ(t.markers.numMarkers(), 2);
   EXPECT_TRUE(anyContains(w, "dropped: Dead"));
-  for (const auto& f : t.loads.forces)
-    EXPECT_TRUE(f.force.allFinite() && f.point.allFinite() && f.torque.allFinite());
+  for (const auto& f : t.loads.forces) EXPECT_TRUE(f.force.allFinite() && f.point.allFinite() && f.torque.allFinite());
   EXPECT_EQ(t.loaded[0].size(), static_cast<std::size_t>(t.loads.numSamples()));
 }
 
@@ -194,8 +193,9 @@ TEST(Trial, NonOverlappingTimesAndWindowsOutsideTheData) {
   s.markersFile = "m.trc";
   s.forcesFile = "f.mot";
   std::string msg = errorOf([&] { conditionTrial(markersOver(0, 3), g, s); });
-  EXPECT_EQ(msg, "marker data m.trc (0-3 s) and force data f.mot (100-103 s) do not overlap in "
-                 "time");
+  EXPECT_EQ(msg,
+            "marker data m.trc (0-3 s) and force data f.mot (100-103 s) do not overlap in "
+            "time");
   s = parseTrialSettings(ConfigNode::parse("window: {start: 2, end: 4}\n", "run.yaml"));
   s.markersFile = "m.trc";
   msg = errorOf([&] { conditionTrial(markersOver(0, 3), {}, s); });
@@ -218,12 +218,9 @@ TEST(Trial, ConfigErrorsNameTheField) {
             "got 'W'");
   EXPECT_EQ(settings("trial:\n  filter: {order: 3}\n"),
             "run.yaml:2: trial.filter.order: expected an even zero-lag filter order 2..16, got 3");
-  EXPECT_NE(settings("trial:\n  windw: {start: 1, end: 2}\n").find("unknown key 'windw'"),
-            std::string::npos);
-  EXPECT_NE(settings("trial:\n  window: {start: 1}\n").find("missing required field 'end'"),
-            std::string::npos);
-  EXPECT_NE(settings("trial:\n  window: {start: 2, end: 1}\n").find("must be after"),
-            std::string::npos);
+  EXPECT_NE(settings("trial:\n  windw: {start: 1, end: 2}\n").find("unknown key 'windw'"), std::string::npos);
+  EXPECT_NE(settings("trial:\n  window: {start: 1}\n").find("missing required field 'end'"), std::string::npos);
+  EXPECT_NE(settings("trial:\n  window: {start: 2, end: 1}\n").find("must be after"), std::string::npos);
   EXPECT_EQ(settings("trial:\n  lab_frame: {up: Z, forward: Y}\n"), "(no error)");
   EXPECT_NE(settings("trial:\n  forces: {mot: a.mot, external_loads: a.xml, free_moments: off}\n")
                 .find("forces.free_moments: expected 'measured' or 'none', got 'off'"),
@@ -234,11 +231,10 @@ TEST(SharedTrials, WalkingEventsAndRightCycle) {
   REA_REQUIRE_SHARED(trc, "data/walking-subject01/subject01_walk1.trc");
   REA_REQUIRE_SHARED(mot, "data/walking-subject01/subject01_walk1_grf.mot");
   REA_REQUIRE_SHARED(xml, "data/walking-subject01/subject01_walk1_grf.xml");
-  const std::string cfg = writeConfig(
-      "walk.yaml", "trial:\n  markers: " + trc + "\n  forces: {mot: " + mot +
-                       ", external_loads: " + xml + "}\n" +
-                       "  filter: {markers_hz: 6, forces_hz: 6, order: 4}\n"
-                       "  window: {gait_cycle: right}\n");
+  const std::string cfg = writeConfig("walk.yaml", "trial:\n  markers: " + trc + "\n  forces: {mot: " + mot +
+                                                       ", external_loads: " + xml + "}\n" +
+                                                       "  filter: {markers_hz: 6, forces_hz: 6, order: 4}\n"
+                                                       "  window: {gait_cycle: right}\n");
   rea::io::Warnings w;
   const Trial t = loadTrial(ConfigNode::load(cfg)["trial"], &w);
   const double sample = 1.0 / 600;
@@ -266,8 +262,7 @@ TEST(SharedTrials, WalkingEventsAndRightCycle) {
   EXPECT_NEAR(t.markers.times[0], 0.618, 1.0 / 60);
   EXPECT_LE(t.markers.times[t.markers.numFrames() - 1], 1.853 + 1e-4);
   EXPECT_EQ(t.markers.numMarkers(), 41);
-  for (const auto& f : t.loads.forces)
-    EXPECT_TRUE(f.force.allFinite() && f.point.allFinite() && f.torque.allFinite());
+  for (const auto& f : t.loads.forces) EXPECT_TRUE(f.force.allFinite() && f.point.allFinite() && f.torque.allFinite());
   EXPECT_LE(t.loads.times[0], t.window.start);
   EXPECT_GE(t.loads.times[t.loads.numSamples() - 1], t.window.end);
   // Resampled onto the marker frames, the loads stay finite and the body weight is plausible.
@@ -275,11 +270,11 @@ TEST(SharedTrials, WalkingEventsAndRightCycle) {
   const double meanFy = r60.totalForce().row(1).mean();
   EXPECT_NEAR(meanFy / 9.81, 72.9, 3.0);
   // The same through the config: resample_forces puts the loads on the marker frames.
-  const std::string cfg2 = writeConfig(
-      "walk_resampled.yaml", "trial:\n  markers: " + trc + "\n  forces: {mot: " + mot +
-                                 ", external_loads: " + xml + "}\n" +
-                                 "  filter: {markers_hz: 6, forces_hz: 6, order: 4}\n"
-                                 "  window: {gait_cycle: right}\n  resample_forces: markers\n");
+  const std::string cfg2 =
+      writeConfig("walk_resampled.yaml", "trial:\n  markers: " + trc + "\n  forces: {mot: " + mot +
+                                             ", external_loads: " + xml + "}\n" +
+                                             "  filter: {markers_hz: 6, forces_hz: 6, order: 4}\n"
+                                             "  window: {gait_cycle: right}\n  resample_forces: markers\n");
   const Trial tr = loadTrial(ConfigNode::load(cfg2)["trial"], &w);
   ASSERT_EQ(tr.loads.numSamples(), tr.markers.numFrames());
   EXPECT_LT((tr.loads.times - tr.markers.times).cwiseAbs().maxCoeff(), 1e-12);
@@ -287,11 +282,11 @@ TEST(SharedTrials, WalkingEventsAndRightCycle) {
   ASSERT_EQ(tr.loaded.size(), tr.loads.forces.size());
   // free_moments: none keeps forces and centres of pressure and zeroes the free moments
   // (which on this trial are up to about 9 N m, the same sign on both feet).
-  const std::string cfg3 = writeConfig(
-      "walk_no_free.yaml", "trial:\n  markers: " + trc + "\n  forces: {mot: " + mot +
-                               ", external_loads: " + xml + ", free_moments: none}\n" +
-                               "  filter: {markers_hz: 6, forces_hz: 6, order: 4}\n"
-                               "  window: {gait_cycle: right}\n  resample_forces: markers\n");
+  const std::string cfg3 =
+      writeConfig("walk_no_free.yaml", "trial:\n  markers: " + trc + "\n  forces: {mot: " + mot +
+                                           ", external_loads: " + xml + ", free_moments: none}\n" +
+                                           "  filter: {markers_hz: 6, forces_hz: 6, order: 4}\n"
+                                           "  window: {gait_cycle: right}\n  resample_forces: markers\n");
   rea::io::Warnings w3;
   const Trial tn = loadTrial(ConfigNode::load(cfg3)["trial"], &w3);
   ASSERT_EQ(tn.loads.forces.size(), tr.loads.forces.size());
@@ -310,14 +305,13 @@ TEST(SharedTrials, RunningEventsCycleAndDroppedBicep) {
   REA_REQUIRE_SHARED(trc, "data/running-subject02/subject02_running.trc");
   REA_REQUIRE_SHARED(mot, "data/running-subject02/subject02_running_grf.mot");
   REA_REQUIRE_SHARED(xml, "data/running-subject02/External_Loads.xml");
-  const std::string base = "trial:\n  markers: " + trc + "\n  forces: {mot: " + mot +
-                           ", external_loads: " + xml + "}\n";
+  const std::string base =
+      "trial:\n  markers: " + trc + "\n  forces: {mot: " + mot + ", external_loads: " + xml + "}\n";
   rea::io::Warnings w;
-  const Trial t = loadTrial(
-      ConfigNode::load(writeConfig("run.yaml", base +
-                                                   "  filter: {markers_hz: 8, forces_hz: 12}\n"
-                                                   "  window: {gait_cycle: right}\n"))["trial"],
-      &w);
+  const Trial t =
+      loadTrial(ConfigNode::load(writeConfig("run.yaml", base + "  filter: {markers_hz: 8, forces_hz: 12}\n"
+                                                                "  window: {gait_cycle: right}\n"))["trial"],
+                &w);
   const double sample = 1.0 / 60;
   EXPECT_NEAR(t.window.start, 0.400, sample);
   EXPECT_NEAR(t.window.end, 1.117, sample);
@@ -342,9 +336,8 @@ TEST(SharedTrials, RunningEventsCycleAndDroppedBicep) {
     EXPECT_GE(f.force.row(1).minCoeff(), 0.0);  // negative vertical forces are unloaded
   }
   // 'first' picks the earliest complete cycle of either foot: left 0.083 -> 0.767 s.
-  const Trial first = loadTrial(
-      ConfigNode::load(writeConfig("run_first.yaml", base + "  window: {gait_cycle: first}\n"))
-          ["trial"]);
+  const Trial first =
+      loadTrial(ConfigNode::load(writeConfig("run_first.yaml", base + "  window: {gait_cycle: first}\n"))["trial"]);
   EXPECT_NEAR(first.window.start, 0.083, sample);
   EXPECT_NEAR(first.window.end, 0.767, sample);
   // A force cutoff above the 30 Hz Nyquist frequency of these 60 Hz forces.
@@ -356,9 +349,7 @@ TEST(SharedTrials, RunningEventsCycleAndDroppedBicep) {
       << msg;
   const std::string out = writeConfig("run_out.yaml", base + "  window: {start: 9, end: 11}\n");
   const std::string msg2 = errorOf([&] { loadTrial(ConfigNode::load(out)["trial"]); });
-  EXPECT_NE(msg2.find("trial.window: window 9-11 s lies outside the marker data"),
-            std::string::npos)
-      << msg2;
+  EXPECT_NE(msg2.find("trial.window: window 9-11 s lies outside the marker data"), std::string::npos) << msg2;
 }
 
 TEST(SharedTrials, MissingFilesAndWrongExtensions) {
@@ -371,10 +362,9 @@ TEST(SharedTrials, MissingFilesAndWrongExtensions) {
 
 TEST(Trial, C3dMarkersAndForcePlates) {
   const std::string c3d = std::string(REA_SOURCE_DIR) + "/tests/fixtures/c3d/float_intel.c3d";
-  const std::string cfg = writeConfig(
-      "c3d.yaml", "trial:\n  markers: " + c3d +
-                      "\n  forces: {c3d_plates: {1: calcn_r, 2: calcn_l}}\n"
-                      "  lab_frame: {up: Z, forward: X}\n");
+  const std::string cfg = writeConfig("c3d.yaml", "trial:\n  markers: " + c3d +
+                                                      "\n  forces: {c3d_plates: {1: calcn_r, 2: calcn_l}}\n"
+                                                      "  lab_frame: {up: Z, forward: X}\n");
   rea::io::Warnings w;
   const Trial t = loadTrial(ConfigNode::load(cfg)["trial"], &w);
   ASSERT_EQ(t.loads.forces.size(), 2u);
@@ -384,13 +374,12 @@ TEST(Trial, C3dMarkersAndForcePlates) {
   // "Subj:RHEE" etc.: the subject prefix goes, as in rea_scale, so marker-set names match.
   EXPECT_EQ(t.markers.names, (std::vector<std::string>{"RHEE", "LHEE", "SACR"}));
   EXPECT_NEAR(t.loads.times[1] - t.loads.times[0], 1.0 / 200, 1e-12);
-  for (const auto& f : t.loads.forces)
-    EXPECT_TRUE(f.force.allFinite() && f.point.allFinite() && f.torque.allFinite());
-  const std::string bad = writeConfig(
-      "c3d_bad.yaml", "trial:\n  markers: " + c3d + "\n  forces: {c3d_plates: {9: calcn_r}}\n");
+  for (const auto& f : t.loads.forces) EXPECT_TRUE(f.force.allFinite() && f.point.allFinite() && f.torque.allFinite());
+  const std::string bad =
+      writeConfig("c3d_bad.yaml", "trial:\n  markers: " + c3d + "\n  forces: {c3d_plates: {9: calcn_r}}\n");
   const std::string msg = errorOf([&] { loadTrial(ConfigNode::load(bad)["trial"]); });
   EXPECT_NE(msg.find("force plate 9 requested, the file has 4"), std::string::npos) << msg;
-  const std::string bad2 = writeConfig(
-      "c3d_bad2.yaml", "trial:\n  markers: " + c3d + "\n  forces: {c3d_plates: {one: calcn_r}}\n");
+  const std::string bad2 =
+      writeConfig("c3d_bad2.yaml", "trial:\n  markers: " + c3d + "\n  forces: {c3d_plates: {one: calcn_r}}\n");
   EXPECT_THROW(loadTrial(ConfigNode::load(bad2)["trial"]), ConfigError);
 }

@@ -53,16 +53,17 @@ Files writeTrial(const rea::test::ScratchDir& dir, double b_x, double force_y, d
   std::string xml = "<?xml version=\"1.0\"?>\n<OpenSimDocument><ExternalLoads name=\"x\"><objects>\n";
   for (const auto& [name, body, prefix] : {std::tuple{"right", "calcn_r", ""}, std::tuple{"left", "calcn_l", "1_"}})
     xml += std::string("<ExternalForce name=\"") + name + "\"><applied_to_body>" + body +
-           "</applied_to_body><force_identifier>" + prefix + "ground_force_v</force_identifier>"
-           "<point_identifier>" + prefix + "ground_force_p</point_identifier></ExternalForce>\n";
+           "</applied_to_body><force_identifier>" + prefix +
+           "ground_force_v</force_identifier>"
+           "<point_identifier>" +
+           prefix + "ground_force_p</point_identifier></ExternalForce>\n";
   rea::test::writeFile(out.xml, xml + "</objects></ExternalLoads></OpenSimDocument>\n");
   return out;
 }
 
 ConfigNode trialConfig(const Files& f, const std::string& extra = "") {
-  return ConfigNode::parse("markers: " + f.trc + "\nforces: {mot: " + f.mot + ", external_loads: " +
-                               f.xml + "}\n" + extra,
-                           "run.yaml");
+  return ConfigNode::parse(
+      "markers: " + f.trc + "\nforces: {mot: " + f.mot + ", external_loads: " + f.xml + "}\n" + extra, "run.yaml");
 }
 
 std::string errorOf(const ConfigNode& node) {
@@ -149,8 +150,8 @@ TEST(Plausibility, InfiniteValuesAreBeyondAnyRange) {
   EXPECT_TRUE(std::isnan(m.frames[1](0, 0)));
   rea::io::GroundReactions g;
   g.times = m.times;
-  g.forces.push_back({"plate 1", "calcn_r", Eigen::Matrix3Xd::Zero(3, 2), Eigen::Matrix3Xd::Zero(3, 2),
-                      Eigen::Matrix3Xd::Zero(3, 2)});
+  g.forces.push_back(
+      {"plate 1", "calcn_r", Eigen::Matrix3Xd::Zero(3, 2), Eigen::Matrix3Xd::Zero(3, 2), Eigen::Matrix3Xd::Zero(3, 2)});
   g.forces[0].point(2, 1) = -INFINITY;
   EXPECT_THROW(rea::io::checkPlausibleLoads(g, {}, "x.c3d"), rea::io::InputError);
   g.forces[0].point(2, 1) = NAN;  // an undefined COP (no contact) is not implausible

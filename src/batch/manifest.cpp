@@ -27,11 +27,9 @@ namespace {
 
 // The keys whose scalar values the rea_* config parsers read as file paths (ConfigNode::path):
 // relative ones are made absolute when a config moves to the batch's folder.
-const std::set<std::string> kPathKeys = {"static_trial", "placement_trial", "marker_set",
-                                         "model",        "initial_motion",  "file",
-                                         "urdf",         "markers",         "report",
-                                         "dir",          "mot",             "external_loads",
-                                         "c3d"};
+const std::set<std::string> kPathKeys = {
+    "static_trial", "placement_trial", "marker_set", "model", "initial_motion", "file", "urdf",
+    "markers",      "report",          "dir",        "mot",   "external_loads", "c3d"};
 
 const char* const kKinds[] = {"scale", "ik", "calibrate", "track"};
 
@@ -56,10 +54,9 @@ YAML::Node merged(const YAML::Node& base, const YAML::Node& over) {
 /// A name that is safe as a folder and in step ids.
 std::string checkedName(const ConfigNode& node) {
   const std::string name = node.string();
-  const bool ok = !name.empty() && name != "." && name != ".." &&
-                  std::all_of(name.begin(), name.end(), [](char c) {
-                    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
-                  });
+  const bool ok = !name.empty() && name != "." && name != ".." && std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+  });
   if (!ok) node.fail("expected a name of letters, digits, '_', '-' and '.', got '" + name + "'");
   return name;
 }
@@ -79,7 +76,7 @@ void collectNamedFiles(const YAML::Node& node, std::vector<std::string>& out) {
   if (!node.IsMap()) return;
   for (auto it = node.begin(); it != node.end(); ++it) {
     const std::string key = it->first.as<std::string>();
-    if (key == "output") continue;  // what the step writes, not what it reads
+    if (key == "output") continue;        // what the step writes, not what it reads
     const YAML::Node value = it->second;  // a copy: it-> is a proxy that dies with the statement
     if (value.IsScalar() && kPathKeys.count(key)) {
       const std::string p = value.as<std::string>();
@@ -134,8 +131,10 @@ Bases readBases(const ConfigNode& node, Bases inherited, const std::string& dir)
     c.rejectUnknownKeys({"scale", "ik", "calibrate", "track"});
     // `none` drops a step kind the defaults name (e.g. no rea_ik: the REA's own IK).
     for (const auto& [kind, v] : c.entries()) {
-      if (v.present() && v.isScalar() && v.string() == "none") inherited.config.erase(kind);
-      else inherited.config[kind] = v;
+      if (v.present() && v.isScalar() && v.string() == "none")
+        inherited.config.erase(kind);
+      else
+        inherited.config[kind] = v;
     }
   }
   for (auto& [kind, doc] : readOverrides(node.optional("overrides"), dir))
@@ -191,15 +190,14 @@ struct SubjectSpec {
   std::string name;
   Bases bases;
   std::string model, marker_set, static_trial;  ///< absolute; model empty when scaled
-  YAML::Node subject, lab_frame;  ///< null when the manifest gives none
+  YAML::Node subject, lab_frame;                ///< null when the manifest gives none
   std::vector<TrialSpec> trials;
   std::vector<std::string> calibrate;
 };
 
 /// The step's config: base, then overrides (defaults < subject < trial), then `owned` (the
 /// batch's inputs and outputs) on top.
-YAML::Node stepConfig(const SubjectSpec& s, const std::string& kind, const TrialSpec* t,
-                      const YAML::Node& owned) {
+YAML::Node stepConfig(const SubjectSpec& s, const std::string& kind, const TrialSpec* t, const YAML::Node& owned) {
   const std::string base_kind = kind == "track" && !s.bases.config.count("track") ? "calibrate" : kind;
   YAML::Node doc = loadBase(s.bases.config.at(base_kind));
   auto subject_over = s.bases.overrides.find(kind);
@@ -239,8 +237,8 @@ class Planner {
 
  private:
   SubjectSpec readSubject(const ConfigNode& node, const Bases& defaults) {
-    node.rejectUnknownKeys({"name", "mass_kg", "height_m", "sex", "model", "marker_set",
-                            "lab_frame", "static", "configs", "overrides", "calibrate", "trials"});
+    node.rejectUnknownKeys({"name", "mass_kg", "height_m", "sex", "model", "marker_set", "lab_frame", "static",
+                            "configs", "overrides", "calibrate", "trials"});
     SubjectSpec s;
     s.name = checkedName(node["name"]);
     s.bases = readBases(node, defaults, dir_);
@@ -270,13 +268,13 @@ class Planner {
       s.trials.push_back(readTrial(t, dir_, s.lab_frame));
       if (!seen.insert(s.trials.back().name).second) t["name"].fail("trial listed twice in subject " + s.name);
     }
-    s.calibrate = node.has("calibrate") ? node["calibrate"].strings()
-                                        : std::vector<std::string>{s.trials.front().name};
+    s.calibrate = node.has("calibrate") ? node["calibrate"].strings() : std::vector<std::string>{s.trials.front().name};
     if (s.calibrate.empty()) node["calibrate"].fail("expected at least one calibration trial");
     std::set<std::string> listed;
     for (const std::string& c : s.calibrate) {
       if (!seen.count(c)) node["calibrate"].fail("no trial named '" + c + "' in subject " + s.name);
-      if (!listed.insert(c).second) node["calibrate"].fail("trial '" + c + "' listed twice (each calibration trial once)");
+      if (!listed.insert(c).second)
+        node["calibrate"].fail("trial '" + c + "' listed twice (each calibration trial once)");
     }
     return s;
   }
@@ -288,8 +286,8 @@ class Planner {
     // rea.initial_motion, a model named in an override): editing it must re-run the step.
     for (const std::string& f : namedInputFiles(doc))
       if (std::find(st.inputs.begin(), st.inputs.end(), f) == st.inputs.end()) st.inputs.push_back(f);
-    st.config = plan_.output_dir + "/" + st.subject + "/configs/" + st.kind +
-                (st.trial.empty() ? "" : "_" + st.trial) + ".yaml";
+    st.config = plan_.output_dir + "/" + st.subject + "/configs/" + st.kind + (st.trial.empty() ? "" : "_" + st.trial) +
+                ".yaml";
     st.config_text = emit(doc, "generated by rea_manifest from " + manifest_ + " (step " + st.id + ")");
     plan_.steps.push_back(std::move(st));
     return plan_.steps.back();
@@ -305,8 +303,7 @@ class Planner {
       for (const TrialSpec& t : s.trials) addIk(s, t, sd, model, markers, scale_id, &motion[t.name], &refined[t.name]);
     addCalibrate(s, sd, model, markers, scale_id, motion, refined);
     for (const TrialSpec& t : s.trials)
-      if (std::find(s.calibrate.begin(), s.calibrate.end(), t.name) == s.calibrate.end())
-        addTrack(s, t, sd, motion);
+      if (std::find(s.calibrate.begin(), s.calibrate.end(), t.name) == s.calibrate.end()) addTrack(s, t, sd, motion);
   }
 
   void addScale(const SubjectSpec& s, const std::string& sd, std::string* model, std::string* markers,
@@ -323,15 +320,16 @@ class Planner {
     owned["scale"]["output"]["markers"] = *markers;
     owned["scale"]["output"]["report"] = st.out_dir + "/" + s.name + "_scale.txt";
     st.done_file = *model;
-    st.summary = st.out_dir + "/" + s.name + "_scale" + ::rea::elim::stepOutputName(::rea::elim::scaleOutputFiles(), "summary", "");
+    st.summary = st.out_dir + "/" + s.name + "_scale" +
+                 ::rea::elim::stepOutputName(::rea::elim::scaleOutputFiles(), "summary", "");
     st.inputs = {s.static_trial, s.marker_set};
     *id = add(st, stepConfig(s, "scale", nullptr, owned)).id;
   }
 
   void addIk(const SubjectSpec& s, const TrialSpec& t, const std::string& sd, const std::string& model,
-             const std::string& markers, const std::string& scale_id, std::string* motion,
-             std::string* refined) {
-    Step st{s.name + "/ik/" + t.name, "ik", s.name, t.name, t.task, {}, "rea_ik", "", "", sd + "/ik/" + t.name, "", {}, {}, ""};
+             const std::string& markers, const std::string& scale_id, std::string* motion, std::string* refined) {
+    Step st{s.name + "/ik/" + t.name, "ik", s.name, t.name, t.task, {}, "rea_ik", "", "",
+            sd + "/ik/" + t.name,     "",   {},     {},     ""};
     if (!scale_id.empty()) st.deps.push_back(scale_id);
     YAML::Node owned;
     owned["ik"]["model"] = model;
@@ -344,18 +342,19 @@ class Planner {
     // rea_ik re-estimates listed markers' offsets (ik.refine_offsets): the REA starts from those.
     if (doc["ik"]["refine_offsets"]) *refined = st.out_dir + "/" + t.name + "_ik_markers_refined.yaml";
     st.done_file = *motion;
-    st.summary = st.out_dir + "/" + ::rea::elim::stepOutputName(::rea::elim::ikOutputFiles(), "summary", t.name + "_ik");
+    st.summary =
+        st.out_dir + "/" + ::rea::elim::stepOutputName(::rea::elim::ikOutputFiles(), "summary", t.name + "_ik");
     st.inputs = t.files;
     st.inputs.push_back(model);
     st.inputs.push_back(markers);
     add(st, doc);
   }
 
-  void addCalibrate(const SubjectSpec& s, const std::string& sd, const std::string& model,
-                    const std::string& markers, const std::string& scale_id,
-                    const std::map<std::string, std::string>& motion,
+  void addCalibrate(const SubjectSpec& s, const std::string& sd, const std::string& model, const std::string& markers,
+                    const std::string& scale_id, const std::map<std::string, std::string>& motion,
                     const std::map<std::string, std::string>& refined) {
-    Step st{s.name + "/calibrate", "calibrate", s.name, "", "", {}, "rea_calibrate", "", "", sd + "/calibrate", "", {}, {}, ""};
+    Step st{s.name + "/calibrate", "calibrate", s.name, "", "", {}, "rea_calibrate", "", "",
+            sd + "/calibrate",     "",          {},     {}, ""};
     if (!scale_id.empty()) st.deps.push_back(scale_id);
     const TrialSpec* only = nullptr;
     std::vector<const TrialSpec*> calib;
@@ -409,8 +408,8 @@ class Planner {
 
   void addTrack(const SubjectSpec& s, const TrialSpec& t, const std::string& sd,
                 const std::map<std::string, std::string>& motion) {
-    Step st{s.name + "/track/" + t.name, "track", s.name, t.name, t.task, {s.name + "/calibrate"},
-            "rea_track", "", "", sd + "/track/" + t.name, "", {}, {}, ""};
+    Step st{s.name + "/track/" + t.name, "track", s.name, t.name, t.task, {s.name + "/calibrate"}, "rea_track", "", "",
+            sd + "/track/" + t.name,     "",      {},     {},     ""};
     const std::string calib = sd + "/calibrate/" + s.name;
     YAML::Node owned;
     owned["rea"]["model"] = calib + "_calibrated.urdf";
@@ -458,14 +457,18 @@ void writeText(const std::string& path, const std::string& text) {
 std::string jsonString(const std::string& s) {
   std::string out = "\"";
   for (unsigned char c : s) {
-    if (c == '"' || c == '\\') out += std::string("\\") + char(c);
-    else if (c == '\n') out += "\\n";
-    else if (c == '\t') out += "\\t";
+    if (c == '"' || c == '\\')
+      out += std::string("\\") + char(c);
+    else if (c == '\n')
+      out += "\\n";
+    else if (c == '\t')
+      out += "\\t";
     else if (c < 0x20) {
       char buf[8];
       std::snprintf(buf, sizeof buf, "\\u%04x", c);
       out += buf;
-    } else out += char(c);
+    } else
+      out += char(c);
   }
   return out + "\"";
 }
@@ -517,10 +520,9 @@ void writePlan(const Plan& plan) {
     writeText(st.config, st.config_text);
     // "-" for an empty field: a shell's `read` merges consecutive tabs.
     const auto field = [](const std::string& v) { return v.empty() ? std::string("-") : v; };
-    tsv << st.id << '\t' << st.kind << '\t' << st.subject << '\t' << field(st.trial) << '\t'
-        << field(st.task) << '\t' << field(joined(st.deps, ',')) << '\t' << st.program << '\t'
-        << st.config << '\t' << st.out_dir << '\t' << st.done_file << '\t'
-        << field(joined(st.inputs, '|')) << '\n';
+    tsv << st.id << '\t' << st.kind << '\t' << st.subject << '\t' << field(st.trial) << '\t' << field(st.task) << '\t'
+        << field(joined(st.deps, ',')) << '\t' << st.program << '\t' << st.config << '\t' << st.out_dir << '\t'
+        << st.done_file << '\t' << field(joined(st.inputs, '|')) << '\n';
   }
   writeText(plan.output_dir + "/.batch/plan.tsv", tsv.str());
 }
@@ -541,13 +543,12 @@ std::string batchJson(const Plan& plan, const std::string& started, const std::s
       std::getline(fields, seconds, '\t');
     }
     // A step up to date from an older build may lack its summary: named only if it exists.
-    const bool has_summary = !st.summary.empty() && (status == "done" || status == "skipped") &&
-                             std::filesystem::exists(st.summary);
+    const bool has_summary =
+        !st.summary.empty() && (status == "done" || status == "skipped") && std::filesystem::exists(st.summary);
     o << (k ? "," : "") << "\n    {\"id\": " << jsonString(st.id) << ", \"subject\": " << jsonString(st.subject)
       << ", \"trial\": " << (st.trial.empty() ? "null" : jsonString(st.trial))
-      << ", \"task\": " << (st.task.empty() ? "null" : jsonString(st.task))
-      << ", \"step\": " << jsonString(st.kind) << ", \"status\": " << jsonString(status)
-      << ", \"reason\": " << (reason.empty() ? "null" : jsonString(reason))
+      << ", \"task\": " << (st.task.empty() ? "null" : jsonString(st.task)) << ", \"step\": " << jsonString(st.kind)
+      << ", \"status\": " << jsonString(status) << ", \"reason\": " << (reason.empty() ? "null" : jsonString(reason))
       << ", \"log\": " << jsonString("logs/" + stepFileName(st.id) + ".log")
       << ", \"out_dir\": " << jsonString(relative(plan, st.out_dir))
       << ", \"summary\": " << (has_summary ? jsonString(relative(plan, st.summary)) : "null")

@@ -23,17 +23,20 @@ std::string joinKey(const std::string& parent, const std::string& key) {
   return parent.empty() ? key : parent + "." + key;
 }
 
-std::string shorten(const std::string& s) {
-  return s.size() <= 40 ? s : s.substr(0, 37) + "...";
-}
+std::string shorten(const std::string& s) { return s.size() <= 40 ? s : s.substr(0, 37) + "..."; }
 
 std::string kindName(const YAML::Node& node) {
   switch (node.Type()) {
-    case YAML::NodeType::Map: return "a map";
-    case YAML::NodeType::Sequence: return "a sequence";
-    case YAML::NodeType::Null: return "nothing";
-    case YAML::NodeType::Scalar: return "'" + shorten(node.Scalar()) + "'";
-    default: return "nothing";
+    case YAML::NodeType::Map:
+      return "a map";
+    case YAML::NodeType::Sequence:
+      return "a sequence";
+    case YAML::NodeType::Null:
+      return "nothing";
+    case YAML::NodeType::Scalar:
+      return "'" + shorten(node.Scalar()) + "'";
+    default:
+      return "nothing";
   }
 }
 
@@ -84,8 +87,7 @@ void rejectDuplicateKeys(const YAML::Node& root, const std::string& name) {
       const auto [prev, fresh] = seen.emplace(it->first.Scalar(), line);
       if (!fresh)
         throw ConfigError(name + ":" + std::to_string(line) + ": key '" + it->first.Scalar() +
-                          "' appears twice in one map (first on line " +
-                          std::to_string(prev->second) + "); keep one");
+                          "' appears twice in one map (first on line " + std::to_string(prev->second) + "); keep one");
     }
   }
 }
@@ -101,10 +103,8 @@ bool hasControlByte(const std::string& s) {
 
 }  // namespace
 
-ConfigNode::ConfigNode(std::shared_ptr<const Source> source, YAML::Node node,
-                       std::string key_path, int line)
-    : source_(std::move(source)), node_(std::move(node)), key_path_(std::move(key_path)),
-      line_(line) {}
+ConfigNode::ConfigNode(std::shared_ptr<const Source> source, YAML::Node node, std::string key_path, int line)
+    : source_(std::move(source)), node_(std::move(node)), key_path_(std::move(key_path)), line_(line) {}
 
 ConfigNode ConfigNode::load(const std::string& file) {
   std::error_code ec;
@@ -120,8 +120,7 @@ ConfigNode ConfigNode::load(const std::string& file) {
   return parse(text.str(), file, dir.empty() ? "." : dir.string());
 }
 
-ConfigNode ConfigNode::parse(const std::string& text, const std::string& name,
-                             const std::string& base_dir) {
+ConfigNode ConfigNode::parse(const std::string& text, const std::string& name, const std::string& base_dir) {
   auto source = std::make_shared<const Source>(Source{name, base_dir});
   if (text.size() > kMaxConfigBytes)
     throw ConfigError(name + ": " + std::to_string(text.size()) + " bytes, more than the limit of " +
@@ -131,8 +130,7 @@ ConfigNode ConfigNode::parse(const std::string& text, const std::string& name,
     rejectDuplicateKeys(root, name);
     return ConfigNode(source, root, "", lineOf(root, 1));
   } catch (const YAML::Exception& e) {
-    std::string message = name + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " +
-                          e.msg;
+    std::string message = name + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg;
     throw ConfigError(message);
   }
 }
@@ -142,9 +140,7 @@ bool ConfigNode::isMap() const { return node_.IsMap(); }
 bool ConfigNode::isSequence() const { return node_.IsSequence(); }
 bool ConfigNode::isScalar() const { return node_.IsScalar(); }
 
-std::size_t ConfigNode::size() const {
-  return (node_.IsMap() || node_.IsSequence()) ? node_.size() : 0;
-}
+std::size_t ConfigNode::size() const { return (node_.IsMap() || node_.IsSequence()) ? node_.size() : 0; }
 
 std::string ConfigNode::file() const { return source_ ? source_->file : "<config>"; }
 std::string ConfigNode::baseDir() const { return source_ ? source_->baseDir : "."; }
@@ -157,9 +153,7 @@ std::string ConfigNode::where() const {
   return out;
 }
 
-void ConfigNode::fail(const std::string& message) const {
-  throw ConfigError(where() + ": " + message);
-}
+void ConfigNode::fail(const std::string& message) const { throw ConfigError(where() + ": " + message); }
 
 void ConfigNode::failExpected(const char* expected) const {
   if (!present()) fail(std::string("missing value: expected ") + expected);
@@ -200,8 +194,7 @@ ConfigNode ConfigNode::operator[](const std::string& key) const {
 ConfigNode ConfigNode::operator[](std::size_t index) const {
   if (!node_.IsSequence()) failExpected("a sequence");
   if (index >= node_.size()) {
-    fail("expected at least " + std::to_string(index + 1) + " elements, got " +
-         std::to_string(node_.size()));
+    fail("expected at least " + std::to_string(index + 1) + " elements, got " + std::to_string(node_.size()));
   }
   return child(node_[index], key_path_ + "[" + std::to_string(index) + "]");
 }
@@ -227,8 +220,7 @@ double ConfigNode::positive() const {
   try {
     const double value = number();
     if (value > 0) return value;
-  } catch (const ConfigError&) {
-  }
+  } catch (const ConfigError&) {}
   failExpected("a positive number");
 }
 
@@ -237,8 +229,7 @@ double ConfigNode::nonNegative() const {
   try {
     const double value = number();
     if (value >= 0) return value;
-  } catch (const ConfigError&) {
-  }
+  } catch (const ConfigError&) {}
   failExpected("a non-negative number");
 }
 
@@ -280,8 +271,7 @@ std::vector<double> ConfigNode::numbers(std::size_t expected) const {
                           : "a sequence of numbers");
   }
   if (expected && node_.size() != expected) {
-    fail("expected " + std::to_string(expected) + " numbers, got " +
-         std::to_string(node_.size()));
+    fail("expected " + std::to_string(expected) + " numbers, got " + std::to_string(node_.size()));
   }
   std::vector<double> out;
   for (const ConfigNode& element : elements()) out.push_back(element.number());

@@ -7,8 +7,7 @@
 
 namespace rea::elim {
 
-GroundLoads GroundLoads::from(const io::GroundReactions& reactions, const model::Model& model,
-                              double t0) {
+GroundLoads GroundLoads::from(const io::GroundReactions& reactions, const model::Model& model, double t0) {
   GroundLoads out;
   out.times = reactions.times.array() - t0;
   for (const io::AppliedForce& f : reactions.forces) {
@@ -18,8 +17,7 @@ GroundLoads GroundLoads::from(const io::GroundReactions& reactions, const model:
     track.body = model.link(f.body).body;
     track.force = f.force;
     track.point = f.point;
-    track.torque = f.torque.cols() == f.force.cols() ? f.torque
-                                                     : Eigen::Matrix3Xd::Zero(3, f.force.cols());
+    track.torque = f.torque.cols() == f.force.cols() ? f.torque : Eigen::Matrix3Xd::Zero(3, f.force.cols());
     out.add(std::move(track));
   }
   return out;
@@ -29,8 +27,7 @@ void GroundLoads::add(Track track) {
   track.moment_origin.resize(3, track.force.cols());
   for (int s = 0; s < int(track.force.cols()); ++s)
     track.moment_origin.col(s) =
-        Eigen::Vector3d(track.point.col(s)).cross(Eigen::Vector3d(track.force.col(s))) +
-        track.torque.col(s);
+        Eigen::Vector3d(track.point.col(s)).cross(Eigen::Vector3d(track.force.col(s))) + track.torque.col(s);
   tracks.push_back(std::move(track));
 }
 
@@ -88,12 +85,10 @@ std::string loadName(const GroundLoads::Track& tr) { return tr.name + " on " + t
 
 }  // namespace
 
-LoadRegistration LoadRegistration::uniform(const GroundLoads& loads,
-                                           const Eigen::Vector3d& cop_offset, double yaw_at_weight,
-                                           double weight_N) {
+LoadRegistration LoadRegistration::uniform(const GroundLoads& loads, const Eigen::Vector3d& cop_offset,
+                                           double yaw_at_weight, double weight_N) {
   LoadRegistration r;
-  for (const GroundLoads::Track& tr : loads.tracks)
-    r.tracks.push_back({cop_offset, yaw_at_weight, loadName(tr)});
+  for (const GroundLoads::Track& tr : loads.tracks) r.tracks.push_back({cop_offset, yaw_at_weight, loadName(tr)});
   r.weight_N = weight_N;
   return r;
 }
@@ -130,10 +125,8 @@ Eigen::Matrix3d registrationColumns(const Eigen::Vector3d& F, double weight_N) {
 
 }  // namespace
 
-LoadRegistration registrationFromMeanResiduals(const GroundLoads& loads,
-                                               const Eigen::VectorXd& frame_times,
-                                               const Eigen::MatrixXd& residual_moments,
-                                               double weight_N) {
+LoadRegistration registrationFromMeanResiduals(const GroundLoads& loads, const Eigen::VectorXd& frame_times,
+                                               const Eigen::MatrixXd& residual_moments, double weight_N) {
   const int frames = int(frame_times.size());
   Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
   Eigen::Vector3d b = Eigen::Vector3d::Zero();
@@ -145,10 +138,8 @@ LoadRegistration registrationFromMeanResiduals(const GroundLoads& loads,
   return LoadRegistration::uniform(loads, Eigen::Vector3d(x[0], 0.0, x[1]), x[2], weight_N);
 }
 
-LoadRegistration registrationFromResidualSeries(const GroundLoads& loads,
-                                                const Eigen::VectorXd& frame_times,
-                                                const Eigen::MatrixXd& residual_moments,
-                                                double weight_N) {
+LoadRegistration registrationFromResidualSeries(const GroundLoads& loads, const Eigen::VectorXd& frame_times,
+                                                const Eigen::MatrixXd& residual_moments, double weight_N) {
   const int frames = int(frame_times.size()), n = int(loads.tracks.size());
   Eigen::MatrixXd A(3 * frames, 3 * n);
   Eigen::VectorXd b(3 * frames);
@@ -171,39 +162,35 @@ LoadRegistration registrationFromResidualSeries(const GroundLoads& loads,
   LoadRegistration r;
   r.weight_N = weight_N;
   for (int k = 0; k < n; ++k)
-    r.tracks.push_back(
-        {Eigen::Vector3d(x[3 * k], 0.0, x[3 * k + 1]), x[3 * k + 2], loadName(loads.tracks[k])});
+    r.tracks.push_back({Eigen::Vector3d(x[3 * k], 0.0, x[3 * k + 1]), x[3 * k + 2], loadName(loads.tracks[k])});
   return r;
 }
 
 template <class S>
-void reducedRootRows(const ClosedLoopModel& cl, const model::Parameters<S>& params, double t,
-                     const VecX<S>& q, const VecX<S>& v, ClosedLoopWork<S>& work) {
+void reducedRootRows(const ClosedLoopModel& cl, const model::Parameters<S>& params, double t, const VecX<S>& q,
+                     const VecX<S>& v, ClosedLoopWork<S>& work) {
   const dynamics::CoordinateReduction& red = cl.reduction;
   red.expandPositions(q, work.q_full);
   red.expandVelocities(v, work.v_full);
   cl.loads.at(t, work.wrenches);
-  dynamics::rootRows(*cl.model, params, work.data, work.q_full, work.v_full, cl.gravity,
-                     work.wrenches);
+  dynamics::rootRows(*cl.model, params, work.data, work.q_full, work.v_full, cl.gravity, work.wrenches);
   // A_r = A G: G has one entry per full coordinate.
   work.A.setZero();
-  for (int i = 0; i < red.nFull(); ++i)
-    work.A.col(red.reducedIndexOf(i)) += red.factorOf(i) * work.data.root_A.col(i);
+  for (int i = 0; i < red.nFull(); ++i) work.A.col(red.reducedIndexOf(i)) += red.factorOf(i) * work.data.root_A.col(i);
   work.b = work.data.root_b;
 }
 
 template <class S>
-void closedLoopAcceleration(const ClosedLoopModel& cl, const model::Parameters<S>& params,
-                            double t, const VecX<S>& q, const VecX<S>& v, const CurvePoint& ref,
-                            const Eigen::VectorXd& kp, const Eigen::VectorXd& kv,
-                            ClosedLoopWork<S>& work, VecX<S>& qdd) {
+void closedLoopAcceleration(const ClosedLoopModel& cl, const model::Parameters<S>& params, double t, const VecX<S>& q,
+                            const VecX<S>& v, const CurvePoint& ref, const Eigen::VectorXd& kp,
+                            const Eigen::VectorXd& kv, ClosedLoopWork<S>& work, VecX<S>& qdd) {
   reducedRootRows(cl, params, t, q, v, work);
-  desiredAccelerations(ref, q, v, kp, kv, qdd);           // Eq. 2
+  desiredAccelerations(ref, q, v, kp, kv, qdd);  // Eq. 2
   work.est.any = false;
   if (!cl.estimated.empty()) prepareEstimates(cl.estimated, t, work.est);
   if (work.est.any) {
-    work.y = eliminateWithEstimates<S>(work.A, work.b, rootSubspaces(work.data), cl.estimated,
-                                       work.est, qdd, work.D, work.F, work.Fw);  // Eq. 1e
+    work.y = eliminateWithEstimates<S>(work.A, work.b, rootSubspaces(work.data), cl.estimated, work.est, qdd, work.D,
+                                       work.F, work.Fw);  // Eq. 1e
   } else {
     work.D.setZero();
     work.F.resize(6, 0);
@@ -212,8 +199,7 @@ void closedLoopAcceleration(const ClosedLoopModel& cl, const model::Parameters<S
   }
 }
 
-void residualLoad(const ClosedLoopWork<double>& work, const VecX<double>& qdd, double* force,
-                  double* moment) {
+void residualLoad(const ClosedLoopWork<double>& work, const VecX<double>& qdd, double* force, double* moment) {
   const Vec6<double> r = work.A * qdd + work.b - work.Fw;
   const Vec6<double> w = dynamics::rootWrench(work.data, r);
   *moment = w.head<3>().norm();
@@ -221,8 +207,8 @@ void residualLoad(const ClosedLoopWork<double>& work, const VecX<double>& qdd, d
 }
 
 Eigen::MatrixXd motionResidualsAboutCom(const ClosedLoopModel& cl, const TrackedCurves& curves,
-                                        const model::Parameters<double>& params,
-                                        const Eigen::VectorXd& times, bool with_estimates) {
+                                        const model::Parameters<double>& params, const Eigen::VectorXd& times,
+                                        bool with_estimates) {
   ClosedLoopWork<double> work(cl);
   CurvePoint ref(cl.n());
   Eigen::MatrixXd out(times.size(), 6);
@@ -236,8 +222,8 @@ Eigen::MatrixXd motionResidualsAboutCom(const ClosedLoopModel& cl, const Tracked
     if (work.est.any) {
       // The estimated loads take what Eq. 1e gives them for the motion's own accelerations.
       qdd = ref.a;
-      eliminateWithEstimates<double>(work.A, work.b, rootSubspaces(work.data), cl.estimated, work.est,
-                                     qdd, work.D, work.F, work.Fw);
+      eliminateWithEstimates<double>(work.A, work.b, rootSubspaces(work.data), cl.estimated, work.est, qdd, work.D,
+                                     work.F, work.Fw);
       r -= work.Fw;
     }
     const Vec6<double> w = dynamics::rootWrench(work.data, r);
@@ -250,21 +236,17 @@ Eigen::MatrixXd motionResidualsAboutCom(const ClosedLoopModel& cl, const Tracked
 
 template void GroundLoads::at<double>(double, dynamics::Wrenches<double>&) const;
 template void GroundLoads::at<Jet8>(double, dynamics::Wrenches<Jet8>&) const;
-template void reducedRootRows<double>(const ClosedLoopModel&, const model::Parameters<double>&,
-                                      double, const VecX<double>&, const VecX<double>&,
-                                      ClosedLoopWork<double>&);
-template void reducedRootRows<Jet8>(const ClosedLoopModel&, const model::Parameters<Jet8>&, double,
-                                    const VecX<Jet8>&, const VecX<Jet8>&, ClosedLoopWork<Jet8>&);
-template void closedLoopAcceleration<double>(const ClosedLoopModel&,
-                                             const model::Parameters<double>&, double,
-                                             const VecX<double>&, const VecX<double>&,
-                                             const CurvePoint&, const Eigen::VectorXd&,
-                                             const Eigen::VectorXd&, ClosedLoopWork<double>&,
+template void reducedRootRows<double>(const ClosedLoopModel&, const model::Parameters<double>&, double,
+                                      const VecX<double>&, const VecX<double>&, ClosedLoopWork<double>&);
+template void reducedRootRows<Jet8>(const ClosedLoopModel&, const model::Parameters<Jet8>&, double, const VecX<Jet8>&,
+                                    const VecX<Jet8>&, ClosedLoopWork<Jet8>&);
+template void closedLoopAcceleration<double>(const ClosedLoopModel&, const model::Parameters<double>&, double,
+                                             const VecX<double>&, const VecX<double>&, const CurvePoint&,
+                                             const Eigen::VectorXd&, const Eigen::VectorXd&, ClosedLoopWork<double>&,
                                              VecX<double>&);
-template void closedLoopAcceleration<Jet8>(const ClosedLoopModel&, const model::Parameters<Jet8>&,
-                                           double, const VecX<Jet8>&, const VecX<Jet8>&,
-                                           const CurvePoint&, const Eigen::VectorXd&,
-                                           const Eigen::VectorXd&, ClosedLoopWork<Jet8>&,
+template void closedLoopAcceleration<Jet8>(const ClosedLoopModel&, const model::Parameters<Jet8>&, double,
+                                           const VecX<Jet8>&, const VecX<Jet8>&, const CurvePoint&,
+                                           const Eigen::VectorXd&, const Eigen::VectorXd&, ClosedLoopWork<Jet8>&,
                                            VecX<Jet8>&);
 
 }  // namespace rea::elim

@@ -19,7 +19,8 @@ namespace {
 /// `trial: {...}` (one trial) or `trials: [{trial: {...}, initial_motion: path, name: n}, ...]`.
 std::vector<TrialInput> trialInputs(const config::ConfigNode& root) {
   if (root.has("trial") == root.has("trials"))
-    throw config::ConfigError(root.where() + ": expected exactly one of 'trial' (one trial) or "
+    throw config::ConfigError(root.where() +
+                              ": expected exactly one of 'trial' (one trial) or "
                               "'trials' (a list of {trial: {...}, initial_motion: path})");
   if (root.has("trial")) return {TrialInput{root["trial"], "", ""}};
   const config::ConfigNode list = root["trials"];
@@ -54,18 +55,14 @@ void keepLargeBuffersInTheHeap() {
 
 /// summary.json's provenance: the program, its build, and the SHA-256 of the config and of
 /// every file the run read (hashed after the run, which has checked that they exist).
-Provenance provenanceOf(const std::string& program, const RunConfig& cfg,
-                        const std::vector<TrialInput>& trials) {
-  std::vector<std::pair<std::string, std::string>> files = {{"config", cfg.config_file},
-                                                            {"model", cfg.model_path}};
+Provenance provenanceOf(const std::string& program, const RunConfig& cfg, const std::vector<TrialInput>& trials) {
+  std::vector<std::pair<std::string, std::string>> files = {{"config", cfg.config_file}, {"model", cfg.model_path}};
   if (!cfg.marker_set_path.empty()) files.emplace_back("marker_set", cfg.marker_set_path);
   if (!cfg.initial_motion.empty()) files.emplace_back("initial_motion", cfg.initial_motion);
   for (size_t k = 0; k < trials.size(); ++k) {
     const std::string prefix = trials.size() > 1 ? "trials[" + std::to_string(k) + "]." : "trial.";
-    if (!trials[k].initial_motion.empty())
-      files.emplace_back(prefix + "initial_motion", trials[k].initial_motion);
-    for (const auto& [role, path] : prep::trialFiles(trials[k].trial_node))
-      files.emplace_back(prefix + role, path);
+    if (!trials[k].initial_motion.empty()) files.emplace_back(prefix + "initial_motion", trials[k].initial_motion);
+    for (const auto& [role, path] : prep::trialFiles(trials[k].trial_node)) files.emplace_back(prefix + role, path);
   }
   Provenance p{program, cli::version(), cli::commit(), {}};
   for (const auto& [role, path] : files) p.files.push_back({role, path, io::sha256OfFile(path)});
@@ -94,7 +91,8 @@ int runCommand(const cli::Args& args, bool calibrate) {
   if (args.has("out")) cfg.output_dir = args.required("out");
   if (args.has("max-iterations")) {
     const double k = args.number("max-iterations");
-    if (k < 0 || k != std::floor(k) || k > 100000) throw cli::ArgError("--max-iterations must be a whole number in 0..100000");
+    if (k < 0 || k != std::floor(k) || k > 100000)
+      throw cli::ArgError("--max-iterations must be a whole number in 0..100000");
     cfg.solver.max_iterations = int(k);
   }
   if (args.has("print-config")) {
@@ -102,8 +100,9 @@ int runCommand(const cli::Args& args, bool calibrate) {
     return 0;
   }
   if (!calibrate && cfg.mods.parameters)
-    throw cli::ArgError("rea_track keeps the model's parameters: --mods/mods may hold 1, 2 and 3 "
-                        "only (calibrate parameters with rea_calibrate)");
+    throw cli::ArgError(
+        "rea_track keeps the model's parameters: --mods/mods may hold 1, 2 and 3 "
+        "only (calibrate parameters with rea_calibrate)");
   std::vector<RunResult> results;
   try {
     std::cerr << "rea: mods " << cfg.mods.label() << ", config " << cfg.config_file;

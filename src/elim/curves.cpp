@@ -38,11 +38,9 @@ void TrackedCurves::evaluate(double t, CurvePoint& out) const {
   out.q += q0 + v0 * t;
 }
 
-TrackedCurves fitCurves(const Eigen::VectorXd& times, const Eigen::MatrixXd& values,
-                        double period) {
+TrackedCurves fitCurves(const Eigen::VectorXd& times, const Eigen::MatrixXd& values, double period) {
   if (!(period > 0.0)) throw std::invalid_argument("fitCurves: the window length must be positive");
-  if (times.size() != values.rows())
-    throw std::invalid_argument("fitCurves: times and values differ in length");
+  if (times.size() != values.rows()) throw std::invalid_argument("fitCurves: times and values differ in length");
   const int frames = int(times.size());
   TrackedCurves curves;
   curves.omega = 2.0 * M_PI / period;

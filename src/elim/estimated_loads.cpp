@@ -30,10 +30,14 @@ void EstimatedContacts::supportPoints(int k, double t, std::vector<Eigen::Vector
   for (int c : s.columns) {
     const Eigen::Vector3d a = markers[size_t(i)].col(c), b = markers[size_t(j)].col(c);
     Eigen::Vector3d p;
-    if (a.allFinite() && b.allFinite()) p = (1 - w) * a + w * b;
-    else if (a.allFinite()) p = a;
-    else if (b.allFinite()) p = b;
-    else continue;
+    if (a.allFinite() && b.allFinite())
+      p = (1 - w) * a + w * b;
+    else if (a.allFinite())
+      p = a;
+    else if (b.allFinite())
+      p = b;
+    else
+      continue;
     p.y() = s.floor_height;
     out.push_back(p);
   }
@@ -56,8 +60,10 @@ void prepareEstimates(const EstimatedContacts& ec, double t, EstimateState& stat
   for (int k = 0; k < int(ec.stances.size()); ++k) {
     EstimateState::Stance& st = state.stances[size_t(k)];
     st.alpha = ec.activation(k, t);
-    if (st.alpha > 0.0) ec.supportPoints(k, t, st.points);
-    else st.points.clear();
+    if (st.alpha > 0.0)
+      ec.supportPoints(k, t, st.points);
+    else
+      st.points.clear();
     const int np = int(st.points.size());
     st.Xall.resize(6, np == 0 ? 0 : np + 6);
     if (np > 0) {
@@ -147,7 +153,8 @@ Eigen::VectorXd nonNegativeLeastSquares(const Eigen::MatrixXd& E, const Eigen::V
       double alpha = std::numeric_limits<double>::infinity();
       int blocking = -1;
       for (int j = 0; j < n; ++j)
-        if (passive[size_t(j)] && z[j] <= 0.0 && x[j] / (x[j] - z[j]) < alpha) alpha = x[j] / (x[j] - z[j]), blocking = j;
+        if (passive[size_t(j)] && z[j] <= 0.0 && x[j] / (x[j] - z[j]) < alpha)
+          alpha = x[j] / (x[j] - z[j]), blocking = j;
       if (blocking < 0) {
         x = z;
         break;
@@ -192,8 +199,8 @@ void chooseFreeEdges(const EstimatedContacts& ec, const Mat6<double>& St, const 
   }
 }
 
-Vec6<double> estimatedWrench(const EstimatedContacts& ec, const EstimateState::Stance& st,
-                             const Mat6<double>& St, const Vec6<double>& y, Eigen::VectorXd* c) {
+Vec6<double> estimatedWrench(const EstimatedContacts& ec, const EstimateState::Stance& st, const Mat6<double>& St,
+                             const Vec6<double>& y, Eigen::VectorXd* c) {
   if (st.alpha <= 0.0 || st.X.cols() == 0) {
     if (c) c->resize(0);
     return Vec6<double>::Zero();
@@ -204,8 +211,7 @@ Vec6<double> estimatedWrench(const EstimatedContacts& ec, const EstimateState::S
   return st.X * coords;
 }
 
-ContactLoad contactLoadOf(const Vec6<double>& wrench, double floor_height,
-                          const Eigen::Vector3d& fallback) {
+ContactLoad contactLoadOf(const Vec6<double>& wrench, double floor_height, const Eigen::Vector3d& fallback) {
   ContactLoad out;
   const Eigen::Vector3d m = wrench.head<3>(), f = wrench.tail<3>();
   out.force = f;

@@ -6,14 +6,12 @@
 
 namespace rea::elim::detail {
 
-InertialColumns::InertialColumns(const ClosedLoopModel& cl, const DesignLayout& layout,
-                                 const Eigen::VectorXd& p)
+InertialColumns::InertialColumns(const ClosedLoopModel& cl, const DesignLayout& layout, const Eigen::VectorXd& p)
     : cl_(cl), data_(*cl.model) {
   const int nf = cl.model->nv(), p0 = layout.paramOffset();
   for (int k = 0; k < layout.paramCount(); ++k) {
     const DesignVariable& dv = layout.variables()[p0 + k];
-    if (dv.group != VarGroup::Mass && dv.group != VarGroup::Inertia && dv.group != VarGroup::Com)
-      continue;
+    if (dv.group != VarGroup::Mass && dv.group != VarGroup::Inertia && dv.group != VarGroup::Com) continue;
     const int rel = dv.index - model::Parameters<double>::bodyOffsetFor(nf, 0);
     Var v;
     v.param = k;
@@ -38,11 +36,9 @@ InertialColumns::InertialColumns(const ClosedLoopModel& cl, const DesignLayout& 
   cols_.resize(cl.n(), 7 * nf);
 }
 
-void InertialColumns::fill(const model::Parameters<double>& params, const Eigen::VectorXd& q,
-                           const Eigen::VectorXd& v, const Eigen::VectorXd& qdd,
-                           const Vec6<double>& y, const Eigen::MatrixXd& P,
-                           const Eigen::Matrix<double, Eigen::Dynamic, 6>& Aplus,
-                           Eigen::MatrixXd& Fpi) {
+void InertialColumns::fill(const model::Parameters<double>& params, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                           const Eigen::VectorXd& qdd, const Vec6<double>& y, const Eigen::MatrixXd& P,
+                           const Eigen::Matrix<double, Eigen::Dynamic, 6>& Aplus, Eigen::MatrixXd& Fpi) {
   if (vars_.empty()) return;
   const model::Model& model = *cl_.model;
   const dynamics::CoordinateReduction& red = cl_.reduction;

@@ -25,14 +25,13 @@ class InertialColumns {
   const std::vector<int>& handled() const { return handled_; }
   /// Fills columns handled()[k] of Fpi at the stage (q, v) with accelerations qdd and
   /// multiplier y (closedLoopAcceleration's work.y), projector P and A⁺.
-  void fill(const model::Parameters<double>& params, const Eigen::VectorXd& q,
-            const Eigen::VectorXd& v, const Eigen::VectorXd& qdd, const Vec6<double>& y,
-            const Eigen::MatrixXd& P, const Eigen::Matrix<double, Eigen::Dynamic, 6>& Aplus,
-            Eigen::MatrixXd& Fpi);
+  void fill(const model::Parameters<double>& params, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+            const Eigen::VectorXd& qdd, const Vec6<double>& y, const Eigen::MatrixXd& P,
+            const Eigen::Matrix<double, Eigen::Dynamic, 6>& Aplus, Eigen::MatrixXd& Fpi);
 
  private:
   struct Var {
-    int param = -1;      ///< index within the parameter variables
+    int param = -1;  ///< index within the parameter variables
     int body = -1;
     int component = -1;  ///< 0 mass, 1-3 COM x y z, 4-6 Ixx Iyy Izz
   };

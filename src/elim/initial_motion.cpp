@@ -12,8 +12,8 @@ namespace {
 
 /// Sub-intervals of [a, b] in which no load on `body` is loaded (a stance a plate measures only
 /// in part is estimated only where it does not).
-std::vector<std::pair<double, double>> unloadedParts(const prep::Trial& trial, const std::string& body,
-                                                     double a, double b) {
+std::vector<std::pair<double, double>> unloadedParts(const prep::Trial& trial, const std::string& body, double a,
+                                                     double b) {
   std::vector<std::pair<double, double>> out;
   const io::GroundReactions& loads = trial.loads;
   auto loadedAt = [&](int k) {
@@ -51,8 +51,7 @@ std::string fmt(const char* f, double a, double b = 0, double c = 0, double d = 
 /// sees a coordinate, e.g. the arms of a lower-body marker set): the loop needs a whole-body
 /// motion, so a coordinate with no value at all is held at 0 (the model's reference pose) and
 /// gaps are bridged linearly (held at the ends), each with a warning.
-void fillUnobservedCoordinates(const model::Model& model, Eigen::MatrixXd& q,
-                               std::vector<std::string>& warnings) {
+void fillUnobservedCoordinates(const model::Model& model, Eigen::MatrixXd& q, std::vector<std::string>& warnings) {
   const int frames = int(q.rows());
   for (int j = 0; j < q.cols(); ++j) {
     std::vector<int> known;
@@ -69,8 +68,10 @@ void fillUnobservedCoordinates(const model::Model& model, Eigen::MatrixXd& q,
     for (int f = 0; f < frames; ++f) {
       if (std::isfinite(q(f, j))) continue;
       const auto next = std::lower_bound(known.begin(), known.end(), f);
-      if (next == known.begin()) q(f, j) = q(*next, j);
-      else if (next == known.end()) q(f, j) = q(known.back(), j);
+      if (next == known.begin())
+        q(f, j) = q(*next, j);
+      else if (next == known.end())
+        q(f, j) = q(known.back(), j);
       else {
         const int a = *(next - 1), b = *next;
         q(f, j) = q(a, j) + (q(b, j) - q(a, j)) * double(f - a) / double(b - a);
@@ -83,9 +84,8 @@ void fillUnobservedCoordinates(const model::Model& model, Eigen::MatrixXd& q,
 }
 
 EstimatedContacts estimatedContactsOf(const prep::Trial& trial, const model::Model& model,
-                                      const model::MarkerSet& markers, const Eigen::VectorXd& frame_times,
-                                      double t0, const UnmeasuredStanceOptions& options,
-                                      std::vector<std::string>& warnings) {
+                                      const model::MarkerSet& markers, const Eigen::VectorXd& frame_times, double t0,
+                                      const UnmeasuredStanceOptions& options, std::vector<std::string>& warnings) {
   EstimatedContacts ec;
   ec.cost_ratio = options.cost_ratio;
   ec.ramp_s = options.ramp_s;
@@ -97,7 +97,8 @@ EstimatedContacts estimatedContactsOf(const prep::Trial& trial, const model::Mod
   const std::vector<prep::FootTrack> feet = prep::footTracks(markers, trial.markers.names);
   for (const prep::Stance& stance : trial.stances) {
     if (stance.measured || stance.end < first || stance.start > last) continue;
-    const auto foot = std::find_if(feet.begin(), feet.end(), [&](const prep::FootTrack& f) { return f.body == stance.body; });
+    const auto foot =
+        std::find_if(feet.begin(), feet.end(), [&](const prep::FootTrack& f) { return f.body == stance.body; });
     if (foot == feet.end()) continue;
     for (const auto& [a0, b0] : unloadedParts(trial, stance.body, stance.start, stance.end)) {
       const double a = std::max(a0, first), b = std::min(b0, last);
@@ -126,9 +127,8 @@ EstimatedContacts estimatedContactsOf(const prep::Trial& trial, const model::Mod
 }
 
 InitialResidualCheck checkInitialResiduals(const ClosedLoopModel& cl, const TrackedCurves& curves,
-                                           const model::Parameters<double>& params,
-                                           const Eigen::VectorXd& frame_times, double plate_mass_kg,
-                                           const InitialResidualLimits& limits) {
+                                           const model::Parameters<double>& params, const Eigen::VectorXd& frame_times,
+                                           double plate_mass_kg, const InitialResidualLimits& limits) {
   InitialResidualCheck out;
   const double mass = cl.model->totalMass();
   out.weight_N = mass * cl.gravity.norm();
@@ -140,42 +140,50 @@ InitialResidualCheck checkInitialResiduals(const ClosedLoopModel& cl, const Trac
   out.mean_force_measured = cl.estimated.empty()
                                 ? out.mean_force
                                 : Eigen::Vector3d(motionResidualsAboutCom(cl, curves, params, frame_times, false)
-                                                      .leftCols(3).colwise().mean().transpose());
+                                                      .leftCols(3)
+                                                      .colwise()
+                                                      .mean()
+                                                      .transpose());
   out.mean_force_fraction = out.mean_force.norm() / out.weight_N;
   out.com_offset_m = std::hypot(out.mean_moment_com.x(), out.mean_moment_com.z()) / out.weight_N;
   const Eigen::Vector3d& F = out.mean_force;
   const double T = frame_times.size() ? frame_times[frame_times.size() - 1] : 0.0;
   out.predicted_drift_m = 0.5 * F.norm() / mass * T * T;
   if (out.predicted_drift_m > limits.drift_m)
-    out.warnings.push_back(fmt("over this %.2f s window the mean residual force of %.1f N alone would move the "
-                               "whole-body centre of mass by %.0f mm (1/2 F/m T^2) in the REA's rollout: a "
-                               "window of one gait cycle, or loads and mass that agree better, keep it small",
-                               T, F.norm(), 1000.0 * out.predicted_drift_m));
+    out.warnings.push_back(
+        fmt("over this %.2f s window the mean residual force of %.1f N alone would move the "
+            "whole-body centre of mass by %.0f mm (1/2 F/m T^2) in the REA's rollout: a "
+            "window of one gait cycle, or loads and mass that agree better, keep it small",
+            T, F.norm(), 1000.0 * out.predicted_drift_m));
   if (out.mean_force_fraction > limits.force_fraction) {
-    std::string causes = "a stance no plate measures (see the stances above), loads on the wrong foot or "
-                         "a plate's zero offset";
+    std::string causes =
+        "a stance no plate measures (see the stances above), loads on the wrong foot or "
+        "a plate's zero offset";
     if (plate_mass_kg > 0.0)
       causes += fmt(", or the model's mass (%.1f kg) against the plates' (%.1f kg)", mass, plate_mass_kg);
     out.warnings.push_back(fmt("the initial motion leaves a mean pelvis residual force of (%.1f, %.1f, %.1f) N "
                                "over the window, %.1f %% of body weight, which no motion can absorb: likely ",
-                               F.x(), F.y(), F.z(), 100.0 * out.mean_force_fraction) + causes);
+                               F.x(), F.y(), F.z(), 100.0 * out.mean_force_fraction) +
+                           causes);
   }
   if (out.com_offset_m > limits.com_offset_m)
-    out.warnings.push_back(fmt("the initial motion's mean pelvis residual moment about the centre of mass, "
-                               "(%.1f, %.1f) N m about the horizontal axes, would need the whole-body centre "
-                               "of mass %.0f mm from where model and markers put it: likely a plate registered "
-                               "off its place in the cameras' frame, or the model's centre of mass "
-                               "(rea.load_registration registers the loads)",
-                               out.mean_moment_com.x(), out.mean_moment_com.z(), 1000.0 * out.com_offset_m));
+    out.warnings.push_back(
+        fmt("the initial motion's mean pelvis residual moment about the centre of mass, "
+            "(%.1f, %.1f) N m about the horizontal axes, would need the whole-body centre "
+            "of mass %.0f mm from where model and markers put it: likely a plate registered "
+            "off its place in the cameras' frame, or the model's centre of mass "
+            "(rea.load_registration registers the loads)",
+            out.mean_moment_com.x(), out.mean_moment_com.z(), 1000.0 * out.com_offset_m));
   if (std::abs(out.mean_moment_com.y()) > limits.yaw_Nm)
-    out.warnings.push_back(fmt("the initial motion's mean pelvis residual yaw moment is %.1f N m: likely a "
-                               "plate's free-moment offset (rea.load_registration registers it)",
-                               out.mean_moment_com.y()));
+    out.warnings.push_back(
+        fmt("the initial motion's mean pelvis residual yaw moment is %.1f N m: likely a "
+            "plate's free-moment offset (rea.load_registration registers it)",
+            out.mean_moment_com.y()));
   return out;
 }
 
-InitialResidualCheck checkIkMotion(const model::Model& model, const model::MarkerSet& markers,
-                                   const prep::Trial& trial, const Eigen::MatrixXd& q, double plate_mass_kg) {
+InitialResidualCheck checkIkMotion(const model::Model& model, const model::MarkerSet& markers, const prep::Trial& trial,
+                                   const Eigen::MatrixXd& q, double plate_mass_kg) {
   if (!trial.hasForces() || trial.markers.numFrames() < 3 || !model.hasSixDofRoot()) return {};
   const double t0 = trial.markers.times[0];
   const Eigen::VectorXd frame_times = trial.markers.times.array() - t0;

@@ -12,8 +12,7 @@
 namespace rea::elim {
 
 const char* groupName(VarGroup g) {
-  static const char* names[kVarGroups] = {"initial_q", "initial_v", "curves",
-                                          "gains",     "mass",      "inertia",
+  static const char* names[kVarGroups] = {"initial_q", "initial_v",      "curves",           "gains", "mass", "inertia",
                                           "com",       "joint_position", "joint_orientation"};
   return names[int(g)];
 }
@@ -32,8 +31,11 @@ ModSwitches ModSwitches::parse(const std::string& text) {
   if (text == "none" || text == "0") return m;
   if (text.empty()) throw std::invalid_argument("expected digits 1-4, 0 or none, got nothing");
   for (char c : text) {
-    bool* flag = c == '1' ? &m.weights : c == '2' ? &m.curves : c == '3' ? &m.gains
-               : c == '4' ? &m.parameters : nullptr;
+    bool* flag = c == '1'   ? &m.weights
+                 : c == '2' ? &m.curves
+                 : c == '3' ? &m.gains
+                 : c == '4' ? &m.parameters
+                            : nullptr;
     if (!flag) throw std::invalid_argument("expected digits 1-4, 0 or none, got '" + text + "'");
     if (*flag) throw std::invalid_argument("mod " + std::string(1, c) + " given twice in '" + text + "'");
     *flag = true;
@@ -41,8 +43,8 @@ ModSwitches ModSwitches::parse(const std::string& text) {
   return m;
 }
 
-void DesignLayout::add(VarGroup g, std::string name, int index, double initial, double lower,
-                       double upper, double scale, bool logarithmic) {
+void DesignLayout::add(VarGroup g, std::string name, int index, double initial, double lower, double upper,
+                       double scale, bool logarithmic) {
   DesignVariable v;
   v.group = g;
   v.name = std::move(name);
@@ -62,20 +64,16 @@ const char* kAxes[3] = {"x", "y", "z"};
 
 }  // namespace
 
-DesignLayout::DesignLayout(const model::Model& model,
-                           const dynamics::CoordinateReduction& reduction,
-                           const ModSwitches& mods, const GainGroups& gains,
-                           const GainOptions& gain_options, const Mod4Options& mod4,
-                           const DesignPoint& initial, const Eigen::VectorXd& curve_frames)
-    : model_(model), mods_(mods), gains_(gains), gain_options_(gain_options), mod4_(mod4),
-      base_(initial) {
+DesignLayout::DesignLayout(const model::Model& model, const dynamics::CoordinateReduction& reduction,
+                           const ModSwitches& mods, const GainGroups& gains, const GainOptions& gain_options,
+                           const Mod4Options& mod4, const DesignPoint& initial, const Eigen::VectorXd& curve_frames)
+    : model_(model), mods_(mods), gains_(gains), gain_options_(gain_options), mod4_(mod4), base_(initial) {
   curve_basis_ = curve_frames.size() > 0 ? curveBasisChange(curve_frames, initial.curves.omega)
                                          : Eigen::MatrixXd::Identity(kCurveTerms, kCurveTerms);
-  const Eigen::MatrixXd c0 =
-      curve_frames.size() > 0
-          ? Eigen::MatrixXd(curve_basis_.partialPivLu().solve(initial.curves.a.transpose()))
-          : Eigen::MatrixXd(initial.curves.a.transpose());  // 20 x n
-  if (!mods.parameters) mod4_.hold_total_mass = false;  // the model is used as given
+  const Eigen::MatrixXd c0 = curve_frames.size() > 0
+                                 ? Eigen::MatrixXd(curve_basis_.partialPivLu().solve(initial.curves.a.transpose()))
+                                 : Eigen::MatrixXd(initial.curves.a.transpose());  // 20 x n
+  if (!mods.parameters) mod4_.hold_total_mass = false;                             // the model is used as given
   const int n = reduction.nReduced();
   base_flat_.resize(initial.params.size());
   initial.params.toVector(base_flat_.data());
@@ -85,11 +83,9 @@ DesignLayout::DesignLayout(const model::Model& model,
 
   auto mark = [&](VarGroup g) { offset_[int(g)] = size(); };
   mark(VarGroup::InitialQ);
-  for (int j = 0; j < n; ++j)
-    add(VarGroup::InitialQ, "q0:" + reduced_names[j], j, initial.q0[j], -1e300, 1e300, 0.01);
+  for (int j = 0; j < n; ++j) add(VarGroup::InitialQ, "q0:" + reduced_names[j], j, initial.q0[j], -1e300, 1e300, 0.01);
   mark(VarGroup::InitialV);
-  for (int j = 0; j < n; ++j)
-    add(VarGroup::InitialV, "v0:" + reduced_names[j], j, initial.v0[j], -1e300, 1e300, 0.1);
+  for (int j = 0; j < n; ++j) add(VarGroup::InitialV, "v0:" + reduced_names[j], j, initial.v0[j], -1e300, 1e300, 0.1);
   mark(VarGroup::Curve);
   if (mods.curves)
     for (int j = 0; j < n; ++j)
@@ -99,8 +95,8 @@ DesignLayout::DesignLayout(const model::Model& model,
   mark(VarGroup::Gain);
   if (mods.gains)
     for (int g = 0; g < gains.size(); ++g)
-      add(VarGroup::Gain, "kp:" + gains.names[g], g, gain_options.initial_kp,
-          gain_options.lower_kp, gain_options.upper_kp, 100.0, /*logarithmic=*/true);
+      add(VarGroup::Gain, "kp:" + gains.names[g], g, gain_options.initial_kp, gain_options.lower_kp,
+          gain_options.upper_kp, 100.0, /*logarithmic=*/true);
 
   // Mod 4: parameters of bodies with mass, then the configured joints' origins.
   std::vector<int> massive;
@@ -113,8 +109,8 @@ DesignLayout::DesignLayout(const model::Model& model,
   if (mods.parameters)
     for (int b : massive) {
       const double m = initial.params.bodies[b].mass;
-      add(VarGroup::Mass, "mass:" + model.joints[b].child_link, bodyIndex(b, 0), m,
-          m * (1 - mod4.mass_fraction), m * (1 + mod4.mass_fraction), std::max(m, 1e-3));
+      add(VarGroup::Mass, "mass:" + model.joints[b].child_link, bodyIndex(b, 0), m, m * (1 - mod4.mass_fraction),
+          m * (1 + mod4.mass_fraction), std::max(m, 1e-3));
     }
   mark(VarGroup::Inertia);
   if (mods.parameters)
@@ -122,16 +118,16 @@ DesignLayout::DesignLayout(const model::Model& model,
       for (int k = 0; k < 3; ++k) {
         const double I = initial.params.bodies[b].inertia(k, k);
         add(VarGroup::Inertia, std::string("I") + kAxes[k] + kAxes[k] + ":" + model.joints[b].child_link,
-            bodyIndex(b, 4 + k), I, I * (1 - mod4.inertia_fraction),
-            I * (1 + mod4.inertia_fraction), std::max(std::abs(I), 1e-6));
+            bodyIndex(b, 4 + k), I, I * (1 - mod4.inertia_fraction), I * (1 + mod4.inertia_fraction),
+            std::max(std::abs(I), 1e-6));
       }
   mark(VarGroup::Com);
   if (mods.parameters)
     for (int b : massive)
       for (int k = 0; k < 3; ++k) {
         const double c = initial.params.bodies[b].com[k];
-        add(VarGroup::Com, std::string("com_") + kAxes[k] + ":" + model.joints[b].child_link,
-            bodyIndex(b, 1 + k), c, c - mod4.com_m, c + mod4.com_m, 0.001);
+        add(VarGroup::Com, std::string("com_") + kAxes[k] + ":" + model.joints[b].child_link, bodyIndex(b, 1 + k), c,
+            c - mod4.com_m, c + mod4.com_m, 0.001);
       }
   std::vector<int> joints;
   if (mods.parameters)
@@ -151,8 +147,8 @@ DesignLayout::DesignLayout(const model::Model& model,
     for (int k = 0; k < 3; ++k) {
       const double x = initial.params.joints[i].xyz[k];
       add(VarGroup::JointPosition, std::string("origin_") + kAxes[k] + ":" + model.joints[i].name,
-          model::Parameters<double>::jointOffset(i) + k, x, x - mod4.joint_position_m,
-          x + mod4.joint_position_m, 0.001);
+          model::Parameters<double>::jointOffset(i) + k, x, x - mod4.joint_position_m, x + mod4.joint_position_m,
+          0.001);
     }
   mark(VarGroup::JointOrientation);
   static const char* kRpy[3] = {"roll", "pitch", "yaw"};

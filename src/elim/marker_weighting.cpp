@@ -41,8 +41,10 @@ void promoteOnBody(std::vector<TrackedMarker>& markers, int body, double fractio
   double largest = 0.0;
   for (TrackedMarker& m : markers) {
     if (m.body != body) continue;
-    if (m.mod1_weight > 0.0) weighted.push_back(&m), largest = std::max(largest, m.mod1_weight);
-    else if (m.weight_source != "marker") spare.push_back(&m);  // an explicit 0 stays 0
+    if (m.mod1_weight > 0.0)
+      weighted.push_back(&m), largest = std::max(largest, m.mod1_weight);
+    else if (m.weight_source != "marker")
+      spare.push_back(&m);  // an explicit 0 stays 0
   }
   while (!weighted.empty() && lateralSpread(offsetsOf(weighted)) < kMinSpread && !spare.empty()) {
     auto best = spare.begin();
@@ -101,8 +103,7 @@ double lateralSpread(const std::vector<Vec3<double>>& points) {
 }
 
 BoundMarkers bindMarkers(const model::Model& model, const model::MarkerSet& set,
-                         const std::vector<std::string>& trial_names,
-                         const MarkerWeighting& weighting, bool mod1) {
+                         const std::vector<std::string>& trial_names, const MarkerWeighting& weighting, bool mod1) {
   BoundMarkers out;
   for (const model::MarkerDef& def : set.markers) {
     if (def.static_only) continue;
@@ -128,16 +129,16 @@ BoundMarkers bindMarkers(const model::Model& model, const model::MarkerSet& set,
   }
   if (out.markers.empty())
     throw io::InputError(set.source + ": none of the marker set's " + std::to_string(set.markers.size()) +
-                         " markers is in the trial (the trial has " + std::to_string(trial_names.size()) +
-                         " markers" + (trial_names.empty() ? "" : ", e.g. '" + trial_names[0] + "'") +
+                         " markers is in the trial (the trial has " + std::to_string(trial_names.size()) + " markers" +
+                         (trial_names.empty() ? "" : ", e.g. '" + trial_names[0] + "'") +
                          "): the marker set must name the trial's markers");
   std::map<int, bool> bodies;
   for (const TrackedMarker& m : out.markers) bodies[m.body] = true;
   for (const auto& [body, unused] : bodies)
     promoteOnBody(out.markers, body, weighting.promoted_fraction, out.promotions);
   for (const WeightPromotion& p : out.promotions)
-    out.warnings.push_back("Mod 1: marker '" + p.marker + "' on " + p.link + " weighted " + fmt(p.to) +
-                           " instead of " + fmt(p.from) +
+    out.warnings.push_back("Mod 1: marker '" + p.marker + "' on " + p.link + " weighted " + fmt(p.to) + " instead of " +
+                           fmt(p.from) +
                            " (its body's other weighted markers are collinear or fewer than three, and "
                            "would leave the body free to roll about them)");
   if (mod1)

@@ -15,8 +15,7 @@ io::Storage reaStates(const RunResult& r) {
   io::Storage s;
   s.name = "REA states: coordinates, speeds and accelerations";
   for (const char* part : {"value", "speed", "acceleration"})
-    for (const model::Joint& j : r.model.joints)
-      s.labels.push_back("/jointset/" + j.name + "/" + j.name + "/" + part);
+    for (const model::Joint& j : r.model.joints) s.labels.push_back("/jointset/" + j.name + "/" + j.name + "/" + part);
   s.time = r.residuals.time;
   s.data.resize(frames, 3 * n);
   VecX<double> full;
@@ -36,8 +35,7 @@ std::string reaExternalLoadsXml(const RunResult& r, const std::string& grf_file)
   for (const io::AppliedForce& f : r.trial.loads.forces) {
     for (const char* col : {"_force_vx", "_point_px", "_torque_x"})
       if (r.ground_reactions.columnIndex(f.name + col) < 0)
-        throw io::InputError(grf_file + ": no column '" + f.name + col + "' for load '" +
-                             f.name + "'");
+        throw io::InputError(grf_file + ": no column '" + f.name + col + "' for load '" + f.name + "'");
     forces.push_back({f.name, f.body});
   }
   // Unmeasured stances' estimated loads (Eq. 1e): tracks "estimated_<foot>" on that foot.

@@ -20,10 +20,12 @@ const std::vector<OutputFile>& outputFiles() {
        "the loads the REA applied: measured or registered tracks, and estimated_<foot> for unmeasured stances"},
       {"states", "_rea_states.sto", false, "q, q̇, q̈ at every frame, for OpenSim's tools"},
       {"segment_frames", "_segments.sto", false,
-       "each body's origin (its joint centre, m) and orientation (quaternion) at every frame; summary.json `segments` gives their shapes"},
+       "each body's origin (its joint centre, m) and orientation (quaternion) at every frame; summary.json `segments` "
+       "gives their shapes"},
       {"joint_moments", "_joint_moments.sto", false,
        "net joint moments (N m) and forces (N) of the REA's motion, OpenSim's <coordinate>_moment / _force"},
-      {"joint_moments_per_kg", "_joint_moments_per_kg.sto", false, "the same divided by the model's mass (N m/kg, N/kg)"},
+      {"joint_moments_per_kg", "_joint_moments_per_kg.sto", false,
+       "the same divided by the model's mass (N m/kg, N/kg)"},
       {"joint_powers", "_joint_powers.sto", false, "joint powers of the REA's motion, <coordinate>_power (W)"},
       {"ik_joint_moments", "_ik_joint_moments.sto", false,
        "net joint moments of the initial IK motion by plain inverse dynamics (the loads as measured)"},
@@ -47,13 +49,16 @@ std::string outputName(const std::string& role, const std::string& stem) {
 
 const std::vector<StepOutputFile>& ikOutputFiles() {
   static const std::vector<StepOutputFile> files = {
-      {"summary", "_summary.json", "always", "the step's figures: window, stances, marker errors per segment and marker, residual check, warnings"},
+      {"summary", "_summary.json", "always",
+       "the step's figures: window, stances, marker errors per segment and marker, residual check, warnings"},
       {"motion", ".mot", "always", "the IK coordinates at the marker frames (OpenSim .mot, degrees)"},
-      {"marker_errors", "_errors.csv", "always", "distance of each model marker to the raw measured one, per frame (mm)"},
+      {"marker_errors", "_errors.csv", "always",
+       "distance of each model marker to the raw measured one, per frame (mm)"},
       {"marker_errors_filtered", "_errors_filtered.csv", "trial.filter.markers_hz",
        "the same against the filtered markers (the IK targets)"},
       {"model_markers", "_markers.trc", "always", "the model's markers on the IK motion (.trc)"},
-      {"refined_markers", "_markers_refined.yaml", "ik.refine_offsets", "the marker set with the listed offsets re-estimated"},
+      {"refined_markers", "_markers_refined.yaml", "ik.refine_offsets",
+       "the marker set with the listed offsets re-estimated"},
       {"report", "_report.txt", "always", "the human-readable report"},
   };
   return files;
@@ -61,7 +66,8 @@ const std::vector<StepOutputFile>& ikOutputFiles() {
 
 const std::vector<StepOutputFile>& scaleOutputFiles() {
   static const std::vector<StepOutputFile> files = {
-      {"summary", "_summary.json", "always", "the step's figures: mass, lengths and their checks, marker residuals, motion fit, warnings"},
+      {"summary", "_summary.json", "always",
+       "the step's figures: mass, lengths and their checks, marker residuals, motion fit, warnings"},
       {"model", "", "scale.output.urdf", "the scaled model (URDF)"},
       {"markers", "", "scale.output.markers", "its calibrated marker set"},
       {"report", "", "scale.output.report", "the human-readable report"},

@@ -16,7 +16,6 @@ namespace rea::elim {
 
 namespace {
 
-
 bool present(const Eigen::Matrix3Xd& frame, int column) { return frame.col(column).allFinite(); }
 
 template <class Fn>
@@ -24,9 +23,8 @@ void parallelFrames(int count, int threads, Fn fn) {
   threads = std::max(1, std::min(threads, count));
   std::vector<std::thread> pool;
   for (int t = 1; t < threads; ++t)
-    pool.emplace_back([&fn, t, count, threads] {
-      fn(t, int(long(count) * t / threads), int(long(count) * (t + 1) / threads));
-    });
+    pool.emplace_back(
+        [&fn, t, count, threads] { fn(t, int(long(count) * t / threads), int(long(count) * (t + 1) / threads)); });
   fn(0, 0, int(long(count) / threads));
   for (std::thread& th : pool) th.join();
 }
@@ -47,18 +45,24 @@ std::vector<ReaProblem::LimitRow> ReaProblem::limitRows(const Rollout& rollout) 
     for (size_t k = 0; k < limits_.size(); ++k) {
       const Limit& l = limits_[k];
       const double q = rollout.q(f, l.coordinate);
-      if (q > l.upper) out.push_back({f, int(k), s * (q - l.upper), s});
-      else if (q < l.lower) out.push_back({f, int(k), s * (q - l.lower), s});
+      if (q > l.upper)
+        out.push_back({f, int(k), s * (q - l.upper), s});
+      else if (q < l.lower)
+        out.push_back({f, int(k), s * (q - l.lower), s});
     }
   return out;
 }
 
-ReaProblem::ReaProblem(const ClosedLoopModel& cl, const DesignLayout& layout,
-                       std::vector<TrackedMarker> markers, const io::MarkerTable& measured,
-                       Eigen::VectorXd frame_times, IntegratorOptions integrator,
+ReaProblem::ReaProblem(const ClosedLoopModel& cl, const DesignLayout& layout, std::vector<TrackedMarker> markers,
+                       const io::MarkerTable& measured, Eigen::VectorXd frame_times, IntegratorOptions integrator,
                        CostWeights weights)
-    : cl_(cl), layout_(layout), markers_(std::move(markers)), measured_(measured.frames),
-      times_(std::move(frame_times)), integrator_(integrator), weights_(weights) {
+    : cl_(cl),
+      layout_(layout),
+      markers_(std::move(markers)),
+      measured_(measured.frames),
+      times_(std::move(frame_times)),
+      integrator_(integrator),
+      weights_(weights) {
   for (size_t k = 0; k < markers_.size(); ++k)
     if (markers_[k].weight > 0.0) tracked_.push_back(int(k));
   horizon_ = int(times_.size());
@@ -83,8 +87,7 @@ ReaProblem::ReaProblem(const ClosedLoopModel& cl, const DesignLayout& layout,
   rows_limits_ = int(limits_.size()) * horizon_;
 }
 
-void ReaProblem::otherResiduals(const Eigen::VectorXd& p, const Rollout& rollout,
-                                Eigen::VectorXd& r) const {
+void ReaProblem::otherResiduals(const Eigen::VectorXd& p, const Rollout& rollout, Eigen::VectorXd& r) const {
   int row = rows_markers_;
   const double sp = std::sqrt(weights_.periodicity), tol = weights_.periodicity_tolerance_rad;
   const int last = int(rollout.q.rows()) - 1;
@@ -130,8 +133,7 @@ std::vector<Eigen::Matrix3Xd> ReaProblem::modelMarkers(const Rollout& rollout,
   return out;
 }
 
-Eigen::MatrixXd ReaProblem::markerErrors(const Rollout& rollout,
-                                         const model::Parameters<double>& params) const {
+Eigen::MatrixXd ReaProblem::markerErrors(const Rollout& rollout, const model::Parameters<double>& params) const {
   const std::vector<Eigen::Matrix3Xd> model_markers = modelMarkers(rollout, params);
   Eigen::MatrixXd e(model_markers.size(), markers_.size());
   for (size_t f = 0; f < model_markers.size(); ++f)
@@ -208,8 +210,7 @@ struct FrameWork {
 }  // namespace
 
 void ReaProblem::frameRows(int f, const Eigen::VectorXd& q, const model::Parameters<double>& params,
-                           const std::vector<Jet8>& p_jet, Eigen::MatrixXd& B,
-                           Eigen::VectorXd& r) const {
+                           const std::vector<Jet8>& p_jet, Eigen::MatrixXd& B, Eigen::VectorXd& r) const {
   thread_local std::unique_ptr<FrameWork> w;
   if (!w || w->data.M.rows() != cl_.model->nv()) w = std::make_unique<FrameWork>(*cl_.model);
   const int n = cl_.n(), nj = int(joint_params_.size()), rows = 3 * int(tracked_.size());
@@ -250,8 +251,8 @@ void ReaProblem::frameRows(int f, const Eigen::VectorXd& q, const model::Paramet
   }
 }
 
-Rollout ReaProblem::sensitivities(const Eigen::VectorXd& p, std::vector<Eigen::MatrixXd>& Sq,
-                                  DesignPoint& point, std::vector<Jet8>& p_jet) const {
+Rollout ReaProblem::sensitivities(const Eigen::VectorXd& p, std::vector<Eigen::MatrixXd>& Sq, DesignPoint& point,
+                                  std::vector<Jet8>& p_jet) const {
   if (!cl_.estimated.empty()) {  // Eq. 1e's edges of this point, frozen until the next Jacobian
     DesignPoint here;
     layout_.scatter(p, here);
@@ -264,8 +265,8 @@ Rollout ReaProblem::sensitivities(const Eigen::VectorXd& p, std::vector<Eigen::M
   return ro;
 }
 
-Rollout ReaProblem::normalEquations(const Eigen::VectorXd& p, Eigen::VectorXd& r,
-                                    Eigen::MatrixXd& H, Eigen::VectorXd& g) const {
+Rollout ReaProblem::normalEquations(const Eigen::VectorXd& p, Eigen::VectorXd& r, Eigen::MatrixXd& H,
+                                    Eigen::VectorXd& g) const {
   const int N = layout_.size(), n = cl_.n(), nj = int(joint_params_.size());
   const int frames = horizon_, rows = 3 * int(tracked_.size());
   std::vector<Eigen::MatrixXd> Sq;
@@ -351,8 +352,7 @@ Rollout ReaProblem::normalEquations(const Eigen::VectorXd& p, Eigen::VectorXd& r
   return ro;
 }
 
-Rollout ReaProblem::jacobian(const Eigen::VectorXd& p, Eigen::VectorXd& r,
-                             Eigen::MatrixXd& J) const {
+Rollout ReaProblem::jacobian(const Eigen::VectorXd& p, Eigen::VectorXd& r, Eigen::MatrixXd& J) const {
   const int N = layout_.size(), n = cl_.n(), nj = int(joint_params_.size());
   const int frames = horizon_, rows = 3 * int(tracked_.size());
   std::vector<Eigen::MatrixXd> Sq;
@@ -373,8 +373,7 @@ Rollout ReaProblem::jacobian(const Eigen::VectorXd& p, Eigen::VectorXd& r,
   int row = rows_markers_;
   const double sp = std::sqrt(weights_.periodicity);
   for (int i = 0; i < rows_periodicity_; ++i, ++row)
-    if (r[row] != 0.0)
-      J.row(row) = sp * (Sq[frames - 1].row(rotational_[i]) - Sq[0].row(rotational_[i]));
+    if (r[row] != 0.0) J.row(row) = sp * (Sq[frames - 1].row(rotational_[i]) - Sq[0].row(rotational_[i]));
   for (const DeviationRow& d : deviationRows(p)) J(row++, d.column) = d.derivative;
   for (const LimitRow& l : limitRows(ro))
     J.row(row + l.frame * int(limits_.size()) + l.coordinate) =
@@ -386,8 +385,7 @@ namespace {
 
 /// Adds one trial's squared unweighted marker distances (|r_m|² / w_m, rows from `row`) and
 /// their count: the marker RMS from weighted residual rows.
-void addMarkerSquares(const ReaProblem& problem, const Eigen::VectorXd& r, long row, double& sum,
-                      long& count) {
+void addMarkerSquares(const ReaProblem& problem, const Eigen::VectorXd& r, long row, double& sum, long& count) {
   std::vector<double> w;
   for (const TrackedMarker& m : problem.markers())
     if (m.weight > 0.0) w.push_back(m.weight);
@@ -430,8 +428,7 @@ void stack(const std::vector<Eigen::VectorXd>& parts, Eigen::VectorXd& r) {
 
 }  // namespace
 
-SharedParameterProblem::SharedParameterProblem(std::vector<const ReaProblem*> trials)
-    : trials_(std::move(trials)) {
+SharedParameterProblem::SharedParameterProblem(std::vector<const ReaProblem*> trials) : trials_(std::move(trials)) {
   if (trials_.empty()) throw std::invalid_argument("SharedParameterProblem: no trials");
   const DesignLayout& first = trials_[0]->layout();
   shared_count_ = first.paramCount();
@@ -439,16 +436,15 @@ SharedParameterProblem::SharedParameterProblem(std::vector<const ReaProblem*> tr
   for (size_t k = 0; k < trials_.size(); ++k) {
     const DesignLayout& l = trials_[k]->layout();
     if (l.paramCount() != shared_count_)
-      throw std::invalid_argument("SharedParameterProblem: trial " + std::to_string(k + 1) +
-                                  " has " + std::to_string(l.paramCount()) +
-                                  " parameter variables, trial 1 " + std::to_string(shared_count_));
+      throw std::invalid_argument("SharedParameterProblem: trial " + std::to_string(k + 1) + " has " +
+                                  std::to_string(l.paramCount()) + " parameter variables, trial 1 " +
+                                  std::to_string(shared_count_));
     for (int i = 0; i < shared_count_; ++i) {
-      const DesignVariable &a = first.variables()[first.paramOffset() + i],
-                           &b = l.variables()[l.paramOffset() + i];
+      const DesignVariable &a = first.variables()[first.paramOffset() + i], &b = l.variables()[l.paramOffset() + i];
       if (a.name != b.name || a.initial != b.initial || a.lower != b.lower || a.upper != b.upper)
-        throw std::invalid_argument("SharedParameterProblem: parameter variable '" + b.name +
-                                    "' of trial " + std::to_string(k + 1) + " differs from trial 1's '" +
-                                    a.name + "' (the trials need the same model and Mod 4 options)");
+        throw std::invalid_argument("SharedParameterProblem: parameter variable '" + b.name + "' of trial " +
+                                    std::to_string(k + 1) + " differs from trial 1's '" + a.name +
+                                    "' (the trials need the same model and Mod 4 options)");
     }
     own_offset_.push_back(offset);
     for (int i = 0; i < l.paramOffset(); ++i) {
@@ -487,8 +483,8 @@ void SharedParameterProblem::residuals(const Eigen::VectorXd& p, Eigen::VectorXd
   stack(rk, r);
 }
 
-void SharedParameterProblem::normalEquations(const Eigen::VectorXd& p, Eigen::VectorXd& r,
-                                             Eigen::MatrixXd& H, Eigen::VectorXd& g) const {
+void SharedParameterProblem::normalEquations(const Eigen::VectorXd& p, Eigen::VectorXd& r, Eigen::MatrixXd& H,
+                                             Eigen::VectorXd& g) const {
   const int N = size();
   H.setZero(N, N);
   g.setZero(N);
@@ -562,8 +558,7 @@ class CompressedCost : public ceres::CostFunction {
     mutable_parameter_block_sizes()->push_back(N);
   }
 
-  bool Evaluate(double const* const* parameters, double* residuals,
-                double** jacobians) const override {
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
     const int N = problem_.size();
     const Eigen::Map<const Eigen::VectorXd> z(parameters[0], N);
     const Eigen::VectorXd p = map_.toP(z);
@@ -590,12 +585,10 @@ class CompressedCost : public ceres::CostFunction {
       if (!factor(Hz, gz, r.squaredNorm(), U, rt)) return false;
       out.head(N) = rt;
       out[N] = std::sqrt(std::max(0.0, r.squaredNorm() - rt.squaredNorm()));
-      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(
-          jacobians[0], N + 1, N);
+      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(jacobians[0], N + 1, N);
       J.topRows(N) = U;
       J.row(N).setZero();
-      stats_.jacobian_time_s +=
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      stats_.jacobian_time_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       ++stats_.jacobian_evaluations;
       last_rms_mm = problem_.markerRmsMm(r);
       return out.allFinite() && J.allFinite();
@@ -657,10 +650,12 @@ class Progress : public ceres::IterationCallback {
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
     summary_.costs.push_back(s.cost);
     if (options_.progress)
-      std::fprintf(stderr, "  %s: iter %3d of %d  cost %.6e  marker RMS %8.3f mm  |step| %.2e  radius %.1e  %s  at bounds %3d  rho %6.3f  %6.2f s%s\n",
+      std::fprintf(stderr,
+                   "  %s: iter %3d of %d  cost %.6e  marker RMS %8.3f mm  |step| %.2e  radius %.1e  %s  at bounds %3d  "
+                   "rho %6.3f  %6.2f s%s\n",
                    options_.stage.c_str(), s.iteration, options_.max_iterations, s.cost, cost_.last_rms_mm, s.step_norm,
-                   s.trust_region_radius, s.step_is_successful ? "ok  " : "back", cost_.last_active, s.relative_decrease,
-                   s.cumulative_time_in_seconds, timeLeft(s).c_str());
+                   s.trust_region_radius, s.step_is_successful ? "ok  " : "back", cost_.last_active,
+                   s.relative_decrease, s.cumulative_time_in_seconds, timeLeft(s).c_str());
     if (projectedToEndAbove(summary_.costs, options_.abandon_above)) {
       summary_.abandoned = true;
       return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
@@ -669,7 +664,6 @@ class Progress : public ceres::IterationCallback {
   }
 
  private:
-
   /// The time left at the mean pace so far: until the cap, or sooner where the cost's recent
   /// relative fall, if it keeps shrinking as it has, reaches the function tolerance.
   std::string timeLeft(const ceres::IterationSummary& s) const {
@@ -696,8 +690,7 @@ class Progress : public ceres::IterationCallback {
 
 }  // namespace
 
-SolveSummary solve(const LeastSquares& problem, const Eigen::VectorXd& p0,
-                   const SolveOptions& options) {
+SolveSummary solve(const LeastSquares& problem, const Eigen::VectorXd& p0, const SolveOptions& options) {
   const std::vector<DesignVariable>& vars = problem.variables();
   const int N = problem.size();
   SolveSummary summary;
@@ -740,14 +733,13 @@ SolveSummary solve(const LeastSquares& problem, const Eigen::VectorXd& p0,
   summary.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   summary.solution = map.toP(z);
   // exp(log(x)) may differ from x in the last bit: the bounds hold exactly.
-  for (int i = 0; i < N; ++i)
-    summary.solution[i] = std::clamp(summary.solution[i], vars[i].lower, vars[i].upper);
+  for (int i = 0; i < N; ++i) summary.solution[i] = std::clamp(summary.solution[i], vars[i].lower, vars[i].upper);
   summary.iterations = int(s.iterations.size()) - 1;
   summary.termination = std::string(ceres::TerminationTypeToString(s.termination_type)) + ": " + s.message;
   if (summary.abandoned) {
     char line[160];
-    std::snprintf(line, sizeof line, "ABANDONED: at cost %.6g, projected to end above the %.6g to beat",
-                  s.final_cost, options.abandon_above);
+    std::snprintf(line, sizeof line, "ABANDONED: at cost %.6g, projected to end above the %.6g to beat", s.final_cost,
+                  options.abandon_above);
     summary.termination = line;
   }
   summary.usable = s.IsSolutionUsable();

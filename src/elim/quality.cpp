@@ -76,7 +76,8 @@ std::vector<std::string> variablesOnBounds(const std::vector<DesignVariable>& va
   for (size_t i = 0; i < vars.size() && Eigen::Index(i) < p.size(); ++i) {
     const DesignVariable& v = vars[i];
     const double tol = 1e-9 * std::max(std::abs(v.scale), 1e-12);
-    if ((v.lower > -1e299 && p[Eigen::Index(i)] <= v.lower + tol) || (v.upper < 1e299 && p[Eigen::Index(i)] >= v.upper - tol))
+    if ((v.lower > -1e299 && p[Eigen::Index(i)] <= v.lower + tol) ||
+        (v.upper < 1e299 && p[Eigen::Index(i)] >= v.upper - tol))
       out.push_back(v.name);
   }
   return out;

@@ -28,7 +28,6 @@ std::string num(double v, int digits = 6) {
   return b;
 }
 
-
 std::vector<std::string> hindfootNames(const RunResult& r) {
   std::vector<std::string> out;
   for (const TrackedMarker& m : r.markers)
@@ -44,7 +43,6 @@ prep::ErrorStats statsOfGroup(const prep::IkSequence& s, const RunResult& r, con
 std::vector<std::string> summaryGroups() {
   return {"pelvis", "thigh", "shank", "foot", "hindfoot", "arm", "trunk", "leg", "all"};
 }
-
 
 double bestCaseRms(const RunResult& r, const std::string& name) {
   for (const prep::BestCaseRow& b : r.best_case)
@@ -64,16 +62,14 @@ Eigen::RowVector3d meanOf(const io::Storage& s, int c) {
   return s.data.middleCols(c, 3).colwise().mean();
 }
 
-
-
 }  // namespace
 
 namespace {
 
+using summary_json::initialCheckJson;
 using summary_json::Json;
 using summary_json::number;
 using summary_json::triple;
-using summary_json::initialCheckJson;
 
 Json rmsJson(const prep::IkSequence& s, const RunResult& r) {
   Json o = Json::object();
@@ -85,23 +81,24 @@ Json rmsJson(const prep::IkSequence& s, const RunResult& r) {
 }
 
 Json solveJson(const SolveSummary& s, const StopReason& stop) {
-  return {{"converged", stop.converged},
-          {"stop_reason", stop.words},
-          {"termination", s.termination},
-          {"iterations", s.iterations},
-          {"horizon_stages", s.horizon_stages},
-          {"strategy", s.strategy},
-          {"wall_time_s", number(s.wall_time_s)},
-          {"initial_cost", number(s.initial_cost)},
+  return {{"converged", stop.converged},          {"stop_reason", stop.words},
+          {"termination", s.termination},         {"iterations", s.iterations},
+          {"horizon_stages", s.horizon_stages},   {"strategy", s.strategy},
+          {"wall_time_s", number(s.wall_time_s)}, {"initial_cost", number(s.initial_cost)},
           {"final_cost", number(s.final_cost)}};
 }
 
 Json markersJson(const RunResult& r) {
   Json a = Json::array();
   for (const TrackedMarker& m : r.markers)
-    a.push_back({{"name", m.name}, {"segment", m.group}, {"body", m.link}, {"role", m.role},
-                 {"weight", number(m.weight)}, {"mod1_weight", number(m.mod1_weight)},
-                 {"weight_source", m.weight_source}, {"hindfoot", m.hindfoot}});
+    a.push_back({{"name", m.name},
+                 {"segment", m.group},
+                 {"body", m.link},
+                 {"role", m.role},
+                 {"weight", number(m.weight)},
+                 {"mod1_weight", number(m.mod1_weight)},
+                 {"weight_source", m.weight_source},
+                 {"hindfoot", m.hindfoot}});
   return a;
 }
 
@@ -109,12 +106,17 @@ Json markersJson(const RunResult& r) {
 Json loadsJson(const RunConfig& cfg, const RunResult& r) {
   Json a = Json::array();
   for (const io::AppliedForce& f : r.trial.loads.forces)
-    a.push_back({{"name", f.name}, {"body", f.body}, {"kind", r.registration ? "registered" : "measured"},
+    a.push_back({{"name", f.name},
+                 {"body", f.body},
+                 {"kind", r.registration ? "registered" : "measured"},
                  {"registration", r.registration ? cfg.registration.mode : "none"}});
   for (const EstimatedStanceReport& e : r.estimated)
-    a.push_back({{"name", estimatedTrackName(e.link)}, {"body", e.link}, {"kind", "estimated"},
+    a.push_back({{"name", estimatedTrackName(e.link)},
+                 {"body", e.link},
+                 {"kind", "estimated"},
                  {"interval_s", Json::array({number(e.start_s), number(e.end_s)})},
-                 {"max_vertical_N", number(e.max_vertical_N)}, {"mean_vertical_N", number(e.mean_vertical_N)}});
+                 {"max_vertical_N", number(e.max_vertical_N)},
+                 {"mean_vertical_N", number(e.mean_vertical_N)}});
   return a;
 }
 
@@ -124,7 +126,8 @@ Json segmentsJson(const RunResult& r) {
     Json e = {{"link", sh.link}, {"parent", sh.parent}, {"mass_kg", number(sh.mass)}};
     if (sh.mass > 0.0) {
       e["centre_m"] = triple(sh.centre);
-      e["semi_axes_m"] = Json::array({triple(sh.semi_axes.col(0)), triple(sh.semi_axes.col(1)), triple(sh.semi_axes.col(2))});
+      e["semi_axes_m"] =
+          Json::array({triple(sh.semi_axes.col(0)), triple(sh.semi_axes.col(1)), triple(sh.semi_axes.col(2))});
     }
     a.push_back(e);
   }
@@ -134,12 +137,19 @@ Json segmentsJson(const RunResult& r) {
 Json qualityJson(const RunResult& r) {
   Json limits = Json::array(), accelerations = Json::array();
   for (const LimitExcursion& e : r.quality.beyond_limits)
-    limits.push_back({{"coordinate", e.coordinate}, {"unit", e.revolute ? "deg" : "m"}, {"limit", number(e.limit)},
-                      {"worst_beyond", number(e.worst_beyond)}, {"start_s", number(e.start_s)},
-                      {"end_s", number(e.end_s)}, {"frames", e.frames}});
+    limits.push_back({{"coordinate", e.coordinate},
+                      {"unit", e.revolute ? "deg" : "m"},
+                      {"limit", number(e.limit)},
+                      {"worst_beyond", number(e.worst_beyond)},
+                      {"start_s", number(e.start_s)},
+                      {"end_s", number(e.end_s)},
+                      {"frames", e.frames}});
   for (const AccelerationPeak& p : r.quality.largest_accelerations)
-    accelerations.push_back({{"coordinate", p.coordinate}, {"unit", p.revolute ? "rad/s^2" : "m/s^2"},
-                             {"value", number(p.value)}, {"time_s", number(p.time_s)}, {"implausible", p.implausible}});
+    accelerations.push_back({{"coordinate", p.coordinate},
+                             {"unit", p.revolute ? "rad/s^2" : "m/s^2"},
+                             {"value", number(p.value)},
+                             {"time_s", number(p.time_s)},
+                             {"implausible", p.implausible}});
   return {{"converged", r.solve_stop.converged},
           {"variables_on_bounds", r.on_bounds.size()},
           {"on_bounds", r.on_bounds},
@@ -167,7 +177,8 @@ std::string formatSummaryJson(const RunConfig& cfg, const RunResult& r, const Su
   o["model_file"] = cfg.model_path;
   o["dof"] = r.model.nv();
   o["dof_independent"] = r.initial.q0.size();
-  o["window_s"] = Json::array({number(r.trial.markers.times[0]), number(r.trial.markers.times[r.trial.markers.numFrames() - 1])});
+  o["window_s"] =
+      Json::array({number(r.trial.markers.times[0]), number(r.trial.markers.times[r.trial.markers.numFrames() - 1])});
   o["window"] = r.trial.window.description;
   // The feet's stances over the trial and the gait events they give: the report shows the ones
   // just before the window, what the window was cut from.
@@ -192,8 +203,10 @@ std::string formatSummaryJson(const RunConfig& cfg, const RunResult& r, const Su
   o["state_only_cost"] = number(r.state_only_cost);
   o["final_true_cost"] = number(r.final_true_cost);
   o["wall_time_s"] = number(r.warm_start.wall_time_s + r.solve.wall_time_s);
-  o["jacobian_s_per_iteration"] = number(r.solve.jacobian_evaluations ? r.solve.jacobian_time_s / r.solve.jacobian_evaluations : 0.0);
-  o["jacobian_share_of_wall_time"] = number(r.solve.wall_time_s > 0 ? r.solve.jacobian_time_s / r.solve.wall_time_s : 0.0);
+  o["jacobian_s_per_iteration"] =
+      number(r.solve.jacobian_evaluations ? r.solve.jacobian_time_s / r.solve.jacobian_evaluations : 0.0);
+  o["jacobian_share_of_wall_time"] =
+      number(r.solve.wall_time_s > 0 ? r.solve.jacobian_time_s / r.solve.wall_time_s : 0.0);
   o["initial_cost"] = number(r.solve.initial_cost);
   o["final_cost"] = number(r.solve.final_cost);
   o["residual_max_force_N"] = number(r.rollout.max_residual_force);
@@ -207,7 +220,8 @@ std::string formatSummaryJson(const RunConfig& cfg, const RunResult& r, const Su
   if (r.registration) {
     Json tracks = Json::array();
     for (const TrackRegistration& g : r.registration->tracks)
-      tracks.push_back({{"load", g.load}, {"cop_offset_mm", triple(1000.0 * g.cop_offset)},
+      tracks.push_back({{"load", g.load},
+                        {"cop_offset_mm", triple(1000.0 * g.cop_offset)},
                         {"yaw_moment_at_weight_Nm", number(g.yaw_moment_at_weight)}});
     o["load_registration"] = {{"mode", cfg.registration.mode},
                               {"tracks", tracks},
@@ -222,7 +236,7 @@ std::string formatSummaryJson(const RunConfig& cfg, const RunResult& r, const Su
   o["max_mm"] = number(1000 * prep::groupStats(r.rea, "all").max);
   o["ik_rms_mm"] = rmsJson(r.ik, r);
   o["hindfoot_best_case_rms_mm"] = {{"right", number(bestCaseRms(r, "right_hindfoot"))},
-                                     {"left", number(bestCaseRms(r, "left_hindfoot"))}};
+                                    {"left", number(bestCaseRms(r, "left_hindfoot"))}};
   Json hind = Json::object(), clusters = Json::object();
   for (const prep::BestCaseRow& b : r.best_case) {
     hind[b.name] = number(1000 * b.ik.rms);
@@ -241,7 +255,8 @@ std::string formatSummaryJson(const RunConfig& cfg, const RunResult& r, const Su
   o["quality"] = qualityJson(r);
   // The root rows of the REA's joint moments are its eliminated residual; the IK motion's are
   // what a lab's inverse dynamics leaves at the pelvis.
-  o["joint_kinetics"] = {{"root_rows_max", number(r.root_rows_max)}, {"ik_root_rows_max", number(r.ik_root_rows_max)},
+  o["joint_kinetics"] = {{"root_rows_max", number(r.root_rows_max)},
+                         {"ik_root_rows_max", number(r.ik_root_rows_max)},
                          {"mass_kg", number(r.model.totalMass())}};
   Json warnings = Json::array();
   for (const RunWarning& w : r.warnings) warnings.push_back({{"code", w.code}, {"message", w.message}});
@@ -261,16 +276,14 @@ std::string formatSummaryJson(const RunConfig& cfg, const RunResult& r, const Su
 std::string formatReport(const RunConfig& cfg, const RunResult& r) {
   std::ostringstream o;
   char line[512];
-  o << "REA run, mods " << cfg.mods.label() << " on " << r.trial_name << " ("
-    << r.trial.window.description << ")\n";
+  o << "REA run, mods " << cfg.mods.label() << " on " << r.trial_name << " (" << r.trial.window.description << ")\n";
   o << "model " << cfg.model_path << " (" << r.model.nv() << " DOF)\n" << r.layout_summary;
   if (r.warm_start.iterations > 0)
-    o << "warm start (initial state alone): " << r.warm_start.iterations << " iterations, "
-      << r.warm_start.termination << "\n";
+    o << "warm start (initial state alone): " << r.warm_start.iterations << " iterations, " << r.warm_start.termination
+      << "\n";
   o << "solver: " << r.solve.iterations << " iterations, " << r.solve.termination << "\n";
   std::snprintf(line, sizeof line, "time: %.2f s (normal equations %.2f s in %d evaluations)\n",
-                r.warm_start.wall_time_s + r.solve.wall_time_s, r.solve.jacobian_time_s,
-                r.solve.jacobian_evaluations);
+                r.warm_start.wall_time_s + r.solve.wall_time_s, r.solve.jacobian_time_s, r.solve.jacobian_evaluations);
   o << line;
   std::snprintf(line, sizeof line,
                 "pelvis residuals (every integrator stage and frame): max |F| %.3g N, max |M| %.3g N m\n\n",
@@ -281,8 +294,8 @@ std::string formatReport(const RunConfig& cfg, const RunResult& r) {
     std::snprintf(line, sizeof line,
                   "the IK motion's residuals (what the REA removes): RMS |F| %.1f N, |M| %.1f N m "
                   "(about the COM); means F (%.1f, %.1f, %.1f) N, M (%.1f, %.1f, %.1f) N m\n\n",
-                  normRms(r.initial_residuals, 0), normRms(r.initial_residuals, 3), mf[0], mf[1],
-                  mf[2], mm[0], mm[1], mm[2]);
+                  normRms(r.initial_residuals, 0), normRms(r.initial_residuals, 3), mf[0], mf[1], mf[2], mm[0], mm[1],
+                  mm[2]);
     o << line;
   }
   if (r.registration) {
@@ -307,15 +320,15 @@ std::string formatReport(const RunConfig& cfg, const RunResult& r) {
   for (const std::string& g : summaryGroups()) {
     const prep::ErrorStats a = statsOfGroup(r.rea, r, g), b = statsOfGroup(r.ik, r, g);
     if (!a.samples) continue;
-    std::snprintf(line, sizeof line, "%-10s %9.2f %9.2f %9.2f %9.2f\n", g.c_str(), 1000 * a.rms,
-                  1000 * a.max, 1000 * b.rms, 1000 * b.max);
+    std::snprintf(line, sizeof line, "%-10s %9.2f %9.2f %9.2f %9.2f\n", g.c_str(), 1000 * a.rms, 1000 * a.max,
+                  1000 * b.rms, 1000 * b.max);
     o << line;
   }
   if (!r.best_case.empty()) {
     o << "\nfree-body best case (cluster fitted as an isolated rigid body) vs REA, RMS mm\n";
     for (const prep::BestCaseRow& b : r.best_case) {
-      std::snprintf(line, sizeof line, "%-16s best %7.2f  REA %7.2f  (+%.2f)\n", b.name.c_str(),
-                    1000 * b.best.rms, 1000 * b.ik.rms, 1000 * (b.ik.rms - b.best.rms));
+      std::snprintf(line, sizeof line, "%-16s best %7.2f  REA %7.2f  (+%.2f)\n", b.name.c_str(), 1000 * b.best.rms,
+                    1000 * b.ik.rms, 1000 * (b.ik.rms - b.best.rms));
       o << line;
     }
   }
@@ -323,8 +336,8 @@ std::string formatReport(const RunConfig& cfg, const RunResult& r) {
   for (size_t k = 0; k < r.markers.size(); ++k) {
     const prep::ErrorStats a = prep::markerStats(r.rea, {r.markers[k].name});
     const prep::ErrorStats b = prep::markerStats(r.ik, {r.markers[k].name});
-    std::snprintf(line, sizeof line, "  %-16s %7.2f / %7.2f  w %g\n", r.markers[k].name.c_str(),
-                  1000 * a.rms, 1000 * b.rms, r.markers[k].weight);
+    std::snprintf(line, sizeof line, "  %-16s %7.2f / %7.2f  w %g\n", r.markers[k].name.c_str(), 1000 * a.rms,
+                  1000 * b.rms, r.markers[k].weight);
     o << line;
   }
   for (const RunWarning& w : r.warnings) o << "warning: " << w.message << "\n";
@@ -338,9 +351,9 @@ std::string formatParameterTable(const RunResult& r) {
     const DesignVariable& v = r.variables[i];
     if (v.group < VarGroup::Mass) continue;
     const double half = 0.5 * (v.upper - v.lower), change = r.solution[i] - v.initial;
-    o << v.name << "," << groupName(v.group) << "," << num(v.initial, 10) << ","
-      << num(r.solution[i], 10) << "," << num(v.lower, 10) << "," << num(v.upper, 10) << ","
-      << num(half > 0 ? 100.0 * std::abs(change) / half : 0.0, 4) << "\n";
+    o << v.name << "," << groupName(v.group) << "," << num(v.initial, 10) << "," << num(r.solution[i], 10) << ","
+      << num(v.lower, 10) << "," << num(v.upper, 10) << "," << num(half > 0 ? 100.0 * std::abs(change) / half : 0.0, 4)
+      << "\n";
   }
   return o.str();
 }
@@ -383,12 +396,12 @@ void writeTrialFiles(io::OutputSet& out, const RunConfig& cfg, const RunResult& 
   writeText(file("report"), formatReport(cfg, r));
 }
 
-void writeModelFiles(io::OutputSet& out, const RunConfig& cfg, const RunResult& r,
-                     const std::string& stem, const std::string& trials) {
+void writeModelFiles(io::OutputSet& out, const RunConfig& cfg, const RunResult& r, const std::string& stem,
+                     const std::string& trials) {
   const std::string urdf_name = outputName("calibrated_urdf", stem);
-  model::saveUrdf(r.model, r.final_point.params, out.add(urdf_name),
-                  "calibrated by rea_calibrate (mods " + cfg.mods.label() + ") on " + trials +
-                      " from " + cfg.model_path);
+  model::saveUrdf(
+      r.model, r.final_point.params, out.add(urdf_name),
+      "calibrated by rea_calibrate (mods " + cfg.mods.label() + ") on " + trials + " from " + cfg.model_path);
   model::MarkerSet set = r.marker_set;
   set.model = urdf_name;
   model::saveMarkerSet(set, out.add(outputName("calibrated_markers", stem)),

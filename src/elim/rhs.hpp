@@ -40,15 +40,13 @@ inline int worstCoordinate(const Eigen::VectorXd& q, const Eigen::VectorXd& v, d
 }
 
 /// Throws DivergenceError when the state at t is non-finite or runaway.
-inline void checkState(const ClosedLoopModel& cl, double t, const Eigen::VectorXd& q,
-                       const Eigen::VectorXd& v) {
+inline void checkState(const ClosedLoopModel& cl, double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
   double worst_v = 0.0;
   const int worst = worstCoordinate(q, v, &worst_v);
   if (worst_v <= kRunawayVelocity) return;
   std::ostringstream m;
   m.precision(4);
-  m << "the closed loop diverged at t = " << t << " s of the window: coordinate "
-    << reducedName(cl, worst) << " has "
+  m << "the closed loop diverged at t = " << t << " s of the window: coordinate " << reducedName(cl, worst) << " has "
     << (std::isfinite(worst_v) ? "velocity " + std::to_string(worst_v) : "a non-finite value");
   throw DivergenceError(m.str(), t, reducedName(cl, worst));
 }
@@ -60,8 +58,7 @@ class Rhs {
       : cl_(cl), point_(point), work_(cl), ref_(cl.n()), qdd_(cl.n()) {}
   const Eigen::VectorXd& operator()(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
     point_.curves.evaluate(t, ref_);
-    closedLoopAcceleration<double>(cl_, point_.params, t, q, v, ref_, point_.kp, point_.kv,
-                                   work_, qdd_);
+    closedLoopAcceleration<double>(cl_, point_.params, t, q, v, ref_, point_.kp, point_.kv, work_, qdd_);
     double f = 0, m = 0;
     residualLoad(work_, qdd_, &f, &m);
     max_force = std::max(max_force, std::isfinite(f) ? f : INFINITY);

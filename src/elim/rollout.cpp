@@ -23,8 +23,8 @@ struct StageArg {
 
 /// RK4 over the frame times; `on_stage(t, q, v)` sees every stage argument in order.
 template <class OnStage>
-Rollout rk4Loop(const ClosedLoopModel& cl, const DesignPoint& point,
-                const Eigen::VectorXd& frame_times, int substeps, OnStage on_stage) {
+Rollout rk4Loop(const ClosedLoopModel& cl, const DesignPoint& point, const Eigen::VectorXd& frame_times, int substeps,
+                OnStage on_stage) {
   const int n = cl.n(), frames = int(frame_times.size());
   Rhs f(cl, point);
   Rollout r;
@@ -115,11 +115,28 @@ struct DerivativeWork {
   Eigen::VectorXd dAty_full, dAty_reduced;
 
   DerivativeWork(const ClosedLoopModel& cl, const DesignLayout& layout, const Eigen::VectorXd& p)
-      : dwork(cl), jwork(cl), ref(cl.n()), qdd(cl.n()), q(cl.n()), v(cl.n()), qdd_jet(cl.n()),
-        pj(layout.paramCount()), Aplus(cl.n(), 6), dA(6, cl.n()), dstar(cl.n()), gain_dir(cl.n()),
-        C0(cl.n(), kCurveTerms), inertial(cl, layout, p), v_full(cl.reduction.nFull()),
-        qdd_full(cl.reduction.nFull()), wb(cl.reduction.nFull()), Uq(6, cl.n()), Uv(6, cl.n()),
-        Dq(cl.n(), cl.n()), AplusSt(cl.n(), 6), dAty_full(cl.reduction.nFull()),
+      : dwork(cl),
+        jwork(cl),
+        ref(cl.n()),
+        qdd(cl.n()),
+        q(cl.n()),
+        v(cl.n()),
+        qdd_jet(cl.n()),
+        pj(layout.paramCount()),
+        Aplus(cl.n(), 6),
+        dA(6, cl.n()),
+        dstar(cl.n()),
+        gain_dir(cl.n()),
+        C0(cl.n(), kCurveTerms),
+        inertial(cl, layout, p),
+        v_full(cl.reduction.nFull()),
+        qdd_full(cl.reduction.nFull()),
+        wb(cl.reduction.nFull()),
+        Uq(6, cl.n()),
+        Uv(6, cl.n()),
+        Dq(cl.n(), cl.n()),
+        AplusSt(cl.n(), 6),
+        dAty_full(cl.reduction.nFull()),
         dAty_reduced(cl.n()) {
     std::vector<bool> done(layout.paramCount(), false);
     for (int k : inertial.handled()) done[k] = true;
@@ -129,8 +146,8 @@ struct DerivativeWork {
       jet_params.push_back(k);
       const int flat = layout.variables()[layout.paramOffset() + k].index;
       if (flat < joint_entries)
-        placements.push_back({k, flat / model::Parameters<double>::kPerJoint,
-                              flat % model::Parameters<double>::kPerJoint});
+        placements.push_back(
+            {k, flat / model::Parameters<double>::kPerJoint, flat % model::Parameters<double>::kPerJoint});
       else
         jet_only.push_back(k);
     }
@@ -145,8 +162,8 @@ struct DerivativeWork {
 ///   dA q̈ + db = St dF   (A q̈ + b = 0 removes dSt's term),
 ///   P dAᵀy = P Gᵀ dA'ᵀ (Stᵀ y)   (P removes the rest, which lies in A's row space),
 /// and reduced directions are the full ones combined by G (2BJM-D's coupled coordinates).
-void analyticColumns(const ClosedLoopModel& cl, const DesignPoint& point, const StageArg& arg,
-                     DerivativeWork& w, StageDerivatives& d) {
+void analyticColumns(const ClosedLoopModel& cl, const DesignPoint& point, const StageArg& arg, DerivativeWork& w,
+                     StageDerivatives& d) {
   const dynamics::CoordinateReduction& red = cl.reduction;
   const int n = cl.n(), nf = red.nFull();
   const dynamics::Data<double>& data = w.dwork.data;
@@ -155,8 +172,7 @@ void analyticColumns(const ClosedLoopModel& cl, const DesignPoint& point, const 
   Eigen::Matrix<double, 6, 6> St;
   for (int j = 0; j < 6; ++j) St.row(j) = data.Sw[j].transpose();
   const Vec6<double> y_world = St.transpose() * w.dwork.y;
-  dynamics::wholeBodyForceDerivatives(*cl.model, data, w.v_full, w.qdd_full, cl.gravity, y_world,
-                                      w.wb);
+  dynamics::wholeBodyForceDerivatives(*cl.model, data, w.v_full, w.qdd_full, cl.gravity, y_world, w.wb);
   w.Uq.setZero();
   w.Uv.setZero();
   w.Dq.setZero();
@@ -165,8 +181,7 @@ void analyticColumns(const ClosedLoopModel& cl, const DesignPoint& point, const 
     const double g = red.factorOf(i);
     w.Uq.col(k) += g * w.wb.dF_dq.col(i);
     w.Uv.col(k) += g * w.wb.dF_dv.col(i);
-    for (int j = 0; j < nf; ++j)
-      w.Dq(red.reducedIndexOf(j), k) += red.factorOf(j) * g * w.wb.dAty_dq(j, i);
+    for (int j = 0; j < nf; ++j) w.Dq(red.reducedIndexOf(j), k) += red.factorOf(j) * g * w.wb.dAty_dq(j, i);
   }
   for (int k = 0; k < n; ++k) w.Dq(k, k) += point.kp[k];  // dq̈* = −kp dq (Eq. 2)
   w.AplusSt.noalias() = w.Aplus * St;
@@ -176,11 +191,9 @@ void analyticColumns(const ClosedLoopModel& cl, const DesignPoint& point, const 
   d.Fx.rightCols(n).noalias() -= w.AplusSt * w.Uv;
   // Joint placements: the same with the subtree displaced by the placement's screw.
   for (const DerivativeWork::Placement& pl : w.placements) {
-    const Vec6<double> xi =
-        dynamics::placementScrew(*cl.model, point.params, data, pl.joint, pl.component);
+    const Vec6<double> xi = dynamics::placementScrew(*cl.model, point.params, data, pl.joint, pl.component);
     Vec6<double> dF;
-    dynamics::subtreeDisplacementDerivatives(*cl.model, data, w.wb, pl.joint, xi, y_world, dF,
-                                             w.dAty_full);
+    dynamics::subtreeDisplacementDerivatives(*cl.model, data, w.wb, pl.joint, xi, y_world, dF, w.dAty_full);
     red.reduceVector(w.dAty_full, w.dAty_reduced);
     auto col = d.Fpi.col(pl.param);
     col.noalias() = -d.P * w.dAty_reduced;
@@ -188,13 +201,11 @@ void analyticColumns(const ClosedLoopModel& cl, const DesignPoint& point, const 
   }
 }
 
-void stageDerivatives(const ClosedLoopModel& cl, const DesignLayout& layout,
-                      const DesignPoint& point, const StageArg& arg, DerivativeWork& w,
-                      StageDerivatives& d) {
+void stageDerivatives(const ClosedLoopModel& cl, const DesignLayout& layout, const DesignPoint& point,
+                      const StageArg& arg, DerivativeWork& w, StageDerivatives& d) {
   const int n = cl.n(), np = layout.paramCount(), G = layout.count(VarGroup::Gain);
   point.curves.evaluate(arg.t, w.ref);
-  closedLoopAcceleration<double>(cl, point.params, arg.t, arg.q, arg.v, w.ref, point.kp,
-                                 point.kv, w.dwork, w.qdd);
+  closedLoopAcceleration<double>(cl, point.params, arg.t, arg.q, arg.v, w.ref, point.kp, point.kv, w.dwork, w.qdd);
   // Eq. 1's projector and A⁺ (Eq. 1e's generalisation while an estimated load is active).
   rootNullProjector(w.dwork.A, w.dwork.F, d.P, w.Aplus);
   for (int j = 0; j < n; ++j)
@@ -240,9 +251,12 @@ void stageDerivatives(const ClosedLoopModel& cl, const DesignLayout& layout,
     bool seeded_params = false;
     for (size_t k = 0; k < 8 && d0 + k < dirs.size(); ++k) {
       const int dir = dirs[d0 + k];
-      if (dir < n) w.q[dir].v[k] = 1.0;
-      else if (dir < 2 * n) w.v[dir - n].v[k] = 1.0;
-      else seeded_params = true;
+      if (dir < n)
+        w.q[dir].v[k] = 1.0;
+      else if (dir < 2 * n)
+        w.v[dir - n].v[k] = 1.0;
+      else
+        seeded_params = true;
     }
     const model::Parameters<Jet8>* params = &w.params_plain;
     if (seeded_params) {
@@ -266,8 +280,10 @@ void stageDerivatives(const ClosedLoopModel& cl, const DesignLayout& layout,
         for (int i = 0; i < 6; ++i)
           for (int j = 0; j < 6; ++j) w.u[i] -= w.Djet(i, j).v[k] * w.dwork.y[j];
       w.dstar.noalias() = -w.dA.transpose() * w.dwork.y;
-      if (dir < n) w.dstar[dir] -= point.kp[dir];
-      else if (dir < 2 * n) w.dstar[dir - n] -= point.kv[dir - n];
+      if (dir < n)
+        w.dstar[dir] -= point.kp[dir];
+      else if (dir < 2 * n)
+        w.dstar[dir - n] -= point.kv[dir - n];
       auto col = dir < 2 * n ? d.Fx.col(dir) : d.Fpi.col(dir - 2 * n);
       col.noalias() = d.P * w.dstar;
       col.noalias() -= w.Aplus * w.u;
@@ -342,8 +358,8 @@ struct ScheduleRecorder {
 
 }  // namespace
 
-EdgeSchedule edgeScheduleOf(const ClosedLoopModel& cl_in, const DesignPoint& point,
-                            const Eigen::VectorXd& frame_times, int substeps) {
+EdgeSchedule edgeScheduleOf(const ClosedLoopModel& cl_in, const DesignPoint& point, const Eigen::VectorXd& frame_times,
+                            int substeps) {
   if (cl_in.estimated.empty()) return {};
   ClosedLoopModel cl = cl_in;
   cl.estimated.schedule = EdgeSchedule();
@@ -359,21 +375,19 @@ EdgeSchedule edgeScheduleOf(const ClosedLoopModel& cl_in, const DesignPoint& poi
   return rec.schedule;
 }
 
-Rollout rolloutRk4(const ClosedLoopModel& cl, const DesignPoint& point,
-                   const Eigen::VectorXd& frame_times, int substeps) {
-  return rk4Loop(cl, point, frame_times, substeps,
-                 [](double, const Eigen::VectorXd&, const Eigen::VectorXd&) {});
+Rollout rolloutRk4(const ClosedLoopModel& cl, const DesignPoint& point, const Eigen::VectorXd& frame_times,
+                   int substeps) {
+  return rk4Loop(cl, point, frame_times, substeps, [](double, const Eigen::VectorXd&, const Eigen::VectorXd&) {});
 }
 
-Rollout rollout(const ClosedLoopModel& cl, const DesignPoint& point,
-                const Eigen::VectorXd& frame_times, const IntegratorOptions& options) {
+Rollout rollout(const ClosedLoopModel& cl, const DesignPoint& point, const Eigen::VectorXd& frame_times,
+                const IntegratorOptions& options) {
   if (options.kind == Integrator::Cvodes) return rolloutCvodes(cl, point, frame_times, options);
   return rolloutRk4(cl, point, frame_times, options.substeps);
 }
 
-Rollout rolloutRk4WithSensitivities(const ClosedLoopModel& cl, const DesignLayout& layout,
-                                    const Eigen::VectorXd& p, const Eigen::VectorXd& frame_times,
-                                    const IntegratorOptions& options,
+Rollout rolloutRk4WithSensitivities(const ClosedLoopModel& cl, const DesignLayout& layout, const Eigen::VectorXd& p,
+                                    const Eigen::VectorXd& frame_times, const IntegratorOptions& options,
                                     std::vector<Eigen::MatrixXd>& Sq) {
   const int n = cl.n(), N = layout.size(), frames = int(frame_times.size());
   const int m = options.substeps;
@@ -383,13 +397,12 @@ Rollout rolloutRk4WithSensitivities(const ClosedLoopModel& cl, const DesignLayou
   // them without allocating).
   std::vector<StageArg> stages(size_t(4) * m * (frames - 1), StageArg{0.0, Eigen::VectorXd(n), Eigen::VectorXd(n)});
   size_t next = 0;
-  Rollout r = rk4Loop(cl, point, frame_times, m,
-                      [&](double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
-                        StageArg& a = stages[next++];
-                        a.t = t;
-                        a.q = q;
-                        a.v = v;
-                      });
+  Rollout r = rk4Loop(cl, point, frame_times, m, [&](double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
+    StageArg& a = stages[next++];
+    a.t = t;
+    a.q = q;
+    a.v = v;
+  });
   // 2. Derivatives at every stage, in parallel over stages.
   std::vector<StageDerivatives> D(stages.size());
   parallelFor(int(stages.size()), options.threads, [&](int, int begin, int end) {
@@ -400,8 +413,7 @@ Rollout rolloutRk4WithSensitivities(const ClosedLoopModel& cl, const DesignLayou
   Sq.assign(frames, Eigen::MatrixXd(n, N));
   parallelFor(N, options.threads, [&](int, int c0, int c1) {
     const int nb = c1 - c0;
-    Eigen::MatrixXd S = Eigen::MatrixXd::Zero(2 * n, nb), Sarg(2 * n, nb), K(2 * n, nb),
-                    acc(2 * n, nb);
+    Eigen::MatrixXd S = Eigen::MatrixXd::Zero(2 * n, nb), Sarg(2 * n, nb), K(2 * n, nb), acc(2 * n, nb);
     for (int c = c0; c < c1 && c < 2 * n; ++c) S(c, c - c0) = 1.0;
     auto stageK = [&](int s, const Eigen::MatrixXd& arg) {
       K.topRows(n) = arg.bottomRows(n);

@@ -75,13 +75,11 @@ int rhsCallback(sunrealtype t, N_Vector y, N_Vector ydot, void* data) noexcept {
 void errorCallback(int, const char*, const char* function, char* msg, void* data) noexcept {
   try {
     static_cast<Callbacks*>(data)->message = std::string(function) + ": " + msg;
-  } catch (...) {
-  }
+  } catch (...) {}
 }
 
 void check(int flag, const char* call) {
-  if (flag < 0) throw std::runtime_error(std::string("CVODES setup: ") + call + " failed (" +
-                                         flagName(flag) + ")");
+  if (flag < 0) throw std::runtime_error(std::string("CVODES setup: ") + call + " failed (" + flagName(flag) + ")");
 }
 
 /// One CVODES integrator from (q0, v0) at t = 0; members are freed in reverse order.
@@ -123,8 +121,7 @@ class Cvodes {
   std::unique_ptr<void, MemoryFree> mem_;  // CVodeFree first: it still points at nls_
 };
 
-void checkInputs(const ClosedLoopModel& cl, const DesignPoint& point,
-                 const Eigen::VectorXd& frame_times) {
+void checkInputs(const ClosedLoopModel& cl, const DesignPoint& point, const Eigen::VectorXd& frame_times) {
   if (point.q0.size() != cl.n() || point.v0.size() != cl.n())
     throw std::invalid_argument("rolloutCvodes: the initial state does not match the model");
   if (frame_times.size() == 0 || frame_times[0] != 0.0)
@@ -134,22 +131,21 @@ void checkInputs(const ClosedLoopModel& cl, const DesignPoint& point,
       throw std::invalid_argument("rolloutCvodes: the frame times must increase");
 }
 
-DivergenceError solverFailure(const ClosedLoopModel& cl, double t, int flag,
-                              const Callbacks& callbacks, const Eigen::VectorXd& q,
-                              const Eigen::VectorXd& v) {
+DivergenceError solverFailure(const ClosedLoopModel& cl, double t, int flag, const Callbacks& callbacks,
+                              const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
   double worst_v = 0.0;
   const std::string dof = detail::reducedName(cl, detail::worstCoordinate(q, v, &worst_v));
   std::ostringstream m;
   m.precision(6);
-  m << "the closed loop diverged: CVODES stopped at t = " << t << " s of the window with "
-    << flagName(flag) << " (" << callbacks.message << "); worst coordinate " << dof;
+  m << "the closed loop diverged: CVODES stopped at t = " << t << " s of the window with " << flagName(flag) << " ("
+    << callbacks.message << "); worst coordinate " << dof;
   return DivergenceError(m.str(), t, dof);
 }
 
 }  // namespace
 
-Rollout rolloutCvodes(const ClosedLoopModel& cl, const DesignPoint& point,
-                      const Eigen::VectorXd& frame_times, const IntegratorOptions& options) {
+Rollout rolloutCvodes(const ClosedLoopModel& cl, const DesignPoint& point, const Eigen::VectorXd& frame_times,
+                      const IntegratorOptions& options) {
   checkInputs(cl, point, frame_times);
   const int n = cl.n(), frames = int(frame_times.size());
   detail::checkState(cl, 0.0, point.q0, point.v0);  // before CVODES sees a NaN

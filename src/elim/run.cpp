@@ -26,8 +26,7 @@ using config::ConfigNode;
 namespace {
 
 /// Full coordinates (frames x nv) of a .mot at the given times (linear interpolation).
-Eigen::MatrixXd motionAt(const std::string& path, const model::Model& model,
-                         const Eigen::VectorXd& times) {
+Eigen::MatrixXd motionAt(const std::string& path, const model::Model& model, const Eigen::VectorXd& times) {
   const io::Storage s = io::readStorage(path);
   for (int i = 1; i < s.numRows(); ++i)
     if (!(s.time[i] > s.time[i - 1]))
@@ -38,16 +37,15 @@ Eigen::MatrixXd motionAt(const std::string& path, const model::Model& model,
   Eigen::MatrixXd q(times.size(), model.nv());
   for (int j = 0; j < model.nv(); ++j) {
     const std::string& name = model.joints[j].name;
-    if (s.columnIndex(name) < 0)
-      throw io::InputError(path + ": no column '" + name + "' (the model's coordinate)");
+    if (s.columnIndex(name) < 0) throw io::InputError(path + ": no column '" + name + "' (the model's coordinate)");
     Eigen::VectorXd c = s.column(name);
     if (s.inDegrees && model.joints[j].type == model::JointType::Revolute) c *= M_PI / 180.0;
     for (int f = 0; f < times.size(); ++f) {
       const double t = times[f];
       if (t < s.time[0] - 1e-6 || t > s.time[s.numRows() - 1] + 1e-6)
         throw io::InputError(path + ": covers " + std::to_string(s.time[0]) + "-" +
-                             std::to_string(s.time[s.numRows() - 1]) + " s, the window needs " +
-                             std::to_string(t) + " s");
+                             std::to_string(s.time[s.numRows() - 1]) + " s, the window needs " + std::to_string(t) +
+                             " s");
       int i = int(std::upper_bound(s.time.data(), s.time.data() + s.numRows(), t) - s.time.data()) - 1;
       i = std::clamp(i, 0, s.numRows() - 2);
       const double w = std::clamp((t - s.time[i]) / (s.time[i + 1] - s.time[i]), 0.0, 1.0);
@@ -88,16 +86,16 @@ prep::IkSequence sequenceFrom(const model::Model& model, const std::vector<Track
 /// Residual load (dynamics::rootWrench of A q̈ + b − D y) and applied ground reactions at every
 /// frame: the measured (or registered) tracks, then each unmeasured stance's estimated load
 /// (Eq. 1e) as a track named "estimated_<foot>", zero outside its stance.
-void frameLoads(const ClosedLoopModel& cl, const DesignPoint& point, const Eigen::VectorXd& times,
-                double t0, const Rollout& ro, io::Storage& residuals, io::Storage& loads,
-                Eigen::MatrixXd& accelerations, std::vector<dynamics::Wrenches<double>>& wrenches) {
+void frameLoads(const ClosedLoopModel& cl, const DesignPoint& point, const Eigen::VectorXd& times, double t0,
+                const Rollout& ro, io::Storage& residuals, io::Storage& loads, Eigen::MatrixXd& accelerations,
+                std::vector<dynamics::Wrenches<double>>& wrenches) {
   const int frames = int(times.size()), n = cl.n();
   ClosedLoopWork<double> work(cl);
   CurvePoint ref(n);
   Eigen::VectorXd qdd(n);
   residuals = io::Storage();
   residuals.name = "pelvis residual load";
-  residuals.labels = {"residual_force_x", "residual_force_y", "residual_force_z",
+  residuals.labels = {"residual_force_x",  "residual_force_y",  "residual_force_z",
                       "residual_moment_x", "residual_moment_y", "residual_moment_z"};
   residuals.time = times.array() + t0;
   residuals.data.resize(frames, 6);
@@ -110,8 +108,7 @@ void frameLoads(const ClosedLoopModel& cl, const DesignPoint& point, const Eigen
   tracks.erase(std::unique(tracks.begin() + cl.loads.tracks.size(), tracks.end()), tracks.end());
   for (const std::string& name : tracks)
     for (const char* part : {"force_v", "point_p", "torque_"})
-      for (const char* axis : {"x", "y", "z"})
-        loads.labels.push_back(name + "_" + part + axis);
+      for (const char* axis : {"x", "y", "z"}) loads.labels.push_back(name + "_" + part + axis);
   loads.time = residuals.time;
   loads.data.setZero(frames, loads.labels.size());
   dynamics::Wrenches<double> w(cl.loads.tracks.size());
@@ -156,11 +153,11 @@ void frameLoads(const ClosedLoopModel& cl, const DesignPoint& point, const Eigen
 }
 
 /// The initial (IK) motion's pelvis residual load as a storage (motionResidualsAboutCom).
-io::Storage initialMotionResiduals(const ClosedLoopModel& cl, const DesignPoint& initial,
-                                   const Eigen::VectorXd& times, double t0) {
+io::Storage initialMotionResiduals(const ClosedLoopModel& cl, const DesignPoint& initial, const Eigen::VectorXd& times,
+                                   double t0) {
   io::Storage s;
   s.name = "pelvis residual load of the initial (IK) motion, moment about the centre of mass";
-  s.labels = {"residual_force_x", "residual_force_y", "residual_force_z",
+  s.labels = {"residual_force_x",      "residual_force_y",      "residual_force_z",
               "residual_moment_com_x", "residual_moment_com_y", "residual_moment_com_z"};
   s.time = times.array() + t0;
   s.data = motionResidualsAboutCom(cl, initial.curves, initial.params, times);
@@ -173,8 +170,8 @@ void checkBestCaseClusters(const RunConfig& cfg, const std::vector<TrackedMarker
   for (const auto& [name, list] : cfg.best_case) {
     int body = -1;
     for (const std::string& marker : list) {
-      const auto m = std::find_if(markers.begin(), markers.end(),
-                                  [&](const TrackedMarker& t) { return t.name == marker; });
+      const auto m =
+          std::find_if(markers.begin(), markers.end(), [&](const TrackedMarker& t) { return t.name == marker; });
       const std::string where = cfg.config_file + ": rea.best_case." + name + ": marker '" + marker + "'";
       if (m == markers.end()) throw io::InputError(where + " is not in both the marker set and the trial");
       if (body >= 0 && m->body != body) throw io::InputError(where + " is on another body than '" + list[0] + "'");
@@ -186,8 +183,8 @@ void checkBestCaseClusters(const RunConfig& cfg, const std::vector<TrackedMarker
 /// RK4 integrates the piecewise-linear loads to its order only when every force sample is a
 /// step boundary; otherwise each sample inside a step costs accuracy (README: RK4 against
 /// CVODES on the walking trial with its 600 Hz forces kept).
-void warnIfLoadsOffGrid(const Eigen::VectorXd& load_times, const Eigen::VectorXd& frame_times,
-                        double t0, const IntegratorOptions& o, std::vector<std::string>& warnings) {
+void warnIfLoadsOffGrid(const Eigen::VectorXd& load_times, const Eigen::VectorXd& frame_times, double t0,
+                        const IntegratorOptions& o, std::vector<std::string>& warnings) {
   if (o.kind != Integrator::Rk4) return;
   const double h = (frame_times[frame_times.size() - 1] / (frame_times.size() - 1)) / o.substeps;
   const double T = frame_times[frame_times.size() - 1];
@@ -239,8 +236,8 @@ std::string beyondRegistrationLimits(const LoadRegistrationOptions& o, const Loa
 /// registration of all tracks, and that to the loads as measured, each step warned: a fit
 /// that far off is a data problem to report, not a reason to refuse the trial (a running cycle
 /// whose last frames hold the onset of a stance asked a 587 mm offset of that track).
-void registerLoads(const LoadRegistrationOptions& o, const Eigen::VectorXd& frame_times,
-                   ClosedLoopModel& cl, RunResult& res) {
+void registerLoads(const LoadRegistrationOptions& o, const Eigen::VectorXd& frame_times, ClosedLoopModel& cl,
+                   RunResult& res) {
   const Eigen::MatrixXd moments =
       motionResidualsAboutCom(cl, res.initial.curves, res.initial.params, frame_times).rightCols(3);
   res.unregistered_mean_moment = moments.colwise().mean().transpose();
@@ -325,12 +322,15 @@ SolveSummary solveOverHorizon(const ReaProblem& problem, const Eigen::VectorXd& 
       return total;
     }
     p = stage.solution;
-    if (k == 0) total = stage;
-    else accumulate(total, stage);
+    if (k == 0)
+      total = stage;
+    else
+      accumulate(total, stage);
   }
   problem.setHorizon(int(problem.frameTimes().size()));
   total.horizon_stages = int(stages.size());
-  total.strategy = stages.size() > 1 ? "growing horizon (" + std::to_string(stages.size()) + " stages)" : "whole window";
+  total.strategy =
+      stages.size() > 1 ? "growing horizon (" + std::to_string(stages.size()) + " stages)" : "whole window";
   return total;
 }
 
@@ -424,15 +424,15 @@ SolveSummary solveMain(TrialSetup& s, const SolveOptions& given) {
 
 /// Loads the trial and its initial motion, fits the curves, builds layout and problem and runs
 /// the initial-state warm start; `cost` is the trial's share of the cost weights.
-std::unique_ptr<TrialSetup> prepareTrial(const RunConfig& cfg, const TrialInput& input,
-                                         const CostWeights& cost) {
+std::unique_ptr<TrialSetup> prepareTrial(const RunConfig& cfg, const TrialInput& input, const CostWeights& cost) {
   auto setup = std::make_unique<TrialSetup>();
   RunResult& res = setup->res;
   const config::ConfigNode& trial_node = input.trial_node;
   const std::string initial_motion = input.initial_motion.empty() ? cfg.initial_motion : input.initial_motion;
   res.model = model::loadUrdfFile(cfg.model_path);
   if (!res.model.hasSixDofRoot())
-    throw model::ModelError(cfg.model_path + ": the REA needs a 6-DOF pelvis root (3 prismatic + 3 revolute joints first)");
+    throw model::ModelError(cfg.model_path +
+                            ": the REA needs a 6-DOF pelvis root (3 prismatic + 3 revolute joints first)");
   if (!cfg.mod4.joints_where.empty())
     for (const std::string& name : cfg.mod4.joints)
       if (std::none_of(res.model.joints.begin(), res.model.joints.end(),
@@ -453,9 +453,10 @@ std::unique_ptr<TrialSetup> prepareTrial(const RunConfig& cfg, const TrialInput&
   const int frames = trial.markers.numFrames();
   if (frames < kMinWindowFrames) {
     const std::string key = trial_node.has("window") ? trial_node["window"].where() : trial_node.where() + ".window";
-    throw io::InputError(key + ": the window holds " + std::to_string(frames) + " marker frame(s); the REA's tracked " +
-                         "curves (Eq. 3: 20 coefficients, an initial value and an initial rate per coordinate) need at least " +
-                         std::to_string(kMinWindowFrames) + ": widen the window");
+    throw io::InputError(
+        key + ": the window holds " + std::to_string(frames) + " marker frame(s); the REA's tracked " +
+        "curves (Eq. 3: 20 coefficients, an initial value and an initial rate per coordinate) need at least " +
+        std::to_string(kMinWindowFrames) + ": widen the window");
   }
   const double t0 = trial.markers.times[0];
   setup->t0 = t0;
@@ -490,8 +491,7 @@ std::unique_ptr<TrialSetup> prepareTrial(const RunConfig& cfg, const TrialInput&
 
   setup->cl = std::make_unique<ClosedLoopModel>(model, GroundLoads::from(trial.loads, model, t0));
   notes.clear();
-  setup->cl->estimated = estimatedContactsOf(res.trial, model, res.marker_set, frame_times, t0, cfg.unmeasured,
-                                             notes);
+  setup->cl->estimated = estimatedContactsOf(res.trial, model, res.marker_set, frame_times, t0, cfg.unmeasured, notes);
   addWarnings(res.warnings, "stance", notes);
   const ClosedLoopModel& cl = *setup->cl;
   const dynamics::CoordinateReduction& red = cl.reduction;
@@ -504,21 +504,21 @@ std::unique_ptr<TrialSetup> prepareTrial(const RunConfig& cfg, const TrialInput&
   // The data checked before the solve: the residual the initial motion leaves (means over the
   // window, with the unmeasured stances' estimated loads), before any registration of the loads.
   const prep::PlateMass plates = prep::plateMass(trial, prep::footTracks(res.marker_set, trial.markers.names));
-  res.initial_check = checkInitialResiduals(*setup->cl, res.initial.curves, res.initial.params, frame_times,
-                                            plates.mass_kg);
+  res.initial_check =
+      checkInitialResiduals(*setup->cl, res.initial.curves, res.initial.params, frame_times, plates.mass_kg);
   addWarnings(res.warnings, "initial_residuals", res.initial_check.warnings);
   setup->measured_loads = setup->cl->loads;
   if (cfg.registration.enabled()) registerLoads(cfg.registration, frame_times, *setup->cl, res);
   std::vector<std::string> names;
   for (int i : red.independent()) names.push_back(model.joints[i].name);
-  setup->layout = std::make_unique<DesignLayout>(model, red, cfg.mods, paperGainGroups(names), cfg.gains,
-                                                 cfg.mod4, res.initial, frame_times);
+  setup->layout = std::make_unique<DesignLayout>(model, red, cfg.mods, paperGainGroups(names), cfg.gains, cfg.mod4,
+                                                 res.initial, frame_times);
   const DesignLayout& layout = *setup->layout;
   res.layout_summary = layout.summary();
   res.layout_counts = layout.counts();
   res.variables = layout.variables();
-  setup->problem = std::make_unique<ReaProblem>(cl, layout, res.markers, trial.markers, frame_times,
-                                                cfg.integrator, cost);
+  setup->problem =
+      std::make_unique<ReaProblem>(cl, layout, res.markers, trial.markers, frame_times, cfg.integrator, cost);
   res.p0 = layout.initialVector();
   if (cfg.warm_start && (cfg.mods.curves || cfg.mods.gains || cfg.mods.parameters)) {
     // The initial state first, alone (the original REA's 2n variables, cheap per iteration):
@@ -526,10 +526,8 @@ std::unique_ptr<TrialSetup> prepareTrial(const RunConfig& cfg, const TrialInput&
     // far from it (the IK curves' own initial state drifts by decimetres) slows the full solve.
     ModSwitches only_state;
     only_state.weights = cfg.mods.weights;
-    const DesignLayout state_layout(model, red, only_state, paperGainGroups(names), cfg.gains,
-                                    cfg.mod4, res.initial);
-    const ReaProblem state_problem(cl, state_layout, res.markers, trial.markers, frame_times,
-                                   cfg.integrator, cost);
+    const DesignLayout state_layout(model, red, only_state, paperGainGroups(names), cfg.gains, cfg.mod4, res.initial);
+    const ReaProblem state_problem(cl, state_layout, res.markers, trial.markers, frame_times, cfg.integrator, cost);
     SolveOptions o = cfg.solver;
     o.max_iterations = cfg.warm_start_iterations;
     o.stage = "warm start";
@@ -580,7 +578,8 @@ void jointKineticsOf(TrialSetup& setup, const Eigen::MatrixXd& q_full, const Eig
     setup.measured_loads.at(setup.frame_times[f], w);
     measured[size_t(f)] = w;
   }
-  const JointKinetics rea = jointKinetics(res.model, res.final_point.params, q_full, qd_full, qdd_full, wrenches, cl.gravity);
+  const JointKinetics rea =
+      jointKinetics(res.model, res.final_point.params, q_full, qd_full, qdd_full, wrenches, cl.gravity);
   const JointKinetics ik = jointKinetics(res.model, res.initial.params, q0, v0, a0, measured, cl.gravity);
   res.root_rows_max = rea.tau.leftCols(6).cwiseAbs().maxCoeff();
   res.ik_root_rows_max = ik.tau.leftCols(6).cwiseAbs().maxCoeff();
@@ -590,7 +589,8 @@ void jointKineticsOf(TrialSetup& setup, const Eigen::MatrixXd& q_full, const Eig
   res.joint_moments_per_kg = jointMomentsStorage(res.model, times, rea.tau, "net joint moments per kg " + of_rea, mass);
   res.joint_powers = jointPowersStorage(res.model, times, rea.power, "joint powers " + of_rea);
   res.ik_joint_moments = jointMomentsStorage(res.model, times, ik.tau, "net joint moments " + of_ik);
-  res.ik_joint_moments_per_kg = jointMomentsStorage(res.model, times, ik.tau, "net joint moments per kg " + of_ik, mass);
+  res.ik_joint_moments_per_kg =
+      jointMomentsStorage(res.model, times, ik.tau, "net joint moments per kg " + of_ik, mass);
   res.ik_joint_powers = jointPowersStorage(res.model, times, ik.power, "joint powers " + of_ik);
 }
 
@@ -656,10 +656,11 @@ RunResult finishTrial(const RunConfig& cfg, TrialSetup& setup, const Eigen::Vect
     const double weight = model.totalMass() * cl.gravity.norm();
     if (e.max_vertical_N > kPlausibleFootLoadBw * weight) {
       char line[300];
-      std::snprintf(line, sizeof line,
-                    "the estimated load on %s (%.2f-%.2f s) peaks at %.0f N, %.1f body weights: implausible for one foot; "
-                    "check that stance against the markers and the plates",
-                    e.link.c_str(), e.start_s, e.end_s, e.max_vertical_N, e.max_vertical_N / weight);
+      std::snprintf(
+          line, sizeof line,
+          "the estimated load on %s (%.2f-%.2f s) peaks at %.0f N, %.1f body weights: implausible for one foot; "
+          "check that stance against the markers and the plates",
+          e.link.c_str(), e.start_s, e.end_s, e.max_vertical_N, e.max_vertical_N / weight);
       res.quality.flags.push_back(line);
     }
   }
@@ -673,8 +674,8 @@ RunResult finishTrial(const RunConfig& cfg, TrialSetup& setup, const Eigen::Vect
     for (const auto& [name, list] : clusters) {
       if (list.size() < 3) {  // the automatic clusters of a marker set with few foot markers
         res.warnings.push_back({"best_case", name + ": " + std::to_string(list.size()) +
-                               " hindfoot marker(s); the free-body best case needs 3, not reported " +
-                               "(name three with rea.best_case)"});
+                                                 " hindfoot marker(s); the free-body best case needs 3, not reported " +
+                                                 "(name three with rea.best_case)"});
         continue;
       }
       prep::BestCaseRow row;

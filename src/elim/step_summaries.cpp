@@ -30,7 +30,8 @@ Json groupsJson(const prep::IkSequence& s) {
   Json o = Json::object();
   for (const std::string& g : prep::reportGroups()) {
     const prep::ErrorStats st = prep::groupStats(s, g);
-    o[g] = {{"rms", mm(st.rms, st.samples)}, {"max", mm(st.max, st.samples)},
+    o[g] = {{"rms", mm(st.rms, st.samples)},
+            {"max", mm(st.max, st.samples)},
             {"worst_frame_rms", mm(st.worst_frame_rms, st.samples)}};
   }
   return o;
@@ -40,8 +41,11 @@ Json markerRowsJson(const prep::IkSequence& raw, const prep::IkSequence* filtere
   Json a = Json::array();
   for (size_t k = 0; k < raw.markers.size(); ++k) {
     const prep::ErrorStats st = prep::markerStats(raw, {raw.markers[k]});
-    Json row = {{"name", raw.markers[k]}, {"segment", raw.groups[k]}, {"rms_mm", mm(st.rms, st.samples)},
-                {"max_mm", mm(st.max, st.samples)}, {"frames", st.samples}};
+    Json row = {{"name", raw.markers[k]},
+                {"segment", raw.groups[k]},
+                {"rms_mm", mm(st.rms, st.samples)},
+                {"max_mm", mm(st.max, st.samples)},
+                {"frames", st.samples}};
     if (filtered) {
       const prep::ErrorStats f = prep::markerStats(*filtered, {raw.markers[k]});
       row["target_rms_mm"] = mm(f.rms, f.samples);
@@ -54,8 +58,7 @@ Json markerRowsJson(const prep::IkSequence& raw, const prep::IkSequence* filtere
 }  // namespace
 
 std::string formatIkSummaryJson(const prep::IkRunConfig& cfg, const prep::Trial& trial, const prep::IkRunResult& r,
-                                const InitialResidualCheck* check, const StepFiles& files,
-                                const std::string& program) {
+                                const InitialResidualCheck* check, const StepFiles& files, const std::string& program) {
   Json o;
   o["schema_version"] = kStepSummarySchemaVersion;
   o["step"] = "ik";
@@ -76,7 +79,8 @@ std::string formatIkSummaryJson(const prep::IkRunConfig& cfg, const prep::Trial&
                            {"samples_total", r.plate_mass.samples_total},
                            {"excluded_s", excluded}};
   if (trial.hasForces())
-    summary_json::stancesJson(prep::checkContacts(trial, prep::footTracks(r.marker_set, trial.markers.names)).stances, o);
+    summary_json::stancesJson(prep::checkContacts(trial, prep::footTracks(r.marker_set, trial.markers.names)).stances,
+                              o);
   else
     summary_json::stancesJson({}, o);
   const bool filtered = trial.settings.markersHz > 0;
@@ -89,7 +93,9 @@ std::string formatIkSummaryJson(const prep::IkRunConfig& cfg, const prep::Trial&
   o["markers"] = markerRowsJson(r.raw, filtered ? &r.sequence : nullptr);
   Json best = Json::array();
   for (const prep::BestCaseRow& b : r.best_case)
-    best.push_back({{"name", b.name}, {"markers", b.markers}, {"best_rms_mm", mm(b.best.rms, b.best.samples)},
+    best.push_back({{"name", b.name},
+                    {"markers", b.markers},
+                    {"best_rms_mm", mm(b.best.rms, b.best.samples)},
                     {"ik_rms_mm", mm(b.ik.rms, b.ik.samples)}});
   o["best_case"] = best;
   if (check) o["initial_residuals"] = summary_json::initialCheckJson(*check);
@@ -119,14 +125,19 @@ std::string formatScaleSummaryJson(const prep::ScaleConfig& cfg, const prep::Sca
   o["lengths_m"] = lengths;
   Json checks = Json::array();
   for (const prep::PlausibilityCheck& c : r.plausibility)
-    checks.push_back({{"name", c.name}, {"measured_m", number(c.measured)}, {"generic_m", number(c.generic)},
-                      {"kind", c.width ? "width (generic: its upper bound)" : "length (generic: de Leva for the height)"},
-                      {"plausible", c.plausible}});
+    checks.push_back(
+        {{"name", c.name},
+         {"measured_m", number(c.measured)},
+         {"generic_m", number(c.generic)},
+         {"kind", c.width ? "width (generic: its upper bound)" : "length (generic: de Leva for the height)"},
+         {"plausible", c.plausible}});
   o["plausibility"] = checks;
   Json residuals = Json::array();
   for (const prep::MarkerResidual& m : r.residuals)
-    residuals.push_back({{"name", m.name}, {"before_mm", number(1000.0 * m.before)},
-                         {"after_mm", number(1000.0 * m.after)}, {"virtual", m.virtual_marker}});
+    residuals.push_back({{"name", m.name},
+                         {"before_mm", number(1000.0 * m.before)},
+                         {"after_mm", number(1000.0 * m.after)},
+                         {"virtual", m.virtual_marker}});
   o["marker_residuals"] = residuals;
   o["offsets_moved"] = r.moved;
   o["offsets_kept"] = r.kept;
@@ -141,8 +152,10 @@ std::string formatScaleSummaryJson(const prep::ScaleConfig& cfg, const prep::Sca
     for (const auto& [g, v] : m.group_rms) groups[g] = number(1000.0 * v);
     Json functional = Json::array();
     for (const prep::FunctionalJoint& f : m.functional)
-      functional.push_back({{"joint", f.joint}, {"residual_mm", number(1000.0 * f.residual_m)},
-                            {"hinge_ratio", number(f.hinge_ratio)}, {"frames", f.frames}});
+      functional.push_back({{"joint", f.joint},
+                            {"residual_mm", number(1000.0 * f.residual_m)},
+                            {"hinge_ratio", number(f.hinge_ratio)},
+                            {"frames", f.frames}});
     o["motion_fit"] = {{"span_s", Json::array({number(m.span_start), number(m.span_end)})},
                        {"frames", m.frame_times.size()},
                        {"frames_skipped", m.frames_skipped},

@@ -37,8 +37,11 @@ inline Json initialCheckJson(const InitialResidualCheck& c) {
 inline void stancesJson(const std::vector<prep::Stance>& stances, Json& o) {
   Json a = Json::array(), events = Json::array();
   for (const prep::Stance& s : stances) {
-    a.push_back({{"body", s.body}, {"start_s", number(s.start)}, {"end_s", number(s.end)},
-                 {"floor_height_m", number(s.floor_height)}, {"measured", s.measured},
+    a.push_back({{"body", s.body},
+                 {"start_s", number(s.start)},
+                 {"end_s", number(s.end)},
+                 {"floor_height_m", number(s.floor_height)},
+                 {"measured", s.measured},
                  {"loaded_share", number(s.coverage)}});
     if (!s.from_start) events.push_back({{"time_s", number(s.start)}, {"foot", s.body}, {"event", "strike"}});
     if (!s.to_end) events.push_back({{"time_s", number(s.end)}, {"foot", s.body}, {"event", "off"}});

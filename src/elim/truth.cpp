@@ -40,8 +40,10 @@ double number(const std::string& path, int line, const std::string& text) {
 std::pair<std::string, std::string> truthKey(const std::string& variable) {
   const size_t colon = variable.find(':');
   std::string what = variable.substr(0, colon), name = variable.substr(colon + 1);
-  if (what.rfind("origin_", 0) == 0) what = what.substr(7);
-  else if (what == "Ixx" || what == "Iyy" || what == "Izz") what = "i" + what.substr(1);
+  if (what.rfind("origin_", 0) == 0)
+    what = what.substr(7);
+  else if (what == "Ixx" || what == "Iyy" || what == "Izz")
+    what = "i" + what.substr(1);
   return {name, what};
 }
 
@@ -54,12 +56,16 @@ std::string compareWithTruth(const std::string& truth_csv, const std::string& pa
     if (t[i].size() != 5) throw io::InputError(truth_csv + ":" + std::to_string(i + 1) + ": expected 5 columns");
     truth[{t[i][1], t[i][2]}] = number(truth_csv, int(i + 1), t[i][4]);
   }
-  struct Sums { double initial = 0, calibrated = 0; int count = 0; };
+  struct Sums {
+    double initial = 0, calibrated = 0;
+    int count = 0;
+  };
   std::map<std::string, Sums> groups;
   std::vector<std::string> order;
   const auto p = readCsv(parameters_csv);
   for (size_t i = 1; i < p.size(); ++i) {
-    if (p[i].size() < 4) throw io::InputError(parameters_csv + ":" + std::to_string(i + 1) + ": expected at least 4 columns");
+    if (p[i].size() < 4)
+      throw io::InputError(parameters_csv + ":" + std::to_string(i + 1) + ": expected at least 4 columns");
     const auto key = truthKey(p[i][0]);
     const auto it = truth.find(key);
     if (it == truth.end())
@@ -83,8 +89,8 @@ std::string compareWithTruth(const std::string& truth_csv, const std::string& pa
     const bool length = g == "com" || g == "joint_position";
     const double k = angle ? 180.0 / M_PI : length ? 1000.0 : 1.0;
     const char* unit = angle ? "deg" : length ? "mm" : g == "mass" ? "kg" : "kg m2";
-    std::snprintf(line, sizeof line, "%-18s %6d %12.4g %12.4g   %5.1f %%   (%s)\n", g.c_str(),
-                  s.count, k * a, k * b, a > 0 ? 100.0 * (1.0 - b / a) : 0.0, unit);
+    std::snprintf(line, sizeof line, "%-18s %6d %12.4g %12.4g   %5.1f %%   (%s)\n", g.c_str(), s.count, k * a, k * b,
+                  a > 0 ? 100.0 * (1.0 - b / a) : 0.0, unit);
     o << line;
   }
   return o.str();

@@ -40,13 +40,13 @@ void AtomicFile::commit() {
   committed_ = true;
 }
 
-void writeCsv(const std::string& path, const std::vector<std::string>& header,
-              const Eigen::MatrixXd& matrix, int digits) {
+void writeCsv(const std::string& path, const std::vector<std::string>& header, const Eigen::MatrixXd& matrix,
+              int digits) {
   const std::string what = "writeCsv(" + path + "): ";
   if (digits < 1 || digits > 17) throw InputError(what + "digits must be in 1..17");
   if (static_cast<Eigen::Index>(header.size()) != matrix.cols()) {
-    throw InputError(what + std::to_string(header.size()) + " labels for " +
-                     std::to_string(matrix.cols()) + " columns");
+    throw InputError(what + std::to_string(header.size()) + " labels for " + std::to_string(matrix.cols()) +
+                     " columns");
   }
   for (const auto& label : header) {
     if (label.find_first_of(",\r\n") != std::string::npos)
@@ -55,14 +55,15 @@ void writeCsv(const std::string& path, const std::vector<std::string>& header,
   if (matrix.array().isInf().any()) throw InputError(what + "matrix holds infinite values");
   AtomicFile file(path);
   std::FILE* out = file.stream();
-  for (std::size_t c = 0; c < header.size(); ++c)
-    std::fprintf(out, "%s%s", c ? "," : "", header[c].c_str());
+  for (std::size_t c = 0; c < header.size(); ++c) std::fprintf(out, "%s%s", c ? "," : "", header[c].c_str());
   std::fprintf(out, "\n");
   for (Eigen::Index r = 0; r < matrix.rows(); ++r) {
     for (Eigen::Index c = 0; c < matrix.cols(); ++c) {
       const double v = matrix(r, c);
-      if (std::isnan(v)) std::fprintf(out, "%snan", c ? "," : "");
-      else std::fprintf(out, "%s%.*g", c ? "," : "", digits, v);
+      if (std::isnan(v))
+        std::fprintf(out, "%snan", c ? "," : "");
+      else
+        std::fprintf(out, "%s%.*g", c ? "," : "", digits, v);
     }
     std::fprintf(out, "\n");
   }

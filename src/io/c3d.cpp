@@ -66,8 +66,7 @@ std::string rtrim(std::string s) {
 
 class Bytes {
  public:
-  Bytes(const std::string& path, std::vector<unsigned char> data)
-      : path_(path), d_(std::move(data)) {}
+  Bytes(const std::string& path, std::vector<unsigned char> data) : path_(path), d_(std::move(data)) {}
   std::size_t size() const { return d_.size(); }
   void setProcessor(int p) { proc_ = p; }
   int processor() const { return proc_; }
@@ -77,24 +76,19 @@ class Bytes {
   }
   void need(std::size_t offset, std::size_t n, const std::string& what) const {
     if (offset > d_.size() || n > d_.size() - offset)
-      fail(offset, "truncated file: " + what + " needs " + std::to_string(n) +
-                       " byte(s) here but the file has only " + std::to_string(d_.size()) +
-                       " bytes");
+      fail(offset, "truncated file: " + what + " needs " + std::to_string(n) + " byte(s) here but the file has only " +
+                       std::to_string(d_.size()) + " bytes");
   }
   std::uint8_t u8(std::size_t o, const std::string& what) const {
     need(o, 1, what);
     return d_[o];
   }
-  std::int8_t i8(std::size_t o, const std::string& what) const {
-    return static_cast<std::int8_t>(u8(o, what));
-  }
+  std::int8_t i8(std::size_t o, const std::string& what) const { return static_cast<std::int8_t>(u8(o, what)); }
   std::uint16_t u16(std::size_t o, const std::string& what) const {
     need(o, 2, what);
     return u16raw(o);
   }
-  std::int16_t i16(std::size_t o, const std::string& what) const {
-    return static_cast<std::int16_t>(u16(o, what));
-  }
+  std::int16_t i16(std::size_t o, const std::string& what) const { return static_cast<std::int16_t>(u16(o, what)); }
   double f32(std::size_t o, const std::string& what) const {
     need(o, 4, what);
     return f32raw(o);
@@ -112,11 +106,11 @@ class Bytes {
     if (proc_ == kDec) return decodeVaxFloat(&d_[o]);
     std::uint32_t bits;
     if (proc_ == kMips)
-      bits = (std::uint32_t(d_[o]) << 24) | (std::uint32_t(d_[o + 1]) << 16) |
-             (std::uint32_t(d_[o + 2]) << 8) | std::uint32_t(d_[o + 3]);
+      bits = (std::uint32_t(d_[o]) << 24) | (std::uint32_t(d_[o + 1]) << 16) | (std::uint32_t(d_[o + 2]) << 8) |
+             std::uint32_t(d_[o + 3]);
     else
-      bits = std::uint32_t(d_[o]) | (std::uint32_t(d_[o + 1]) << 8) |
-             (std::uint32_t(d_[o + 2]) << 16) | (std::uint32_t(d_[o + 3]) << 24);
+      bits = std::uint32_t(d_[o]) | (std::uint32_t(d_[o + 1]) << 8) | (std::uint32_t(d_[o + 2]) << 16) |
+             (std::uint32_t(d_[o + 3]) << 24);
     float f;
     std::memcpy(&f, &bits, 4);
     return static_cast<double>(f);
@@ -171,8 +165,7 @@ struct ParamView {
   }
 };
 
-void parseParameters(const Bytes& b, std::size_t start, C3dFile& file, Warnings* warnings,
-                     const std::string& path) {
+void parseParameters(const Bytes& b, std::size_t start, C3dFile& file, Warnings* warnings, const std::string& path) {
   std::map<int, C3dGroup> groups;
   std::vector<std::pair<int, C3dParameter>> params;
   std::size_t p = start + 4;
@@ -193,9 +186,8 @@ void parseParameters(const Bytes& b, std::size_t start, C3dFile& file, Warnings*
       g.description = b.chars(q + 1, dl, "description of group " + name);
       if (groups.count(-id)) {
         if (warnings)
-          warnings->push_back(path + ": byte offset " + std::to_string(p) + ": group id " +
-                              std::to_string(-id) + " defined twice (" + groups[-id].name +
-                              ", " + name + "); keeping the first");
+          warnings->push_back(path + ": byte offset " + std::to_string(p) + ": group id " + std::to_string(-id) +
+                              " defined twice (" + groups[-id].name + ", " + name + "); keeping the first");
       } else {
         groups[-id] = g;
       }
@@ -231,9 +223,12 @@ void parseParameters(const Bytes& b, std::size_t start, C3dFile& file, Warnings*
         prm.numbers.reserve(count);
         for (std::size_t k = 0; k < count; ++k) {
           const std::size_t o = dataAt + k * elem;
-          if (prm.type == 1) prm.numbers.push_back(b.i8(o, what));
-          else if (prm.type == 2) prm.numbers.push_back(b.i16(o, what));
-          else prm.numbers.push_back(b.f32(o, what));
+          if (prm.type == 1)
+            prm.numbers.push_back(b.i8(o, what));
+          else if (prm.type == 2)
+            prm.numbers.push_back(b.i16(o, what));
+          else
+            prm.numbers.push_back(b.f32(o, what));
         }
       }
       const std::size_t descAt = dataAt + count * elem;
@@ -242,17 +237,20 @@ void parseParameters(const Bytes& b, std::size_t start, C3dFile& file, Warnings*
       params.emplace_back(id, std::move(prm));
     }
     if (next == 0) break;
-    if (next < 0) b.fail(offField, "negative offset " + std::to_string(next) + " to the record "
-                                   "after " + name + " (expected a positive offset or 0)");
+    if (next < 0)
+      b.fail(offField, "negative offset " + std::to_string(next) +
+                           " to the record "
+                           "after " +
+                           name + " (expected a positive offset or 0)");
     p = offField + static_cast<std::size_t>(next);
   }
   for (auto& [id, prm] : params) {
     auto it = groups.find(id);
     if (it == groups.end()) {
       if (warnings)
-        warnings->push_back(path + ": parameter " + prm.name + " (byte offset " +
-                            std::to_string(prm.byteOffset) + ") belongs to undefined group id " +
-                            std::to_string(id) + "; kept in group UNDEFINED_" + std::to_string(id));
+        warnings->push_back(path + ": parameter " + prm.name + " (byte offset " + std::to_string(prm.byteOffset) +
+                            ") belongs to undefined group id " + std::to_string(id) + "; kept in group UNDEFINED_" +
+                            std::to_string(id));
       C3dGroup g;
       g.id = id;
       g.name = "UNDEFINED_" + std::to_string(id);
@@ -265,32 +263,29 @@ void parseParameters(const Bytes& b, std::size_t start, C3dFile& file, Warnings*
 }
 
 // Unit scale of a moment channel to N m.
-double momentScale(const std::string& unitsIn, double lengthScale, const std::string& where,
-                   Warnings* warnings) {
+double momentScale(const std::string& unitsIn, double lengthScale, const std::string& where, Warnings* warnings) {
   std::string u;
   for (char c : toLower(unitsIn))
     if (c != ' ' && c != '.' && c != '*' && c != '-' && c != '\0') u.push_back(c);
   if (u == "nmm") return 1e-3;
   if (u == "nm") return 1.0;
   if (u.empty()) {
-    if (warnings)
-      warnings->push_back(where + "moment channel has no ANALOG:UNITS; assuming N x POINT:UNITS");
+    if (warnings) warnings->push_back(where + "moment channel has no ANALOG:UNITS; assuming N x POINT:UNITS");
     return lengthScale;
   }
-  throw InputError(where + "moment channel units " + quote(unitsIn) + " not understood "
+  throw InputError(where + "moment channel units " + quote(unitsIn) +
+                   " not understood "
                    "(expected Nmm or Nm)");
 }
 
-double lengthScaleOf(const std::string& unitsIn, double fallback, const std::string& where,
-                     Warnings* warnings) {
+double lengthScaleOf(const std::string& unitsIn, double fallback, const std::string& where, Warnings* warnings) {
   if (trim(unitsIn).empty()) {
-    if (warnings)
-      warnings->push_back(where + "COP channel has no ANALOG:UNITS; assuming POINT:UNITS");
+    if (warnings) warnings->push_back(where + "COP channel has no ANALOG:UNITS; assuming POINT:UNITS");
     return fallback;
   }
   const double s = lengthUnitToMetres(unitsIn);
-  if (s == 0) throw InputError(where + "COP channel units " + quote(unitsIn) +
-                               " not understood (expected mm, cm or m)");
+  if (s == 0)
+    throw InputError(where + "COP channel units " + quote(unitsIn) + " not understood (expected mm, cm or m)");
   return s;
 }
 
@@ -303,7 +298,8 @@ void flipOrigin(ForcePlateData& fp, const ParamView& pv, int pl, Warnings* warni
   fp.originFlipped = true;
   if (!warnings) return;
   char buf[320];
-  std::snprintf(buf, sizeof buf, "platform %d stores (%.4g, %.4g, %.4g) m with z > 0; using (%.4g, %.4g, %.4g) m "
+  std::snprintf(buf, sizeof buf,
+                "platform %d stores (%.4g, %.4g, %.4g) m with z > 0; using (%.4g, %.4g, %.4g) m "
                 "(the spec's z < 0: the surface lies above the transducer), as ezc3d and Visual3D do",
                 pl + 1, stored.x(), stored.y(), stored.z(), fp.origin.x(), fp.origin.y(), fp.origin.z());
   warnings->push_back(pv.where("FORCE_PLATFORM", "ORIGIN") + buf);
@@ -333,8 +329,8 @@ void readEvents(C3dFile& file, const ParamView& pv) {
   }
 }
 
-void computeForcePlates(C3dFile& file, const ParamView& pv, double lengthScale,
-                        const C3dReadOptions& opt, Warnings* warnings) {
+void computeForcePlates(C3dFile& file, const ParamView& pv, double lengthScale, const C3dReadOptions& opt,
+                        Warnings* warnings) {
   const C3dParameter* usedP = pv.get("FORCE_PLATFORM", "USED");
   if (!usedP) return;
   const auto usedV = pv.numbers("FORCE_PLATFORM", "USED");
@@ -350,56 +346,56 @@ void computeForcePlates(C3dFile& file, const ParamView& pv, double lengthScale,
     throw InputError(pv.where("FORCE_PLATFORM", "TYPE") + "expected " + std::to_string(used) +
                      " values (FORCE_PLATFORM:USED), found " + std::to_string(types.size()));
   if (!chP || chP->dims.empty())
-    throw InputError(pv.where("FORCE_PLATFORM", "CHANNEL") + "missing: needed to find the "
-                     "analog channels of the " + std::to_string(used) + " force platform(s)");
+    throw InputError(pv.where("FORCE_PLATFORM", "CHANNEL") +
+                     "missing: needed to find the "
+                     "analog channels of the " +
+                     std::to_string(used) + " force platform(s)");
   const std::size_t perPlate = static_cast<std::size_t>(chP->dims[0]);
   if (channel.size() < perPlate * used)
-    throw InputError(pv.where("FORCE_PLATFORM", "CHANNEL") + "expected " +
-                     std::to_string(used) + " columns of " + std::to_string(perPlate) +
-                     ", found " + std::to_string(channel.size()) + " values");
+    throw InputError(pv.where("FORCE_PLATFORM", "CHANNEL") + "expected " + std::to_string(used) + " columns of " +
+                     std::to_string(perPlate) + ", found " + std::to_string(channel.size()) + " values");
   if (corners.size() < 12u * used)
-    throw InputError(pv.where("FORCE_PLATFORM", "CORNERS") + "expected 3 x 4 x " +
-                     std::to_string(used) + " values, found " + std::to_string(corners.size()));
+    throw InputError(pv.where("FORCE_PLATFORM", "CORNERS") + "expected 3 x 4 x " + std::to_string(used) +
+                     " values, found " + std::to_string(corners.size()));
   const Eigen::Index nS = file.analogs.cols();
   for (int pl = 0; pl < used; ++pl) {
     ForcePlateData fp;
     fp.type = asInt(types[pl]);
-    const std::string where = pv.path + ": force platform " + std::to_string(pl + 1) + " (type " +
-                              std::to_string(fp.type) + "): ";
+    const std::string where =
+        pv.path + ": force platform " + std::to_string(pl + 1) + " (type " + std::to_string(fp.type) + "): ";
     if (fp.type < 1 || fp.type > 4)
-      throw InputError(pv.where("FORCE_PLATFORM", "TYPE") + "platform " + std::to_string(pl + 1) +
-                       " has type " + std::to_string(fp.type) + "; supported types are 1 to 4");
+      throw InputError(pv.where("FORCE_PLATFORM", "TYPE") + "platform " + std::to_string(pl + 1) + " has type " +
+                       std::to_string(fp.type) + "; supported types are 1 to 4");
     const std::size_t nch = fp.type == 3 ? 8 : 6;
     if (perPlate < nch)
-      throw InputError(pv.where("FORCE_PLATFORM", "CHANNEL") + "type " + std::to_string(fp.type) +
-                       " needs " + std::to_string(nch) + " channels per platform, the parameter "
-                       "has " + std::to_string(perPlate));
+      throw InputError(pv.where("FORCE_PLATFORM", "CHANNEL") + "type " + std::to_string(fp.type) + " needs " +
+                       std::to_string(nch) +
+                       " channels per platform, the parameter "
+                       "has " +
+                       std::to_string(perPlate));
     for (std::size_t k = 0; k < nch; ++k) {
       const int c = asInt(channel[pl * perPlate + k]);
       if (c < 1 || c > file.analogs.rows())
-        throw InputError(pv.where("FORCE_PLATFORM", "CHANNEL") + "platform " +
-                         std::to_string(pl + 1) + " channel " + std::to_string(k + 1) + " = " +
-                         std::to_string(c) + " is not an analog channel (1.." +
+        throw InputError(pv.where("FORCE_PLATFORM", "CHANNEL") + "platform " + std::to_string(pl + 1) + " channel " +
+                         std::to_string(k + 1) + " = " + std::to_string(c) + " is not an analog channel (1.." +
                          std::to_string(file.analogs.rows()) + ")");
       fp.channels.push_back(c - 1);
     }
     for (int k = 0; k < 4; ++k)
       for (int i = 0; i < 3; ++i) fp.corners(i, k) = corners[12 * pl + 3 * k + i] * lengthScale;
     if (origin.size() >= 3u * (pl + 1))
-      fp.origin << origin[3 * pl] * lengthScale, origin[3 * pl + 1] * lengthScale,
-          origin[3 * pl + 2] * lengthScale;
+      fp.origin << origin[3 * pl] * lengthScale, origin[3 * pl + 1] * lengthScale, origin[3 * pl + 2] * lengthScale;
     else if (fp.type != 1)
       throw InputError(pv.where("FORCE_PLATFORM", "ORIGIN") + "expected 3 values for platform " +
-                       std::to_string(pl + 1) + ", found " + std::to_string(origin.size()) +
-                       " in all");
+                       std::to_string(pl + 1) + ", found " + std::to_string(origin.size()) + " in all");
     if ((fp.type == 2 || fp.type == 4) && fp.origin.z() > 0) flipOrigin(fp, pv, pl, warnings);
     // Plate axes from the corners.
     const Eigen::Vector3d x = fp.corners.col(0) - fp.corners.col(1);
     const Eigen::Vector3d yt = fp.corners.col(0) - fp.corners.col(3);
     const Eigen::Vector3d zt = x.cross(yt);
     if (x.norm() < 1e-9 || zt.norm() < 1e-12)
-      throw InputError(pv.where("FORCE_PLATFORM", "CORNERS") + "platform " +
-                       std::to_string(pl + 1) + " corners are degenerate (no plane)");
+      throw InputError(pv.where("FORCE_PLATFORM", "CORNERS") + "platform " + std::to_string(pl + 1) +
+                       " corners are degenerate (no plane)");
     fp.rotation.col(0) = x.normalized();
     fp.rotation.col(2) = zt.normalized();
     fp.rotation.col(1) = fp.rotation.col(2).cross(fp.rotation.col(0));
@@ -411,9 +407,8 @@ void computeForcePlates(C3dFile& file, const ParamView& pv, double lengthScale,
     fp.transducerOrigin = centre - fp.rotation * surfaceOffset;
     if (fp.type == 4) {
       if (cal.size() < 36u * (pl + 1))
-        throw InputError(pv.where("FORCE_PLATFORM", "CAL_MATRIX") + "type 4 platform " +
-                         std::to_string(pl + 1) + " needs a 6 x 6 matrix; found " +
-                         std::to_string(cal.size()) + " values in all");
+        throw InputError(pv.where("FORCE_PLATFORM", "CAL_MATRIX") + "type 4 platform " + std::to_string(pl + 1) +
+                         " needs a 6 x 6 matrix; found " + std::to_string(cal.size()) + " values in all");
       for (int r = 0; r < 6; ++r)
         for (int c = 0; c < 6; ++c) fp.calMatrix(r, c) = cal[36 * pl + r + 6 * c];
     }
@@ -455,8 +450,7 @@ void computeForcePlates(C3dFile& file, const ParamView& pv, double lengthScale,
           const double fx12 = ch(0), fx34 = ch(1), fy14 = ch(2), fy23 = ch(3);
           const double fz1 = ch(4), fz2 = ch(5), fz3 = ch(6), fz4 = ch(7);
           F << fx12 + fx34, fy14 + fy23, fz1 + fz2 + fz3 + fz4;
-          M << b * (fz1 + fz2 - fz3 - fz4), a * (-fz1 + fz2 + fz3 - fz4),
-              b * (-fx12 + fx34) + a * (fy14 - fy23);
+          M << b * (fz1 + fz2 - fz3 - fz4), a * (-fz1 + fz2 + fz3 - fz4), b * (-fx12 + fx34) + a * (fy14 - fy23);
         } else {
           Eigen::Matrix<double, 6, 1> w;
           for (int k = 0; k < 6; ++k) w[k] = ch(k);
@@ -477,9 +471,8 @@ void computeForcePlates(C3dFile& file, const ParamView& pv, double lengthScale,
       fp.localMoment.col(s) = M;
       fp.force.col(s) = fp.rotation * F;
       if (defined) {
-        const Eigen::Vector3d copLab =
-            fp.type == 1 ? Eigen::Vector3d(centre + fp.rotation * copLocal)
-                         : Eigen::Vector3d(fp.transducerOrigin + fp.rotation * copLocal);
+        const Eigen::Vector3d copLab = fp.type == 1 ? Eigen::Vector3d(centre + fp.rotation * copLocal)
+                                                    : Eigen::Vector3d(fp.transducerOrigin + fp.rotation * copLocal);
         fp.cop.col(s) = copLab;
         fp.freeMoment.col(s) = fp.rotation.col(2) * Tz;
       } else {
@@ -528,8 +521,7 @@ C3dFile readC3d(const std::string& path, Warnings* warnings, const C3dReadOption
   b.need(0, 512, "the 512-byte C3D header block");
   const int paramBlock = b.u8(0, "header");
   if (b.u8(1, "header") != 0x50)
-    b.fail(1, "not a C3D file: expected the magic byte 0x50 (80), found " +
-                  std::to_string(b.u8(1, "header")));
+    b.fail(1, "not a C3D file: expected the magic byte 0x50 (80), found " + std::to_string(b.u8(1, "header")));
   if (paramBlock < 2)
     b.fail(0, "parameter section pointer is " + std::to_string(paramBlock) +
                   " (expected a 512-byte block number of at least 2)");
@@ -537,8 +529,8 @@ C3dFile readC3d(const std::string& path, Warnings* warnings, const C3dReadOption
   b.need(paramStart, 4, "parameter section header");
   const int proc = b.u8(paramStart + 3, "processor type");
   if (proc != kIntel && proc != kDec && proc != kMips)
-    b.fail(paramStart + 3, "unknown processor type " + std::to_string(proc) +
-                               " (expected 84 Intel, 85 DEC or 86 MIPS)");
+    b.fail(paramStart + 3,
+           "unknown processor type " + std::to_string(proc) + " (expected 84 Intel, 85 DEC or 86 MIPS)");
   b.setProcessor(proc);
   file.processorType = proc;
 
@@ -557,31 +549,33 @@ C3dFile readC3d(const std::string& path, Warnings* warnings, const C3dReadOption
   // POINT parameters complete or check the header.
   const auto pUsed = pv.numbers("POINT", "USED");
   if (!pUsed.empty() && asInt(pUsed[0]) != hPoints && warnings)
-    warnings->push_back(path + ": POINT:USED = " + std::to_string(asInt(pUsed[0])) +
-                        " but the header (word 2) says " + std::to_string(hPoints) +
-                        " points; using the header");
+    warnings->push_back(path + ": POINT:USED = " + std::to_string(asInt(pUsed[0])) + " but the header (word 2) says " +
+                        std::to_string(hPoints) + " points; using the header");
   const auto pScale = pv.numbers("POINT", "SCALE");
   if (scale == 0 && !pScale.empty()) scale = pScale[0];
   if (scale == 0 || !std::isfinite(scale))
-    b.fail(12, "point scale is " + std::to_string(scale) + " in the header and POINT:SCALE "
+    b.fail(12, "point scale is " + std::to_string(scale) +
+                   " in the header and POINT:SCALE "
                    "(expected non-zero: > 0 integer storage, < 0 floating point)");
   file.pointScale = scale;
   const bool isFloat = scale < 0;
   if (!pScale.empty() && (pScale[0] < 0) != isFloat && warnings)
-    warnings->push_back(path + ": POINT:SCALE sign disagrees with the header scale; using the "
-                        "header (" + std::string(isFloat ? "floating point" : "integer") + ")");
+    warnings->push_back(path +
+                        ": POINT:SCALE sign disagrees with the header scale; using the "
+                        "header (" +
+                        std::string(isFloat ? "floating point" : "integer") + ")");
   if (!(rate > 0)) {
     const auto pr = pv.numbers("POINT", "RATE");
     if (!pr.empty()) rate = pr[0];
   }
-  if (!(rate > 0) || !std::isfinite(rate))
-    b.fail(20, "frame rate is not positive in the header or POINT:RATE");
+  if (!(rate > 0) || !std::isfinite(rate)) b.fail(20, "frame rate is not positive in the header or POINT:RATE");
   if (dataStart == 0) {
     const auto ds = pv.numbers("POINT", "DATA_START");
     if (!ds.empty()) dataStart = asInt(ds[0] < 0 ? ds[0] + 65536 : ds[0]);
   }
-  if (dataStart < 2) b.fail(16, "data section pointer (header word 9) is " +
-                                    std::to_string(dataStart) + " (expected a block number >= 2)");
+  if (dataStart < 2)
+    b.fail(16,
+           "data section pointer (header word 9) is " + std::to_string(dataStart) + " (expected a block number >= 2)");
   long nFrames = static_cast<long>(file.lastFrame) - file.firstFrame + 1;
   if (nFrames < 0)
     b.fail(8, "last frame " + std::to_string(file.lastFrame) + " is before first frame " +
@@ -593,23 +587,23 @@ C3dFile readC3d(const std::string& path, Warnings* warnings, const C3dReadOption
   int nAnalog = 0;
   if (hAnalogTotal > 0) {
     if (hAnalogPerFrame <= 0 || hAnalogTotal % hAnalogPerFrame != 0)
-      b.fail(4, "analog samples per frame (" + std::to_string(hAnalogTotal) + ") is not a "
-                    "multiple of the samples per channel (" + std::to_string(hAnalogPerFrame) + ")");
+      b.fail(4, "analog samples per frame (" + std::to_string(hAnalogTotal) +
+                    ") is not a "
+                    "multiple of the samples per channel (" +
+                    std::to_string(hAnalogPerFrame) + ")");
     nAnalog = hAnalogTotal / hAnalogPerFrame;
   }
   file.analogSamplesPerFrame = nAnalog > 0 ? hAnalogPerFrame : 0;
   const auto aUsed = pv.numbers("ANALOG", "USED");
   if (!aUsed.empty() && asInt(aUsed[0]) != nAnalog && warnings)
-    warnings->push_back(path + ": ANALOG:USED = " + std::to_string(asInt(aUsed[0])) +
-                        " but the header implies " + std::to_string(nAnalog) +
-                        " channels; using the header");
+    warnings->push_back(path + ": ANALOG:USED = " + std::to_string(asInt(aUsed[0])) + " but the header implies " +
+                        std::to_string(nAnalog) + " channels; using the header");
 
   // Units and labels.
   double lengthScale = 1e-3;
   const auto units = pv.strings("POINT", "UNITS");
   if (units.empty() || trim(units[0]).empty()) {
-    if (warnings && hPoints > 0)
-      warnings->push_back(path + ": no POINT:UNITS; assuming mm");
+    if (warnings && hPoints > 0) warnings->push_back(path + ": no POINT:UNITS; assuming mm");
     file.points.sourceUnits = "mm";
   } else {
     lengthScale = lengthUnitToMetres(units[0]);
@@ -623,8 +617,7 @@ C3dFile readC3d(const std::string& path, Warnings* warnings, const C3dReadOption
     if (warnings)
       warnings->push_back(path + ": POINT:LABELS names " + std::to_string(labels.size()) + " of " +
                           std::to_string(hPoints) + " points; the others are named Point_<n>");
-    for (int k = static_cast<int>(labels.size()); k < hPoints; ++k)
-      labels.push_back("Point_" + std::to_string(k + 1));
+    for (int k = static_cast<int>(labels.size()); k < hPoints; ++k) labels.push_back("Point_" + std::to_string(k + 1));
   }
   labels.resize(static_cast<std::size_t>(hPoints));
   file.points.names = labels;
@@ -661,35 +654,35 @@ C3dFile readC3d(const std::string& path, Warnings* warnings, const C3dReadOption
       if (!sc.empty()) aScale[c] = sc[c];
       if (!off.empty()) aOffset[c] = off[c];
       std::string f;
-      if (fmtS.size() == 1) f = fmtS[0];
-      else if (static_cast<int>(fmtS.size()) == nAnalog) f = fmtS[c];
+      if (fmtS.size() == 1)
+        f = fmtS[0];
+      else if (static_cast<int>(fmtS.size()) == nAnalog)
+        f = fmtS[c];
       else if (!fmtS.empty())
-        throw InputError(pv.where("ANALOG", "FORMAT") + "expected 1 or " +
-                         std::to_string(nAnalog) + " values, found " +
+        throw InputError(pv.where("ANALOG", "FORMAT") + "expected 1 or " + std::to_string(nAnalog) + " values, found " +
                          std::to_string(fmtS.size()));
       f = upper(trim(f));
       if (!f.empty() && f != "SIGNED" && f != "UNSIGNED")
-        throw InputError(pv.where("ANALOG", "FORMAT") + quote(f) +
-                         " (expected SIGNED or UNSIGNED)");
+        throw InputError(pv.where("ANALOG", "FORMAT") + quote(f) + " (expected SIGNED or UNSIGNED)");
       isUnsigned[c] = f == "UNSIGNED";
       if (isUnsigned[c] && aOffset[c] < 0) aOffset[c] += 65536;  // offsets are unsigned too
     }
     const auto ar = pv.numbers("ANALOG", "RATE");
     file.analogRate = rate * hAnalogPerFrame;
     if (!ar.empty() && std::abs(ar[0] - file.analogRate) > 1e-3 * file.analogRate && warnings)
-      warnings->push_back(path + ": ANALOG:RATE = " + std::to_string(ar[0]) + " Hz but frame "
-                          "rate x samples per frame = " + std::to_string(file.analogRate) +
-                          " Hz; using the latter (it is what the data block holds)");
+      warnings->push_back(path + ": ANALOG:RATE = " + std::to_string(ar[0]) +
+                          " Hz but frame "
+                          "rate x samples per frame = " +
+                          std::to_string(file.analogRate) + " Hz; using the latter (it is what the data block holds)");
   }
 
   // Data block.
   const std::size_t word = isFloat ? 4 : 2;
-  const std::size_t frameBytes = (4 * static_cast<std::size_t>(hPoints) +
-                                  static_cast<std::size_t>(hAnalogTotal)) * word;
+  const std::size_t frameBytes =
+      (4 * static_cast<std::size_t>(hPoints) + static_cast<std::size_t>(hAnalogTotal)) * word;
   const std::size_t dataAt = static_cast<std::size_t>(dataStart - 1) * 512;
   auto fits = [&](long frames) {
-    return frames >= 0 && dataAt <= b.size() &&
-           frameBytes * static_cast<std::size_t>(frames) <= b.size() - dataAt;
+    return frames >= 0 && dataAt <= b.size() && frameBytes * static_cast<std::size_t>(frames) <= b.size() - dataAt;
   };
   // The header's last frame is a 16-bit word: files longer than 65535 frames, and some
   // writers (the Optotrak example claims frames 1-1149 and holds 29), get it wrong. POINT:FRAMES
@@ -705,13 +698,11 @@ C3dFile readC3d(const std::string& path, Warnings* warnings, const C3dReadOption
       nFrames = paramFrames;
       file.lastFrame = static_cast<int>(file.firstFrame + nFrames - 1);
     } else if (warnings) {
-      warnings->push_back(path + ": POINT:FRAMES = " + std::to_string(paramFrames) +
-                          " disagrees with the header (" + std::to_string(nFrames) +
-                          " frames); using the header");
+      warnings->push_back(path + ": POINT:FRAMES = " + std::to_string(paramFrames) + " disagrees with the header (" +
+                          std::to_string(nFrames) + " frames); using the header");
     }
   }
-  if (!fits(nFrames) && dataAt <= b.size() && frameBytes > 0 &&
-      (b.size() - dataAt) % frameBytes == 0) {
+  if (!fits(nFrames) && dataAt <= b.size() && frameBytes > 0 && (b.size() - dataAt) % frameBytes == 0) {
     // The data block ends exactly on a frame boundary, short of the frame count (header and
     // POINT:FRAMES of the Optotrak example both say 1149 frames; the file holds 29 whole
     // frames). The writer stopped after whole frames: use them, with a warning. A file that
@@ -728,10 +719,9 @@ C3dFile readC3d(const std::string& path, Warnings* warnings, const C3dReadOption
   if (!fits(nFrames)) {
     const std::size_t complete = dataAt > b.size() || frameBytes == 0 ? 0 : (b.size() - dataAt) / frameBytes;
     b.fail(std::min(b.size(), dataAt + complete * frameBytes),
-           "truncated data block: " + std::to_string(F) + " frames of " +
-               std::to_string(frameBytes) + " bytes from byte " + std::to_string(dataAt) +
-               " need " + std::to_string(dataAt + frameBytes * F) + " bytes, the file has " +
-               std::to_string(b.size()) + " (only " + std::to_string(complete) +
+           "truncated data block: " + std::to_string(F) + " frames of " + std::to_string(frameBytes) +
+               " bytes from byte " + std::to_string(dataAt) + " need " + std::to_string(dataAt + frameBytes * F) +
+               " bytes, the file has " + std::to_string(b.size()) + " (only " + std::to_string(complete) +
                " complete frames)");
   }
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -752,8 +742,7 @@ C3dFile readC3d(const std::string& path, Warnings* warnings, const C3dReadOption
         for (int k = 0; k < 3; ++k) xyz[k] = b.f32raw(o + 4 * k);
         w = b.f32raw(o + 12);
       } else {
-        for (int k = 0; k < 3; ++k)
-          xyz[k] = static_cast<std::int16_t>(b.u16raw(o + 2 * k)) * scale;
+        for (int k = 0; k < 3; ++k) xyz[k] = static_cast<std::int16_t>(b.u16raw(o + 2 * k)) * scale;
         w = static_cast<std::int16_t>(b.u16raw(o + 6));
       }
       o += 4 * word;
@@ -778,8 +767,8 @@ C3dFile readC3d(const std::string& path, Warnings* warnings, const C3dReadOption
         }
         o += word;
         if (!std::isfinite(v))
-          b.fail(o - word, "analog channel " + file.analogLabels[c] + " sample " +
-                               std::to_string(col) + " is not a finite number");
+          b.fail(o - word, "analog channel " + file.analogLabels[c] + " sample " + std::to_string(col) +
+                               " is not a finite number");
         file.analogs(c, col) = (v - aOffset[c]) * aScale[c] * genScale;
       }
     }

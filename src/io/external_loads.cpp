@@ -26,10 +26,9 @@ void rejectSharedColumns(const ExternalLoads& loads, const ExternalForceSpec& s,
     const bool force = o.forceIdentifier == s.forceIdentifier;
     const bool torque = !s.torqueIdentifier.empty() && o.torqueIdentifier == s.torqueIdentifier;
     if (force || torque)
-      throw InputError(path + ":" + std::to_string(line) + ": ExternalForce \"" + s.name +
-                       "\" reads the same " + (force ? "force" : "torque") + " columns (" +
-                       (force ? s.forceIdentifier : s.torqueIdentifier) + ") as \"" + o.name +
-                       "\" on line " + std::to_string(lines[k]) +
+      throw InputError(path + ":" + std::to_string(line) + ": ExternalForce \"" + s.name + "\" reads the same " +
+                       (force ? "force" : "torque") + " columns (" + (force ? s.forceIdentifier : s.torqueIdentifier) +
+                       ") as \"" + o.name + "\" on line " + std::to_string(lines[k]) +
                        ": the load would be applied twice (expected one ExternalForce per load)");
   }
 }
@@ -40,20 +39,20 @@ ExternalLoads readExternalLoads(const std::string& path) {
   const auto root = readXmlFile(path);
   const XmlElement* el = root->name == "ExternalLoads" ? root.get() : root->child("ExternalLoads");
   if (!el)
-    throw InputError(path + ":" + std::to_string(root->line) + ": expected an <ExternalLoads> "
-                     "element (inside <OpenSimDocument>), found <" + root->name + ">");
+    throw InputError(path + ":" + std::to_string(root->line) +
+                     ": expected an <ExternalLoads> "
+                     "element (inside <OpenSimDocument>), found <" +
+                     root->name + ">");
   ExternalLoads loads;
   std::vector<int> lines;  // of each ExternalForce kept, for messages
   loads.name = el->attribute("name");
   loads.datafile = textOf(*el, "datafile");
   const XmlElement* objects = el->child("objects");
-  if (!objects)
-    throw InputError(path + ":" + std::to_string(el->line) + ": <ExternalLoads> has no <objects>");
+  if (!objects) throw InputError(path + ":" + std::to_string(el->line) + ": <ExternalLoads> has no <objects>");
   for (const auto& child : objects->children) {
     if (child->name != "ExternalForce") continue;
     const XmlElement& f = *child;
-    const std::string where = path + ":" + std::to_string(f.line) + ": ExternalForce \"" +
-                              f.attribute("name") + "\": ";
+    const std::string where = path + ":" + std::to_string(f.line) + ": ExternalForce \"" + f.attribute("name") + "\": ";
     ExternalForceSpec s;
     s.name = f.attribute("name");
     s.appliedToBody = textOf(f, "applied_to_body");
@@ -73,15 +72,15 @@ ExternalLoads readExternalLoads(const std::string& path) {
     if (s.appliedToBody.empty())
       throw InputError(where + "<applied_to_body> is missing or empty (expected a body name)");
     if (s.forceIdentifier.empty())
-      throw InputError(where + "<force_identifier> is missing or empty (expected a column "
+      throw InputError(where +
+                       "<force_identifier> is missing or empty (expected a column "
                        "prefix such as ground_force_v)");
     rejectSharedColumns(loads, s, f.line, lines, path);
     lines.push_back(f.line);
     loads.forces.push_back(std::move(s));
   }
   if (loads.forces.empty())
-    throw InputError(path + ":" + std::to_string(objects->line) +
-                     ": <objects> holds no <ExternalForce>");
+    throw InputError(path + ":" + std::to_string(objects->line) + ": <objects> holds no <ExternalForce>");
   return loads;
 }
 
@@ -90,8 +89,7 @@ const AppliedForce& GroundReactions::onBody(const std::string& body) const {
     if (f.body == body) return f;
   std::string have;
   for (const auto& f : forces) have += (have.empty() ? "" : ", ") + f.body;
-  throw InputError("GroundReactions: no load is applied to body \"" + body + "\" (loads act on: " +
-                   have + ")");
+  throw InputError("GroundReactions: no load is applied to body \"" + body + "\" (loads act on: " + have + ")");
 }
 
 Eigen::Matrix3Xd GroundReactions::totalForce() const {
@@ -100,8 +98,7 @@ Eigen::Matrix3Xd GroundReactions::totalForce() const {
   return sum;
 }
 
-GroundReactions groundReactionsFrom(const ExternalLoads& loads, const Storage& st,
-                                    const std::string& source) {
+GroundReactions groundReactionsFrom(const ExternalLoads& loads, const Storage& st, const std::string& source) {
   GroundReactions gr;
   gr.times = st.time;
   const Eigen::Index n = st.time.size();
@@ -110,7 +107,8 @@ GroundReactions groundReactionsFrom(const ExternalLoads& loads, const Storage& s
     const std::string who = "ExternalForce \"" + s.name + "\" (" + s.appliedToBody + ")";
     for (const auto* frame : {&s.forceExpressedInBody, &s.pointExpressedInBody})
       if (*frame != "ground")
-        throw InputError(who + ": expressed in body \"" + *frame + "\"; only ground is "
+        throw InputError(who + ": expressed in body \"" + *frame +
+                         "\"; only ground is "
                          "supported by rea::io (transform with the model first)");
     auto columns = [&](const std::string& prefix, const char* what) {
       Eigen::Matrix3Xd m(3, n);
@@ -118,12 +116,14 @@ GroundReactions groundReactionsFrom(const ExternalLoads& loads, const Storage& s
       for (int k = 0; k < 3; ++k) {
         const std::string label = prefix + "xyz"[k];
         const int c = st.columnIndex(label);
-        if (c < 0) missing += (missing.empty() ? "" : ", ") + label;
-        else m.row(k) = st.data.col(c).transpose();
+        if (c < 0)
+          missing += (missing.empty() ? "" : ", ") + label;
+        else
+          m.row(k) = st.data.col(c).transpose();
       }
       if (!missing.empty())
-        throw InputError(source + ": " + who + " " + what + " identifier \"" + prefix +
-                         "\" needs column(s) " + missing + ", which the file does not have");
+        throw InputError(source + ": " + who + " " + what + " identifier \"" + prefix + "\" needs column(s) " +
+                         missing + ", which the file does not have");
       return m;
     };
     AppliedForce af;
@@ -131,11 +131,11 @@ GroundReactions groundReactionsFrom(const ExternalLoads& loads, const Storage& s
     af.body = s.appliedToBody;
     af.force = columns(s.forceIdentifier, "force");
     if (s.pointIdentifier.empty())
-      throw InputError(source + ": " + who + " has no point_identifier; rea::io needs the point "
+      throw InputError(source + ": " + who +
+                       " has no point_identifier; rea::io needs the point "
                        "of application (centre of pressure) columns");
     af.point = columns(s.pointIdentifier, "point");
-    af.torque = s.torqueIdentifier.empty() ? Eigen::Matrix3Xd::Zero(3, n)
-                                           : columns(s.torqueIdentifier, "torque");
+    af.torque = s.torqueIdentifier.empty() ? Eigen::Matrix3Xd::Zero(3, n) : columns(s.torqueIdentifier, "torque");
     gr.forces.push_back(std::move(af));
   }
   if (gr.forces.empty()) throw InputError(source + ": every ExternalForce is disabled");
@@ -146,12 +146,11 @@ std::vector<std::string> groundReactionPrefixes(const Storage& st) {
   const std::string force = "ground_force_vx";
   std::vector<std::string> out;
   for (const std::string& label : st.labels) {
-    if (label.size() < force.size() || label.compare(label.size() - force.size(), force.size(), force) != 0)
-      continue;
+    if (label.size() < force.size() || label.compare(label.size() - force.size(), force.size(), force) != 0) continue;
     const std::string prefix = label.substr(0, label.size() - force.size());
     bool complete = true;
-    for (const char* rest : {"ground_force_vy", "ground_force_vz", "ground_force_px", "ground_force_py",
-                             "ground_force_pz"})
+    for (const char* rest :
+         {"ground_force_vy", "ground_force_vz", "ground_force_px", "ground_force_py", "ground_force_pz"})
       complete = complete && st.columnIndex(prefix + rest) >= 0;
     if (complete) out.push_back(prefix);
   }
@@ -168,16 +167,16 @@ std::string groupList(const std::vector<std::string>& prefixes) {
 
 }  // namespace
 
-GroundReactions groundReactionsFromPrefixes(
-    const Storage& st, const std::vector<std::pair<std::string, std::string>>& prefix_body,
-    const std::string& source) {
+GroundReactions groundReactionsFromPrefixes(const Storage& st,
+                                            const std::vector<std::pair<std::string, std::string>>& prefix_body,
+                                            const std::string& source) {
   const std::vector<std::string> found = groundReactionPrefixes(st);
   ExternalLoads loads;
   for (const auto& [prefix, body] : prefix_body) {
     if (std::find(found.begin(), found.end(), prefix) == found.end())
       throw InputError(source + ": no column group with prefix " + quote(prefix) + " (expected " + prefix +
-                       "ground_force_vx/vy/vz and " + prefix + "ground_force_px/py/pz; the file's groups: " +
-                       groupList(found) + ")");
+                       "ground_force_vx/vy/vz and " + prefix +
+                       "ground_force_px/py/pz; the file's groups: " + groupList(found) + ")");
     ExternalForceSpec spec;
     spec.name = prefix + "ground_force";
     spec.appliedToBody = body;
@@ -187,12 +186,13 @@ GroundReactions groundReactionsFromPrefixes(
       if (st.columnIndex(prefix + "ground_torque_" + axis) >= 0) spec.torqueIdentifier = prefix + "ground_torque_";
     loads.forces.push_back(spec);
   }
-  if (loads.forces.empty()) throw InputError(source + ": no load requested (the file's groups: " + groupList(found) + ")");
+  if (loads.forces.empty())
+    throw InputError(source + ": no load requested (the file's groups: " + groupList(found) + ")");
   return groundReactionsFrom(loads, st, source);
 }
 
-GroundReactions loadGroundReactions(const std::string& external_loads_xml,
-                                    const std::string& mot_path, Warnings* warnings) {
+GroundReactions loadGroundReactions(const std::string& external_loads_xml, const std::string& mot_path,
+                                    Warnings* warnings) {
   const ExternalLoads loads = readExternalLoads(external_loads_xml);
   const Storage st = readStorage(mot_path, warnings);
   return groundReactionsFrom(loads, st, mot_path + " (mapped by " + external_loads_xml + ")");

@@ -19,9 +19,7 @@ Eigen::Matrix3Xd MarkerTable::trajectory(const std::string& name) const {
   return out;
 }
 
-bool MarkerTable::missing(int frame, int marker) const {
-  return std::isnan(frames.at(frame)(0, marker));
-}
+bool MarkerTable::missing(int frame, int marker) const { return std::isnan(frames.at(frame)(0, marker)); }
 
 double MarkerTable::missingFraction() const {
   const double total = static_cast<double>(numFrames()) * numMarkers();

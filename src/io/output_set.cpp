@@ -92,15 +92,19 @@ std::atomic<int> g_sets{0};
 }  // namespace
 
 void checkOutputName(const std::string& name) {
-  const auto control = std::find_if(name.begin(), name.end(), [](char c) {
-    return static_cast<unsigned char>(c) < 0x20 || c == 0x7f;
-  });
+  const auto control =
+      std::find_if(name.begin(), name.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; });
   std::string why;
-  if (name.empty()) why = "is empty";
-  else if (name.size() > 255) why = "is longer than 255 bytes";
-  else if (name == "." || name == "..") why = "is a directory reference";
-  else if (name.find_first_of("/\\") != std::string::npos) why = "contains a path separator";
-  else if (control != name.end()) why = "contains a control byte";
+  if (name.empty())
+    why = "is empty";
+  else if (name.size() > 255)
+    why = "is longer than 255 bytes";
+  else if (name == "." || name == "..")
+    why = "is a directory reference";
+  else if (name.find_first_of("/\\") != std::string::npos)
+    why = "contains a path separator";
+  else if (control != name.end())
+    why = "contains a control byte";
   if (!why.empty())
     throw InputError("output name '" + name + "' " + why +
                      " (expected a plain file name: outputs stay inside the output directory)");
@@ -114,8 +118,7 @@ OutputSet::OutputSet(const std::string& dir) {
   if (ec || !fs::is_directory(d))
     throw InputError(dir_ + ": cannot create the output directory" + (ec ? ": " + reason(ec) : ""));
   recoverStale(d);
-  const fs::path stage = d / (std::string(kStagePrefix) + std::to_string(::getpid()) + "-" +
-                              std::to_string(g_sets++));
+  const fs::path stage = d / (std::string(kStagePrefix) + std::to_string(::getpid()) + "-" + std::to_string(g_sets++));
   fs::remove_all(stage, ec);
   fs::create_directory(stage, ec);
   if (ec) throw InputError(stage.string() + ": cannot create the staging directory: " + reason(ec));
@@ -131,9 +134,7 @@ void OutputSet::discard() noexcept {
   fs::remove_all(stage_, ec);
 }
 
-std::string OutputSet::finalPath(const std::string& name) const {
-  return (fs::path(dir_) / name).string();
-}
+std::string OutputSet::finalPath(const std::string& name) const { return (fs::path(dir_) / name).string(); }
 
 std::string OutputSet::add(const std::string& name) {
   checkOutputName(name);
@@ -158,15 +159,15 @@ struct Move {
   bool old_saved = false, new_placed = false;
 };
 
-void checkNothingInTheWay(const fs::path& dir, const fs::path& stage,
-                          const std::vector<std::string>& names) {
+void checkNothingInTheWay(const fs::path& dir, const fs::path& stage, const std::vector<std::string>& names) {
   std::error_code ec;
   for (const auto& n : names) {
     if (!fs::is_regular_file(stage / n, ec))
       throw InputError((dir / n).string() + ": output was never written (nothing was replaced)");
     const fs::file_status st = fs::symlink_status(dir / n, ec);
     if (fs::exists(st) && !fs::is_regular_file(st))
-      throw InputError((dir / n).string() + ": a directory or other non-file is in the way "
+      throw InputError((dir / n).string() +
+                       ": a directory or other non-file is in the way "
                        "(nothing was replaced)");
   }
 }

@@ -17,8 +17,8 @@ bool beyond(double v, double limit) { return std::isinf(v) || std::abs(v) > limi
 
 }  // namespace
 
-int maskImplausibleMarkers(MarkerTable& markers, const PlausibleRanges& ranges,
-                           const std::string& source, Warnings* warnings) {
+int maskImplausibleMarkers(MarkerTable& markers, const PlausibleRanges& ranges, const std::string& source,
+                           Warnings* warnings) {
   int total = 0;
   for (int m = 0; m < markers.numMarkers(); ++m) {
     int masked = 0, first = -1;
@@ -37,8 +37,8 @@ int maskImplausibleMarkers(MarkerTable& markers, const PlausibleRanges& ranges,
     if (masked && warnings)
       warnings->push_back(source + ": marker " + markers.names[m] + ": " + std::to_string(masked) +
                           " frame(s) with a coordinate beyond +-" + num(ranges.marker_m) +
-                          " m masked as missing (first: frame " + std::to_string(first + 1) +
-                          ", " + num(first_value) + " m; range: trial.plausibility.marker_m)");
+                          " m masked as missing (first: frame " + std::to_string(first + 1) + ", " + num(first_value) +
+                          " m; range: trial.plausibility.marker_m)");
   }
   return total;
 }
@@ -74,10 +74,9 @@ void checkLoads(const GroundReactions& loads, const PlausibleRanges& ranges, con
     const char *unit, *key;
     bool nan_ok;
   };
-  const Quantity quantities[] = {
-      {"force", &AppliedForce::force, ranges.force_n, "N", "force_n", false},
-      {"centre of pressure", &AppliedForce::point, ranges.cop_m, "m", "cop_m", true},
-      {"torque", &AppliedForce::torque, ranges.torque_nm, "N m", "torque_nm", false}};
+  const Quantity quantities[] = {{"force", &AppliedForce::force, ranges.force_n, "N", "force_n", false},
+                                 {"centre of pressure", &AppliedForce::point, ranges.cop_m, "m", "cop_m", true},
+                                 {"torque", &AppliedForce::torque, ranges.torque_nm, "N m", "torque_nm", false}};
   for (const AppliedForce& load : loads.forces) {
     const std::vector<bool> loaded = up ? bearing(load, *up, threshold_n) : std::vector<bool>();
     for (const Quantity& q : quantities) {
@@ -86,10 +85,9 @@ void checkLoads(const GroundReactions& loads, const PlausibleRanges& ranges, con
       const int s = firstBeyond(load.*q.values, q.limit, q.nan_ok, &row, cop && up ? &loaded : nullptr);
       if (s < 0) continue;
       const double t = s < loads.times.size() ? loads.times[s] : std::nan("");
-      throw InputError(source + ": sample " + std::to_string(s + 1) + " (t = " + num(t) +
-                       " s): load " + load.name + " (" + load.body + ") " + q.what + " " +
-                       "xyz"[row] + " = " + num((load.*q.values)(row, s)) + " " + q.unit +
-                       ", expected a finite value within +-" + num(q.limit) + " " + q.unit +
+      throw InputError(source + ": sample " + std::to_string(s + 1) + " (t = " + num(t) + " s): load " + load.name +
+                       " (" + load.body + ") " + q.what + " " + "xyz"[row] + " = " + num((load.*q.values)(row, s)) +
+                       " " + q.unit + ", expected a finite value within +-" + num(q.limit) + " " + q.unit +
                        " (range: trial.plausibility." + q.key + ")" +
                        (cop && up ? "; checked where the vertical force is at least " + num(threshold_n) + " N" : ""));
     }
@@ -98,8 +96,7 @@ void checkLoads(const GroundReactions& loads, const PlausibleRanges& ranges, con
 
 }  // namespace
 
-void checkPlausibleLoads(const GroundReactions& loads, const PlausibleRanges& ranges,
-                         const std::string& source) {
+void checkPlausibleLoads(const GroundReactions& loads, const PlausibleRanges& ranges, const std::string& source) {
   checkLoads(loads, ranges, source, nullptr, 0.0);
 }
 

@@ -21,8 +21,9 @@ int Storage::columnIndex(const std::string& label) const {
 
 Eigen::VectorXd Storage::column(const std::string& label) const {
   const int c = columnIndex(label);
-  if (c < 0) throw InputError("Storage" + (name.empty() ? std::string() : " " + quote(name)) +
-                              ": no column labelled " + quote(label));
+  if (c < 0)
+    throw InputError("Storage" + (name.empty() ? std::string() : " " + quote(name)) + ": no column labelled " +
+                     quote(label));
   return data.col(c);
 }
 
@@ -61,8 +62,8 @@ Storage readStorage(const std::string& path, Warnings* warnings) {
       continue;
     }
     const auto words = splitWhitespace(t);
-    static const char* simmKeys[] = {"name", "datacolumns", "datarows", "range", "otherdata",
-                                     "wndata", "units", "version"};
+    static const char* simmKeys[] = {"name",      "datacolumns", "datarows", "range",
+                                     "otherdata", "wndata",      "units",    "version"};
     bool simm = false;
     for (const char* k : simmKeys) simm = simm || toLower(words[0]) == k;
     if (simm) {
@@ -82,8 +83,7 @@ Storage readStorage(const std::string& path, Warnings* warnings) {
   // inDegrees.
   const std::string deg = toLower(st.headerValue("inDegrees"));
   if (!deg.empty()) {
-    if (deg != "yes" && deg != "no")
-      throw InputError(path + ": header inDegrees=" + quote(deg) + " must be yes or no");
+    if (deg != "yes" && deg != "no") throw InputError(path + ": header inDegrees=" + quote(deg) + " must be yes or no");
     st.inDegrees = deg == "yes";
     st.inDegreesGiven = true;
   }
@@ -91,17 +91,17 @@ Storage readStorage(const std::string& path, Warnings* warnings) {
   // Label row.
   while (li < lines.size() && isBlank(lines[li])) ++li;
   if (li >= lines.size())
-    throw InputError(at(path, endheaderLine) + "file ends after endheader; expected a column "
+    throw InputError(at(path, endheaderLine) +
+                     "file ends after endheader; expected a column "
                      "label row (time<tab>...)");
   const std::size_t labelLine = li + 1;
-  std::vector<std::string> labels = lines[li].find('\t') != std::string::npos
-                                        ? splitTabs(lines[li]) : splitWhitespace(lines[li]);
+  std::vector<std::string> labels =
+      lines[li].find('\t') != std::string::npos ? splitTabs(lines[li]) : splitWhitespace(lines[li]);
   for (auto& l : labels) l = trim(l);
   while (!labels.empty() && labels.back().empty()) labels.pop_back();
   if (labels.empty()) throw InputError(at(path, labelLine) + "empty column label row");
   for (std::size_t i = 0; i < labels.size(); ++i)
-    if (labels[i].empty())
-      throw InputError(at(path, labelLine) + "column " + std::to_string(i + 1) + " has no label");
+    if (labels[i].empty()) throw InputError(at(path, labelLine) + "column " + std::to_string(i + 1) + " has no label");
   if (parseNumber(labels[0]))
     throw InputError(at(path, labelLine) + "expected a label row after endheader, found numbers");
   st.timeLabel = labels[0];
@@ -115,24 +115,21 @@ Storage readStorage(const std::string& path, Warnings* warnings) {
     if (isBlank(lines[li])) continue;
     const auto cells = splitWhitespace(lines[li]);
     if (cells.size() != nCols)
-      throw InputError(at(path, li + 1) + "expected " + std::to_string(nCols) +
-                       " cells (one per label), found " + std::to_string(cells.size()) +
-                       (cells.size() < nCols ? " (truncated row?)" : ""));
+      throw InputError(at(path, li + 1) + "expected " + std::to_string(nCols) + " cells (one per label), found " +
+                       std::to_string(cells.size()) + (cells.size() < nCols ? " (truncated row?)" : ""));
     for (std::size_t c = 0; c < nCols; ++c) {
       const auto v = parseNumber(cells[c], /*allowNan=*/c > 0);
       if (!v)
-        throw InputError(at(path, li + 1) + "column " + quote(labels[c]) + ": cell " +
-                         quote(cells[c]) + " is not a number");
+        throw InputError(at(path, li + 1) + "column " + quote(labels[c]) + ": cell " + quote(cells[c]) +
+                         " is not a number");
       values.push_back(*v);
     }
     if (rows > 0 && !(values[rows * nCols] >= values[(rows - 1) * nCols]))
       throw InputError(at(path, li + 1) + st.timeLabel + " " + fmt(values[rows * nCols]) +
-                       " is smaller than on the row before (" +
-                       fmt(values[(rows - 1) * nCols]) + ")");
+                       " is smaller than on the row before (" + fmt(values[(rows - 1) * nCols]) + ")");
     ++rows;
   }
-  if (rows == 0) throw InputError(path + ": no data rows after the label row (line " +
-                                  std::to_string(labelLine) + ")");
+  if (rows == 0) throw InputError(path + ": no data rows after the label row (line " + std::to_string(labelLine) + ")");
   st.time.resize(static_cast<Eigen::Index>(rows));
   st.data.resize(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(nCols - 1));
   for (std::size_t r = 0; r < rows; ++r) {
@@ -145,12 +142,13 @@ Storage readStorage(const std::string& path, Warnings* warnings) {
     const std::string v = st.headerValue(key);
     if (v.empty()) return;
     const auto n = parseInteger(v);
-    if (!n)
-      throw InputError(path + ": header " + key + "=" + quote(v) + " is not an integer");
+    if (!n) throw InputError(path + ": header " + key + "=" + quote(v) + " is not an integer");
     if (static_cast<std::size_t>(*n) != actual && warnings)
-      warnings->push_back(path + ": header " + key + " says " + v + " " + what + " but the file "
-                          "holds " + std::to_string(actual) + "; repaired: using the " +
-                          std::to_string(actual) + " " + what + " present");
+      warnings->push_back(path + ": header " + key + " says " + v + " " + what +
+                          " but the file "
+                          "holds " +
+                          std::to_string(actual) + "; repaired: using the " + std::to_string(actual) + " " + what +
+                          " present");
   };
   checkCount("nRows", rows, "rows");
   checkCount("datarows", rows, "rows");
@@ -161,36 +159,31 @@ Storage readStorage(const std::string& path, Warnings* warnings) {
     const auto w = splitWhitespace(range);
     const auto a = w.size() == 2 ? parseNumber(w[0]) : std::nullopt;
     const auto b = w.size() == 2 ? parseNumber(w[1]) : std::nullopt;
-    if (!a || !b)
-      throw InputError(path + ": header range " + quote(range) + " must be two numbers");
+    if (!a || !b) throw InputError(path + ": header range " + quote(range) + " must be two numbers");
     const double t0 = st.time[0], t1 = st.time[static_cast<Eigen::Index>(rows) - 1];
     const double tol = 1e-6 * std::max(1.0, std::abs(t1));
     if ((std::abs(*a - t0) > tol || std::abs(*b - t1) > tol) && warnings)
-      warnings->push_back(path + ": header range " + range + " disagrees with the time column (" +
-                          fmt(t0) + " to " + fmt(t1) + "); repaired: using the time column");
+      warnings->push_back(path + ": header range " + range + " disagrees with the time column (" + fmt(t0) + " to " +
+                          fmt(t1) + "); repaired: using the time column");
   }
   return st;
 }
 
 void writeStorage(const std::string& path, const Storage& st, int digits) {
   if (st.data.rows() != st.time.size() || st.data.cols() != st.numColumns())
-    throw InputError("writeStorage(" + path + "): data is " + std::to_string(st.data.rows()) +
-                     " x " + std::to_string(st.data.cols()) + " but there are " +
-                     std::to_string(st.time.size()) + " times and " +
-                     std::to_string(st.numColumns()) + " labels");
-  if (digits < 1 || digits > 17)
-    throw InputError("writeStorage(" + path + "): digits must be in 1..17");
+    throw InputError("writeStorage(" + path + "): data is " + std::to_string(st.data.rows()) + " x " +
+                     std::to_string(st.data.cols()) + " but there are " + std::to_string(st.time.size()) +
+                     " times and " + std::to_string(st.numColumns()) + " labels");
+  if (digits < 1 || digits > 17) throw InputError("writeStorage(" + path + "): digits must be in 1..17");
   for (const auto& l : st.labels)
     if (l.empty() || l.find_first_of(" \t\r\n") != std::string::npos)
-      throw InputError("writeStorage(" + path + "): label " + quote(l) +
-                       " is empty or contains white space");
-  if (!st.time.allFinite())
-    throw InputError("writeStorage(" + path + "): time column has non-finite values");
+      throw InputError("writeStorage(" + path + "): label " + quote(l) + " is empty or contains white space");
+  if (!st.time.allFinite()) throw InputError("writeStorage(" + path + "): time column has non-finite values");
   for (Eigen::Index r = 0; r < st.data.rows(); ++r)
     for (Eigen::Index c = 0; c < st.data.cols(); ++c)
       if (std::isinf(st.data(r, c)))
-        throw InputError("writeStorage(" + path + "): row " + std::to_string(r) + " column " +
-                         quote(st.labels[c]) + " is infinite (readers cannot parse it)");
+        throw InputError("writeStorage(" + path + "): row " + std::to_string(r) + " column " + quote(st.labels[c]) +
+                         " is infinite (readers cannot parse it)");
   AtomicFile file(path);  // whole file or none
   std::FILE* out = file.stream();
   std::string name = st.name;
@@ -198,11 +191,11 @@ void writeStorage(const std::string& path, const Storage& st, int digits) {
     const auto slash = path.find_last_of('/');
     name = slash == std::string::npos ? path : path.substr(slash + 1);
   }
-  std::fprintf(out, "%s\nversion=1\nnRows=%d\nnColumns=%d\ninDegrees=%s\n", name.c_str(),
-               st.numRows(), st.numColumns() + 1, st.inDegrees ? "yes" : "no");
+  std::fprintf(out, "%s\nversion=1\nnRows=%d\nnColumns=%d\ninDegrees=%s\n", name.c_str(), st.numRows(),
+               st.numColumns() + 1, st.inDegrees ? "yes" : "no");
   for (const auto& kv : st.header) {
-    static const char* reserved[] = {"version", "nRows", "nColumns", "inDegrees", "datarows",
-                                     "datacolumns", "range", "name"};
+    static const char* reserved[] = {"version",  "nRows",       "nColumns", "inDegrees",
+                                     "datarows", "datacolumns", "range",    "name"};
     bool skip = false;
     for (const char* r : reserved) skip = skip || kv.first == r;
     if (skip || kv.second.empty() || kv.first.find('=') != std::string::npos) continue;
@@ -215,8 +208,10 @@ void writeStorage(const std::string& path, const Storage& st, int digits) {
     std::fprintf(out, "%.*g", digits, st.time[r]);
     for (int c = 0; c < st.numColumns(); ++c) {
       const double v = st.data(r, c);
-      if (std::isnan(v)) std::fprintf(out, "\tnan");
-      else std::fprintf(out, "\t%.*g", digits, v);
+      if (std::isnan(v))
+        std::fprintf(out, "\tnan");
+      else
+        std::fprintf(out, "\t%.*g", digits, v);
     }
     std::fprintf(out, "\n");
   }

@@ -74,14 +74,12 @@ std::string trim(const std::string& s) {
 }
 
 std::string toLower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return s;
 }
 
 bool isBlank(const std::string& s) {
-  return std::all_of(s.begin(), s.end(),
-                     [](unsigned char c) { return std::isspace(c) != 0; });
+  return std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isspace(c) != 0; });
 }
 
 std::optional<double> parseNumber(const std::string& cell, bool allowNan) {
@@ -95,8 +93,7 @@ std::optional<double> parseNumber(const std::string& cell, bool allowNan) {
   // strtod would also accept "inf", hex floats and "nan(...)": a data file has no business
   // holding those, so only plain decimal notation is allowed.
   for (char c : t) {
-    if (!(std::isdigit(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '+' ||
-          c == 'e' || c == 'E'))
+    if (!(std::isdigit(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '+' || c == 'e' || c == 'E'))
       return std::nullopt;
   }
   errno = 0;
@@ -121,9 +118,7 @@ std::optional<long> parseInteger(const std::string& cell) {
   return v;
 }
 
-std::string at(const std::string& path, std::size_t line) {
-  return path + ":" + std::to_string(line) + ": ";
-}
+std::string at(const std::string& path, std::size_t line) { return path + ":" + std::to_string(line) + ": "; }
 
 std::string quote(const std::string& s) {
   if (s.size() > 40) return "\"" + s.substr(0, 37) + "...\"";

@@ -36,14 +36,22 @@ namespace {
 
 std::string plainReason(tinyxml2::XMLError e) {
   switch (e) {
-    case tinyxml2::XML_ERROR_EMPTY_DOCUMENT: return "expected the root element";
-    case tinyxml2::XML_ERROR_MISMATCHED_ELEMENT: return "element not closed, or closed by the wrong end tag";
-    case tinyxml2::XML_ERROR_PARSING_ELEMENT: return "element not closed or malformed";
-    case tinyxml2::XML_ERROR_PARSING_ATTRIBUTE: return "malformed attribute (values must be quoted)";
-    case tinyxml2::XML_ERROR_PARSING_COMMENT: return "unterminated comment";
-    case tinyxml2::XML_ERROR_PARSING_CDATA: return "unterminated CDATA section";
-    case tinyxml2::XML_ELEMENT_DEPTH_EXCEEDED: return "elements nested too deep";
-    default: return "not well-formed";
+    case tinyxml2::XML_ERROR_EMPTY_DOCUMENT:
+      return "expected the root element";
+    case tinyxml2::XML_ERROR_MISMATCHED_ELEMENT:
+      return "element not closed, or closed by the wrong end tag";
+    case tinyxml2::XML_ERROR_PARSING_ELEMENT:
+      return "element not closed or malformed";
+    case tinyxml2::XML_ERROR_PARSING_ATTRIBUTE:
+      return "malformed attribute (values must be quoted)";
+    case tinyxml2::XML_ERROR_PARSING_COMMENT:
+      return "unterminated comment";
+    case tinyxml2::XML_ERROR_PARSING_CDATA:
+      return "unterminated CDATA section";
+    case tinyxml2::XML_ELEMENT_DEPTH_EXCEEDED:
+      return "elements nested too deep";
+    default:
+      return "not well-formed";
   }
 }
 
@@ -61,12 +69,12 @@ void rejectUnknownEntities(const std::string& text, const std::string& source) {
     if (text[i++] == '<') continue;
     const std::size_t semi = text.find(';', i);
     const std::string name = text.substr(i, semi == std::string::npos ? 12 : std::min<std::size_t>(semi - i, 12));
-    const bool known = name == "lt" || name == "gt" || name == "amp" || name == "quot" ||
-                       name == "apos" || (name.size() > 1 && name[0] == '#');
+    const bool known = name == "lt" || name == "gt" || name == "amp" || name == "quot" || name == "apos" ||
+                       (name.size() > 1 && name[0] == '#');
     if (!known || semi == std::string::npos || semi - i > 11) {
       const auto line = 1 + std::count(text.begin(), text.begin() + long(i), '\n');
-      throw InputError(source + ":" + std::to_string(line) + ": malformed XML: unknown entity &" +
-                       name + "; or unescaped '&'");
+      throw InputError(source + ":" + std::to_string(line) + ": malformed XML: unknown entity &" + name +
+                       "; or unescaped '&'");
     }
   }
 }
@@ -78,8 +86,10 @@ std::unique_ptr<XmlElement> convert(const tinyxml2::XMLElement& in) {
   el->line = in.GetLineNum();
   for (const auto* a = in.FirstAttribute(); a; a = a->Next()) el->attributes.emplace_back(a->Name(), a->Value());
   for (const auto* n = in.FirstChild(); n; n = n->NextSibling()) {
-    if (const auto* e = n->ToElement()) el->children.push_back(convert(*e));
-    else if (const auto* t = n->ToText()) el->text += t->Value();
+    if (const auto* e = n->ToElement())
+      el->children.push_back(convert(*e));
+    else if (const auto* t = n->ToText())
+      el->text += t->Value();
   }
   return el;
 }
@@ -87,8 +97,7 @@ std::unique_ptr<XmlElement> convert(const tinyxml2::XMLElement& in) {
 }  // namespace
 
 std::unique_ptr<XmlElement> parseXml(const std::string& text, const std::string& source) {
-  if (const std::string why = xmlLimitViolation(text); !why.empty())
-    throw InputError(source + ": " + why);
+  if (const std::string why = xmlLimitViolation(text); !why.empty()) throw InputError(source + ": " + why);
   rejectUnknownEntities(text, source);
   tinyxml2::XMLDocument doc(true, tinyxml2::PRESERVE_WHITESPACE);
   doc.Parse(text.c_str(), text.size());
@@ -99,13 +108,10 @@ std::unique_ptr<XmlElement> parseXml(const std::string& text, const std::string&
   if (!root) throw InputError(source + ":1: malformed XML: expected the root element");
   if (const auto* extra = root->NextSiblingElement())
     throw InputError(source + ":" + std::to_string(extra->GetLineNum()) +
-                     ": malformed XML: unexpected content after the root element </" +
-                     root->Name() + ">");
+                     ": malformed XML: unexpected content after the root element </" + root->Name() + ">");
   return convert(*root);
 }
 
-std::unique_ptr<XmlElement> readXmlFile(const std::string& path) {
-  return parseXml(readWholeFile(path), path);
-}
+std::unique_ptr<XmlElement> readXmlFile(const std::string& path) { return parseXml(readWholeFile(path), path); }
 
 }  // namespace rea::io

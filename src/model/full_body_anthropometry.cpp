@@ -47,10 +47,9 @@ const DeLevaTable kFemale{
 const DeLevaTable& deLevaTable(Sex sex) { return sex == Sex::Male ? kMale : kFemale; }
 
 double deLevaMassPercentSum(const DeLevaTable& t) {
-  const double trunk = t.head.mass_pct + t.upper_trunk.mass_pct + t.mid_trunk.mass_pct +
-                       t.low_trunk.mass_pct;
-  const double limb = t.upper_arm.mass_pct + t.forearm.mass_pct + t.hand.mass_pct +
-                      t.thigh.mass_pct + t.shank.mass_pct + t.foot.mass_pct;
+  const double trunk = t.head.mass_pct + t.upper_trunk.mass_pct + t.mid_trunk.mass_pct + t.low_trunk.mass_pct;
+  const double limb = t.upper_arm.mass_pct + t.forearm.mass_pct + t.hand.mass_pct + t.thigh.mass_pct +
+                      t.shank.mass_pct + t.foot.mass_pct;
   return trunk + 2.0 * limb;
 }
 
@@ -131,8 +130,7 @@ double talusFootMassFraction() { return 0.1 / (0.1 + 1.25 + 0.2166); }
 namespace {
 
 // Scale factors of one limb from its segment lengths (m).
-LimbScales limbScales(double thigh_m, double shank_m, double upper_arm_m, double forearm_m,
-                      double foot_m) {
+LimbScales limbScales(double thigh_m, double shank_m, double upper_arm_m, double forearm_m, double foot_m) {
   LimbScales l{};
   l.thigh_m = thigh_m;
   l.shank_m = shank_m;
@@ -164,9 +162,8 @@ SubjectScales subjectScales(const SubjectSpec& subject) {
   s.height_scale = subject.height_m / opensim::kReferenceHeight;
   s.metres_per_ref_mm = subject.height_m / t.stature_mm;
   const double k = s.metres_per_ref_mm;
-  const LimbScales nominal = limbScales(t.thigh.length_mm * k, t.shank.length_mm * k,
-                                        t.upper_arm.length_mm * k, t.forearm.length_mm * k,
-                                        t.foot.length_mm * k);
+  const LimbScales nominal = limbScales(t.thigh.length_mm * k, t.shank.length_mm * k, t.upper_arm.length_mm * k,
+                                        t.forearm.length_mm * k, t.foot.length_mm * k);
   s.right = measuredLimb(nominal, subject.measured.right);
   s.left = measuredLimb(nominal, subject.measured.left);
   return s;

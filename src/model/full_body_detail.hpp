@@ -23,7 +23,7 @@ struct DeLevaRow {
 
 struct DeLevaTable {
   double stature_mm;
-  DeLevaRow head;       ///< VERT -> CERV
+  DeLevaRow head;         ///< VERT -> CERV
   DeLevaRow upper_trunk;  ///< CERV -> XYPH
   DeLevaRow mid_trunk;    ///< XYPH -> OMPH
   DeLevaRow low_trunk;    ///< OMPH -> MIDH
@@ -61,10 +61,10 @@ AxialSegment combine(const AxialSegment& a, const AxialSegment& b);
 /// Trunk composites, positions in mm above MIDH of the reference subject.
 struct TrunkComposites {
   double omph_mm, xyph_mm, cerv_mm, vert_mm;  ///< Landmark heights above MIDH.
-  AxialSegment pelvis;       ///< LPT
-  AxialSegment torso;        ///< MPT + UPT + head (1BJM)
-  AxialSegment lower_torso;  ///< MPT (2BJM)
-  AxialSegment upper_torso;  ///< UPT + head (2BJM)
+  AxialSegment pelvis;                        ///< LPT
+  AxialSegment torso;                         ///< MPT + UPT + head (1BJM)
+  AxialSegment lower_torso;                   ///< MPT (2BJM)
+  AxialSegment upper_torso;                   ///< UPT + head (2BJM)
 };
 TrunkComposites trunkComposites(const DeLevaTable& t);
 
@@ -74,17 +74,17 @@ AxialSegment forearmHandComposite(const DeLevaTable& t);
 /// OpenSim Hamner 2010 generic model geometry (body frames, m), treated as a 1.80 m male.
 namespace opensim {
 inline constexpr double kReferenceHeight = 1.80;
-Eigen::Vector3d hipR();           ///< hip_r in pelvis
-Eigen::Vector3d kneeR();          ///< tibia origin in femur at knee_angle = 0
-Eigen::Vector3d ankleR();         ///< talus origin in tibia
-Eigen::Vector3d subtalarR();      ///< calcn origin in talus
-Eigen::Vector3d lumbar();         ///< back joint in pelvis
-Eigen::Vector3d shoulderR();      ///< acromial_r in torso
-Eigen::Vector3d elbowR();         ///< ulna origin in humerus
-Eigen::Vector3d radioulnarR();    ///< radius origin in ulna
-Eigen::Vector3d wristInRadiusR(); ///< hand origin in radius
-Eigen::Vector3d wristInUlnaR();   ///< radioulnar + wrist, hand origin in the ulna frame at q = 0
-Eigen::Vector3d heelR();          ///< heel point in calcn (generic heel marker)
+Eigen::Vector3d hipR();            ///< hip_r in pelvis
+Eigen::Vector3d kneeR();           ///< tibia origin in femur at knee_angle = 0
+Eigen::Vector3d ankleR();          ///< talus origin in tibia
+Eigen::Vector3d subtalarR();       ///< calcn origin in talus
+Eigen::Vector3d lumbar();          ///< back joint in pelvis
+Eigen::Vector3d shoulderR();       ///< acromial_r in torso
+Eigen::Vector3d elbowR();          ///< ulna origin in humerus
+Eigen::Vector3d radioulnarR();     ///< radius origin in ulna
+Eigen::Vector3d wristInRadiusR();  ///< hand origin in radius
+Eigen::Vector3d wristInUlnaR();    ///< radioulnar + wrist, hand origin in the ulna frame at q = 0
+Eigen::Vector3d heelR();           ///< heel point in calcn (generic heel marker)
 Eigen::Vector3d ankleAxisR();
 Eigen::Vector3d subtalarAxisR();
 Eigen::Vector3d elbowAxisR();
@@ -107,7 +107,7 @@ struct LimbScales {
 
 /// Per-segment scale factors of the subject relative to the OpenSim generic model.
 struct SubjectScales {
-  double height_scale;  ///< height / 1.80 m: pelvis, torso, talus/calcn offsets
+  double height_scale;       ///< height / 1.80 m: pelvis, torso, talus/calcn offsets
   double metres_per_ref_mm;  ///< height / de Leva stature / 1000: de Leva mm -> subject m
   LimbScales right, left;
   const LimbScales& limb(bool right_side) const { return right_side ? right : left; }

@@ -40,20 +40,17 @@ struct Context {
   Vector3d torso_offset;  ///< Origin of `torso` in the 1BJM torso frame (thoracic joint).
 };
 
-double segmentMass(const Context& c, double mass_pct) {
-  return c.d.subject.mass_kg * mass_pct / c.mass_sum_pct;
-}
+double segmentMass(const Context& c, double mass_pct) { return c.d.subject.mass_kg * mass_pct / c.mass_sum_pct; }
 
 void addLink(Context& c, const std::string& name) { c.d.links.push_back({name, false, 0.0, {}, {}}); }
 
-void addBody(Context& c, const std::string& name, double mass, const Vector3d& com,
-             const Vector3d& inertia) {
+void addBody(Context& c, const std::string& name, double mass, const Vector3d& com, const Vector3d& inertia) {
   c.d.links.push_back({name, true, mass, com, inertia});
 }
 
 void addJoint(Context& c, const std::string& name, GeneratedJointType type, const std::string& parent,
-              const std::string& child, const Vector3d& origin, const Vector3d& axis, double lower,
-              double upper, const std::string& mimic = "") {
+              const std::string& child, const Vector3d& origin, const Vector3d& axis, double lower, double upper,
+              const std::string& mimic = "") {
   c.d.joints.push_back({name, type, parent, child, origin, axis.normalized(), lower, upper, mimic});
 }
 
@@ -65,8 +62,7 @@ Vector3d longYInertia(double m, double r_sag, double r_trans, double r_long) {
 
 // Radii of gyration are % of the segment's own length L (m): measured or height-based.
 Vector3d rowInertia(const DeLevaRow& row, double mass, double L) {
-  return longYInertia(mass, row.r_sag_pct / 100.0 * L, row.r_trans_pct / 100.0 * L,
-                      row.r_long_pct / 100.0 * L);
+  return longYInertia(mass, row.r_sag_pct / 100.0 * L, row.r_trans_pct / 100.0 * L, row.r_long_pct / 100.0 * L);
 }
 
 // `k` converts reference-subject mm to subject m (height-based unless a measured length gives it).
@@ -76,8 +72,7 @@ Vector3d axialInertia(const AxialSegment& a, double mass, double k) {
 
 // COM on the segment axis start -> end at `fraction` of its length, plus the component of the
 // (scaled) OpenSim COM perpendicular to that axis, which de Leva does not give.
-Vector3d axialCom(const Vector3d& start, const Vector3d& end, double fraction,
-                  const Vector3d& opensim_com) {
+Vector3d axialCom(const Vector3d& start, const Vector3d& end, double fraction, const Vector3d& opensim_com) {
   const Vector3d u = (end - start).normalized();
   const Vector3d rel = opensim_com - start;
   return start + fraction * (end - start) + (rel - rel.dot(u) * u);
@@ -93,16 +88,15 @@ struct Dof {
 
 // Three revolute joints parent -> child (Z -> X -> Y body-fixed), massless links between;
 // only the first joint has an origin offset.
-void addRevoluteTriple(Context& c, const std::string& link_prefix, const std::string& parent,
-                       const std::string& child, const Vector3d& origin, const std::array<Dof, 3>& dofs) {
+void addRevoluteTriple(Context& c, const std::string& link_prefix, const std::string& parent, const std::string& child,
+                       const Vector3d& origin, const std::array<Dof, 3>& dofs) {
   std::string from = parent;
   for (std::size_t i = 0; i < dofs.size(); ++i) {
     const Dof& dof = dofs[i];
     const std::string to = i + 1 < dofs.size() ? link_prefix + "_" + dof.link_tag + "_link" : child;
     if (i + 1 < dofs.size()) addLink(c, to);
-    addJoint(c, dof.coordinate, GeneratedJointType::Revolute, from, to,
-             i == 0 ? origin : Vector3d::Zero(), dof.axis, dof.lower_deg * kDeg, dof.upper_deg * kDeg,
-             dof.mimic);
+    addJoint(c, dof.coordinate, GeneratedJointType::Revolute, from, to, i == 0 ? origin : Vector3d::Zero(), dof.axis,
+             dof.lower_deg * kDeg, dof.upper_deg * kDeg, dof.mimic);
     from = to;
   }
 }
@@ -121,8 +115,8 @@ void addPelvisChain(Context& c) {
   std::string from = "ground";
   for (const auto& [name, axis] : translations) {
     addLink(c, name + "_link");
-    addJoint(c, name, GeneratedJointType::Prismatic, from, name + "_link", Vector3d::Zero(), axis,
-             -kMaxTranslation, kMaxTranslation);
+    addJoint(c, name, GeneratedJointType::Prismatic, from, name + "_link", Vector3d::Zero(), axis, -kMaxTranslation,
+             kMaxTranslation);
     from = name + "_link";
   }
   // Rotation ranges: OpenSim gait2392/Hamner pelvis coordinates (+-90 deg).
@@ -130,12 +124,12 @@ void addPelvisChain(Context& c) {
       {{"pelvis_tilt", Vector3d::UnitZ()}, {"pelvis_list", Vector3d::UnitX()}}};
   for (const auto& [name, axis] : rotations) {
     addLink(c, name + "_link");
-    addJoint(c, name, GeneratedJointType::Revolute, from, name + "_link", Vector3d::Zero(), axis,
-             -90 * kDeg, 90 * kDeg);
+    addJoint(c, name, GeneratedJointType::Revolute, from, name + "_link", Vector3d::Zero(), axis, -90 * kDeg,
+             90 * kDeg);
     from = name + "_link";
   }
-  addJoint(c, "pelvis_rotation", GeneratedJointType::Revolute, from, "pelvis", Vector3d::Zero(),
-           Vector3d::UnitY(), -90 * kDeg, 90 * kDeg);
+  addJoint(c, "pelvis_rotation", GeneratedJointType::Revolute, from, "pelvis", Vector3d::Zero(), Vector3d::UnitY(),
+           -90 * kDeg, 90 * kDeg);
 }
 
 // Pelvis body ~ de Leva lower trunk (LPT); COM on the vertical through MIDH, at de Leva's
@@ -178,8 +172,8 @@ void addFoot(Context& c, Side side) {
   const Vector3d inertia(calcn_mass * std::pow(f.r_long_pct / 100.0 * L, 2),
                          calcn_mass * std::pow(f.r_trans_pct / 100.0 * L, 2),
                          calcn_mass * std::pow(f.r_sag_pct / 100.0 * L, 2));
-  addBody(c, "calcn" + sx, calcn_mass,
-          axialCom(heel, toe_tip, f.cm_pct / 100.0, sided(side, l.foot * os::footCom())), inertia);
+  addBody(c, "calcn" + sx, calcn_mass, axialCom(heel, toe_tip, f.cm_pct / 100.0, sided(side, l.foot * os::footCom())),
+          inertia);
   addLandmark(c, "heel" + sx, "calcn" + sx, heel);
   addLandmark(c, "toe_tip" + sx, "calcn" + sx, toe_tip);
 }
@@ -190,8 +184,8 @@ void addLeg(Context& c, Side side) {
   const detail::LimbScales& l = s.limb(side == Side::Right);
   const double sign = side == Side::Right ? 1.0 : -1.0;
   const SubjectMeasurements& measured = c.d.subject.measured;
-  const Vector3d hip = (side == Side::Right ? measured.right.hip : measured.left.hip)
-                           .value_or(sided(side, s.height_scale * os::hipR()));
+  const Vector3d hip =
+      (side == Side::Right ? measured.right.hip : measured.left.hip).value_or(sided(side, s.height_scale * os::hipR()));
   // Joint ranges here and below: typical OpenSim gait2392/Hamner coordinate ranges (URDF
   // limits only; nothing in the pipeline enforces them).
   addRevoluteTriple(c, "hip" + sx, "pelvis", "femur" + sx, hip,
@@ -206,8 +200,8 @@ void addLeg(Context& c, Side side) {
           axialCom(Vector3d::Zero(), knee, c.t.thigh.cm_pct / 100.0, sided(side, l.thigh * os::femurCom())),
           rowInertia(c.t.thigh, femur_mass, l.thigh_m));
   // Knee: pin about Z, tibia origin at its knee_angle = 0 location (spline translation ignored).
-  addJoint(c, "knee_angle" + sx, GeneratedJointType::Revolute, "femur" + sx, "tibia" + sx, knee,
-           Vector3d::UnitZ(), -120 * kDeg, 10 * kDeg);
+  addJoint(c, "knee_angle" + sx, GeneratedJointType::Revolute, "femur" + sx, "tibia" + sx, knee, Vector3d::UnitZ(),
+           -120 * kDeg, 10 * kDeg);
   addLandmark(c, "knee" + sx, "femur" + sx, knee);
 
   const Vector3d ankle = sided(side, l.shank * os::ankleR());
@@ -257,8 +251,7 @@ void addTrunk(Context& c, const detail::TrunkComposites& tc) {
     addLandmark(c, "thoracic", "lower_torso", c.torso_offset);
   }
   // Vertex above the shoulder joint centres' x (used for the head markers).
-  addLandmark(c, "vertex", "torso",
-              Vector3d(hs * os::shoulderR().x(), above_midh(tc.vert_mm), 0.0) - c.torso_offset);
+  addLandmark(c, "vertex", "torso", Vector3d(hs * os::shoulderR().x(), above_midh(tc.vert_mm), 0.0) - c.torso_offset);
   addLandmark(c, "xyph", "torso", Vector3d(0.0, above_midh(tc.xyph_mm), 0.0) - c.torso_offset);
 }
 
@@ -279,8 +272,7 @@ void addArm(Context& c, Side side) {
   const Vector3d elbow = sided(side, l.upper_arm * os::elbowR());
   const double humerus_mass = segmentMass(c, c.t.upper_arm.mass_pct);
   addBody(c, "humerus" + sx, humerus_mass,
-          axialCom(Vector3d::Zero(), elbow, c.t.upper_arm.cm_pct / 100.0,
-                   sided(side, l.upper_arm * os::humerusCom())),
+          axialCom(Vector3d::Zero(), elbow, c.t.upper_arm.cm_pct / 100.0, sided(side, l.upper_arm * os::humerusCom())),
           rowInertia(c.t.upper_arm, humerus_mass, l.upper_arm_m));
   addJoint(c, "elbow_flex" + sx, GeneratedJointType::Revolute, "humerus" + sx, "ulna" + sx, elbow,
            sidedAxis(side, os::elbowAxisR()), 0 * kDeg, 150 * kDeg);
@@ -299,8 +291,8 @@ void addArm(Context& c, Side side) {
 
 bool validName(const std::string& name) {
   for (char ch : name) {
-    const bool ok = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') ||
-                    ch == '_' || ch == '-' || ch == '.';
+    const bool ok = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') || ch == '_' ||
+                    ch == '-' || ch == '.';
     if (!ok) return false;
   }
   return true;
@@ -317,8 +309,8 @@ void validateMeasured(const SubjectSpec& subject, Side side) {
   auto check = [&](const char* field, const std::optional<double>& v, double nominal_m) {
     if (v && !(std::isfinite(*v) && *v >= 0.5 * nominal_m && *v <= 2.0 * nominal_m)) {
       std::ostringstream msg;
-      msg << "measured." << field << sx << " = " << *v << " m is implausible for height "
-          << subject.height_m << " m (expected " << 0.5 * nominal_m << "-" << 2.0 * nominal_m << " m)";
+      msg << "measured." << field << sx << " = " << *v << " m is implausible for height " << subject.height_m
+          << " m (expected " << 0.5 * nominal_m << "-" << 2.0 * nominal_m << " m)";
       throw std::invalid_argument(msg.str());
     }
   };
@@ -343,8 +335,10 @@ std::map<std::string, double> segmentLengths(const SubjectScales& s) {
   for (const bool right : {true, false}) {
     const detail::LimbScales& l = s.limb(right);
     const std::string sx = right ? "_r" : "_l";
-    const std::map<std::string, double> side{{"thigh", l.thigh_m}, {"shank", l.shank_m},
-                                             {"upper_arm", l.upper_arm_m}, {"forearm", l.forearm_m},
+    const std::map<std::string, double> side{{"thigh", l.thigh_m},
+                                             {"shank", l.shank_m},
+                                             {"upper_arm", l.upper_arm_m},
+                                             {"forearm", l.forearm_m},
                                              {"foot", l.foot_m}};
     for (const auto& [name, value] : side) {
       out[name + sx] = value;
@@ -358,16 +352,14 @@ void validate(const SubjectSpec& subject) {
   auto check = [](const char* field, double v, double lo, double hi, const char* unit) {
     if (!(std::isfinite(v) && v >= lo && v <= hi)) {
       std::ostringstream msg;
-      msg << field << " = " << v << " " << unit << " is outside the plausible range " << lo << "-"
-          << hi << " " << unit;
+      msg << field << " = " << v << " " << unit << " is outside the plausible range " << lo << "-" << hi << " " << unit;
       throw std::invalid_argument(msg.str());
     }
   };
   check("height_m", subject.height_m, 0.5, 2.5, "m");
   check("mass_kg", subject.mass_kg, 10.0, 250.0, "kg");
   if (!validName(subject.name)) {
-    throw std::invalid_argument("name '" + subject.name +
-                                "' may contain only letters, digits, '_', '-' and '.'");
+    throw std::invalid_argument("name '" + subject.name + "' may contain only letters, digits, '_', '-' and '.'");
   }
   validateMeasured(subject, Side::Right);
   validateMeasured(subject, Side::Left);
@@ -398,9 +390,12 @@ FullBodyDescription describeFullBody(const SubjectSpec& subject) {
 
 std::string defaultModelName(BackModel back) {
   switch (back) {
-    case BackModel::OneJoint: return "rea_1bjm";
-    case BackModel::TwoJointDependent: return "rea_2bjm_d";
-    case BackModel::TwoJointIndependent: return "rea_2bjm_i";
+    case BackModel::OneJoint:
+      return "rea_1bjm";
+    case BackModel::TwoJointDependent:
+      return "rea_2bjm_d";
+    case BackModel::TwoJointIndependent:
+      return "rea_2bjm_i";
   }
   return "rea";
 }

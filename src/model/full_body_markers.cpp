@@ -15,22 +15,22 @@ using Eigen::Vector3d;
 // Segment scale factors of OpenSim Hamner subject02_scaled relative to the generic model,
 // each the ratio of one joint offset in the two models (OpenSim Hamner 2010 generic model and
 // subject02_scaled.osim, opensim-models Pipelines/Hamner).
-constexpr double kS2Pelvis = 0.0699812 / 0.0707;                          // hip_r x
-constexpr double kS2Torso = 0.408069 / 0.3715;                            // acromial_r y
-constexpr double kS2Femur = 0.4185645687013357 / 0.39582069644835033;     // knee_r y at q = 0
-constexpr double kS2Tibia = 0.477145 / 0.43;                              // ankle_r y
-constexpr double kS2Calcn = 0.19668 / 0.1788;                             // mtp_r x
-constexpr double kS2Humerus = 0.271959 / 0.286273;                        // elbow_r y
-constexpr double kS2Ulna = 0.0138309 / 0.013007;                          // radioulnar_r y
+constexpr double kS2Pelvis = 0.0699812 / 0.0707;                       // hip_r x
+constexpr double kS2Torso = 0.408069 / 0.3715;                         // acromial_r y
+constexpr double kS2Femur = 0.4185645687013357 / 0.39582069644835033;  // knee_r y at q = 0
+constexpr double kS2Tibia = 0.477145 / 0.43;                           // ankle_r y
+constexpr double kS2Calcn = 0.19668 / 0.1788;                          // mtp_r x
+constexpr double kS2Humerus = 0.271959 / 0.286273;                     // elbow_r y
+constexpr double kS2Ulna = 0.0138309 / 0.013007;                       // radioulnar_r y
 
 // subject02 radioulnar_r offset (radius origin in the ulna frame), used to move the wrist
 // markers from the radius into the ulna (forearm + hand) frame at q = 0.
 const Vector3d kS2RadioulnarR(-0.00715311, -0.0138309, 0.0277352);
 
 struct MarkerDef {
-  const char* name;        ///< without the R./L. prefix for sided markers
-  const char* body;        ///< base body name; "_r"/"_l" appended for limb bodies
-  Vector3d s2_right;       ///< subject02_scaled location (right side), m
+  const char* name;   ///< without the R./L. prefix for sided markers
+  const char* body;   ///< base body name; "_r"/"_l" appended for limb bodies
+  Vector3d s2_right;  ///< subject02_scaled location (right side), m
   const char* group;
   bool sided;
   bool static_only;
@@ -92,10 +92,9 @@ void addScaledMarkers(FullBodyDescription& d, const SubjectScales& s, const Vect
       continue;
     }
     const bool limb = body != "pelvis" && body != "torso";
-    d.markers.push_back({std::string("R.") + m.name, limb ? body + "_r" : body, place(true), m.group,
-                         m.static_only});
-    d.markers.push_back({std::string("L.") + m.name, limb ? body + "_l" : body, mirrorZ(place(false)),
-                         m.group, m.static_only});
+    d.markers.push_back({std::string("R.") + m.name, limb ? body + "_r" : body, place(true), m.group, m.static_only});
+    d.markers.push_back(
+        {std::string("L.") + m.name, limb ? body + "_l" : body, mirrorZ(place(false)), m.group, m.static_only});
   }
 }
 

@@ -32,8 +32,8 @@ std::string lower(std::string s) {
 }
 
 std::string subjectLine(const SubjectSpec& s) {
-  return "height " + num(s.height_m) + " m, mass " + num(s.mass_kg) + " kg, " + toString(s.sex) +
-         ", back model " + toString(s.back);
+  return "height " + num(s.height_m) + " m, mass " + num(s.mass_kg) + " kg, " + toString(s.sex) + ", back model " +
+         toString(s.back);
 }
 
 void writeLink(std::ostream& out, const GeneratedLink& link) {
@@ -46,8 +46,8 @@ void writeLink(std::ostream& out, const GeneratedLink& link) {
       << "    <inertial>\n"
       << "      <origin xyz=\"" << vec(link.com) << "\" rpy=\"0 0 0\"/>\n"
       << "      <mass value=\"" << num(link.mass) << "\"/>\n"
-      << "      <inertia ixx=\"" << num(I.x()) << "\" ixy=\"0\" ixz=\"0\" iyy=\"" << num(I.y())
-      << "\" iyz=\"0\" izz=\"" << num(I.z()) << "\"/>\n"
+      << "      <inertia ixx=\"" << num(I.x()) << "\" ixy=\"0\" ixz=\"0\" iyy=\"" << num(I.y()) << "\" iyz=\"0\" izz=\""
+      << num(I.z()) << "\"/>\n"
       << "    </inertial>\n"
       << "  </link>\n";
 }
@@ -62,8 +62,8 @@ void writeJoint(std::ostream& out, const GeneratedJoint& j) {
       << "    <child link=\"" << j.child << "\"/>\n"
       << "    <origin xyz=\"" << vec(j.origin) << "\" rpy=\"0 0 0\"/>\n"
       << "    <axis xyz=\"" << vec(j.axis) << "\"/>\n"
-      << "    <limit lower=\"" << num(j.lower) << "\" upper=\"" << num(j.upper) << "\" effort=\""
-      << num(kEffort) << "\" velocity=\"" << num(kVelocity) << "\"/>\n";
+      << "    <limit lower=\"" << num(j.lower) << "\" upper=\"" << num(j.upper) << "\" effort=\"" << num(kEffort)
+      << "\" velocity=\"" << num(kVelocity) << "\"/>\n";
   if (!j.mimic.empty()) {
     out << "    <mimic joint=\"" << j.mimic << "\" multiplier=\"1\" offset=\"0\"/>\n";
   }
@@ -95,8 +95,8 @@ std::string toMarkerSetYaml(const FullBodyDescription& d, const std::string& mod
       << "model: " << model_file << "\n"
       << "markers:\n";
   for (const GeneratedMarker& m : d.markers) {
-    out << "  " << m.name << ": {body: " << m.body << ", offset: [" << vec(m.offset, ", ")
-        << "], group: " << m.group << (m.static_only ? ", static_only: true" : "") << "}\n";
+    out << "  " << m.name << ": {body: " << m.body << ", offset: [" << vec(m.offset, ", ") << "], group: " << m.group
+        << (m.static_only ? ", static_only: true" : "") << "}\n";
   }
   return out.str();
 }
@@ -125,9 +125,12 @@ Sex parseSex(const std::string& text) {
 
 std::string toString(BackModel back) {
   switch (back) {
-    case BackModel::OneJoint: return "1bjm";
-    case BackModel::TwoJointDependent: return "2bjm-d";
-    case BackModel::TwoJointIndependent: return "2bjm-i";
+    case BackModel::OneJoint:
+      return "1bjm";
+    case BackModel::TwoJointDependent:
+      return "2bjm-d";
+    case BackModel::TwoJointIndependent:
+      return "2bjm-i";
   }
   return "?";
 }

@@ -18,8 +18,8 @@ int MarkerSet::find(const std::string& name) const {
 void MarkerSet::checkAgainst(const Model& model) const {
   for (const MarkerDef& m : markers)
     if (!model.links.count(m.body))
-      throw ModelError(source + ": marker '" + m.name + "': body '" + m.body +
-                       "' is not a link of model " + model.source);
+      throw ModelError(source + ": marker '" + m.name + "': body '" + m.body + "' is not a link of model " +
+                       model.source);
 }
 
 namespace {
@@ -46,7 +46,8 @@ std::string knownGroup(const std::string& where, const YAML::Node& group) {
   const std::string g = group.IsScalar() ? group.Scalar() : std::string("(not a name)");
   for (const char* k : known)
     if (g == k) return g;
-  throw ModelError(where + ": group '" + g + "' is not one the tools know (expected pelvis, "
+  throw ModelError(where + ": group '" + g +
+                   "' is not one the tools know (expected pelvis, "
                    "thigh, shank, foot, arm or trunk)");
 }
 
@@ -113,8 +114,8 @@ void saveMarkerSet(const MarkerSet& set, const std::string& path, const std::str
   if (!set.model.empty()) out << "model: " << set.model << "\n";
   out << "markers:\n";
   for (const MarkerDef& m : set.markers) {
-    out << "  " << m.name << ": {body: " << m.body << ", offset: [" << m.offset.x() << ", "
-        << m.offset.y() << ", " << m.offset.z() << "]";
+    out << "  " << m.name << ": {body: " << m.body << ", offset: [" << m.offset.x() << ", " << m.offset.y() << ", "
+        << m.offset.z() << "]";
     if (!m.group.empty()) out << ", group: " << m.group;
     if (m.static_only) out << ", static_only: true";
     out << "}\n";

@@ -54,18 +54,16 @@ std::string bodyLink(const Model& model, int body) {
 void checkInput(const Model& model, const Parameters<double>& params, const MarkerSet& markers) {
   const std::string where = model.source + ": toOsim: ";
   if (int(params.joints.size()) != model.nv() || int(params.bodies.size()) != model.nv())
-    throw ModelError(where + "parameters for " + std::to_string(params.joints.size()) +
-                     " joints and " + std::to_string(params.bodies.size()) +
-                     " bodies, the model has " + std::to_string(model.nv()));
+    throw ModelError(where + "parameters for " + std::to_string(params.joints.size()) + " joints and " +
+                     std::to_string(params.bodies.size()) + " bodies, the model has " + std::to_string(model.nv()));
   std::vector<double> x(size_t(params.size()));
   params.toVector(x.data());
   for (size_t k = 0; k < x.size(); ++k)
-    if (!std::isfinite(x[k]))
-      throw ModelError(where + "parameter " + std::to_string(k) + " is not finite");
+    if (!std::isfinite(x[k])) throw ModelError(where + "parameter " + std::to_string(k) + " is not finite");
   for (const MarkerDef& m : markers.markers)
     if (!model.links.count(m.body) && m.body != model.root_link)
-      throw ModelError(where + (markers.source.empty() ? "" : markers.source + ": ") + "marker '" +
-                       m.name + "': body '" + m.body + "' is not a link of the model");
+      throw ModelError(where + (markers.source.empty() ? "" : markers.source + ": ") + "marker '" + m.name +
+                       "': body '" + m.body + "' is not a link of the model");
 }
 
 /// Links that become OpenSim bodies welded to their body: every link the loader merged.
@@ -98,8 +96,7 @@ void checkNames(const Model& model, const std::vector<std::string>& welded) {
   auto add = [&](std::set<std::string>& set, const std::string& name, const char* what) {
     checkPathName(model.source, what, name);
     if (!set.insert(name).second)
-      throw ModelError(model.source + ": toOsim: two OpenSim " + what + " would be named '" +
-                       name + "'");
+      throw ModelError(model.source + ": toOsim: two OpenSim " + what + " would be named '" + name + "'");
   };
   for (const Joint& j : model.joints) {
     add(bodies, j.child_link, "bodies");
@@ -135,14 +132,14 @@ void writeBody(std::ostream& out, const std::string& name, const BodyInertia<dou
   out << "        <Body name=\"" << xml::escaped(name) << "\">\n"
       << "          <mass>" << xml::number(b && b->mass != 0.0 ? b->mass : kMasslessStandIn) << "</mass>\n"
       << "          <mass_center>" << xml::vector(b ? b->com : Vec3<double>::Zero()) << "</mass_center>\n"
-      << "          <inertia>" << xml::number(I(0, 0)) << " " << xml::number(I(1, 1)) << " " << xml::number(I(2, 2)) << " "
-      << xml::number(I(0, 1)) << " " << xml::number(I(0, 2)) << " " << xml::number(I(1, 2)) << "</inertia>\n";
+      << "          <inertia>" << xml::number(I(0, 0)) << " " << xml::number(I(1, 1)) << " " << xml::number(I(2, 2))
+      << " " << xml::number(I(0, 1)) << " " << xml::number(I(0, 2)) << " " << xml::number(I(1, 2)) << "</inertia>\n";
   if (b && b->mass > 0.0) writeDisplayEllipsoid(out, name, *b);
   out << "        </Body>\n";
 }
 
-void writeOffsetFrame(std::ostream& out, const std::string& name, const std::string& parent,
-                      const Vec3<double>& p, const Mat3<double>& R) {
+void writeOffsetFrame(std::ostream& out, const std::string& name, const std::string& parent, const Vec3<double>& p,
+                      const Mat3<double>& R) {
   out << "            <PhysicalOffsetFrame name=\"" << xml::escaped(name) << "\">\n"
       << "              <socket_parent>" << xml::escaped(parent) << "</socket_parent>\n"
       << "              <translation>" << xml::vector(p) << "</translation>\n"
@@ -151,9 +148,9 @@ void writeOffsetFrame(std::ostream& out, const std::string& name, const std::str
 }
 
 /// A joint between two offset frames: parent at X_pf, child at R_cf (no translation).
-void writeJoint(std::ostream& out, const char* type, const std::string& name,
-                const std::string& parent, const std::string& child, const Se3<double>& X_pf,
-                const Mat3<double>& R_cf, const std::string& coordinates) {
+void writeJoint(std::ostream& out, const char* type, const std::string& name, const std::string& parent,
+                const std::string& child, const Se3<double>& X_pf, const Mat3<double>& R_cf,
+                const std::string& coordinates) {
   out << "        <" << type << " name=\"" << xml::escaped(name) << "\">\n"
       << "          <socket_parent_frame>" << xml::escaped(name) << "_parent_offset</socket_parent_frame>\n"
       << "          <socket_child_frame>" << xml::escaped(name) << "_child_offset</socket_child_frame>\n"
@@ -178,16 +175,15 @@ std::string coordinateXml(const Joint& j) {
 }
 
 /// URDF child = origin * Rot(axis, q) = (origin * A) * Rot(e, q) * A^T with A e = axis.
-void writeMovableJoint(std::ostream& out, const Model& model, const Parameters<double>& params,
-                       int i) {
+void writeMovableJoint(std::ostream& out, const Model& model, const Parameters<double>& params, int i) {
   const Joint& j = model.joints[i];
   const Mat3<double> A = alignRotation(osimAxis(j), j.axis.normalized());
   Se3<double> X_pf;
   X_pf.R = params.joints[i].X.R * A;
   X_pf.p = params.joints[i].X.p;
   const char* type = j.type == JointType::Prismatic ? "SliderJoint" : "PinJoint";
-  writeJoint(out, type, j.name, framePath(model, bodyLink(model, j.parent)),
-             framePath(model, j.child_link), X_pf, A, coordinateXml(j));
+  writeJoint(out, type, j.name, framePath(model, bodyLink(model, j.parent)), framePath(model, j.child_link), X_pf, A,
+             coordinateXml(j));
 }
 
 void writeBodies(std::ostream& out, const Model& model, const Parameters<double>& params,
@@ -204,8 +200,8 @@ void writeJoints(std::ostream& out, const Model& model, const Parameters<double>
   for (int i = 0; i < model.nv(); ++i) writeMovableJoint(out, model, params, i);
   for (const std::string& link : welded) {
     const LinkFrame& f = model.links.at(link);
-    writeJoint(out, "WeldJoint", link + "_weld", framePath(model, bodyLink(model, f.body)),
-               framePath(model, link), f.pose_in_body, Mat3<double>::Identity(), "");
+    writeJoint(out, "WeldJoint", link + "_weld", framePath(model, bodyLink(model, f.body)), framePath(model, link),
+               f.pose_in_body, Mat3<double>::Identity(), "");
   }
   out << "      </objects>\n    </JointSet>\n";
 }
@@ -216,8 +212,8 @@ void writeConstraints(std::ostream& out, const Model& model) {
     const std::string& dep = model.joints[c.dependent].name;
     out << "        <CoordinateCouplerConstraint name=\"" << xml::escaped(dep) << "_coupler\">\n"
         << "          <coupled_coordinates_function>\n"
-        << "            <LinearFunction><coefficients>" << xml::number(c.multiplier) << " "
-        << xml::number(c.offset) << "</coefficients></LinearFunction>\n"
+        << "            <LinearFunction><coefficients>" << xml::number(c.multiplier) << " " << xml::number(c.offset)
+        << "</coefficients></LinearFunction>\n"
         << "          </coupled_coordinates_function>\n"
         << "          <independent_coordinate_names>" << xml::escaped(model.joints[c.independent].name)
         << "</independent_coordinate_names>\n"
@@ -231,8 +227,7 @@ void writeMarkers(std::ostream& out, const Model& model, const MarkerSet& marker
   out << "    <MarkerSet name=\"markerset\">\n      <objects>\n";
   for (const MarkerDef& m : markers.markers)
     out << "        <Marker name=\"" << xml::escaped(m.name) << "\">\n"
-        << "          <socket_parent_frame>" << xml::escaped(framePath(model, m.body))
-        << "</socket_parent_frame>\n"
+        << "          <socket_parent_frame>" << xml::escaped(framePath(model, m.body)) << "</socket_parent_frame>\n"
         << "          <location>" << xml::vector(m.offset) << "</location>\n"
         << "          <fixed>false</fixed>\n"
         << "        </Marker>\n";
@@ -289,8 +284,8 @@ std::string toOsim(const Model& model, const Parameters<double>& params, const M
   return out.str();
 }
 
-void saveOsim(const Model& model, const Parameters<double>& params, const MarkerSet& markers,
-              const std::string& path, const std::string& comment) {
+void saveOsim(const Model& model, const Parameters<double>& params, const MarkerSet& markers, const std::string& path,
+              const std::string& comment) {
   writeAtomically(toOsim(model, params, markers, comment), path);
 }
 

@@ -82,24 +82,21 @@ class NumberCheck {
     const double lower = values(*l, who, "lower", 1, -big, big, "").value_or(0.0);
     const double upper = values(*l, who, "upper", 1, -big, big, "").value_or(0.0);
     if (lower > upper)
-      throw ModelError(at(*l, who) + ": <limit> lower " + std::to_string(lower) +
-                       " is above upper " + std::to_string(upper) + " (expected lower <= upper)");
+      throw ModelError(at(*l, who) + ": <limit> lower " + std::to_string(lower) + " is above upper " +
+                       std::to_string(upper) + " (expected lower <= upper)");
   }
 
  private:
-  static constexpr double kMaxMassKg = 1e6, kMaxInertia = 1e9, kMaxOffsetM = 1e4,
-                          kMaxAngleRad = 1e3;
+  static constexpr double kMaxMassKg = 1e6, kMaxInertia = 1e9, kMaxOffsetM = 1e4, kMaxAngleRad = 1e3;
 
   std::string at(const tinyxml2::XMLElement& e, const std::string& who) const {
-    return source_ + ": " + who + ", <" + e.Name() + "> (line " + std::to_string(e.GetLineNum()) +
-           ")";
+    return source_ + ": " + who + ", <" + e.Name() + "> (line " + std::to_string(e.GetLineNum()) + ")";
   }
 
   /// urdfdom needs these; checked here so the error names the line (and urdfdom's own failure
   /// path, which leaks the links it made, is not taken).
   void required(const tinyxml2::XMLElement& e, const std::string& who, const char* name) const {
-    if (!e.Attribute(name))
-      throw ModelError(at(e, who) + ": missing attribute " + name + " (expected a number)");
+    if (!e.Attribute(name)) throw ModelError(at(e, who) + ": missing attribute " + name + " (expected a number)");
   }
 
   void origin(const tinyxml2::XMLElement& parent, const std::string& who) const {
@@ -110,9 +107,8 @@ class NumberCheck {
   }
 
   /// Parses attribute `name` (if present) as `count` numbers within [lo, hi]; returns the first.
-  std::optional<double> values(const tinyxml2::XMLElement& e, const std::string& who,
-                               const char* name, int count, double lo, double hi,
-                               const char* unit) const {
+  std::optional<double> values(const tinyxml2::XMLElement& e, const std::string& who, const char* name, int count,
+                               double lo, double hi, const char* unit) const {
     const char* text = e.Attribute(name);
     if (!text) return std::nullopt;
     std::istringstream in(text);
@@ -132,9 +128,9 @@ class NumberCheck {
     if (int(v.size()) != count) {
       std::ostringstream range;
       range << lo << " to " << hi;
-      throw ModelError(at(e, who) + ": " + name + "=\"" + std::string(text).substr(0, 60) +
-                       "\": expected " + (count == 1 ? "a finite number" : "3 finite numbers") +
-                       " from " + range.str() + (*unit ? std::string(" ") + unit : ""));
+      throw ModelError(at(e, who) + ": " + name + "=\"" + std::string(text).substr(0, 60) + "\": expected " +
+                       (count == 1 ? "a finite number" : "3 finite numbers") + " from " + range.str() +
+                       (*unit ? std::string(" ") + unit : ""));
     }
     return v[0];
   }
@@ -151,8 +147,7 @@ XmlIndex indexXml(const std::string& xml, const std::string& source) {
     throw ModelError(source + (doc.ErrorLineNum() > 0 ? ": line " + std::to_string(doc.ErrorLineNum()) : "") +
                      ": not well-formed XML (" + doc.ErrorName() + ")");
   const tinyxml2::XMLElement* robot = doc.RootElement();
-  if (!robot || std::string(robot->Name()) != "robot")
-    throw ModelError(source + ": expected a <robot> root element");
+  if (!robot || std::string(robot->Name()) != "robot") throw ModelError(source + ": expected a <robot> root element");
   XmlIndex index;
   const NumberCheck check(source);
   int order = 0, links = 0;
@@ -161,8 +156,8 @@ XmlIndex indexXml(const std::string& xml, const std::string& source) {
     links += tag == "link";
     if (links > kUrdfMaxLinks || order >= kUrdfMaxJoints)
       throw ModelError(source + ": line " + std::to_string(e->GetLineNum()) + ": more than " +
-                       std::to_string(tag == "link" ? kUrdfMaxLinks : kUrdfMaxJoints) + " " +
-                       tag + "s (the loader's limit)");
+                       std::to_string(tag == "link" ? kUrdfMaxLinks : kUrdfMaxJoints) + " " + tag +
+                       "s (the loader's limit)");
     const char* name = e->Attribute("name");
     if (!name) continue;
     if (tag == "link") {
@@ -241,8 +236,7 @@ class Builder {
       auto it = index_.joint_order.find(name);
       joints.emplace_back(it == index_.joint_order.end() ? 1 << 30 : it->second, joint);
     }
-    std::sort(joints.begin(), joints.end(),
-              [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::sort(joints.begin(), joints.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
     for (const auto& [order, joint] : joints) {
       if (joint->child_link_name == joint->parent_link_name)
         throw ModelError(where("joint", joint->name) + ": parent and child are the same link '" +
@@ -261,8 +255,7 @@ class Builder {
       auto it = index_.joint_order.find(j->name);
       return it == index_.joint_order.end() ? 1 << 30 : it->second;
     };
-    std::stable_sort(joints.begin(), joints.end(),
-                     [&](const auto& a, const auto& b) { return order(a) < order(b); });
+    std::stable_sort(joints.begin(), joints.end(), [&](const auto& a, const auto& b) { return order(a) < order(b); });
     return joints;
   }
 
@@ -294,10 +287,10 @@ class Builder {
       const std::vector<urdf::JointSharedPtr> children = childJointsInFileOrder(*p.link);
       for (auto it = children.rbegin(); it != children.rend(); ++it) {
         const urdf::LinkConstSharedPtr child = urdf_.getLink((*it)->child_link_name);
-        if (!child) throw ModelError(where("joint", (*it)->name) + ": child link '" +
-                                     (*it)->child_link_name + "' does not exist");
-        stack.push_back({*it, child, body,
-                         compose(pose, toSe3((*it)->parent_to_joint_origin_transform))});
+        if (!child)
+          throw ModelError(where("joint", (*it)->name) + ": child link '" + (*it)->child_link_name +
+                           "' does not exist");
+        stack.push_back({*it, child, body, compose(pose, toSe3((*it)->parent_to_joint_origin_transform))});
       }
     }
     checkAllLinksReached();
@@ -308,8 +301,7 @@ class Builder {
     std::string lost;
     int count = 0;
     for (const auto& [name, link] : urdf_.links_)
-      if (!model_.links.count(name) && count++ < 5)
-        lost += (lost.empty() ? "" : ", ") + named("link", name);
+      if (!model_.links.count(name) && count++ < 5) lost += (lost.empty() ? "" : ", ") + named("link", name);
     if (count)
       throw ModelError(source_ + ": " + std::to_string(count) + " link(s) not connected to the root '" +
                        model_.root_link + "' (their joints form a cycle): " + lost);
@@ -322,8 +314,12 @@ class Builder {
     j.parent = parent;
     switch (uj.type) {
       case urdf::Joint::REVOLUTE:
-      case urdf::Joint::CONTINUOUS: j.type = JointType::Revolute; break;
-      case urdf::Joint::PRISMATIC: j.type = JointType::Prismatic; break;
+      case urdf::Joint::CONTINUOUS:
+        j.type = JointType::Revolute;
+        break;
+      case urdf::Joint::PRISMATIC:
+        j.type = JointType::Prismatic;
+        break;
       default:
         throw ModelError(where("joint", uj.name) +
                          ": unsupported joint type (expected revolute, continuous, prismatic or "
@@ -354,8 +350,7 @@ class Builder {
     if (!std::isfinite(in.mass) || in.mass < 0.0)
       throw ModelError(where("link", link.name) + ": <mass value> must be finite and >= 0, got " +
                        std::to_string(in.mass));
-    if (!I.allFinite())
-      throw ModelError(where("link", link.name) + ": <inertia> has non-finite entries");
+    if (!I.allFinite()) throw ModelError(where("link", link.name) + ": <inertia> has non-finite entries");
     const double min_eig = Eigen::SelfAdjointEigenSolver<Mat3<double>>(I).eigenvalues()(0);
     // Relative tolerance: CAD-exported inertias are often PSD only to rounding.
     // Physically impossible, but common on tiny links of robot URDFs and accepted by other
@@ -396,8 +391,7 @@ class Builder {
       if (auto it = movable.find(uj->mimic->joint_name); it != movable.end()) c.independent = it->second;
       if (c.independent < 0 || c.independent == i) {
         // As other URDF tools do, a mimic tag that names no other movable joint is ignored.
-        model_.warnings.push_back(where("joint", uj->name) + ": <mimic joint='" +
-                                  uj->mimic->joint_name +
+        model_.warnings.push_back(where("joint", uj->name) + ": <mimic joint='" + uj->mimic->joint_name +
                                   "'> names no other movable joint; the joint stays independent");
         continue;
       }
@@ -417,8 +411,7 @@ class Builder {
         auto it = of_dependent.find(c.independent);
         if (it == of_dependent.end()) break;
         if (steps >= model_.couplings.size())
-          throw ModelError(where("joint", model_.joints[c.dependent].name) +
-                           ": <mimic> tags form a cycle");
+          throw ModelError(where("joint", model_.joints[c.dependent].name) + ": <mimic> tags form a cycle");
         c.offset += c.multiplier * it->second->offset;
         c.multiplier *= it->second->multiplier;
         c.independent = it->second->independent;

@@ -54,9 +54,8 @@ void checkPreOrder(const Model& model) {
 
 void checkParameters(const Model& model, const Parameters<double>& params) {
   if (int(params.joints.size()) != model.nv() || int(params.bodies.size()) != model.nv())
-    throw ModelError(model.source + ": toUrdf: parameters for " +
-                     std::to_string(params.joints.size()) + " joints and " +
-                     std::to_string(params.bodies.size()) + " bodies, the model has " +
+    throw ModelError(model.source + ": toUrdf: parameters for " + std::to_string(params.joints.size()) +
+                     " joints and " + std::to_string(params.bodies.size()) + " bodies, the model has " +
                      std::to_string(model.nv()));
   std::vector<double> x(size_t(params.size()));
   params.toVector(x.data());
@@ -83,8 +82,7 @@ void writeLink(std::ostream& out, const std::string& name, const BodyInertia<dou
       << "  </link>\n";
 }
 
-void writeMovableJoint(std::ostream& out, const Model& model, const Parameters<double>& params,
-                       int i) {
+void writeMovableJoint(std::ostream& out, const Model& model, const Parameters<double>& params, int i) {
   const Joint& j = model.joints[i];
   const bool limited = !(unbounded(j.lower) && unbounded(j.upper));
   const char* type = j.type == JointType::Prismatic ? "prismatic" : limited ? "revolute" : "continuous";

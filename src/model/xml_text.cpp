@@ -10,9 +10,7 @@ std::string number(double x) {
   return buf;
 }
 
-std::string vector(const Vec3<double>& v) {
-  return number(v.x()) + " " + number(v.y()) + " " + number(v.z());
-}
+std::string vector(const Vec3<double>& v) { return number(v.x()) + " " + number(v.y()) + " " + number(v.z()); }
 
 std::string printable(const std::string& s) {
   // Valid UTF-8 sequences are kept; a control byte (XML 1.0 has none but tab, newline and
@@ -53,11 +51,20 @@ std::string escaped(const std::string& raw) {
   std::string out;
   for (char c : printable(raw)) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;

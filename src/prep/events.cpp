@@ -18,13 +18,14 @@ struct Run {
   int first, last;  // sample indices, inclusive
 };
 
-std::vector<Run> loadedRuns(const Eigen::VectorXd& t, const Eigen::VectorXd& f,
-                            const EventOptions& o) {
+std::vector<Run> loadedRuns(const Eigen::VectorXd& t, const Eigen::VectorXd& f, const EventOptions& o) {
   std::vector<Run> runs;
   for (int s = 0; s < f.size(); ++s) {
     if (!(f[s] > o.threshold_n)) continue;
-    if (!runs.empty() && runs.back().last == s - 1) runs.back().last = s;
-    else runs.push_back({s, s});
+    if (!runs.empty() && runs.back().last == s - 1)
+      runs.back().last = s;
+    else
+      runs.push_back({s, s});
   }
   const int last = static_cast<int>(f.size()) - 1;
   const double dt = last > 0 ? (t[last] - t[0]) / last : 0.0;
@@ -55,8 +56,8 @@ bool endsWith(const std::string& s, const std::string& suffix) {
 }
 
 // Why a candidate cycle [a, b] is unusable, or "" if it is fine.
-std::string cycleProblem(double a, double b, const std::vector<FootEvents>& events,
-                         const io::GroundReactions& loads, const CycleRequest& r) {
+std::string cycleProblem(double a, double b, const std::vector<FootEvents>& events, const io::GroundReactions& loads,
+                         const CycleRequest& r) {
   const double slack = 1e-4;
   if (a < r.markersStart - slack || b > r.markersEnd + slack) return "outside the marker data";
   if (a < r.forcesStart - slack || b > r.forcesEnd + slack) return "outside the force data";
@@ -66,9 +67,8 @@ std::string cycleProblem(double a, double b, const std::vector<FootEvents>& even
     bool touches = false;
     for (const FootEvents& e : events) {
       if (e.body != events[i].body) continue;
-      touches = touches || std::any_of(e.contacts.begin(), e.contacts.end(), [&](const Contact& k) {
-                  return k.end >= a && k.start <= b;
-                });
+      touches = touches || std::any_of(e.contacts.begin(), e.contacts.end(),
+                                       [&](const Contact& k) { return k.end >= a && k.start <= b; });
     }
     if (!touches) return "no force data for " + events[i].body + " contacts in it";
     for (int s = 0; s < loads.numSamples(); ++s) {
@@ -81,8 +81,7 @@ std::string cycleProblem(double a, double b, const std::vector<FootEvents>& even
 
 }  // namespace
 
-std::vector<FootEvents> detectGaitEvents(const io::GroundReactions& loads,
-                                         const EventOptions& options) {
+std::vector<FootEvents> detectGaitEvents(const io::GroundReactions& loads, const EventOptions& options) {
   std::vector<FootEvents> out;
   const int S = loads.numSamples();
   for (const auto& load : loads.forces) {
@@ -142,8 +141,7 @@ Window selectGaitCycle(const std::vector<FootEvents>& events, const io::GroundRe
   if (best.description.empty()) {
     throw io::InputError("gait cycle: no complete " + request.foot +
                          " cycle (heel strike to next heel strike of the same foot)" +
-                         (rejected.empty() ? std::string(": fewer than two heel strikes")
-                                           : " usable" + rejected));
+                         (rejected.empty() ? std::string(": fewer than two heel strikes") : " usable" + rejected));
   }
   return best;
 }

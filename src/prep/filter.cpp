@@ -21,14 +21,12 @@ void checkCutoff(double cutoff_hz, double rate_hz) {
     throw std::invalid_argument("sample rate must be positive, got " + num(rate_hz) + " Hz");
   if (!(cutoff_hz > 0) || !(cutoff_hz < rate_hz / 2)) {
     throw std::invalid_argument("cutoff " + num(cutoff_hz) + " Hz must be above 0 and below the " +
-                                "Nyquist frequency " + num(rate_hz / 2) + " Hz (sampled at " +
-                                num(rate_hz) + " Hz)");
+                                "Nyquist frequency " + num(rate_hz / 2) + " Hz (sampled at " + num(rate_hz) + " Hz)");
   }
 }
 
 // Direct form II transposed, starting from state z (size max(na, nb) - 1).
-Eigen::VectorXd runFilter(const FilterCoefficients& c, const Eigen::VectorXd& x,
-                          Eigen::VectorXd z) {
+Eigen::VectorXd runFilter(const FilterCoefficients& c, const Eigen::VectorXd& x, Eigen::VectorXd z) {
   const Eigen::Index n = c.a.size() - 1;
   Eigen::VectorXd y(x.size());
   for (Eigen::Index i = 0; i < x.size(); ++i) {
@@ -135,8 +133,7 @@ Eigen::VectorXd lfilter(const FilterCoefficients& c, const Eigen::VectorXd& x) {
 
 ZeroLagLowpass::ZeroLagLowpass(int order, double cutoff_hz, double rate_hz, bool correct) {
   if (order < 2 || order > 16 || order % 2)
-    throw std::invalid_argument("zero-lag filter order must be even, 2..16, got " +
-                                std::to_string(order));
+    throw std::invalid_argument("zero-lag filter order must be even, 2..16, got " + std::to_string(order));
   checkCutoff(cutoff_hz, rate_hz);
   const int n = order / 2;
   double design_hz = cutoff_hz;
@@ -152,8 +149,7 @@ ZeroLagLowpass::ZeroLagLowpass(int order, double cutoff_hz, double rate_hz, bool
 Eigen::VectorXd ZeroLagLowpass::filtfilt(const Eigen::VectorXd& x) const {
   const Eigen::Index n = x.size(), p = pad_;
   if (n <= p)
-    throw std::invalid_argument("filtfilt: " + std::to_string(n) + " samples, need more than " +
-                                std::to_string(p));
+    throw std::invalid_argument("filtfilt: " + std::to_string(n) + " samples, need more than " + std::to_string(p));
   Eigen::VectorXd ext(n + 2 * p);
   for (Eigen::Index i = 0; i < p; ++i) {
     ext[i] = 2 * x[0] - x[p - i];
@@ -175,8 +171,10 @@ int ZeroLagLowpass::filterRuns(Eigen::Ref<Eigen::VectorXd> x) const {
     }
     Eigen::Index end = i;
     while (end < x.size() && std::isfinite(x[end])) ++end;
-    if (end - i > pad_) x.segment(i, end - i) = filtfilt(x.segment(i, end - i));
-    else ++skipped;
+    if (end - i > pad_)
+      x.segment(i, end - i) = filtfilt(x.segment(i, end - i));
+    else
+      ++skipped;
     i = end;
   }
   return skipped;
@@ -192,9 +190,8 @@ double uniformRate(const Eigen::VectorXd& times, const std::string& what) {
   for (Eigen::Index i = 1; i < n; ++i) {
     const double deviation = times[i] - (times[0] + static_cast<double>(i) * step);
     if (!(step > 0) || !(times[i] > times[i - 1]) || std::abs(deviation) > tolerance) {
-      throw std::invalid_argument(what + ": samples are not uniformly spaced (t = " +
-                                  num(times[i]) + " s at sample " + std::to_string(i) +
-                                  ", mean step " + num(step) + " s)");
+      throw std::invalid_argument(what + ": samples are not uniformly spaced (t = " + num(times[i]) + " s at sample " +
+                                  std::to_string(i) + ", mean step " + num(step) + " s)");
     }
   }
   return 1.0 / step;
@@ -214,10 +211,9 @@ void filterMarkers(io::MarkerTable& markers, int order, double cutoff_hz, Warnin
       for (int f = 0; f < F; ++f) markers.frames[f](k, m) = x[f];
     }
     if (skipped && warnings) {
-      warnings->push_back("marker " + markers.names[m] + ": " + std::to_string(skipped) +
-                          " run(s) of at most " + std::to_string(filter.padLength()) +
-                          " frames between gaps left unfiltered (too short for a " +
-                          num(cutoff_hz) + " Hz filter)");
+      warnings->push_back("marker " + markers.names[m] + ": " + std::to_string(skipped) + " run(s) of at most " +
+                          std::to_string(filter.padLength()) +
+                          " frames between gaps left unfiltered (too short for a " + num(cutoff_hz) + " Hz filter)");
     }
   }
 }
@@ -252,9 +248,8 @@ void filterGroundReactions(io::GroundReactions& loads, int order, double cutoff_
     for (int s = 0; s < loads.numSamples(); ++s)
       if (loaded.empty() || loaded[i][s]) load.point.col(s) = cop.col(s);
     if ((skipped || skippedCop) && warnings) {
-      warnings->push_back("load " + load.name + " (" + load.body + "): " +
-                          std::to_string(skipped + skippedCop) + " run(s) of at most " +
-                          std::to_string(filter.padLength()) +
+      warnings->push_back("load " + load.name + " (" + load.body + "): " + std::to_string(skipped + skippedCop) +
+                          " run(s) of at most " + std::to_string(filter.padLength()) +
                           " samples left unfiltered (gaps or short contacts)");
     }
   }

@@ -16,20 +16,18 @@ Eigen::Vector3d axisVector(const std::string& name) {
     s = s.substr(1);
   }
   if (s != "X" && s != "Y" && s != "Z")
-    throw std::invalid_argument("expected an axis X, Y or Z with optional sign, got '" + name +
-                                "'");
+    throw std::invalid_argument("expected an axis X, Y or Z with optional sign, got '" + name + "'");
   return sign * Eigen::Vector3d::Unit(s[0] - 'X');
 }
 
 Eigen::Matrix3d labToModel(const std::string& up, const std::string& forward) {
   const Eigen::Vector3d u = axisVector(up), f = axisVector(forward);
   if (std::abs(u.dot(f)) > 0.5)
-    throw std::invalid_argument("up '" + up + "' and forward '" + forward +
-                                "' must be different (orthogonal) axes");
+    throw std::invalid_argument("up '" + up + "' and forward '" + forward + "' must be different (orthogonal) axes");
   Eigen::Matrix3d R;
-  R.row(0) = f.transpose();            // model X: forward
-  R.row(1) = u.transpose();            // model Y: up
-  R.row(2) = f.cross(u).transpose();   // model Z: right
+  R.row(0) = f.transpose();           // model X: forward
+  R.row(1) = u.transpose();           // model Y: up
+  R.row(2) = f.cross(u).transpose();  // model Z: right
   return R;
 }
 

@@ -20,9 +20,7 @@ double angleDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 
 }  // namespace
 
-double headingDeg(const Eigen::Vector3d& anterior) {
-  return std::atan2(-anterior.z(), anterior.x()) * 180.0 / M_PI;
-}
+double headingDeg(const Eigen::Vector3d& anterior) { return std::atan2(-anterior.z(), anterior.x()) * 180.0 / M_PI; }
 
 std::string labAxisOf(const Eigen::Vector3d& direction, const Eigen::Matrix3d& lab_to_model) {
   const Eigen::Vector3d lab = lab_to_model.transpose() * direction;
@@ -37,8 +35,8 @@ std::string headingWarning(const std::string& what, const Eigen::Vector3d& anter
   if (horizontal.norm() < 1e-9) return what + ": the pelvis's anterior axis is vertical; heading unknown";
   const double h = headingDeg(horizontal);
   if (std::abs(h) <= kHeadingWarnDeg) return "";
-  return what + ": the subject faces lab " + labAxisOf(horizontal, lab_to_model) + " (heading " +
-         degrees(h) + " from the configured forward axis " + labAxisOf(Eigen::Vector3d::UnitX(), lab_to_model) +
+  return what + ": the subject faces lab " + labAxisOf(horizontal, lab_to_model) + " (heading " + degrees(h) +
+         " from the configured forward axis " + labAxisOf(Eigen::Vector3d::UnitX(), lab_to_model) +
          ", from the pelvis markers); if the subject walks that way, set lab_frame.forward: " +
          labAxisOf(horizontal, lab_to_model);
 }

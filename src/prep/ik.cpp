@@ -27,10 +27,15 @@ bool present(const Eigen::Matrix3Xd& frame, int column) { return frame.col(colum
 class MarkerResiduals : public ceres::CostFunction {
  public:
   MarkerResiduals(const model::Model& model, const dynamics::CoordinateReduction& reduction,
-                  std::vector<const IkMarker*> markers, const Eigen::Matrix3Xd& frame,
-                  VecX<double> base_reduced, std::vector<int> free)
-      : model_(model), reduction_(reduction), markers_(std::move(markers)), frame_(frame),
-        base_(std::move(base_reduced)), free_(std::move(free)), data_(model),
+                  std::vector<const IkMarker*> markers, const Eigen::Matrix3Xd& frame, VecX<double> base_reduced,
+                  std::vector<int> free)
+      : model_(model),
+        reduction_(reduction),
+        markers_(std::move(markers)),
+        frame_(frame),
+        base_(std::move(base_reduced)),
+        free_(std::move(free)),
+        data_(model),
         column_of_(reduction.nReduced(), -1) {
     set_num_residuals(3 * int(markers_.size()));
     mutable_parameter_block_sizes()->push_back(int(free_.size()));
@@ -50,8 +55,7 @@ class MarkerResiduals : public ceres::CostFunction {
       Eigen::Map<Vec3<double>>(residuals + 3 * m) = s * (p - frame_.col(mk.trial_index));
       if (!jacobians || !jacobians[0]) continue;
       dynamics::pointJacobian(model_, data_, mk.body, p, J_);
-      Eigen::Map<Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor>> out(
-          jacobians[0] + 3 * m * k, 3, k);
+      Eigen::Map<Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor>> out(jacobians[0] + 3 * m * k, 3, k);
       out.setZero();
       for (int i = 0; i < model_.nv(); ++i) {
         const int col = column_of_[reduction_.reducedIndexOf(i)];
@@ -82,9 +86,8 @@ VecX<double> reducedOf(const dynamics::CoordinateReduction& red, const VecX<doub
 
 }  // namespace
 
-FrameIk::FrameIk(const model::Model& model, const model::MarkerSet& set,
-                 const std::vector<std::string>& trial_names, const MarkerWeights& weights,
-                 const IkOptions& options)
+FrameIk::FrameIk(const model::Model& model, const model::MarkerSet& set, const std::vector<std::string>& trial_names,
+                 const MarkerWeights& weights, const IkOptions& options)
     : model_(model), options_(options), reduction_(model) {
   for (const model::MarkerDef& def : set.markers) {
     if (def.static_only) continue;
@@ -107,8 +110,8 @@ FrameIk::FrameIk(const model::Model& model, const model::MarkerSet& set,
                             " markers of the set are in the trial with nonzero weight; IK needs 3");
 }
 
-IkFrameResult FrameIk::solveSubset(const Eigen::Matrix3Xd& frame, VecX<double>& q,
-                                   const std::vector<int>& free, bool root_markers_only) const {
+IkFrameResult FrameIk::solveSubset(const Eigen::Matrix3Xd& frame, VecX<double>& q, const std::vector<int>& free,
+                                   bool root_markers_only) const {
   std::vector<const IkMarker*> used;
   for (const IkMarker& m : markers_)
     if (present(frame, m.trial_index) && (!root_markers_only || m.body == 5)) used.push_back(&m);
@@ -122,8 +125,7 @@ IkFrameResult FrameIk::solveSubset(const Eigen::Matrix3Xd& frame, VecX<double>& 
   ceres::Problem::Options problem_options;
   problem_options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
   ceres::Problem problem(problem_options);
-  problem.AddResidualBlock(new MarkerResiduals(model_, reduction_, used, frame, base, free), nullptr,
-                           x.data());
+  problem.AddResidualBlock(new MarkerResiduals(model_, reduction_, used, frame, base, free), nullptr, x.data());
   if (options_.joint_limits)
     for (size_t j = 0; j < free.size(); ++j) {
       const model::Joint& joint = model_.joints[reduction_.independent()[free[j]]];
@@ -205,8 +207,7 @@ Eigen::Matrix3Xd FrameIk::modelMarkers(const VecX<double>& q) const {
   return out;
 }
 
-RigidFit fitRigidBody(const std::vector<Vec3<double>>& local,
-                      const std::vector<Vec3<double>>& measured) {
+RigidFit fitRigidBody(const std::vector<Vec3<double>>& local, const std::vector<Vec3<double>>& measured) {
   RigidFit fit;
   const size_t n = local.size();
   fit.errors.assign(n, kNaN);

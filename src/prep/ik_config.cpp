@@ -35,8 +35,7 @@ std::string fmt(const char* f, double a, double b, double c) {
 }  // namespace
 
 IkRunConfig parseIkConfig(const config::ConfigNode& n) {
-  n.rejectUnknownKeys(
-      {"model", "marker_set", "weights", "joint_limits", "best_case", "refine_offsets", "output"});
+  n.rejectUnknownKeys({"model", "marker_set", "weights", "joint_limits", "best_case", "refine_offsets", "output"});
   IkRunConfig c;
   c.model_path = n["model"].path();
   c.marker_set_path = n["marker_set"].path();
@@ -94,8 +93,8 @@ void checkTrial(const Trial& trial, const model::MarkerSet& set, IkRunResult& r)
 std::string stanceTable(const Trial& trial, const IkRunResult& r) {
   const ContactCheck contacts = checkContacts(trial, footTracks(r.marker_set, trial.markers.names));
   if (contacts.stances.empty()) return "";
-  std::string s = std::string("\nstances from the foot markers (") +
-                  (trial.stancesOfWholeTrial ? "whole trial" : "window") + ")\n";
+  std::string s =
+      std::string("\nstances from the foot markers (") + (trial.stancesOfWholeTrial ? "whole trial" : "window") + ")\n";
   for (const Stance& st : contacts.stances) {
     char line[200];
     std::snprintf(line, sizeof line, "  %-8s %7.3f - %7.3f s  lowest marker %6.3f m  %s (%.0f %% loaded)\n",
@@ -125,15 +124,14 @@ IkRunResult runIk(const IkRunConfig& cfg, const Trial& trial) {
     if (!m.static_only) known.push_back(m.name);
   checkMarkerNames(trial.markers, known, &r.warnings);
   const auto t0 = std::chrono::steady_clock::now();
-  r.sequence = solveSequence(FrameIk(model, set, trial.markers.names, cfg.weights, cfg.options),
-                             trial.markers);
+  r.sequence = solveSequence(FrameIk(model, set, trial.markers.names, cfg.weights, cfg.options), trial.markers);
   r.static_offsets = r.sequence;
   for (int it = 0; it < (cfg.refine_markers.empty() ? 0 : cfg.refine_iterations); ++it) {
     set = refineMarkerOffsets(model, set, r.sequence, trial.markers, cfg.refine_markers);
     // Each pass starts every frame from the previous pass's solution: no heading search, and
     // offsets change little between passes (bench/bench_ik.cpp: 1.38 -> 1.06 ms per frame).
-    r.sequence = solveSequence(FrameIk(model, set, trial.markers.names, cfg.weights, cfg.options),
-                               trial.markers, &r.sequence);
+    r.sequence =
+        solveSequence(FrameIk(model, set, trial.markers.names, cfg.weights, cfg.options), trial.markers, &r.sequence);
   }
   r.marker_set = set;
   r.raw = trial.rawMarkers.numFrames() ? errorsAgainst(r.sequence, trial.rawMarkers) : r.sequence;
@@ -160,9 +158,8 @@ std::string segmentTable(const IkSequence& seq) {
     const ErrorStats e = groupStats(seq, g);
     if (!e.samples) continue;
     char line[160];
-    std::snprintf(line, sizeof line, "%-7s %6.1f %7.1f %16.1f  %d\n", g.c_str(), 1000 * e.rms,
-                  1000 * e.max, 1000 * e.worst_frame_rms,
-                  e.samples / std::max<int>(1, int(seq.q.rows())));
+    std::snprintf(line, sizeof line, "%-7s %6.1f %7.1f %16.1f  %d\n", g.c_str(), 1000 * e.rms, 1000 * e.max,
+                  1000 * e.worst_frame_rms, e.samples / std::max<int>(1, int(seq.q.rows())));
     s += line;
   }
   return s;
@@ -178,29 +175,30 @@ std::string rawAndFiltered(const Trial& trial, const IkRunResult& r) {
   std::snprintf(hz, sizeof hz, "%g Hz", trial.settings.markersHz);
   return "\nmarker distance errors against the raw markers of " + trial.settings.markersFile +
          " (headline, as OpenSim reports) (mm)\n" + segmentTable(r.raw) +
-         "\nmarker distance errors against the filtered markers (low-passed at " + hz +
-         ", the IK targets) (mm)\n" + segmentTable(r.sequence);
+         "\nmarker distance errors against the filtered markers (low-passed at " + hz + ", the IK targets) (mm)\n" +
+         segmentTable(r.sequence);
 }
 
 }  // namespace
 
 std::string formatIkReport(const IkRunConfig& cfg, const Trial& trial, const IkRunResult& r) {
-  std::string s = "rea_ik report\n\nmodel: " + cfg.model_path + "\nmarker set: " +
-                  cfg.marker_set_path + "\nwindow: " +
-                  fmt("%.3f - %.3f s, %.0f frames", trial.window.start, trial.window.end,
-                      double(r.sequence.q.rows())) +
-                  "\nsolve time: " + fmt("%.2f s (%.2f ms per frame, %.0f frames unconverged)", r.seconds,
-                                         1000.0 * r.seconds / std::max<double>(1, r.sequence.q.rows()),
-                                         r.sequence.unconverged_frames) + "\n";
+  std::string s = "rea_ik report\n\nmodel: " + cfg.model_path + "\nmarker set: " + cfg.marker_set_path + "\nwindow: " +
+                  fmt("%.3f - %.3f s, %.0f frames", trial.window.start, trial.window.end, double(r.sequence.q.rows())) +
+                  "\nsolve time: " +
+                  fmt("%.2f s (%.2f ms per frame, %.0f frames unconverged)", r.seconds,
+                      1000.0 * r.seconds / std::max<double>(1, r.sequence.q.rows()), r.sequence.unconverged_frames) +
+                  "\n";
   s += fmt("model mass: %.2f kg", r.model_mass, 0, 0);
   if (r.force_plate_mass > 0) {
     s += fmt("; force plates over the window: %.2f kg (%+.1f %%)", r.force_plate_mass,
              100.0 * (r.model_mass - r.force_plate_mass) / r.force_plate_mass, 0);
-    s += fmt("\n  from %.0f of %.0f force samples (%.0f %%): those where every foot the markers put on the ground "
-             "is on a plate",
-             r.plate_mass.samples_used, r.plate_mass.samples_total,
-             100.0 * r.plate_mass.samples_used / std::max(1, r.plate_mass.samples_total));
-    for (const auto& [a, b] : r.plate_mass.excluded) s += fmt("\n  left out: %.3f - %.3f s (a stance off the plates)", a, b, 0);
+    s +=
+        fmt("\n  from %.0f of %.0f force samples (%.0f %%): those where every foot the markers put on the ground "
+            "is on a plate",
+            r.plate_mass.samples_used, r.plate_mass.samples_total,
+            100.0 * r.plate_mass.samples_used / std::max(1, r.plate_mass.samples_total));
+    for (const auto& [a, b] : r.plate_mass.excluded)
+      s += fmt("\n  left out: %.3f - %.3f s (a stance off the plates)", a, b, 0);
   }
   s += "\n" + (trial.hasForces() ? stanceTable(trial, r) : std::string());
   if (!cfg.refine_markers.empty()) {
@@ -216,8 +214,8 @@ std::string formatIkReport(const IkRunConfig& cfg, const Trial& trial, const IkR
     s += "cluster            best RMS  IK RMS  difference\n";
     for (const BestCaseRow& b : r.best_case) {
       char line[160];
-      std::snprintf(line, sizeof line, "%-18s %8.2f %7.2f %11.2f\n", b.name.c_str(),
-                    1000 * b.best.rms, 1000 * b.ik.rms, 1000 * (b.ik.rms - b.best.rms));
+      std::snprintf(line, sizeof line, "%-18s %8.2f %7.2f %11.2f\n", b.name.c_str(), 1000 * b.best.rms, 1000 * b.ik.rms,
+                    1000 * (b.ik.rms - b.best.rms));
       s += line;
     }
   }

@@ -16,8 +16,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 bool inGroup(const std::string& marker_group, const std::string& group) {
   if (group == "all") return true;
   if (group == "leg")
-    return marker_group == "pelvis" || marker_group == "thigh" || marker_group == "shank" ||
-           marker_group == "foot";
+    return marker_group == "pelvis" || marker_group == "thigh" || marker_group == "shank" || marker_group == "foot";
   return marker_group == group;
 }
 
@@ -44,9 +43,7 @@ ErrorStats statsOfColumns(const Eigen::MatrixXd& errors, const std::vector<int>&
 
 }  // namespace
 
-IkSequence solveSequence(const FrameIk& ik, const io::MarkerTable& table) {
-  return solveSequence(ik, table, nullptr);
-}
+IkSequence solveSequence(const FrameIk& ik, const io::MarkerTable& table) { return solveSequence(ik, table, nullptr); }
 
 IkSequence solveSequence(const FrameIk& ik, const io::MarkerTable& table, const IkSequence* warm) {
   IkSequence seq;
@@ -68,8 +65,8 @@ IkSequence solveSequence(const FrameIk& ik, const io::MarkerTable& table, const 
   VecX<double> q;
   for (int f = 0; f < frames; ++f) {
     if (warm_start) q = warm->q.row(f).transpose();
-    const IkFrameResult r = f == 0 && !warm_start ? ik.solveFromScratch(table.frames[f], q)
-                                                  : ik.solve(table.frames[f], q);
+    const IkFrameResult r =
+        f == 0 && !warm_start ? ik.solveFromScratch(table.frames[f], q) : ik.solve(table.frames[f], q);
     seq.unconverged_frames += !r.converged;
     seq.q.row(f) = q.transpose();
     for (int m = 0; m < nm; ++m) seq.errors(f, m) = r.errors[m];
@@ -94,9 +91,7 @@ IkSequence errorsAgainst(const IkSequence& seq, const io::MarkerTable& table) {
   return out;
 }
 
-std::vector<std::string> reportGroups() {
-  return {"pelvis", "thigh", "shank", "foot", "arm", "trunk", "leg", "all"};
-}
+std::vector<std::string> reportGroups() { return {"pelvis", "thigh", "shank", "foot", "arm", "trunk", "leg", "all"}; }
 
 ErrorStats groupStats(const IkSequence& seq, const std::string& group) {
   std::vector<int> cols;
@@ -119,8 +114,7 @@ ErrorStats statsOf(const Eigen::MatrixXd& errors) {
   return statsOfColumns(errors, cols);
 }
 
-Eigen::MatrixXd freeBodyErrors(const FrameIk& ik, const io::MarkerTable& table,
-                               const std::vector<std::string>& names) {
+Eigen::MatrixXd freeBodyErrors(const FrameIk& ik, const io::MarkerTable& table, const std::vector<std::string>& names) {
   std::vector<const IkMarker*> cluster;
   for (const auto& n : names)
     for (const IkMarker& m : ik.markers())
@@ -149,9 +143,8 @@ Eigen::MatrixXd freeBodyErrors(const FrameIk& ik, const io::MarkerTable& table,
   return errors;
 }
 
-model::MarkerSet refineMarkerOffsets(const model::Model& model, const model::MarkerSet& set,
-                                     const IkSequence& seq, const io::MarkerTable& table,
-                                     const std::vector<std::string>& names) {
+model::MarkerSet refineMarkerOffsets(const model::Model& model, const model::MarkerSet& set, const IkSequence& seq,
+                                     const io::MarkerTable& table, const std::vector<std::string>& names) {
   struct Refined {
     int k, column;
     const model::LinkFrame* link;
@@ -178,8 +171,7 @@ model::MarkerSet refineMarkerOffsets(const model::Model& model, const model::Mar
   model::MarkerSet out = set;
   for (const Refined& r : todo)
     if (r.n > 0)  // body frame -> link frame (identity unless the link was merged)
-      out.markers[r.k].offset =
-          r.link->pose_in_body.R.transpose() * (r.sum / r.n - r.link->pose_in_body.p);
+      out.markers[r.k].offset = r.link->pose_in_body.R.transpose() * (r.sum / r.n - r.link->pose_in_body.p);
   return out;
 }
 
@@ -219,8 +211,8 @@ void writeModelMarkersTrc(const IkSequence& seq, double rate, const std::string&
   t.rate = rate;
   t.sourceUnits = "mm";
   for (int f = 0; f < seq.model_markers.rows(); ++f)
-    t.frames.push_back(Eigen::Map<const Eigen::Matrix3Xd>(seq.model_markers.row(f).eval().data(), 3,
-                                                           int(seq.markers.size())));
+    t.frames.push_back(
+        Eigen::Map<const Eigen::Matrix3Xd>(seq.model_markers.row(f).eval().data(), 3, int(seq.markers.size())));
   io::writeTrc(path, t);
 }
 

@@ -95,15 +95,16 @@ void maskUnloaded(io::GroundReactions& loads, const LoadedFlags& loaded, Warning
         warnings->push_back("load " + load.name + " (" + load.body +
                             ") is never loaded: force zero, COP set to the origin");
     }
-    Eigen::Vector3d held = first < S ? Eigen::Vector3d(load.point.col(first))
-                                     : Eigen::Vector3d::Zero();
+    Eigen::Vector3d held = first < S ? Eigen::Vector3d(load.point.col(first)) : Eigen::Vector3d::Zero();
     for (int s = 0; s < S; ++s) {
       if (!loaded[i][s]) {
         load.force.col(s).setZero();
         load.torque.col(s).setZero();
       }
-      if (valid(s)) held = load.point.col(s);
-      else load.point.col(s) = held;
+      if (valid(s))
+        held = load.point.col(s);
+      else
+        load.point.col(s) = held;
       if (!load.force.col(s).allFinite()) load.force.col(s).setZero();
       if (!load.torque.col(s).allFinite()) load.torque.col(s).setZero();
     }
@@ -126,17 +127,16 @@ Eigen::Matrix3Xd interpolateColumns(const Eigen::VectorXd& from, const Eigen::Ma
   return out;
 }
 
-io::GroundReactions resampleGroundReactions(const io::GroundReactions& loads,
-                                            const Eigen::VectorXd& times,
+io::GroundReactions resampleGroundReactions(const io::GroundReactions& loads, const Eigen::VectorXd& times,
                                             double filtered_below_hz, Warnings* warnings) {
   const int S = loads.numSamples();
   if (S == 0) throw io::InputError("resampling ground reactions: no force samples");
   if (times.size() == 0) return io::GroundReactions{times, {}};
   const double t0 = loads.times[0], t1 = loads.times[S - 1];
   if (times.minCoeff() < t0 - kTimeSlack || times.maxCoeff() > t1 + kTimeSlack) {
-    throw io::InputError("resampling ground reactions: the new time grid " +
-                         num(times.minCoeff()) + " .. " + num(times.maxCoeff()) +
-                         " s extends beyond the force data " + num(t0) + " .. " + num(t1) + " s");
+    throw io::InputError("resampling ground reactions: the new time grid " + num(times.minCoeff()) + " .. " +
+                         num(times.maxCoeff()) + " s extends beyond the force data " + num(t0) + " .. " + num(t1) +
+                         " s");
   }
   io::GroundReactions source = loads;
   const double newStep = maxStep(times), oldStep = maxStep(loads.times);
@@ -152,8 +152,8 @@ io::GroundReactions resampleGroundReactions(const io::GroundReactions& loads,
       }
       if (warnings)
         warnings->push_back("ground reactions low-passed at " + num(cutoff) +
-                            " Hz before resampling to a grid with Nyquist frequency " +
-                            num(nyquist) + " Hz (prevents aliasing)");
+                            " Hz before resampling to a grid with Nyquist frequency " + num(nyquist) +
+                            " Hz (prevents aliasing)");
     }
   }
   io::GroundReactions out;
@@ -168,8 +168,7 @@ io::GroundReactions resampleGroundReactions(const io::GroundReactions& loads,
   return out;
 }
 
-LoadedFlags resampleLoaded(const LoadedFlags& loaded, const Eigen::VectorXd& from,
-                           const Eigen::VectorXd& to) {
+LoadedFlags resampleLoaded(const LoadedFlags& loaded, const Eigen::VectorXd& from, const Eigen::VectorXd& to) {
   LoadedFlags out;
   for (const auto& flags : loaded) {
     std::vector<bool> r(to.size());

@@ -54,8 +54,7 @@ io::MarkerTable readMarkerFile(const std::string& path, Warnings* warnings) {
   return readMarkerFile(path, warnings, io::PlausibleRanges{});
 }
 
-io::MarkerTable readMarkerFile(const std::string& path, Warnings* warnings,
-                               const io::PlausibleRanges& ranges) {
+io::MarkerTable readMarkerFile(const std::string& path, Warnings* warnings, const io::PlausibleRanges& ranges) {
   io::MarkerTable t = readMarkerFileAsIs(path, warnings);
   rejectDuplicateNames(t, path);
   io::maskImplausibleMarkers(t, ranges, path, warnings);
@@ -74,8 +73,9 @@ io::MarkerTable readMarkerFileAsIs(const std::string& path, Warnings* warnings) 
   std::sort(sorted.begin(), sorted.end());
   if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) {
     if (warnings)
-      warnings->push_back(path + ": marker labels keep their subject prefixes (without them two "
-                                 "labels would be the same)");
+      warnings->push_back(path +
+                          ": marker labels keep their subject prefixes (without them two "
+                          "labels would be the same)");
     return t;
   }
   t.names = bare;
@@ -83,13 +83,14 @@ io::MarkerTable readMarkerFileAsIs(const std::string& path, Warnings* warnings) 
 }
 }  // namespace
 
-std::vector<std::string> dropMissingMarkers(io::MarkerTable& markers, const std::string& where,
-                                            Warnings* warnings) {
+std::vector<std::string> dropMissingMarkers(io::MarkerTable& markers, const std::string& where, Warnings* warnings) {
   std::vector<int> keep;
   std::vector<std::string> dropped;
   for (int m = 0; m < markers.numMarkers(); ++m) {
-    if (markers.presentCount(m) > 0) keep.push_back(m);
-    else dropped.push_back(markers.names[m]);
+    if (markers.presentCount(m) > 0)
+      keep.push_back(m);
+    else
+      dropped.push_back(markers.names[m]);
   }
   if (dropped.empty()) return dropped;
   std::vector<std::string> names;
@@ -117,35 +118,30 @@ void reportGaps(const io::MarkerTable& markers, const std::string& where, Warnin
       while (end + 1 < markers.numFrames() && markers.missing(end + 1, m)) ++end;
       missing += end - f + 1;
       if (++gaps <= 3) {
-        intervals += (intervals.empty() ? "" : ", ") + num(markers.times[f]) + "-" +
-                     num(markers.times[end]) + " s";
+        intervals += (intervals.empty() ? "" : ", ") + num(markers.times[f]) + "-" + num(markers.times[end]) + " s";
       }
       f = end;
     }
     if (!gaps) continue;
-    warnings->push_back(where + ": marker " + markers.names[m] + " missing in " +
-                        std::to_string(missing) + " of " + std::to_string(markers.numFrames()) +
-                        " frames, " + std::to_string(gaps) + " gap(s): " + intervals +
-                        (gaps > 3 ? ", ..." : "") + " (left missing, not interpolated)");
+    warnings->push_back(where + ": marker " + markers.names[m] + " missing in " + std::to_string(missing) + " of " +
+                        std::to_string(markers.numFrames()) + " frames, " + std::to_string(gaps) +
+                        " gap(s): " + intervals + (gaps > 3 ? ", ..." : "") + " (left missing, not interpolated)");
   }
 }
 
-void checkMarkerNames(const io::MarkerTable& markers, const std::vector<std::string>& known,
-                      Warnings* warnings) {
+void checkMarkerNames(const io::MarkerTable& markers, const std::vector<std::string>& known, Warnings* warnings) {
   std::vector<std::string> unknown, absent;
   for (const auto& n : markers.names)
     if (std::find(known.begin(), known.end(), n) == known.end()) unknown.push_back(n);
   for (const auto& n : known)
     if (markers.markerIndex(n) < 0) absent.push_back(n);
   if (unknown.size() == markers.names.size()) {
-    throw io::InputError("no trial marker is in the marker set (trial has " +
-                         join(markers.names) + "; marker set has " + join(known) + ")");
+    throw io::InputError("no trial marker is in the marker set (trial has " + join(markers.names) +
+                         "; marker set has " + join(known) + ")");
   }
   if (!warnings) return;
-  if (!unknown.empty())
-    warnings->push_back("trial markers not in the marker set, ignored: " + join(unknown));
-  if (!absent.empty())
-    warnings->push_back("marker-set markers absent from the trial: " + join(absent));
+  if (!unknown.empty()) warnings->push_back("trial markers not in the marker set, ignored: " + join(unknown));
+  if (!absent.empty()) warnings->push_back("marker-set markers absent from the trial: " + join(absent));
 }
 
 io::MarkerTable cropMarkers(const io::MarkerTable& markers, double start, double end) {

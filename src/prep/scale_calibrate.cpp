@@ -91,8 +91,8 @@ model::SubjectMeasurements measuredDimensions(const ScaleResult& r, const Pelvis
 // the model (hip, knee, knee epicondyles, ankle, heel, toe tip, shoulder, elbow, wrist), their
 // measured positions appended to the averaged frame. With these the skeleton's pose follows
 // the measured joint centres, whatever the prior offsets.
-FitTargets fitTargets(const model::MarkerSet& prior_set, const model::FullBodyDescription& d,
-                      const StaticLandmarks& lm, const io::MarkerTable& table, const Eigen::Matrix3Xd& mean) {
+FitTargets fitTargets(const model::MarkerSet& prior_set, const model::FullBodyDescription& d, const StaticLandmarks& lm,
+                      const io::MarkerTable& table, const Eigen::Matrix3Xd& mean) {
   FitTargets t;
   t.set.source = prior_set.source;
   for (const model::MarkerDef& m : prior_set.markers)
@@ -107,11 +107,10 @@ FitTargets fitTargets(const model::MarkerSet& prior_set, const model::FullBodyDe
   };
   // measured landmark -> model landmark
   static const std::vector<std::pair<std::string, std::string>> kTargets = {
-      {"hip_r", "hip_r"},       {"hip_l", "hip_l"},           {"knee_r", "knee_r"},     {"knee_l", "knee_l"},
-      {"ankle_r", "ankle_r"},   {"ankle_l", "ankle_l"},       {"heel_r", "heel_r"},     {"heel_l", "heel_l"},
-      {"toe_r", "toe_tip_r"},   {"toe_l", "toe_tip_l"},       {"shoulder_r", "shoulder_r"},
-      {"shoulder_l", "shoulder_l"}, {"elbow_r", "elbow_r"}, {"elbow_l", "elbow_l"}, {"wrist_r", "wrist_r"},
-      {"wrist_l", "wrist_l"}};
+      {"hip_r", "hip_r"},     {"hip_l", "hip_l"},     {"knee_r", "knee_r"},         {"knee_l", "knee_l"},
+      {"ankle_r", "ankle_r"}, {"ankle_l", "ankle_l"}, {"heel_r", "heel_r"},         {"heel_l", "heel_l"},
+      {"toe_r", "toe_tip_r"}, {"toe_l", "toe_tip_l"}, {"shoulder_r", "shoulder_r"}, {"shoulder_l", "shoulder_l"},
+      {"elbow_r", "elbow_r"}, {"elbow_l", "elbow_l"}, {"wrist_r", "wrist_r"},       {"wrist_l", "wrist_l"}};
   for (const auto& [key, model_key] : kTargets) {
     if (!lm.points.count(key) || !d.landmarks.count(model_key)) continue;
     const model::Landmark& l = d.landmarks.at(model_key);
@@ -221,8 +220,9 @@ void faceForward(StaticTrial& s, const ScaleConfig& c, const std::string& path, 
   if (!up.empty()) warnings.push_back(up);
   const std::string w = headingWarning("static trial " + path, pelvis.R.col(0), lab);
   if (w.empty()) return;
-  warnings.push_back(w + "; rea_scale turns this static trial about the vertical to face forward (the "
-                         "calibration does not depend on the heading), rea_ik only warns");
+  warnings.push_back(w +
+                     "; rea_scale turns this static trial about the vertical to face forward (the "
+                     "calibration does not depend on the heading), rea_ik only warns");
   const Eigen::Matrix3d turn = Eigen::AngleAxisd(-s.heading_deg * M_PI / 180.0, Vector3d::UnitY()).toRotationMatrix();
   rotateToWorld(s.table, turn);
   s.avg.mean = turn * s.avg.mean;
@@ -254,7 +254,8 @@ void warnStaticMotion(const StaticTrial& s, const std::string& path, const std::
   std::ostringstream w;
   w << path << ": " << moving.size() << " of " << s.table.numMarkers() << " markers move more than " << warn_mm
     << " mm RMS over the " << s.avg.frames.size() << " averaged frames (";
-  for (size_t k = 0; k < moving.size() && k < 5; ++k) w << (k ? ", " : "") << moving[k].second << " " << mm(moving[k].first);
+  for (size_t k = 0; k < moving.size() && k < 5; ++k)
+    w << (k ? ", " : "") << moving[k].second << " " << mm(moving[k].first);
   w << (moving.size() > 5 ? ", ..." : "") << "): this is not a still standing pose, and averaging a moving subject "
     << "shortens segments; choose a still stretch with " << where << " (frames: {start, end}, s)";
   r.warnings.push_back(w.str());
@@ -355,8 +356,7 @@ void placeMarkers(const model::Model& model, const ScaleConfig& c, const model::
   r.placement_frames = int(p.avg.frames.size());
 }
 
-ScaleResult calibrateStatic(const ScaleConfig& c, const StaticTrial& dims, const std::string& path,
-                            ScaleResult r) {
+ScaleResult calibrateStatic(const ScaleConfig& c, const StaticTrial& dims, const std::string& path, ScaleResult r) {
   r.heading_deg = dims.heading_deg;
   const io::MarkerTable& table = dims.table;
   const AveragedFrame& avg = dims.avg;
@@ -388,14 +388,13 @@ ScaleResult calibrateStatic(const ScaleConfig& c, const StaticTrial& dims, const
   const StaticTrial* placement = &dims;
   StaticTrial second;
   if (!c.placement_trial.empty()) {
-    second = readStatic(c.placement_trial, c, c.placement_start_s, c.placement_end_s,
-                        c.placement_frames_where, r.warnings);
+    second =
+        readStatic(c.placement_trial, c, c.placement_start_s, c.placement_end_s, c.placement_frames_where, r.warnings);
     warnStaticMotion(second, c.placement_trial, c.placement_frames_where, c.static_motion_warn_mm, r);
     placeMarkers(model, c, prior_set, second, q, errors, fitted, r);
     placement = &second;
   }
-  const std::map<std::string, double> after =
-      refitResiduals(model, c, placement->table, placement->avg.frames, q, r);
+  const std::map<std::string, double> after = refitResiduals(model, c, placement->table, placement->avg.frames, q, r);
   for (size_t k = 0; k < fitted.size(); ++k) {
     const IkMarker& m = fitted[k];
     const bool virt = m.group == kJointCentreGroup || m.group == kFootLandmarkGroup;
@@ -412,7 +411,8 @@ std::string calibrationTrial(const ScaleConfig& c) { return c.motion ? c.motion-
 ScaleResult calibrate(const ScaleConfig& c) {
   if (c.motion) return detail::calibrateFromMotion(c);
   ScaleResult r;
-  const detail::StaticTrial dims = detail::readStatic(c.static_trial, c, c.start_s, c.end_s, c.frames_where, r.warnings);
+  const detail::StaticTrial dims =
+      detail::readStatic(c.static_trial, c, c.start_s, c.end_s, c.frames_where, r.warnings);
   return detail::calibrateStatic(c, dims, c.static_trial, std::move(r));
 }
 

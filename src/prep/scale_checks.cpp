@@ -37,8 +37,7 @@ std::map<std::string, double> genericLengths(const model::SubjectSpec& subject) 
 // `fraction` of the generic length of the segment the joint closes; `generic` then holds that
 // bound (twice it, as a width).
 std::vector<PlausibilityCheck> plausibilityChecks(const model::SubjectSpec& subject,
-                                                  const std::map<std::string, double>& lengths,
-                                                  double fraction) {
+                                                  const std::map<std::string, double>& lengths, double fraction) {
   const std::map<std::string, double> generic = genericLengths(subject);
   std::vector<PlausibilityCheck> out;
   for (const auto& [name, value] : generic) {

@@ -32,7 +32,8 @@ JointMarkers jointMarkers(const ConfigNode& n, bool needs_medial_or_width, bool 
   }
   if (j.functional) {
     for (const char* key : {"marker", "lateral", "medial"})
-      if (n.has(key)) n[key].fail("a functional joint centre comes from the motion, not from a '" + std::string(key) + "' marker");
+      if (n.has(key))
+        n[key].fail("a functional joint centre comes from the motion, not from a '" + std::string(key) + "' marker");
     if (n.has("width_m")) j.width_m = n["width_m"].positive();
     return j;
   }
@@ -80,8 +81,8 @@ void parseSide(const ConfigNode& lm, const std::string& sx, SideLandmarks& side)
 }
 
 ScaleLandmarks parseLandmarks(const ConfigNode& lm) {
-  lm.rejectUnknownKeys({"pelvis", "hip_regression", "hip_r", "hip_l", "knee_r", "knee_l", "ankle_r", "ankle_l", "foot_r",
-                        "foot_l", "shoulder_r", "shoulder_l", "elbow_r", "elbow_l", "wrist_r", "wrist_l",
+  lm.rejectUnknownKeys({"pelvis", "hip_regression", "hip_r", "hip_l", "knee_r", "knee_l", "ankle_r", "ankle_l",
+                        "foot_r", "foot_l", "shoulder_r", "shoulder_l", "elbow_r", "elbow_l", "wrist_r", "wrist_l",
                         "head"});
   ScaleLandmarks out;
   const ConfigNode pelvis = lm["pelvis"];
@@ -97,9 +98,12 @@ ScaleLandmarks parseLandmarks(const ConfigNode& lm) {
   if (lm.has("hip_regression")) {
     const ConfigNode h = lm["hip_regression"];
     const std::string name = h.string();
-    if (name == "harrington2007") out.hip_regression = HipRegression::Harrington2007;
-    else if (name == "bell1990") out.hip_regression = HipRegression::Bell1990;
-    else h.fail("expected harrington2007 or bell1990, got '" + name + "'");
+    if (name == "harrington2007")
+      out.hip_regression = HipRegression::Harrington2007;
+    else if (name == "bell1990")
+      out.hip_regression = HipRegression::Bell1990;
+    else
+      h.fail("expected harrington2007 or bell1990, got '" + name + "'");
   }
   parseSide(lm, "_r", out.right);
   parseSide(lm, "_l", out.left);
@@ -150,14 +154,17 @@ void parseFit(const ConfigNode& n, ScaleConfig& c) {
 }
 
 void parseReference(const ConfigNode& n, ScaleConfig& c) {
-  static const std::vector<std::string> kKeys = {
-      "source", "thigh_r", "thigh_l", "shank_r", "shank_l", "foot_r", "foot_l", "upper_arm_r",
-      "upper_arm_l", "forearm_r", "forearm_l", "knee_width_r", "knee_width_l", "ankle_width_r",
-      "ankle_width_l", "pelvis_width", "pelvis_depth", "hip_separation", "trunk_height", "mass_kg"};
+  static const std::vector<std::string> kKeys = {"source",       "thigh_r",        "thigh_l",       "shank_r",
+                                                 "shank_l",      "foot_r",         "foot_l",        "upper_arm_r",
+                                                 "upper_arm_l",  "forearm_r",      "forearm_l",     "knee_width_r",
+                                                 "knee_width_l", "ankle_width_r",  "ankle_width_l", "pelvis_width",
+                                                 "pelvis_depth", "hip_separation", "trunk_height",  "mass_kg"};
   n.rejectUnknownKeys(kKeys);
   for (const auto& [k, v] : n.entries()) {
-    if (k == "source") c.reference_source = v.string();
-    else c.reference[k] = v.positive();
+    if (k == "source")
+      c.reference_source = v.string();
+    else
+      c.reference[k] = v.positive();
   }
 }
 
@@ -187,7 +194,8 @@ MotionForces parseMotionForces(const ConfigNode& n) {
   f.where = n.where();
   const ConfigNode loads = n["loads"];
   if (loads.isScalar()) {
-    if (loads.string() != "auto") loads.fail("expected a map of column prefix: body, or 'auto', got '" + loads.string() + "'");
+    if (loads.string() != "auto")
+      loads.fail("expected a map of column prefix: body, or 'auto', got '" + loads.string() + "'");
   } else {
     for (const auto& [prefix, body] : loads.entries()) f.loads.emplace_back(prefix, body.string());
     if (f.loads.empty()) loads.fail("expected column prefix: body entries (e.g. R_: calcn_r), or 'auto'");
@@ -208,7 +216,8 @@ MotionTrial parseMotionTrial(const ConfigNode& n) {
   if (n.has("frames")) parseFrames(n["frames"], m.start_s, m.end_s, m.frames_where);
   if (n.has("standing")) {
     const std::string v = n["standing"].string();
-    if (v != "auto" && v != "off") n["standing"].fail("expected 'auto' (use a still span if the trial has one) or 'off', got '" + v + "'");
+    if (v != "auto" && v != "off")
+      n["standing"].fail("expected 'auto' (use a still span if the trial has one) or 'off', got '" + v + "'");
     m.standing_auto = v == "auto";
   }
   if (n.has("standing_min_s")) m.standing_min_s = n["standing_min_s"].positive();
@@ -252,8 +261,8 @@ void parseOutput(const ConfigNode& n, ScaleConfig& c) {
 
 ScaleConfig parseScaleConfig(const ConfigNode& root) {
   const ConfigNode s = root["scale"];
-  s.rejectUnknownKeys({"static_trial", "motion_trial", "marker_set", "subject", "forces", "back_model", "lab_frame", "frames",
-                       "placement_trial", "placement_frames", "warnings", "landmarks", "fit", "output",
+  s.rejectUnknownKeys({"static_trial", "motion_trial", "marker_set", "subject", "forces", "back_model", "lab_frame",
+                       "frames", "placement_trial", "placement_frames", "warnings", "landmarks", "fit", "output",
                        "reference"});
   ScaleConfig c;
   c.source = root.file();
@@ -271,8 +280,9 @@ ScaleConfig parseScaleConfig(const ConfigNode& root) {
   parseSubject(s["subject"], c);
   if (s.has("forces")) c.force_plates = parseForces(s["forces"]);
   if (!c.mass_kg && !c.force_plates && !(c.motion && c.motion->forces))
-    s["subject"]["mass_kg"].fail(c.motion ? "'force_plates' needs motion_trial.forces (mot, loads) or a 'forces' section"
-                                          : "'force_plates' needs a 'forces' section (file, vertical columns)");
+    s["subject"]["mass_kg"].fail(c.motion
+                                     ? "'force_plates' needs motion_trial.forces (mot, loads) or a 'forces' section"
+                                     : "'force_plates' needs a 'forces' section (file, vertical columns)");
   if (s.has("back_model")) {
     try {
       c.subject.back = model::parseBackModel(s["back_model"].string());
@@ -300,13 +310,12 @@ ScaleConfig parseScaleConfig(const ConfigNode& root) {
     for (const SideLandmarks* side : {&c.landmarks.right, &c.landmarks.left})
       for (const JointMarkers* j : {&side->knee, &side->ankle})
         if (j->functional)
-          throw config::ConfigError(j->functional_where + ": a functional joint centre needs the motion of a "
+          throw config::ConfigError(j->functional_where +
+                                    ": a functional joint centre needs the motion of a "
                                     "'motion_trial' (a static trial has none)");
   return c;
 }
 
-ScaleConfig loadScaleConfig(const std::string& path) {
-  return parseScaleConfig(config::ConfigNode::load(path));
-}
+ScaleConfig loadScaleConfig(const std::string& path) { return parseScaleConfig(config::ConfigNode::load(path)); }
 
 }  // namespace rea::prep

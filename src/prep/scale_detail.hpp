@@ -24,8 +24,8 @@ struct AveragedFrame {
 };
 /// Throws ConfigError at `where` (the frames setting) naming the data's time range when no
 /// frame lies in [start, end].
-AveragedFrame averageFrames(const io::MarkerTable& table, double start_s, double end_s,
-                            const std::string& where, const std::string& trial);
+AveragedFrame averageFrames(const io::MarkerTable& table, double start_s, double end_s, const std::string& where,
+                            const std::string& trial);
 
 /// RMS distance of each marker from its mean over the averaged frames (m; NaN if never seen).
 std::vector<double> staticMotion(const io::MarkerTable& table, const AveragedFrame& avg);
@@ -33,8 +33,7 @@ std::vector<double> staticMotion(const io::MarkerTable& table, const AveragedFra
 /// Measured lengths against the generic model's for the subject's height (de Leva), and joint
 /// widths against their bound (see PlausibilityCheck).
 std::vector<PlausibilityCheck> plausibilityChecks(const model::SubjectSpec& subject,
-                                                  const std::map<std::string, double>& lengths,
-                                                  double fraction);
+                                                  const std::map<std::string, double>& lengths, double fraction);
 
 /// What the landmark computation reads: the trial (names) and its averaged frame in world
 /// coordinates.
@@ -80,8 +79,8 @@ struct FitTargets {
   std::vector<std::string> names;
   Eigen::Matrix3Xd frame;
 };
-FitTargets fitTargets(const model::MarkerSet& prior_set, const model::FullBodyDescription& d,
-                      const StaticLandmarks& lm, const io::MarkerTable& table, const Eigen::Matrix3Xd& mean);
+FitTargets fitTargets(const model::MarkerSet& prior_set, const model::FullBodyDescription& d, const StaticLandmarks& lm,
+                      const io::MarkerTable& table, const Eigen::Matrix3Xd& mean);
 MarkerWeights fitWeights(const ScaleConfig& c);
 /// Offset in its link's frame of a point at `world`, the model at data's pose.
 Eigen::Vector3d linkOffset(const model::Model& model, const dynamics::Data<double>& data, const std::string& link,

@@ -81,8 +81,8 @@ std::vector<int> clusterColumns(const model::MarkerSet& set, const io::MarkerTab
 
 // Rigid poses of a cluster in each frame, its reference shape from the first frame that sees
 // every marker (centred); frames with fewer than three of its markers get ok = false.
-std::vector<Pose> clusterPoses(const io::MarkerTable& table, const std::vector<int>& frames, const std::vector<int>& cols,
-                               const std::string& where, const std::string& body) {
+std::vector<Pose> clusterPoses(const io::MarkerTable& table, const std::vector<int>& frames,
+                               const std::vector<int>& cols, const std::string& where, const std::string& body) {
   int ref = -1;
   for (int f : frames)
     if (std::all_of(cols.begin(), cols.end(), [&](int c) { return !table.missing(f, c); })) {
@@ -90,7 +90,8 @@ std::vector<Pose> clusterPoses(const io::MarkerTable& table, const std::vector<i
       break;
     }
   if (ref < 0)
-    throw config::ConfigError(where + ": no fitted frame shows every marker of " + body + " (a functional joint needs them)");
+    throw config::ConfigError(where + ": no fitted frame shows every marker of " + body +
+                              " (a functional joint needs them)");
   Vector3d centroid = Vector3d::Zero();
   for (int c : cols) centroid += table.frames[ref].col(c);
   centroid /= double(cols.size());
@@ -98,7 +99,8 @@ std::vector<Pose> clusterPoses(const io::MarkerTable& table, const std::vector<i
   for (int f : frames) {
     std::vector<Vec3<double>> local, measured;
     for (int c : cols)
-      if (!table.missing(f, c)) local.push_back(table.frames[ref].col(c) - centroid), measured.push_back(table.frames[f].col(c));
+      if (!table.missing(f, c))
+        local.push_back(table.frames[ref].col(c) - centroid), measured.push_back(table.frames[f].col(c));
     Pose pose;
     if (local.size() >= 3) {
       const RigidFit fit = fitRigidBody(local, measured);
@@ -177,8 +179,7 @@ Vector3d toWorld(const Pose& p, const Vector3d& local) { return p.R * local + p.
 
 void fitJoint(const io::MarkerTable& table, const std::vector<int>& frames, const model::MarkerSet& set,
               const model::FullBodyDescription& generic, const std::string& joint, const std::string& sx,
-              const SideLandmarks& side, const std::string& where, std::vector<StaticLandmarks>& lms,
-              MotionFit& fit) {
+              const SideLandmarks& side, const std::string& where, std::vector<StaticLandmarks>& lms, MotionFit& fit) {
   const std::pair<int, int> feet{table.markerIndex(side.heel.marker), table.markerIndex(side.toe.marker)};
   if (feet.first < 0 || feet.second < 0)
     throw config::ConfigError((feet.first < 0 ? side.heel.where : side.toe.where) + ": the foot marker is not in " +
@@ -191,8 +192,8 @@ void fitJoint(const io::MarkerTable& table, const std::vector<int>& frames, cons
   const std::vector<int> pc = clusterColumns(set, table, prox_body, info.proximal);
   const std::vector<int> dc = clusterColumns(set, table, dist_body, info.distal);
   if (pc.size() < 3 || dc.size() < 3)
-    throw config::ConfigError(where + ": a functional " + joint + " needs at least three markers on each of " + prox_body +
-                              " and " + dist_body + " in the marker set and the trial (found " +
+    throw config::ConfigError(where + ": a functional " + joint + " needs at least three markers on each of " +
+                              prox_body + " and " + dist_body + " in the marker set and the trial (found " +
                               std::to_string(pc.size()) + " and " + std::to_string(dc.size()) + ")");
   if (!lms.front().points.count(proximal_centre))
     throw config::ConfigError(where + ": a functional " + joint + " needs the " + proximal_centre + " centre");
@@ -251,7 +252,8 @@ void functionalJoints(const io::MarkerTable& table, const std::vector<int>& fram
   const model::FullBodyDescription generic = model::describeFullBody(spec);
   for (const std::string sx : {"_r", "_l"}) {
     const SideLandmarks& side = sx == "_r" ? c.landmarks.right : c.landmarks.left;
-    if (side.knee.functional) fitJoint(table, frames, set, generic, "knee", sx, side, side.knee.functional_where, lms, fit);
+    if (side.knee.functional)
+      fitJoint(table, frames, set, generic, "knee", sx, side, side.knee.functional_where, lms, fit);
     if (side.ankle.functional)
       fitJoint(table, frames, set, generic, "ankle", sx, side, side.ankle.functional_where, lms, fit);
   }

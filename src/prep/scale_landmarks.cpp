@@ -13,10 +13,14 @@ Eigen::Vector3d axisOf(const std::string& text) {
   const bool negative = !text.empty() && text[0] == '-';
   const std::string name = negative ? text.substr(1) : text;
   Eigen::Vector3d v = Eigen::Vector3d::Zero();
-  if (name == "X" || name == "x") v.x() = 1.0;
-  else if (name == "Y" || name == "y") v.y() = 1.0;
-  else if (name == "Z" || name == "z") v.z() = 1.0;
-  else throw ScaleError("lab axis '" + text + "' is not one of X, Y, Z, -X, -Y, -Z");
+  if (name == "X" || name == "x")
+    v.x() = 1.0;
+  else if (name == "Y" || name == "y")
+    v.y() = 1.0;
+  else if (name == "Z" || name == "z")
+    v.z() = 1.0;
+  else
+    throw ScaleError("lab axis '" + text + "' is not one of X, Y, Z, -X, -Y, -Z");
   return negative ? -v : v;
 }
 
@@ -32,7 +36,8 @@ std::string fmt(const Eigen::Vector3d& p) {
 
 Eigen::Matrix3d LabFrame::worldFromLab() const {
   const Eigen::Vector3d f = axisOf(forward), u = axisOf(up);
-  if (std::abs(f.dot(u)) > 0.5) throw ScaleError("lab_frame: up '" + up + "' and forward '" + forward + "' are parallel");
+  if (std::abs(f.dot(u)) > 0.5)
+    throw ScaleError("lab_frame: up '" + up + "' and forward '" + forward + "' are parallel");
   Eigen::Matrix3d R;  // rows: world X (forward), Y (up), Z (right) in lab coordinates
   R.row(0) = f.transpose();
   R.row(1) = u.transpose();
@@ -75,8 +80,8 @@ Eigen::Vector3d hipCentreBell1990(double pelvis_width_m, bool right) {
 
 namespace detail {
 
-AveragedFrame averageFrames(const io::MarkerTable& table, double start_s, double end_s,
-                            const std::string& where, const std::string& trial) {
+AveragedFrame averageFrames(const io::MarkerTable& table, double start_s, double end_s, const std::string& where,
+                            const std::string& trial) {
   AveragedFrame out;
   out.mean = Eigen::Matrix3Xd::Zero(3, table.numMarkers());
   Eigen::VectorXi count = Eigen::VectorXi::Zero(table.numMarkers());
@@ -91,15 +96,14 @@ AveragedFrame averageFrames(const io::MarkerTable& table, double start_s, double
   }
   if (out.frames.empty()) {
     std::ostringstream msg;
-    msg << where << ": no frame of " << trial << " lies in the configured time range " << start_s << " - "
-        << end_s << " s; the trial holds " << table.numFrames() << " frames at "
-        << (table.numFrames() ? table.times[0] : 0.0) << " - "
-        << (table.numFrames() ? table.times[table.numFrames() - 1] : 0.0) << " s";
+    msg << where << ": no frame of " << trial << " lies in the configured time range " << start_s << " - " << end_s
+        << " s; the trial holds " << table.numFrames() << " frames at " << (table.numFrames() ? table.times[0] : 0.0)
+        << " - " << (table.numFrames() ? table.times[table.numFrames() - 1] : 0.0) << " s";
     throw config::ConfigError(msg.str());
   }
   for (int m = 0; m < table.numMarkers(); ++m)
-    out.mean.col(m) = count[m] > 0 ? Eigen::Vector3d(out.mean.col(m) / count[m])
-                                   : Eigen::Vector3d::Constant(std::nan(""));
+    out.mean.col(m) =
+        count[m] > 0 ? Eigen::Vector3d(out.mean.col(m) / count[m]) : Eigen::Vector3d::Constant(std::nan(""));
   return out;
 }
 
@@ -120,10 +124,12 @@ std::vector<double> staticMotion(const io::MarkerTable& table, const AveragedFra
 
 Eigen::Vector3d LandmarkInput::point(const MarkerField& field) const {
   const int i = table.markerIndex(field.marker);
-  if (i < 0) throw config::ConfigError(field.where + ": marker '" + field.marker + "' is not in the static trial " + trial);
+  if (i < 0)
+    throw config::ConfigError(field.where + ": marker '" + field.marker + "' is not in the static trial " + trial);
   const Eigen::Vector3d p = mean.col(i);
   if (!p.allFinite())
-    throw config::ConfigError(field.where + ": marker '" + field.marker + "' is missing in every averaged frame of " + trial);
+    throw config::ConfigError(field.where + ": marker '" + field.marker + "' is missing in every averaged frame of " +
+                              trial);
   return p;
 }
 
@@ -233,8 +239,9 @@ void elbowCentre(const LandmarkInput& in, const JointMarkers& j, const std::stri
   const double half = j.width_m ? std::min(0.5 * *j.width_m, to_line) : to_line;
   out.points["elbow" + sx] = to_line > 0.0 ? Eigen::Vector3d(lat + half / to_line * (foot - lat)) : lat;
   out.widths["elbow" + sx] = 2.0 * half;
-  out.notes.push_back("elbow" + sx + ": " + j.lateral.marker + (j.width_m ? " moved by half the configured width" :
-                      " projected") + " towards the shoulder" + sx + "-wrist" + sx + " line");
+  out.notes.push_back("elbow" + sx + ": " + j.lateral.marker +
+                      (j.width_m ? " moved by half the configured width" : " projected") + " towards the shoulder" +
+                      sx + "-wrist" + sx + " line");
 }
 
 void sideLandmarks(const LandmarkInput& in, const SideLandmarks& s, bool right, StaticLandmarks& out) {
@@ -264,8 +271,9 @@ void sideLandmarks(const LandmarkInput& in, const SideLandmarks& s, bool right, 
 
 StaticLandmarks computeLandmarks(const LandmarkInput& in, const ScaleLandmarks& lm) {
   StaticLandmarks out;
-  const Eigen::Vector3d sacrum =
-      lm.sacrum.given() ? in.point(lm.sacrum) : Eigen::Vector3d(0.5 * (in.point(lm.right_psis) + in.point(lm.left_psis)));
+  const Eigen::Vector3d sacrum = lm.sacrum.given()
+                                     ? in.point(lm.sacrum)
+                                     : Eigen::Vector3d(0.5 * (in.point(lm.right_psis) + in.point(lm.left_psis)));
   out.pelvis = pelvisAnatomicalFrame(in.point(lm.right_asis), in.point(lm.left_asis), sacrum);
   out.points["asis_mid"] = out.pelvis.origin;
   hipCentres(in, lm, out);

@@ -120,7 +120,8 @@ io::GroundReactions plateLoads(const MotionForces& f, const io::Storage& s) {
   if (plates.empty())
     for (const std::string& p : io::groundReactionPrefixes(s)) plates.emplace_back(p, "auto");
   if (plates.empty())
-    throw config::ConfigError(f.where + ": " + f.mot + " has no ground-reaction column group (<prefix>ground_force_v*, " +
+    throw config::ConfigError(f.where + ": " + f.mot +
+                              " has no ground-reaction column group (<prefix>ground_force_v*, " +
                               "<prefix>ground_force_p*) for loads: auto");
   try {
     return io::groundReactionsFromPrefixes(s, plates, f.mot);
@@ -146,7 +147,8 @@ PlateMass motionPlateMass(const MotionForces& f, const io::MarkerTable& lab_mark
   s.markerSetFeet = footMarkers(set);
   s.windowKind = TrialSettings::WindowKind::Explicit;
   const double t0 = std::max({start, lab_markers.times[0], loads.times[0]});
-  const double t1 = std::min({end, lab_markers.times[lab_markers.numFrames() - 1], loads.times[loads.numSamples() - 1]});
+  const double t1 =
+      std::min({end, lab_markers.times[lab_markers.numFrames() - 1], loads.times[loads.numSamples() - 1]});
   s.windowStart = t0;
   s.windowEnd = t1;
   io::Warnings trial_warnings;
@@ -227,8 +229,9 @@ double faceMotionForward(io::MarkerTable& table, const std::vector<PelvisFrame>&
   if (!up.empty()) warnings.push_back(up);
   const std::string w = headingWarning(what + " (mean over the fitted frames)", anterior, lab);
   if (w.empty()) return heading;
-  warnings.push_back(w + "; rea_scale turns the trial about the vertical to face forward (the calibration does "
-                         "not depend on the heading), rea_ik only warns");
+  warnings.push_back(w +
+                     "; rea_scale turns the trial about the vertical to face forward (the calibration does "
+                     "not depend on the heading), rea_ik only warns");
   const Eigen::Matrix3d turn = Eigen::AngleAxisd(-heading * M_PI / 180.0, Vector3d::UnitY()).toRotationMatrix();
   rotateToWorld(table, turn);
   for (StaticLandmarks& lm : lms) {
@@ -270,9 +273,10 @@ void medianDimensions(const std::vector<StaticLandmarks>& lms, ScaleResult& r, M
     const Vector3d median(quantile(x, 0.5), quantile(y, 0.5), quantile(z, 0.5));
     r.landmarks.points["hip" + sx] = r.landmarks.pelvis.toParent(median);
   }
-  r.landmarks.notes.push_back("motion fit: landmark points of the middle fitted frame; hip centres at their median "
-                              "pelvis-frame position; lengths are medians over " + std::to_string(lms.size()) +
-                              " frames");
+  r.landmarks.notes.push_back(
+      "motion fit: landmark points of the middle fitted frame; hip centres at their median "
+      "pelvis-frame position; lengths are medians over " +
+      std::to_string(lms.size()) + " frames");
 }
 
 // ------------------------------------------------------------------------ multi-frame fit
@@ -283,11 +287,14 @@ void addGaugePoints(const io::MarkerTable& table, const Eigen::Matrix3Xd& frame,
                     StaticLandmarks& lm) {
   const LandmarkInput in{table, frame, c.motion->markers};
   const ScaleLandmarks& l = c.landmarks;
-  lm.points["sacrum_mid"] = l.sacrum.given() ? in.point(l.sacrum) : Vector3d(0.5 * (in.point(l.right_psis) + in.point(l.left_psis)));
+  lm.points["sacrum_mid"] =
+      l.sacrum.given() ? in.point(l.sacrum) : Vector3d(0.5 * (in.point(l.right_psis) + in.point(l.left_psis)));
   for (const std::string sx : {"_r", "_l"}) {
     const SideLandmarks& side = sx == "_r" ? l.right : l.left;
-    for (const auto& [joint, j] : {std::pair<std::string, const JointMarkers*>{"knee", &side.knee}, {"ankle", &side.ankle}})
-      if (!j->functional && !j->centre.given() && !j->medial.given()) lm.points[joint + "_lateral_marker" + sx] = in.point(j->lateral);
+    for (const auto& [joint, j] :
+         {std::pair<std::string, const JointMarkers*>{"knee", &side.knee}, {"ankle", &side.ankle}})
+      if (!j->functional && !j->centre.given() && !j->medial.given())
+        lm.points[joint + "_lateral_marker" + sx] = in.point(j->lateral);
   }
 }
 
@@ -301,17 +308,20 @@ void addGaugeTargets(const model::FullBodyDescription& d, const StaticLandmarks&
                      const Vector3d& prior_sacrum, const ScaleConfig& c, FitTargets& t) {
   std::vector<std::pair<model::MarkerDef, Vector3d>> extra;
   auto add = [&](const std::string& name, const std::string& body, const Vector3d& local, const std::string& measured) {
-    if (lm.points.count(measured)) extra.push_back({{"@" + name, body, local, kJointCentreGroup, false}, lm.points.at(measured)});
+    if (lm.points.count(measured))
+      extra.push_back({{"@" + name, body, local, kJointCentreGroup, false}, lm.points.at(measured)});
   };
   add("asis_mid", "pelvis", prior_pelvis.origin, "asis_mid");
   add("sacrum_mid", "pelvis", prior_sacrum, "sacrum_mid");
   for (const std::string sx : {"_r", "_l"}) {
     const SideLandmarks& side = sx == "_r" ? c.landmarks.right : c.landmarks.left;
     const double sign = sx == "_r" ? 1.0 : -1.0;
-    for (const auto& [joint, j] : {std::pair<std::string, const JointMarkers*>{"knee", &side.knee}, {"ankle", &side.ankle}}) {
+    for (const auto& [joint, j] :
+         {std::pair<std::string, const JointMarkers*>{"knee", &side.knee}, {"ankle", &side.ankle}}) {
       const model::Landmark& centre = d.landmarks.at(joint + sx);
       if (j->functional)
-        add(joint + "_axis" + sx, centre.body, centre.position + kAxisTargetM * lateralJointAxis(d, joint, sx), joint + "_axis" + sx);
+        add(joint + "_axis" + sx, centre.body, centre.position + kAxisTargetM * lateralJointAxis(d, joint, sx),
+            joint + "_axis" + sx);
       else if (j->width_m && !j->medial.given() && !j->centre.given())
         add(joint + "_lateral" + sx, centre.body, centre.position + Vector3d(0.0, 0.0, sign * 0.5 * *j->width_m),
             joint + "_lateral_marker" + sx);
@@ -330,7 +340,7 @@ void addGaugeTargets(const model::FullBodyDescription& d, const StaticLandmarks&
 struct MultiFrame {
   std::vector<FitTargets> targets;  // per fitted frame: measured positions incl. joint centres
   std::vector<VecX<double>> q;
-  std::vector<IkMarker> fitted;     // the last FrameIk's markers (names, groups)
+  std::vector<IkMarker> fitted;             // the last FrameIk's markers (names, groups)
   std::vector<std::vector<double>> errors;  // per frame, per fitted marker
 };
 
@@ -351,8 +361,8 @@ void solvePoses(const model::Model& model, const ScaleConfig& c, const model::Ma
   mf.errors.assign(mf.targets.size(), {});
   for (size_t k = 0; k < mf.targets.size(); ++k) {
     if (first && k > 0) mf.q[k] = mf.q[k - 1];  // warm start from the previous frame
-    const IkFrameResult res = first && k == 0 ? ik.solveFromScratch(mf.targets[k].frame, mf.q[k])
-                                              : ik.solve(mf.targets[k].frame, mf.q[k]);
+    const IkFrameResult res =
+        first && k == 0 ? ik.solveFromScratch(mf.targets[k].frame, mf.q[k]) : ik.solve(mf.targets[k].frame, mf.q[k]);
     mf.errors[k] = res.errors;
   }
   mf.fitted = ik.markers();
@@ -400,9 +410,9 @@ std::vector<double> rmsPerMarker(const std::vector<std::vector<double>>& errors,
 
 // The calibrated offsets tracked the way rea_ik does (markers only, no joint-centre targets),
 // each frame warm-started from the fit's pose: the "after" residuals and the per-group RMS.
-std::map<std::string, double> trackWithOffsets(const model::Model& model, const ScaleConfig& c, const io::MarkerTable& table,
-                                               const std::vector<int>& frames, const MultiFrame& mf,
-                                               const model::MarkerSet& set, MotionFit& fit) {
+std::map<std::string, double> trackWithOffsets(const model::Model& model, const ScaleConfig& c,
+                                               const io::MarkerTable& table, const std::vector<int>& frames,
+                                               const MultiFrame& mf, const model::MarkerSet& set, MotionFit& fit) {
   const FrameIk ik(model, set, table.names, fitWeights(c));
   IkSequence seq;
   seq.errors.resize(long(frames.size()), long(ik.markers().size()));
@@ -431,7 +441,8 @@ void multiFrameFit(const model::Model& model, const ScaleConfig& c, const model:
   const PelvisFrame prior_pelvis = priorPelvisFrame(prior_set, c.landmarks);
   auto offset = [&](const MarkerField& f) { return prior_set.markers[size_t(prior_set.find(f.marker))].offset; };
   const ScaleLandmarks& l = c.landmarks;
-  const Vector3d prior_sacrum = l.sacrum.given() ? offset(l.sacrum) : Vector3d(0.5 * (offset(l.right_psis) + offset(l.left_psis)));
+  const Vector3d prior_sacrum =
+      l.sacrum.given() ? offset(l.sacrum) : Vector3d(0.5 * (offset(l.right_psis) + offset(l.left_psis)));
   for (size_t k = 0; k < frames.size(); ++k) {
     mf.targets.push_back(fitTargets(prior_set, r.description, lms[k], table, table.frames[frames[k]]));
     addGaugeTargets(r.description, lms[k], prior_pelvis, prior_sacrum, c, mf.targets.back());
@@ -457,7 +468,8 @@ void multiFrameFit(const model::Model& model, const ScaleConfig& c, const model:
     const bool virt = m.group == kJointCentreGroup || m.group == kFootLandmarkGroup;
     const auto it = after.find(m.name);
     // A joint-centre target's "before" column holds its RMS over the frames with the final offsets.
-    r.residuals.push_back({m.name, virt ? targets_after[i] : before[i], it != after.end() ? it->second : std::nan(""), virt});
+    r.residuals.push_back(
+        {m.name, virt ? targets_after[i] : before[i], it != after.end() ? it->second : std::nan(""), virt});
   }
   for (const model::MarkerDef& m : r.markers.markers)
     (table.markerIndex(m.name) >= 0 && !m.static_only ? r.moved : r.kept).push_back(m.name);
@@ -476,9 +488,9 @@ void warnLengthSpread(const MotionFit& fit, ScaleResult& r) {
     if (name.find("width") != std::string::npos || s.median <= 0.0) continue;
     const double iqr = s.q75 - s.q25;
     if (iqr > 0.05 * s.median)
-      r.warnings.push_back("motion fit: " + name + " varies over the frames (interquartile range " + num(1000.0 * iqr, 1) +
-                           " mm, " + num(100.0 * iqr / s.median, 1) + " % of its median " + num(s.median, 4) +
-                           " m): check the landmark markers that define it");
+      r.warnings.push_back("motion fit: " + name + " varies over the frames (interquartile range " +
+                           num(1000.0 * iqr, 1) + " mm, " + num(100.0 * iqr / s.median, 1) + " % of its median " +
+                           num(s.median, 4) + " m): check the landmark markers that define it");
   }
 }
 
@@ -565,8 +577,7 @@ ScaleResult calibrateFromMotion(const ScaleConfig& c) {
     standing.avg = averageFrames(standing.table, span.start, span.end, m.frames_where, m.markers);
     faceForward(standing, c, m.markers, r.warnings);
     configMass(c, r);
-    if (!c.mass_kg && !c.force_plates)
-      massFromPlates(c, lab_markers, model::loadMarkerSet(c.marker_set), r, fit);
+    if (!c.mass_kg && !c.force_plates) massFromPlates(c, lab_markers, model::loadMarkerSet(c.marker_set), r, fit);
     r = calibrateStatic(c, standing, m.markers, std::move(r));
     r.motion = fit;
     return r;

@@ -104,8 +104,8 @@ void residualSection(std::ostream& out, const ScaleResult& r) {
   }
   std::snprintf(line, sizeof line, "  %-18s %8.2f %8.2f\n", "RMS (markers)", 1000 * rms(r.residuals, false, false),
                 1000 * rms(r.residuals, true, false));
-  out << line << groupLine(r) << "  joint-centre targets of the pose fit (model joint centre vs measured" << (multi ? ", RMS over the frames" : "")
-      << "):\n";
+  out << line << groupLine(r) << "  joint-centre targets of the pose fit (model joint centre vs measured"
+      << (multi ? ", RMS over the frames" : "") << "):\n";
   for (const MarkerResidual& m : r.residuals) {
     if (!m.virtual_marker) continue;
     std::snprintf(line, sizeof line, "  %-18s %8.2f\n", m.name.c_str(), 1000 * m.before);
@@ -149,22 +149,25 @@ void stillnessLine(std::ostream& out, const ScaleResult& r) {
   std::string which;
   for (const auto& [name, v] : r.static_motion_mm)
     if (v > worst) worst = v, which = name;
-  out << "static stillness: largest RMS marker motion over the averaged frames " << fixed(worst, 1) << " mm ("
-      << which << ")\nsubject heading in the static trial: " << fixed(r.heading_deg, 0)
+  out << "static stillness: largest RMS marker motion over the averaged frames " << fixed(worst, 1) << " mm (" << which
+      << ")\nsubject heading in the static trial: " << fixed(r.heading_deg, 0)
       << " deg from the configured forward axis (pelvis anterior axis)\n\n";
 }
 
 std::string frameList(const std::vector<double>& times) {
   if (times.empty()) return "none";
-  std::string out = std::to_string(times.size()) + " frames, " + fixed(times.front(), 3) + " - " + fixed(times.back(), 3) + " s";
-  if (times.size() > 1) out += ", every " + fixed((times.back() - times.front()) / double(times.size() - 1), 3) + " s on average";
+  std::string out =
+      std::to_string(times.size()) + " frames, " + fixed(times.front(), 3) + " - " + fixed(times.back(), 3) + " s";
+  if (times.size() > 1)
+    out += ", every " + fixed((times.back() - times.front()) / double(times.size() - 1), 3) + " s on average";
   return out;
 }
 
 // Every fitted frame's time, ten to a line.
 std::string frameTimes(const std::vector<double>& times) {
   std::string out;
-  for (size_t k = 0; k < times.size(); ++k) out += (k % 10 == 0 && k ? "\n                  " : " ") + fixed(times[k], 3);
+  for (size_t k = 0; k < times.size(); ++k)
+    out += (k % 10 == 0 && k ? "\n                  " : " ") + fixed(times[k], 3);
   return out;
 }
 
@@ -180,8 +183,8 @@ void motionSection(std::ostream& out, const ScaleResult& r) {
   out << "  frames fitted: " << frameList(m.frame_times) << "; " << m.frames_skipped
       << " frames of the span lacked a landmark marker\n"
       << "  frame times (s):" << frameTimes(m.frame_times) << "\n"
-      << "  pose/offset alternations: " << m.iterations << ", last largest offset change " << fixed(1000.0 * m.last_offset_change_m, 3)
-      << " mm (" << (m.converged ? "converged" : "NOT converged") << ")\n"
+      << "  pose/offset alternations: " << m.iterations << ", last largest offset change "
+      << fixed(1000.0 * m.last_offset_change_m, 3) << " mm (" << (m.converged ? "converged" : "NOT converged") << ")\n"
       << "  per-frame landmark lengths (m): the median is the value used\n";
   char line[160];
   std::snprintf(line, sizeof line, "  %-16s %9s %9s %9s %8s %7s\n", "name", "median", "q25", "q75", "IQR mm", "frames");
@@ -192,10 +195,12 @@ void motionSection(std::ostream& out, const ScaleResult& r) {
     out << line;
   }
   for (const FunctionalJoint& f : m.functional) {
-    out << "  functional " << f.joint << ": hinge of " << f.distal.size() << " markers relative to " << f.proximal.size()
-        << " over " << f.frames << " frames; axis-point residual " << fixed(1000.0 * f.residual_m, 2)
-        << " mm RMS, singular-value ratio " << fixed(f.hinge_ratio, 3) << " (0: a perfect hinge), centre "
-        << fixed(1000.0 * f.axis_offset_m, 1) << " mm along the axis from its anchor (knee: the hip centre's foot; ankle: the point nearest the heel-toe line)\n";
+    out << "  functional " << f.joint << ": hinge of " << f.distal.size() << " markers relative to "
+        << f.proximal.size() << " over " << f.frames << " frames; axis-point residual "
+        << fixed(1000.0 * f.residual_m, 2) << " mm RMS, singular-value ratio " << fixed(f.hinge_ratio, 3)
+        << " (0: a perfect hinge), centre " << fixed(1000.0 * f.axis_offset_m, 1)
+        << " mm along the axis from its anchor (knee: the hip centre's foot; ankle: the point nearest the heel-toe "
+           "line)\n";
   }
   out << "  marker RMS per segment group with the calibrated offsets (mm, markers only, as rea_ik):";
   for (const auto& [group, v] : m.group_rms) out << " " << group << " " << fixed(1000.0 * v, 2);
@@ -233,12 +238,18 @@ std::string formatReport(const ScaleConfig& c, const ScaleResult& r) {
   plausibilitySection(out, c, r);
   placementSection(out, c, r);
   residualSection(out, r);
-  listSection(out, multi ? "markers moved (offset re-measured over the fitted frames)"
-                          : "markers moved (offset re-measured in the static pose)", r.moved);
-  listSection(out, multi ? "markers kept (not in the motion trial: prior offsets)"
-                         : "markers kept (not in the static trial: prior offsets)", r.kept);
-  listSection(out, multi ? "trial markers not used (neither landmarks nor in the marker set)"
-                         : "static markers not used (neither landmarks nor in the marker set)", r.unused_markers);
+  listSection(out,
+              multi ? "markers moved (offset re-measured over the fitted frames)"
+                    : "markers moved (offset re-measured in the static pose)",
+              r.moved);
+  listSection(out,
+              multi ? "markers kept (not in the motion trial: prior offsets)"
+                    : "markers kept (not in the static trial: prior offsets)",
+              r.kept);
+  listSection(out,
+              multi ? "trial markers not used (neither landmarks nor in the marker set)"
+                    : "static markers not used (neither landmarks nor in the marker set)",
+              r.unused_markers);
   if (!r.warnings.empty()) {
     out << "\nwarnings:\n";
     for (const std::string& w : r.warnings) out << "  " << w << "\n";

@@ -49,8 +49,7 @@ Eigen::Vector3d evaluate(const GaitSeries& s, double phi, double period) {
 }
 
 void applyCouplings(const model::Model& model, Eigen::VectorXd& q) {
-  for (const model::Coupling& c : model.couplings)
-    q[c.dependent] = c.multiplier * q[c.independent] + c.offset;
+  for (const model::Coupling& c : model.couplings) q[c.dependent] = c.multiplier * q[c.independent] + c.offset;
 }
 
 std::vector<int> markerIndices(const model::MarkerSet& set, bool include_static_only) {
@@ -60,8 +59,7 @@ std::vector<int> markerIndices(const model::MarkerSet& set, bool include_static_
   return out;
 }
 
-io::MarkerTable emptyTable(const model::MarkerSet& set, const std::vector<int>& markers,
-                           double rate, int frames) {
+io::MarkerTable emptyTable(const model::MarkerSet& set, const std::vector<int>& markers, double rate, int frames) {
   io::MarkerTable t;
   for (int m : markers) t.names.push_back(set.markers[m].name);
   t.rate = rate;
@@ -135,22 +133,18 @@ Eigen::VectorXd standingPoseAtZero(const model::Model& model, const SyntheticOpt
 
 }  // namespace
 
-double standingPelvisHeight(const model::Model& model, const model::MarkerSet& set,
-                            const SyntheticOptions& o) {
-  const Eigen::Matrix3Xd p =
-      markerPositions(model, set, markerIndices(set, true), standingPoseAtZero(model, o));
+double standingPelvisHeight(const model::Model& model, const model::MarkerSet& set, const SyntheticOptions& o) {
+  const Eigen::Matrix3Xd p = markerPositions(model, set, markerIndices(set, true), standingPoseAtZero(model, o));
   return kLowestMarkerHeight - p.row(1).minCoeff();
 }
 
-Eigen::VectorXd standingPose(const model::Model& model, const model::MarkerSet& set,
-                             const SyntheticOptions& options) {
+Eigen::VectorXd standingPose(const model::Model& model, const model::MarkerSet& set, const SyntheticOptions& options) {
   Eigen::VectorXd q = standingPoseAtZero(model, options);
   if (const int i = findJoint(model, "pelvis_ty"); i >= 0) q[i] += standingPelvisHeight(model, set, options);
   return q;
 }
 
-GaitState gaitState(const model::Model& model, double t, const SyntheticOptions& o,
-                    double standing_height) {
+GaitState gaitState(const model::Model& model, double t, const SyntheticOptions& o, double standing_height) {
   GaitState g;
   g.q = Eigen::VectorXd::Zero(model.nv());
   g.qd = Eigen::VectorXd::Zero(model.nv());
@@ -183,13 +177,11 @@ GaitState gaitState(const model::Model& model, double t, const SyntheticOptions&
   return g;
 }
 
-Eigen::VectorXd gaitPose(const model::Model& model, double t, const SyntheticOptions& o,
-                         double standing_height) {
+Eigen::VectorXd gaitPose(const model::Model& model, double t, const SyntheticOptions& o, double standing_height) {
   return gaitState(model, t, o, standing_height).q;
 }
 
-model::MarkerSet alignLandmarks(const model::Model& model, const model::MarkerSet& set,
-                                const LandmarkRules& rules,
+model::MarkerSet alignLandmarks(const model::Model& model, const model::MarkerSet& set, const LandmarkRules& rules,
                                 std::vector<std::pair<std::string, double>>* moved_mm) {
   model::MarkerSet out = set;
   // Marker positions are handled in their body's frame (links may be merged into bodies).
@@ -234,8 +226,10 @@ model::MarkerSet alignLandmarks(const model::Model& model, const model::MarkerSe
   const int ra = out.find(rules.right_asis), la = out.find(rules.left_asis);
   // The sacrum marker, or both PSIS markers (their midpoint stands for it).
   std::vector<int> back;
-  if (!rules.sacrum.empty()) back = {out.find(rules.sacrum)};
-  else back = {out.find(rules.right_psis), out.find(rules.left_psis)};
+  if (!rules.sacrum.empty())
+    back = {out.find(rules.sacrum)};
+  else
+    back = {out.find(rules.right_psis), out.find(rules.left_psis)};
   const bool have_back = std::all_of(back.begin(), back.end(), [](int k) { return k >= 0; });
   const int hr = findJoint(model, rules.right_hip_joint), hl = findJoint(model, rules.left_hip_joint);
   if (ra >= 0 && la >= 0 && have_back && hr >= 0 && hl >= 0) {
@@ -278,7 +272,8 @@ model::MarkerSet alignLandmarks(const model::Model& model, const model::MarkerSe
 
 LandmarkRules landmarkRules(const ScaleLandmarks& lm) {
   if (lm.hip_regression != HipRegression::Harrington2007)
-    throw std::invalid_argument("landmark alignment inverts Harrington et al. 2007 only (hip_regression: harrington2007)");
+    throw std::invalid_argument(
+        "landmark alignment inverts Harrington et al. 2007 only (hip_regression: harrington2007)");
   LandmarkRules r;
   r.right_asis = lm.right_asis.marker;
   r.left_asis = lm.left_asis.marker;
@@ -287,8 +282,8 @@ LandmarkRules landmarkRules(const ScaleLandmarks& lm) {
   r.left_psis = lm.left_psis.marker;
   r.pairs.clear();
   for (const auto& [side, sx] : {std::pair<const SideLandmarks*, std::string>{&lm.right, "_r"}, {&lm.left, "_l"}}) {
-    for (const auto& [joint, name] : {std::pair<const JointMarkers*, std::string>{&side->knee, "knee_angle"},
-                                      {&side->ankle, "ankle_angle"}})
+    for (const auto& [joint, name] :
+         {std::pair<const JointMarkers*, std::string>{&side->knee, "knee_angle"}, {&side->ankle, "ankle_angle"}})
       r.pairs.push_back({joint->lateral.marker, joint->medial.marker, name + sx,
                          joint->medial.given() ? 0.0 : joint->width_m.value_or(0.0)});
   }
@@ -299,8 +294,8 @@ LandmarkRules landmarkRules(const ScaleLandmarks& lm) {
 namespace {
 
 void checkSyntheticOptions(const SyntheticOptions& o) {
-  if (!(o.rate_hz > 0) || o.static_frames < 1 || !(o.period_s > 0) || !(o.cycles > 0) ||
-      !(o.noise_mm >= 0) || !(o.soft_tissue_mm >= 0))
+  if (!(o.rate_hz > 0) || o.static_frames < 1 || !(o.period_s > 0) || !(o.cycles > 0) || !(o.noise_mm >= 0) ||
+      !(o.soft_tissue_mm >= 0))
     throw std::invalid_argument(
         "synthetic trials: rate, static frames, period and cycles must be positive, noise and "
         "soft tissue non-negative");
@@ -308,9 +303,8 @@ void checkSyntheticOptions(const SyntheticOptions& o) {
 
 /// The standing trial (all markers) with noise drawn by `gauss` from `rng` (the walking trial's
 /// noise continues the same stream); its pose into `q`.
-io::MarkerTable standingTrial(const model::Model& model, const model::MarkerSet& set,
-                              const SyntheticOptions& o, std::mt19937_64& rng,
-                              std::normal_distribution<double>& gauss, Eigen::VectorXd* q) {
+io::MarkerTable standingTrial(const model::Model& model, const model::MarkerSet& set, const SyntheticOptions& o,
+                              std::mt19937_64& rng, std::normal_distribution<double>& gauss, Eigen::VectorXd* q) {
   const std::vector<int> all = markerIndices(set, true);
   *q = standingPose(model, set, o);
   const Eigen::Matrix3Xd standing = markerPositions(model, set, all, *q);
@@ -412,19 +406,16 @@ double interpolate(const Eigen::VectorXd& times, const Eigen::VectorXd& values, 
 
 }  // namespace
 
-std::vector<CoordinateDifference> compareStorages(const io::Storage& truth,
-                                                  const io::Storage& estimate,
+std::vector<CoordinateDifference> compareStorages(const io::Storage& truth, const io::Storage& estimate,
                                                   const std::vector<std::string>& translational) {
-  if (truth.numRows() == 0 || estimate.numRows() == 0)
-    throw io::InputError("compare: a storage has no rows");
+  if (truth.numRows() == 0 || estimate.numRows() == 0) throw io::InputError("compare: a storage has no rows");
   const double t0 = truth.time[0] - 1e-9, t1 = truth.time[truth.numRows() - 1] + 1e-9;
   std::vector<int> rows;
   for (int r = 0; r < estimate.numRows(); ++r)
     if (estimate.time[r] >= t0 && estimate.time[r] <= t1) rows.push_back(r);
   if (rows.empty())
-    throw io::InputError("compare: the estimate's times (" + std::to_string(estimate.time[0]) +
-                         " .. " + std::to_string(estimate.time[estimate.numRows() - 1]) +
-                         " s) lie outside the truth's");
+    throw io::InputError("compare: the estimate's times (" + std::to_string(estimate.time[0]) + " .. " +
+                         std::to_string(estimate.time[estimate.numRows() - 1]) + " s) lie outside the truth's");
   std::vector<CoordinateDifference> out;
   for (int c = 0; c < estimate.numColumns(); ++c) {
     const std::string& label = estimate.labels[c];
@@ -463,15 +454,14 @@ std::vector<CoordinateDifference> compareStorages(const io::Storage& truth,
 std::string formatDifferences(const std::vector<CoordinateDifference>& diffs) {
   std::string s;
   char line[160];
-  std::snprintf(line, sizeof line, "  %-20s %9s %9s %9s  %s\n", "coordinate", "rms", "max", "mean",
-                "unit");
+  std::snprintf(line, sizeof line, "  %-20s %9s %9s %9s  %s\n", "coordinate", "rms", "max", "mean", "unit");
   s += line;
   double sum2 = 0.0, worst = 0.0;
   int n = 0;
   std::string worst_name;
   for (const CoordinateDifference& d : diffs) {
-    std::snprintf(line, sizeof line, "  %-20s %9.3f %9.3f %9.3f  %s\n", d.coordinate.c_str(),
-                  d.rms, d.max, d.mean, d.rotational ? "deg" : "mm");
+    std::snprintf(line, sizeof line, "  %-20s %9.3f %9.3f %9.3f  %s\n", d.coordinate.c_str(), d.rms, d.max, d.mean,
+                  d.rotational ? "deg" : "mm");
     s += line;
     if (!d.rotational || d.samples == 0) continue;
     sum2 += d.rms * d.rms;
@@ -482,8 +472,7 @@ std::string formatDifferences(const std::vector<CoordinateDifference>& diffs) {
     }
   }
   if (n > 0) {
-    std::snprintf(line, sizeof line,
-                  "  rotational coordinates: RMS over %d = %.3f deg, worst %s %.3f deg\n", n,
+    std::snprintf(line, sizeof line, "  rotational coordinates: RMS over %d = %.3f deg, worst %s %.3f deg\n", n,
                   std::sqrt(sum2 / n), worst_name.c_str(), worst);
     s += line;
   }

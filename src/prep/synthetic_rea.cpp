@@ -32,8 +32,7 @@ int findJoint(const model::Model& model, const std::string& name) {
 long wholeSamples(double x, const char* what) {
   const double r = std::round(x);
   if (std::abs(x - r) > 1e-6 || r < 0)
-    throw std::invalid_argument(std::string("synthetic REA trial: ") + what +
-                                " must be a whole number of samples");
+    throw std::invalid_argument(std::string("synthetic REA trial: ") + what + " must be a whole number of samples");
   return long(r);
 }
 
@@ -48,8 +47,7 @@ double phaseOf(double phi) { return phi - std::floor(phi); }
 
 // ------------------------------------------------------------------ the true parameters
 
-model::Parameters<double> perturbParameters(const model::Model& model,
-                                            const PerturbationOptions& o) {
+model::Parameters<double> perturbParameters(const model::Model& model, const PerturbationOptions& o) {
   std::mt19937_64 rng(o.seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   auto u3 = [&] {
@@ -91,16 +89,14 @@ std::pair<bool, bool> footInStance(double phi, const ContactSchedule& s) {
 }
 
 Vec6<double> requiredGroundWrench(const model::Model& model, const model::Parameters<double>& params,
-                                  dynamics::Data<double>& data, const Eigen::VectorXd& q,
-                                  const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd,
-                                  const Vec3<double>& gravity) {
+                                  dynamics::Data<double>& data, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                  const Eigen::VectorXd& qdd, const Vec3<double>& gravity) {
   dynamics::rootRows(model, params, data, q, qd, gravity, dynamics::Wrenches<double>{});
   const Vec6<double> root_forces = data.root_A * qdd + data.root_b;
   return dynamics::rootWrench(data, root_forces);
 }
 
-FootLoadSample distributeGroundWrench(const Vec6<double>& wrench, const Vec3<double> nominal[2],
-                                      double alpha_r) {
+FootLoadSample distributeGroundWrench(const Vec6<double>& wrench, const Vec3<double> nominal[2], double alpha_r) {
   const Vec3<double> n = wrench.head<3>(), f = wrench.tail<3>();
   if (!(f.y() > 0))
     throw std::domain_error("synthetic ground reactions: the motion needs a vertical ground force of " +
@@ -122,9 +118,8 @@ FootLoadSample distributeGroundWrench(const Vec6<double>& wrench, const Vec3<dou
 }
 
 double rootResidualWithLoads(const model::Model& model, const model::Parameters<double>& params,
-                             dynamics::Data<double>& data, const Eigen::VectorXd& q,
-                             const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd,
-                             const Vec3<double>& gravity, const FootLoadSample& loads,
+                             dynamics::Data<double>& data, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                             const Eigen::VectorXd& qdd, const Vec3<double>& gravity, const FootLoadSample& loads,
                              const int bodies[2]) {
   dynamics::Wrenches<double> w(2);
   for (int i = 0; i < 2; ++i) {
@@ -142,14 +137,14 @@ double rootResidualWithLoads(const model::Model& model, const model::Parameters<
 namespace {
 
 void checkOptions(const ReaTrialOptions& o) {
-  if (!(o.period_s > 0) || !(o.cycles > 0) || !(o.lead_s >= 0) || !(o.marker_rate_hz > 0) ||
-      !(o.force_rate_hz > 0) || !(o.noise_mm >= 0) || !std::isfinite(o.speed_m_s))
+  if (!(o.period_s > 0) || !(o.cycles > 0) || !(o.lead_s >= 0) || !(o.marker_rate_hz > 0) || !(o.force_rate_hz > 0) ||
+      !(o.noise_mm >= 0) || !std::isfinite(o.speed_m_s))
     throw std::invalid_argument(
         "synthetic REA trial: period, cycles and rates must be positive, lead and noise "
         "non-negative");
   const ContactSchedule& s = o.schedule;
-  if (!(s.double_support > 0) || !(s.left_strike > s.double_support) ||
-      !(s.left_strike + s.double_support < 1.0) || !(s.strike_share >= 0 && s.lift_share >= 0 && s.strike_share + s.lift_share < 1))
+  if (!(s.double_support > 0) || !(s.left_strike > s.double_support) || !(s.left_strike + s.double_support < 1.0) ||
+      !(s.strike_share >= 0 && s.lift_share >= 0 && s.strike_share + s.lift_share < 1))
     throw std::invalid_argument("synthetic REA trial: contact schedule out of range");
   for (double rate : {o.marker_rate_hz, o.force_rate_hz}) {
     wholeSamples(o.period_s * rate, "the period");
@@ -177,15 +172,13 @@ FootPoint footPoint(const model::Model& model, const std::string& link, Vec3<dou
   return {lf.body, lf.pose_in_body.R * local + lf.pose_in_body.p};
 }
 
-void computeLoads(const model::Model& model, const ReaTrialOptions& o, double height,
-                  ReaTrial& out) {
+void computeLoads(const model::Model& model, const ReaTrialOptions& o, double height, ReaTrial& out) {
   const long n_lead = wholeSamples(o.lead_s * o.force_rate_hz, "the lead-in");
   const long n_period = wholeSamples(o.period_s * o.force_rate_hz, "the period");
   const long n_total = n_lead + long(std::floor(o.cycles * double(n_period) + 1e-9)) + 1;
   Vec3<double> left_local = o.cop_in_calcn;
   left_local.z() = -left_local.z();
-  const FootPoint feet[2] = {footPoint(model, o.right_foot, o.cop_in_calcn),
-                             footPoint(model, o.left_foot, left_local)};
+  const FootPoint feet[2] = {footPoint(model, o.right_foot, o.cop_in_calcn), footPoint(model, o.left_foot, left_local)};
   const int bodies[2] = {feet[0].body, feet[1].body};
   const SyntheticOptions motion = motionOptions(o);
   dynamics::Data<double> data(model);
@@ -229,8 +222,8 @@ void computeLoads(const model::Model& model, const ReaTrialOptions& o, double he
                             std::to_string(out.max_root_residual) + " (expected < 1e-9)");
 }
 
-void computeMarkers(const model::Model& model, const model::MarkerSet& set,
-                    const ReaTrialOptions& o, double height, ReaTrial& out) {
+void computeMarkers(const model::Model& model, const model::MarkerSet& set, const ReaTrialOptions& o, double height,
+                    ReaTrial& out) {
   std::vector<int> dyn;
   for (size_t i = 0; i < set.markers.size(); ++i)
     if (!set.markers[i].static_only) dyn.push_back(int(i));
@@ -268,11 +261,9 @@ void computeMarkers(const model::Model& model, const model::MarkerSet& set,
 
 }  // namespace
 
-ReaTrial generateReaTrial(const model::Model& truth_model, const model::MarkerSet& set,
-                          const ReaTrialOptions& o) {
+ReaTrial generateReaTrial(const model::Model& truth_model, const model::MarkerSet& set, const ReaTrialOptions& o) {
   checkOptions(o);
-  if (!truth_model.hasSixDofRoot())
-    throw std::invalid_argument("synthetic REA trial: the model needs a 6-DOF root");
+  if (!truth_model.hasSixDofRoot()) throw std::invalid_argument("synthetic REA trial: the model needs a 6-DOF root");
   set.checkAgainst(truth_model);
   ReaTrial out;
   out.name = o.name;
@@ -309,22 +300,33 @@ std::string externalLoadsXml(const ReaTrial& trial, const std::string& mot_file)
   std::string x =
       "<?xml version=\"1.0\" encoding=\"UTF-8\" ?>\n"
       "<OpenSimDocument Version=\"30000\">\n"
-      "  <ExternalLoads name=\"" + trial.name + "_grf\">\n    <objects>\n";
+      "  <ExternalLoads name=\"" +
+      trial.name + "_grf\">\n    <objects>\n";
   const char* prefix[2] = {"", "1_"};
   for (int i = 0; i < 2; ++i) {
     const io::AppliedForce& f = trial.loads.forces[i];
     const std::string p = prefix[i];
-    x += "      <ExternalForce name=\"" + f.name + "\">\n"
-         "        <applied_to_body>" + f.body + "</applied_to_body>\n"
+    x += "      <ExternalForce name=\"" + f.name +
+         "\">\n"
+         "        <applied_to_body>" +
+         f.body +
+         "</applied_to_body>\n"
          "        <force_expressed_in_body>ground</force_expressed_in_body>\n"
          "        <point_expressed_in_body>ground</point_expressed_in_body>\n"
-         "        <force_identifier>" + p + "ground_force_v</force_identifier>\n"
-         "        <point_identifier>" + p + "ground_force_p</point_identifier>\n"
-         "        <torque_identifier>" + p + "ground_torque_</torque_identifier>\n"
+         "        <force_identifier>" +
+         p +
+         "ground_force_v</force_identifier>\n"
+         "        <point_identifier>" +
+         p +
+         "ground_force_p</point_identifier>\n"
+         "        <torque_identifier>" +
+         p +
+         "ground_torque_</torque_identifier>\n"
          "        <data_source_name>Unassigned</data_source_name>\n"
          "      </ExternalForce>\n";
   }
-  x += "    </objects>\n    <groups />\n    <datafile>" + mot_file + "</datafile>\n"
+  x += "    </objects>\n    <groups />\n    <datafile>" + mot_file +
+       "</datafile>\n"
        "  </ExternalLoads>\n</OpenSimDocument>\n";
   return x;
 }
@@ -342,8 +344,7 @@ std::string truthParameterCsv(const model::Model& nominal, const model::Paramete
   nominal.parameters.toVector(xn.data());
   truth.toVector(xt.data());
   static const char* joint_names[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
-  static const char* body_names[10] = {"mass", "com_x", "com_y", "com_z", "ixx",
-                                       "iyy",  "izz",   "ixy",   "ixz",   "iyz"};
+  static const char* body_names[10] = {"mass", "com_x", "com_y", "com_z", "ixx", "iyy", "izz", "ixy", "ixz", "iyz"};
   std::string s = "kind,name,parameter,nominal,true\n";
   for (int i = 0; i < nominal.nv(); ++i)
     for (int k = 0; k < 6; ++k) {
@@ -369,10 +370,9 @@ void writeText(const std::string& path, const std::string& text) {
 
 void writeReaSubject(const model::Model& nominal, const model::Parameters<double>& truth,
                      const std::vector<ReaTrial>& trials, const std::string& dir) {
-  const std::string urdf = model::toUrdf(
-      nominal, truth,
-      "the REA synthetic subject's true model (rea_synth --rea): " + nominal.name +
-          " with perturbed inertias, centres of mass and lower-body joint origins");
+  const std::string urdf = model::toUrdf(nominal, truth,
+                                         "the REA synthetic subject's true model (rea_synth --rea): " + nominal.name +
+                                             " with perturbed inertias, centres of mass and lower-body joint origins");
   const std::string csv = truthParameterCsv(nominal, truth);
   std::vector<io::Storage> grf;
   std::vector<std::string> xml;

@@ -100,8 +100,7 @@ void parseWindow(const ConfigNode& node, TrialSettings& s) {
     s.windowStart = node["start"].number();
     s.windowEnd = node["end"].number();
     if (!(s.windowEnd > s.windowStart))
-      node["end"].fail("window end " + num(s.windowEnd) + " s must be after its start " +
-                       num(s.windowStart) + " s");
+      node["end"].fail("window end " + num(s.windowEnd) + " s must be after its start " + num(s.windowStart) + " s");
     return;
   }
   s.windowKind = TrialSettings::WindowKind::GaitCycle;
@@ -110,8 +109,8 @@ void parseWindow(const ConfigNode& node, TrialSettings& s) {
   if (node.has("events")) {
     const std::string from = node["events"].string();
     if (from != "c3d" && from != "forces")
-      node["events"].fail("expected 'c3d' (the C3D file's EVENT group) or 'forces' (from the plates), got '" +
-                          from + "'");
+      node["events"].fail("expected 'c3d' (the C3D file's EVENT group) or 'forces' (from the plates), got '" + from +
+                          "'");
     s.labEvents = from == "c3d";
     if (s.labEvents && s.gaitFoot != "right" && s.gaitFoot != "left" && s.gaitFoot != "first")
       node["gait_cycle"].fail("with events: c3d, expected right, left or first");
@@ -160,14 +159,16 @@ io::GroundReactions motLoads(const ConfigNode& node, const std::string& mot, io:
   const io::Storage st = io::readStorage(mot, warnings);
   std::vector<std::pair<std::string, std::string>> groups;
   if (loads.isScalar()) {
-    if (loads.string() != "auto") loads.fail("expected a map of column prefix: body, or 'auto', got '" + loads.string() + "'");
+    if (loads.string() != "auto")
+      loads.fail("expected a map of column prefix: body, or 'auto', got '" + loads.string() + "'");
     for (const std::string& prefix : io::groundReactionPrefixes(st)) groups.emplace_back(prefix, "auto");
     if (groups.empty()) {
       std::string columns;
       for (const std::string& l : st.labels) columns += (columns.empty() ? "" : ", ") + l;
-      throw io::InputError(mot + ": no ground-reaction column group (<prefix>ground_force_vx/vy/vz with "
-                           "<prefix>ground_force_px/py/pz) for " + loads.where() + ": auto; its columns: " +
-                           (columns.empty() ? "none" : columns));
+      throw io::InputError(mot +
+                           ": no ground-reaction column group (<prefix>ground_force_vx/vy/vz with "
+                           "<prefix>ground_force_px/py/pz) for " +
+                           loads.where() + ": auto; its columns: " + (columns.empty() ? "none" : columns));
     }
   } else {
     for (const auto& [prefix, body] : loads.entries()) groups.emplace_back(prefix, body.string());
@@ -176,8 +177,8 @@ io::GroundReactions motLoads(const ConfigNode& node, const std::string& mot, io:
   return io::groundReactionsFromPrefixes(st, groups, mot + " (" + loads.where() + ")");
 }
 
-io::GroundReactions readForces(const ConfigNode& node, const std::string& markers_path,
-                               TrialSettings& s, io::Warnings* warnings) {
+io::GroundReactions readForces(const ConfigNode& node, const std::string& markers_path, TrialSettings& s,
+                               io::Warnings* warnings) {
   node.rejectUnknownKeys({"mot", "external_loads", "loads", "c3d", "c3d_plates", "feet", "free_moments"});
   s.forcesWhere = node.where();
   parseFeet(node, s);
@@ -185,7 +186,8 @@ io::GroundReactions readForces(const ConfigNode& node, const std::string& marker
     if (node.has("mot") || node.has("external_loads") || node.has("loads"))
       node.fail("expected either {mot, external_loads}, {mot, loads} or {c3d_plates}, not two of them");
     std::string c3d = markers_path;
-    if (node.has("c3d")) c3d = node["c3d"].path();
+    if (node.has("c3d"))
+      c3d = node["c3d"].path();
     else if (lowerExtension(c3d) != "c3d")
       node.fail("c3d_plates needs forces.c3d when the markers are not a C3D file");
     s.forcesFile = c3d;
@@ -237,11 +239,9 @@ void cropLoads(Trial& trial, double start, double end) {
   for (auto& flags : trial.loaded) flags = std::vector<bool>(flags.begin() + a, flags.begin() + b + 1);
 }
 
-void checkInside(const std::string& where, const char* data, double a, double b, double lo,
-                 double hi) {
+void checkInside(const std::string& where, const char* data, double a, double b, double lo, double hi) {
   if (a < lo - kSlack || b > hi + kSlack)
-    throw ConfigError(where + ": window " + range(a, b) + " lies outside the " + data + " " +
-                      range(lo, hi));
+    throw ConfigError(where + ": window " + range(a, b) + " lies outside the " + data + " " + range(lo, hi));
 }
 
 Window chooseWindow(const Trial& t, const TrialSettings& s, double mA, double mB) {
@@ -249,20 +249,19 @@ Window chooseWindow(const Trial& t, const TrialSettings& s, double mA, double mB
   const double fA = forces ? t.loads.times[0] : mA;
   const double fB = forces ? t.loads.times[t.loads.numSamples() - 1] : mB;
   using Kind = TrialSettings::WindowKind;
-  if (s.windowKind == Kind::Whole)
-    return {std::max(mA, fA), std::min(mB, fB), "whole trial"};
+  if (s.windowKind == Kind::Whole) return {std::max(mA, fA), std::min(mB, fB), "whole trial"};
   if (s.windowKind == Kind::Explicit) {
-    checkInside(s.windowWhere, ("marker data of " + s.markersFile).c_str(), s.windowStart,
-                s.windowEnd, mA, mB);
+    checkInside(s.windowWhere, ("marker data of " + s.markersFile).c_str(), s.windowStart, s.windowEnd, mA, mB);
     if (forces)
-      checkInside(s.windowWhere, ("force data of " + s.forcesFile).c_str(), s.windowStart,
-                  s.windowEnd, fA, fB);
+      checkInside(s.windowWhere, ("force data of " + s.forcesFile).c_str(), s.windowStart, s.windowEnd, fA, fB);
     return {s.windowStart, s.windowEnd, "window " + range(s.windowStart, s.windowEnd)};
   }
   if (s.windowKind == Kind::Auto) {
     if (!t.stancesOfWholeTrial)
-      throw ConfigError(s.windowWhere + ": auto needs the feet's markers (forces.feet, or a command with a marker "
-                        "set whose foot markers " + s.markersFile + " has)");
+      throw ConfigError(s.windowWhere +
+                        ": auto needs the feet's markers (forces.feet, or a command with a marker "
+                        "set whose foot markers " +
+                        s.markersFile + " has)");
     try {
       return autoWindow(t.stances, t.events, {s.autoSpan, s.gaitFoot, std::max(mA, fA), std::min(mB, fB)});
     } catch (const io::InputError& e) {
@@ -278,8 +277,7 @@ Window chooseWindow(const Trial& t, const TrialSettings& s, double mA, double mB
   }
   if (!forces) throw ConfigError(s.windowWhere + ": gait_cycle needs force data (trial.forces) or events: c3d");
   try {
-    return selectGaitCycle(t.events, t.loads,
-                           {s.gaitFoot, mA, mB, fA, fB, s.requireForceData});
+    return selectGaitCycle(t.events, t.loads, {s.gaitFoot, mA, mB, fA, fB, s.requireForceData});
   } catch (const io::InputError& e) {
     throw io::InputError(s.windowWhere + ": " + e.what());
   }
@@ -289,9 +287,8 @@ void filterAll(Trial& t, const TrialSettings& s, io::Warnings* warnings) {
   if (s.markersHz > 0) {
     const double rate = t.markers.rate;
     if (!(s.markersHz < rate / 2))
-      throw ConfigError(s.markersHzWhere + ": cutoff " + num(s.markersHz) +
-                        " Hz must be below the Nyquist frequency " + num(rate / 2) +
-                        " Hz of the markers (" + num(rate) + " Hz, " + s.markersFile + ")");
+      throw ConfigError(s.markersHzWhere + ": cutoff " + num(s.markersHz) + " Hz must be below the Nyquist frequency " +
+                        num(rate / 2) + " Hz of the markers (" + num(rate) + " Hz, " + s.markersFile + ")");
     filterMarkers(t.markers, s.filterOrder, s.markersHz, warnings);
   }
   if (s.forcesHz > 0 && t.hasForces()) {
@@ -302,15 +299,13 @@ void filterAll(Trial& t, const TrialSettings& s, io::Warnings* warnings) {
       throw io::InputError(std::string(e.what()) + " (cannot filter)");
     }
     if (!(s.forcesHz < rate / 2))
-      throw ConfigError(s.forcesHzWhere + ": cutoff " + num(s.forcesHz) +
-                        " Hz must be below the Nyquist frequency " + num(rate / 2) +
-                        " Hz of the forces (" + num(rate) + " Hz, " + s.forcesFile + ")");
+      throw ConfigError(s.forcesHzWhere + ": cutoff " + num(s.forcesHz) + " Hz must be below the Nyquist frequency " +
+                        num(rate / 2) + " Hz of the forces (" + num(rate) + " Hz, " + s.forcesFile + ")");
     filterGroundReactions(t.loads, s.filterOrder, s.forcesHz, t.loaded, warnings);
   }
 }
 
-void warnNanForces(const io::GroundReactions& loads, const std::string& file,
-                   io::Warnings* warnings) {
+void warnNanForces(const io::GroundReactions& loads, const std::string& file, io::Warnings* warnings) {
   for (const auto& load : loads.forces) {
     int bad = 0;
     for (int s = 0; s < loads.numSamples(); ++s) bad += load.force.col(s).allFinite() ? 0 : 1;
@@ -357,15 +352,18 @@ void checkConfiguredFeet(const io::MarkerTable& markers, const TrialSettings& s)
 const FootMarkers& feetOf(const TrialSettings& s) { return s.autoFeet.empty() ? s.markerSetFeet : s.autoFeet; }
 
 bool hasAutoLoads(const io::GroundReactions& loads) {
-  return std::any_of(loads.forces.begin(), loads.forces.end(), [](const io::AppliedForce& f) { return f.body == "auto"; });
+  return std::any_of(loads.forces.begin(), loads.forces.end(),
+                     [](const io::AppliedForce& f) { return f.body == "auto"; });
 }
 
 io::GroundReactions assignAutoPlates(const io::GroundReactions& loads, const io::MarkerTable& markers,
                                      const TrialSettings& s) {
   const std::vector<FootTrack> feet = bindFeet(feetOf(s), markers);
   if (feet.empty())
-    throw ConfigError(s.forcesWhere + ": auto needs the feet's markers: forces.feet {body: [markers]}, or a "
-                      "command with a marker set whose foot markers " + s.markersFile + " has");
+    throw ConfigError(s.forcesWhere +
+                      ": auto needs the feet's markers: forces.feet {body: [markers]}, or a "
+                      "command with a marker set whose foot markers " +
+                      s.markersFile + " has");
   try {
     return assignPlatesToFeet(loads, markers, feet, s.events);
   } catch (const io::InputError& e) {
@@ -384,8 +382,7 @@ void detectTrialStances(Trial& t, const TrialSettings& s) {
 
 }  // namespace
 
-Window cycleFromLabEvents(const std::vector<io::C3dEvent>& events, const std::string& foot, double start,
-                          double end) {
+Window cycleFromLabEvents(const std::vector<io::C3dEvent>& events, const std::string& foot, double start, double end) {
   std::vector<std::pair<double, std::string>> strikes;  // time, side
   std::string found;
   for (const io::C3dEvent& e : events) {
@@ -407,9 +404,8 @@ Window cycleFromLabEvents(const std::vector<io::C3dEvent>& events, const std::st
 }
 
 TrialSettings parseTrialSettings(const ConfigNode& node) {
-  node.rejectUnknownKeys(
-      {"markers", "forces", "lab_frame", "filter", "cop_threshold_n", "events", "window",
-       "resample_forces", "plausibility"});
+  node.rejectUnknownKeys({"markers", "forces", "lab_frame", "filter", "cop_threshold_n", "events", "window",
+                          "resample_forces", "plausibility"});
   TrialSettings s;
   parseLabFrame(node.optional("lab_frame"), s);
   parseFilter(node.optional("filter"), s);
@@ -423,15 +419,13 @@ TrialSettings parseTrialSettings(const ConfigNode& node) {
   s.plausible = parsePlausibility(node.optional("plausibility"));
   if (node.has("resample_forces")) {
     const std::string to = node["resample_forces"].string();
-    if (to != "markers" && to != "none")
-      node["resample_forces"].fail("expected 'markers' or 'none', got '" + to + "'");
+    if (to != "markers" && to != "none") node["resample_forces"].fail("expected 'markers' or 'none', got '" + to + "'");
     s.resampleForcesToMarkers = to == "markers";
   }
   const ConfigNode forces = node.optional("forces");
   if (forces.present() && forces.isMap() && forces.has("free_moments")) {
     const std::string m = forces["free_moments"].string();
-    if (m != "measured" && m != "none")
-      forces["free_moments"].fail("expected 'measured' or 'none', got '" + m + "'");
+    if (m != "measured" && m != "none") forces["free_moments"].fail("expected 'measured' or 'none', got '" + m + "'");
     s.freeMoments = m == "measured";
   }
   return s;
@@ -444,26 +438,23 @@ io::GroundReactions groundReactionsFromC3d(const std::string& path,
   if (c3d.forcePlates.empty() || !(c3d.analogRate > 0))
     throw io::InputError(path + ": no force platforms (FORCE_PLATFORM:USED is 0 or no analogs)");
   io::GroundReactions out;
-  const double t0 = c3d.points.times.size() ? c3d.points.times[0]
-                                            : (c3d.firstFrame - 1) / c3d.points.rate;
+  const double t0 = c3d.points.times.size() ? c3d.points.times[0] : (c3d.firstFrame - 1) / c3d.points.rate;
   const Eigen::Index n = c3d.forcePlates[0].force.cols();
   out.times = Eigen::VectorXd::LinSpaced(n, 0.0, static_cast<double>(n - 1)) / c3d.analogRate;
   out.times.array() += t0;
   for (const auto& [plate, body] : plates) {
     if (plate > static_cast<int>(c3d.forcePlates.size()))
-      throw io::InputError(path + ": force plate " + std::to_string(plate) +
-                           " requested, the file has " + std::to_string(c3d.forcePlates.size()));
+      throw io::InputError(path + ": force plate " + std::to_string(plate) + " requested, the file has " +
+                           std::to_string(c3d.forcePlates.size()));
     const io::ForcePlateData& p = c3d.forcePlates[plate - 1];
     out.forces.push_back({"plate" + std::to_string(plate), body, p.force, p.cop, p.freeMoment});
   }
   return out;
 }
 
-Trial conditionTrial(io::MarkerTable markers, io::GroundReactions loads,
-                     const TrialSettings& s, io::Warnings* warnings,
+Trial conditionTrial(io::MarkerTable markers, io::GroundReactions loads, const TrialSettings& s, io::Warnings* warnings,
                      const std::vector<io::C3dEvent>& lab_events) {
-  if (markers.numFrames() < 2)
-    throw io::InputError(s.markersFile + ": fewer than two marker frames");
+  if (markers.numFrames() < 2) throw io::InputError(s.markersFile + ": fewer than two marker frames");
   dropMissingMarkers(markers, s.markersFile, warnings);
   if (markers.numMarkers() == 0) throw io::InputError(s.markersFile + ": no marker is ever seen");
   const double mA = markers.times[0], mB = markers.times[markers.numFrames() - 1];
@@ -473,9 +464,8 @@ Trial conditionTrial(io::MarkerTable markers, io::GroundReactions loads,
   if (!loads.forces.empty()) {
     const double fA = loads.times[0], fB = loads.times[loads.numSamples() - 1];
     if (std::max(mA, fA) >= std::min(mB, fB))
-      throw io::InputError("marker data " + s.markersFile + " (" + range(mA, mB) +
-                           ") and force data " + s.forcesFile + " (" + range(fA, fB) +
-                           ") do not overlap in time");
+      throw io::InputError("marker data " + s.markersFile + " (" + range(mA, mB) + ") and force data " + s.forcesFile +
+                           " (" + range(fA, fB) + ") do not overlap in time");
     warnNanForces(loads, s.forcesFile, warnings);
   }
   rotateMarkers(markers, s.labToModel);

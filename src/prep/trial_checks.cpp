@@ -13,10 +13,10 @@ namespace rea::prep {
 
 namespace {
 
-constexpr double kOrphanMin = 0.05;       // s: a contact's part with no stance shorter than this is timing
-constexpr double kStanceSlack = 0.05;     // s: marker stances are that accurate at their ends
-constexpr double kFootReach = 0.25;       // m, COP to the foot markers' centroid
-constexpr double kWalkingSpeed = 0.3;     // m/s: slower (treadmill, standing) gives no direction
+constexpr double kOrphanMin = 0.05;    // s: a contact's part with no stance shorter than this is timing
+constexpr double kStanceSlack = 0.05;  // s: marker stances are that accurate at their ends
+constexpr double kFootReach = 0.25;    // m, COP to the foot markers' centroid
+constexpr double kWalkingSpeed = 0.3;  // m/s: slower (treadmill, standing) gives no direction
 
 std::string num(double v, const char* format = "%.3g") {
   char buf[32];
@@ -139,7 +139,8 @@ ContactCheck checkContacts(const Trial& trial, const std::vector<FootTrack>& fee
   for (const Stance& s : out.stances) tracked.push_back(s.body);
   if (tracked.empty()) return out;
   const double markersFrom = trial.stancesOfWholeTrial ? trial.markersStart : trial.markers.times[0];
-  const double markersTo = trial.stancesOfWholeTrial ? trial.markersEnd : trial.markers.times[trial.markers.numFrames() - 1];
+  const double markersTo =
+      trial.stancesOfWholeTrial ? trial.markersEnd : trial.markers.times[trial.markers.numFrames() - 1];
   for (size_t i = 0; i < trial.events.size() && i < trial.loads.forces.size(); ++i) {
     const io::AppliedForce& load = trial.loads.forces[i];
     if (std::find(tracked.begin(), tracked.end(), load.body) == tracked.end()) {
@@ -307,8 +308,8 @@ std::vector<std::string> checkLabAxes(const Trial& trial, const model::MarkerSet
     if (!w.empty()) out.push_back(w);
   };
   if (trial.hasForces() && trial.loads.numSamples() > 0)
-    add(upWarning(trial.settings.forcesFile + ": the mean ground reaction",
-                  trial.loads.totalForce().rowwise().mean(), lab));
+    add(upWarning(trial.settings.forcesFile + ": the mean ground reaction", trial.loads.totalForce().rowwise().mean(),
+                  lab));
   Eigen::Matrix3d R;
   int frame = 0;
   if (pelvisAxes(trial.markers, set, R, frame)) {

@@ -162,7 +162,8 @@ std::vector<Run> withoutHovers(const io::MarkerTable& m, const FootTrack& foot, 
   for (size_t i = 0; i < all.size(); ++i) {
     bool hover = false;
     for (size_t j = 0; j < all.size() && !hover; ++j) {
-      const double gap = std::max(m.times[all[i].first] - m.times[all[j].last], m.times[all[j].first] - m.times[all[i].last]);
+      const double gap =
+          std::max(m.times[all[i].first] - m.times[all[j].last], m.times[all[j].first] - m.times[all[i].last]);
       const double above = floor[i] - floor[j];
       const bool brief = m.times[all[i].last] - m.times[all[i].first] < kHoverLength;
       hover = j != i && brief && gap < kHoverGap && above > o.edge_above_m && above < kHoverHeight;
@@ -180,8 +181,10 @@ std::vector<Stance> footStances(const io::MarkerTable& m, const FootTrack& foot,
     Run r = core;
     while (r.first > 0 && nearRest(m, foot, rest, r.first - 1, ground[r.first - 1], o)) --r.first;
     while (r.last + 1 < m.numFrames() && nearRest(m, foot, rest, r.last + 1, ground[r.last + 1], o)) ++r.last;
-    if (!grown.empty() && r.first <= grown.back().last + 1) grown.back().last = std::max(grown.back().last, r.last);
-    else grown.push_back(r);
+    if (!grown.empty() && r.first <= grown.back().last + 1)
+      grown.back().last = std::max(grown.back().last, r.last);
+    else
+      grown.push_back(r);
   }
   std::vector<Stance> out;
   const int last = m.numFrames() - 1;

@@ -98,17 +98,19 @@ Window autoCycle(const std::vector<Stance>& stances, const std::vector<FootEvent
     // the one least unmeasured, whose missing load the REA estimates (Eq. 1e), said in words.
     char share[32];
     std::snprintf(share, sizeof share, "%.0f %%", 100.0 * fallback_share);
-    fallback.description += ": no gait cycle has every stance measured by a load, and in this one, the least "
-                            "unmeasured of " + std::to_string(partly) + " (" + share + " of it), " + fallback_why +
-                            " (the REA estimates that load: rea.unmeasured_stance)";
+    fallback.description +=
+        ": no gait cycle has every stance measured by a load, and in this one, the least "
+        "unmeasured of " +
+        std::to_string(partly) + " (" + share + " of it), " + fallback_why +
+        " (the REA estimates that load: rea.unmeasured_stance)";
     fallback.fallback = true;
     return fallback;
   }
   if (usable == 0)
-    throw io::InputError("auto: no " + r.foot + " gait cycle in which every stance is measured by a load" +
-                         (rejected.empty() ? ": no two heel strikes of one foot among the marker stances (" +
-                                                 stanceList(stances) + ")"
-                                           : "; candidates: " + rejected.substr(2)));
+    throw io::InputError(
+        "auto: no " + r.foot + " gait cycle in which every stance is measured by a load" +
+        (rejected.empty() ? ": no two heel strikes of one foot among the marker stances (" + stanceList(stances) + ")"
+                          : "; candidates: " + rejected.substr(2)));
   best.description += ", the longest of " + std::to_string(usable) + " in which every stance is measured by a load";
   return best;
 }
@@ -130,8 +132,7 @@ std::vector<Bound> spanBounds(const std::vector<Stance>& stances, const std::vec
   return out;
 }
 
-Window autoSpan(const std::vector<Stance>& stances, const std::vector<FootEvents>& events,
-                const AutoWindowRequest& r) {
+Window autoSpan(const std::vector<Stance>& stances, const std::vector<FootEvents>& events, const AutoWindowRequest& r) {
   const std::vector<Bound> bounds = spanBounds(stances, events, r);
   Window best;
   for (size_t i = 0; i < bounds.size(); ++i)

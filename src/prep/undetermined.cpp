@@ -17,8 +17,7 @@ std::vector<int> undeterminedCoordinates(const model::Model& model, const model:
   for (const auto& m : set.markers) {
     const int column = markers.markerIndex(m.name);
     if (column < 0 || !model.links.count(m.body) || !presentInSomeFrame(markers, column)) continue;
-    for (int b = model.links.at(m.body).body; b >= 0; b = model.joints[size_t(b)].parent)
-      determined[size_t(b)] = true;
+    for (int b = model.links.at(m.body).body; b >= 0; b = model.joints[size_t(b)].parent) determined[size_t(b)] = true;
   }
   for (const auto& c : model.couplings)
     if (determined[size_t(c.independent)]) determined[size_t(c.dependent)] = true;

@@ -18,9 +18,7 @@ namespace rea_test {
 
 class C3dParameterWriter {
  public:
-  void group(int id, const std::string& name) {
-    record(name, static_cast<std::int8_t>(-id), {});
-  }
+  void group(int id, const std::string& name) { record(name, static_cast<std::int8_t>(-id), {}); }
   void floats(int id, const std::string& name, const std::vector<float>& values, std::vector<int> dims) {
     std::vector<std::uint8_t> body = {4, static_cast<std::uint8_t>(dims.size())};
     for (int d : dims) body.push_back(static_cast<std::uint8_t>(d));
@@ -36,7 +34,8 @@ class C3dParameterWriter {
   void strings(int id, const std::string& name, const std::vector<std::string>& values) {
     std::size_t len = 1;
     for (const auto& v : values) len = std::max(len, v.size());
-    std::vector<std::uint8_t> body = {0xFF, 2, static_cast<std::uint8_t>(len), static_cast<std::uint8_t>(values.size())};
+    std::vector<std::uint8_t> body = {0xFF, 2, static_cast<std::uint8_t>(len),
+                                      static_cast<std::uint8_t>(values.size())};
     for (const auto& v : values) {
       std::string padded = v;
       padded.resize(len, ' ');
@@ -127,7 +126,8 @@ inline void writeC3d(const std::string& path, const rea::io::MarkerTable& table,
     for (int m = 0; m < points; ++m) {
       const auto x = table.frames[f].col(m);
       const bool missing = !x.allFinite();
-      const float v[4] = {missing ? 0.0f : static_cast<float>(1000 * x[0]), missing ? 0.0f : static_cast<float>(1000 * x[1]),
+      const float v[4] = {missing ? 0.0f : static_cast<float>(1000 * x[0]),
+                          missing ? 0.0f : static_cast<float>(1000 * x[1]),
                           missing ? 0.0f : static_cast<float>(1000 * x[2]), missing ? -1.0f : 0.0f};
       const auto* b = reinterpret_cast<const std::uint8_t*>(v);
       file.insert(file.end(), b, b + 16);

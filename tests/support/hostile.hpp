@@ -16,15 +16,14 @@ namespace rea::test {
 inline std::string chainUrdf(int links, const std::string& type = "fixed") {
   std::string s = "<?xml version=\"1.0\"?>\n<robot name=\"chain\">\n";
   for (int i = 0; i < links; ++i) {
-    s += "<link name=\"l" + std::to_string(i) + "\"><inertial><mass value=\"0.1\"/>"
+    s += "<link name=\"l" + std::to_string(i) +
+         "\"><inertial><mass value=\"0.1\"/>"
          "<inertia ixx=\"0.01\" iyy=\"0.01\" izz=\"0.01\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/>"
          "</inertial></link>\n";
     if (i == 0) continue;
-    s += "<joint name=\"j" + std::to_string(i) + "\" type=\"" + type + "\"><parent link=\"l" +
-         std::to_string(i - 1) + "\"/><child link=\"l" + std::to_string(i) +
-         "\"/><origin xyz=\"0 0.01 0\"/><axis xyz=\"0 0 1\"/>" +
-         (type == "revolute" ? "<limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/>" : "") +
-         "</joint>\n";
+    s += "<joint name=\"j" + std::to_string(i) + "\" type=\"" + type + "\"><parent link=\"l" + std::to_string(i - 1) +
+         "\"/><child link=\"l" + std::to_string(i) + "\"/><origin xyz=\"0 0.01 0\"/><axis xyz=\"0 0 1\"/>" +
+         (type == "revolute" ? "<limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/>" : "") + "</joint>\n";
   }
   return s + "</robot>\n";
 }
@@ -33,7 +32,9 @@ inline std::string chainUrdf(int links, const std::string& type = "fixed") {
 /// `joint_extra` spliced in, to break one element at a time.
 inline std::string twoLinkUrdf(const std::string& arm_inertial, const std::string& joint_extra) {
   return "<?xml version=\"1.0\"?>\n<robot name=\"two\">\n<link name=\"base\"/>\n"
-         "<link name=\"arm\">\n" + arm_inertial + "\n</link>\n"
+         "<link name=\"arm\">\n" +
+         arm_inertial +
+         "\n</link>\n"
          "<joint name=\"j1\" type=\"revolute\">\n<parent link=\"base\"/><child link=\"arm\"/>\n" +
          joint_extra + "\n</joint>\n</robot>\n";
 }

@@ -12,9 +12,9 @@
 namespace rea::test {
 
 struct RandomTreeOptions {
-  int joints = 12;             // movable joints besides the optional 6-DOF root
-  bool six_dof_root = false;   // 3 prismatic + 3 revolute joints from the world first
-  bool fixed_links = true;     // add massive links on fixed joints (to be merged)
+  int joints = 12;            // movable joints besides the optional 6-DOF root
+  bool six_dof_root = false;  // 3 prismatic + 3 revolute joints from the world first
+  bool fixed_links = true;    // add massive links on fixed joints (to be merged)
   unsigned seed = 1;
 };
 
@@ -30,8 +30,7 @@ class RandomUrdf {
     massive_.push_back(base);
     for (int k = 0; k < o_.joints; ++k) {
       // A massless link always gets a child, so that M stays positive definite.
-      const std::string parent = pending_massless_.empty() ? massive_[pick(massive_.size())]
-                                                           : pending_massless_;
+      const std::string parent = pending_massless_.empty() ? massive_[pick(massive_.size())] : pending_massless_;
       pending_massless_.clear();
       const std::string child = "body" + std::to_string(k);
       movableJoint("j" + std::to_string(k), parent, child);
@@ -59,8 +58,7 @@ class RandomUrdf {
     for (int k = 0; k < 6; ++k) {
       const std::string child = k < 5 ? std::string(names[k]) + "_link" : "root_body";
       out_ << "  <joint name=\"" << names[k] << "\" type=\"" << (k < 3 ? "prismatic" : "revolute")
-           << "\"><parent link=\"" << parent << "\"/><child link=\"" << child
-           << "\"/><axis xyz=\"" << axes[k] << "\"/>"
+           << "\"><parent link=\"" << parent << "\"/><child link=\"" << child << "\"/><axis xyz=\"" << axes[k] << "\"/>"
            << "<limit lower=\"-10\" upper=\"10\" effort=\"0\" velocity=\"0\"/></joint>\n";
       if (k < 5)
         out_ << "  <link name=\"" << child << "\"/>\n";
@@ -74,11 +72,9 @@ class RandomUrdf {
   void movableJoint(const std::string& name, const std::string& parent, const std::string& child) {
     const double r = uniform(0.0, 1.0);
     const char* type = r < 0.6 ? "revolute" : (r < 0.8 ? "continuous" : "prismatic");
-    out_ << "  <joint name=\"" << name << "\" type=\"" << type << "\"><parent link=\"" << parent
-         << "\"/><child link=\"" << child << "\"/>" << origin() << "<axis xyz=\"" << axis()
-         << "\"/>";
-    if (std::string(type) != "continuous")
-      out_ << "<limit lower=\"-2\" upper=\"2\" effort=\"0\" velocity=\"0\"/>";
+    out_ << "  <joint name=\"" << name << "\" type=\"" << type << "\"><parent link=\"" << parent << "\"/><child link=\""
+         << child << "\"/>" << origin() << "<axis xyz=\"" << axis() << "\"/>";
+    if (std::string(type) != "continuous") out_ << "<limit lower=\"-2\" upper=\"2\" effort=\"0\" velocity=\"0\"/>";
     out_ << "</joint>\n";
   }
 
@@ -90,9 +86,9 @@ class RandomUrdf {
       const Eigen::Vector3d d(b * b + c * c, a * a + c * c, a * a + b * b);
       const Eigen::Matrix3d R = randomRotation();
       const Eigen::Matrix3d I = R * (mass / 12.0 * d).asDiagonal() * R.transpose();
-      out_ << "<inertial>" << origin() << "<mass value=\"" << mass << "\"/><inertia ixx=\""
-           << I(0, 0) << "\" iyy=\"" << I(1, 1) << "\" izz=\"" << I(2, 2) << "\" ixy=\"" << I(0, 1)
-           << "\" ixz=\"" << I(0, 2) << "\" iyz=\"" << I(1, 2) << "\"/></inertial>";
+      out_ << "<inertial>" << origin() << "<mass value=\"" << mass << "\"/><inertia ixx=\"" << I(0, 0) << "\" iyy=\""
+           << I(1, 1) << "\" izz=\"" << I(2, 2) << "\" ixy=\"" << I(0, 1) << "\" ixz=\"" << I(0, 2) << "\" iyz=\""
+           << I(1, 2) << "\"/></inertial>";
     }
     out_ << "</link>\n";
   }
@@ -100,9 +96,8 @@ class RandomUrdf {
   std::string origin() {
     std::ostringstream s;
     s.precision(17);
-    s << "<origin xyz=\"" << uniform(-0.3, 0.3) << " " << uniform(-0.3, 0.3) << " "
-      << uniform(-0.3, 0.3) << "\" rpy=\"" << uniform(-3, 3) << " " << uniform(-1.4, 1.4) << " "
-      << uniform(-3, 3) << "\"/>";
+    s << "<origin xyz=\"" << uniform(-0.3, 0.3) << " " << uniform(-0.3, 0.3) << " " << uniform(-0.3, 0.3) << "\" rpy=\""
+      << uniform(-3, 3) << " " << uniform(-1.4, 1.4) << " " << uniform(-3, 3) << "\"/>";
     return s.str();
   }
 

@@ -24,9 +24,9 @@ inline bool inCi() {
 
 /// Declares `var` as the path of `rel` under the shared directory; skips (fails under CI=true)
 /// when the file is missing.
-#define REA_REQUIRE_SHARED(var, rel)                                                  \
-  const std::string var = rea::test::sharedDir() + "/" + (rel);                       \
-  if (!std::filesystem::exists(var)) {                                                \
-    if (rea::test::inCi()) FAIL() << "shared data file missing under CI: " << var;    \
-    GTEST_SKIP() << "shared data file not present: " << var;                          \
+#define REA_REQUIRE_SHARED(var, rel)                                               \
+  const std::string var = rea::test::sharedDir() + "/" + (rel);                    \
+  if (!std::filesystem::exists(var)) {                                             \
+    if (rea::test::inCi()) FAIL() << "shared data file missing under CI: " << var; \
+    GTEST_SKIP() << "shared data file not present: " << var;                       \
   }

@@ -59,23 +59,19 @@ struct Standing {
     point.curves.q0 = point.q0;
     point.curves.v0 = point.v0;
     point.curves.a = Eigen::MatrixXd::Zero(n, ::rea::elim::kCurveTerms);
-    point.curves.a(index("hip_flexion_r"), 4) = 3.0;    // cos ωt
-    point.curves.a(index("knee_angle_r"), 5) = -4.0;    // sin ωt
-    point.curves.a(index("lumbar_extension"), 1) = 0.5; // t
-    point.curves.a(index("arm_flex_r"), 7) = 2.0;       // sin 2ωt
-    point.curves.a(index("pelvis_tx"), 6) = 0.3;        // cos 2ωt
+    point.curves.a(index("hip_flexion_r"), 4) = 3.0;     // cos ωt
+    point.curves.a(index("knee_angle_r"), 5) = -4.0;     // sin ωt
+    point.curves.a(index("lumbar_extension"), 1) = 0.5;  // t
+    point.curves.a(index("arm_flex_r"), 7) = 2.0;        // sin 2ωt
+    point.curves.a(index("pelvis_tx"), 6) = 0.3;         // cos 2ωt
     point.kp = Eigen::VectorXd::Constant(n, 100.0);
     point.kv = Eigen::VectorXd::Constant(n, 20.0);
     point.params = model.parameters;
     times = Eigen::VectorXd::LinSpaced(101, 0.0, 1.0);
   }
 
-  int index(const std::string& joint) const {
-    return cl.reduction.reducedIndexOf(model.jointIndex(joint));
-  }
-  void set(Eigen::VectorXd& x, const std::string& joint, double value) const {
-    x[index(joint)] = value;
-  }
+  int index(const std::string& joint) const { return cl.reduction.reducedIndexOf(model.jointIndex(joint)); }
+  void set(Eigen::VectorXd& x, const std::string& joint, double value) const { x[index(joint)] = value; }
   bool isCoordinate(const std::string& name) const {
     for (int j = 0; j < cl.n(); ++j)
       if (model.joints[cl.reduction.independent()[j]].name == name) return true;

@@ -26,15 +26,15 @@ void absolutizePaths(YAML::Node doc, const std::string& base_dir);
 
 /// One command of the plan.
 struct Step {
-  std::string id;        ///< "<subject>/scale", "<subject>/ik/<trial>", "<subject>/calibrate", "<subject>/track/<trial>"
-  std::string kind;      ///< scale | ik | calibrate | track
+  std::string id;    ///< "<subject>/scale", "<subject>/ik/<trial>", "<subject>/calibrate", "<subject>/track/<trial>"
+  std::string kind;  ///< scale | ik | calibrate | track
   std::string subject, trial, task;  ///< trial and task empty for scale and calibrate
   std::vector<std::string> deps;     ///< ids of the steps whose outputs it reads
-  std::string program;   ///< rea_scale, rea_ik, rea_calibrate or rea_track
-  std::string config;    ///< the generated run config (absolute path)
+  std::string program;               ///< rea_scale, rea_ik, rea_calibrate or rea_track
+  std::string config;                ///< the generated run config (absolute path)
   std::string config_text;
-  std::string out_dir;   ///< where its outputs go (absolute)
-  std::string done_file; ///< the output that exists once the step has succeeded
+  std::string out_dir;              ///< where its outputs go (absolute)
+  std::string done_file;            ///< the output that exists once the step has succeeded
   std::vector<std::string> inputs;  ///< every file it reads besides the config (absolute)
   /// calibrate: its trials (name, task) in the run's order (`trials:` and trial_summaries).
   std::vector<std::pair<std::string, std::string>> calibration_trials;
@@ -43,9 +43,9 @@ struct Step {
 };
 
 struct Plan {
-  std::string manifest;    ///< absolute path of the manifest
-  std::string output_dir;  ///< absolute: the batch's root (configs, outputs, logs, state)
-  std::vector<Step> steps; ///< in an order where every step follows its dependencies
+  std::string manifest;     ///< absolute path of the manifest
+  std::string output_dir;   ///< absolute: the batch's root (configs, outputs, logs, state)
+  std::vector<Step> steps;  ///< in an order where every step follows its dependencies
 };
 
 /// Reads the manifest and builds the plan; throws config::ConfigError ("file:line: key.path:

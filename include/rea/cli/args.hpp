@@ -33,10 +33,10 @@ class Args {
 };
 
 /// Exit codes of every command (docs/commands.md).
-constexpr int kExitOk = 0;        ///< success
-constexpr int kExitFailed = 1;    ///< the solve failed or diverged, a write failed
-constexpr int kExitInput = 2;     ///< bad input or arguments: the message names file, line or field
-constexpr int kExitInternal = 70; ///< a broken invariant of the program (EX_SOFTWARE): a bug
+constexpr int kExitOk = 0;         ///< success
+constexpr int kExitFailed = 1;     ///< the solve failed or diverged, a write failed
+constexpr int kExitInput = 2;      ///< bad input or arguments: the message names file, line or field
+constexpr int kExitInternal = 70;  ///< a broken invariant of the program (EX_SOFTWARE): a bug
 
 /// The program's name without its directory.
 std::string programName(const std::string& argv0);

@@ -30,8 +30,7 @@ namespace rea::config {
 /// "file:line: key.path: ". Control bytes in the message are escaped.
 class ConfigError : public std::runtime_error {
  public:
-  explicit ConfigError(const std::string& what)
-      : std::runtime_error(io::escapeControlBytes(what)) {}
+  explicit ConfigError(const std::string& what) : std::runtime_error(io::escapeControlBytes(what)) {}
 };
 
 class ConfigNode {
@@ -84,9 +83,7 @@ class ConfigNode {
     ConfigNode child = optional(key);
     return child.present() ? child.as<T>() : fallback;
   }
-  std::string get(const std::string& key, const char* fallback) const {
-    return get<std::string>(key, fallback);
-  }
+  std::string get(const std::string& key, const char* fallback) const { return get<std::string>(key, fallback); }
 
   /// Map entries in file order (an absent node has none). Throws if this is not a map.
   std::vector<std::pair<std::string, ConfigNode>> entries() const;
@@ -119,8 +116,7 @@ class ConfigNode {
     std::string file;
     std::string baseDir;
   };
-  ConfigNode(std::shared_ptr<const Source> source, YAML::Node node, std::string key_path,
-             int line);
+  ConfigNode(std::shared_ptr<const Source> source, YAML::Node node, std::string key_path, int line);
   ConfigNode child(const YAML::Node& node, const std::string& key_path) const;
   std::string scalarOrFail(const char* expected) const;
   [[noreturn]] void failExpected(const char* expected) const;

@@ -48,9 +48,9 @@ template <class C>
 class Schema {
  public:
   struct Key {
-    std::string path;   ///< dotted, within the section
+    std::string path;  ///< dotted, within the section
     Kind kind;
-    std::string unit;   ///< "s", "mm", "N m", ... ("" for none)
+    std::string unit;  ///< "s", "mm", "N m", ... ("" for none)
     Range range;
     bool required = false;
     std::string doc;
@@ -62,8 +62,8 @@ class Schema {
 
   void number(const std::string& path, const std::string& unit, Range r, const std::string& doc,
               std::function<void(C&, double)> set, std::function<std::string(const C&)> get) {
-    add({path, Kind::Number, unit, r, false, doc,
-         [set, r](C& c, const ConfigNode& n) { set(c, checkedNumber(n, r)); }, get});
+    add({path, Kind::Number, unit, r, false, doc, [set, r](C& c, const ConfigNode& n) { set(c, checkedNumber(n, r)); },
+         get});
   }
   void integer(const std::string& path, const std::string& unit, Range r, const std::string& doc,
                std::function<void(C&, int)> set, std::function<std::string(const C&)> get) {
@@ -136,7 +136,8 @@ class Schema {
     out << "| key | kind | unit | default | allowed | what |\n|---|---|---|---|---|---|\n";
     for (const Key& k : keys_) {
       std::string def = k.required ? "required" : k.get(defaults);
-      for (char& ch : def) if (ch == '|') ch = '/';
+      for (char& ch : def)
+        if (ch == '|') ch = '/';
       out << "| `" << section_ << "." << k.path << "` | " << kindName(k.kind) << " | " << k.unit << " | `" << def
           << "` | " << (k.kind == Kind::Number || k.kind == Kind::Integer ? k.range.text() : "") << " | " << k.doc
           << " |\n";
@@ -175,12 +176,18 @@ class Schema {
   }
   static const char* kindName(Kind k) {
     switch (k) {
-      case Kind::Number: return "number";
-      case Kind::Integer: return "integer";
-      case Kind::Boolean: return "boolean";
-      case Kind::Text: return "text";
-      case Kind::Path: return "path";
-      case Kind::Structure: return "list / map";
+      case Kind::Number:
+        return "number";
+      case Kind::Integer:
+        return "integer";
+      case Kind::Boolean:
+        return "boolean";
+      case Kind::Text:
+        return "text";
+      case Kind::Path:
+        return "path";
+      case Kind::Structure:
+        return "list / map";
     }
     return "";
   }
@@ -189,7 +196,8 @@ class Schema {
     if (!r.contains(v)) {
       std::ostringstream m;
       const std::string t = r.text();
-      m << "expected a number " << (t[0] == '(' || t[0] == '[' ? "in " : "") << t << (r.why.empty() ? "" : " (" + r.why + ")") << ", got " << show(v);
+      m << "expected a number " << (t[0] == '(' || t[0] == '[' ? "in " : "") << t
+        << (r.why.empty() ? "" : " (" + r.why + ")") << ", got " << show(v);
       n.fail(m.str());
     }
     return v;
@@ -198,8 +206,10 @@ class Schema {
     const int v = n.integer();
     if (!r.contains(v)) {
       std::ostringstream m;
-      if (std::isinf(r.hi)) m << "expected a whole number >= " << show(r.lo);
-      else m << "expected a whole number in " << show(r.lo) << ".." << show(r.hi);
+      if (std::isinf(r.hi))
+        m << "expected a whole number >= " << show(r.lo);
+      else
+        m << "expected a whole number in " << show(r.lo) << ".." << show(r.hi);
       m << (r.why.empty() ? "" : " (" + r.why + ")") << ", got " << v;
       n.fail(m.str());
     }

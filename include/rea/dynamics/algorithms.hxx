@@ -27,8 +27,7 @@ inline void rotateAboutJointAxis(const model::Joint& j, const S& q, Mat3<S>& R) 
 
 /// Pose of body i in its parent for joint value q: placement ∘ joint motion.
 template <class S>
-inline void jointTransform(const model::Joint& j, const model::JointPlacement<S>& P, const S& q,
-                           Se3<S>& X) {
+inline void jointTransform(const model::Joint& j, const model::JointPlacement<S>& P, const S& q, Se3<S>& X) {
   X.R = P.X.R;
   X.p = P.X.p;
   if (j.type == model::JointType::Revolute) {
@@ -42,17 +41,20 @@ inline void jointTransform(const model::Joint& j, const model::JointPlacement<S>
 template <class S>
 inline Vec3<S> worldAxis(const model::Joint& j, const Mat3<S>& R) {
   switch (j.axis_kind) {
-    case model::AxisKind::X: return R.col(0);
-    case model::AxisKind::Y: return R.col(1);
-    case model::AxisKind::Z: return R.col(2);
-    default: return R * j.axis.template cast<S>();
+    case model::AxisKind::X:
+      return R.col(0);
+    case model::AxisKind::Y:
+      return R.col(1);
+    case model::AxisKind::Z:
+      return R.col(2);
+    default:
+      return R * j.axis.template cast<S>();
   }
 }
 
 /// World-frame body inertias, then composite inertias by a backward sweep.
 template <class S>
-inline void compositeInertias(const model::Model& model, const model::Parameters<S>& params,
-                              Data<S>& data) {
+inline void compositeInertias(const model::Model& model, const model::Parameters<S>& params, Data<S>& data) {
   const int n = model.nv();
   for (int i = 0; i < n; ++i) {
     data.Iw[i] = actInertia(data.oMi[i], params.bodies[i].spatial);
@@ -79,8 +81,7 @@ inline void rneaWorld(const model::Model& model, Data<S>& data, VecIn<S> qd, con
     data.v[i] = parent >= 0 ? Vec6<S>(data.v[parent] + vJ) : vJ;
     data.a[i] = (parent >= 0 ? data.a[parent] : a0) + crossMotion(data.v[i], vJ);
     if (qdd) data.a[i] += data.Sw[i] * qdd[i];
-    data.f[i] = mulInertia(data.Iw[i], data.a[i]) +
-                crossForce(data.v[i], mulInertia(data.Iw[i], data.v[i]));
+    data.f[i] = mulInertia(data.Iw[i], data.a[i]) + crossForce(data.v[i], mulInertia(data.Iw[i], data.v[i]));
   }
   for (int i = n - 1; i >= 0; --i) {
     data.tau[i] = data.Sw[i].dot(data.f[i]);
@@ -91,8 +92,7 @@ inline void rneaWorld(const model::Model& model, Data<S>& data, VecIn<S> qd, con
 
 /// H_ji = S_jᵀ (Ycrb_i S_i) for every ancestor j of i, for rows j < row_end.
 template <class S, class Out>
-inline void crbaOffDiagonal(const model::Model& model, const Data<S>& data, int row_end,
-                            Out& M) {
+inline void crbaOffDiagonal(const model::Model& model, const Data<S>& data, int row_end, Out& M) {
   for (int i = model.nv() - 1; i >= 0; --i) {
     const Vec6<S> F = mulInertia(data.Ycrb[i], data.Sw[i]);
     for (int j = i; j >= 0; j = model.joints[j].parent)
@@ -111,8 +111,7 @@ inline Vec6<S> spatialWrench(const ExternalWrench<S>& w) {
 }  // namespace detail
 
 template <class S>
-void forwardKinematics(const model::Model& model, const model::Parameters<S>& params,
-                       Data<S>& data, VecIn<S> q) {
+void forwardKinematics(const model::Model& model, const model::Parameters<S>& params, Data<S>& data, VecIn<S> q) {
   for (int i = 0; i < model.nv(); ++i) {
     const model::Joint& j = model.joints[i];
     detail::jointTransform(j, params.joints[i], q[i], data.liMi[i]);
@@ -135,17 +134,15 @@ Vec3<S> pointPosition(const Data<S>& data, int body, const Vec3<S>& local) {
 }
 
 template <class S>
-void pointJacobian(const model::Model& model, const Data<S>& data, int body,
-                   const Vec3<S>& world_point, Eigen::Matrix<S, 3, Eigen::Dynamic>& J) {
+void pointJacobian(const model::Model& model, const Data<S>& data, int body, const Vec3<S>& world_point,
+                   Eigen::Matrix<S, 3, Eigen::Dynamic>& J) {
   J.setZero(3, model.nv());
   for (int j = body; j >= 0; j = model.joints[j].parent)
-    J.col(j) = data.Sw[j].template tail<3>() +
-               Vec3<S>(data.Sw[j].template head<3>()).cross(world_point);
+    J.col(j) = data.Sw[j].template tail<3>() + Vec3<S>(data.Sw[j].template head<3>()).cross(world_point);
 }
 
 template <class S>
-void crba(const model::Model& model, const model::Parameters<S>& params, Data<S>& data,
-          VecIn<S> q) {
+void crba(const model::Model& model, const model::Parameters<S>& params, Data<S>& data, VecIn<S> q) {
   forwardKinematics(model, params, data, q);
   detail::compositeInertias(model, params, data);
   detail::crbaOffDiagonal(model, data, model.nv(), data.M);
@@ -153,8 +150,8 @@ void crba(const model::Model& model, const model::Parameters<S>& params, Data<S>
 }
 
 template <class S>
-void bias(const model::Model& model, const model::Parameters<S>& params, Data<S>& data,
-          VecIn<S> q, VecIn<S> qd, const Vec3<double>& gravity) {
+void bias(const model::Model& model, const model::Parameters<S>& params, Data<S>& data, VecIn<S> q, VecIn<S> qd,
+          const Vec3<double>& gravity) {
   forwardKinematics(model, params, data, q);
   for (int i = 0; i < model.nv(); ++i) data.Iw[i] = actInertia(data.oMi[i], params.bodies[i].spatial);
   detail::rneaWorld(model, data, qd, static_cast<const S*>(nullptr), gravity);
@@ -162,8 +159,8 @@ void bias(const model::Model& model, const model::Parameters<S>& params, Data<S>
 }
 
 template <class S>
-void massMatrixAndBias(const model::Model& model, const model::Parameters<S>& params,
-                       Data<S>& data, VecIn<S> q, VecIn<S> qd, const Vec3<double>& gravity) {
+void massMatrixAndBias(const model::Model& model, const model::Parameters<S>& params, Data<S>& data, VecIn<S> q,
+                       VecIn<S> qd, const Vec3<double>& gravity) {
   forwardKinematics(model, params, data, q);
   detail::compositeInertias(model, params, data);
   detail::crbaOffDiagonal(model, data, model.nv(), data.M);
@@ -173,8 +170,7 @@ void massMatrixAndBias(const model::Model& model, const model::Parameters<S>& pa
 }
 
 template <class S>
-void externalGeneralizedForces(const model::Model& model, Data<S>& data,
-                               const Wrenches<S>& external) {
+void externalGeneralizedForces(const model::Model& model, Data<S>& data, const Wrenches<S>& external) {
   data.Q_ext.setZero();
   for (const ExternalWrench<S>& w : external) {
     const Vec6<S> F = detail::spatialWrench(w);
@@ -183,9 +179,8 @@ void externalGeneralizedForces(const model::Model& model, Data<S>& data,
 }
 
 template <class S>
-void inverseDynamics(const model::Model& model, const model::Parameters<S>& params,
-                     Data<S>& data, VecIn<S> q, VecIn<S> qd, VecIn<S> qdd,
-                     const Vec3<double>& gravity, const Wrenches<S>& external) {
+void inverseDynamics(const model::Model& model, const model::Parameters<S>& params, Data<S>& data, VecIn<S> q,
+                     VecIn<S> qd, VecIn<S> qdd, const Vec3<double>& gravity, const Wrenches<S>& external) {
   forwardKinematics(model, params, data, q);
   for (int i = 0; i < model.nv(); ++i) data.Iw[i] = actInertia(data.oMi[i], params.bodies[i].spatial);
   detail::rneaWorld(model, data, qd, qdd.data(), gravity);
@@ -194,9 +189,8 @@ void inverseDynamics(const model::Model& model, const model::Parameters<S>& para
 }
 
 template <class S>
-void rootRows(const model::Model& model, const model::Parameters<S>& params, Data<S>& data,
-              VecIn<S> q, VecIn<S> qd, const Vec3<double>& gravity,
-              const Wrenches<S>& external) {
+void rootRows(const model::Model& model, const model::Parameters<S>& params, Data<S>& data, VecIn<S> q, VecIn<S> qd,
+              const Vec3<double>& gravity, const Wrenches<S>& external) {
   forwardKinematics(model, params, data, q);
   detail::compositeInertias(model, params, data);
   data.root_A.setZero();
@@ -217,8 +211,8 @@ Vec6<S> rootWrench(const Data<S>& data, const Vec6<S>& root_forces) {
 }
 
 template <class S>
-Vec6<S> momentum(const model::Model& model, const model::Parameters<S>& params, Data<S>& data,
-                 VecIn<S> q, VecIn<S> qd) {
+Vec6<S> momentum(const model::Model& model, const model::Parameters<S>& params, Data<S>& data, VecIn<S> q,
+                 VecIn<S> qd) {
   forwardKinematics(model, params, data, q);
   Vec6<S> h = Vec6<S>::Zero();
   for (int i = 0; i < model.nv(); ++i) {
@@ -231,8 +225,7 @@ Vec6<S> momentum(const model::Model& model, const model::Parameters<S>& params, 
 }
 
 template <class S>
-Vec3<S> centerOfMass(const model::Model& model, const model::Parameters<S>& params,
-                     const Data<S>& data) {
+Vec3<S> centerOfMass(const model::Model& model, const model::Parameters<S>& params, const Data<S>& data) {
   S m(0);
   Vec3<S> h = Vec3<S>::Zero();
   for (int i = 0; i < model.nv(); ++i) {
@@ -243,27 +236,24 @@ Vec3<S> centerOfMass(const model::Model& model, const model::Parameters<S>& para
 }
 
 template <class S>
-S kineticEnergy(const model::Model& model, const model::Parameters<S>& params, Data<S>& data,
-                VecIn<S> q, VecIn<S> qd) {
+S kineticEnergy(const model::Model& model, const model::Parameters<S>& params, Data<S>& data, VecIn<S> q, VecIn<S> qd) {
   forwardKinematics(model, params, data, q);
   S T(0);
   for (int i = 0; i < model.nv(); ++i) {
     const int parent = model.joints[i].parent;
     const Vec6<S> vJ = data.Sw[i] * qd[i];
     data.v[i] = parent >= 0 ? Vec6<S>(data.v[parent] + vJ) : vJ;
-    T += S(0.5) * data.v[i].dot(
-                      mulInertia(actInertia(data.oMi[i], params.bodies[i].spatial), data.v[i]));
+    T += S(0.5) * data.v[i].dot(mulInertia(actInertia(data.oMi[i], params.bodies[i].spatial), data.v[i]));
   }
   return T;
 }
 
 template <class S>
-S potentialEnergy(const model::Model& model, const model::Parameters<S>& params,
-                  const Data<S>& data, const Vec3<double>& gravity) {
+S potentialEnergy(const model::Model& model, const model::Parameters<S>& params, const Data<S>& data,
+                  const Vec3<double>& gravity) {
   S V(0);
   for (int i = 0; i < model.nv(); ++i)
-    V -= params.bodies[i].mass *
-         gravity.template cast<S>().dot(pointPosition(data, i, params.bodies[i].com));
+    V -= params.bodies[i].mass * gravity.template cast<S>().dot(pointPosition(data, i, params.bodies[i].com));
   return V;
 }
 

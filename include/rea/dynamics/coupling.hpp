@@ -28,8 +28,7 @@ class CoordinateReduction {
         reduced_of_[i] = int(independent_.size());
         independent_.push_back(i);
       }
-    for (const model::Coupling& c : model.couplings)
-      reduced_of_[c.dependent] = reduced_of_[c.independent];
+    for (const model::Coupling& c : model.couplings) reduced_of_[c.dependent] = reduced_of_[c.independent];
   }
 
   int nFull() const { return n_full_; }
@@ -57,8 +56,7 @@ class CoordinateReduction {
   void reduceMatrix(const MatX<S>& M, MatX<S>& M_reduced) const {
     M_reduced.setZero(nReduced(), nReduced());
     for (int j = 0; j < n_full_; ++j)
-      for (int i = 0; i < n_full_; ++i)
-        M_reduced(reduced_of_[i], reduced_of_[j]) += factor_[i] * factor_[j] * M(i, j);
+      for (int i = 0; i < n_full_; ++i) M_reduced(reduced_of_[i], reduced_of_[j]) += factor_[i] * factor_[j] * M(i, j);
   }
 
   /// b_r = Gᵀ b.

@@ -23,16 +23,16 @@ template <class S>
 struct Data {
   using Vec6S = Vec6<S>;
 
-  std::vector<Se3<S>> liMi;             // joint i's body in its parent body
-  std::vector<Se3<S>> oMi;              // body i in the world
-  std::vector<Vec6S> Sw;                // joint motion subspace, world frame at world origin
-  std::vector<Vec6S> v, a, f;           // body velocity, acceleration, net force (world frame)
-  std::vector<SpatialInertia<S>> Iw;    // body inertia, world frame
-  std::vector<SpatialInertia<S>> Ycrb;  // composite (subtree) inertia, world frame
-  MatX<S> M;                            // joint-space mass matrix, nv x nv
-  VecX<S> bias;                         // C(q, q̇) q̇ + g(q): generalized forces at q̈ = 0
-  VecX<S> tau;                          // inverse-dynamics result
-  VecX<S> Q_ext;                        // generalized forces of external wrenches
+  std::vector<Se3<S>> liMi;                    // joint i's body in its parent body
+  std::vector<Se3<S>> oMi;                     // body i in the world
+  std::vector<Vec6S> Sw;                       // joint motion subspace, world frame at world origin
+  std::vector<Vec6S> v, a, f;                  // body velocity, acceleration, net force (world frame)
+  std::vector<SpatialInertia<S>> Iw;           // body inertia, world frame
+  std::vector<SpatialInertia<S>> Ycrb;         // composite (subtree) inertia, world frame
+  MatX<S> M;                                   // joint-space mass matrix, nv x nv
+  VecX<S> bias;                                // C(q, q̇) q̇ + g(q): generalized forces at q̈ = 0
+  VecX<S> tau;                                 // inverse-dynamics result
+  VecX<S> Q_ext;                               // generalized forces of external wrenches
   Eigen::Matrix<S, 6, Eigen::Dynamic> root_A;  // six root rows: A q̈ + b = root forces
   Vec6S root_b;
 

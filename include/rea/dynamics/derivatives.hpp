@@ -13,7 +13,8 @@
 
 namespace rea::dynamics {
 
-template <class S> using Mat6 = Eigen::Matrix<S, 6, 6>;
+template <class S>
+using Mat6 = Eigen::Matrix<S, 6, 6>;
 
 /// Results and workspace of wholeBodyForceDerivatives, sized once per model.
 template <class S>
@@ -29,8 +30,7 @@ struct WholeBodyForceDerivatives {
   Vec6<S> a0;       ///< the base acceleration (gravity)
 
   explicit WholeBodyForceDerivatives(int n)
-      : v(n), a(n), F(n), h(n), B(n), YS(n), z(n), w(n), dF_dq(6, n), dF_dv(6, n),
-        dAty_dq(n, n) {}
+      : v(n), a(n), F(n), h(n), B(n), YS(n), z(n), w(n), dF_dq(6, n), dF_dv(6, n), dAty_dq(n, n) {}
 };
 
 namespace detail {
@@ -68,8 +68,7 @@ inline bool isAncestorOrSelf(const model::Model& model, int a, int j) {
 /// q_k), after the sweeps of wholeBodyForceDerivatives.
 template <class S>
 inline Vec6<S> subtreeForceDerivative(const model::Model& model, const Data<S>& data,
-                                      const WholeBodyForceDerivatives<S>& wb, int k,
-                                      const Vec6<S>& xi) {
+                                      const WholeBodyForceDerivatives<S>& wb, int k, const Vec6<S>& xi) {
   const int parent = model.joints[k].parent;
   const Vec6<S> vl = parent >= 0 ? wb.v[parent] : Vec6<S>::Zero();
   const Vec6<S> al = parent >= 0 ? wb.a[parent] : wb.a0;
@@ -94,10 +93,8 @@ inline Vec6<S> subtreeForceDerivative(const model::Model& model, const Data<S>& 
 /// Reads data.Sw, data.Iw, data.Ycrb (forwardKinematics and the composite inertias, as
 /// rootRows leaves them); qd and qdd are full-model vectors.
 template <class S>
-void wholeBodyForceDerivatives(const model::Model& model, const Data<S>& data,
-                               const VecX<S>& qd, const VecX<S>& qdd,
-                               const Vec3<double>& gravity, const Vec6<S>& y,
-                               WholeBodyForceDerivatives<S>& out) {
+void wholeBodyForceDerivatives(const model::Model& model, const Data<S>& data, const VecX<S>& qd, const VecX<S>& qdd,
+                               const Vec3<double>& gravity, const Vec6<S>& y, WholeBodyForceDerivatives<S>& out) {
   const int n = model.nv();
   Vec6<S>& a0 = out.a0;
   a0.setZero();
@@ -123,8 +120,8 @@ void wholeBodyForceDerivatives(const model::Model& model, const Data<S>& data,
     const Vec6<S>& Sk = data.Sw[k];
     const Vec6<S> vl = parent >= 0 ? out.v[parent] : Vec6<S>::Zero();
     out.dF_dq.col(k) = detail::subtreeForceDerivative(model, data, out, k, Sk);
-    out.dF_dv.col(k) = -(out.B[k] + out.B[k].transpose()) * Sk -
-                       S(2) * mulInertia(data.Ycrb[k], crossMotion(Sk, vl)) + crossForce(Sk, out.h[k]);
+    out.dF_dv.col(k) = -(out.B[k] + out.B[k].transpose()) * Sk - S(2) * mulInertia(data.Ycrb[k], crossMotion(Sk, vl)) +
+                       crossForce(Sk, out.h[k]);
     out.YS[k] = mulInertia(data.Ycrb[k], Sk);
     out.z[k] = crossMotion(Sk, y);
     out.w[k] = crossForce(Sk, mulInertia(data.Ycrb[k], y)) - mulInertia(data.Ycrb[k], out.z[k]);
@@ -143,17 +140,15 @@ void wholeBodyForceDerivatives(const model::Model& model, const Data<S>& data,
 /// moves S_k itself too. Call after wholeBodyForceDerivatives at the same state and y.
 template <class S>
 void subtreeDisplacementDerivatives(const model::Model& model, const Data<S>& data,
-                                    const WholeBodyForceDerivatives<S>& wb, int k,
-                                    const Vec6<S>& xi, const Vec6<S>& y, Vec6<S>& dF,
-                                    VecX<S>& dAty) {
+                                    const WholeBodyForceDerivatives<S>& wb, int k, const Vec6<S>& xi, const Vec6<S>& y,
+                                    Vec6<S>& dF, VecX<S>& dAty) {
   dF = detail::subtreeForceDerivative(model, data, wb, k, xi);
   const Vec6<S> z = crossMotion(xi, y);
   const Vec6<S> w = crossForce(xi, mulInertia(data.Ycrb[k], y)) - mulInertia(data.Ycrb[k], z);
   dAty.setZero(model.nv());
   for (int j = k; j < model.nv(); ++j)
     if (detail::isAncestorOrSelf(model, k, j)) dAty[j] = -wb.YS[j].dot(z);
-  for (int a = model.joints[k].parent; a >= 0; a = model.joints[a].parent)
-    dAty[a] = data.Sw[a].dot(w);
+  for (int a = model.joints[k].parent; a >= 0; a = model.joints[a].parent) dAty[a] = data.Sw[a].dot(w);
 }
 
 /// The world screw by which a unit change of joint k's placement parameter m displaces the
@@ -161,8 +156,8 @@ void subtreeDisplacementDerivatives(const model::Model& model, const Data<S>& da
 /// translation along the parent's axis m), m = 3–5 URDF roll, pitch, yaw (R = Rz Ry Rx: a
 /// rotation about Rz Ry x̂, Rz ŷ or ẑ in the parent frame, through the joint origin).
 template <class S>
-Vec6<S> placementScrew(const model::Model& model, const model::Parameters<S>& params,
-                       const Data<S>& data, int k, int m) {
+Vec6<S> placementScrew(const model::Model& model, const model::Parameters<S>& params, const Data<S>& data, int k,
+                       int m) {
   using std::cos;
   using std::sin;
   const int parent = model.joints[k].parent;
@@ -176,9 +171,12 @@ Vec6<S> placementScrew(const model::Model& model, const model::Parameters<S>& pa
   }
   const S pitch = P.rpy[1], yaw = P.rpy[2];
   Vec3<S> local;
-  if (m == 3) local << cos(yaw) * cos(pitch), sin(yaw) * cos(pitch), -sin(pitch);
-  else if (m == 4) local << -sin(yaw), cos(yaw), S(0);
-  else local << S(0), S(0), S(1);
+  if (m == 3)
+    local << cos(yaw) * cos(pitch), sin(yaw) * cos(pitch), -sin(pitch);
+  else if (m == 4)
+    local << -sin(yaw), cos(yaw), S(0);
+  else
+    local << S(0), S(0), S(1);
   const Vec3<S> w = R * local, origin = p + R * P.xyz;
   xi.template head<3>() = w;
   xi.template tail<3>() = origin.cross(w);

@@ -8,11 +8,16 @@
 
 namespace rea {
 
-template <class S> using Vec3 = Eigen::Matrix<S, 3, 1>;
-template <class S> using Mat3 = Eigen::Matrix<S, 3, 3>;
-template <class S> using Vec6 = Eigen::Matrix<S, 6, 1>;
-template <class S> using VecX = Eigen::Matrix<S, Eigen::Dynamic, 1>;
-template <class S> using MatX = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>;
+template <class S>
+using Vec3 = Eigen::Matrix<S, 3, 1>;
+template <class S>
+using Mat3 = Eigen::Matrix<S, 3, 3>;
+template <class S>
+using Vec6 = Eigen::Matrix<S, 6, 1>;
+template <class S>
+using VecX = Eigen::Matrix<S, Eigen::Dynamic, 1>;
+template <class S>
+using MatX = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>;
 
 /// Rigid transform: the pose of a child frame in a parent frame. R holds the child's axes in
 /// parent coordinates and p the child origin in parent coordinates (Pinocchio's liMi).
@@ -119,8 +124,7 @@ inline Vec6<S> crossMotion(const Vec6<S>& v, const Vec6<S>& m) {
   const Vec3<S> u = v.template tail<3>();
   Vec6<S> out;
   out.template head<3>() = w.cross(Vec3<S>(m.template head<3>()));
-  out.template tail<3>() =
-      w.cross(Vec3<S>(m.template tail<3>())) + u.cross(Vec3<S>(m.template head<3>()));
+  out.template tail<3>() = w.cross(Vec3<S>(m.template tail<3>())) + u.cross(Vec3<S>(m.template head<3>()));
   return out;
 }
 
@@ -130,8 +134,7 @@ inline Vec6<S> crossForce(const Vec6<S>& v, const Vec6<S>& f) {
   const Vec3<S> w = v.template head<3>();
   const Vec3<S> u = v.template tail<3>();
   Vec6<S> out;
-  out.template head<3>() =
-      w.cross(Vec3<S>(f.template head<3>())) + u.cross(Vec3<S>(f.template tail<3>()));
+  out.template head<3>() = w.cross(Vec3<S>(f.template head<3>())) + u.cross(Vec3<S>(f.template tail<3>()));
   out.template tail<3>() = w.cross(Vec3<S>(f.template tail<3>()));
   return out;
 }
@@ -162,8 +165,8 @@ inline Mat3<S> axisAngle(const Vec3<double>& a, const S& q) {
   const S c = cos(q), s = sin(q), t = S(1) - c;
   Mat3<S> R;
   R << t * a.x() * a.x() + c, t * a.x() * a.y() - s * a.z(), t * a.x() * a.z() + s * a.y(),
-       t * a.x() * a.y() + s * a.z(), t * a.y() * a.y() + c, t * a.y() * a.z() - s * a.x(),
-       t * a.x() * a.z() - s * a.y(), t * a.y() * a.z() + s * a.x(), t * a.z() * a.z() + c;
+      t * a.x() * a.y() + s * a.z(), t * a.y() * a.y() + c, t * a.y() * a.z() - s * a.x(),
+      t * a.x() * a.z() - s * a.y(), t * a.y() * a.z() + s * a.x(), t * a.z() * a.z() + c;
   return R;
 }
 

@@ -43,8 +43,7 @@ struct GroundLoads {
 
   /// Loads of `reactions` (times shifted by −t0) on the bodies of `model`; throws
   /// model::ModelError naming a body the model lacks.
-  static GroundLoads from(const io::GroundReactions& reactions, const model::Model& model,
-                          double t0);
+  static GroundLoads from(const io::GroundReactions& reactions, const model::Model& model, double t0);
   /// The loads at t (clamped to the sampled range) into preallocated `out`: force and moment
   /// about the origin linearly interpolated, applied at the origin (the same wrench).
   template <class S>
@@ -69,8 +68,8 @@ struct GroundLoads {
 /// of OpenSim's RRA, but on the loads instead of the body).
 struct TrackRegistration {
   Eigen::Vector3d cop_offset = Eigen::Vector3d::Zero();  ///< m, model frame, y = 0
-  double yaw_moment_at_weight = 0.0;  ///< N·m about +Y when this track carries the body weight
-  std::string load;                   ///< the track's name and body, for reports
+  double yaw_moment_at_weight = 0.0;                     ///< N·m about +Y when this track carries the body weight
+  std::string load;                                      ///< the track's name and body, for reports
 };
 
 /// The registration of every load track (the same for all in mode mean_residuals, one per
@@ -79,8 +78,8 @@ struct LoadRegistration {
   std::vector<TrackRegistration> tracks;  ///< one per GroundLoads track, in its order
   double weight_N = 0.0;                  ///< the body weight the yaw moments are scaled by
   /// The same offset and yaw moment for each track of `loads`.
-  static LoadRegistration uniform(const GroundLoads& loads, const Eigen::Vector3d& cop_offset,
-                                  double yaw_at_weight, double weight_N);
+  static LoadRegistration uniform(const GroundLoads& loads, const Eigen::Vector3d& cop_offset, double yaw_at_weight,
+                                  double weight_N);
 };
 
 /// The loads with `r` applied to every sample (r has one entry per track).
@@ -91,20 +90,16 @@ GroundLoads registeredLoads(const GroundLoads& loads, const LoadRegistration& r)
 /// (motionResidualsAboutCom's last three columns), the loads' total force F_f and
 /// s_f = ΣFy_f / W, the offset d = (dx, 0, dz) and yaw moment m solve
 /// mean_f(d × F_f + m s_f ŷ) = mean_f M_f: three linear equations.
-LoadRegistration registrationFromMeanResiduals(const GroundLoads& loads,
-                                               const Eigen::VectorXd& frame_times,
-                                               const Eigen::MatrixXd& residual_moments,
-                                               double weight_N);
+LoadRegistration registrationFromMeanResiduals(const GroundLoads& loads, const Eigen::VectorXd& frame_times,
+                                               const Eigen::MatrixXd& residual_moments, double weight_N);
 
 /// One registration per track (each foot's plate its own calibration error) fitted to the
 /// residual moments' time series: the same three mean equations hold exactly, and among the
 /// registrations that satisfy them the one leaving the least squared moment over the frames,
 /// Σ_f |M_f − Σ_k (d_k × F_kf + m_k s_kf ŷ)|² (a null-space least-squares problem; tracks the
 /// frames cannot tell apart get the minimum-norm share).
-LoadRegistration registrationFromResidualSeries(const GroundLoads& loads,
-                                                const Eigen::VectorXd& frame_times,
-                                                const Eigen::MatrixXd& residual_moments,
-                                                double weight_N);
+LoadRegistration registrationFromResidualSeries(const GroundLoads& loads, const Eigen::VectorXd& frame_times,
+                                                const Eigen::MatrixXd& residual_moments, double weight_N);
 
 /// Everything fixed during one REA run that the right-hand side reads.
 struct ClosedLoopModel {
@@ -114,8 +109,7 @@ struct ClosedLoopModel {
   GroundLoads loads;
   EstimatedContacts estimated;  ///< unmeasured stances (Eq. 1e); empty: Eq. 1 as in the paper
 
-  ClosedLoopModel(const model::Model& m, GroundLoads l)
-      : model(&m), reduction(m), loads(std::move(l)) {}
+  ClosedLoopModel(const model::Model& m, GroundLoads l) : model(&m), reduction(m), loads(std::move(l)) {}
   int n() const { return reduction.nReduced(); }
 };
 
@@ -124,18 +118,21 @@ template <class S>
 struct ClosedLoopWork {
   dynamics::Data<S> data;
   VecX<S> q_full, v_full;
-  RootRows<S> A;        ///< root rows in reduced coordinates, 6 x n
-  Vec6<S> b;            ///< bias − external, root rows
-  Vec6<S> y;            ///< δq̈ = −Aᵀ y
+  RootRows<S> A;  ///< root rows in reduced coordinates, 6 x n
+  Vec6<S> b;      ///< bias − external, root rows
+  Vec6<S> y;      ///< δq̈ = −Aᵀ y
   dynamics::Wrenches<S> wrenches;
   /// Eq. 1e's share of K (zero without an active estimated load): A q̈ + b = D y.
   Mat6<S> D = Mat6<S>::Zero();
   Eigen::Matrix<S, 6, Eigen::Dynamic> F;  ///< D = F Fᵀ (no columns without an active load)
   Vec6<S> Fw = Vec6<S>::Zero();           ///< the estimated loads' root rows: A q̈ + b = Fw
-  EstimateState est;    ///< the estimated loads at the last evaluation
+  EstimateState est;                      ///< the estimated loads at the last evaluation
 
   explicit ClosedLoopWork(const ClosedLoopModel& cl)
-      : data(*cl.model), q_full(cl.model->nv()), v_full(cl.model->nv()), A(6, cl.n()),
+      : data(*cl.model),
+        q_full(cl.model->nv()),
+        v_full(cl.model->nv()),
+        A(6, cl.n()),
         wrenches(cl.loads.tracks.size()) {}
 };
 
@@ -143,18 +140,17 @@ struct ClosedLoopWork {
 /// (6 x n), work.b = bias − external (root rows). What Jets differentiate: with A, b and their
 /// derivatives, the elimination's derivative follows in closed form (rolloutRk4WithSensitivities).
 template <class S>
-void reducedRootRows(const ClosedLoopModel& cl, const model::Parameters<S>& params, double t,
-                     const VecX<S>& q, const VecX<S>& v, ClosedLoopWork<S>& work);
+void reducedRootRows(const ClosedLoopModel& cl, const model::Parameters<S>& params, double t, const VecX<S>& q,
+                     const VecX<S>& v, ClosedLoopWork<S>& work);
 
 /// The closed-loop accelerations q̈ (reduced coordinates) at time t: Eq. 2 for q̈* from the
 /// reference `ref` (evaluated at t) and per-coordinate gains, then Eq. 1 with the ground
 /// reactions at t (Eq. 1e while an unmeasured stance's estimated load is active). On return work.A, work.b hold the root rows, so A q̈ + b is the residual
 /// that remains (rounding level), and work.data the kinematics at q.
 template <class S>
-void closedLoopAcceleration(const ClosedLoopModel& cl, const model::Parameters<S>& params,
-                            double t, const VecX<S>& q, const VecX<S>& v, const CurvePoint& ref,
-                            const Eigen::VectorXd& kp, const Eigen::VectorXd& kv,
-                            ClosedLoopWork<S>& work, VecX<S>& qdd);
+void closedLoopAcceleration(const ClosedLoopModel& cl, const model::Parameters<S>& params, double t, const VecX<S>& q,
+                            const VecX<S>& v, const CurvePoint& ref, const Eigen::VectorXd& kp,
+                            const Eigen::VectorXd& kv, ClosedLoopWork<S>& work, VecX<S>& qdd);
 
 /// The pelvis residual load that a motion given by its curves (Eq. 3, with their analytic q̈')
 /// leaves under the loop's loads with the point's parameters, at each of `times`: frames x 6,
@@ -163,8 +159,8 @@ void closedLoopAcceleration(const ClosedLoopModel& cl, const model::Parameters<S
 /// With `with_estimates`, the unmeasured stances' estimated loads (Eq. 1e for the motion's own
 /// accelerations) are applied too: what is left is what δq̈ must absorb.
 Eigen::MatrixXd motionResidualsAboutCom(const ClosedLoopModel& cl, const TrackedCurves& curves,
-                                        const model::Parameters<double>& params,
-                                        const Eigen::VectorXd& times, bool with_estimates = true);
+                                        const model::Parameters<double>& params, const Eigen::VectorXd& times,
+                                        bool with_estimates = true);
 
 /// The six root joints' motion subspaces as rows (world frame at the origin).
 template <class S>
@@ -177,26 +173,19 @@ Mat6<S> rootSubspaces(const dynamics::Data<S>& data) {
 /// The pelvis residual load left by q̈ after closedLoopAcceleration: the wrench
 /// (dynamics::rootWrench) of A q̈ + b − Fw (the estimated loads' part removed), as |force| (N)
 /// and |moment| (N·m).
-void residualLoad(const ClosedLoopWork<double>& work, const VecX<double>& qdd, double* force,
-                  double* moment);
+void residualLoad(const ClosedLoopWork<double>& work, const VecX<double>& qdd, double* force, double* moment);
 
-extern template void reducedRootRows<double>(const ClosedLoopModel&, const model::Parameters<double>&,
-                                             double, const VecX<double>&, const VecX<double>&,
-                                             ClosedLoopWork<double>&);
-extern template void reducedRootRows<Jet8>(const ClosedLoopModel&, const model::Parameters<Jet8>&,
-                                           double, const VecX<Jet8>&, const VecX<Jet8>&,
-                                           ClosedLoopWork<Jet8>&);
-extern template void closedLoopAcceleration<double>(const ClosedLoopModel&,
-                                                    const model::Parameters<double>&, double,
-                                                    const VecX<double>&, const VecX<double>&,
-                                                    const CurvePoint&, const Eigen::VectorXd&,
-                                                    const Eigen::VectorXd&,
+extern template void reducedRootRows<double>(const ClosedLoopModel&, const model::Parameters<double>&, double,
+                                             const VecX<double>&, const VecX<double>&, ClosedLoopWork<double>&);
+extern template void reducedRootRows<Jet8>(const ClosedLoopModel&, const model::Parameters<Jet8>&, double,
+                                           const VecX<Jet8>&, const VecX<Jet8>&, ClosedLoopWork<Jet8>&);
+extern template void closedLoopAcceleration<double>(const ClosedLoopModel&, const model::Parameters<double>&, double,
+                                                    const VecX<double>&, const VecX<double>&, const CurvePoint&,
+                                                    const Eigen::VectorXd&, const Eigen::VectorXd&,
                                                     ClosedLoopWork<double>&, VecX<double>&);
-extern template void closedLoopAcceleration<Jet8>(const ClosedLoopModel&,
-                                                  const model::Parameters<Jet8>&, double,
-                                                  const VecX<Jet8>&, const VecX<Jet8>&,
-                                                  const CurvePoint&, const Eigen::VectorXd&,
-                                                  const Eigen::VectorXd&, ClosedLoopWork<Jet8>&,
+extern template void closedLoopAcceleration<Jet8>(const ClosedLoopModel&, const model::Parameters<Jet8>&, double,
+                                                  const VecX<Jet8>&, const VecX<Jet8>&, const CurvePoint&,
+                                                  const Eigen::VectorXd&, const Eigen::VectorXd&, ClosedLoopWork<Jet8>&,
                                                   VecX<Jet8>&);
 
 }  // namespace rea::elim

@@ -32,9 +32,9 @@ struct CurvePoint {
 
 /// n curves of paper Eq. 3.
 struct TrackedCurves {
-  double omega = 0.0;       ///< 2π / window length
-  Eigen::VectorXd q0, v0;   ///< integration constants q'(0), q̇'(0) per coordinate (fixed)
-  Eigen::MatrixXd a;        ///< n x 20 coefficients (Mod 2 design variables)
+  double omega = 0.0;      ///< 2π / window length
+  Eigen::VectorXd q0, v0;  ///< integration constants q'(0), q̇'(0) per coordinate (fixed)
+  Eigen::MatrixXd a;       ///< n x 20 coefficients (Mod 2 design variables)
 
   int size() const { return int(a.rows()); }
   /// q', q̇', q̈' at time t (no allocation once `out` is sized).
@@ -46,7 +46,6 @@ struct TrackedCurves {
 /// The 22 basis columns are nearly collinear over one period (t⁴/12 and the first harmonic's
 /// double integral, for example), so the fit is the minimum-norm solution on scaled columns
 /// (complete orthogonal decomposition): coefficients stay moderate and the fit is unique.
-TrackedCurves fitCurves(const Eigen::VectorXd& times, const Eigen::MatrixXd& values,
-                        double period);
+TrackedCurves fitCurves(const Eigen::VectorXd& times, const Eigen::MatrixXd& values, double period);
 
 }  // namespace rea::elim

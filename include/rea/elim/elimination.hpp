@@ -67,9 +67,9 @@ inline Vec6<double> solveFactored(const Mat6<double>& R, const Vec6<double>& r) 
 /// edges and their forces c. K is factored by QR in double (rootFactor), by Cholesky for other
 /// scalars; two refinement passes.
 template <class S>
-Vec6<S> eliminateWithEstimates(const RootRows<S>& A, const Vec6<S>& b, const Mat6<S>& St,
-                               const EstimatedContacts& ec, EstimateState& state, VecX<S>& qdd,
-                               Mat6<S>& D, Eigen::Matrix<S, 6, Eigen::Dynamic>& F, Vec6<S>& Fw) {
+Vec6<S> eliminateWithEstimates(const RootRows<S>& A, const Vec6<S>& b, const Mat6<S>& St, const EstimatedContacts& ec,
+                               EstimateState& state, VecX<S>& qdd, Mat6<S>& D, Eigen::Matrix<S, 6, Eigen::Dynamic>& F,
+                               Vec6<S>& Fw) {
   Mat6<double> St_value;
   for (int i = 0; i < 6; ++i)
     for (int j = 0; j < 6; ++j) St_value(i, j) = valueOf(St(i, j));

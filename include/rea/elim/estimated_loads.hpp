@@ -44,14 +44,14 @@ using Mat6 = Eigen::Matrix<S, 6, 6>;
 
 /// One stance of one foot that no load measures, in window time.
 struct EstimatedStance {
-  std::string link;         ///< the foot's body (URDF link), e.g. calcn_l
-  int body = -1;            ///< its dynamics body
+  std::string link;               ///< the foot's body (URDF link), e.g. calcn_l
+  int body = -1;                  ///< its dynamics body
   double start = 0.0, end = 0.0;  ///< s from the window start
   double floor_height = 0.0;      ///< m, model frame (Y up)
   /// Whether the load ramps in at the start and out at the end: not at an end where the stance
   /// goes on beyond the window (the foot was standing before it began).
   bool ramp_in = true, ramp_out = true;
-  std::vector<int> columns;       ///< the foot's markers in `EstimatedContacts::markers`
+  std::vector<int> columns;  ///< the foot's markers in `EstimatedContacts::markers`
 };
 
 /// Which edges carry load, frozen over the window between two Jacobians of the solve: the loop is
@@ -61,8 +61,8 @@ struct EstimatedStance {
 /// takes the edges its own point's rollout chooses (ReaProblem::normalEquations), so the cost
 /// there is the true one and a trial step is judged with the edges of the point it starts from.
 struct EdgeSchedule {
-  std::vector<double> times;                          ///< sample times, ascending
-  std::vector<std::vector<std::vector<char>>> free;   ///< per sample, per stance, per edge
+  std::vector<double> times;                         ///< sample times, ascending
+  std::vector<std::vector<std::vector<char>>> free;  ///< per sample, per stance, per edge
   bool empty() const { return times.empty(); }
   /// The sample nearest t (-1 when empty).
   int nearest(double t) const;
@@ -78,7 +78,7 @@ struct EstimatedContacts {
   double cost_ratio = 100.0;              ///< κ
   double total_mass = 0.0;                ///< M (kg); s = κ M
   double ramp_s = 0.02;
-  double free_moment_arm = 0.1;           ///< L (m): the free moment's unit is a force over L
+  double free_moment_arm = 0.1;  ///< L (m): the free moment's unit is a force over L
   /// Empty: each evaluation chooses its edges (NNLS). A cache of the solve (mutable: the problem
   /// refreshes it at each Jacobian, before the stages are evaluated in parallel).
   mutable EdgeSchedule schedule;
@@ -99,9 +99,9 @@ struct EstimateState {
     double alpha = 0.0;
     std::vector<Eigen::Vector3d> points;
     Eigen::Matrix<double, 6, Eigen::Dynamic> Xall;  ///< 6 × (points + 6): the contact load's columns
-    std::vector<char> free;                          ///< per edge: carries load
-    Eigen::Matrix<double, 6, Eigen::Dynamic> X;      ///< Xall's free columns
-    Eigen::VectorXd c;                               ///< the free edges' forces (double)
+    std::vector<char> free;                         ///< per edge: carries load
+    Eigen::Matrix<double, 6, Eigen::Dynamic> X;     ///< Xall's free columns
+    Eigen::VectorXd c;                              ///< the free edges' forces (double)
   };
   std::vector<Stance> stances;
   bool any = false;     ///< some stance has α > 0
@@ -123,15 +123,14 @@ void chooseFreeEdges(const EstimatedContacts& ec, const Mat6<double>& St, const 
 
 /// Lawson and Hanson's non-negative least squares: min |E x − f| subject to x ≥ 0. Returns x;
 /// `passive` marks the entries left free (x > 0).
-Eigen::VectorXd nonNegativeLeastSquares(const Eigen::MatrixXd& E, const Eigen::VectorXd& f,
-                                        std::vector<char>& passive);
+Eigen::VectorXd nonNegativeLeastSquares(const Eigen::MatrixXd& E, const Eigen::VectorXd& f, std::vector<char>& passive);
 
 /// F with F Fᵀ = α s² St X Xᵀ Stᵀ summed over the active stances (6 × Σm, columns √α s St X):
 /// K = A Aᵀ + F Fᵀ is factored from [Aᵀ; Fᵀ] by QR, which keeps the factor's conditioning that
 /// of the square root of K's (with s = κ M, K's condition number reaches 1e9).
 template <class S>
 Eigen::Matrix<S, 6, Eigen::Dynamic> estimateFactor(const EstimatedContacts& ec, const EstimateState& state,
-                                                  const Mat6<S>& St) {
+                                                   const Mat6<S>& St) {
   int m = 0;
   for (const EstimateState::Stance& st : state.stances)
     if (st.alpha > 0.0) m += int(st.X.cols());
@@ -154,8 +153,8 @@ Mat6<S> estimateMatrix(const EstimatedContacts& ec, const EstimateState& state, 
 
 /// The estimated load of stance k as a world wrench at the origin, [moment; force], from the
 /// multiplier y of Eq. 1e: X c with c = α s² Xᵀ Stᵀ y (into `c` when given).
-Vec6<double> estimatedWrench(const EstimatedContacts& ec, const EstimateState::Stance& st,
-                             const Mat6<double>& St, const Vec6<double>& y, Eigen::VectorXd* c = nullptr);
+Vec6<double> estimatedWrench(const EstimatedContacts& ec, const EstimateState::Stance& st, const Mat6<double>& St,
+                             const Vec6<double>& y, Eigen::VectorXd* c = nullptr);
 
 /// The load track an unmeasured stance's estimated load is reported as ("estimated_calcn_l").
 inline std::string estimatedTrackName(const std::string& link) { return "estimated_" + link; }

@@ -33,10 +33,9 @@ inline double criticalVelocityGain(double kp) { return 2.0 * std::sqrt(kp); }
 /// Paper Eq. 2: desired accelerations q̈* = q̈' + kv (q̇' − q̇) + kp (q' − q), per coordinate,
 /// with the reference curves `ref` (Eq. 3) and per-coordinate gains.
 template <class S>
-void desiredAccelerations(const CurvePoint& ref, const VecX<S>& q, const VecX<S>& v,
-                          const Eigen::VectorXd& kp, const Eigen::VectorXd& kv, VecX<S>& qdd) {
-  for (int j = 0; j < int(q.size()); ++j)
-    qdd[j] = ref.a[j] + kv[j] * (ref.v[j] - v[j]) + kp[j] * (ref.q[j] - q[j]);
+void desiredAccelerations(const CurvePoint& ref, const VecX<S>& q, const VecX<S>& v, const Eigen::VectorXd& kp,
+                          const Eigen::VectorXd& kv, VecX<S>& qdd) {
+  for (int j = 0; j < int(q.size()); ++j) qdd[j] = ref.a[j] + kv[j] * (ref.v[j] - v[j]) + kp[j] * (ref.q[j] - q[j]);
 }
 
 }  // namespace rea::elim

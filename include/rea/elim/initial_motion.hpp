@@ -20,8 +20,8 @@ namespace rea::elim {
 
 /// `rea.unmeasured_stance`: a foot on the ground where no load measures it (estimated_loads.hpp).
 struct UnmeasuredStanceOptions {
-  bool estimate = true;      ///< estimate: Eq. 1e's contact load; none: the loads as measured
-  double cost_ratio = 100.0; ///< κ
+  bool estimate = true;       ///< estimate: Eq. 1e's contact load; none: the loads as measured
+  double cost_ratio = 100.0;  ///< κ
   double ramp_s = 0.02;
 };
 
@@ -29,9 +29,8 @@ struct UnmeasuredStanceOptions {
 /// the whole trial), as Eq. 1e's estimated contacts, each only where no load on its foot is loaded;
 /// one warning per stance into `warnings`. `frame_times` are the window's frames from its start t0.
 EstimatedContacts estimatedContactsOf(const prep::Trial& trial, const model::Model& model,
-                                      const model::MarkerSet& markers, const Eigen::VectorXd& frame_times,
-                                      double t0, const UnmeasuredStanceOptions& options,
-                                      std::vector<std::string>& warnings);
+                                      const model::MarkerSet& markers, const Eigen::VectorXd& frame_times, double t0,
+                                      const UnmeasuredStanceOptions& options, std::vector<std::string>& warnings);
 
 /// Coordinates the initial motion leaves without values (rea_ik writes nan where no marker sees a
 /// coordinate, e.g. the arms of a lower-body marker set) in `q` (frames × the model's coordinates):
@@ -41,11 +40,11 @@ void fillUnobservedCoordinates(const model::Model& model, Eigen::MatrixXd& q, st
 
 /// The initial motion's pelvis residual over the window (motionResidualsAboutCom of its Eq. 3 fit).
 struct InitialResidualCheck {
-  double weight_N = 0.0;                       ///< the model's weight
-  Eigen::Vector3d mean_force = Eigen::Vector3d::Zero();        ///< N, lab axes, estimated loads applied
-  Eigen::Vector3d mean_moment_com = Eigen::Vector3d::Zero();   ///< N·m about the COM
+  double weight_N = 0.0;                                          ///< the model's weight
+  Eigen::Vector3d mean_force = Eigen::Vector3d::Zero();           ///< N, lab axes, estimated loads applied
+  Eigen::Vector3d mean_moment_com = Eigen::Vector3d::Zero();      ///< N·m about the COM
   Eigen::Vector3d mean_force_measured = Eigen::Vector3d::Zero();  ///< N, the measured loads alone
-  double rms_force = 0.0, rms_moment = 0.0;    ///< N, N·m
+  double rms_force = 0.0, rms_moment = 0.0;                       ///< N, N·m
   /// |mean force| / weight, and the horizontal mean moment as the COM offset it would take,
   /// |(Mx, Mz)| / weight (m).
   double mean_force_fraction = 0.0, com_offset_m = 0.0;
@@ -69,15 +68,13 @@ struct InitialResidualLimits {
 /// The check of a motion given by its curves under `cl`'s loads (and estimated contacts);
 /// `plate_mass_kg` (0: unknown) is named among the likely causes of a vertical mean force.
 InitialResidualCheck checkInitialResiduals(const ClosedLoopModel& cl, const TrackedCurves& curves,
-                                           const model::Parameters<double>& params,
-                                           const Eigen::VectorXd& frame_times, double plate_mass_kg,
-                                           const InitialResidualLimits& limits = {});
+                                           const model::Parameters<double>& params, const Eigen::VectorXd& frame_times,
+                                           double plate_mass_kg, const InitialResidualLimits& limits = {});
 
 /// rea_ik's check: the IK coordinates (frames × the model's coordinates, radians / m, at the
 /// trial's marker frames) fitted by Eq. 3 and checked under the trial's loads with its unmeasured
 /// stances estimated. Without loads, nothing (an empty check).
-InitialResidualCheck checkIkMotion(const model::Model& model, const model::MarkerSet& markers,
-                                   const prep::Trial& trial, const Eigen::MatrixXd& q,
-                                   double plate_mass_kg);
+InitialResidualCheck checkIkMotion(const model::Model& model, const model::MarkerSet& markers, const prep::Trial& trial,
+                                   const Eigen::MatrixXd& q, double plate_mass_kg);
 
 }  // namespace rea::elim

@@ -29,8 +29,7 @@
 
 namespace rea::elim {
 
-enum class VarGroup { InitialQ, InitialV, Curve, Gain, Mass, Inertia, Com, JointPosition,
-                      JointOrientation };
+enum class VarGroup { InitialQ, InitialV, Curve, Gain, Mass, Inertia, Com, JointPosition, JointOrientation };
 constexpr int kVarGroups = 9;
 const char* groupName(VarGroup g);
 
@@ -53,27 +52,26 @@ struct GainOptions {
 };
 
 struct Mod4Options {
-  double mass_fraction = 0.10;     ///< paper: masses within ±10 %
-  double inertia_fraction = 0.10;  ///< paper: inertias within ±10 %
-  double com_m = 0.005;            ///< paper: COM within ±5 mm
-  double joint_position_m = 0.005; ///< paper: joint positions within ±5 mm
+  double mass_fraction = 0.10;                        ///< paper: masses within ±10 %
+  double inertia_fraction = 0.10;                     ///< paper: inertias within ±10 %
+  double com_m = 0.005;                               ///< paper: COM within ±5 mm
+  double joint_position_m = 0.005;                    ///< paper: joint positions within ±5 mm
   double joint_orientation_rad = 5.0 * M_PI / 180.0;  ///< paper: ±5°
-  std::vector<std::string> joints = {"hip_flexion_r", "knee_angle_r", "ankle_angle_r",
-                                     "subtalar_angle_r", "hip_flexion_l", "knee_angle_l",
-                                     "ankle_angle_l", "subtalar_angle_l"};
+  std::vector<std::string> joints = {"hip_flexion_r", "knee_angle_r", "ankle_angle_r", "subtalar_angle_r",
+                                     "hip_flexion_l", "knee_angle_l", "ankle_angle_l", "subtalar_angle_l"};
   /// Where a config named `joints` (file:line: key): then each must be a joint of the model;
   /// empty (the paper's default list) lets a model without some of them go without.
   std::string joints_where;
   bool hold_total_mass = false;
-  double total_mass_kg = 0.0;      ///< with hold_total_mass; 0: the model's own total
+  double total_mass_kg = 0.0;  ///< with hold_total_mass; 0: the model's own total
 };
 
 struct DesignVariable {
   VarGroup group;
-  std::string name;         ///< e.g. "q0:hip_flexion_r", "a7:knee_angle_r", "mass:femur_r"
-  int index = -1;           ///< coordinate (reduced), gain group, or flat parameter index
+  std::string name;  ///< e.g. "q0:hip_flexion_r", "a7:knee_angle_r", "mass:femur_r"
+  int index = -1;    ///< coordinate (reduced), gain group, or flat parameter index
   double initial = 0.0, lower = -1e300, upper = 1e300;
-  double scale = 1.0;       ///< the optimizer works on value / scale
+  double scale = 1.0;  ///< the optimizer works on value / scale
   /// The optimizer works on log(value) instead (positive bounds): Mod 3's gains, whose effect
   /// is relative (a step from 100 to 200 does what one from 1000 to 2000 does); in linear
   /// steps the noise-free synthetic solve crawled for a hundred iterations as gains wandered
@@ -83,9 +81,9 @@ struct DesignVariable {
 
 /// The values the closed loop reads, as scattered from a design vector.
 struct DesignPoint {
-  Eigen::VectorXd q0, v0;          ///< initial state, reduced coordinates
+  Eigen::VectorXd q0, v0;  ///< initial state, reduced coordinates
   TrackedCurves curves;
-  Eigen::VectorXd kp, kv;          ///< per reduced coordinate
+  Eigen::VectorXd kp, kv;  ///< per reduced coordinate
   model::Parameters<double> params;
 };
 
@@ -103,10 +101,9 @@ class DesignLayout {
   /// model's parameters) and the initial values of those that are on.
   /// With `curve_frames` (the frame times), the curve variables are coordinates c_j in the
   /// basis curveBasisChange gives (a_j = B c_j); without, the paper's a_j themselves.
-  DesignLayout(const model::Model& model, const dynamics::CoordinateReduction& reduction,
-               const ModSwitches& mods, const GainGroups& gains, const GainOptions& gain_options,
-               const Mod4Options& mod4, const DesignPoint& initial,
-               const Eigen::VectorXd& curve_frames = Eigen::VectorXd());
+  DesignLayout(const model::Model& model, const dynamics::CoordinateReduction& reduction, const ModSwitches& mods,
+               const GainGroups& gains, const GainOptions& gain_options, const Mod4Options& mod4,
+               const DesignPoint& initial, const Eigen::VectorXd& curve_frames = Eigen::VectorXd());
   /// B (20 x 20): the curve variables' basis, a_j = B c_j (identity without curve frames).
   const Eigen::MatrixXd& curveBasis() const { return curve_basis_; }
 
@@ -136,8 +133,8 @@ class DesignLayout {
   std::vector<std::pair<std::string, int>> counts() const;
 
  private:
-  void add(VarGroup g, std::string name, int index, double initial, double lower, double upper,
-           double scale, bool logarithmic = false);
+  void add(VarGroup g, std::string name, int index, double initial, double lower, double upper, double scale,
+           bool logarithmic = false);
 
   const model::Model& model_;
   ModSwitches mods_;
@@ -155,8 +152,7 @@ class DesignLayout {
 };
 
 template <class S>
-void DesignLayout::scatterParameters(const S* p, std::vector<S>& flat,
-                                     model::Parameters<S>& out) const {
+void DesignLayout::scatterParameters(const S* p, std::vector<S>& flat, model::Parameters<S>& out) const {
   const int n = model_.nv();
   flat.resize(base_flat_.size());
   for (size_t i = 0; i < base_flat_.size(); ++i) flat[i] = S(base_flat_[i]);

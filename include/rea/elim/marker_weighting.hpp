@@ -25,16 +25,16 @@ namespace rea::elim {
 
 /// One measured marker the REA compares with the model.
 struct TrackedMarker {
-  std::string name, group;  ///< group: pelvis, thigh, shank, foot, arm, trunk
-  std::string role;         ///< pelvis, thigh, shank, hindfoot, toe, arm, shoulder, trunk
-  int column = -1;          ///< column in the measured table
-  int body = -1;            ///< dynamics body
-  std::string link;         ///< the marker set's body (URDF link)
+  std::string name, group;                     ///< group: pelvis, thigh, shank, foot, arm, trunk
+  std::string role;                            ///< pelvis, thigh, shank, hindfoot, toe, arm, shoulder, trunk
+  int column = -1;                             ///< column in the measured table
+  int body = -1;                               ///< dynamics body
+  std::string link;                            ///< the marker set's body (URDF link)
   Vec3<double> offset = Vec3<double>::Zero();  ///< in the body frame
-  double weight = 1.0;      ///< the weight the run tracks it with; 0: reported, not tracked
-  double mod1_weight = 0.0; ///< its Mod 1 weight (after promotions), whether Mod 1 is on or not
-  std::string weight_source;  ///< role, original, marker override, promoted
-  bool hindfoot = false;    ///< in its foot's hindfoot figure and best-case cluster
+  double weight = 1.0;                         ///< the weight the run tracks it with; 0: reported, not tracked
+  double mod1_weight = 0.0;                    ///< its Mod 1 weight (after promotions), whether Mod 1 is on or not
+  std::string weight_source;                   ///< role, original, marker override, promoted
+  bool hindfoot = false;                       ///< in its foot's hindfoot figure and best-case cluster
 };
 
 /// The weight role of a marker: its group, with the foot split into hindfoot and toe (names
@@ -45,9 +45,9 @@ std::string markerRole(const model::MarkerDef& def);
 struct MarkerWeighting {
   /// Paper, calibration step: hindfoot 100, toe 0, shoulders 10, pelvis 8, thigh 2.8,
   /// shank 1.2, arms 3, trunk 0.2.
-  std::vector<std::pair<std::string, double>> roles = {
-      {"hindfoot", 100.0}, {"toe", 0.0},   {"shoulder", 10.0}, {"pelvis", 8.0},
-      {"thigh", 2.8},      {"shank", 1.2}, {"arm", 3.0},       {"trunk", 0.2}};
+  std::vector<std::pair<std::string, double>> roles = {{"hindfoot", 100.0}, {"toe", 0.0},   {"shoulder", 10.0},
+                                                       {"pelvis", 8.0},     {"thigh", 2.8}, {"shank", 1.2},
+                                                       {"arm", 3.0},        {"trunk", 0.2}};
   /// Remy & Thelen's original REA: lower-body markers 5, the rest 1.
   double original_lower_body = 5.0, original_upper_body = 1.0;
   std::vector<std::pair<std::string, double>> markers;  ///< per-marker overrides (both modes)
@@ -78,8 +78,7 @@ struct BoundMarkers {
 /// hindfoot markers. Throws model::ModelError for a body the model lacks, io::InputError when
 /// the marker set and the trial share no marker.
 BoundMarkers bindMarkers(const model::Model& model, const model::MarkerSet& set,
-                         const std::vector<std::string>& trial_names,
-                         const MarkerWeighting& weighting, bool mod1);
+                         const std::vector<std::string>& trial_names, const MarkerWeighting& weighting, bool mod1);
 
 /// Spread of points about their best-fit line (m): the second singular value of the centred
 /// coordinates over √count. Three or more points with a spread above kMinSpread determine a

@@ -35,9 +35,9 @@
 namespace rea::elim {
 
 struct CostWeights {
-  double periodicity = 1.0;                          ///< w_per, per rad²
+  double periodicity = 1.0;                               ///< w_per, per rad²
   double periodicity_tolerance_rad = 5.0 * M_PI / 180.0;  ///< paper: within five degrees
-  double parameter_deviation = 1e-3;                 ///< w_dev
+  double parameter_deviation = 1e-3;                      ///< w_dev
   /// w_gain, per gain: √w_gain · ln(kp / kp_initial) (not in the paper). Gains act only
   /// through model error: at the true model any gains track exactly, so this term leaves
   /// that optimum where it is, and keeps Mod 3's gains from wandering over decades where
@@ -53,13 +53,11 @@ class ReaProblem {
  public:
   /// `measured` holds the window's marker frames (model frame, metres) at `frame_times`
   /// (seconds from the window start, the first 0).
-  ReaProblem(const ClosedLoopModel& cl, const DesignLayout& layout,
-             std::vector<TrackedMarker> markers, const io::MarkerTable& measured,
-             Eigen::VectorXd frame_times, IntegratorOptions integrator, CostWeights weights);
+  ReaProblem(const ClosedLoopModel& cl, const DesignLayout& layout, std::vector<TrackedMarker> markers,
+             const io::MarkerTable& measured, Eigen::VectorXd frame_times, IntegratorOptions integrator,
+             CostWeights weights);
 
-  int numResiduals() const {
-    return rows_markers_ + rows_periodicity_ + rows_parameters_ + rows_gains_ + rows_limits_;
-  }
+  int numResiduals() const { return rows_markers_ + rows_periodicity_ + rows_parameters_ + rows_gains_ + rows_limits_; }
   /// The frames the cost and its rollouts cover: the first `frames` of the window (a growing
   /// horizon, the solve's continuation over the window: shorter rollouts drift less), or all.
   /// Periodicity counts only over the whole window.
@@ -77,17 +75,14 @@ class ReaProblem {
   /// or with p's own edges where those make the cost more than 10 % higher.
   Rollout residuals(const Eigen::VectorXd& p, Eigen::VectorXd& r) const;
   /// Residuals with H = JᵀJ, g = Jᵀr (RK4 sensitivities; lower triangle of H filled too).
-  Rollout normalEquations(const Eigen::VectorXd& p, Eigen::VectorXd& r, Eigen::MatrixXd& H,
-                          Eigen::VectorXd& g) const;
+  Rollout normalEquations(const Eigen::VectorXd& p, Eigen::VectorXd& r, Eigen::MatrixXd& H, Eigen::VectorXd& g) const;
   /// The full Jacobian (tests and small problems).
   Rollout jacobian(const Eigen::VectorXd& p, Eigen::VectorXd& r, Eigen::MatrixXd& J) const;
 
   /// Model markers (3 x markers per frame, all bound markers) of a rollout.
-  std::vector<Eigen::Matrix3Xd> modelMarkers(const Rollout& rollout,
-                                             const model::Parameters<double>& params) const;
+  std::vector<Eigen::Matrix3Xd> modelMarkers(const Rollout& rollout, const model::Parameters<double>& params) const;
   /// Marker distance errors (frames x markers, m, NaN where missing) of a rollout.
-  Eigen::MatrixXd markerErrors(const Rollout& rollout,
-                               const model::Parameters<double>& params) const;
+  Eigen::MatrixXd markerErrors(const Rollout& rollout, const model::Parameters<double>& params) const;
 
  private:
   void otherResiduals(const Eigen::VectorXd& p, const Rollout& rollout, Eigen::VectorXd& r) const;
@@ -100,23 +95,22 @@ class ReaProblem {
   };
   std::vector<DeviationRow> deviationRows(const Eigen::VectorXd& p) const;
   /// The sensitivity rollout at p, the scattered point and the parameters as constant Jets.
-  Rollout sensitivities(const Eigen::VectorXd& p, std::vector<Eigen::MatrixXd>& Sq,
-                        DesignPoint& point, std::vector<Jet8>& p_jet) const;
+  Rollout sensitivities(const Eigen::VectorXd& p, std::vector<Eigen::MatrixXd>& Sq, DesignPoint& point,
+                        std::vector<Jet8>& p_jet) const;
   /// Frame f's marker rows' Jacobian factors: B (rows x (n + joint params)) and residual rows.
   void frameRows(int f, const Eigen::VectorXd& q, const model::Parameters<double>& params,
-                 const std::vector<Jet8>& joint_seed_values, Eigen::MatrixXd& B,
-                 Eigen::VectorXd& r) const;
+                 const std::vector<Jet8>& joint_seed_values, Eigen::MatrixXd& B, Eigen::VectorXd& r) const;
 
   const ClosedLoopModel& cl_;
   const DesignLayout& layout_;
   std::vector<TrackedMarker> markers_;
-  std::vector<int> tracked_;            ///< indices of markers with weight > 0
+  std::vector<int> tracked_;  ///< indices of markers with weight > 0
   std::vector<Eigen::Matrix3Xd> measured_;
   Eigen::VectorXd times_;
   IntegratorOptions integrator_;
   CostWeights weights_;
-  std::vector<int> rotational_;         ///< reduced coordinates that are revolute
-  std::vector<int> joint_params_;       ///< design variables that move markers (joint origins)
+  std::vector<int> rotational_;    ///< reduced coordinates that are revolute
+  std::vector<int> joint_params_;  ///< design variables that move markers (joint origins)
   mutable int rows_markers_ = 0;
   int rows_periodicity_ = 0, rows_parameters_ = 0, rows_gains_ = 0;
   mutable int horizon_ = 0;
@@ -145,8 +139,8 @@ struct SolveOptions {
   double gradient_tolerance = 1e-10;
   double parameter_tolerance = 1e-8;
   int threads = 2;
-  bool progress = true;                 ///< one line per iteration on stderr
-  std::string stage = "solve";          ///< what the progress lines name (run.cpp sets it)
+  bool progress = true;         ///< one line per iteration on stderr
+  std::string stage = "solve";  ///< what the progress lines name (run.cpp sets it)
   /// Ceres's projected line search after each bounded step (Mod 3 and 4 have bounds). Off by
   /// default: it asks for the normal equations again (about twice the cost per iteration), and
   /// after a poor trust-region step it can shrink the step to nothing, which Ceres then takes
@@ -160,8 +154,8 @@ struct SolveOptions {
   /// window, each next `horizon_growth` times more, the last all of it. 0: the whole window at once.
   double horizon_start_s = 0.25;
   double horizon_growth = 2.0;
-  int horizon_stage_iterations = 50;       ///< cap of each stage before the last
-  double horizon_stage_tolerance = 1e-4;   ///< function tolerance of each stage before the last
+  int horizon_stage_iterations = 50;      ///< cap of each stage before the last
+  double horizon_stage_tolerance = 1e-4;  ///< function tolerance of each stage before the last
   /// The enhanced solve (run.cpp solveMain): "both" (the whole window at once, the paper's
   /// solve, and the growing horizon, the lower true cost kept: twice the time), "horizon" (the
   /// whole window only where a stage diverges) or "whole".
@@ -174,18 +168,18 @@ struct SolveOptions {
 struct SolveSummary {
   Eigen::VectorXd solution;
   int iterations = 0;
-  std::string termination;              ///< Ceres's termination type and message
+  std::string termination;  ///< Ceres's termination type and message
   bool usable = false;
   double initial_cost = 0.0, final_cost = 0.0;
   double wall_time_s = 0.0;
-  double jacobian_time_s = 0.0;         ///< time spent forming H and g
+  double jacobian_time_s = 0.0;  ///< time spent forming H and g
   int jacobian_evaluations = 0;
-  double ridge = 0.0;                   ///< largest ridge added to factor H (0: none)
-  int horizon_stages = 1;               ///< stages of a growing horizon (1: the whole window)
-  std::string strategy;                 ///< how the solution was reached, in words (run.cpp)
-  std::vector<double> costs;            ///< the cost after each iteration of the (last) solve
-  int max_iterations = 0;               ///< the cap the (last) solve ran with
-  bool abandoned = false;               ///< stopped as projected to end above abandon_above
+  double ridge = 0.0;         ///< largest ridge added to factor H (0: none)
+  int horizon_stages = 1;     ///< stages of a growing horizon (1: the whole window)
+  std::string strategy;       ///< how the solution was reached, in words (run.cpp)
+  std::vector<double> costs;  ///< the cost after each iteration of the (last) solve
+  int max_iterations = 0;     ///< the cap the (last) solve ran with
+  bool abandoned = false;     ///< stopped as projected to end above abandon_above
 };
 
 /// What the compressed solve needs: the design variables (bounds, scales) and, at a point, the
@@ -245,17 +239,15 @@ class SharedParameterProblem : public LeastSquares {
   int jointIndex(int k, int i) const;
 
   std::vector<const ReaProblem*> trials_;
-  std::vector<int> own_offset_;   ///< where trial k's own variables start
+  std::vector<int> own_offset_;  ///< where trial k's own variables start
   int shared_offset_ = 0, shared_count_ = 0;
   std::vector<DesignVariable> vars_;
 };
 
 /// Levenberg–Marquardt (Ceres, dense normal Cholesky on the compressed problem, parameter
 /// bounds from the variables) from p0. Throws DivergenceError if the loop diverges at p0.
-SolveSummary solve(const LeastSquares& problem, const Eigen::VectorXd& p0,
-                   const SolveOptions& options);
-inline SolveSummary solve(const ReaProblem& problem, const Eigen::VectorXd& p0,
-                          const SolveOptions& options) {
+SolveSummary solve(const LeastSquares& problem, const Eigen::VectorXd& p0, const SolveOptions& options);
+inline SolveSummary solve(const ReaProblem& problem, const Eigen::VectorXd& p0, const SolveOptions& options) {
   return solve(TrialLeastSquares(problem), p0, options);
 }
 

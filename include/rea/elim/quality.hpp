@@ -37,9 +37,9 @@ std::vector<std::string> variablesOnBounds(const std::vector<DesignVariable>& va
 /// One coordinate's stretch beyond its limit.
 struct LimitExcursion {
   std::string coordinate;
-  bool revolute = true;       ///< degrees; else m
-  double limit = 0.0;         ///< the limit passed (deg or m)
-  double worst_beyond = 0.0;  ///< how far beyond at most (deg or m)
+  bool revolute = true;               ///< degrees; else m
+  double limit = 0.0;                 ///< the limit passed (deg or m)
+  double worst_beyond = 0.0;          ///< how far beyond at most (deg or m)
   double start_s = 0.0, end_s = 0.0;  ///< trial time of its first and last frame beyond
   int frames = 0;
 };
@@ -47,8 +47,8 @@ struct LimitExcursion {
 /// A coordinate's largest |q̈| over the frames.
 struct AccelerationPeak {
   std::string coordinate;
-  bool revolute = true;   ///< rad/s²; else m/s²
-  double value = 0.0;     ///< signed
+  bool revolute = true;  ///< rad/s²; else m/s²
+  double value = 0.0;    ///< signed
   double time_s = 0.0;
   bool implausible = false;
 };
@@ -64,7 +64,7 @@ struct PlausibilityLimits {
 struct QualityFlags {
   std::vector<LimitExcursion> beyond_limits;
   std::vector<AccelerationPeak> largest_accelerations;  ///< the three largest rotational, and every implausible one
-  std::vector<std::string> flags;                        ///< one line each, for the log and the report
+  std::vector<std::string> flags;                       ///< one line each, for the log and the report
 };
 
 /// Flags of a motion: `q` and `qdd` frames × the model's coordinates (full), at `times` (trial s).

@@ -43,44 +43,43 @@ enum class Integrator { Rk4, Cvodes };
 
 struct IntegratorOptions {
   Integrator kind = Integrator::Rk4;
-  int substeps = 2;            ///< RK4 steps per marker-frame interval
-  double rtol = 1e-10;         ///< CVODES relative tolerance
-  double atol = 1e-12;         ///< CVODES absolute tolerance
-  int threads = 2;             ///< sensitivity threads
+  int substeps = 2;     ///< RK4 steps per marker-frame interval
+  double rtol = 1e-10;  ///< CVODES relative tolerance
+  double atol = 1e-12;  ///< CVODES absolute tolerance
+  int threads = 2;      ///< sensitivity threads
 };
 
 struct Rollout {
-  Eigen::VectorXd times;       ///< frame times, s from the window start
-  Eigen::MatrixXd q, v;        ///< frames x n, reduced coordinates
+  Eigen::VectorXd times;             ///< frame times, s from the window start
+  Eigen::MatrixXd q, v;              ///< frames x n, reduced coordinates
   double max_residual_force = 0.0;   ///< N, over every stage and frame
   double max_residual_moment = 0.0;  ///< N·m
-  long stages = 0;             ///< right-hand-side evaluations
+  long stages = 0;                   ///< right-hand-side evaluations
 };
 
 /// One simulation of the closed loop from the design point's initial state over `frame_times`
 /// (the first must be 0). Throws DivergenceError.
-Rollout rolloutRk4(const ClosedLoopModel& cl, const DesignPoint& point,
-                   const Eigen::VectorXd& frame_times, int substeps);
+Rollout rolloutRk4(const ClosedLoopModel& cl, const DesignPoint& point, const Eigen::VectorXd& frame_times,
+                   int substeps);
 
 /// The same with CVODES (SUNDIALS, Adams–Moulton, tolerances from `options`), reporting the
 /// residual load at every right-hand-side evaluation and at every frame.
-Rollout rolloutCvodes(const ClosedLoopModel& cl, const DesignPoint& point,
-                      const Eigen::VectorXd& frame_times, const IntegratorOptions& options);
+Rollout rolloutCvodes(const ClosedLoopModel& cl, const DesignPoint& point, const Eigen::VectorXd& frame_times,
+                      const IntegratorOptions& options);
 
 /// Dispatches on options.kind.
-Rollout rollout(const ClosedLoopModel& cl, const DesignPoint& point,
-                const Eigen::VectorXd& frame_times, const IntegratorOptions& options);
+Rollout rollout(const ClosedLoopModel& cl, const DesignPoint& point, const Eigen::VectorXd& frame_times,
+                const IntegratorOptions& options);
 
 /// The edges Eq. 1e's estimated loads would choose (NNLS, no schedule) at the RK4 stages of the
 /// rollout at `point`, as a schedule (estimated_loads.hpp). Empty without estimated contacts.
-EdgeSchedule edgeScheduleOf(const ClosedLoopModel& cl, const DesignPoint& point,
-                            const Eigen::VectorXd& frame_times, int substeps);
+EdgeSchedule edgeScheduleOf(const ClosedLoopModel& cl, const DesignPoint& point, const Eigen::VectorXd& frame_times,
+                            int substeps);
 
 /// RK4 rollout at design vector p with sensitivities: `Sq[f]` (n x layout.size()) is
 /// ∂q(t_f)/∂p for every frame.
-Rollout rolloutRk4WithSensitivities(const ClosedLoopModel& cl, const DesignLayout& layout,
-                                    const Eigen::VectorXd& p, const Eigen::VectorXd& frame_times,
-                                    const IntegratorOptions& options,
+Rollout rolloutRk4WithSensitivities(const ClosedLoopModel& cl, const DesignLayout& layout, const Eigen::VectorXd& p,
+                                    const Eigen::VectorXd& frame_times, const IntegratorOptions& options,
                                     std::vector<Eigen::MatrixXd>& Sq);
 
 }  // namespace rea::elim

@@ -32,9 +32,9 @@ struct LoadRegistrationOptions {
   /// least_squares (one per track, from the moments' time series, the mean still zeroed)
   std::string mode = "none";
   bool enabled() const { return mode != "none"; }
-  double max_cop_m = 0.03;      ///< refuse a larger centre-of-pressure offset
-  double max_yaw_Nm = 10.0;     ///< refuse a larger yaw moment at body weight
-  std::string where;            ///< file:line of the config key, for messages
+  double max_cop_m = 0.03;   ///< refuse a larger centre-of-pressure offset
+  double max_yaw_Nm = 10.0;  ///< refuse a larger yaw moment at body weight
+  std::string where;         ///< file:line of the config key, for messages
 };
 
 /// An unmeasured stance's estimated load (Eq. 1e) as the result applied it.
@@ -49,7 +49,7 @@ struct EstimatedStanceReport {
 struct RunWarning {
   std::string code = "data", message;
   RunWarning(std::string m) : message(std::move(m)) {}  // NOLINT: plain messages are data warnings
-  RunWarning(const char* m) : message(m) {}              // NOLINT
+  RunWarning(const char* m) : message(m) {}             // NOLINT
   RunWarning(std::string c, std::string m) : code(std::move(c)), message(std::move(m)) {}
 };
 
@@ -92,8 +92,8 @@ struct RunConfig {
 RunConfig parseRunConfig(const config::ConfigNode& rea_node);
 
 struct RunResult {
-  std::string trial_name;          ///< the markers file's stem
-  std::string label;               ///< `trials:` item's name (output stem); empty: trial_name
+  std::string trial_name;  ///< the markers file's stem
+  std::string label;       ///< `trials:` item's name (output stem); empty: trial_name
   model::Model model;
   model::MarkerSet marker_set;
   prep::Trial trial;
@@ -101,15 +101,15 @@ struct RunResult {
   /// The warm start's solution in the full layout (the original REA's variables alone, the rest at
   /// their initial values): the enhanced solve must end at or below its cost (empty: no warm start).
   Eigen::VectorXd state_only;
-  double state_only_cost = NAN;        ///< ½|r|² at state_only (NaN without a warm start)
-  double final_true_cost = NAN;        ///< ½|r|² at the solution
+  double state_only_cost = NAN;  ///< ½|r|² at state_only (NaN without a warm start)
+  double final_true_cost = NAN;  ///< ½|r|² at the solution
   bool fell_back_to_state_only = false;
   DesignPoint initial, final_point;
-  SolveSummary warm_start;        ///< the initial-state stage (iterations 0 when skipped)
+  SolveSummary warm_start;  ///< the initial-state stage (iterations 0 when skipped)
   SolveSummary solve;
-  Rollout rollout;                 ///< at the solution
-  prep::IkSequence rea;            ///< the REA's motion, errors, model markers (frames)
-  prep::IkSequence ik;             ///< the initial inverse kinematics, same frames
+  Rollout rollout;       ///< at the solution
+  prep::IkSequence rea;  ///< the REA's motion, errors, model markers (frames)
+  prep::IkSequence ik;   ///< the initial inverse kinematics, same frames
   std::vector<prep::BestCaseRow> best_case;
   std::vector<TrackedMarker> markers;
   std::vector<WeightPromotion> promotions;  ///< Mod 1's observability rule (marker_weighting.hpp)
@@ -130,10 +130,10 @@ struct RunResult {
   Eigen::Vector3d unregistered_mean_moment = Eigen::Vector3d::Zero();  ///< before it, about the COM
   double unregistered_rms_moment = 0.0;  ///< the IK motion's RMS |moment| before it, about the COM
   double ik_seconds = 0.0;
-  InitialResidualCheck initial_check;  ///< the initial motion's mean residuals, before registration
-  StopReason warm_start_stop, solve_stop;  ///< why each solve stopped, in words
-  std::vector<std::string> on_bounds;      ///< design variables on a bound at the solution
-  QualityFlags quality;                    ///< joint limits and accelerations of the REA's motion
+  InitialResidualCheck initial_check;            ///< the initial motion's mean residuals, before registration
+  StopReason warm_start_stop, solve_stop;        ///< why each solve stopped, in words
+  std::vector<std::string> on_bounds;            ///< design variables on a bound at the solution
+  QualityFlags quality;                          ///< joint limits and accelerations of the REA's motion
   std::vector<EstimatedStanceReport> estimated;  ///< the unmeasured stances' loads
   std::vector<RunWarning> warnings;
 };
@@ -156,9 +156,7 @@ struct TrialInput {
 std::vector<RunResult> runReaTrials(const RunConfig& cfg, const std::vector<TrialInput>& trials);
 
 /// Whether runReaTrials solves `trials` trials as one problem (Mod 4, more than one trial).
-inline bool sharesParameters(const RunConfig& cfg, size_t trials) {
-  return cfg.mods.parameters && trials > 1;
-}
+inline bool sharesParameters(const RunConfig& cfg, size_t trials) { return cfg.mods.parameters && trials > 1; }
 
 /// The design variables of a run: with shared parameters each trial's own plus the parameters
 /// once; otherwise the sum of the trials' layouts.

@@ -21,8 +21,7 @@ using StepFiles = std::vector<std::pair<std::string, std::string>>;
 /// (raw and, with a filter, filtered), best cases, the residual the motion leaves, warnings.
 /// `check` may be null (a trial without loads). `program` is the versionLine.
 std::string formatIkSummaryJson(const prep::IkRunConfig& cfg, const prep::Trial& trial, const prep::IkRunResult& r,
-                                const InitialResidualCheck* check, const StepFiles& files,
-                                const std::string& program);
+                                const InitialResidualCheck* check, const StepFiles& files, const std::string& program);
 
 /// rea_scale's summary: mass and its source, lengths with their plausibility checks, each
 /// marker's residual before and after, the motion fit (without a static trial), warnings.

@@ -47,7 +47,7 @@ class AtomicFile {
 /// matrix row with `digits` significant digits; NaN is written as "nan". Atomic (see above).
 /// Throws InputError if header and matrix disagree in width, a label contains a comma or a
 /// newline, a value is infinite, or the file cannot be written.
-void writeCsv(const std::string& path, const std::vector<std::string>& header,
-              const Eigen::MatrixXd& matrix, int digits = 12);
+void writeCsv(const std::string& path, const std::vector<std::string>& header, const Eigen::MatrixXd& matrix,
+              int digits = 12);
 
 }  // namespace rea::io

@@ -41,7 +41,7 @@ struct C3dParameter {
   std::vector<double> numbers;       ///< for numeric types, column-major as stored
   std::vector<std::string> strings;  ///< for char type (trailing blanks removed)
   bool locked = false;
-  long byteOffset = 0;               ///< where the record starts in the file
+  long byteOffset = 0;  ///< where the record starts in the file
 };
 
 struct C3dGroup {
@@ -73,18 +73,18 @@ struct C3dGroup {
 /// moment is then zero.
 struct ForcePlateData {
   int type = 0;
-  std::vector<int> channels;                 ///< 0-based analog channel indices
-  Eigen::Matrix<double, 3, 4> corners;       ///< lab coordinates, m
-  Eigen::Vector3d origin = Eigen::Vector3d::Zero();  ///< FORCE_PLATFORM:ORIGIN, m (z <= 0 for types 2, 4)
-  bool originFlipped = false;  ///< ORIGIN was stored with z > 0 and negated
-  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  ///< columns: plate axes in the lab
+  std::vector<int> channels;                                   ///< 0-based analog channel indices
+  Eigen::Matrix<double, 3, 4> corners;                         ///< lab coordinates, m
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();            ///< FORCE_PLATFORM:ORIGIN, m (z <= 0 for types 2, 4)
+  bool originFlipped = false;                                  ///< ORIGIN was stored with z > 0 and negated
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();      ///< columns: plate axes in the lab
   Eigen::Vector3d transducerOrigin = Eigen::Vector3d::Zero();  ///< lab coordinates, m
   Eigen::Matrix<double, 6, 6> calMatrix = Eigen::Matrix<double, 6, 6>::Identity();  ///< type 4
-  Eigen::Matrix3Xd force;       ///< N, lab frame, 3 x analog samples
-  Eigen::Matrix3Xd cop;         ///< m, lab frame (on the working surface)
-  Eigen::Matrix3Xd freeMoment;  ///< N m, lab frame (along the plate normal)
-  Eigen::Matrix3Xd localForce;  ///< N, plate axes
-  Eigen::Matrix3Xd localMoment; ///< N m about the transducer origin, plate axes
+  Eigen::Matrix3Xd force;        ///< N, lab frame, 3 x analog samples
+  Eigen::Matrix3Xd cop;          ///< m, lab frame (on the working surface)
+  Eigen::Matrix3Xd freeMoment;   ///< N m, lab frame (along the plate normal)
+  Eigen::Matrix3Xd localForce;   ///< N, plate axes
+  Eigen::Matrix3Xd localMoment;  ///< N m about the transducer origin, plate axes
 };
 
 /// One entry of the EVENT group (events a lab marked: "Foot Strike", "Foot Off", ...).
@@ -97,20 +97,20 @@ struct C3dEvent {
 
 struct C3dFile {
   std::string path;
-  int processorType = 84;          ///< 84 Intel, 85 DEC, 86 MIPS
-  double pointScale = 0.0;         ///< header / POINT:SCALE (negative: float storage)
+  int processorType = 84;   ///< 84 Intel, 85 DEC, 86 MIPS
+  double pointScale = 0.0;  ///< header / POINT:SCALE (negative: float storage)
   int firstFrame = 1, lastFrame = 0;
-  MarkerTable points;              ///< metres, NaN where residual < 0
-  Eigen::MatrixXd residuals;       ///< points x frames: residual (in POINT:UNITS), -1 if missing
+  MarkerTable points;         ///< metres, NaN where residual < 0
+  Eigen::MatrixXd residuals;  ///< points x frames: residual (in POINT:UNITS), -1 if missing
   std::vector<std::string> analogLabels;
   std::vector<std::string> analogUnits;
   std::vector<std::string> analogDescriptions;
-  double analogRate = 0.0;         ///< Hz (0 if there are no analogs)
+  double analogRate = 0.0;  ///< Hz (0 if there are no analogs)
   int analogSamplesPerFrame = 0;
-  Eigen::MatrixXd analogs;         ///< channels x samples, scaled to ANALOG:UNITS
+  Eigen::MatrixXd analogs;  ///< channels x samples, scaled to ANALOG:UNITS
   std::vector<C3dGroup> groups;
   std::vector<ForcePlateData> forcePlates;
-  std::vector<C3dEvent> events;    ///< EVENT group, in file order
+  std::vector<C3dEvent> events;  ///< EVENT group, in file order
 
   bool floatStorage() const { return pointScale < 0; }
   int numFrames() const { return points.numFrames(); }
@@ -128,8 +128,7 @@ struct C3dReadOptions {
 };
 
 /// Reads a C3D file. Repairs (e.g. POINT:USED disagreeing with the header) go to *warnings.
-C3dFile readC3d(const std::string& path, Warnings* warnings = nullptr,
-                const C3dReadOptions& options = {});
+C3dFile readC3d(const std::string& path, Warnings* warnings = nullptr, const C3dReadOptions& options = {});
 
 /// Decodes a 4-byte VAX F-floating number as stored in a DEC C3D file (bytes as in the file).
 /// Exposed for tests.

@@ -19,21 +19,21 @@
 namespace rea::io {
 
 struct ExternalForceSpec {
-  std::string name;                          ///< ExternalForce name attribute
-  std::string appliedToBody;                 ///< e.g. calcn_r
+  std::string name;           ///< ExternalForce name attribute
+  std::string appliedToBody;  ///< e.g. calcn_r
   std::string forceExpressedInBody = "ground";
   std::string pointExpressedInBody = "ground";
-  std::string forceIdentifier;               ///< column prefix, e.g. ground_force_v
-  std::string pointIdentifier;               ///< column prefix, e.g. ground_force_p (may be empty)
-  std::string torqueIdentifier;              ///< column prefix, e.g. ground_torque_ (may be empty)
-  std::string dataSourceName;                ///< per-force data source ("Unassigned" if none)
-  bool disabled = false;                     ///< isDisabled / appliesForce=false
+  std::string forceIdentifier;   ///< column prefix, e.g. ground_force_v
+  std::string pointIdentifier;   ///< column prefix, e.g. ground_force_p (may be empty)
+  std::string torqueIdentifier;  ///< column prefix, e.g. ground_torque_ (may be empty)
+  std::string dataSourceName;    ///< per-force data source ("Unassigned" if none)
+  bool disabled = false;         ///< isDisabled / appliesForce=false
 };
 
 struct ExternalLoads {
   std::string name;
   std::vector<ExternalForceSpec> forces;
-  std::string datafile;                      ///< the <datafile> element (may be empty)
+  std::string datafile;  ///< the <datafile> element (may be empty)
 };
 
 /// Parses an ExternalLoads XML file. Throws InputError (file:line: ...) for malformed XML, a
@@ -53,7 +53,7 @@ struct AppliedForce {
 
 /// Ground reaction loads per body, as a tracking or inverse-dynamics step consumes them.
 struct GroundReactions {
-  Eigen::VectorXd times;            ///< seconds
+  Eigen::VectorXd times;  ///< seconds
   std::vector<AppliedForce> forces;
 
   int numSamples() const { return static_cast<int>(times.size()); }
@@ -80,13 +80,13 @@ std::vector<std::string> groundReactionPrefixes(const Storage& storage);
 /// has any <prefix>ground_torque_* column, <prefix>ground_torque_{x,y,z} (else zero torque), all
 /// in ground. The load is named <prefix>ground_force. Throws InputError naming `source`, the
 /// prefix and the groups the file does have when a prefix's columns are missing.
-GroundReactions groundReactionsFromPrefixes(
-    const Storage& storage, const std::vector<std::pair<std::string, std::string>>& prefix_body,
-    const std::string& source);
+GroundReactions groundReactionsFromPrefixes(const Storage& storage,
+                                            const std::vector<std::pair<std::string, std::string>>& prefix_body,
+                                            const std::string& source);
 
 /// Reads the ExternalLoads XML and the .mot/.sto it refers to (mot_path; pass the data file
 /// explicitly, the XML's datafile is often a bare or stale name) and maps columns to bodies.
-GroundReactions loadGroundReactions(const std::string& external_loads_xml,
-                                    const std::string& mot_path, Warnings* warnings = nullptr);
+GroundReactions loadGroundReactions(const std::string& external_loads_xml, const std::string& mot_path,
+                                    Warnings* warnings = nullptr);
 
 }  // namespace rea::io

@@ -24,19 +24,18 @@ struct PlausibleRanges {
 /// Sets marker coordinates beyond ±marker_m (or infinite) to NaN, all three of that marker in
 /// that frame; one warning per marker (frames masked, the first and its value). Returns the
 /// number of (frame, marker) samples masked.
-int maskImplausibleMarkers(MarkerTable& markers, const PlausibleRanges& ranges,
-                           const std::string& source, Warnings* warnings);
+int maskImplausibleMarkers(MarkerTable& markers, const PlausibleRanges& ranges, const std::string& source,
+                           Warnings* warnings);
 
 /// Throws InputError for the first sample of a load beyond its range: force or torque not
 /// finite or beyond ±force_n / ±torque_nm, a centre of pressure infinite or beyond ±cop_m.
-void checkPlausibleLoads(const GroundReactions& loads, const PlausibleRanges& ranges,
-                         const std::string& source);
+void checkPlausibleLoads(const GroundReactions& loads, const PlausibleRanges& ranges, const std::string& source);
 
 /// The same, with the centre of pressure checked only where the load carries weight: its force
 /// along `up` (the lab's up axis, in the loads' frame) at or above `threshold_n`. A plate nobody
 /// stands on is often exported with force 0 and a junk COP (346 m, NaN); that COP is no
 /// measurement, and conditioning never reads it (prep/loads.hpp: maskUnloaded).
-void checkPlausibleLoads(const GroundReactions& loads, const PlausibleRanges& ranges,
-                         const std::string& source, const Eigen::Vector3d& up, double threshold_n);
+void checkPlausibleLoads(const GroundReactions& loads, const PlausibleRanges& ranges, const std::string& source,
+                         const Eigen::Vector3d& up, double threshold_n);
 
 }  // namespace rea::io

@@ -23,13 +23,13 @@
 namespace rea::io {
 
 struct Storage {
-  std::string name;                  ///< first header line when it is a bare title
-  std::string timeLabel = "time";    ///< label of the first column
-  std::vector<std::string> labels;   ///< data column labels (time column excluded)
-  Eigen::VectorXd time;              ///< first column, one entry per row
-  Eigen::MatrixXd data;              ///< rows x labels.size()
-  bool inDegrees = false;            ///< header inDegrees=yes
-  bool inDegreesGiven = false;       ///< whether the header stated inDegrees at all
+  std::string name;                                         ///< first header line when it is a bare title
+  std::string timeLabel = "time";                           ///< label of the first column
+  std::vector<std::string> labels;                          ///< data column labels (time column excluded)
+  Eigen::VectorXd time;                                     ///< first column, one entry per row
+  Eigen::MatrixXd data;                                     ///< rows x labels.size()
+  bool inDegrees = false;                                   ///< header inDegrees=yes
+  bool inDegreesGiven = false;                              ///< whether the header stated inDegrees at all
   std::vector<std::pair<std::string, std::string>> header;  ///< all key/value header lines
 
   int numRows() const { return static_cast<int>(time.size()); }

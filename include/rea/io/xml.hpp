@@ -17,9 +17,9 @@ namespace rea::io {
 struct XmlElement {
   std::string name;
   std::vector<std::pair<std::string, std::string>> attributes;
-  std::string text;    ///< concatenated character data directly inside this element
+  std::string text;  ///< concatenated character data directly inside this element
   std::vector<std::unique_ptr<XmlElement>> children;
-  int line = 0;        ///< line of the start tag (1-based)
+  int line = 0;  ///< line of the start tag (1-based)
 
   /// First child element with this name, or nullptr.
   const XmlElement* child(const std::string& name) const;

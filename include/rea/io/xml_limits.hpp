@@ -54,8 +54,8 @@ inline std::size_t xmlTagEnd(const std::string& text, std::size_t from) {
 inline std::string xmlLimitViolation(const std::string& text, const XmlLimits& limits = {}) {
   using namespace detail;
   if (text.size() > limits.max_bytes)
-    return std::to_string(text.size()) + " bytes, more than the limit of " +
-           std::to_string(limits.max_bytes) + " bytes for an XML file";
+    return std::to_string(text.size()) + " bytes, more than the limit of " + std::to_string(limits.max_bytes) +
+           " bytes for an XML file";
   int depth = 0;
   std::size_t i = text.find('<');
   while (i != std::string::npos && i < text.size()) {
@@ -78,8 +78,7 @@ inline std::string xmlLimitViolation(const std::string& text, const XmlLimits& l
       next = xmlTagEnd(text, i);
       const bool empty_element = next != std::string::npos && text[next - 2] == '/';
       if (!empty_element && ++depth > limits.max_depth)
-        return xmlPosition(text, i) + ": elements nested more than " +
-               std::to_string(limits.max_depth) + " deep";
+        return xmlPosition(text, i) + ": elements nested more than " + std::to_string(limits.max_depth) + " deep";
     }
     if (next == std::string::npos) break;  // unterminated: the parser reports it
     i = text.find('<', next);

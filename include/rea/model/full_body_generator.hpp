@@ -31,11 +31,11 @@ enum class BackModel {
 /// that is set replaces the height-based one; lengths are between the de Leva endpoints (m).
 /// Masses keep the de Leva fractions; radii of gyration follow the measured lengths.
 struct SideMeasurements {
-  std::optional<double> thigh_m;      ///< HJC -> KJC
-  std::optional<double> shank_m;      ///< KJC -> AJC
-  std::optional<double> foot_m;       ///< heel -> toe tip
-  std::optional<double> upper_arm_m;  ///< SJC -> EJC
-  std::optional<double> forearm_m;    ///< EJC -> WJC
+  std::optional<double> thigh_m;       ///< HJC -> KJC
+  std::optional<double> shank_m;       ///< KJC -> AJC
+  std::optional<double> foot_m;        ///< heel -> toe tip
+  std::optional<double> upper_arm_m;   ///< SJC -> EJC
+  std::optional<double> forearm_m;     ///< EJC -> WJC
   std::optional<Eigen::Vector3d> hip;  ///< hip joint centre in the pelvis frame (this side's z sign)
 };
 
@@ -49,7 +49,7 @@ struct SubjectSpec {
   double mass_kg = 69.0;
   Sex sex = Sex::Male;
   BackModel back = BackModel::OneJoint;
-  std::string name;  ///< URDF robot name; empty gives a default from the back model.
+  std::string name;              ///< URDF robot name; empty gives a default from the back model.
   SubjectMeasurements measured;  ///< optional overrides of the height-based scaling
 };
 
@@ -69,8 +69,8 @@ struct GeneratedJoint {
 
 struct GeneratedLink {
   std::string name;
-  bool massive = false;  ///< false: massless intermediate link of a multi-DOF joint.
-  double mass = 0.0;     ///< kg
+  bool massive = false;                               ///< false: massless intermediate link of a multi-DOF joint.
+  double mass = 0.0;                                  ///< kg
   Eigen::Vector3d com = Eigen::Vector3d::Zero();      ///< In the link frame.
   Eigen::Vector3d inertia = Eigen::Vector3d::Zero();  ///< Principal Ixx Iyy Izz about the COM.
 };
@@ -110,8 +110,7 @@ FullBodyDescription describeFullBody(const SubjectSpec& subject);
 std::string toUrdf(const FullBodyDescription& description);
 
 /// YAML marker set of a description; `model_file` is written as the `model:` entry.
-std::string toMarkerSetYaml(const FullBodyDescription& description,
-                            const std::string& model_file);
+std::string toMarkerSetYaml(const FullBodyDescription& description, const std::string& model_file);
 
 /// describeFullBody + toUrdf.
 std::string generateFullBodyUrdf(const SubjectSpec& subject);

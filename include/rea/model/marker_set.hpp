@@ -12,16 +12,16 @@ namespace rea::model {
 
 struct MarkerDef {
   std::string name;
-  std::string body;        // URDF link name (may be a link merged into a body)
+  std::string body;                            // URDF link name (may be a link merged into a body)
   Vec3<double> offset = Vec3<double>::Zero();  // m, in the link frame
-  std::string group;       // report group: pelvis, thigh, shank, foot, arm, trunk (inferred
-                           // from the body name when the file gives none)
-  bool static_only = false;  // present only in the static trial (e.g. medial knee markers)
+  std::string group;                           // report group: pelvis, thigh, shank, foot, arm, trunk (inferred
+                                               // from the body name when the file gives none)
+  bool static_only = false;                    // present only in the static trial (e.g. medial knee markers)
 };
 
 struct MarkerSet {
-  std::string source;   // file it came from, for messages
-  std::string model;    // the URDF it was made for (informational)
+  std::string source;  // file it came from, for messages
+  std::string model;   // the URDF it was made for (informational)
   std::vector<MarkerDef> markers;
 
   /// Index by name, or -1.

@@ -17,8 +17,7 @@ namespace rea::model {
 /// and what was expected. Control bytes in the message are escaped.
 class ModelError : public std::runtime_error {
  public:
-  explicit ModelError(const std::string& what)
-      : std::runtime_error(io::escapeControlBytes(what)) {}
+  explicit ModelError(const std::string& what) : std::runtime_error(io::escapeControlBytes(what)) {}
 };
 
 enum class JointType { Revolute, Prismatic };
@@ -115,8 +114,7 @@ struct Parameters {
     for (size_t i = 0; i < joints.size(); ++i)
       out.joints[i].set(joints[i].xyz.template cast<T>(), joints[i].rpy.template cast<T>());
     for (size_t i = 0; i < bodies.size(); ++i)
-      out.bodies[i].set(T(bodies[i].mass), bodies[i].com.template cast<T>(),
-                        bodies[i].inertia.template cast<T>());
+      out.bodies[i].set(T(bodies[i].mass), bodies[i].com.template cast<T>(), bodies[i].inertia.template cast<T>());
     return out;
   }
 

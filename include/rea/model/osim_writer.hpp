@@ -41,14 +41,14 @@ DisplayEllipsoid displayEllipsoid(const BodyInertia<double>& body);
 void checkOsimNames(const Model& model, const MarkerSet& markers);
 
 /// Writes toOsim(...) to `path` atomically (rea/io/atomic_file.hpp): whole or not at all.
-void saveOsim(const Model& model, const Parameters<double>& params, const MarkerSet& markers,
-              const std::string& path, const std::string& comment = "");
+void saveOsim(const Model& model, const Parameters<double>& params, const MarkerSet& markers, const std::string& path,
+              const std::string& comment = "");
 
 /// One ExternalForce of an OpenSim ExternalLoads file: force and point in the ground frame,
 /// columns <prefix>force_v{x,y,z}, <prefix>point_p{x,y,z}, <prefix>torque_{x,y,z}.
 struct OsimExternalForce {
-  std::string name;    ///< the force's name (and column prefix without the trailing '_')
-  std::string link;    ///< the URDF link it acts on
+  std::string name;  ///< the force's name (and column prefix without the trailing '_')
+  std::string link;  ///< the URDF link it acts on
 };
 
 /// ExternalLoads XML naming `data_file` (a .sto beside it) with one ExternalForce per entry,

@@ -16,8 +16,7 @@ namespace rea::model {
 /// `comment` goes into an XML comment at the top ("--" is broken up, as XML requires).
 /// Throws ModelError when the joints are not in the depth-first order the loader would give
 /// them (the coordinates would come back reordered) or params does not fit the model.
-std::string toUrdf(const Model& model, const Parameters<double>& params,
-                   const std::string& comment = "");
+std::string toUrdf(const Model& model, const Parameters<double>& params, const std::string& comment = "");
 
 /// Writes toUrdf(...) to `path` atomically (rea/io/atomic_file.hpp): whole or not at all.
 void saveUrdf(const Model& model, const Parameters<double>& params, const std::string& path,

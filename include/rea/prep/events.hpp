@@ -16,28 +16,27 @@
 namespace rea::prep {
 
 struct EventOptions {
-  double threshold_n = 20.0;  ///< vertical force above this is contact
-  double minContact_s = 0.05; ///< shorter contacts are rejected as noise
-  double minGap_s = 0.02;     ///< shorter unloaded dips inside a contact are bridged
-  int upAxis = 1;             ///< model frame: Y up
+  double threshold_n = 20.0;   ///< vertical force above this is contact
+  double minContact_s = 0.05;  ///< shorter contacts are rejected as noise
+  double minGap_s = 0.02;      ///< shorter unloaded dips inside a contact are bridged
+  int upAxis = 1;              ///< model frame: Y up
 };
 
 struct Contact {
-  double start = 0, end = 0;       ///< s: first and last loaded sample
-  bool hasHeelStrike = false;      ///< false if the contact begins at the start of the data
-  bool hasToeOff = false;          ///< false if it lasts to the end of the data
+  double start = 0, end = 0;   ///< s: first and last loaded sample
+  bool hasHeelStrike = false;  ///< false if the contact begins at the start of the data
+  bool hasToeOff = false;      ///< false if it lasts to the end of the data
 };
 
 struct FootEvents {
-  std::string body;   ///< e.g. calcn_r
-  std::string load;   ///< the AppliedForce name
+  std::string body;  ///< e.g. calcn_r
+  std::string load;  ///< the AppliedForce name
   std::vector<Contact> contacts;
   std::vector<double> heelStrikes, toeOffs;  ///< s, ascending
 };
 
 /// Events of every load in `loads` (one FootEvents per AppliedForce, same order).
-std::vector<FootEvents> detectGaitEvents(const io::GroundReactions& loads,
-                                         const EventOptions& options = {});
+std::vector<FootEvents> detectGaitEvents(const io::GroundReactions& loads, const EventOptions& options = {});
 
 /// Analysed time window [start, end] in seconds.
 struct Window {
@@ -47,7 +46,7 @@ struct Window {
 };
 
 struct CycleRequest {
-  std::string foot = "first";  ///< "right", "left", "first" (earliest complete), or a body name
+  std::string foot = "first";               ///< "right", "left", "first" (earliest complete), or a body name
   double markersStart = 0, markersEnd = 0;  ///< the cycle must lie inside both ranges
   double forcesStart = 0, forcesEnd = 0;
   /// Also require every foot to have at least one contact overlapping the cycle and no NaN

@@ -76,16 +76,14 @@ class ZeroLagLowpass {
 /// Filters every marker coordinate in place (gaps stay NaN). Warns per marker with runs too
 /// short to filter. cutoff_hz <= 0 does nothing. Throws std::invalid_argument for a cutoff at
 /// or above the Nyquist frequency of the markers.
-void filterMarkers(io::MarkerTable& markers, int order, double cutoff_hz,
-                   Warnings* warnings = nullptr);
+void filterMarkers(io::MarkerTable& markers, int order, double cutoff_hz, Warnings* warnings = nullptr);
 
 /// Filters force and torque of every load in place, and the point (COP) only over the samples
 /// where `loaded[i][k]` is true (the COP is meaningless elsewhere). Pass an empty `loaded` to
 /// filter the point everywhere. The sample rate is taken from the times (they must be uniform
 /// to 1 %, else std::invalid_argument).
 void filterGroundReactions(io::GroundReactions& loads, int order, double cutoff_hz,
-                           const std::vector<std::vector<bool>>& loaded = {},
-                           Warnings* warnings = nullptr);
+                           const std::vector<std::vector<bool>>& loaded = {}, Warnings* warnings = nullptr);
 
 /// Mean sample rate of a uniformly sampled time vector; throws std::invalid_argument naming
 /// `what` if a time is off the uniform grid by more than max(1 % of a step, 0.5 ms: rounded

@@ -32,7 +32,6 @@ std::string headingWarning(const std::string& what, const Eigen::Vector3d& anter
 /// A warning (or "") when a direction that should point up (`what`: e.g. the pelvis superior
 /// axis, the mean ground reaction) is more than 45 deg from model +Y: names the lab axis it
 /// points along, i.e. what lab_frame.up the data suggest.
-std::string upWarning(const std::string& what, const Eigen::Vector3d& up_model,
-                      const Eigen::Matrix3d& lab_to_model);
+std::string upWarning(const std::string& what, const Eigen::Vector3d& up_model, const Eigen::Matrix3d& lab_to_model);
 
 }  // namespace rea::prep

@@ -58,9 +58,8 @@ class FrameIk {
   /// Binds the marker set to the measured names (markers not in `trial_names`, static-only
   /// markers and zero-weight markers are not tracked). Throws ModelError if fewer than three
   /// markers can be tracked or a marker's body is unknown.
-  FrameIk(const model::Model& model, const model::MarkerSet& markers,
-          const std::vector<std::string>& trial_names, const MarkerWeights& weights,
-          const IkOptions& options = {});
+  FrameIk(const model::Model& model, const model::MarkerSet& markers, const std::vector<std::string>& trial_names,
+          const MarkerWeights& weights, const IkOptions& options = {});
 
   /// Solves one frame (3 x trial markers, metres, NaN = missing) from the warm start q
   /// (full coordinates; updated in place). Needs at least 3 present markers... else leaves q.
@@ -77,8 +76,8 @@ class FrameIk {
   const model::Model& model() const { return model_; }
 
  private:
-  IkFrameResult solveSubset(const Eigen::Matrix3Xd& frame, VecX<double>& q,
-                            const std::vector<int>& free_coordinates, bool root_markers_only) const;
+  IkFrameResult solveSubset(const Eigen::Matrix3Xd& frame, VecX<double>& q, const std::vector<int>& free_coordinates,
+                            bool root_markers_only) const;
 
   const model::Model& model_;
   std::vector<IkMarker> markers_;
@@ -94,7 +93,6 @@ struct RigidFit {
   std::vector<double> errors;
   bool ok = false;  // false with fewer than three non-collinear points
 };
-RigidFit fitRigidBody(const std::vector<Vec3<double>>& local,
-                      const std::vector<Vec3<double>>& measured);
+RigidFit fitRigidBody(const std::vector<Vec3<double>>& local, const std::vector<Vec3<double>>& measured);
 
 }  // namespace rea::prep

@@ -49,10 +49,10 @@ struct BestCaseRow {
 };
 
 struct IkRunResult {
-  IkSequence sequence;              // errors against the filtered markers (the IK targets)
-  IkSequence raw;                   // the same solution, errors against the unfiltered markers
-  IkSequence static_offsets;        // the first pass, before refine_offsets (if any)
-  model::MarkerSet marker_set;      // the marker set of `sequence` (refined if asked)
+  IkSequence sequence;          // errors against the filtered markers (the IK targets)
+  IkSequence raw;               // the same solution, errors against the unfiltered markers
+  IkSequence static_offsets;    // the first pass, before refine_offsets (if any)
+  model::MarkerSet marker_set;  // the marker set of `sequence` (refined if asked)
   std::vector<BestCaseRow> best_case;
   double seconds = 0.0;  // wall time of the IK solve
   double model_mass = 0.0;

@@ -12,14 +12,14 @@
 namespace rea::prep {
 
 struct IkSequence {
-  std::vector<std::string> coordinates;   // model coordinate names
-  std::vector<bool> rotational;           // revolute coordinates (degrees in .mot)
+  std::vector<std::string> coordinates;  // model coordinate names
+  std::vector<bool> rotational;          // revolute coordinates (degrees in .mot)
   Eigen::VectorXd times;
-  Eigen::MatrixXd q;                      // frames x coordinates (rad, m)
-  std::vector<std::string> markers;       // tracked markers
-  std::vector<std::string> groups;        // their segment groups
-  Eigen::MatrixXd errors;                 // frames x markers, m (NaN: missing)
-  Eigen::MatrixXd model_markers;          // frames x 3·markers, m (lab frame)
+  Eigen::MatrixXd q;                 // frames x coordinates (rad, m)
+  std::vector<std::string> markers;  // tracked markers
+  std::vector<std::string> groups;   // their segment groups
+  Eigen::MatrixXd errors;            // frames x markers, m (NaN: missing)
+  Eigen::MatrixXd model_markers;     // frames x 3·markers, m (lab frame)
   int unconverged_frames = 0;
 };
 
@@ -38,9 +38,9 @@ IkSequence errorsAgainst(const IkSequence& seq, const io::MarkerTable& table);
 
 /// RMS and maximum marker distance error of one set of markers over a trial.
 struct ErrorStats {
-  double rms = 0.0;             // over all present (frame, marker) samples, m
-  double max = 0.0;             // largest single marker error, m
-  double worst_frame_rms = 0.0; // largest per-frame RMS, m
+  double rms = 0.0;              // over all present (frame, marker) samples, m
+  double max = 0.0;              // largest single marker error, m
+  double worst_frame_rms = 0.0;  // largest per-frame RMS, m
   int samples = 0;
 };
 
@@ -55,17 +55,15 @@ ErrorStats markerStats(const IkSequence& seq, const std::vector<std::string>& na
 /// Per-frame errors (frames x names) when the named markers of one body are fitted as an
 /// isolated free rigid body to the measurements (Söderkvist & Wedin), using the marker set's
 /// offsets as the body-fixed geometry: the best any model could track them.
-Eigen::MatrixXd freeBodyErrors(const FrameIk& ik, const io::MarkerTable& table,
-                               const std::vector<std::string>& names);
+Eigen::MatrixXd freeBodyErrors(const FrameIk& ik, const io::MarkerTable& table, const std::vector<std::string>& names);
 ErrorStats statsOf(const Eigen::MatrixXd& errors);
 
 /// Re-estimates the body-frame offsets of the named markers from a solved trial: with the body
 /// poses fixed, the least-squares offset is the mean over present frames of R_bᵀ (x − p_b).
 /// For markers whose static-trial placement does not represent the motion (acromion markers
 /// over a scapula that a T-pose static trial elevates). Throws ModelError for unknown names.
-model::MarkerSet refineMarkerOffsets(const model::Model& model, const model::MarkerSet& set,
-                                     const IkSequence& seq, const io::MarkerTable& table,
-                                     const std::vector<std::string>& names);
+model::MarkerSet refineMarkerOffsets(const model::Model& model, const model::MarkerSet& set, const IkSequence& seq,
+                                     const io::MarkerTable& table, const std::vector<std::string>& names);
 
 /// Writes q as an OpenSim .mot (rotational coordinates in degrees), atomically.
 /// `program` names the command that wrote it (the storage's first header line).

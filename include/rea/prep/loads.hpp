@@ -35,23 +35,19 @@ void freeMomentsAtCop(io::GroundReactions& loads, const LoadedFlags& loaded, con
 /// Sets force and torque to zero where unloaded, and the COP to the last loaded COP (before
 /// the first contact: the first loaded COP). A NaN COP at a loaded sample (e.g. a C3D plate
 /// below its own threshold) is held the same way. A load never loaded gets COP 0 and a warning.
-void maskUnloaded(io::GroundReactions& loads, const LoadedFlags& loaded,
-                  Warnings* warnings = nullptr);
+void maskUnloaded(io::GroundReactions& loads, const LoadedFlags& loaded, Warnings* warnings = nullptr);
 
 /// Linear interpolation of every load onto `times` (which must lie inside the data: error
 /// otherwise, with 1e-4 s of slack for rounded time columns). Anti-aliasing: if `times` is
 /// coarser than the data and the data were not low-passed below the new Nyquist frequency
 /// (filtered_below_hz <= 0 or >= it), a copy is first low-passed at 0.5 x the new Nyquist
 /// (8th-order zero lag) and a warning says so. Throws io::InputError.
-io::GroundReactions resampleGroundReactions(const io::GroundReactions& loads,
-                                            const Eigen::VectorXd& times,
-                                            double filtered_below_hz,
-                                            Warnings* warnings = nullptr);
+io::GroundReactions resampleGroundReactions(const io::GroundReactions& loads, const Eigen::VectorXd& times,
+                                            double filtered_below_hz, Warnings* warnings = nullptr);
 
 /// Loaded flags on a new grid: at a source sample its flag, between samples loaded if either
 /// neighbour is (the interpolated force is non-zero there).
-LoadedFlags resampleLoaded(const LoadedFlags& loaded, const Eigen::VectorXd& from,
-                           const Eigen::VectorXd& to);
+LoadedFlags resampleLoaded(const LoadedFlags& loaded, const Eigen::VectorXd& from, const Eigen::VectorXd& to);
 
 /// Linear interpolation of the columns of `values` (3 x from.size()) at `to` (inside `from`).
 Eigen::Matrix3Xd interpolateColumns(const Eigen::VectorXd& from, const Eigen::Matrix3Xd& values,

@@ -21,8 +21,7 @@ std::string lowerExtension(const std::string& path);
 io::MarkerTable readMarkerFile(const std::string& path, Warnings* warnings = nullptr);
 /// Same, masking coordinates beyond `ranges` as missing with a warning (the overload above
 /// uses the default ranges).
-io::MarkerTable readMarkerFile(const std::string& path, Warnings* warnings,
-                               const io::PlausibleRanges& ranges);
+io::MarkerTable readMarkerFile(const std::string& path, Warnings* warnings, const io::PlausibleRanges& ranges);
 
 /// Removes markers that are missing (NaN) in every frame, with one warning naming them
 /// (`where` says which data, e.g. the file). Returns the names removed.
@@ -30,8 +29,7 @@ std::vector<std::string> dropMissingMarkers(io::MarkerTable& markers, const std:
                                             Warnings* warnings = nullptr);
 
 /// One warning per marker with missing frames: how many, and the first few gap intervals.
-void reportGaps(const io::MarkerTable& markers, const std::string& where,
-                Warnings* warnings = nullptr);
+void reportGaps(const io::MarkerTable& markers, const std::string& where, Warnings* warnings = nullptr);
 
 /// Compares trial markers with the names a marker set knows. Unknown trial markers and known
 /// markers absent from the trial each give one warning listing them; no marker in common

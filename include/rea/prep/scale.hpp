@@ -98,7 +98,7 @@ struct ScaleLandmarks {
 
 /// Rotation from the lab frame of the trial into the model world (X forward, Y up, Z right).
 struct LabFrame {
-  std::string up = "Y";       ///< X, Y, Z, -X, -Y, -Z
+  std::string up = "Y";  ///< X, Y, Z, -X, -Y, -Z
   std::string forward = "X";
   Eigen::Matrix3d worldFromLab() const;  ///< throws ScaleError if not orthogonal
 };
@@ -126,26 +126,26 @@ struct MotionForces {
 
 /// scale.motion_trial: calibration from a motion trial (see the file comment).
 struct MotionTrial {
-  std::string markers;  ///< .trc / .c3d
-  std::string where;    ///< config location of motion_trial.markers
+  std::string markers;                     ///< .trc / .c3d
+  std::string where;                       ///< config location of motion_trial.markers
   double start_s = -1e300, end_s = 1e300;  ///< span searched and fitted (frames: {start, end})
   std::string frames_where;
-  bool standing_auto = true;       ///< standing: auto (default) | off
-  double standing_min_s = 1.0;     ///< shortest still span used as the static
-  double standing_motion_mm = 5.0; ///< stillness: every marker's RMS motion over the span
-  int max_frames = 60;             ///< frames of the multi-frame fit, evenly spread over the span
-  int iterations = 30;             ///< at most this many pose/offset alternations
-  double tolerance_mm = 0.1;       ///< stop once no offset moves more than this
+  bool standing_auto = true;        ///< standing: auto (default) | off
+  double standing_min_s = 1.0;      ///< shortest still span used as the static
+  double standing_motion_mm = 5.0;  ///< stillness: every marker's RMS motion over the span
+  int max_frames = 60;              ///< frames of the multi-frame fit, evenly spread over the span
+  int iterations = 30;              ///< at most this many pose/offset alternations
+  double tolerance_mm = 0.1;        ///< stop once no offset moves more than this
   std::optional<MotionForces> forces;
 };
 
 struct ScaleConfig {
-  std::string source;  ///< config file
+  std::string source;        ///< config file
   std::string static_trial;  ///< empty with a motion trial
   std::optional<MotionTrial> motion;
   std::string marker_set;
-  model::SubjectSpec subject;          ///< height, sex, back model, name (mass below)
-  std::optional<double> mass_kg;       ///< given in the config, else force plates
+  model::SubjectSpec subject;     ///< height, sex, back model, name (mass below)
+  std::optional<double> mass_kg;  ///< given in the config, else force plates
   std::optional<ForcePlateMass> force_plates;
   LabFrame lab;
   double start_s = -1e300, end_s = 1e300;  ///< time range to average
@@ -155,7 +155,7 @@ struct ScaleConfig {
   std::string placement_trial;
   double placement_start_s = -1e300, placement_end_s = 1e300;
   std::string placement_frames_where;
-  double placement_warn_mm = 10.0;  ///< marker moved on its segment between the two statics
+  double placement_warn_mm = 10.0;     ///< marker moved on its segment between the two statics
   double static_motion_warn_mm = 5.0;  ///< RMS marker motion over the averaged frames
   double plausible_fraction = 0.30;    ///< lengths/widths beyond +-30 % of the generic model
   ScaleLandmarks landmarks;
@@ -208,8 +208,9 @@ Eigen::Vector3d hipCentreBell1990(double pelvis_width_m, bool right);
 
 /// Landmarks of the averaged static frame, model world coordinates (m).
 struct StaticLandmarks {
-  std::map<std::string, Eigen::Vector3d> points;  ///< hip_r, knee_r, ankle_r, heel_r, toe_r, shoulder_r, elbow_r, wrist_r, ..., head_top
-  std::map<std::string, double> widths;           ///< knee_r, ankle_r, elbow_r, wrist_r, ...
+  std::map<std::string, Eigen::Vector3d>
+      points;  ///< hip_r, knee_r, ankle_r, heel_r, toe_r, shoulder_r, elbow_r, wrist_r, ..., head_top
+  std::map<std::string, double> widths;  ///< knee_r, ankle_r, elbow_r, wrist_r, ...
   PelvisFrame pelvis;
   std::vector<std::string> notes;  ///< how each was obtained, for the report
 };
@@ -218,8 +219,8 @@ struct StaticLandmarks {
 
 struct MarkerResidual {
   std::string name;
-  double before = 0.0;  ///< m: scaled model with prior offsets, fitted pose
-  double after = 0.0;   ///< m: RMS over the static frames, calibrated model and offsets
+  double before = 0.0;          ///< m: scaled model with prior offsets, fitted pose
+  double after = 0.0;           ///< m: RMS over the static frames, calibrated model and offsets
   bool virtual_marker = false;  ///< a joint-centre target of the pose fit
 };
 
@@ -251,26 +252,27 @@ struct LengthSpread {
 /// What a motion-trial calibration used and how well it fitted.
 /// A functional hinge (knee or ankle) fitted over the frames of a motion trial.
 struct FunctionalJoint {
-  std::string joint;                 ///< knee_r, ankle_l, ...
+  std::string joint;                          ///< knee_r, ankle_l, ...
   std::vector<std::string> proximal, distal;  ///< the two clusters' markers
-  double residual_m = 0.0;           ///< RMS distance between the axis point seen from each cluster
-  double hinge_ratio = 0.0;          ///< smallest / second-smallest singular value: 0 = a perfect hinge
-  double axis_offset_m = 0.0;        ///< centre minus anchor along the axis (knee: the hip centre's foot on it; ankle: its point nearest the heel-toe line)
+  double residual_m = 0.0;                    ///< RMS distance between the axis point seen from each cluster
+  double hinge_ratio = 0.0;                   ///< smallest / second-smallest singular value: 0 = a perfect hinge
+  double axis_offset_m =
+      0.0;  ///< centre minus anchor along the axis (knee: the hip centre's foot on it; ankle: its point nearest the heel-toe line)
   int frames = 0;
 };
 
 struct MotionFit {
   enum class Source { Standing, Motion } source = Source::Motion;
-  double span_start = 0.0, span_end = 0.0;  ///< the standing span, or the frames fitted
-  std::vector<double> frame_times;          ///< times of the frames fitted (multi-frame fit)
-  int frames_skipped = 0;                   ///< frames in the span lacking a landmark marker
+  double span_start = 0.0, span_end = 0.0;      ///< the standing span, or the frames fitted
+  std::vector<double> frame_times;              ///< times of the frames fitted (multi-frame fit)
+  int frames_skipped = 0;                       ///< frames in the span lacking a landmark marker
   std::map<std::string, LengthSpread> lengths;  ///< per-frame landmark lengths
   int iterations = 0;
   double last_offset_change_m = 0.0;  ///< largest offset change in the last alternation
   bool converged = false;
-  std::string standing_note;          ///< the standing search's outcome
+  std::string standing_note;                ///< the standing search's outcome
   std::map<std::string, double> group_rms;  ///< after: RMS per segment group (reportGroups)
-  std::string mass_note;              ///< plate mass: samples used, stances left out
+  std::string mass_note;                    ///< plate mass: samples used, stances left out
   std::vector<FunctionalJoint> functional;
 };
 
@@ -285,8 +287,8 @@ struct ScaleResult {
   std::string urdf;
   model::MarkerSet markers;  ///< calibrated marker set
   std::vector<MarkerResidual> residuals;
-  std::vector<std::string> moved, kept;  ///< marker names: offsets re-measured / priors kept
-  std::vector<std::string> unused_markers;  ///< static markers neither landmarks nor in the set
+  std::vector<std::string> moved, kept;          ///< marker names: offsets re-measured / priors kept
+  std::vector<std::string> unused_markers;       ///< static markers neither landmarks nor in the set
   std::vector<PlacementShift> placement_shifts;  ///< empty without a placement trial
   std::vector<PlausibilityCheck> plausibility;
   double heading_deg = 0.0;  ///< subject heading in the static trial, from the configured forward

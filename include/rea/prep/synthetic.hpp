@@ -54,8 +54,8 @@ namespace rea::prep {
 
 struct SyntheticOptions {
   double rate_hz = 100.0;
-  int static_frames = 100;          ///< 1 s at 100 Hz
-  double noise_mm = 1.0;            ///< standard deviation per axis of white Gaussian noise
+  int static_frames = 100;  ///< 1 s at 100 Hz
+  double noise_mm = 1.0;    ///< standard deviation per axis of white Gaussian noise
   std::uint64_t seed = 1;
   double cycles = 2.0;              ///< walking trial length in gait cycles
   double period_s = 1.1;            ///< gait cycle period T
@@ -65,13 +65,13 @@ struct SyntheticOptions {
   /// Soft-tissue-like artefact: per marker and axis, a sinusoid of 0.3-1.5 Hz with random
   /// phase and this amplitude (mm), added to the walking trial only. 0 = off.
   double soft_tissue_mm = 0.0;
-  double start_x_m = 0.0;           ///< pelvis X at t = 0 of the walking trial
+  double start_x_m = 0.0;  ///< pelvis X at t = 0 of the walking trial
 };
 
 /// One term table row: a coordinate's Fourier series in the gait phase.
 struct GaitSeries {
-  std::string coordinate;  ///< right-side name (or a central one: pelvis_*, lumbar_*)
-  double mean = 0.0;       ///< deg for angles, m for translations
+  std::string coordinate;       ///< right-side name (or a central one: pelvis_*, lumbar_*)
+  double mean = 0.0;            ///< deg for angles, m for translations
   std::vector<double> cos_sin;  ///< a_1, b_1, a_2, b_2, ... (same unit)
   bool angle = true;
 };
@@ -81,18 +81,15 @@ const std::vector<GaitSeries>& gaitSeries();
 
 /// Pelvis height (pelvis_ty) at which the lowest marker of the standing pose is 20 mm above
 /// the floor (y = 0).
-double standingPelvisHeight(const model::Model& model, const model::MarkerSet& set,
-                            const SyntheticOptions& options);
+double standingPelvisHeight(const model::Model& model, const model::MarkerSet& set, const SyntheticOptions& options);
 
 /// Standing pose: everything 0 except the pelvis height (standingPelvisHeight), the arms
 /// abducted and the elbows slightly flexed (SyntheticOptions).
-Eigen::VectorXd standingPose(const model::Model& model, const model::MarkerSet& set,
-                             const SyntheticOptions& options);
+Eigen::VectorXd standingPose(const model::Model& model, const model::MarkerSet& set, const SyntheticOptions& options);
 
 /// Gait pose at time t (rad, m) in the model's coordinate order; `standing_height` from
 /// standingPelvisHeight.
-Eigen::VectorXd gaitPose(const model::Model& model, double t, const SyntheticOptions& options,
-                         double standing_height);
+Eigen::VectorXd gaitPose(const model::Model& model, double t, const SyntheticOptions& options, double standing_height);
 
 /// The gait's coordinates, rates and accelerations at time t: analytic time derivatives of the
 /// series gaitPose evaluates (q equals gaitPose's). Periodic in t with period_s except
@@ -100,8 +97,7 @@ Eigen::VectorXd gaitPose(const model::Model& model, double t, const SyntheticOpt
 struct GaitState {
   Eigen::VectorXd q, qd, qdd;
 };
-GaitState gaitState(const model::Model& model, double t, const SyntheticOptions& options,
-                    double standing_height);
+GaitState gaitState(const model::Model& model, double t, const SyntheticOptions& options, double standing_height);
 
 /// Noise-free world positions (3 x markers) of the named markers at pose q.
 Eigen::Matrix3Xd markerPositions(const model::Model& model, const model::MarkerSet& set,
@@ -153,15 +149,14 @@ LandmarkRules landmarkRules(const ScaleLandmarks& landmarks);
 ///    together until it gives the model's hip centres.
 /// Markers or joints a rule names that the set or model lacks leave that rule unapplied.
 /// `moved_mm` receives, per moved marker, how far it moved.
-model::MarkerSet alignLandmarks(const model::Model& model, const model::MarkerSet& set,
-                                const LandmarkRules& rules = {},
+model::MarkerSet alignLandmarks(const model::Model& model, const model::MarkerSet& set, const LandmarkRules& rules = {},
                                 std::vector<std::pair<std::string, double>>* moved_mm = nullptr);
 
 struct SyntheticTrials {
-  io::MarkerTable static_trial;   ///< all markers, m
-  io::MarkerTable walk;           ///< dynamic markers only, m
-  Eigen::VectorXd static_q;       ///< true standing pose (rad, m)
-  io::Storage truth;              ///< true walking coordinates, degrees for revolute ones
+  io::MarkerTable static_trial;  ///< all markers, m
+  io::MarkerTable walk;          ///< dynamic markers only, m
+  Eigen::VectorXd static_q;      ///< true standing pose (rad, m)
+  io::Storage truth;             ///< true walking coordinates, degrees for revolute ones
 };
 
 /// The standing trial alone (every marker, the noise of `options.seed`): generateSyntheticTrials's
@@ -183,7 +178,7 @@ struct CoordinateDifference {
   bool rotational = true;  ///< rms/max in degrees; otherwise in mm
   double rms = 0.0;
   double max = 0.0;
-  double mean = 0.0;       ///< estimate - truth, mean (a constant offset shows here)
+  double mean = 0.0;  ///< estimate - truth, mean (a constant offset shows here)
   int samples = 0;
 };
 
@@ -192,8 +187,7 @@ struct CoordinateDifference {
 /// when `translational` lists it or, when that list is empty, when its name ends in _tx, _ty
 /// or _tz; rotational columns are compared in degrees (converted when a file is in radians),
 /// translational ones in mm. Throws io::InputError when no column or no time is shared.
-std::vector<CoordinateDifference> compareStorages(const io::Storage& truth,
-                                                  const io::Storage& estimate,
+std::vector<CoordinateDifference> compareStorages(const io::Storage& truth, const io::Storage& estimate,
                                                   const std::vector<std::string>& translational = {});
 
 /// A table of the differences, one line per coordinate, plus the RMS over the rotational ones.

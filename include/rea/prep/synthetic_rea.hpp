@@ -40,28 +40,26 @@ namespace rea::prep {
 /// Perturbation bounds (uniform in ±bound), defaults from the REA's Mod-4 bounds.
 struct PerturbationOptions {
   std::uint64_t seed = 2015;
-  double mass_frac = 0.05;      ///< each body with mass > 0
-  double inertia_frac = 0.05;   ///< each principal (diagonal, body-frame) inertia
-  double com_m = 0.003;         ///< centre of mass, per axis
-  double joint_xyz_m = 0.003;   ///< origins of `joints`, per axis
-  double joint_rpy_deg = 3.0;   ///< origins of `joints`, per angle
+  double mass_frac = 0.05;     ///< each body with mass > 0
+  double inertia_frac = 0.05;  ///< each principal (diagonal, body-frame) inertia
+  double com_m = 0.003;        ///< centre of mass, per axis
+  double joint_xyz_m = 0.003;  ///< origins of `joints`, per axis
+  double joint_rpy_deg = 3.0;  ///< origins of `joints`, per angle
   /// The joints whose origin (placing the joint in its parent) is perturbed; names the model
   /// lacks are skipped.
-  std::vector<std::string> joints = {"hip_flexion_r",  "hip_flexion_l",  "knee_angle_r",
-                                     "knee_angle_l",   "ankle_angle_r",  "ankle_angle_l",
-                                     "subtalar_angle_r", "subtalar_angle_l"};
+  std::vector<std::string> joints = {"hip_flexion_r", "hip_flexion_l", "knee_angle_r",     "knee_angle_l",
+                                     "ankle_angle_r", "ankle_angle_l", "subtalar_angle_r", "subtalar_angle_l"};
 };
 
 /// The nominal parameters of `model` perturbed within `options` (deterministic in the seed).
-model::Parameters<double> perturbParameters(const model::Model& model,
-                                            const PerturbationOptions& options = {});
+model::Parameters<double> perturbParameters(const model::Model& model, const PerturbationOptions& options = {});
 
 // ------------------------------------------------------------------ ground reactions
 
 struct ContactSchedule {
-  double left_strike = 0.5;     ///< phase of the left heel strike
-  double double_support = 0.12; ///< phase length of each double support
-  double strike_share = 0.15;   ///< share of the force a foot takes at its heel strike
+  double left_strike = 0.5;      ///< phase of the left heel strike
+  double double_support = 0.12;  ///< phase length of each double support
+  double strike_share = 0.15;    ///< share of the force a foot takes at its heel strike
   /// Share the trailing foot still carries at its toe-off, dropped at once: every loaded
   /// sample stays far above the conditioning's 20 N contact threshold, so no load is masked
   /// and the conditioned trial stays consistent with the true model (a ramp to zero lost the
@@ -77,9 +75,8 @@ std::pair<bool, bool> footInStance(double phi, const ContactSchedule& schedule);
 /// The lab wrench [moment about the origin; force] the ground must apply for the motion
 /// (q, q̇, q̈) of `params`: rootWrench of the root rows A q̈ + b with no external load.
 Vec6<double> requiredGroundWrench(const model::Model& model, const model::Parameters<double>& params,
-                                  dynamics::Data<double>& data, const Eigen::VectorXd& q,
-                                  const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd,
-                                  const Vec3<double>& gravity);
+                                  dynamics::Data<double>& data, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                  const Eigen::VectorXd& qdd, const Vec3<double>& gravity);
 
 /// One sample of both feet's loads (index 0 right, 1 left), lab frame.
 struct FootLoadSample {
@@ -90,14 +87,12 @@ struct FootLoadSample {
 /// Splits `wrench` between the feet: right share alpha_r, COPs nominal[i] (y = 0) + d, vertical
 /// free moments alpha_i tau_y (see the file comment). Throws std::domain_error unless the
 /// vertical force is positive.
-FootLoadSample distributeGroundWrench(const Vec6<double>& wrench, const Vec3<double> nominal[2],
-                                      double alpha_r);
+FootLoadSample distributeGroundWrench(const Vec6<double>& wrench, const Vec3<double> nominal[2], double alpha_r);
 
 /// max |A q̈ + b| of the root rows with the sample's loads applied to bodies (right, left).
 double rootResidualWithLoads(const model::Model& model, const model::Parameters<double>& params,
-                             dynamics::Data<double>& data, const Eigen::VectorXd& q,
-                             const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd,
-                             const Vec3<double>& gravity, const FootLoadSample& loads,
+                             dynamics::Data<double>& data, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                             const Eigen::VectorXd& qdd, const Vec3<double>& gravity, const FootLoadSample& loads,
                              const int bodies[2]);
 
 // ------------------------------------------------------------------ trials
@@ -105,12 +100,12 @@ double rootResidualWithLoads(const model::Model& model, const model::Parameters<
 struct ReaTrialOptions {
   std::string name = "walk";
   double speed_m_s = 1.3;
-  double period_s = 1.1;        ///< period * rates must be whole numbers of samples
-  double lead_s = 0.1;          ///< data before the first right heel strike
-  double cycles = 1.6;          ///< data after it, in gait cycles
+  double period_s = 1.1;  ///< period * rates must be whole numbers of samples
+  double lead_s = 0.1;    ///< data before the first right heel strike
+  double cycles = 1.6;    ///< data after it, in gait cycles
   double marker_rate_hz = 100.0;
   double force_rate_hz = 1000.0;
-  double noise_mm = 1.0;        ///< Gaussian marker noise per axis
+  double noise_mm = 1.0;  ///< Gaussian marker noise per axis
   std::uint64_t seed = 1;
   /// The nominal centre-of-pressure point in each calcn frame (the z sign flipped for the
   /// left foot), projected on the floor: under the midfoot, about halfway from the heel marker
@@ -123,20 +118,19 @@ struct ReaTrialOptions {
 
 struct ReaTrial {
   std::string name;
-  io::MarkerTable markers;        ///< dynamic markers, m, with noise
-  io::GroundReactions loads;      ///< "right" on calcn_r, "left" on calcn_l, lab frame
-  io::Storage truth;              ///< true coordinates at the marker frames, degrees
-  double heel_strike_s = 0.0;     ///< trial time of the first right heel strike (phi = 0)
+  io::MarkerTable markers;     ///< dynamic markers, m, with noise
+  io::GroundReactions loads;   ///< "right" on calcn_r, "left" on calcn_l, lab frame
+  io::Storage truth;           ///< true coordinates at the marker frames, degrees
+  double heel_strike_s = 0.0;  ///< trial time of the first right heel strike (phi = 0)
   double period_s = 0.0;
-  double max_cop_offset_m = 0.0;  ///< largest |d| over the stance samples
-  double max_root_residual = 0.0; ///< largest root residual with the loads applied (N, N m)
+  double max_cop_offset_m = 0.0;   ///< largest |d| over the stance samples
+  double max_root_residual = 0.0;  ///< largest root residual with the loads applied (N, N m)
 };
 
 /// Generates one trial of `truth_model` (the model carrying the true parameters) and the marker
 /// set. Throws std::invalid_argument for bad options, std::domain_error when the vertical force
 /// is not positive or the loads do not cancel the root residual to 1e-9.
-ReaTrial generateReaTrial(const model::Model& truth_model, const model::MarkerSet& set,
-                          const ReaTrialOptions& options);
+ReaTrial generateReaTrial(const model::Model& truth_model, const model::MarkerSet& set, const ReaTrialOptions& options);
 
 /// The ground reactions as an OpenSim .mot (right: ground_force_v*, ground_force_p*,
 /// ground_torque_*; left with prefix 1_) and its ExternalLoads XML text.

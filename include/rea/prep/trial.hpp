@@ -79,7 +79,7 @@ namespace rea::prep {
 /// Settings of a trial, as parsed from config (each `*Where` is the config location used in
 /// messages about that setting).
 struct TrialSettings {
-  std::string markersFile, forcesFile;  ///< for messages
+  std::string markersFile, forcesFile;       ///< for messages
   std::string forcesWhere = "trial.forces";  ///< config location of the force-plate bodies
   /// forces.feet: body -> its markers, to find the foot over each auto contact and the stances.
   FootMarkers autoFeet;
@@ -99,24 +99,24 @@ struct TrialSettings {
   std::string windowWhere = "window";
   bool labEvents = false;  ///< gait cycle from the C3D file's EVENT group (window.events: c3d)
   bool resampleForcesToMarkers = false;
-  bool freeMoments = true;  ///< forces.free_moments: measured (default) | none
+  bool freeMoments = true;        ///< forces.free_moments: measured (default) | none
   io::PlausibleRanges plausible;  ///< plausibility: beyond it markers are masked, loads refused
 };
 
 struct Trial {
-  io::MarkerTable markers;     ///< model frame, filtered, cropped to the window
+  io::MarkerTable markers;  ///< model frame, filtered, cropped to the window
   /// The same frames and markers as `markers`, unfiltered (as in the file, model frame): what
   /// IK errors are reported against (OpenSim reports against the file's markers).
   io::MarkerTable rawMarkers;
-  io::GroundReactions loads;   ///< model frame, filtered, masked (no NaN), cropped
-  LoadedFlags loaded;          ///< per load and sample of loads.times
+  io::GroundReactions loads;       ///< model frame, filtered, masked (no NaN), cropped
+  LoadedFlags loaded;              ///< per load and sample of loads.times
   std::vector<FootEvents> events;  ///< over the whole trial
   /// Over the whole trial, from the feet's unfiltered markers, measured against the loads (empty
   /// when no feet were known at loading: see TrialSettings::autoFeet, markerSetFeet).
   std::vector<Stance> stances;
-  bool stancesOfWholeTrial = false;  ///< stances were detected (feet known) before cropping
+  bool stancesOfWholeTrial = false;         ///< stances were detected (feet known) before cropping
   double markersStart = 0, markersEnd = 0;  ///< s: the marker data before cropping
-  std::vector<io::C3dEvent> labEvents;  ///< the C3D EVENT group, when the window uses it
+  std::vector<io::C3dEvent> labEvents;      ///< the C3D EVENT group, when the window uses it
   Window window;
   TrialSettings settings;
   bool hasForces() const { return !loads.forces.empty(); }
@@ -137,15 +137,13 @@ std::vector<std::pair<std::string, std::string>> trialFiles(const config::Config
 TrialSettings parseTrialSettings(const config::ConfigNode& trial_node);
 
 /// Conditions already-read data (lab frame) by `settings`; `loads` may have no forces.
-Trial conditionTrial(io::MarkerTable markers, io::GroundReactions loads,
-                     const TrialSettings& settings, io::Warnings* warnings = nullptr,
-                     const std::vector<io::C3dEvent>& lab_events = {});
+Trial conditionTrial(io::MarkerTable markers, io::GroundReactions loads, const TrialSettings& settings,
+                     io::Warnings* warnings = nullptr, const std::vector<io::C3dEvent>& lab_events = {});
 
 /// The first `foot` (right, left, first) gait cycle between two foot-strike events ("Foot
 /// Strike" or "Heel Strike" labels, context Right/Left) inside [start, end]; io::InputError
 /// listing the events found otherwise.
-Window cycleFromLabEvents(const std::vector<io::C3dEvent>& events, const std::string& foot,
-                          double start, double end);
+Window cycleFromLabEvents(const std::vector<io::C3dEvent>& events, const std::string& foot, double start, double end);
 
 /// window: auto. `foot` (cycle): right, left, any or a body; [start, end]: where both marker and
 /// force data are.

@@ -31,7 +31,7 @@ std::vector<std::pair<double, double>> stanceIntervals(const io::MarkerTable& ma
 /// on the ground is on a plate: the samples of the window inside an unmeasured stance
 /// (trial.stances, or detected in the window with `feet` when the trial has none) are left out.
 struct PlateMass {
-  double mass_kg = 0.0;      ///< 0 without loads or usable samples
+  double mass_kg = 0.0;  ///< 0 without loads or usable samples
   int samples_used = 0, samples_total = 0;
   std::vector<std::pair<double, double>> excluded;  ///< unmeasured stances, cut to the window
   std::vector<std::string> warnings;                ///< one per excluded stance
@@ -46,9 +46,9 @@ struct LoadWithoutFoot {
   double start = 0, end = 0;  ///< s: the part of the contact with no stance of `body`
 };
 struct ContactCheck {
-  std::vector<Stance> stances;           ///< every stance, measured or not, in time order per foot
+  std::vector<Stance> stances;  ///< every stance, measured or not, in time order per foot
   std::vector<LoadWithoutFoot> orphans;
-  std::vector<std::string> warnings;     ///< one per unmeasured stance and per orphan
+  std::vector<std::string> warnings;  ///< one per unmeasured stance and per orphan
 };
 /// Uses trial.stances when the trial detected them over the whole trial; otherwise detects them
 /// with `feet` (columns of trial.markers) in the window, measured against the window's loads.
@@ -56,8 +56,8 @@ ContactCheck checkContacts(const Trial& trial, const std::vector<FootTrack>& fee
 
 /// Per load and contact: the foot whose markers lie nearest (horizontally) to the centre of
 /// pressure at mid-contact, or "" when no foot is within 0.25 m.
-std::string footOverCop(const io::MarkerTable& markers, const std::vector<FootTrack>& feet,
-                        const Eigen::Vector3d& cop, double time);
+std::string footOverCop(const io::MarkerTable& markers, const std::vector<FootTrack>& feet, const Eigen::Vector3d& cop,
+                        double time);
 
 /// Warnings for each contact whose centre of pressure lies under another foot than the body its
 /// load is configured on.

@@ -57,7 +57,7 @@ struct StanceOptions {
 /// One interval during which a foot stands on the ground (from its markers).
 struct Stance {
   std::string body;
-  double start = 0, end = 0;     ///< s: first and last frame on the ground
+  double start = 0, end = 0;  ///< s: first and last frame on the ground
   /// m, model frame (Y up): the lowest height a marker of this foot reaches in the stance, the
   /// level of that floor or step plus the marker's height above the sole.
   double floor_height = 0;
