@@ -282,6 +282,19 @@ class Staging:
         shutil.rmtree(self.dir, ignore_errors=True)
 
 
+def write_folder(out_dir, files):
+    """{name: bytes} as the folder out_dir, whole or not at all (it replaces the old one)."""
+    stage = Staging(out_dir)
+    try:
+        for name, data in files.items():
+            with open(stage.path(name), "wb") as f:
+                f.write(data)
+        stage.commit()
+    except BaseException:
+        stage.abort()
+        raise
+
+
 def write_files_atomically(files):
     """{path: bytes}: each written to a temp file beside it, then all renamed (after all wrote)."""
     temps = []
@@ -1174,15 +1187,7 @@ def trial_report(run_dir, out_dir=None, summary_file=None, ik_motion=None):
             raise
         return os.path.join(out_dir, "index.html")
     title, files, _ = render_trial(Trial(run_dir, summary_file, ik_motion), out_dir)
-    stage = Staging(out_dir)
-    try:
-        for name, data in files.items():
-            with open(stage.path(name), "wb") as f:
-                f.write(data)
-        stage.commit()
-    except BaseException:
-        stage.abort()
-        raise
+    write_folder(out_dir, files)
     return os.path.join(out_dir, "index.html")
 
 
@@ -1534,15 +1539,7 @@ def step_report(summary_path, out_dir=None):
     stem = os.path.basename(spath)[: -len("_summary.json")] if spath.endswith("_summary.json") else "step"
     out_dir = os.path.abspath(out_dir or os.path.join(os.path.dirname(spath), "report", stem))
     title, files = (render_ik if s["step"] == "ik" else render_scale)(s, spath, out_dir)
-    stage = Staging(out_dir)
-    try:
-        for name, data in files.items():
-            with open(stage.path(name), "wb") as f:
-                f.write(data)
-        stage.commit()
-    except BaseException:
-        stage.abort()
-        raise
+    write_folder(out_dir, files)
     return os.path.join(out_dir, "index.html")
 
 
