@@ -21,10 +21,11 @@
 namespace {
 
 const char* kUsage =
-    "usage: rea_ik --config FILE.yaml\n"
+    "usage: rea_ik --config FILE.yaml [--print-config]\n"
     "  Solves inverse kinematics for the trial the config's `trial:` section describes with the\n"
     "  model and marker set of its `ik:` section; writes .mot, errors .csv, model-marker .trc and\n"
-    "  a report into ik.output.dir.\n";
+    "  a report into ik.output.dir. --print-config prints the effective ik: section (defaults\n"
+    "  filled; its keys: docs/config.md) and exits.\n";
 
 void writeText(const std::string& path, const std::string& text) {
   rea::io::AtomicFile f(path);
@@ -74,11 +75,9 @@ int run(const rea::cli::Args& args) {
   const rea::config::ConfigNode root = rea::config::ConfigNode::load(args.required("config"));
   root.rejectUnknownKeys({"ik", "trial"});
   const rea::prep::IkRunConfig cfg = rea::prep::parseIkConfig(root["ik"]);
-  try {
-    rea::io::checkOutputName(cfg.output_name + "_ik_markers_refined.yaml");
-  } catch (const rea::io::InputError& e) {
-    const rea::config::ConfigNode at = root["ik"].optional("output").optional("name");
-    (at.present() ? at : root["ik"]).fail(e.what());
+  if (args.has("print-config")) {
+    std::cout << rea::prep::printIkConfig(cfg);
+    return 0;
   }
   rea::io::Warnings warnings;
   const rea::prep::Trial trial = rea::prep::loadTrial(root["trial"], markerSetFeet(cfg), &warnings);
@@ -125,4 +124,4 @@ int run(const rea::cli::Args& args) {
 
 }  // namespace
 
-int main(int argc, char** argv) { return rea::cli::runMain(argc, argv, kUsage, {"config"}, run); }
+int main(int argc, char** argv) { return rea::cli::runMain(argc, argv, kUsage, {"config", "print-config"}, run); }

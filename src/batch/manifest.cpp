@@ -16,6 +16,8 @@
 #include "rea/io/atomic_file.hpp"
 #include "rea/prep/trial.hpp"
 #include "rea/elim/outputs.hpp"
+#include "rea/elim/run_schema.hpp"
+#include "rea/prep/ik_config.hpp"
 
 namespace rea::batch {
 
@@ -26,10 +28,19 @@ using config::ConfigNode;
 namespace {
 
 // The keys whose scalar values the rea_* config parsers read as file paths (ConfigNode::path):
-// relative ones are made absolute when a config moves to the batch's folder.
-const std::set<std::string> kPathKeys = {
-    "static_trial", "placement_trial", "marker_set", "model", "initial_motion", "file", "urdf",
-    "markers",      "report",          "dir",        "mot",   "external_loads", "c3d"};
+// relative ones are made absolute when a config moves to the batch's folder. The rea: and ik:
+// sections' come from their schemas; the trial: and scale: sections', parsed by hand, are listed.
+std::set<std::string> pathKeys() {
+  std::set<std::string> keys = {"markers",        "mot",
+                                "external_loads", "c3d",  // trial:
+                                "static_trial",   "placement_trial",
+                                "file",           "urdf",
+                                "report"};  // scale:
+  for (const auto& schema_keys : {::rea::elim::runConfigSchema().pathKeys(), prep::ikConfigSchema().pathKeys()})
+    keys.insert(schema_keys.begin(), schema_keys.end());
+  return keys;
+}
+const std::set<std::string> kPathKeys = pathKeys();
 
 const char* const kKinds[] = {"scale", "ik", "calibrate", "track"};
 

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 
 namespace rea::config {
 
@@ -24,6 +25,38 @@ std::string quoted(const std::string& s) {
   for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
   return out + "'";
 }
+
+std::string showPath(const std::string& p) {
+  return p.empty() ? "~" : quoted(std::filesystem::absolute(p).lexically_normal().string());
+}
+
+std::string showMap(const std::map<std::string, double>& m) {
+  std::string s = "{";
+  for (const auto& [k, v] : m) s += (s.size() > 1 ? ", " : "") + k + ": " + show(v);
+  return s + "}";
+}
+
+std::string showPairs(const std::vector<std::pair<std::string, double>>& m) {
+  std::string s = "{";
+  for (const auto& [k, v] : m) s += (s.size() > 1 ? ", " : "") + k + ": " + show(v);
+  return s + "}";
+}
+
+std::string showList(const std::vector<std::string>& v) {
+  std::string s = "[";
+  for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + v[i];
+  return s + "]";
+}
+
+std::vector<std::pair<std::string, double>> weightMap(const ConfigNode& node) {
+  if (!node.isMap()) node.fail("expected a map of names to weights");
+  std::vector<std::pair<std::string, double>> out;
+  for (const auto& [key, value] : node.entries()) out.emplace_back(key, value.nonNegative());
+  return out;
+}
+
+Range atLeast(double lo) { return {lo, std::numeric_limits<double>::infinity(), false, false, ""}; }
+Range above(double lo) { return {lo, std::numeric_limits<double>::infinity(), true, false, ""}; }
 
 std::string Range::text() const {
   if (std::isinf(lo) && std::isinf(hi)) return "any";

@@ -9,69 +9,44 @@
 #include <thread>
 
 #include "rea/io/output_set.hpp"
+#include "rea/prep/ik_config.hpp"
 
 namespace rea::elim {
 
 namespace {
 
+using config::above;
+using config::atLeast;
 using config::ConfigNode;
 using config::quoted;
 using config::Range;
 using config::show;
+using config::showList;
+using config::showMap;
+using config::showPairs;
+using config::weightMap;
 using Rc = RunConfig;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kDeg = M_PI / 180.0;
 
-Range atLeast(double lo) { return {lo, kInf, false, false, ""}; }
-Range above(double lo) { return {lo, kInf, true, false, ""}; }
 Range upTo(double hi, const std::string& why) { return {0.0, hi, true, false, why}; }
 
-/// A path as YAML: absolute (the printed config reads the same from anywhere), ~ when unset.
-std::string pathText(const std::string& p) {
-  return p.empty() ? "~" : quoted(std::filesystem::absolute(p).lexically_normal().string());
-}
-
 int machineThreads() { return int(std::max(1u, std::thread::hardware_concurrency())); }
-
-std::string showMap(const std::map<std::string, double>& m) {
-  std::string s = "{";
-  for (const auto& [k, v] : m) s += (s.size() > 1 ? ", " : "") + k + ": " + show(v);
-  return s + "}";
-}
-
-std::string showPairs(const std::vector<std::pair<std::string, double>>& m) {
-  std::string s = "{";
-  for (const auto& [k, v] : m) s += (s.size() > 1 ? ", " : "") + k + ": " + show(v);
-  return s + "}";
-}
-
-std::string showList(const std::vector<std::string>& v) {
-  std::string s = "[";
-  for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + v[i];
-  return s + "]";
-}
-
-/// A map of names to weights (each a finite number >= 0).
-std::vector<std::pair<std::string, double>> weightMap(const ConfigNode& node) {
-  if (!node.isMap()) node.fail("expected a map of names to weights");
-  std::vector<std::pair<std::string, double>> out;
-  for (const auto& [key, value] : node.entries()) out.emplace_back(key, value.nonNegative());
-  return out;
-}
 
 void declareInputs(config::Schema<Rc>& s) {
   s.path(
       "model", true, "the subject model (URDF): rea_scale's, or a calibrated one",
-      [](Rc& c, const std::string& v) { c.model_path = v; }, [](const Rc& c) { return pathText(c.model_path); });
+      [](Rc& c, const std::string& v) { c.model_path = v; },
+      [](const Rc& c) { return config::showPath(c.model_path); });
   s.path(
       "marker_set", true, "its marker set (YAML: marker -> body, offset, group)",
       [](Rc& c, const std::string& v) { c.marker_set_path = v; },
-      [](const Rc& c) { return pathText(c.marker_set_path); });
+      [](const Rc& c) { return config::showPath(c.marker_set_path); });
   s.path(
       "initial_motion", false, "the initial motion (.mot from rea_ik); none: the REA solves the window's IK",
       [](Rc& c, const std::string& v) { c.initial_motion = v; },
-      [](const Rc& c) { return pathText(c.initial_motion); });
+      [](const Rc& c) { return config::showPath(c.initial_motion); });
   s.number(
       "ik_weights.default", "", atLeast(0), "IK weight of a marker no group or marker entry names",
       [](Rc& c, double v) { c.ik_weights.default_weight = v; },
@@ -325,7 +300,8 @@ void declareOutputs(config::Schema<Rc>& s) {
       });
   s.path(
       "output.dir", true, "the output folder (one result set, written whole or not at all)",
-      [](Rc& c, const std::string& v) { c.output_dir = v; }, [](const Rc& c) { return pathText(c.output_dir); });
+      [](Rc& c, const std::string& v) { c.output_dir = v; },
+      [](const Rc& c) { return config::showPath(c.output_dir); });
   s.text(
       "output.name", {}, "the output files' stem", [](Rc& c, const std::string& v) { c.output_name = v; },
       [](const Rc& c) { return quoted(c.output_name); });
@@ -377,12 +353,13 @@ RunConfig parseRunConfig(const ConfigNode& node) {
 std::string printRunConfig(const RunConfig& c) { return runConfigSchema().print(c); }
 
 std::string runConfigMarkdown() {
-  return "# The run config's `rea:` section\n\n"
-         "Generated from the schema (`src/elim/run_schema.cpp`) by `rea_calibrate --config-docs`; a test\n"
-         "fails when this file is stale. Paths are relative to the config file. The `trial:` section:\n"
-         "[trial-data.md](trial-data.md). `rea_calibrate --config FILE --print-config` prints the\n"
+  return "# The config sections `rea:` and `ik:`\n\n"
+         "Generated from their schemas by `rea_calibrate --config-docs`; a test fails when this file is\n"
+         "stale. Paths are relative to the config file. The `trial:` section: [trial-data.md](trial-data.md).\n\n"
+         "## The `rea:` section (rea_calibrate, rea_track)\n\n"
+         "From `src/elim/run_schema.cpp`; `rea_calibrate --config FILE --print-config` prints the\n"
          "effective config, defaults filled.\n\n" +
-         runConfigSchema().markdown(RunConfig{});
+         runConfigSchema().markdown(RunConfig{}) + "\n" + prep::ikConfigMarkdown();
 }
 
 }  // namespace rea::elim

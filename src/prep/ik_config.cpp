@@ -10,22 +10,6 @@ namespace rea::prep {
 
 namespace {
 
-MarkerWeights parseWeights(const config::ConfigNode& n) {
-  MarkerWeights w;
-  if (!n.present()) return w;
-  n.rejectUnknownKeys({"default", "groups", "markers"});
-  w.default_weight = n.get<double>("default", 1.0);
-  if (w.default_weight < 0) n["default"].fail("expected a weight >= 0");
-  for (const char* key : {"groups", "markers"}) {
-    const config::ConfigNode m = n.optional(key);
-    for (const auto& [name, value] : m.entries()) {
-      const double v = value.nonNegative();
-      (std::string(key) == "groups" ? w.groups : w.markers)[name] = v;
-    }
-  }
-  return w;
-}
-
 std::string fmt(const char* f, double a, double b, double c) {
   char buf[128];
   std::snprintf(buf, sizeof buf, f, a, b, c);
@@ -33,30 +17,6 @@ std::string fmt(const char* f, double a, double b, double c) {
 }
 
 }  // namespace
-
-IkRunConfig parseIkConfig(const config::ConfigNode& n) {
-  n.rejectUnknownKeys({"model", "marker_set", "weights", "joint_limits", "best_case", "refine_offsets", "output"});
-  IkRunConfig c;
-  c.model_path = n["model"].path();
-  c.marker_set_path = n["marker_set"].path();
-  c.weights = parseWeights(n.optional("weights"));
-  c.options.joint_limits = n.get<bool>("joint_limits", true);
-  for (const auto& [name, list] : n.optional("best_case").entries()) {
-    c.best_case[name] = list.strings();
-    if (c.best_case[name].size() < 3) list.fail("a free-body cluster needs at least 3 markers");
-  }
-  if (const config::ConfigNode r = n.optional("refine_offsets"); r.present()) {
-    r.rejectUnknownKeys({"markers", "iterations"});
-    c.refine_markers = r["markers"].strings();
-    c.refine_iterations = r.get<int>("iterations", 3);
-    if (c.refine_iterations < 1) r["iterations"].fail("expected at least 1");
-  }
-  const config::ConfigNode out = n["output"];
-  out.rejectUnknownKeys({"dir", "name"});
-  c.output_dir = out["dir"].path();
-  c.output_name = out.get("name", "ik");
-  return c;
-}
 
 double forcePlateMass(const io::GroundReactions& loads, double g) {
   if (loads.forces.empty() || loads.numSamples() == 0) return 0.0;

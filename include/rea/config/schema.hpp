@@ -15,9 +15,11 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <map>
 #include <set>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "rea/config/config.hpp"
@@ -41,6 +43,19 @@ std::string show(double v);
 std::string show(int v);
 std::string show(bool v);
 std::string quoted(const std::string& s);
+/// A path as YAML: absolute (the printed config reads the same from anywhere), ~ when unset.
+std::string showPath(const std::string& p);
+/// {name: value, ...} and [a, b, ...] as YAML flow collections.
+std::string showMap(const std::map<std::string, double>& m);
+std::string showPairs(const std::vector<std::pair<std::string, double>>& m);
+std::string showList(const std::vector<std::string>& v);
+
+/// A map of names to weights, each a finite number >= 0 (in the file's order).
+std::vector<std::pair<std::string, double>> weightMap(const ConfigNode& node);
+
+/// Ranges of the schemas: [lo, inf), (lo, inf).
+Range atLeast(double lo);
+Range above(double lo);
 
 enum class Kind { Number, Integer, Boolean, Text, Path, Structure };
 

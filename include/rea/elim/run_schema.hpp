@@ -14,7 +14,7 @@ const config::Schema<RunConfig>& runConfigSchema();
 /// The effective config as YAML (every key, defaults filled): --print-config.
 std::string printRunConfig(const RunConfig& c);
 
-/// docs/config.md: the reference table of every key.
+/// docs/config.md: the reference table of every key of the rea: and ik: sections.
 std::string runConfigMarkdown();
 
 }  // namespace rea::elim

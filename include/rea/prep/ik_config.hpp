@@ -1,20 +1,5 @@
-// rea_ik's run: the `ik:` section of a run config, the trial it reads, and the report.
-//
-//   ik:
-//     model: subject.urdf                 # required (rea_scale's output, or models/...)
-//     marker_set: subject_markers.yaml    # required
-//     weights: {default: 1, groups: {foot: 20}, markers: {R.Heel: 50}}   # optional
-//     joint_limits: true                  # default true
-//     best_case:                          # marker clusters fitted as free rigid bodies
-//       right_foot: [R.Heel, R.Midfoot.Sup, R.Midfoot.Lat, R.Toe.Tip]
-//       left_foot: [L.Heel, L.Midfoot.Sup, L.Midfoot.Lat, L.Toe.Tip]
-//     refine_offsets:                     # optional: markers whose static placement does not
-//       markers: [R.Acromium, L.Acromium] #   hold in motion get offsets re-estimated from
-//       iterations: 3                     #   this trial (alternating with IK)
-//     output:
-//       dir: out/walking                  # required; created if missing
-//       name: walk1                       # file stem (default: ik)
-//   trial: {...}                          # see rea/prep/trial.hpp
+// rea_ik's run: the `ik:` section of a run config (its keys: ikConfigSchema below, listed in
+// docs/config.md), the trial it reads (`trial:`, rea/prep/trial.hpp), and the report.
 #pragma once
 
 #include <map>
@@ -22,6 +7,7 @@
 #include <vector>
 
 #include "rea/config/config.hpp"
+#include "rea/config/schema.hpp"
 #include "rea/prep/ik.hpp"
 #include "rea/prep/ik_run.hpp"
 #include "rea/prep/trial.hpp"
@@ -39,7 +25,14 @@ struct IkRunConfig {
   std::string output_dir, output_name = "ik";
 };
 
+/// The `ik:` section, declared once (src/prep/ik_schema.cpp): every key's kind, range, default
+/// and doc; parsing with range checks and suggestions for unknown keys.
+const config::Schema<IkRunConfig>& ikConfigSchema();
 IkRunConfig parseIkConfig(const config::ConfigNode& ik_node);
+/// The effective section as YAML, defaults filled (rea_ik --print-config).
+std::string printIkConfig(const IkRunConfig& c);
+/// Its reference table (a section of docs/config.md).
+std::string ikConfigMarkdown();
 
 /// One cluster's free-body best case beside the IK result for the same markers.
 struct BestCaseRow {
