@@ -1,0 +1,271 @@
+// A trial set up for the solve: model and loads, the initial motion, its residual check and the
+// loads registered to it, the closed loop, the layout of the design variables and the problem.
+#include "run_stages.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <sstream>
+#include <thread>
+
+#include "rea/io/output_set.hpp"
+#include "rea/io/storage.hpp"
+#include "rea/model/osim_writer.hpp"
+#include "rea/model/urdf_loader.hpp"
+#include "rea/prep/trial_checks.hpp"
+#include "rea/elim/initial_motion.hpp"
+#include "rea/elim/joint_kinetics.hpp"
+
+namespace rea::elim::detail {
+
+using config::ConfigNode;
+
+namespace {
+
+/// Full coordinates (frames x nv) of a .mot at the given times (linear interpolation).
+Eigen::MatrixXd motionAt(const std::string& path, const model::Model& model, const Eigen::VectorXd& times) {
+  const io::Storage s = io::readStorage(path);
+  for (int i = 1; i < s.numRows(); ++i)
+    if (!(s.time[i] > s.time[i - 1]))
+      throw io::InputError(path + ": data row " + std::to_string(i + 1) + " has time " + std::to_string(s.time[i]) +
+                           " s, not after the row before it (" + std::to_string(s.time[i - 1]) +
+                           " s): expected strictly increasing times");
+  if (s.numRows() < 2) throw io::InputError(path + ": fewer than two rows (expected a motion over the window)");
+  Eigen::MatrixXd q(times.size(), model.nv());
+  for (int j = 0; j < model.nv(); ++j) {
+    const std::string& name = model.joints[j].name;
+    if (s.columnIndex(name) < 0) throw io::InputError(path + ": no column '" + name + "' (the model's coordinate)");
+    Eigen::VectorXd c = s.column(name);
+    if (s.inDegrees && model.joints[j].type == model::JointType::Revolute) c *= M_PI / 180.0;
+    for (int f = 0; f < times.size(); ++f) {
+      const double t = times[f];
+      if (t < s.time[0] - 1e-6 || t > s.time[s.numRows() - 1] + 1e-6)
+        throw io::InputError(path + ": covers " + std::to_string(s.time[0]) + "-" +
+                             std::to_string(s.time[s.numRows() - 1]) + " s, the window needs " + std::to_string(t) +
+                             " s");
+      int i = int(std::upper_bound(s.time.data(), s.time.data() + s.numRows(), t) - s.time.data()) - 1;
+      i = std::clamp(i, 0, s.numRows() - 2);
+      const double w = std::clamp((t - s.time[i]) / (s.time[i + 1] - s.time[i]), 0.0, 1.0);
+      q(f, j) = (1 - w) * c[i] + w * c[i + 1];
+    }
+  }
+  return q;
+}
+
+/// rea.best_case's clusters, before the solve: each marker in the trial and the marker set,
+/// all of a cluster on one body (the free-body fit after the solve needs that).
+void checkBestCaseClusters(const RunConfig& cfg, const std::vector<TrackedMarker>& markers) {
+  for (const auto& [name, list] : cfg.best_case) {
+    int body = -1;
+    for (const std::string& marker : list) {
+      const auto m =
+          std::find_if(markers.begin(), markers.end(), [&](const TrackedMarker& t) { return t.name == marker; });
+      const std::string where = cfg.config_file + ": rea.best_case." + name + ": marker '" + marker + "'";
+      if (m == markers.end()) throw io::InputError(where + " is not in both the marker set and the trial");
+      if (body >= 0 && m->body != body) throw io::InputError(where + " is on another body than '" + list[0] + "'");
+      body = m->body;
+    }
+  }
+}
+
+/// RK4 integrates the piecewise-linear loads to its order only when every force sample is a
+/// step boundary; otherwise each sample inside a step costs accuracy (README: RK4 against
+/// CVODES on the walking trial with its 600 Hz forces kept).
+void warnIfLoadsOffGrid(const Eigen::VectorXd& load_times, const Eigen::VectorXd& frame_times, double t0,
+                        const IntegratorOptions& o, std::vector<std::string>& warnings) {
+  if (o.kind != Integrator::Rk4) return;
+  const double h = (frame_times[frame_times.size() - 1] / (frame_times.size() - 1)) / o.substeps;
+  const double T = frame_times[frame_times.size() - 1];
+  int off = 0;
+  for (int i = 0; i < load_times.size(); ++i) {
+    const double t = load_times[i] - t0;
+    if (t <= 0.0 || t >= T) continue;
+    if (std::abs(t / h - std::round(t / h)) > 1e-6) ++off;
+  }
+  if (off > 0)
+    warnings.push_back(std::to_string(off) + " ground-reaction samples fall inside RK4 steps (step " +
+                       std::to_string(h) + " s): RK4 keeps its order through them only if the loads " +
+                       "are smooth (synthetic ones); for measured plates set trial.resample_forces: " +
+                       "markers, or rea.integrator.substeps to a multiple of the force rate / marker rate");
+}
+
+/// The first track of `r` beyond the limits, in words ("" when none is).
+std::string beyondRegistrationLimits(const LoadRegistrationOptions& o, const LoadRegistration& r) {
+  for (const TrackRegistration& t : r.tracks) {
+    const double cop = t.cop_offset.norm(), yaw = t.yaw_moment_at_weight;
+    if (cop <= o.max_cop_m && std::abs(yaw) <= o.max_yaw_Nm) continue;
+    std::ostringstream m;
+    m << "a centre-of-pressure offset of " << 1000.0 * cop << " mm and a yaw moment of " << yaw
+      << " N m at body weight on " << t.load << " (limits: max_cop_mm " << 1000.0 * o.max_cop_m
+      << ", max_free_moment_Nm " << o.max_yaw_Nm << ")";
+    return m.str();
+  }
+  return "";
+}
+
+/// rea.load_registration: the registration that zeroes the initial motion's mean residual
+/// moment (and in mode least_squares fits its time series per track); the loop's loads are then
+/// the registered ones. Beyond the configured limits the per-track fit gives way to the one
+/// registration of all tracks, and that to the loads as measured, each step warned: a fit
+/// that far off is a data problem to report, not a reason to refuse the trial (a running cycle
+/// whose last frames hold the onset of a stance asked a 587 mm offset of that track).
+void registerLoads(const LoadRegistrationOptions& o, const Eigen::VectorXd& frame_times, ClosedLoopModel& cl,
+                   RunResult& res) {
+  const Eigen::MatrixXd moments =
+      motionResidualsAboutCom(cl, res.initial.curves, res.initial.params, frame_times).rightCols(3);
+  res.unregistered_mean_moment = moments.colwise().mean().transpose();
+  res.unregistered_rms_moment = std::sqrt(moments.rowwise().squaredNorm().mean());
+  const double weight = cl.model->totalMass() * cl.gravity.norm();
+  LoadRegistration r = o.mode == "least_squares"
+                           ? registrationFromResidualSeries(cl.loads, frame_times, moments, weight)
+                           : registrationFromMeanResiduals(cl.loads, frame_times, moments, weight);
+  std::string beyond = beyondRegistrationLimits(o, r);
+  if (!beyond.empty() && o.mode == "least_squares") {
+    res.warnings.push_back({"registration", o.where + ": the per-track fit asks " + beyond +
+                                                ": one registration of all tracks (mode mean) instead"});
+    r = registrationFromMeanResiduals(cl.loads, frame_times, moments, weight);
+    beyond = beyondRegistrationLimits(o, r);
+  }
+  if (!beyond.empty()) {
+    res.warnings.push_back({"registration", o.where + ": the residuals ask " + beyond +
+                                                ": the loads are used as measured (check the plates' placement)"});
+    return;
+  }
+  res.registration = r;
+  cl.loads = registeredLoads(cl.loads, r);
+}
+
+}  // namespace
+
+/// Loads the trial and its initial motion, fits the curves, builds layout and problem and runs
+/// the initial-state warm start; `cost` is the trial's share of the cost weights.
+std::unique_ptr<TrialSetup> prepareTrial(const RunConfig& cfg, const TrialInput& input, const CostWeights& cost) {
+  auto setup = std::make_unique<TrialSetup>();
+  RunResult& res = setup->res;
+  const config::ConfigNode& trial_node = input.trial_node;
+  const std::string initial_motion = input.initial_motion.empty() ? cfg.initial_motion : input.initial_motion;
+  res.model = model::loadUrdfFile(cfg.model_path);
+  if (!res.model.hasSixDofRoot())
+    throw model::ModelError(cfg.model_path +
+                            ": the REA needs a 6-DOF pelvis root (3 prismatic + 3 revolute joints first)");
+  if (!cfg.mod4.joints_where.empty())
+    for (const std::string& name : cfg.mod4.joints)
+      if (std::none_of(res.model.joints.begin(), res.model.joints.end(),
+                       [&](const model::Joint& j) { return j.name == name; }))
+        throw io::InputError(cfg.mod4.joints_where + ": joint '" + name + "' is not a coordinate of the model " +
+                             cfg.model_path);
+  res.marker_set = model::loadMarkerSet(cfg.marker_set_path);
+  res.marker_set.checkAgainst(res.model);
+  model::checkOsimNames(res.model, res.marker_set);  // the run writes a .osim: refuse before solving
+  io::Warnings warnings;
+  res.trial = prep::loadTrial(trial_node, prep::footMarkers(res.marker_set), &warnings);
+  res.warnings.assign(warnings.begin(), warnings.end());
+  const prep::Trial& trial = res.trial;
+  res.trial_name = std::filesystem::path(trial.settings.markersFile).stem().string();
+  res.label = input.name;
+  if (!trial.hasForces())
+    throw io::InputError(trial_node.where() + ": the REA needs the trial's ground reactions (trial.forces)");
+  const int frames = trial.markers.numFrames();
+  if (frames < kMinWindowFrames) {
+    const std::string key = trial_node.has("window") ? trial_node["window"].where() : trial_node.where() + ".window";
+    throw io::InputError(
+        key + ": the window holds " + std::to_string(frames) + " marker frame(s); the REA's tracked " +
+        "curves (Eq. 3: 20 coefficients, an initial value and an initial rate per coordinate) need at least " +
+        std::to_string(kMinWindowFrames) + ": widen the window");
+  }
+  const double t0 = trial.markers.times[0];
+  setup->t0 = t0;
+  setup->frame_times = trial.markers.times.array() - t0;
+  const Eigen::VectorXd& frame_times = setup->frame_times;
+  const double T = frame_times[frames - 1];
+  if (trial.loads.times[0] > t0 + 1e-6 || trial.loads.times[trial.loads.numSamples() - 1] < t0 + T - 1e-6)
+    throw io::InputError(trial.settings.forcesFile + ": ground reactions do not cover the window");
+
+  std::vector<std::string> notes;
+  warnIfLoadsOffGrid(trial.loads.times, frame_times, t0, cfg.integrator, notes);
+  addWarnings(res.warnings, "integrator", notes);
+  const model::Model& model = res.model;
+  BoundMarkers bound = bindMarkers(model, res.marker_set, trial.markers.names, cfg.weighting, cfg.mods.weights);
+  res.markers = std::move(bound.markers);
+  res.promotions = std::move(bound.promotions);
+  addWarnings(res.warnings, "mod1", bound.warnings);
+  checkBestCaseClusters(cfg, res.markers);
+  Eigen::MatrixXd q_ik;
+  const auto ik_start = std::chrono::steady_clock::now();
+  if (!initial_motion.empty()) {
+    q_ik = motionAt(initial_motion, model, trial.markers.times);
+  } else {
+    const prep::FrameIk ik(model, res.marker_set, trial.markers.names, cfg.ik_weights);
+    q_ik = prep::solveSequence(ik, trial.markers).q;
+  }
+  res.ik_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - ik_start).count();
+  notes.clear();
+  fillUnobservedCoordinates(model, q_ik, notes);
+  addWarnings(res.warnings, "initial_motion", notes);
+  res.ik = sequenceFrom(model, res.markers, trial.markers, q_ik);
+
+  setup->cl = std::make_unique<ClosedLoopModel>(model, GroundLoads::from(trial.loads, model, t0));
+  notes.clear();
+  setup->cl->estimated = estimatedContactsOf(res.trial, model, res.marker_set, frame_times, t0, cfg.unmeasured, notes);
+  addWarnings(res.warnings, "stance", notes);
+  const ClosedLoopModel& cl = *setup->cl;
+  const dynamics::CoordinateReduction& red = cl.reduction;
+  Eigen::MatrixXd q_r(frames, red.nReduced());
+  for (int j = 0; j < red.nReduced(); ++j) q_r.col(j) = q_ik.col(red.independent()[j]);
+  res.initial.curves = fitCurves(frame_times, q_r, T);
+  res.initial.q0 = res.initial.curves.q0;
+  res.initial.v0 = res.initial.curves.v0;
+  res.initial.params = model.parameters;
+  // The data checked before the solve: the residual the initial motion leaves (means over the
+  // window, with the unmeasured stances' estimated loads), before any registration of the loads.
+  const prep::PlateMass plates = prep::plateMass(trial, prep::footTracks(res.marker_set, trial.markers.names));
+  res.initial_check =
+      checkInitialResiduals(*setup->cl, res.initial.curves, res.initial.params, frame_times, plates.mass_kg);
+  addWarnings(res.warnings, "initial_residuals", res.initial_check.warnings);
+  setup->measured_loads = setup->cl->loads;
+  if (cfg.registration.enabled()) registerLoads(cfg.registration, frame_times, *setup->cl, res);
+  std::vector<std::string> names;
+  for (int i : red.independent()) names.push_back(model.joints[i].name);
+  setup->layout = std::make_unique<DesignLayout>(model, red, cfg.mods, paperGainGroups(names), cfg.gains, cfg.mod4,
+                                                 res.initial, frame_times);
+  const DesignLayout& layout = *setup->layout;
+  res.layout_summary = layout.summary();
+  res.layout_counts = layout.counts();
+  res.variables = layout.variables();
+  setup->problem =
+      std::make_unique<ReaProblem>(cl, layout, res.markers, trial.markers, frame_times, cfg.integrator, cost);
+  res.p0 = layout.initialVector();
+  if (cfg.warm_start && (cfg.mods.curves || cfg.mods.gains || cfg.mods.parameters)) {
+    // The initial state first, alone (the original REA's 2n variables, cheap per iteration):
+    // the whole-body motion is set by the ground reactions and the initial state, and a start
+    // far from it (the IK curves' own initial state drifts by decimetres) slows the full solve.
+    ModSwitches only_state;
+    only_state.weights = cfg.mods.weights;
+    const DesignLayout state_layout(model, red, only_state, paperGainGroups(names), cfg.gains, cfg.mod4, res.initial);
+    const ReaProblem state_problem(cl, state_layout, res.markers, trial.markers, frame_times, cfg.integrator, cost);
+    SolveOptions o = cfg.solver;
+    o.max_iterations = cfg.warm_start_iterations;
+    o.stage = "warm start";
+    // Over the whole window (growing horizon) to convergence: the cost the original REA's
+    // variables alone reach, which the enhanced solve must not end above, and the enhanced
+    // solve's start (over the whole window at once: from the first stage's state instead, the
+    // synthetic subject ended at 6.2 mm against 1.8 mm and one run diverged).
+    res.warm_start = solveOverHorizon(state_problem, state_layout.initialVector(), o);
+    if (!res.warm_start.usable && res.warm_start.strategy.find("diverged") != std::string::npos) {
+      const std::string why = res.warm_start.strategy;
+      res.warm_start = solve(state_problem, state_layout.initialVector(), o);
+      res.warm_start.strategy = "whole window (" + why + ")";
+    }
+    const int n = red.nReduced();
+    res.p0.segment(layout.offset(VarGroup::InitialQ), n) = res.warm_start.solution.head(n);
+    res.p0.segment(layout.offset(VarGroup::InitialV), n) = res.warm_start.solution.segment(n, n);
+    res.state_only = res.p0;
+  }
+  return setup;
+}
+
+}  // namespace rea::elim::detail
