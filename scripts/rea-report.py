@@ -1480,15 +1480,18 @@ def render_scale(s, spath, out_dir):
     sdir = os.path.dirname(spath)
     plt = mpl()
     res = [m for m in s.get("marker_residuals", []) if isinstance(m, dict)]
-    fig, ax = plt.subplots(figsize=(11, 4.2))
-    ax.bar(range(len(res)), [m.get("before_mm") or 0 for m in res], 0.4, label="scaled model, prior offsets")
-    ax.bar([i + 0.4 for i in range(len(res))], [m.get("after_mm") or 0 for m in res], 0.4, label="calibrated")
-    ax.set_xticks([i + 0.2 for i in range(len(res))])
-    ax.set_xticklabels([m["name"] for m in res], rotation=90, fontsize=7)
-    ax.set_ylabel("marker distance (mm)")
-    ax.set_title(f"Scale: marker residuals, {os.path.basename(str(s.get('trial')))}")
-    ax.legend()
-    ax.grid(alpha=0.3, axis="y")
+    # Two panels, each on its own scale: the prior offsets' residuals are often a hundred times
+    # the calibrated ones, which a shared axis would flatten to nothing.
+    fig, axes = plt.subplots(2, 1, figsize=(11, 6.5), sharex=True)
+    for ax, key, label, colour in ((axes[0], "before_mm", "scaled model, prior offsets", "tab:blue"),
+                                   (axes[1], "after_mm", "calibrated model and offsets", "tab:orange")):
+        ax.bar(range(len(res)), [m.get(key) or 0 for m in res], 0.7, color=colour)
+        ax.set_ylabel("distance (mm)")
+        ax.set_title(label, fontsize=10)
+        ax.grid(alpha=0.3, axis="y")
+    axes[1].set_xticks(range(len(res)))
+    axes[1].set_xticklabels([m["name"] for m in res], rotation=90, fontsize=7)
+    fig.suptitle(f"Scale: marker residuals, {os.path.basename(str(s.get('trial')))} (@: joint-centre targets)")
     fig.tight_layout()
     png = png_bytes(fig)
     title = f"Scale: {os.path.basename(str(s.get('trial')))} ({s.get('source')})"
@@ -1770,7 +1773,9 @@ def batch_report(batch_dir):
         sds = [table[(task, g)][1] if table[(task, g)][1] is not None else float("nan") for g in SEGMENTS]
         n = max(table[(task, g)][2] for g in SEGMENTS)
         low = [min(m, sd) if sd == sd else float("nan") for m, sd in zip(ms, sds)]  # no bar below 0 mm
-        ax.bar(xs, ms, width, yerr=[low, sds], capsize=3, color=cmap(k), label=f"{task} (n = {n} trials)")
+        # One trial has no SD: no error bars then (an all-NaN error bar is drawn as nothing anyway).
+        err = [low, sds] if any(sd == sd for sd in sds) else None
+        ax.bar(xs, ms, width, yerr=err, capsize=3, color=cmap(k), label=f"{task} (n = {n} trials)")
     ax.set_xticks(range(len(SEGMENTS)))
     ax.set_xticklabels(SEGMENTS)
     ax.set_xlabel("segment")
