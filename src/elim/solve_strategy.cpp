@@ -4,22 +4,9 @@
 #include "run_stages.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <limits>
-#include <memory>
-#include <sstream>
-#include <thread>
-
-#include "rea/io/output_set.hpp"
-#include "rea/io/storage.hpp"
-#include "rea/model/osim_writer.hpp"
-#include "rea/model/urdf_loader.hpp"
-#include "rea/prep/trial_checks.hpp"
-#include "rea/elim/initial_motion.hpp"
-#include "rea/elim/joint_kinetics.hpp"
 
 namespace rea::elim::detail {
 
