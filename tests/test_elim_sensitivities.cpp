@@ -685,6 +685,54 @@ TEST(ReaLoadRegistration, LeastSquaresUndoesADifferentOffsetPerFoot) {
   EXPECT_LT(M2.colwise().mean().norm(), 1e-9 * std::max(1.0, M1.cwiseAbs().maxCoeff()));
 }
 
+// rea.load_registration.tilt on the consistent synthetic trial: each foot's forces tilted by its
+// own horizontal force in proportion to its vertical load (a plate leaning against the cameras'
+// vertical), the per-track tilt fitted to the true motion's residual forces recovers each foot's
+// tilt (the residual force is linear in it; double support separates the feet), the registered
+// loads leave the mean horizontal residual force at zero and its series as before the tilt; one
+// tilt for both feet keeps the mean at zero but cannot undo two.
+TEST(ReaLoadRegistration, TiltUndoesADifferentLeanPerFoot) {
+  const Subject& sub = subject();
+  const Loop s(111);
+  const R::DesignPoint pt = trueMotion(s);
+  const double W = sub.truth.totalMass() * s.cl.gravity.norm();
+  ASSERT_EQ(s.cl.loads.tracks.size(), 2u);
+  R::LoadRegistration lean = R::LoadRegistration::uniform(s.cl.loads, Eigen::Vector3d::Zero(), 0.0, W);
+  lean.tracks[0].force_at_weight = Eigen::Vector3d(14.0, 0.0, -5.0);
+  lean.tracks[1].force_at_weight = Eigen::Vector3d(-6.0, 0.0, 9.0);
+  const R::ClosedLoopModel moved(sub.nominal, R::registeredLoads(s.cl.loads, lean));
+  const auto forces = [&](const R::ClosedLoopModel& cl) {
+    return MatrixXd(R::motionResidualsAboutCom(cl, pt.curves, pt.params, s.w.times).leftCols(3));
+  };
+  const MatrixXd F0 = forces(s.cl), F1 = forces(moved);
+  const R::LoadRegistration t0 = R::tiltFromResiduals(s.cl.loads, s.w.times, F0, W, true);
+  const R::LoadRegistration t1 = R::tiltFromResiduals(moved.loads, s.w.times, F1, W, true);
+  for (int k = 0; k < 2; ++k) {
+    const Eigen::Vector3d undone = t1.tracks[k].force_at_weight - t0.tracks[k].force_at_weight;
+    std::cout << "tilt, track " << k << ": fitted " << t1.tracks[k].force_at_weight.transpose() << " N at weight ("
+              << t1.tracks[k].tiltDeg(W) << " deg), consistent trial " << t0.tracks[k].force_at_weight.transpose()
+              << "\n";
+    EXPECT_LT(t0.tracks[k].force_at_weight.norm(), 0.5) << k;
+    EXPECT_LT((undone + lean.tracks[k].force_at_weight).norm(), 1e-6) << k;
+    EXPECT_EQ(t1.tracks[k].force_at_weight.y(), 0.0);
+  }
+  const auto horizontal = [](const MatrixXd& F) {
+    return std::sqrt((F.col(0).squaredNorm() + F.col(2).squaredNorm()) / double(F.rows()));
+  };
+  const MatrixXd F2 = forces(R::ClosedLoopModel(sub.nominal, R::registeredLoads(moved.loads, t1)));
+  const MatrixXd F3 = forces(R::ClosedLoopModel(
+      sub.nominal, R::registeredLoads(moved.loads, R::tiltFromResiduals(moved.loads, s.w.times, F1, W, false))));
+  std::cout << "horizontal residual force RMS: consistent " << horizontal(F0) << ", leaning " << horizontal(F1)
+            << ", one tilt " << horizontal(F3) << ", per track " << horizontal(F2) << " N\n";
+  EXPECT_GT(std::abs(F1.col(0).mean()), 3.0);  // the lean is visible in the mean
+  for (int axis : {0, 2}) {
+    EXPECT_LT(std::abs(F2.col(axis).mean()), 1e-9);
+    EXPECT_LT(std::abs(F3.col(axis).mean()), 1e-9);
+  }
+  EXPECT_LT(horizontal(F2), horizontal(F0) + 1e-6);
+  EXPECT_GT(horizontal(F3), horizontal(F2) + 1.0);
+}
+
 // The key check of the whole loop: with the true parameters, the true initial state and curves
 // fitted to the true motion, the REA reproduces the true motion of the consistent trial.
 TEST(ReaRollout, TrueParametersReproduceTheTrueMotion) {

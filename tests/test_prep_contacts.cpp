@@ -245,6 +245,11 @@ TEST(AutoWindow, LongestMeasuredCycleOrSpanOrAnErrorListingTheCandidates) {
   const prep::Window span = prep::autoWindow(stances, events, {true, "any", 0.0, 2.6});
   EXPECT_NEAR(span.start, 0.3, 1e-12);
   EXPECT_NEAR(span.end, 2.6, 1e-12);
+  // A span at most 1.5 s long: the longest measured span, cut to its first 1.5 s.
+  const prep::Window capped = prep::autoWindow(stances, events, {true, "any", 0.0, 2.6, 1.5});
+  EXPECT_NEAR(capped.start, 0.3, 1e-12) << capped.description;
+  EXPECT_NEAR(capped.end, 1.8, 1e-12) << capped.description;
+  EXPECT_NE(capped.description.find("cut to its first 1.500 s"), std::string::npos) << capped.description;
   // Only 0-1.5 s of data: no whole measured cycle. The one whose unmeasured stance is the least
   // share of it (0.12-0.30 s of 0.12-1.13 s: 18 %) is picked, flagged and said so.
   const prep::Window partly = prep::autoWindow(stances, events, {false, "right", 0.0, 1.5});
@@ -310,7 +315,8 @@ TEST(AutoWindowShared, PicksMeasuredCyclesAndSpans) {
   // treadmill-step-on: the subject steps on (left 11.71 s, right 12.33 s). window: auto: the left
   // foot's first cycle on its belt, 11.71-12.81 s, in which the right foot stands beside the
   // belts until 11.92 s (19 %), flagged. The span starts when the right foot leaves the
-  // unmeasured side platform (its marker toe-off) and runs to the end.
+  // unmeasured side platform (its marker toe-off) and runs to the end, 8 s of it, cut to its
+  // first max_s (2.5 s by default; {auto: span, max_s: 10} keeps it whole).
   const prep::Trial tm = loadShared(kTreadmill, "auto");
   std::printf("treadmill-step-on window auto: %s\n", tm.window.description.c_str());
   EXPECT_TRUE(tm.window.fallback);
@@ -320,7 +326,10 @@ TEST(AutoWindowShared, PicksMeasuredCyclesAndSpans) {
   std::printf("treadmill-step-on window: %s\n", ts.window.description.c_str());
   EXPECT_NEAR(ts.window.start, 11.92, 0.05);
   EXPECT_GT(ts.window.start, 11.71);  // the left foot is on its belt by then
-  EXPECT_NEAR(ts.window.end, 19.99, 0.011);
+  EXPECT_NEAR(ts.window.end, ts.window.start + 2.5, 1e-9);
+  const prep::Trial tw = loadShared(kTreadmill, "{auto: span, max_s: 10}");
+  EXPECT_NEAR(tw.window.start, ts.window.start, 1e-12);
+  EXPECT_NEAR(tw.window.end, 19.99, 0.011);
   // stair-descent: the left cycle from its plate heel strike (2.015 s) to its landing on the
   // unmeasured floor; the right cycle contains the left foot's unmeasured stance on the top.
   const prep::Trial sc = loadShared(kStairs, "auto");

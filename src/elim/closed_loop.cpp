@@ -1,6 +1,7 @@
 #include "rea/elim/closed_loop.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include <Eigen/LU>
 #include <Eigen/QR>
@@ -93,6 +94,10 @@ LoadRegistration LoadRegistration::uniform(const GroundLoads& loads, const Eigen
   return r;
 }
 
+double TrackRegistration::tiltDeg(double weight_N) const {
+  return weight_N > 0.0 ? std::atan(force_at_weight.norm() / weight_N) * 180.0 / M_PI : 0.0;
+}
+
 GroundLoads registeredLoads(const GroundLoads& loads, const LoadRegistration& r) {
   GroundLoads out;
   out.times = loads.times;
@@ -101,7 +106,10 @@ GroundLoads registeredLoads(const GroundLoads& loads, const LoadRegistration& r)
     const TrackRegistration& g = r.tracks.at(k);
     for (int s = 0; s < int(tr.force.cols()); ++s) {
       tr.point.col(s) += g.cop_offset;
-      if (r.weight_N > 0.0) tr.torque(1, s) += g.yaw_moment_at_weight * tr.force(1, s) / r.weight_N;
+      if (r.weight_N <= 0.0) continue;
+      const double share = tr.force(1, s) / r.weight_N;
+      tr.torque(1, s) += g.yaw_moment_at_weight * share;
+      tr.force.col(s) += g.force_at_weight * share;  // acts at the (offset) centre of pressure
     }
     out.add(std::move(tr));
   }
@@ -138,6 +146,27 @@ LoadRegistration registrationFromMeanResiduals(const GroundLoads& loads, const E
   return LoadRegistration::uniform(loads, Eigen::Vector3d(x[0], 0.0, x[1]), x[2], weight_N);
 }
 
+namespace {
+
+/// The x of A x ≈ b (rows: `per_frame` per frame) whose frame mean holds exactly, C x = d with
+/// C, d the means of A's and b's frame blocks, and which among those leaves the least |A x − b|²
+/// (x = x_p + N z over C's kernel N; columns the frames cannot tell apart get the minimum norm).
+Eigen::VectorXd meanExactLeastSquares(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, int per_frame) {
+  const int frames = int(b.size()) / per_frame;
+  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(per_frame, A.cols());
+  Eigen::VectorXd d = Eigen::VectorXd::Zero(per_frame);
+  for (int f = 0; f < frames; ++f) {
+    C += A.middleRows(per_frame * f, per_frame) / frames;
+    d += b.segment(per_frame * f, per_frame) / frames;
+  }
+  const Eigen::VectorXd xp = C.completeOrthogonalDecomposition().solve(d);
+  const Eigen::MatrixXd N = C.fullPivLu().kernel();
+  const Eigen::VectorXd z = (A * N).completeOrthogonalDecomposition().solve(b - A * xp);
+  return xp + N * z;
+}
+
+}  // namespace
+
 LoadRegistration registrationFromResidualSeries(const GroundLoads& loads, const Eigen::VectorXd& frame_times,
                                                 const Eigen::MatrixXd& residual_moments, double weight_N) {
   const int frames = int(frame_times.size()), n = int(loads.tracks.size());
@@ -148,21 +177,26 @@ LoadRegistration registrationFromResidualSeries(const GroundLoads& loads, const 
     for (int k = 0; k < n; ++k)
       A.block<3, 3>(3 * f, 3 * k) = registrationColumns(loads.forceAt(frame_times[f], k), weight_N);
   }
-  // Mean equations C x = d exactly; the rest of x, x = x_p + N z, by least squares on the series.
-  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(3, 3 * n);
-  Eigen::VectorXd d = Eigen::VectorXd::Zero(3);
-  for (int f = 0; f < frames; ++f) {
-    C += A.middleRows<3>(3 * f) / frames;
-    d += b.segment<3>(3 * f) / frames;
-  }
-  const Eigen::VectorXd xp = C.completeOrthogonalDecomposition().solve(d);
-  const Eigen::MatrixXd N = C.fullPivLu().kernel();
-  const Eigen::VectorXd z = (A * N).completeOrthogonalDecomposition().solve(b - A * xp);
-  const Eigen::VectorXd x = xp + N * z;
+  const Eigen::VectorXd x = meanExactLeastSquares(A, b, 3);
   LoadRegistration r;
   r.weight_N = weight_N;
   for (int k = 0; k < n; ++k)
     r.tracks.push_back({Eigen::Vector3d(x[3 * k], 0.0, x[3 * k + 1]), x[3 * k + 2], loadName(loads.tracks[k])});
+  return r;
+}
+
+LoadRegistration tiltFromResiduals(const GroundLoads& loads, const Eigen::VectorXd& frame_times,
+                                   const Eigen::MatrixXd& residual_forces, double weight_N, bool per_track) {
+  const int frames = int(frame_times.size()), n = int(loads.tracks.size()), cols = per_track ? n : 1;
+  LoadRegistration r = LoadRegistration::uniform(loads, Eigen::Vector3d::Zero(), 0.0, weight_N);
+  if (frames == 0 || n == 0 || weight_N <= 0.0) return r;
+  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(frames, cols);  // s_kf (summed over the tracks for one t shared by all)
+  for (int f = 0; f < frames; ++f)
+    for (int k = 0; k < n; ++k) S(f, per_track ? k : 0) += loads.forceAt(frame_times[f], k).y() / weight_N;
+  for (int axis : {0, 2}) {  // x and z are independent problems with the same columns
+    const Eigen::VectorXd t = meanExactLeastSquares(S, residual_forces.col(axis), 1);
+    for (int k = 0; k < n; ++k) r.tracks[k].force_at_weight[axis] = t[per_track ? k : 0];
+  }
   return r;
 }
 

@@ -222,11 +222,15 @@ std::string formatSummaryJson(const RunConfig& cfg, const RunResult& r, const Su
     for (const TrackRegistration& g : r.registration->tracks)
       tracks.push_back({{"load", g.load},
                         {"cop_offset_mm", triple(1000.0 * g.cop_offset)},
-                        {"yaw_moment_at_weight_Nm", number(g.yaw_moment_at_weight)}});
+                        {"yaw_moment_at_weight_Nm", number(g.yaw_moment_at_weight)},
+                        {"force_at_weight_N", triple(g.force_at_weight)},
+                        {"tilt_deg", number(g.tiltDeg(r.registration->weight_N))}});
     o["load_registration"] = {{"mode", cfg.registration.mode},
                               {"tracks", tracks},
                               {"unregistered_ik_residual_mean_moment_com_Nm", triple(r.unregistered_mean_moment)},
-                              {"unregistered_ik_residual_rms_moment_Nm", number(r.unregistered_rms_moment)}};
+                              {"unregistered_ik_residual_rms_moment_Nm", number(r.unregistered_rms_moment)},
+                              {"unregistered_ik_residual_mean_force_N", triple(r.unregistered_mean_force)},
+                              {"tilt_choice", r.tilt_choice}};
   } else {
     o["load_registration"] = {{"mode", "none"}};
   }
@@ -302,17 +306,21 @@ std::string formatReport(const RunConfig& cfg, const RunResult& r) {
     const Eigen::Vector3d& u = r.unregistered_mean_moment;
     std::snprintf(line, sizeof line,
                   "loads registered to the markers (rea.load_registration, %s); the IK motion's "
-                  "moment before it: mean (%.1f, %.1f, %.1f) N m, RMS %.1f N m\n",
-                  cfg.registration.mode.c_str(), u.x(), u.y(), u.z(), r.unregistered_rms_moment);
+                  "moment before it: mean (%.1f, %.1f, %.1f) N m, RMS %.1f N m; its mean force (%.1f, %.1f, "
+                  "%.1f) N\n",
+                  cfg.registration.mode.c_str(), u.x(), u.y(), u.z(), r.unregistered_rms_moment,
+                  r.unregistered_mean_force.x(), r.unregistered_mean_force.y(), r.unregistered_mean_force.z());
     o << line;
     for (const TrackRegistration& g : r.registration->tracks) {
       const Eigen::Vector3d d = 1000.0 * g.cop_offset;
       std::snprintf(line, sizeof line,
                     "  %s: centre of pressure shifted by (%.1f, %.1f, %.1f) mm, yaw moment %.2f N m "
-                    "at body weight\n",
-                    g.load.c_str(), d.x(), d.y(), d.z(), g.yaw_moment_at_weight);
+                    "at body weight, force tilted by %.2f deg ((%.1f, %.1f, %.1f) N at body weight)\n",
+                    g.load.c_str(), d.x(), d.y(), d.z(), g.yaw_moment_at_weight, g.tiltDeg(r.registration->weight_N),
+                    g.force_at_weight.x(), g.force_at_weight.y(), g.force_at_weight.z());
       o << line;
     }
+    if (!r.tilt_choice.empty()) o << "  " << r.tilt_choice << "\n";
     o << "\n";
   }
   o << "marker distance errors (mm, against the conditioned markers the REA tracks)\n";

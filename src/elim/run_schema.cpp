@@ -264,6 +264,16 @@ void declareLoads(config::Schema<Rc>& s) {
       "beyond this yaw moment a plate is not registered (warned)",
       [](Rc& c, double v) { c.registration.max_yaw_Nm = v; },
       [](const Rc& c) { return show(c.registration.max_yaw_Nm); });
+  s.boolean(
+      "load_registration.tilt",
+      "also fit each plate's tilt: a horizontal force in proportion to its vertical load that zeroes the mean "
+      "horizontal residual force",
+      [](Rc& c, bool v) { c.registration.fit_tilt = v; }, [](const Rc& c) { return show(c.registration.fit_tilt); });
+  s.number(
+      "load_registration.max_tilt_deg", "deg", {0, 45, true, true, ""},
+      "beyond this tilt a plate's force is not tilted (warned)",
+      [](Rc& c, double v) { c.registration.max_tilt_deg = v; },
+      [](const Rc& c) { return show(c.registration.max_tilt_deg); });
   s.text(
       "unmeasured_stance.mode", {"estimate", "none"},
       "a stance no plate measures: the contact load the root equations need (Eq. 1e), or no load",

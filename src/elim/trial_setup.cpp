@@ -107,19 +107,59 @@ std::string beyondRegistrationLimits(const LoadRegistrationOptions& o, const Loa
   return "";
 }
 
+/// The tilt of rea.load_registration.tilt, fitted to the initial motion's residual forces: one
+/// per track in mode least_squares, else one for all; beyond max_tilt_deg the per-track fit
+/// gives way to one for all, and that to none, each step warned.
+LoadRegistration fitTilt(const LoadRegistrationOptions& o, const Eigen::VectorXd& frame_times,
+                         const ClosedLoopModel& cl, const Eigen::MatrixXd& forces, double weight, RunResult& res) {
+  const auto steepest = [&](const LoadRegistration& r) {
+    const TrackRegistration* worst = &r.tracks.front();
+    for (const TrackRegistration& t : r.tracks)
+      if (t.tiltDeg(weight) > worst->tiltDeg(weight)) worst = &t;
+    return worst;
+  };
+  const auto asks = [&](const TrackRegistration& t) {
+    std::ostringstream m;
+    m << "a tilt of " << t.tiltDeg(weight) << " deg (" << t.force_at_weight.norm() << " N at body weight) of " << t.load
+      << " (limit: max_tilt_deg " << o.max_tilt_deg << ")";
+    return m.str();
+  };
+  const bool per_track = o.mode == "least_squares";
+  LoadRegistration r = tiltFromResiduals(cl.loads, frame_times, forces, weight, per_track);
+  if (r.tracks.empty() || steepest(r)->tiltDeg(weight) <= o.max_tilt_deg) return r;
+  if (per_track) {
+    res.warnings.push_back({"registration", o.where + ": the per-track tilt asks " + asks(*steepest(r)) +
+                                                ": one tilt of all tracks instead"});
+    r = tiltFromResiduals(cl.loads, frame_times, forces, weight, false);
+    if (steepest(r)->tiltDeg(weight) <= o.max_tilt_deg) return r;
+  }
+  res.warnings.push_back({"registration", o.where + ": the residual forces ask " + asks(*steepest(r)) +
+                                              ": the forces are not tilted (check the plates' levelling and zero)"});
+  return LoadRegistration::uniform(cl.loads, Eigen::Vector3d::Zero(), 0.0, weight);
+}
+
 /// rea.load_registration: the registration that zeroes the initial motion's mean residual
-/// moment (and in mode least_squares fits its time series per track); the loop's loads are then
-/// the registered ones. Beyond the configured limits the per-track fit gives way to the one
-/// registration of all tracks, and that to the loads as measured, each step warned: a fit
-/// that far off is a data problem to report, not a reason to refuse the trial (a running cycle
-/// whose last frames hold the onset of a stance asked a 587 mm offset of that track).
+/// moment (and in mode least_squares fits its time series per track), after the tilt that
+/// zeroes its mean horizontal residual force; the loop's loads are then the registered ones.
+/// Beyond the configured limits the per-track fit gives way to the one registration of all
+/// tracks, and that to the loads as measured, each step warned: a fit that far off is a data
+/// problem to report, not a reason to refuse the trial (a running cycle whose last frames hold
+/// the onset of a stance asked a 587 mm offset of that track).
 void registerLoads(const LoadRegistrationOptions& o, const Eigen::VectorXd& frame_times, ClosedLoopModel& cl,
                    RunResult& res) {
-  const Eigen::MatrixXd moments =
-      motionResidualsAboutCom(cl, res.initial.curves, res.initial.params, frame_times).rightCols(3);
+  const Eigen::MatrixXd residuals = motionResidualsAboutCom(cl, res.initial.curves, res.initial.params, frame_times);
+  Eigen::MatrixXd moments = residuals.rightCols(3);
   res.unregistered_mean_moment = moments.colwise().mean().transpose();
   res.unregistered_rms_moment = std::sqrt(moments.rowwise().squaredNorm().mean());
+  res.unregistered_mean_force = residuals.leftCols(3).colwise().mean().transpose();
   const double weight = cl.model->totalMass() * cl.gravity.norm();
+  const GroundLoads measured = cl.loads;
+  const LoadRegistration tilt = o.fit_tilt ? fitTilt(o, frame_times, cl, residuals.leftCols(3), weight, res)
+                                           : LoadRegistration::uniform(measured, Eigen::Vector3d::Zero(), 0.0, weight);
+  if (o.fit_tilt) {  // the moments the tilted forces leave, about the same centre of mass
+    cl.loads = registeredLoads(measured, tilt);
+    moments = motionResidualsAboutCom(cl, res.initial.curves, res.initial.params, frame_times).rightCols(3);
+  }
   LoadRegistration r = o.mode == "least_squares"
                            ? registrationFromResidualSeries(cl.loads, frame_times, moments, weight)
                            : registrationFromMeanResiduals(cl.loads, frame_times, moments, weight);
@@ -131,15 +171,105 @@ void registerLoads(const LoadRegistrationOptions& o, const Eigen::VectorXd& fram
     beyond = beyondRegistrationLimits(o, r);
   }
   if (!beyond.empty()) {
+    bool tilted = false;
+    for (const TrackRegistration& t : tilt.tracks) tilted = tilted || t.force_at_weight.norm() > 0.0;
     res.warnings.push_back({"registration", o.where + ": the residuals ask " + beyond +
-                                                ": the loads are used as measured (check the plates' placement)"});
-    return;
+                                                (tilted ? ": the centres of pressure and free moments are used as "
+                                                          "measured, the forces tilted (check the plates' placement)"
+                                                        : ": the loads are used as measured (check the plates' "
+                                                          "placement)")});
+    if (!tilted) {
+      cl.loads = measured;
+      return;
+    }
+    r = LoadRegistration::uniform(measured, Eigen::Vector3d::Zero(), 0.0, weight);
   }
+  for (size_t k = 0; k < r.tracks.size(); ++k) r.tracks[k].force_at_weight = tilt.tracks[k].force_at_weight;
   res.registration = r;
-  cl.loads = registeredLoads(cl.loads, r);
+  cl.loads = registeredLoads(measured, r);
 }
 
 }  // namespace
+
+/// The loads registered without the tilt, kept aside while the tilted ones are tried.
+struct TiltChoice {
+  GroundLoads plain_loads;
+  std::optional<LoadRegistration> plain;
+  std::vector<RunWarning> plain_warnings;
+  double max_tilt_deg = 0.0;
+};
+
+/// rea.load_registration with its tilt: registered both without and with it (the loop's loads
+/// the tilted ones). A tilt moves the whole-body centre of mass; whether the markers agree is
+/// measured by chooseTilt, so the untilted registration is returned when a tilt was fitted.
+std::optional<TiltChoice> registerLoadsTiltOrNot(const LoadRegistrationOptions& o, const Eigen::VectorXd& frame_times,
+                                                 ClosedLoopModel& cl, RunResult& res) {
+  if (!o.fit_tilt) {
+    registerLoads(o, frame_times, cl, res);
+    return std::nullopt;
+  }
+  const GroundLoads measured = cl.loads;
+  const size_t w0 = res.warnings.size();
+  LoadRegistrationOptions plain_options = o;
+  plain_options.fit_tilt = false;
+  registerLoads(plain_options, frame_times, cl, res);
+  TiltChoice c{cl.loads, res.registration, {res.warnings.begin() + long(w0), res.warnings.end()}, 0.0};
+  res.warnings.erase(res.warnings.begin() + long(w0), res.warnings.end());
+  res.registration.reset();
+  cl.loads = measured;
+  registerLoads(o, frame_times, cl, res);
+  const double W = cl.model->totalMass() * cl.gravity.norm();
+  if (res.registration)
+    for (const TrackRegistration& t : res.registration->tracks) c.max_tilt_deg = std::max(c.max_tilt_deg, t.tiltDeg(W));
+  if (c.max_tilt_deg > 0.0) return c;
+  return std::nullopt;
+}
+
+/// The initial state alone over the window (the original REA's variables) to convergence,
+/// over a growing horizon (over the whole window at once where a stage diverges; from the
+/// first stage's state instead, the synthetic subject ended at 6.2 mm against 1.8 mm).
+SolveSummary solveStateOnly(const ReaProblem& problem, const Eigen::VectorXd& start, const SolveOptions& o) {
+  SolveSummary s = solveOverHorizon(problem, start, o);
+  if (!s.usable && s.strategy.find("diverged") != std::string::npos) {
+    const std::string why = s.strategy;
+    s = solve(problem, start, o);
+    s.strategy = "whole window (" + why + ")";
+  }
+  return s;
+}
+
+/// Keeps the tilt (the loop's loads as they are) only where the original REA's variables track
+/// the markers better with it than without: the mean horizontal residual force a tilt removes
+/// can come from the plates (a belt's drag: the treadmill's state-only cost fell 3.54 to 0.66)
+/// or from the motion itself (walking subject01: it rose 8.31 to 8.65). `untilted` solves again.
+template <class Solve>
+void chooseTilt(ClosedLoopModel& cl, TiltChoice& c, RunResult& res, SolveSummary& state_only, Solve untilted) {
+  const GroundLoads tilted = cl.loads;
+  cl.loads = c.plain_loads;
+  SolveSummary plain = untilted();
+  char line[300];
+  const bool keep = state_only.usable && (!plain.usable || state_only.final_cost <= plain.final_cost);
+  std::snprintf(line, sizeof line,
+                "rea.load_registration.tilt: the loads %s tilted (up to %.2f deg): the original REA's variables "
+                "reach cost %.6g with the tilt, %.6g without",
+                keep ? "are" : "are not", c.max_tilt_deg, state_only.final_cost, plain.final_cost);
+  const double extra = plain.wall_time_s;
+  if (keep) {
+    cl.loads = tilted;
+  } else {
+    std::swap(state_only, plain);
+    res.registration = c.plain;
+    std::vector<RunWarning> kept;
+    for (const RunWarning& w : res.warnings)
+      if (w.code != "registration") kept.push_back(w);
+    kept.insert(kept.end(), c.plain_warnings.begin(), c.plain_warnings.end());
+    res.warnings = kept;
+  }
+  state_only.wall_time_s += extra;
+  state_only.strategy += std::string(" (") + line + ")";
+  res.tilt_choice = line;
+  std::fprintf(stderr, "  %s\n", line);
+}
 
 /// Loads the trial and its initial motion, fits the curves, builds layout and problem and runs
 /// the initial-state warm start; `cost` is the trial's share of the cost weights.
@@ -227,7 +357,8 @@ std::unique_ptr<TrialSetup> prepareTrial(const RunConfig& cfg, const TrialInput&
       checkInitialResiduals(*setup->cl, res.initial.curves, res.initial.params, frame_times, plates.mass_kg);
   addWarnings(res.warnings, "initial_residuals", res.initial_check.warnings);
   setup->measured_loads = setup->cl->loads;
-  if (cfg.registration.enabled()) registerLoads(cfg.registration, frame_times, *setup->cl, res);
+  std::optional<TiltChoice> tilt_choice;
+  if (cfg.registration.enabled()) tilt_choice = registerLoadsTiltOrNot(cfg.registration, frame_times, *setup->cl, res);
   std::vector<std::string> names;
   for (int i : red.independent()) names.push_back(model.joints[i].name);
   setup->layout = std::make_unique<DesignLayout>(model, red, cfg.mods, paperGainGroups(names), cfg.gains, cfg.mod4,
@@ -239,32 +370,31 @@ std::unique_ptr<TrialSetup> prepareTrial(const RunConfig& cfg, const TrialInput&
   setup->problem =
       std::make_unique<ReaProblem>(cl, layout, res.markers, trial.markers, frame_times, cfg.integrator, cost);
   res.p0 = layout.initialVector();
-  if (cfg.warm_start && (cfg.mods.curves || cfg.mods.gains || cfg.mods.parameters)) {
-    // The initial state first, alone (the original REA's 2n variables, cheap per iteration):
-    // the whole-body motion is set by the ground reactions and the initial state, and a start
-    // far from it (the IK curves' own initial state drifts by decimetres) slows the full solve.
-    ModSwitches only_state;
-    only_state.weights = cfg.mods.weights;
-    const DesignLayout state_layout(model, red, only_state, paperGainGroups(names), cfg.gains, cfg.mod4, res.initial);
-    const ReaProblem state_problem(cl, state_layout, res.markers, trial.markers, frame_times, cfg.integrator, cost);
-    SolveOptions o = cfg.solver;
-    o.max_iterations = cfg.warm_start_iterations;
-    o.stage = "warm start";
-    // Over the whole window (growing horizon) to convergence: the cost the original REA's
-    // variables alone reach, which the enhanced solve must not end above, and the enhanced
-    // solve's start (over the whole window at once: from the first stage's state instead, the
-    // synthetic subject ended at 6.2 mm against 1.8 mm and one run diverged).
-    res.warm_start = solveOverHorizon(state_problem, state_layout.initialVector(), o);
-    if (!res.warm_start.usable && res.warm_start.strategy.find("diverged") != std::string::npos) {
-      const std::string why = res.warm_start.strategy;
-      res.warm_start = solve(state_problem, state_layout.initialVector(), o);
-      res.warm_start.strategy = "whole window (" + why + ")";
-    }
-    const int n = red.nReduced();
-    res.p0.segment(layout.offset(VarGroup::InitialQ), n) = res.warm_start.solution.head(n);
-    res.p0.segment(layout.offset(VarGroup::InitialV), n) = res.warm_start.solution.segment(n, n);
-    res.state_only = res.p0;
+  const bool warm = cfg.warm_start && (cfg.mods.curves || cfg.mods.gains || cfg.mods.parameters);
+  const bool choose = tilt_choice.has_value();
+  if (!warm && !choose) return setup;
+  // The initial state first, alone (the original REA's 2n variables, cheap per iteration):
+  // the whole-body motion is set by the ground reactions and the initial state, and a start
+  // far from it (the IK curves' own initial state drifts by decimetres) slows the full solve.
+  ModSwitches only_state;
+  only_state.weights = cfg.mods.weights;
+  const DesignLayout state_layout(model, red, only_state, paperGainGroups(names), cfg.gains, cfg.mod4, res.initial);
+  const ReaProblem state_problem(cl, state_layout, res.markers, trial.markers, frame_times, cfg.integrator, cost);
+  SolveOptions o = cfg.solver;
+  o.max_iterations = warm ? cfg.warm_start_iterations : std::max(cfg.solver.max_iterations, 1);
+  o.stage = "warm start";
+  SolveSummary state_only = solveStateOnly(state_problem, state_layout.initialVector(), o);
+  if (choose) {
+    o.stage = "warm start, loads not tilted";
+    chooseTilt(*setup->cl, *tilt_choice, res, state_only,
+               [&] { return solveStateOnly(state_problem, state_layout.initialVector(), o); });
   }
+  if (!warm) return setup;
+  res.warm_start = state_only;
+  const int n = red.nReduced();
+  res.p0.segment(layout.offset(VarGroup::InitialQ), n) = res.warm_start.solution.head(n);
+  res.p0.segment(layout.offset(VarGroup::InitialV), n) = res.warm_start.solution.segment(n, n);
+  res.state_only = res.p0;
   return setup;
 }
 

@@ -67,7 +67,7 @@ void parseFilter(const ConfigNode& node, TrialSettings& s) {
   }
 }
 
-// window: auto | {auto: cycle, gait_cycle: right|left|any|<body>} | {auto: span}.
+// window: auto | {auto: cycle, gait_cycle: right|left|any|<body>} | {auto: span, max_s: s}.
 void parseAutoWindow(const ConfigNode& node, TrialSettings& s) {
   s.windowKind = TrialSettings::WindowKind::Auto;
   s.gaitFoot = "any";
@@ -77,13 +77,19 @@ void parseAutoWindow(const ConfigNode& node, TrialSettings& s) {
                 node.string() + "'");
     return;
   }
-  node.rejectUnknownKeys({"auto", "gait_cycle"});
+  node.rejectUnknownKeys({"auto", "gait_cycle", "max_s"});
   const std::string mode = node["auto"].string();
   if (mode != "cycle" && mode != "span") node["auto"].fail("expected cycle or span, got '" + mode + "'");
   s.autoSpan = mode == "span";
   if (node.has("gait_cycle")) {
     if (s.autoSpan) node["gait_cycle"].fail("gait_cycle goes with auto: cycle, not span");
     s.gaitFoot = node["gait_cycle"].string();
+  }
+  if (node.has("max_s")) {
+    if (!s.autoSpan) node["max_s"].fail("max_s goes with auto: span, not cycle");
+    s.spanMaxS = node["max_s"].number();
+    if (!(s.spanMaxS > 0.0) || !std::isfinite(s.spanMaxS))
+      node["max_s"].fail("expected a span length > 0 s, got " + node["max_s"].string());
   }
 }
 
@@ -263,7 +269,7 @@ Window chooseWindow(const Trial& t, const TrialSettings& s, double mA, double mB
                         "set whose foot markers " +
                         s.markersFile + " has)");
     try {
-      return autoWindow(t.stances, t.events, {s.autoSpan, s.gaitFoot, std::max(mA, fA), std::min(mB, fB)});
+      return autoWindow(t.stances, t.events, {s.autoSpan, s.gaitFoot, std::max(mA, fA), std::min(mB, fB), s.spanMaxS});
     } catch (const io::InputError& e) {
       throw io::InputError(s.windowWhere + ": " + e.what());
     }

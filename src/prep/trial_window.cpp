@@ -148,6 +148,10 @@ Window autoSpan(const std::vector<Stance>& stances, const std::vector<FootEvents
   if (best.end - best.start <= 0)
     throw io::InputError("auto: no span between gait events in which every stance is measured by a load; stances: " +
                          stanceList(stances));
+  if (best.end - best.start > r.max_span_s + kSlack) {  // single shooting drifts with the window's square
+    best.end = best.start + r.max_span_s;
+    best.description += "; cut to its first " + num(r.max_span_s) + " s (max_s)";
+  }
   return best;
 }
 

@@ -70,6 +70,12 @@ struct TrackRegistration {
   Eigen::Vector3d cop_offset = Eigen::Vector3d::Zero();  ///< m, model frame, y = 0
   double yaw_moment_at_weight = 0.0;                     ///< N·m about +Y when this track carries the body weight
   std::string load;                                      ///< the track's name and body, for reports
+  /// N, model frame, y = 0: the horizontal force added in proportion to the track's vertical
+  /// load, this much at body weight — a plate whose force axes lean against the cameras'
+  /// vertical (atan(|f| / W) of tilt), or a belt's drag: the mean horizontal residual force that
+  /// no motion absorbs (it moves the whole-body centre of mass as ½ F/m T²).
+  Eigen::Vector3d force_at_weight = Eigen::Vector3d::Zero();
+  double tiltDeg(double weight_N) const;
 };
 
 /// The registration of every load track (the same for all in mode mean_residuals, one per
@@ -100,6 +106,14 @@ LoadRegistration registrationFromMeanResiduals(const GroundLoads& loads, const E
 /// frames cannot tell apart get the minimum-norm share).
 LoadRegistration registrationFromResidualSeries(const GroundLoads& loads, const Eigen::VectorXd& frame_times,
                                                 const Eigen::MatrixXd& residual_moments, double weight_N);
+
+/// The tilt (TrackRegistration::force_at_weight, nothing else) that zeroes the mean horizontal
+/// residual force of a motion: with s_kf = Fy_kf / W, the residual forces R_f (frames x 3,
+/// motionResidualsAboutCom's first columns) and `per_track`, mean_f Σ_k s_kf t_k = mean_f R_f
+/// holds exactly and, among the t_k that satisfy it, the one leaving the least
+/// Σ_f |R_f − Σ_k s_kf t_k|² over the horizontal components is chosen; otherwise one t for all.
+LoadRegistration tiltFromResiduals(const GroundLoads& loads, const Eigen::VectorXd& frame_times,
+                                   const Eigen::MatrixXd& residual_forces, double weight_N, bool per_track);
 
 /// Everything fixed during one REA run that the right-hand side reads.
 struct ClosedLoopModel {

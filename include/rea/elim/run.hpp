@@ -32,9 +32,11 @@ struct LoadRegistrationOptions {
   /// least_squares (one per track, from the moments' time series, the mean still zeroed)
   std::string mode = "none";
   bool enabled() const { return mode != "none"; }
-  double max_cop_m = 0.03;   ///< refuse a larger centre-of-pressure offset
-  double max_yaw_Nm = 10.0;  ///< refuse a larger yaw moment at body weight
-  std::string where;         ///< file:line of the config key, for messages
+  double max_cop_m = 0.03;    ///< refuse a larger centre-of-pressure offset
+  double max_yaw_Nm = 10.0;   ///< refuse a larger yaw moment at body weight
+  bool fit_tilt = true;       ///< fit each track's force tilt too (TrackRegistration::force_at_weight)
+  double max_tilt_deg = 3.0;  ///< refuse a larger tilt
+  std::string where;          ///< file:line of the config key, for messages
 };
 
 /// An unmeasured stance's estimated load (Eq. 1e) as the result applied it.
@@ -128,7 +130,10 @@ struct RunResult {
   /// rea.load_registration's result, when applied (the loads above are then the registered ones)
   std::optional<LoadRegistration> registration;
   Eigen::Vector3d unregistered_mean_moment = Eigen::Vector3d::Zero();  ///< before it, about the COM
-  double unregistered_rms_moment = 0.0;  ///< the IK motion's RMS |moment| before it, about the COM
+  Eigen::Vector3d unregistered_mean_force = Eigen::Vector3d::Zero();   ///< the IK motion's, before it
+  double unregistered_rms_moment = 0.0;
+  std::string
+      tilt_choice;  ///< whether the registration's tilt was kept, and the costs that chose, in words  ///< the IK motion's RMS |moment| before it, about the COM
   double ik_seconds = 0.0;
   InitialResidualCheck initial_check;            ///< the initial motion's mean residuals, before registration
   StopReason warm_start_stop, solve_stop;        ///< why each solve stopped, in words

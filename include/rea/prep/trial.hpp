@@ -93,6 +93,9 @@ struct TrialSettings {
   EventOptions events;
   enum class WindowKind { Whole, Explicit, GaitCycle, Auto } windowKind = WindowKind::Whole;
   bool autoSpan = false;  ///< window auto: span (else cycle, of gaitFoot: right, left, any, body)
+  /// auto: span's longest span, s: single shooting drifts with the window's square (a 3 s
+  /// window of the treadmill trial diverged where its 1.2 s cycles converged)
+  double spanMaxS = 2.5;
   double windowStart = 0, windowEnd = 0;
   std::string gaitFoot = "first";
   bool requireForceData = true;
@@ -151,6 +154,7 @@ struct AutoWindowRequest {
   bool span = false;
   std::string foot = "any";
   double start = 0, end = 0;
+  double max_span_s = 2.5;  ///< span: the longest accepted
 };
 
 /// The window `request` asks for among `stances` (measured) and the plates' `events` (heel
