@@ -78,10 +78,15 @@ target_include_directories(rea_lib_model PUBLIC ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(rea_lib_model PUBLIC rea_lib_io)
 rea_module(dynamics rea_lib_model Ceres::ceres)
 rea_module(config yaml-cpp)
-rea_module(prep rea_lib_io rea_lib_config rea_lib_dynamics rea_lib_model Ceres::ceres)
+# The preparation of a trial for the REA, in four modules (namespace rea::prep): trial data in
+# (formats, lab frame, filtering, stances, checks), inverse kinematics, scaling, synthetic subjects.
+rea_module(trial rea_lib_io rea_lib_config rea_lib_dynamics rea_lib_model)
+rea_module(ik rea_lib_trial rea_lib_dynamics rea_lib_model Ceres::ceres)
+rea_module(scale rea_lib_ik rea_lib_trial rea_lib_dynamics rea_lib_model Ceres::ceres)
+rea_module(synth rea_lib_scale rea_lib_trial rea_lib_dynamics rea_lib_model)
 find_package(Threads REQUIRED)
-rea_module(batch rea_lib_elim rea_lib_prep rea_lib_config rea_lib_io yaml-cpp)
-rea_module(elim rea_lib_cli rea_lib_prep rea_lib_io rea_lib_config rea_lib_dynamics rea_lib_model Ceres::ceres
+rea_module(batch rea_lib_elim rea_lib_trial rea_lib_ik rea_lib_config rea_lib_io yaml-cpp)
+rea_module(elim rea_lib_cli rea_lib_scale rea_lib_ik rea_lib_trial rea_lib_io rea_lib_config rea_lib_dynamics rea_lib_model Ceres::ceres
            Threads::Threads nlohmann_json::nlohmann_json)
 # CVODES (SUNDIALS 6, Debian's libsundials-dev ships the CMake package): the REA's second
 # integrator, private to rollout_cvodes.cpp.
@@ -90,7 +95,8 @@ target_link_libraries(rea_lib_elim PRIVATE SUNDIALS::cvodes SUNDIALS::nvecserial
 
 add_library(rea INTERFACE)
 target_link_libraries(rea INTERFACE rea_lib_cli rea_lib_io rea_lib_model rea_lib_dynamics
-                      rea_lib_config rea_lib_prep rea_lib_elim rea_lib_batch)
+                      rea_lib_config rea_lib_trial rea_lib_ik rea_lib_scale rea_lib_synth rea_lib_elim
+                      rea_lib_batch)
 target_compile_definitions(rea INTERFACE REA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # Thin command-line programs: one per file in apps/.
@@ -128,6 +134,9 @@ if(REA_BUILD_TESTS)
   endforeach()
   # The URDF writer's test checks the written model's dynamics, one module up.
   target_link_libraries(test_model_urdf_writer PRIVATE rea_lib_dynamics)
+  # The REA's synthetic-subject tests score it against a subject with known truth.
+  target_link_libraries(test_elim_sensitivities PRIVATE rea_lib_synth)
+  target_link_libraries(test_elim_synthetic PRIVATE rea_lib_synth)
   # The manifest's moved configs are checked with the real rea_scale, rea_ik and REA parsers.
   target_link_libraries(test_batch_manifest PRIVATE rea)
   # The provenance test reads summary.json (JSON is YAML) back.

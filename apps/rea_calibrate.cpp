@@ -13,8 +13,8 @@ const char* kUsage =
     "  2 tracked curves, 3 gains, 4 model parameters; 0 or none = the original REA) over the\n"
     "  config's rea.mods. Writes summary.json, .mot, .trc, .sto, errors and a report, and the\n"
     "  calibrated URDF, its marker set and the parameter table, into rea.output.dir.\n"
-    "  --print-config prints the effective rea: section (defaults filled) and exits;\n"
-    "  --config-docs prints the reference of every rea: key (docs/config.md).\n";
+    "  --print-config prints the effective rea: and trial: sections (defaults filled) and exits;\n"
+    "  --config-docs prints the reference of every rea:, ik: and trial: key (docs/config.md).\n";
 
 }  // namespace
 

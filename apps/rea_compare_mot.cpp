@@ -10,7 +10,7 @@
 #include "rea/io/error.hpp"
 #include "rea/io/storage.hpp"
 #include "rea/model/urdf_loader.hpp"
-#include "rea/prep/synthetic.hpp"
+#include "rea/synth/synthetic.hpp"
 
 namespace {
 

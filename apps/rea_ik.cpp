@@ -1,5 +1,5 @@
-// rea_ik: inverse kinematics of one trial from a YAML run config (see rea/prep/ik_config.hpp and
-// rea/prep/trial.hpp for the schema). Writes the files of rea::elim::ikOutputFiles() into
+// rea_ik: inverse kinematics of one trial from a YAML run config (see rea/ik/ik_config.hpp and
+// rea/trial/trial.hpp for the schema). Writes the files of rea::elim::ikOutputFiles() into
 // output.dir as one set (io::OutputSet): all of them replace the previous run's, or none do.
 #include <algorithm>
 #include <cmath>
@@ -11,8 +11,8 @@
 #include "rea/io/atomic_file.hpp"
 #include "rea/io/output_set.hpp"
 #include "rea/model/urdf_loader.hpp"
-#include "rea/prep/ik_config.hpp"
-#include "rea/prep/undetermined.hpp"
+#include "rea/ik/ik_config.hpp"
+#include "rea/trial/undetermined.hpp"
 #include "rea/elim/initial_motion.hpp"
 #include "rea/elim/outputs.hpp"
 #include "rea/elim/step_summaries.hpp"
@@ -24,8 +24,8 @@ const char* kUsage =
     "usage: rea_ik --config FILE.yaml [--print-config]\n"
     "  Solves inverse kinematics for the trial the config's `trial:` section describes with the\n"
     "  model and marker set of its `ik:` section; writes .mot, errors .csv, model-marker .trc and\n"
-    "  a report into ik.output.dir. --print-config prints the effective ik: section (defaults\n"
-    "  filled; its keys: docs/config.md) and exits.\n";
+    "  a report into ik.output.dir. --print-config prints the effective ik: and trial: sections\n"
+    "  (defaults filled; their keys: docs/config.md) and exits.\n";
 
 void writeText(const std::string& path, const std::string& text) {
   rea::io::AtomicFile f(path);
@@ -75,12 +75,13 @@ int run(const rea::cli::Args& args) {
   const rea::config::ConfigNode root = rea::config::ConfigNode::load(args.required("config"));
   root.rejectUnknownKeys({"ik", "trial"});
   const rea::prep::IkRunConfig cfg = rea::prep::parseIkConfig(root["ik"]);
+  const rea::prep::TrialSpec spec = rea::prep::parseTrialSpec(root["trial"]);
   if (args.has("print-config")) {
-    std::cout << rea::prep::printIkConfig(cfg);
+    std::cout << rea::prep::printIkConfig(cfg) << rea::prep::printTrialSpec(spec);
     return 0;
   }
   rea::io::Warnings warnings;
-  const rea::prep::Trial trial = rea::prep::loadTrial(root["trial"], markerSetFeet(cfg), &warnings);
+  const rea::prep::Trial trial = rea::prep::loadTrial(spec, markerSetFeet(cfg), &warnings);
   rea::prep::IkRunResult result = rea::prep::runIk(cfg, trial);
   result.warnings.insert(result.warnings.begin(), warnings.begin(), warnings.end());
 

@@ -14,7 +14,7 @@
 #include "rea/io/error.hpp"
 #include "rea/io/output_set.hpp"
 #include "rea/model/model.hpp"
-#include "rea/prep/scale.hpp"
+#include "rea/scale/scale.hpp"
 #include "rea/cli/version.hpp"
 #include "rea/elim/outputs.hpp"
 #include "rea/elim/step_summaries.hpp"

@@ -1,7 +1,7 @@
 // rea_synth: the built-in synthetic subject. From a model (URDF) and its marker set, writes a
 // noisy static standing trial, a noisy walking trial (about 1.3 m/s, gait cycle 1.1 s) and the
 // walking trial's true coordinates, so rea_scale and rea_ik can be run and checked without
-// outside data (see rea/prep/synthetic.hpp for the motion).
+// outside data (see rea/synth/synthetic.hpp for the motion).
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -13,9 +13,9 @@
 #include "rea/io/trc.hpp"
 #include "rea/model/marker_set.hpp"
 #include "rea/model/urdf_loader.hpp"
-#include "rea/prep/scale.hpp"
-#include "rea/prep/synthetic.hpp"
-#include "rea/prep/synthetic_rea.hpp"
+#include "rea/scale/scale.hpp"
+#include "rea/synth/synthetic.hpp"
+#include "rea/synth/synthetic_rea.hpp"
 
 namespace {
 
@@ -39,7 +39,7 @@ const char* kUsage =
     "\n"
     "       rea_synth --urdf FILE --markers FILE.yaml --rea DIR [--perturb-seed N] [--noise-mm 1.0]\n"
     "                 [--seed N] [--keep-markers] [--landmarks-from SCALE.yaml]\n"
-    "  The REA's synthetic subject (rea/prep/synthetic_rea.hpp) instead: a true model (the\n"
+    "  The REA's synthetic subject (rea/synth/synthetic_rea.hpp) instead: a true model (the\n"
     "  URDF's masses, principal inertias +-5 %, centres of mass +-3 mm, hip/knee/ankle/subtalar\n"
     "  origins +-3 mm and +-3 deg; --perturb-seed) and two walking trials with ground\n"
     "  reactions consistent with it: walk_calib (1.3 m/s, cycle 1.1 s, noise seed --seed) and\n"

@@ -11,7 +11,7 @@ const char* kUsage =
     "  with the model of its `rea:` section; --mods picks the modifications (any of 1 marker\n"
     "  weights, 2 tracked curves, 3 gains; 0 or none = the original REA) over\n"
     "  the config's rea.mods. Writes summary.json, .mot, .trc, .sto, errors and a report into rea.output.dir.\n\n"
-    "  --print-config prints the effective rea: section and exits; --config-docs its reference.";
+    "  --print-config prints the effective rea: and trial: sections and exits; --config-docs their reference.";
 
 }  // namespace
 

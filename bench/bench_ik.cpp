@@ -11,13 +11,13 @@
 #include <random>
 
 #include "rea/config/config.hpp"
-#include "rea/prep/ik_config.hpp"
-#include "rea/prep/scale.hpp"
+#include "rea/ik/ik_config.hpp"
+#include "rea/scale/scale.hpp"
 
 #include "rea/model/urdf_loader.hpp"
-#include "rea/prep/ik.hpp"
-#include "rea/prep/ik_run.hpp"
-#include "rea/prep/synthetic.hpp"
+#include "rea/ik/ik.hpp"
+#include "rea/ik/ik_run.hpp"
+#include "rea/synth/synthetic.hpp"
 
 namespace {
 

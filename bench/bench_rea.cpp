@@ -8,7 +8,7 @@
 
 #include "rea/dynamics/derivatives.hpp"
 #include "rea/model/urdf_loader.hpp"
-#include "rea/prep/synthetic.hpp"
+#include "rea/synth/synthetic.hpp"
 #include "rea/elim/closed_loop.hpp"
 #include "rea/elim/problem.hpp"
 #include "rea/elim/rollout.hpp"

@@ -14,9 +14,9 @@
 
 #include "rea/batch/manifest.hpp"
 #include "rea/config/config.hpp"
-#include "rea/prep/ik_config.hpp"
-#include "rea/prep/scale.hpp"
-#include "rea/prep/trial.hpp"
+#include "rea/ik/ik_config.hpp"
+#include "rea/scale/scale.hpp"
+#include "rea/trial/trial.hpp"
 #include "rea/elim/run.hpp"
 #include "support/hostile.hpp"
 

@@ -6,8 +6,8 @@
 
 #include <filesystem>
 
-#include "rea/prep/ik_config.hpp"
-#include "rea/prep/scale.hpp"
+#include "rea/ik/ik_config.hpp"
+#include "rea/scale/scale.hpp"
 #include "rea/elim/run.hpp"
 #include "support/shared_data.hpp"
 
@@ -56,7 +56,7 @@ R::RunResult runMods(const Case& c, const std::string& dir, const char* mods, in
   cfg.mods = R::ModSwitches::parse(mods);
   cfg.solver.max_iterations = iterations;
   cfg.solver.progress = false;
-  return R::runRea(cfg, root["trial"]);
+  return R::runRea(cfg, rea::prep::parseTrialSpec(root["trial"]));
 }
 
 double rms(const R::RunResult& r, const char* group) { return 1000 * rea::prep::groupStats(r.rea, group).rms; }

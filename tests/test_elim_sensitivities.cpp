@@ -18,8 +18,8 @@
 
 #include "rea/model/marker_set.hpp"
 #include "rea/model/urdf_loader.hpp"
-#include "rea/prep/synthetic.hpp"
-#include "rea/prep/synthetic_rea.hpp"
+#include "rea/synth/synthetic.hpp"
+#include "rea/synth/synthetic_rea.hpp"
 #include "rea/elim/curves.hpp"
 #include "rea/elim/feedback.hpp"
 #include "rea/elim/layout.hpp"

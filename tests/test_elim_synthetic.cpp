@@ -15,7 +15,7 @@
 #include "rea/io/storage.hpp"
 #include "rea/model/marker_set.hpp"
 #include "rea/model/urdf_loader.hpp"
-#include "rea/prep/synthetic_rea.hpp"
+#include "rea/synth/synthetic_rea.hpp"
 #include "rea/elim/results.hpp"
 #include "rea/elim/run.hpp"
 
@@ -93,7 +93,7 @@ R::RunResult run(const std::string& config, R::RunConfig* cfg_out = nullptr) {
   const rea::config::ConfigNode root = rea::config::ConfigNode::load(config);
   R::RunConfig cfg = R::parseRunConfig(root["rea"]);
   if (cfg_out) *cfg_out = cfg;
-  return R::runRea(cfg, root["trial"]);
+  return R::runRea(cfg, rea::prep::parseTrialSpec(root["trial"]));
 }
 
 double rmsMm(const R::RunResult& r, const std::string& group) {
@@ -182,7 +182,8 @@ TEST(ReaSynthetic, TwoTrialsCalibratedTogetherShareOneParameterSet) {
   const rea::config::ConfigNode root = rea::config::ConfigNode::load(file.string());
   const R::RunConfig cfg = R::parseRunConfig(root["rea"]);
   std::vector<R::TrialInput> inputs;
-  for (const rea::config::ConfigNode& e : root["trials"].elements()) inputs.push_back({e["trial"], "", ""});
+  for (const rea::config::ConfigNode& e : root["trials"].elements())
+    inputs.push_back({rea::prep::parseTrialSpec(e["trial"]), "", ""});
   const std::vector<R::RunResult> rs = R::runReaTrials(cfg, inputs);
   ASSERT_EQ(rs.size(), 2u);
   std::vector<double> a(rs[0].final_point.params.size()), b(a.size());

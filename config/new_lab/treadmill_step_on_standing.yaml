@@ -7,7 +7,8 @@ rea:
   mods: 1234
   integrator: {type: rk4, substeps: 3}
   # Plates and markers disagree by millimetres and a few degrees in most labs: one rigid
-  # transform of the loads fitted to the motion (refused, with the reason, beyond its limits).
+  # transform per plate fitted to the motion (offset, free moment, and a tilt where it helps the
+  # original REA's fit; refused, with the reason, beyond its limits).
   load_registration: {mode: least_squares}
   output: {dir: ../../out/new_lab/treadmill_step_on_standing, name: treadmill_step_on_standing}
 trial:

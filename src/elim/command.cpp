@@ -22,7 +22,7 @@ std::vector<TrialInput> trialInputs(const config::ConfigNode& root) {
     throw config::ConfigError(root.where() +
                               ": expected exactly one of 'trial' (one trial) or "
                               "'trials' (a list of {trial: {...}, initial_motion: path})");
-  if (root.has("trial")) return {TrialInput{root["trial"], "", ""}};
+  if (root.has("trial")) return {TrialInput{prep::parseTrialSpec(root["trial"]), "", ""}};
   const config::ConfigNode list = root["trials"];
   if (!list.isSequence() || list.size() == 0)
     list.fail("expected a non-empty list of {trial: {...}, initial_motion: path}");
@@ -37,7 +37,8 @@ std::vector<TrialInput> trialInputs(const config::ConfigNode& root) {
         e["name"].fail(std::string("expected a plain name for the trial's output files: ") + err.what());
       }
     }
-    out.push_back(TrialInput{e["trial"], e.has("initial_motion") ? e["initial_motion"].path() : "", name});
+    out.push_back(
+        TrialInput{prep::parseTrialSpec(e["trial"]), e.has("initial_motion") ? e["initial_motion"].path() : "", name});
   }
   return out;
 }
@@ -62,7 +63,7 @@ Provenance provenanceOf(const std::string& program, const RunConfig& cfg, const 
   for (size_t k = 0; k < trials.size(); ++k) {
     const std::string prefix = trials.size() > 1 ? "trials[" + std::to_string(k) + "]." : "trial.";
     if (!trials[k].initial_motion.empty()) files.emplace_back(prefix + "initial_motion", trials[k].initial_motion);
-    for (const auto& [role, path] : prep::trialFiles(trials[k].trial_node)) files.emplace_back(prefix + role, path);
+    for (const auto& [role, path] : prep::trialFiles(trials[k].trial)) files.emplace_back(prefix + role, path);
   }
   Provenance p{program, cli::version(), cli::commit(), {}};
   for (const auto& [role, path] : files) p.files.push_back({role, path, io::sha256OfFile(path)});
@@ -97,6 +98,7 @@ int runCommand(const cli::Args& args, bool calibrate) {
   }
   if (args.has("print-config")) {
     std::cout << printRunConfig(cfg);
+    if (trials.size() == 1) std::cout << prep::printTrialSpec(trials.front().trial);
     return 0;
   }
   if (!calibrate && cfg.mods.parameters)

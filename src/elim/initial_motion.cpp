@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "rea/prep/trial_checks.hpp"
+#include "rea/trial/trial_checks.hpp"
 
 namespace rea::elim {
 

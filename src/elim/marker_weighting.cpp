@@ -9,7 +9,7 @@
 #include <Eigen/SVD>
 
 #include "rea/io/error.hpp"
-#include "rea/prep/events.hpp"
+#include "rea/trial/events.hpp"
 
 namespace rea::elim {
 

@@ -102,6 +102,22 @@ void ReaProblem::otherResiduals(const Eigen::VectorXd& p, const Rollout& rollout
   for (const LimitRow& l : limitRows(rollout)) r[row + l.frame * int(limits_.size()) + l.coordinate] = l.residual;
 }
 
+std::vector<ReaProblem::PenaltyRow> ReaProblem::penaltyRows(const Eigen::VectorXd& p, const Rollout& rollout,
+                                                            const std::vector<Eigen::MatrixXd>& Sq,
+                                                            const Eigen::VectorXd& r) const {
+  std::vector<PenaltyRow> out;
+  int row = rows_markers_;
+  const double sp = std::sqrt(weights_.periodicity);
+  const size_t last = size_t(horizon_ - 1);
+  for (int i = 0; i < rows_periodicity_; ++i, ++row)  // zero inside the tolerance: no derivative
+    if (r[row] != 0.0) out.push_back({row, -1, 0.0, sp * (Sq[last].row(rotational_[i]) - Sq[0].row(rotational_[i]))});
+  for (const DeviationRow& d : deviationRows(p)) out.push_back({row++, d.column, d.derivative, {}});
+  for (const LimitRow& l : limitRows(rollout))
+    out.push_back({row + l.frame * int(limits_.size()) + l.coordinate, -1, 0.0,
+                   l.sign * Sq[size_t(l.frame)].row(limits_[size_t(l.coordinate)].coordinate)});
+  return out;
+}
+
 std::vector<ReaProblem::DeviationRow> ReaProblem::deviationRows(const Eigen::VectorXd& p) const {
   std::vector<DeviationRow> out;
   const double sd = std::sqrt(weights_.parameter_deviation);
@@ -324,31 +340,22 @@ Rollout ReaProblem::normalEquations(const Eigen::VectorXd& p, Eigen::VectorXd& r
     for (int b = 0; b < nj; ++b) H(joint_params_[a], joint_params_[b]) += Gjj[0](a, b);
   }
   otherResiduals(p, ro, r);
-  int row = rows_markers_;
-  const double sp = std::sqrt(weights_.periodicity);
-  const int last = frames - 1;
-  for (int i = 0; i < rows_periodicity_; ++i, ++row) {
-    if (r[row] == 0.0) continue;
-    const int j = rotational_[i];
-    const Eigen::VectorXd Jrow = sp * (Sq[last].row(j) - Sq[0].row(j)).transpose();
-    H.noalias() += Jrow * Jrow.transpose();
-    g += Jrow * r[row];
-  }
-  for (const DeviationRow& d : deviationRows(p)) {
-    H(d.column, d.column) += d.derivative * d.derivative;
-    g[d.column] += d.derivative * d.residual;
-  }
-  // The joint-limit rows beyond a limit: one rank update of them all.
-  const std::vector<LimitRow> active = limitRows(ro);
-  if (!active.empty()) {
-    Eigen::MatrixXd Jl(active.size(), N);
-    for (size_t k = 0; k < active.size(); ++k) {
-      const LimitRow& l = active[k];
-      Jl.row(Eigen::Index(k)) = l.sign * Sq[size_t(l.frame)].row(limits_[size_t(l.coordinate)].coordinate);
-      g.noalias() += Jl.row(Eigen::Index(k)).transpose() * l.residual;
+  // The penalty rows: single entries on the diagonal, the dense ones in one rank update.
+  const std::vector<PenaltyRow> penalties = penaltyRows(p, ro, Sq, r);
+  long dense = 0;
+  for (const PenaltyRow& pr : penalties) dense += pr.column < 0;
+  Eigen::MatrixXd Jd(dense, N);
+  dense = 0;
+  for (const PenaltyRow& pr : penalties) {
+    if (pr.column >= 0) {
+      H(pr.column, pr.column) += pr.value * pr.value;
+      g[pr.column] += pr.value * r[pr.row];
+    } else {
+      Jd.row(dense++) = pr.dense;
+      g.noalias() += pr.dense.transpose() * r[pr.row];
     }
-    H.selfadjointView<Eigen::Lower>().rankUpdate(Jl.transpose());
   }
+  if (dense > 0) H.selfadjointView<Eigen::Lower>().rankUpdate(Jd.transpose());
   H.triangularView<Eigen::StrictlyUpper>() = H.transpose();  // exactly symmetric
   return ro;
 }
@@ -371,14 +378,12 @@ Rollout ReaProblem::jacobian(const Eigen::VectorXd& p, Eigen::VectorXd& r, Eigen
     for (int j = 0; j < nj; ++j) J.block(rows * f, joint_params_[j], rows, 1) += B.col(n + j);
   }
   otherResiduals(p, ro, r);
-  int row = rows_markers_;
-  const double sp = std::sqrt(weights_.periodicity);
-  for (int i = 0; i < rows_periodicity_; ++i, ++row)
-    if (r[row] != 0.0) J.row(row) = sp * (Sq[frames - 1].row(rotational_[i]) - Sq[0].row(rotational_[i]));
-  for (const DeviationRow& d : deviationRows(p)) J(row++, d.column) = d.derivative;
-  for (const LimitRow& l : limitRows(ro))
-    J.row(row + l.frame * int(limits_.size()) + l.coordinate) =
-        l.sign * Sq[size_t(l.frame)].row(limits_[size_t(l.coordinate)].coordinate);
+  for (const PenaltyRow& pr : penaltyRows(p, ro, Sq, r)) {
+    if (pr.column >= 0)
+      J(pr.row, pr.column) = pr.value;
+    else
+      J.row(pr.row) = pr.dense;
+  }
   return ro;
 }
 

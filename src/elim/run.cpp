@@ -54,8 +54,8 @@ VariableCount countVariables(const RunConfig& cfg, const std::vector<RunResult>&
   return c;
 }
 
-RunResult runRea(const RunConfig& cfg, const config::ConfigNode& trial_node) {
-  return std::move(runReaTrials(cfg, {TrialInput{trial_node, "", ""}}).front());
+RunResult runRea(const RunConfig& cfg, const prep::TrialSpec& trial) {
+  return std::move(runReaTrials(cfg, {TrialInput{trial, "", ""}}).front());
 }
 
 }  // namespace rea::elim

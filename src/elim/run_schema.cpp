@@ -9,7 +9,7 @@
 #include <thread>
 
 #include "rea/io/output_set.hpp"
-#include "rea/prep/ik_config.hpp"
+#include "rea/ik/ik_config.hpp"
 
 namespace rea::elim {
 
@@ -363,13 +363,13 @@ RunConfig parseRunConfig(const ConfigNode& node) {
 std::string printRunConfig(const RunConfig& c) { return runConfigSchema().print(c); }
 
 std::string runConfigMarkdown() {
-  return "# The config sections `rea:` and `ik:`\n\n"
+  return "# The config sections `rea:`, `ik:` and `trial:`\n\n"
          "Generated from their schemas by `rea_calibrate --config-docs`; a test fails when this file is\n"
-         "stale. Paths are relative to the config file. The `trial:` section: [trial-data.md](trial-data.md).\n\n"
+         "stale. Paths are relative to the config file.\n\n"
          "## The `rea:` section (rea_calibrate, rea_track)\n\n"
          "From `src/elim/run_schema.cpp`; `rea_calibrate --config FILE --print-config` prints the\n"
          "effective config, defaults filled.\n\n" +
-         runConfigSchema().markdown(RunConfig{}) + "\n" + prep::ikConfigMarkdown();
+         runConfigSchema().markdown(RunConfig{}) + "\n" + prep::ikConfigMarkdown() + "\n" + prep::trialConfigMarkdown();
 }
 
 }  // namespace rea::elim

@@ -1,6 +1,6 @@
 #include "run_stages.hpp"
 
-#include "rea/prep/ik_run.hpp"
+#include "rea/ik/ik_run.hpp"
 
 namespace rea::elim::detail {
 

@@ -10,8 +10,6 @@
 
 namespace rea::elim::detail {
 
-using config::ConfigNode;
-
 namespace {
 
 /// A solve resumed (the next horizon stage) adds to the one before it.

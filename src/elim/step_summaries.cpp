@@ -1,6 +1,6 @@
 #include "rea/elim/step_summaries.hpp"
 
-#include "rea/prep/trial_checks.hpp"
+#include "rea/trial/trial_checks.hpp"
 #include "rea/elim/outputs.hpp"
 #include "summary_json.hpp"
 

@@ -8,7 +8,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
-#include "rea/prep/trial_stances.hpp"
+#include "rea/trial/trial_stances.hpp"
 #include "rea/elim/initial_motion.hpp"
 
 namespace rea::elim::summary_json {

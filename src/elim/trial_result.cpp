@@ -16,13 +16,11 @@
 #include "rea/io/storage.hpp"
 #include "rea/model/osim_writer.hpp"
 #include "rea/model/urdf_loader.hpp"
-#include "rea/prep/trial_checks.hpp"
+#include "rea/trial/trial_checks.hpp"
 #include "rea/elim/initial_motion.hpp"
 #include "rea/elim/joint_kinetics.hpp"
 
 namespace rea::elim::detail {
-
-using config::ConfigNode;
 
 namespace {
 

@@ -16,13 +16,11 @@
 #include "rea/io/storage.hpp"
 #include "rea/model/osim_writer.hpp"
 #include "rea/model/urdf_loader.hpp"
-#include "rea/prep/trial_checks.hpp"
+#include "rea/trial/trial_checks.hpp"
 #include "rea/elim/initial_motion.hpp"
 #include "rea/elim/joint_kinetics.hpp"
 
 namespace rea::elim::detail {
-
-using config::ConfigNode;
 
 namespace {
 
@@ -276,7 +274,7 @@ void chooseTilt(ClosedLoopModel& cl, TiltChoice& c, RunResult& res, SolveSummary
 std::unique_ptr<TrialSetup> prepareTrial(const RunConfig& cfg, const TrialInput& input, const CostWeights& cost) {
   auto setup = std::make_unique<TrialSetup>();
   RunResult& res = setup->res;
-  const config::ConfigNode& trial_node = input.trial_node;
+  const prep::TrialSpec& spec = input.trial;
   const std::string initial_motion = input.initial_motion.empty() ? cfg.initial_motion : input.initial_motion;
   res.model = model::loadUrdfFile(cfg.model_path);
   if (!res.model.hasSixDofRoot())
@@ -292,18 +290,17 @@ std::unique_ptr<TrialSetup> prepareTrial(const RunConfig& cfg, const TrialInput&
   res.marker_set.checkAgainst(res.model);
   model::checkOsimNames(res.model, res.marker_set);  // the run writes a .osim: refuse before solving
   io::Warnings warnings;
-  res.trial = prep::loadTrial(trial_node, prep::footMarkers(res.marker_set), &warnings);
+  res.trial = prep::loadTrial(spec, prep::footMarkers(res.marker_set), &warnings);
   res.warnings.assign(warnings.begin(), warnings.end());
   const prep::Trial& trial = res.trial;
   res.trial_name = std::filesystem::path(trial.settings.markersFile).stem().string();
   res.label = input.name;
   if (!trial.hasForces())
-    throw io::InputError(trial_node.where() + ": the REA needs the trial's ground reactions (trial.forces)");
+    throw io::InputError(spec.where + ": the REA needs the trial's ground reactions (trial.forces)");
   const int frames = trial.markers.numFrames();
   if (frames < kMinWindowFrames) {
-    const std::string key = trial_node.has("window") ? trial_node["window"].where() : trial_node.where() + ".window";
     throw io::InputError(
-        key + ": the window holds " + std::to_string(frames) + " marker frame(s); the REA's tracked " +
+        spec.windowWhere + ": the window holds " + std::to_string(frames) + " marker frame(s); the REA's tracked " +
         "curves (Eq. 3: 20 coefficients, an initial value and an initial rate per coordinate) need at least " +
         std::to_string(kMinWindowFrames) + ": widen the window");
   }

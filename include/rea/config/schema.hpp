@@ -80,6 +80,12 @@ class Schema {
     add({path, Kind::Number, unit, r, false, doc, [set, r](C& c, const ConfigNode& n) { set(c, checkedNumber(n, r)); },
          get});
   }
+  /// A number whose setter also keeps the node (for messages naming its place later).
+  void numberAt(const std::string& path, const std::string& unit, Range r, const std::string& doc,
+                std::function<void(C&, double, const ConfigNode&)> set, std::function<std::string(const C&)> get) {
+    add({path, Kind::Number, unit, r, false, doc,
+         [set, r](C& c, const ConfigNode& n) { set(c, checkedNumber(n, r), n); }, get});
+  }
   void integer(const std::string& path, const std::string& unit, Range r, const std::string& doc,
                std::function<void(C&, int)> set, std::function<std::string(const C&)> get) {
     add({path, Kind::Integer, unit, r, false, doc,
@@ -153,8 +159,10 @@ class Schema {
       std::string def = k.required ? "required" : k.get(defaults);
       for (char& ch : def)
         if (ch == '|') ch = '/';
+      std::string doc;
+      for (char ch : k.doc) doc += ch == '|' ? std::string("\\|") : std::string(1, ch);  // a cell, not a column
       out << "| `" << section_ << "." << k.path << "` | " << kindName(k.kind) << " | " << k.unit << " | `" << def
-          << "` | " << (k.kind == Kind::Number || k.kind == Kind::Integer ? k.range.text() : "") << " | " << k.doc
+          << "` | " << (k.kind == Kind::Number || k.kind == Kind::Integer ? k.range.text() : "") << " | " << doc
           << " |\n";
     }
     return out.str();

@@ -12,7 +12,7 @@
 
 #include "rea/model/marker_set.hpp"
 #include "rea/model/model.hpp"
-#include "rea/prep/trial.hpp"
+#include "rea/trial/trial.hpp"
 #include "rea/elim/closed_loop.hpp"
 #include "rea/elim/curves.hpp"
 

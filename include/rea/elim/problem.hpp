@@ -127,6 +127,17 @@ class ReaProblem {
     double residual, sign;
   };
   std::vector<LimitRow> limitRows(const Rollout& rollout) const;
+  /// One row after the markers' (periodicity, parameter and gain deviation, joint limit) with
+  /// its derivative: one entry (`column` >= 0) or a dense row over the design variables.
+  struct PenaltyRow {
+    int row, column;
+    double value;
+    Eigen::RowVectorXd dense;
+  };
+  /// Every non-zero penalty row's derivative, written once for the Jacobian and the normal
+  /// equations (r holds the residuals otherResiduals wrote; Sq the sensitivities of q).
+  std::vector<PenaltyRow> penaltyRows(const Eigen::VectorXd& p, const Rollout& rollout,
+                                      const std::vector<Eigen::MatrixXd>& Sq, const Eigen::VectorXd& r) const;
   mutable Eigen::VectorXd horizon_times_;
 };
 

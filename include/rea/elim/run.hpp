@@ -3,7 +3,7 @@
 //
 // The `rea:` section's keys, defaults and ranges are declared once, in src/elim/run_schema.cpp
 // (reference: docs/config.md, generated from it; `rea_calibrate --config F --print-config`
-// prints a config's effective values). The trial: section: rea/prep/trial.hpp.
+// prints a config's effective values). The trial: section: rea/trial/trial.hpp.
 #pragma once
 
 #include <map>
@@ -13,10 +13,10 @@
 
 #include "rea/config/config.hpp"
 #include "rea/io/storage.hpp"
-#include "rea/prep/ik.hpp"
-#include "rea/prep/ik_config.hpp"
-#include "rea/prep/ik_run.hpp"
-#include "rea/prep/trial.hpp"
+#include "rea/ik/ik.hpp"
+#include "rea/ik/ik_config.hpp"
+#include "rea/ik/ik_run.hpp"
+#include "rea/trial/trial.hpp"
 #include "rea/elim/initial_motion.hpp"
 #include "rea/elim/layout.hpp"
 #include "rea/elim/problem.hpp"
@@ -145,13 +145,13 @@ struct RunResult {
 
 /// Loads model, marker set, trial and initial motion, builds the problem and solves it.
 /// Throws DivergenceError (loop diverged at the start), io/model/config errors for input.
-RunResult runRea(const RunConfig& cfg, const config::ConfigNode& trial_node);
+RunResult runRea(const RunConfig& cfg, const prep::TrialSpec& trial);
 
 /// One trial of a run with several (`trials:` in the run config).
 struct TrialInput {
-  config::ConfigNode trial_node;  ///< the `trial:` section (rea/prep/trial.hpp)
-  std::string initial_motion;     ///< this trial's IK result; empty: rea.initial_motion
-  std::string name;               ///< output stem <output.name>_<name>; empty: the markers file's
+  prep::TrialSpec trial;       ///< the `trial:` section, parsed at the door (rea/trial/trial.hpp)
+  std::string initial_motion;  ///< this trial's IK result; empty: rea.initial_motion
+  std::string name;            ///< output stem <output.name>_<name>; empty: the markers file's
 };
 
 /// Several trials in one run. With Mod 4 and more than one trial, one solve over all of them:

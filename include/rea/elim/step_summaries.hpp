@@ -7,9 +7,9 @@
 #include <utility>
 #include <vector>
 
-#include "rea/prep/ik_config.hpp"
-#include "rea/prep/scale.hpp"
-#include "rea/prep/trial.hpp"
+#include "rea/ik/ik_config.hpp"
+#include "rea/scale/scale.hpp"
+#include "rea/trial/trial.hpp"
 #include "rea/elim/initial_motion.hpp"
 
 namespace rea::elim {
