@@ -85,7 +85,7 @@ rea_module(ik rea_lib_trial rea_lib_dynamics rea_lib_model Ceres::ceres)
 rea_module(scale rea_lib_ik rea_lib_trial rea_lib_dynamics rea_lib_model Ceres::ceres)
 rea_module(synth rea_lib_scale rea_lib_trial rea_lib_dynamics rea_lib_model)
 find_package(Threads REQUIRED)
-rea_module(batch rea_lib_elim rea_lib_trial rea_lib_ik rea_lib_config rea_lib_io yaml-cpp)
+rea_module(batch rea_lib_elim rea_lib_scale rea_lib_trial rea_lib_ik rea_lib_config rea_lib_io yaml-cpp)
 rea_module(elim rea_lib_cli rea_lib_scale rea_lib_ik rea_lib_trial rea_lib_io rea_lib_config rea_lib_dynamics rea_lib_model Ceres::ceres
            Threads::Threads nlohmann_json::nlohmann_json)
 # CVODES (SUNDIALS 6, Debian's libsundials-dev ships the CMake package): the REA's second

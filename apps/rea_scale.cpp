@@ -21,15 +21,14 @@
 
 namespace {
 
-constexpr int kBadInput = 2;
-
 const char* kUsage =
-    "usage: rea_scale --config FILE.yaml\n"
+    "usage: rea_scale --config FILE.yaml [--print-config]\n"
     "Static calibration from the config's `scale:` section: joint centres (hip by Harrington\n"
     "et al. 2007), segment lengths, mass, a de Leva full-body model for them, and marker offsets\n"
     "from a pose fit to the static trial. Without one (scale.motion_trial): a standing span of\n"
     "the motion trial, or else medians of per-frame lengths and a multi-frame pose fit with\n"
-    "offsets shared by all frames. Writes scale.output.{urdf, markers, report}.\n";
+    "offsets shared by all frames. Writes scale.output.{urdf, markers, report}. --print-config\n"
+    "prints the effective scale: section (its keys: docs/config.md) and exits.\n";
 
 void ensureParent(const std::string& path) {
   const std::filesystem::path parent = std::filesystem::path(path).parent_path();
@@ -83,27 +82,14 @@ rea::elim::StepFiles scaleFiles(const rea::prep::ScaleConfig& c, const std::stri
 
 int run(const rea::cli::Args& args) {
   namespace prep = rea::prep;
-  prep::ScaleConfig config;
-  prep::ScaleResult result;
-  try {
-    config = prep::loadScaleConfig(args.required("config"));
-    result = prep::calibrate(config);
-  } catch (const rea::config::ConfigError& e) {
-    std::cerr << "rea_scale: " << e.what() << "\n";
-    return kBadInput;
-  } catch (const rea::io::InputError& e) {
-    std::cerr << "rea_scale: " << e.what() << "\n";
-    return kBadInput;
-  } catch (const rea::model::ModelError& e) {
-    std::cerr << "rea_scale: " << e.what() << "\n";
-    return kBadInput;
-  } catch (const std::invalid_argument& e) {  // implausible subject dimensions
-    std::cerr << "rea_scale: " << e.what() << "\n";
-    return kBadInput;
-  } catch (const prep::ScaleError& e) {
-    std::cerr << "rea_scale: " << e.what() << "\n";
-    return kBadInput;
+  // Every input error (config, files, model, implausible dimensions) reaches runMain, which
+  // prints it as "rea_scale: error: ..." and exits 2.
+  const prep::ScaleConfig config = prep::loadScaleConfig(args.required("config"));
+  if (args.has("print-config")) {
+    std::cout << prep::printScaleConfig(config);
+    return 0;
   }
+  const prep::ScaleResult result = prep::calibrate(config);
   const std::string report = prep::formatReport(config, result);
   Outputs out;
   writeText(out.stage(config.output_urdf), result.urdf);
@@ -120,4 +106,4 @@ int run(const rea::cli::Args& args) {
 
 }  // namespace
 
-int main(int argc, char** argv) { return rea::cli::runMain(argc, argv, kUsage, {"config"}, run); }
+int main(int argc, char** argv) { return rea::cli::runMain(argc, argv, kUsage, {"config", "print-config"}, run); }

@@ -112,6 +112,29 @@ TEST(ScaleConfigErrors, GoodConfigParses) {
   EXPECT_EQ(c.landmarks.hip_regression, prep::HipRegression::Harrington2007);
 }
 
+// The scale: section from its schema: the effective section printed (defaults filled, paths
+// absolute) parses again from another folder to the same configuration and prints the same; the
+// batch's path keys include the section's files.
+TEST(ScaleConfigSchema, PrintedSectionRoundTrips) {
+  const std::string text =
+      replaced(kGood, "  output:", "  fit: {groups: {pelvis: 4}}\n  frames: {start: 0.5}\n  output:");
+  const prep::ScaleConfig c = prep::parseScaleConfig(config::ConfigNode::parse(text, "good.yaml", "/data"));
+  const std::string printed = prep::printScaleConfig(c);
+  EXPECT_NE(printed.find("static_trial: '/data/static.trc'"), std::string::npos) << printed;
+  EXPECT_NE(printed.find("joint_centre_weight: 100"), std::string::npos) << printed;
+  const prep::ScaleConfig again = prep::parseScaleConfig(config::ConfigNode::parse(printed, "printed.yaml", "/else"));
+  EXPECT_EQ(prep::printScaleConfig(again), printed);
+  EXPECT_EQ(again.static_trial, c.static_trial);
+  EXPECT_EQ(again.group_weights.at("pelvis"), 4.0);
+  EXPECT_EQ(again.start_s, 0.5);
+  EXPECT_EQ(again.landmarks.right.knee.medial.marker, "R.Knee.Med");
+  for (const char* key : {"static_trial", "placement_trial", "marker_set", "urdf", "report"})
+    EXPECT_EQ(prep::scaleConfigSchema().pathKeys().count(key), 1u) << key;
+  // A misspelt key gets the nearest one.
+  EXPECT_NE(errorOf(replaced(kGood, "  marker_set:", "  marker_sett: m.yaml\n  marker_set:")).find("did you mean"),
+            std::string::npos);
+}
+
 TEST(ScaleConfigErrors, MissingField) {
   const std::string e = errorOf(replaced(kGood, "    foot_l: {heel: L.Heel, toe: L.Toe.Tip}\n", ""));
   EXPECT_NE(e.find("bad.yaml:"), std::string::npos) << e;

@@ -14,6 +14,7 @@
 
 #include "rea/config/config.hpp"
 #include "rea/io/atomic_file.hpp"
+#include "rea/scale/scale.hpp"
 #include "rea/trial/trial.hpp"
 #include "rea/elim/outputs.hpp"
 #include "rea/elim/run_schema.hpp"
@@ -28,14 +29,13 @@ using config::ConfigNode;
 namespace {
 
 // The keys whose scalar values the rea_* config parsers read as file paths (ConfigNode::path):
-// relative ones are made absolute when a config moves to the batch's folder. The rea:, ik: and
-// trial: sections' come from their schemas; those inside trial.forces (a structure of its own)
-// and the scale: section's, parsed by hand, are listed.
+// relative ones are made absolute when a config moves to the batch's folder. The rea:, ik:,
+// trial: and scale: sections' come from their schemas; those inside structures of their own
+// (trial.forces, scale.motion_trial, scale.forces) are listed.
 std::set<std::string> pathKeys() {
-  std::set<std::string> keys = {"mot",          "external_loads",  "c3d",                      // trial.forces
-                                "static_trial", "placement_trial", "file", "urdf", "report"};  // scale:
-  for (const auto& schema_keys :
-       {::rea::elim::runConfigSchema().pathKeys(), prep::ikConfigSchema().pathKeys(), prep::trialSchema().pathKeys()})
+  std::set<std::string> keys = {"mot", "external_loads", "c3d", "markers", "file"};
+  for (const auto& schema_keys : {::rea::elim::runConfigSchema().pathKeys(), prep::ikConfigSchema().pathKeys(),
+                                  prep::trialSchema().pathKeys(), prep::scaleConfigSchema().pathKeys()})
     keys.insert(schema_keys.begin(), schema_keys.end());
   return keys;
 }

@@ -10,6 +10,7 @@
 
 #include "rea/io/output_set.hpp"
 #include "rea/ik/ik_config.hpp"
+#include "rea/scale/scale.hpp"
 
 namespace rea::elim {
 
@@ -363,13 +364,14 @@ RunConfig parseRunConfig(const ConfigNode& node) {
 std::string printRunConfig(const RunConfig& c) { return runConfigSchema().print(c); }
 
 std::string runConfigMarkdown() {
-  return "# The config sections `rea:`, `ik:` and `trial:`\n\n"
+  return "# The config sections `rea:`, `ik:`, `trial:` and `scale:`\n\n"
          "Generated from their schemas by `rea_calibrate --config-docs`; a test fails when this file is\n"
          "stale. Paths are relative to the config file.\n\n"
          "## The `rea:` section (rea_calibrate, rea_track)\n\n"
          "From `src/elim/run_schema.cpp`; `rea_calibrate --config FILE --print-config` prints the\n"
          "effective config, defaults filled.\n\n" +
-         runConfigSchema().markdown(RunConfig{}) + "\n" + prep::ikConfigMarkdown() + "\n" + prep::trialConfigMarkdown();
+         runConfigSchema().markdown(RunConfig{}) + "\n" + prep::ikConfigMarkdown() + "\n" +
+         prep::trialConfigMarkdown() + "\n" + prep::scaleConfigMarkdown();
 }
 
 }  // namespace rea::elim

@@ -1,5 +1,10 @@
 // The `scale:` section of a run config (see ScaleConfig), validated with file:line errors.
 #include <stdexcept>
+#include <tuple>
+
+#include <yaml-cpp/yaml.h>
+
+#include "rea/config/schema.hpp"
 
 #include "rea/scale/scale.hpp"
 
@@ -144,15 +149,6 @@ ForcePlateMass parseForces(const ConfigNode& n) {
   return f;
 }
 
-void parseFit(const ConfigNode& n, ScaleConfig& c) {
-  n.rejectUnknownKeys({"marker_weight", "joint_centre_weight", "foot_landmark_weight", "groups", "markers"});
-  if (n.has("marker_weight")) c.marker_weight = n["marker_weight"].nonNegative();
-  if (n.has("joint_centre_weight")) c.joint_centre_weight = n["joint_centre_weight"].nonNegative();
-  if (n.has("foot_landmark_weight")) c.foot_landmark_weight = n["foot_landmark_weight"].nonNegative();
-  for (const auto& [k, v] : n.optional("groups").entries()) c.group_weights[k] = v.nonNegative();
-  for (const auto& [k, v] : n.optional("markers").entries()) c.marker_weights[k] = v.nonNegative();
-}
-
 void parseReference(const ConfigNode& n, ScaleConfig& c) {
   static const std::vector<std::string> kKeys = {"source",       "thigh_r",        "thigh_l",       "shank_r",
                                                  "shank_l",      "foot_r",         "foot_l",        "upper_arm_r",
@@ -174,16 +170,6 @@ void parseFrames(const ConfigNode& n, double& start, double& end, std::string& w
   if (n.has("end")) end = n["end"].number();
   if (end < start) n["end"].fail("end is before start");
   where = n.where();
-}
-
-void parseWarnings(const ConfigNode& n, ScaleConfig& c) {
-  n.rejectUnknownKeys({"placement_shift_mm", "static_motion_mm", "implausible_fraction"});
-  if (n.has("placement_shift_mm")) c.placement_warn_mm = n["placement_shift_mm"].positive();
-  if (n.has("static_motion_mm")) c.static_motion_warn_mm = n["static_motion_mm"].positive();
-  if (n.has("implausible_fraction")) {
-    c.plausible_fraction = n["implausible_fraction"].positive();
-    if (c.plausible_fraction >= 1.0) n["implausible_fraction"].fail("expected a fraction below 1");
-  }
 }
 
 // forces: {mot: grf.mot, loads: {R_: calcn_r, L_: calcn_l} | auto, cop_threshold_n: 20}
@@ -235,85 +221,248 @@ MotionTrial parseMotionTrial(const ConfigNode& n) {
   return m;
 }
 
-// Exactly one of static_trial and motion_trial; frames and placement_trial go with a static.
-void parseTrialSource(const ConfigNode& s, ScaleConfig& c) {
-  if (s.has("static_trial") == s.has("motion_trial"))
-    s.fail("expected either 'static_trial' (a standing trial) or 'motion_trial' (a walking or other motion trial)");
-  if (s.has("static_trial")) {
-    c.static_trial = s["static_trial"].path();
-    c.frames_where = s["static_trial"].where();
-    return;
-  }
-  c.motion = parseMotionTrial(s["motion_trial"]);
-  c.frames_where = c.motion->frames_where;
-  for (const char* key : {"frames", "placement_trial", "placement_frames"})
-    if (s.has(key)) s[key].fail("goes with 'static_trial'; with 'motion_trial' use motion_trial.frames");
+std::string given(const ConfigNode& n) {  // a structure as written (no paths inside)
+  YAML::Emitter e;
+  e.SetMapFormat(YAML::Flow);
+  e.SetSeqFormat(YAML::Flow);
+  e << n.yaml();
+  return e.c_str();
 }
 
-void parseOutput(const ConfigNode& n, ScaleConfig& c) {
-  n.rejectUnknownKeys({"urdf", "markers", "report"});
-  c.output_urdf = n["urdf"].path();
-  c.output_markers = n["markers"].path();
-  c.output_report = n["report"].path();
+std::string showRange(double start, double end) {
+  std::string out;
+  if (start > -1e299) out += "start: " + config::show(start);
+  if (end < 1e299) out += std::string(out.empty() ? "" : ", ") + "end: " + config::show(end);
+  return out.empty() ? "~" : "{" + out + "}";
 }
 
-}  // namespace
+std::string showLoads(const std::vector<std::pair<std::string, std::string>>& loads) {
+  if (loads.empty()) return "auto";
+  std::string out;
+  for (const auto& [prefix, body] : loads) out += (out.empty() ? "{" : ", ") + prefix + ": " + body;
+  return out + "}";
+}
 
-ScaleConfig parseScaleConfig(const ConfigNode& root) {
-  const ConfigNode s = root["scale"];
-  s.rejectUnknownKeys({"static_trial", "motion_trial", "marker_set", "subject", "forces", "back_model", "lab_frame",
-                       "frames", "placement_trial", "placement_frames", "warnings", "landmarks", "fit", "output",
-                       "reference"});
-  ScaleConfig c;
-  c.source = root.file();
-  parseTrialSource(s, c);
-  if (s.has("placement_trial")) {
-    c.placement_trial = s["placement_trial"].path();
-    c.placement_frames_where = s["placement_trial"].where();
+std::string showMotionTrial(const ScaleConfig& c) {
+  if (!c.motion) return "~";
+  const MotionTrial& m = *c.motion;
+  using config::show;
+  std::string out = "{markers: " + config::showPath(m.markers) + ", frames: " + showRange(m.start_s, m.end_s) +
+                    ", standing: " + (m.standing_auto ? "auto" : "off") +
+                    ", standing_min_s: " + show(m.standing_min_s) +
+                    ", standing_motion_mm: " + show(m.standing_motion_mm) + ", max_frames: " + show(m.max_frames) +
+                    ", iterations: " + show(m.iterations) + ", tolerance_mm: " + show(m.tolerance_mm);
+  if (m.forces)
+    out += ", forces: {mot: " + config::showPath(m.forces->mot) + ", loads: " + showLoads(m.forces->loads) +
+           ", cop_threshold_n: " + show(m.forces->cop_threshold_n) + "}";
+  return out + "}";
+}
+
+using Sc = ScaleConfig;
+
+void declareTrials(config::Schema<Sc>& s) {
+  s.custom(
+      "static_trial", config::Kind::Path, "", false, "a standing trial (.trc): one of static_trial and motion_trial",
+      [](Sc& c, const ConfigNode& n) {
+        c.static_trial = n.path();
+        if (c.frames_where.empty()) c.frames_where = n.where();
+      },
+      [](const Sc& c) { return config::showPath(c.static_trial); });
+  s.structure(
+      "motion_trial",
+      "calibrate from a motion trial: {markers, frames: {start, end}, standing: auto | off, standing_min_s, "
+      "standing_motion_mm, max_frames, iterations, tolerance_mm, forces: {mot, loads, cop_threshold_n}} "
+      "(docs/scale-without-static.md)",
+      [](Sc& c, const ConfigNode& n) { c.motion = parseMotionTrial(n); }, showMotionTrial);
+  s.structure(
+      "frames", "{start, end}: the static trial's frames averaged (s)",
+      [](Sc& c, const ConfigNode& n) { parseFrames(n, c.start_s, c.end_s, c.frames_where); },
+      [](const Sc& c) { return showRange(c.start_s, c.end_s); });
+  s.custom(
+      "placement_trial", config::Kind::Path, "", false,
+      "a second static trial for the pose fit and marker offsets (OpenSim's marker placer)",
+      [](Sc& c, const ConfigNode& n) {
+        c.placement_trial = n.path();
+        if (c.placement_frames_where.empty()) c.placement_frames_where = n.where();
+      },
+      [](const Sc& c) { return config::showPath(c.placement_trial); });
+  s.structure(
+      "placement_frames", "{start, end}: the placement trial's frames (s)",
+      [](Sc& c, const ConfigNode& n) {
+        parseFrames(n, c.placement_start_s, c.placement_end_s, c.placement_frames_where);
+      },
+      [](const Sc& c) { return showRange(c.placement_start_s, c.placement_end_s); });
+  s.path(
+      "marker_set", true, "the generic model's marker set (YAML)",
+      [](Sc& c, const std::string& v) { c.marker_set = v; },
+      [](const Sc& c) { return config::showPath(c.marker_set); });
+}
+
+void declareSubject(config::Schema<Sc>& s) {
+  s.custom(
+      "subject", config::Kind::Structure, "", true, "{mass_kg: kg | force_plates, height_m, sex: male | female, name}",
+      [](Sc& c, const ConfigNode& n) { parseSubject(n, c); },
+      [](const Sc& c) {
+        return "{mass_kg: " + (c.mass_kg ? config::show(*c.mass_kg) : std::string("force_plates")) +
+               ", height_m: " + config::show(c.subject.height_m) + ", sex: " + model::toString(c.subject.sex) +
+               (c.subject.name.empty() ? "" : ", name: " + config::quoted(c.subject.name)) + "}";
+      });
+  s.structure(
+      "forces", "{file: .mot, vertical: [column labels], g}: the subject's mass from force plates",
+      [](Sc& c, const ConfigNode& n) { c.force_plates = parseForces(n); },
+      [](const Sc& c) {
+        if (!c.force_plates) return std::string("~");
+        return "{file: " + config::showPath(c.force_plates->file) +
+               ", vertical: " + config::showList(c.force_plates->vertical) + ", g: " + config::show(c.force_plates->g) +
+               "}";
+      });
+  s.custom(
+      "back_model", config::Kind::Text, "", false, "the model's back: 1bjm, 2bjm-d or 2bjm-i",
+      [](Sc& c, const ConfigNode& n) {
+        try {
+          c.subject.back = model::parseBackModel(n.string());
+        } catch (const std::invalid_argument& e) {
+          n.fail(e.what());
+        }
+      },
+      [](const Sc& c) { return model::toString(c.subject.back); });
+  s.structure(
+      "lab_frame", "{up: axis, forward: axis} of the trials (X, Y or Z, signed)",
+      [](Sc& c, const ConfigNode& lab) {
+        lab.rejectUnknownKeys({"up", "forward"});
+        c.lab.up = lab.get("up", std::string("Y"));
+        c.lab.forward = lab.get("forward", std::string("X"));
+        try {
+          c.lab.worldFromLab();
+        } catch (const ScaleError& e) {
+          lab.fail(e.what());
+        }
+      },
+      [](const Sc& c) { return "{up: " + c.lab.up + ", forward: " + c.lab.forward + "}"; });
+  s.custom(
+      "landmarks", config::Kind::Structure, "", true,
+      "the anatomical markers: pelvis {right_asis, left_asis, sacrum | right_psis + left_psis}, hip_regression, "
+      "knee_*, ankle_*, foot_*, hip_*, shoulder_*, elbow_*, wrist_*, head (docs/scale-and-ik.md)",
+      [](Sc& c, const ConfigNode& n) {
+        c.landmarks = parseLandmarks(n);
+        c.landmarks_given = given(n);
+      },
+      [](const Sc& c) { return c.landmarks_given.empty() ? std::string("~") : c.landmarks_given; });
+}
+
+void declareFitAndChecks(config::Schema<Sc>& s) {
+  s.number(
+      "fit.marker_weight", "", config::atLeast(0), "the pose fit's weight of a marker no group or marker entry names",
+      [](Sc& c, double v) { c.marker_weight = v; }, [](const Sc& c) { return config::show(c.marker_weight); });
+  s.number(
+      "fit.joint_centre_weight", "", config::atLeast(0), "weight of the virtual joint-centre markers",
+      [](Sc& c, double v) { c.joint_centre_weight = v; },
+      [](const Sc& c) { return config::show(c.joint_centre_weight); });
+  s.number(
+      "fit.foot_landmark_weight", "", config::atLeast(0), "weight of the heel and toe-tip targets",
+      [](Sc& c, double v) { c.foot_landmark_weight = v; },
+      [](const Sc& c) { return config::show(c.foot_landmark_weight); });
+  s.structure(
+      "fit.groups", "weight per marker group",
+      [](Sc& c, const ConfigNode& n) {
+        for (const auto& [k, v] : n.entries()) c.group_weights[k] = v.nonNegative();
+      },
+      [](const Sc& c) { return config::showMap(c.group_weights); });
+  s.structure(
+      "fit.markers", "weight per marker name",
+      [](Sc& c, const ConfigNode& n) {
+        for (const auto& [k, v] : n.entries()) c.marker_weights[k] = v.nonNegative();
+      },
+      [](const Sc& c) { return config::showMap(c.marker_weights); });
+  s.number(
+      "warnings.placement_shift_mm", "mm", config::above(0),
+      "warn when a marker moves more than this on its segment between the two statics",
+      [](Sc& c, double v) { c.placement_warn_mm = v; }, [](const Sc& c) { return config::show(c.placement_warn_mm); });
+  s.number(
+      "warnings.static_motion_mm", "mm", config::above(0), "warn above this RMS marker motion over the averaged frames",
+      [](Sc& c, double v) { c.static_motion_warn_mm = v; },
+      [](const Sc& c) { return config::show(c.static_motion_warn_mm); });
+  s.number(
+      "warnings.implausible_fraction", "", {0, 1, true, true, ""},
+      "flag lengths and widths beyond this fraction of the generic model's",
+      [](Sc& c, double v) { c.plausible_fraction = v; },
+      [](const Sc& c) { return config::show(c.plausible_fraction); });
+  s.structure(
+      "reference", "OpenSim values to print beside the measured ones: {source, <measurement>: value}",
+      [](Sc& c, const ConfigNode& n) { parseReference(n, c); },
+      [](const Sc& c) {
+        std::string out = c.reference_source.empty() ? "" : "source: " + config::quoted(c.reference_source);
+        for (const auto& [k, v] : c.reference) out += (out.empty() ? "" : ", ") + k + ": " + config::show(v);
+        return "{" + out + "}";
+      });
+  for (const auto& [key, doc, member] :
+       {std::tuple{"output.urdf", "the scaled model (URDF)", &Sc::output_urdf},
+        std::tuple{"output.markers", "its marker set (YAML)", &Sc::output_markers},
+        std::tuple{"output.report", "the text report (its stem names the summary)", &Sc::output_report}}) {
+    const auto m = member;
+    s.path(
+        key, true, doc, [m](Sc& c, const std::string& v) { c.*m = v; },
+        [m](const Sc& c) { return config::showPath(c.*m); });
   }
-  if (s.has("placement_frames")) {
-    if (c.placement_trial.empty()) s["placement_frames"].fail("needs 'placement_trial'");
-    parseFrames(s["placement_frames"], c.placement_start_s, c.placement_end_s, c.placement_frames_where);
-  }
-  if (s.has("warnings")) parseWarnings(s["warnings"], c);
-  c.marker_set = s["marker_set"].path();
-  parseSubject(s["subject"], c);
-  if (s.has("forces")) c.force_plates = parseForces(s["forces"]);
-  if (!c.mass_kg && !c.force_plates && !(c.motion && c.motion->forces))
-    s["subject"]["mass_kg"].fail(c.motion
-                                     ? "'force_plates' needs motion_trial.forces (mot, loads) or a 'forces' section"
-                                     : "'force_plates' needs a 'forces' section (file, vertical columns)");
-  if (s.has("back_model")) {
-    try {
-      c.subject.back = model::parseBackModel(s["back_model"].string());
-    } catch (const std::invalid_argument& e) {
-      s["back_model"].fail(e.what());
-    }
-  }
-  if (s.has("lab_frame")) {
-    const ConfigNode lab = s["lab_frame"];
-    lab.rejectUnknownKeys({"up", "forward"});
-    c.lab.up = lab.get("up", "Y");
-    c.lab.forward = lab.get("forward", "X");
-    try {
-      c.lab.worldFromLab();
-    } catch (const ScaleError& e) {
-      lab.fail(e.what());
-    }
-  }
-  if (s.has("frames")) parseFrames(s["frames"], c.start_s, c.end_s, c.frames_where);
-  c.landmarks = parseLandmarks(s["landmarks"]);
-  if (s.has("fit")) parseFit(s["fit"], c);
-  parseOutput(s["output"], c);
-  if (s.has("reference")) parseReference(s["reference"], c);
-  if (!c.motion)
+}
+
+/// The rules across keys: one calibration trial, placement with a static, a mass source, and
+/// functional joints only with a motion.
+void declareRules(config::Schema<Sc>& s) {
+  s.rule([](const Sc&, const ConfigNode& n) {
+    if (n.has("static_trial") == n.has("motion_trial"))
+      n.fail("expected either 'static_trial' (a standing trial) or 'motion_trial' (a walking or other motion trial)");
+    if (n.has("motion_trial"))
+      for (const char* key : {"frames", "placement_trial", "placement_frames"})
+        if (n.has(key)) n[key].fail("goes with 'static_trial'; with 'motion_trial' use motion_trial.frames");
+    if (n.has("placement_frames") && !n.has("placement_trial")) n["placement_frames"].fail("needs 'placement_trial'");
+  });
+  s.rule([](const Sc& c, const ConfigNode& n) {
+    if (!c.mass_kg && !c.force_plates && !(c.motion && c.motion->forces))
+      n["subject"]["mass_kg"].fail(c.motion
+                                       ? "'force_plates' needs motion_trial.forces (mot, loads) or a 'forces' section"
+                                       : "'force_plates' needs a 'forces' section (file, vertical columns)");
+    if (c.motion) return;
     for (const SideLandmarks* side : {&c.landmarks.right, &c.landmarks.left})
       for (const JointMarkers* j : {&side->knee, &side->ankle})
         if (j->functional)
           throw config::ConfigError(j->functional_where +
                                     ": a functional joint centre needs the motion of a "
                                     "'motion_trial' (a static trial has none)");
+  });
+}
+
+config::Schema<Sc> buildSchema() {
+  config::Schema<Sc> s("scale");
+  declareTrials(s);
+  declareSubject(s);
+  declareFitAndChecks(s);
+  declareRules(s);
+  return s;
+}
+
+}  // namespace
+
+const config::Schema<ScaleConfig>& scaleConfigSchema() {
+  static const config::Schema<ScaleConfig> s = buildSchema();
+  return s;
+}
+
+ScaleConfig parseScaleConfig(const ConfigNode& root) {
+  ScaleConfig start;
+  start.source = root.file();
+  ScaleConfig c = scaleConfigSchema().parse(root["scale"], start);
+  if (c.motion) c.frames_where = c.motion->frames_where;
   return c;
+}
+
+std::string printScaleConfig(const ScaleConfig& c) { return scaleConfigSchema().print(c); }
+
+std::string scaleConfigMarkdown() {
+  return "## The `scale:` section (rea_scale)\n\n"
+         "Generated from the schema (`src/scale/scale_config.cpp`); `rea_scale --config FILE --print-config` prints\n"
+         "the effective section. What each landmark means: [scale-and-ik.md](scale-and-ik.md).\n\n" +
+         scaleConfigSchema().markdown(ScaleConfig{});
 }
 
 ScaleConfig loadScaleConfig(const std::string& path) { return parseScaleConfig(config::ConfigNode::load(path)); }

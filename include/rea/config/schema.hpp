@@ -119,6 +119,12 @@ class Schema {
                  std::function<std::string(const C&)> get) {
     add({path, Kind::Structure, "", Range(), false, doc, set, get});
   }
+  /// A key of any kind whose setter reads the node itself (to keep its place for later messages,
+  /// or to check what the plain kinds cannot); `range` is shown, not checked.
+  void custom(const std::string& path, Kind kind, const std::string& unit, bool required, const std::string& doc,
+              std::function<void(C&, const ConfigNode&)> set, std::function<std::string(const C&)> get) {
+    add({path, kind, unit, Range(), required, doc, set, get});
+  }
   /// A rule across keys, checked after every key is read (`node` is the section).
   void rule(std::function<void(const C&, const ConfigNode&)> check) { rules_.push_back(check); }
 

@@ -36,6 +36,7 @@
 #include <Eigen/Core>
 
 #include "rea/config/config.hpp"
+#include "rea/config/schema.hpp"
 #include "rea/io/marker_table.hpp"
 #include "rea/model/full_body_generator.hpp"
 #include "rea/model/marker_set.hpp"
@@ -173,12 +174,18 @@ struct ScaleConfig {
   /// ScaleResult::lengths), and where they come from.
   std::map<std::string, double> reference;
   std::string reference_source;
+  std::string landmarks_given;  ///< scale.landmarks as written (flow YAML), for --print-config
 };
 
 /// Parses the `scale:` section of a run config. Unknown keys, missing fields and bad values
 /// throw config::ConfigError naming file:line and the field.
 ScaleConfig parseScaleConfig(const config::ConfigNode& root);
 ScaleConfig loadScaleConfig(const std::string& path);
+/// The `scale:` section's schema (src/scale/scale_config.cpp), its effective section as YAML and
+/// its reference table (docs/config.md).
+const config::Schema<ScaleConfig>& scaleConfigSchema();
+std::string printScaleConfig(const ScaleConfig& c);
+std::string scaleConfigMarkdown();
 
 // ------------------------------------------------------------------ landmarks (pure geometry)
 
