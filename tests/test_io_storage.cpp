@@ -118,6 +118,37 @@ TEST(StorageRoundTrip, WriteReadIsExact) {
   EXPECT_INPUT_ERROR(writeStorage(tmp.file("inf.sto"), inf), "inf.sto", "infinite");
 }
 
+// sampleColumns: a linear signal is reproduced exactly between and at the rows, in the order the
+// columns are asked for; times out of order, a missing column and a time beyond the rows are
+// errors naming the file.
+TEST(StorageSample, LinearBetweenRowsAndErrorsNameTheFile) {
+  Storage s;
+  s.labels = {"a", "b"};
+  s.time = Eigen::VectorXd::LinSpaced(11, 0.0, 1.0);
+  s.data.resize(11, 2);
+  for (int i = 0; i < 11; ++i) s.data.row(i) << 2.0 * s.time[i] + 1.0, -3.0 * s.time[i];
+  const Eigen::VectorXd times = (Eigen::VectorXd(4) << 0.0, 0.137, 0.5, 1.0).finished();
+  const Eigen::MatrixXd q = sampleColumns(s, {"b", "a"}, times, "m.mot");
+  ASSERT_EQ(q.rows(), 4);
+  for (int f = 0; f < 4; ++f) {
+    EXPECT_NEAR(q(f, 0), -3.0 * times[f], 1e-14);
+    EXPECT_NEAR(q(f, 1), 2.0 * times[f] + 1.0, 1e-14);
+  }
+  const auto message = [&](const Storage& st, const std::vector<std::string>& c, const Eigen::VectorXd& t) {
+    try {
+      sampleColumns(st, c, t, "m.mot");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_NE(message(s, {"c"}, times).find("m.mot: no column 'c'"), std::string::npos);
+  EXPECT_NE(message(s, {"a"}, Eigen::VectorXd::Constant(1, 1.5)).find("m.mot: covers"), std::string::npos);
+  Storage back = s;
+  back.time[5] = back.time[4];
+  EXPECT_NE(message(back, {"a"}, times).find("m.mot: data row 6"), std::string::npos);
+}
+
 TEST(StorageRealData, WalkingGrf) {
   REA_REQUIRE_SHARED(path, "data/walking-subject01/subject01_walk1_grf.mot");
   Warnings w;

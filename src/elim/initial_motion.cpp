@@ -51,38 +51,6 @@ std::string fmt(const char* f, double a, double b = 0, double c = 0, double d = 
 /// sees a coordinate, e.g. the arms of a lower-body marker set): the loop needs a whole-body
 /// motion, so a coordinate with no value at all is held at 0 (the model's reference pose) and
 /// gaps are bridged linearly (held at the ends), each with a warning.
-void fillUnobservedCoordinates(const model::Model& model, Eigen::MatrixXd& q, std::vector<std::string>& warnings) {
-  const int frames = int(q.rows());
-  for (int j = 0; j < q.cols(); ++j) {
-    std::vector<int> known;
-    for (int f = 0; f < frames; ++f)
-      if (std::isfinite(q(f, j))) known.push_back(f);
-    if (int(known.size()) == frames) continue;
-    const std::string& name = model.joints[j].name;
-    if (known.empty()) {
-      q.col(j).setZero();
-      warnings.push_back("initial motion: coordinate '" + name +
-                         "' has no value in the window (no marker observes it): held at 0");
-      continue;
-    }
-    for (int f = 0; f < frames; ++f) {
-      if (std::isfinite(q(f, j))) continue;
-      const auto next = std::lower_bound(known.begin(), known.end(), f);
-      if (next == known.begin())
-        q(f, j) = q(*next, j);
-      else if (next == known.end())
-        q(f, j) = q(known.back(), j);
-      else {
-        const int a = *(next - 1), b = *next;
-        q(f, j) = q(a, j) + (q(b, j) - q(a, j)) * double(f - a) / double(b - a);
-      }
-    }
-    warnings.push_back("initial motion: coordinate '" + name + "' has no value at " +
-                       std::to_string(frames - int(known.size())) + " of " + std::to_string(frames) +
-                       " frames: bridged linearly");
-  }
-}
-
 EstimatedContacts estimatedContactsOf(const prep::Trial& trial, const model::Model& model,
                                       const model::MarkerSet& markers, const Eigen::VectorXd& frame_times, double t0,
                                       const UnmeasuredStanceOptions& options, std::vector<std::string>& warnings) {
@@ -191,7 +159,7 @@ InitialResidualCheck checkIkMotion(const model::Model& model, const model::Marke
   std::vector<std::string> unused;
   cl.estimated = estimatedContactsOf(trial, model, markers, frame_times, t0, UnmeasuredStanceOptions{}, unused);
   Eigen::MatrixXd q_full = q;
-  fillUnobservedCoordinates(model, q_full, unused);
+  prep::fillUnobservedCoordinates(model, q_full, unused);
   const dynamics::CoordinateReduction& red = cl.reduction;
   Eigen::MatrixXd q_r(q_full.rows(), red.nReduced());
   for (int j = 0; j < red.nReduced(); ++j) q_r.col(j) = q_full.col(red.independent()[j]);

@@ -24,33 +24,18 @@ namespace rea::elim::detail {
 
 namespace {
 
-/// Full coordinates (frames x nv) of a .mot at the given times (linear interpolation).
+/// Full coordinates (frames x nv) of a .mot at the given times (io::sampleColumns: linear
+/// between its rows), revolute ones in radians.
 Eigen::MatrixXd motionAt(const std::string& path, const model::Model& model, const Eigen::VectorXd& times) {
   const io::Storage s = io::readStorage(path);
-  for (int i = 1; i < s.numRows(); ++i)
-    if (!(s.time[i] > s.time[i - 1]))
-      throw io::InputError(path + ": data row " + std::to_string(i + 1) + " has time " + std::to_string(s.time[i]) +
-                           " s, not after the row before it (" + std::to_string(s.time[i - 1]) +
-                           " s): expected strictly increasing times");
-  if (s.numRows() < 2) throw io::InputError(path + ": fewer than two rows (expected a motion over the window)");
-  Eigen::MatrixXd q(times.size(), model.nv());
-  for (int j = 0; j < model.nv(); ++j) {
-    const std::string& name = model.joints[j].name;
-    if (s.columnIndex(name) < 0) throw io::InputError(path + ": no column '" + name + "' (the model's coordinate)");
-    Eigen::VectorXd c = s.column(name);
-    if (s.inDegrees && model.joints[j].type == model::JointType::Revolute) c *= M_PI / 180.0;
-    for (int f = 0; f < times.size(); ++f) {
-      const double t = times[f];
-      if (t < s.time[0] - 1e-6 || t > s.time[s.numRows() - 1] + 1e-6)
-        throw io::InputError(path + ": covers " + std::to_string(s.time[0]) + "-" +
-                             std::to_string(s.time[s.numRows() - 1]) + " s, the window needs " + std::to_string(t) +
-                             " s");
-      int i = int(std::upper_bound(s.time.data(), s.time.data() + s.numRows(), t) - s.time.data()) - 1;
-      i = std::clamp(i, 0, s.numRows() - 2);
-      const double w = std::clamp((t - s.time[i]) / (s.time[i + 1] - s.time[i]), 0.0, 1.0);
-      q(f, j) = (1 - w) * c[i] + w * c[i + 1];
-    }
+  std::vector<std::string> names;
+  for (const model::Joint& j : model.joints) {
+    if (s.columnIndex(j.name) < 0) throw io::InputError(path + ": no column '" + j.name + "' (the model's coordinate)");
+    names.push_back(j.name);
   }
+  Eigen::MatrixXd q = io::sampleColumns(s, names, times, path);
+  for (int j = 0; j < model.nv(); ++j)
+    if (s.inDegrees && model.joints[j].type == model::JointType::Revolute) q.col(j) *= M_PI / 180.0;
   return q;
 }
 
@@ -331,7 +316,7 @@ std::unique_ptr<TrialSetup> prepareTrial(const RunConfig& cfg, const TrialInput&
   }
   res.ik_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - ik_start).count();
   notes.clear();
-  fillUnobservedCoordinates(model, q_ik, notes);
+  prep::fillUnobservedCoordinates(model, q_ik, notes);
   addWarnings(res.warnings, "initial_motion", notes);
   res.ik = sequenceFrom(model, res.markers, trial.markers, q_ik);
 

@@ -1,5 +1,6 @@
 #include "rea/ik/ik_run.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -214,6 +215,38 @@ void writeModelMarkersTrc(const IkSequence& seq, double rate, const std::string&
     t.frames.push_back(
         Eigen::Map<const Eigen::Matrix3Xd>(seq.model_markers.row(f).eval().data(), 3, int(seq.markers.size())));
   io::writeTrc(path, t);
+}
+
+void fillUnobservedCoordinates(const model::Model& model, Eigen::MatrixXd& q, std::vector<std::string>& warnings) {
+  const int frames = int(q.rows());
+  for (int j = 0; j < q.cols(); ++j) {
+    std::vector<int> known;
+    for (int f = 0; f < frames; ++f)
+      if (std::isfinite(q(f, j))) known.push_back(f);
+    if (int(known.size()) == frames) continue;
+    const std::string& name = model.joints[j].name;
+    if (known.empty()) {
+      q.col(j).setZero();
+      warnings.push_back("initial motion: coordinate '" + name +
+                         "' has no value in the window (no marker observes it): held at 0");
+      continue;
+    }
+    for (int f = 0; f < frames; ++f) {
+      if (std::isfinite(q(f, j))) continue;
+      const auto next = std::lower_bound(known.begin(), known.end(), f);
+      if (next == known.begin())
+        q(f, j) = q(*next, j);
+      else if (next == known.end())
+        q(f, j) = q(known.back(), j);
+      else {
+        const int a = *(next - 1), b = *next;
+        q(f, j) = q(a, j) + (q(b, j) - q(a, j)) * double(f - a) / double(b - a);
+      }
+    }
+    warnings.push_back("initial motion: coordinate '" + name + "' has no value at " +
+                       std::to_string(frames - int(known.size())) + " of " + std::to_string(frames) +
+                       " frames: bridged linearly");
+  }
 }
 
 }  // namespace rea::prep

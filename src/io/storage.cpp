@@ -218,4 +218,31 @@ void writeStorage(const std::string& path, const Storage& st, int digits) {
   file.commit();
 }
 
+Eigen::MatrixXd sampleColumns(const Storage& s, const std::vector<std::string>& columns, const Eigen::VectorXd& times,
+                              const std::string& path) {
+  for (int i = 1; i < s.numRows(); ++i)
+    if (!(s.time[i] > s.time[i - 1]))
+      throw InputError(path + ": data row " + std::to_string(i + 1) + " has time " + std::to_string(s.time[i]) +
+                       " s, not after the row before it (" + std::to_string(s.time[i - 1]) +
+                       " s): expected strictly increasing times");
+  if (s.numRows() < 2) throw InputError(path + ": fewer than two rows (expected a motion over the window)");
+  const int last = s.numRows() - 1;
+  Eigen::MatrixXd out(times.size(), Eigen::Index(columns.size()));
+  for (size_t j = 0; j < columns.size(); ++j) {
+    if (s.columnIndex(columns[j]) < 0) throw InputError(path + ": no column '" + columns[j] + "'");
+    const Eigen::VectorXd c = s.column(columns[j]);
+    for (int f = 0; f < times.size(); ++f) {
+      const double t = times[f];
+      if (t < s.time[0] - 1e-6 || t > s.time[last] + 1e-6)
+        throw InputError(path + ": covers " + std::to_string(s.time[0]) + "-" + std::to_string(s.time[last]) +
+                         " s, the window needs " + std::to_string(t) + " s");
+      int i = int(std::upper_bound(s.time.data(), s.time.data() + s.numRows(), t) - s.time.data()) - 1;
+      i = std::clamp(i, 0, last - 1);
+      const double w = std::clamp((t - s.time[i]) / (s.time[i + 1] - s.time[i]), 0.0, 1.0);
+      out(f, Eigen::Index(j)) = (1 - w) * c[i] + w * c[i + 1];
+    }
+  }
+  return out;
+}
+
 }  // namespace rea::io

@@ -12,6 +12,7 @@
 
 #include "rea/model/marker_set.hpp"
 #include "rea/model/model.hpp"
+#include "rea/ik/ik_run.hpp"
 #include "rea/trial/trial.hpp"
 #include "rea/elim/closed_loop.hpp"
 #include "rea/elim/curves.hpp"
@@ -31,12 +32,6 @@ struct UnmeasuredStanceOptions {
 EstimatedContacts estimatedContactsOf(const prep::Trial& trial, const model::Model& model,
                                       const model::MarkerSet& markers, const Eigen::VectorXd& frame_times, double t0,
                                       const UnmeasuredStanceOptions& options, std::vector<std::string>& warnings);
-
-/// Coordinates the initial motion leaves without values (rea_ik writes nan where no marker sees a
-/// coordinate, e.g. the arms of a lower-body marker set) in `q` (frames × the model's coordinates):
-/// the loop needs a whole-body motion, so a coordinate with no value at all is held at 0 (the
-/// model's reference pose) and gaps are bridged linearly (held at the ends), each with a warning.
-void fillUnobservedCoordinates(const model::Model& model, Eigen::MatrixXd& q, std::vector<std::string>& warnings);
 
 /// The initial motion's pelvis residual over the window (motionResidualsAboutCom of its Eq. 3 fit).
 struct InitialResidualCheck {

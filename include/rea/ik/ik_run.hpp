@@ -73,4 +73,10 @@ void writeIkErrorsCsv(const IkSequence& seq, const std::string& path);
 /// Writes the model's marker trajectories as .trc (mm), atomically.
 void writeModelMarkersTrc(const IkSequence& seq, double rate, const std::string& path);
 
+/// Coordinates the initial motion leaves without values (rea_ik writes nan where no marker sees a
+/// coordinate, e.g. the arms of a lower-body marker set) in `q` (frames × the model's coordinates):
+/// the loop needs a whole-body motion, so a coordinate with no value at all is held at 0 (the
+/// model's reference pose) and gaps are bridged linearly (held at the ends), each with a warning.
+void fillUnobservedCoordinates(const model::Model& model, Eigen::MatrixXd& q, std::vector<std::string>& warnings);
+
 }  // namespace rea::prep

@@ -45,6 +45,12 @@ struct Storage {
 /// Reads a .mot/.sto file. Repairs are described in *warnings when given.
 Storage readStorage(const std::string& path, Warnings* warnings = nullptr);
 
+/// The named columns of `s` at `times` (times.size() x columns.size()), linear between rows.
+/// InputError naming `path` when the rows' times do not increase strictly, fewer than two rows,
+/// a column is missing, or `times` reaches beyond the rows (1 µs of slack).
+Eigen::MatrixXd sampleColumns(const Storage& s, const std::vector<std::string>& columns, const Eigen::VectorXd& times,
+                              const std::string& path);
+
 /// Writes an OpenSim 4 storage file the GUI opens: name line, version=1, nRows, nColumns
 /// (time included), inDegrees, endheader, tab-separated label row and rows with `digits`
 /// significant digits. Throws InputError on inconsistent sizes or write errors.
