@@ -200,9 +200,8 @@ std::string showForces(const Ts& spec) {
       break;
     case ForcesSpec::Source::MotLoads: {
       add("mot", showPath(f.mot));
-      std::vector<std::pair<std::string, std::string>> g = f.groups;
       std::string groups;
-      for (const auto& [prefix, body] : g) groups += (groups.empty() ? "{" : ", ") + prefix + ": " + body;
+      for (const auto& [prefix, body] : f.groups) groups += (groups.empty() ? "{" : ", ") + prefix + ": " + body;
       add("loads", f.autoGroups ? "auto" : groups + "}");
       break;
     }
@@ -315,16 +314,23 @@ const config::Schema<TrialSpec>& trialSchema() {
   return s;
 }
 
-TrialSettings parseTrialSettings(const ConfigNode& node) {
-  if (!node.present()) return TrialSettings{};
+namespace {
+
+/// The section by its schema, the events' contact threshold the loads' (one setting, two users).
+TrialSpec parseSection(const ConfigNode& node) {
   TrialSpec spec = trialSchema().parse(node, TrialSpec{});
   spec.settings.events.threshold_n = spec.settings.copThreshold;
-  return spec.settings;
+  return spec;
+}
+
+}  // namespace
+
+TrialSettings parseTrialSettings(const ConfigNode& node) {
+  return node.present() ? parseSection(node).settings : TrialSettings{};
 }
 
 TrialSpec parseTrialSpec(const ConfigNode& node) {
-  TrialSpec spec = trialSchema().parse(node, TrialSpec{});
-  spec.settings.events.threshold_n = spec.settings.copThreshold;
+  TrialSpec spec = parseSection(node);
   spec.where = node.where();
   spec.windowWhere = node.has("window") ? node["window"].where() : node.where() + ".window";
   if (!node.has("markers")) node.fail("missing required key 'markers'");
