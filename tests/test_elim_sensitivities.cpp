@@ -232,7 +232,8 @@ void checkGroups(const R::ClosedLoopModel& cl, const R::DesignLayout& layout, co
 // agree with central differences; the nominal rollout is rolloutRk4's; 2 threads give the
 // 1-thread sensitivities.
 // Mod 1's roles from marker names as labs write them: toe markers (weight 0 in the paper's
-// calibration) in any case, shoulder markers of the trunk by acromion or shoulder names.
+// calibration) in any case, shoulder markers of the trunk by acromion or shoulder names, head
+// markers of the trunk by head, temple or Plug-in-Gait names.
 TEST(MarkerWeights, RolesAreFoundWhateverTheLabsCase) {
   auto def = [](const char* name, const char* group) {
     rea::model::MarkerDef d;
@@ -246,12 +247,17 @@ TEST(MarkerWeights, RolesAreFoundWhateverTheLabsCase) {
     EXPECT_EQ(R::markerRole(def(heel, "foot")), "hindfoot") << heel;
   for (const char* sho : {"R.Acromium", "RSHO", "L_Shoulder"})
     EXPECT_EQ(R::markerRole(def(sho, "trunk")), "shoulder") << sho;
-  EXPECT_EQ(R::markerRole(def("CLAV", "trunk")), "trunk");
+  for (const char* head : {"R.Temple", "Top.Head", "LFHD", "RBHD", "THEAD", "vertex"})
+    EXPECT_EQ(R::markerRole(def(head, "trunk")), "head") << head;
+  for (const char* trunk : {"CLAV", "C7", "T10", "STRN", "XYPH", "RBAK"})
+    EXPECT_EQ(R::markerRole(def(trunk, "trunk")), "trunk") << trunk;
   EXPECT_EQ(R::markerRole(def("RSHO", "arm")), "arm");  // only the trunk's are shoulders
   const R::MarkerWeighting w;
   EXPECT_EQ(w.weightOf(def("RTOE", "foot"), true), 0.0);
   EXPECT_EQ(w.weightOf(def("RHEE", "foot"), true), 100.0);
   EXPECT_EQ(w.weightOf(def("RSHO", "trunk"), true), 10.0);
+  EXPECT_EQ(w.weightOf(def("LFHD", "trunk"), true), 3.0);
+  EXPECT_EQ(w.weightOf(def("C7", "trunk"), true), 0.2);
   EXPECT_EQ(w.weightOf(def("RTOE", "foot"), false), 5.0);  // original REA: lower body 5
   EXPECT_EQ(w.weightOf(def("RSHO", "trunk"), false), 1.0);
 }

@@ -17,6 +17,18 @@ namespace {
 
 bool contains(const std::string& s, const char* part) { return s.find(part) != std::string::npos; }
 
+bool endsWith(const std::string& s, const char* tail) {
+  const std::string t(tail);
+  return s.size() >= t.size() && s.compare(s.size() - t.size(), t.size(), t) == 0;
+}
+
+/// Head markers as labs name them (lower case): R.Temple, Top.Head, LFHD/RBHD (Plug-in-Gait),
+/// FHEAD, vertex.
+bool headName(const std::string& name) {
+  return contains(name, "head") || contains(name, "temple") || contains(name, "vertex") || endsWith(name, "fhd") ||
+         endsWith(name, "bhd");
+}
+
 bool lowerBody(const std::string& group) {
   return group == "pelvis" || group == "thigh" || group == "shank" || group == "foot";
 }
@@ -80,6 +92,7 @@ std::string markerRole(const model::MarkerDef& def) {
   std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return char(std::tolower(c)); });
   if (def.group == "foot") return contains(name, "toe") ? "toe" : "hindfoot";
   if (def.group == "trunk" && (contains(name, "acrom") || contains(name, "sho"))) return "shoulder";
+  if (def.group == "trunk" && headName(name)) return "head";
   return def.group;
 }
 

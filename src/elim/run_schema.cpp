@@ -89,9 +89,9 @@ void declareIntegrator(config::Schema<Rc>& s) {
 
 void declareWeights(config::Schema<Rc>& s) {
   s.structure(
-      "weights.roles", "Mod 1 weight per marker role (hindfoot, toe, shoulder, pelvis, thigh, shank, arm, trunk)",
+      "weights.roles", "Mod 1 weight per marker role (hindfoot, toe, shoulder, pelvis, thigh, shank, arm, head, trunk)",
       [](Rc& c, const ConfigNode& n) {
-        n.rejectUnknownKeys({"hindfoot", "toe", "shoulder", "pelvis", "thigh", "shank", "arm", "trunk"});
+        n.rejectUnknownKeys({"hindfoot", "toe", "shoulder", "pelvis", "thigh", "shank", "arm", "head", "trunk"});
         for (const auto& [role, value] : weightMap(n))
           for (auto& entry : c.weighting.roles)
             if (entry.first == role) entry.second = value;

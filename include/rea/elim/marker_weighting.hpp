@@ -26,7 +26,7 @@ namespace rea::elim {
 /// One measured marker the REA compares with the model.
 struct TrackedMarker {
   std::string name, group;                     ///< group: pelvis, thigh, shank, foot, arm, trunk
-  std::string role;                            ///< pelvis, thigh, shank, hindfoot, toe, arm, shoulder, trunk
+  std::string role;                            ///< pelvis, thigh, shank, hindfoot, toe, arm, shoulder, head, trunk
   int column = -1;                             ///< column in the measured table
   int body = -1;                               ///< dynamics body
   std::string link;                            ///< the marker set's body (URDF link)
@@ -38,16 +38,20 @@ struct TrackedMarker {
 };
 
 /// The weight role of a marker: its group, with the foot split into hindfoot and toe (names
-/// containing "Toe") and acromion/shoulder markers of the trunk as "shoulder".
+/// containing "Toe"), and the trunk's acromion/shoulder markers as "shoulder" and its head
+/// markers (head, temple, vertex, Plug-in-Gait's ?FHD/?BHD) as "head".
 std::string markerRole(const model::MarkerDef& def);
 
 /// Marker weights by role (Mod 1) or by body half (original REA), overridable per marker.
 struct MarkerWeighting {
   /// Paper, calibration step: hindfoot 100, toe 0, shoulders 10, pelvis 8, thigh 2.8,
-  /// shank 1.2, arms 3, trunk 0.2.
+  /// shank 1.2, arms 3, trunk 0.2. The head gets the arms' 3, not the trunk's 0.2: the model's
+  /// head is rigid on its torso (no neck), so at 0.2 the enhanced REA let the head markers go to
+  /// 20-26 mm (IK 9-14, the original REA 11-15) on the treadmill trial and 14-25 mm on the
+  /// walking cycle, which is most of what put its all-marker figure above the original REA's.
   std::vector<std::pair<std::string, double>> roles = {{"hindfoot", 100.0}, {"toe", 0.0},   {"shoulder", 10.0},
                                                        {"pelvis", 8.0},     {"thigh", 2.8}, {"shank", 1.2},
-                                                       {"arm", 3.0},        {"trunk", 0.2}};
+                                                       {"arm", 3.0},        {"head", 3.0},  {"trunk", 0.2}};
   /// Remy & Thelen's original REA: lower-body markers 5, the rest 1.
   double original_lower_body = 5.0, original_upper_body = 1.0;
   std::vector<std::pair<std::string, double>> markers;  ///< per-marker overrides (both modes)
