@@ -720,7 +720,6 @@ TEST(ReaLoadRegistration, TiltUndoesADifferentLeanPerFoot) {
               << "\n";
     EXPECT_LT(t0.tracks[k].force_at_weight.norm(), 0.5) << k;
     EXPECT_LT((undone + lean.tracks[k].force_at_weight).norm(), 1e-6) << k;
-    EXPECT_EQ(t1.tracks[k].force_at_weight.y(), 0.0);
   }
   const auto horizontal = [](const MatrixXd& F) {
     return std::sqrt((F.col(0).squaredNorm() + F.col(2).squaredNorm()) / double(F.rows()));

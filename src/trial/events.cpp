@@ -3,16 +3,13 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <cstdio>
+
+#include "rea/io/format.hpp"
 
 namespace rea::prep {
 namespace {
 
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  return buf;
-}
+using io::formatNumber;
 
 struct Run {
   int first, last;  // sample indices, inclusive
@@ -128,11 +125,11 @@ Window selectGaitCycle(const std::vector<FootEvents>& events, const io::GroundRe
       const double a = strikes[k], b = strikes[k + 1];
       const std::string problem = cycleProblem(a, b, events, loads, request);
       if (!problem.empty()) {
-        if (rejected.size() < 400) rejected += "; " + num(a) + "-" + num(b) + " s: " + problem;
+        if (rejected.size() < 400) rejected += "; " + formatNumber(a) + "-" + formatNumber(b) + " s: " + problem;
         continue;
       }
       if (best.description.empty() || a < best.start) {
-        best = {a, b, request.foot + " gait cycle " + num(a) + "-" + num(b) + " s (" + e.body + ")"};
+        best = {a, b, request.foot + " gait cycle " + formatNumber(a) + "-" + formatNumber(b) + " s (" + e.body + ")"};
       }
       break;  // the first usable cycle of this foot
     }

@@ -5,23 +5,22 @@
 #include <complex>
 #include <stdexcept>
 
+#include "rea/io/format.hpp"
+
 namespace rea::prep {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using io::formatNumber;
 
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
+constexpr double kPi = 3.14159265358979323846;
 
 void checkCutoff(double cutoff_hz, double rate_hz) {
   if (!(rate_hz > 0) || !std::isfinite(rate_hz))
-    throw std::invalid_argument("sample rate must be positive, got " + num(rate_hz) + " Hz");
+    throw std::invalid_argument("sample rate must be positive, got " + formatNumber(rate_hz, "%g") + " Hz");
   if (!(cutoff_hz > 0) || !(cutoff_hz < rate_hz / 2)) {
-    throw std::invalid_argument("cutoff " + num(cutoff_hz) + " Hz must be above 0 and below the " +
-                                "Nyquist frequency " + num(rate_hz / 2) + " Hz (sampled at " + num(rate_hz) + " Hz)");
+    throw std::invalid_argument("cutoff " + formatNumber(cutoff_hz, "%g") + " Hz must be above 0 and below the " +
+                                "Nyquist frequency " + formatNumber(rate_hz / 2, "%g") + " Hz (sampled at " +
+                                formatNumber(rate_hz, "%g") + " Hz)");
   }
 }
 
@@ -190,8 +189,9 @@ double uniformRate(const Eigen::VectorXd& times, const std::string& what) {
   for (Eigen::Index i = 1; i < n; ++i) {
     const double deviation = times[i] - (times[0] + static_cast<double>(i) * step);
     if (!(step > 0) || !(times[i] > times[i - 1]) || std::abs(deviation) > tolerance) {
-      throw std::invalid_argument(what + ": samples are not uniformly spaced (t = " + num(times[i]) + " s at sample " +
-                                  std::to_string(i) + ", mean step " + num(step) + " s)");
+      throw std::invalid_argument(what + ": samples are not uniformly spaced (t = " + formatNumber(times[i], "%g") +
+                                  " s at sample " + std::to_string(i) + ", mean step " + formatNumber(step, "%g") +
+                                  " s)");
     }
   }
   return 1.0 / step;
@@ -213,7 +213,8 @@ void filterMarkers(io::MarkerTable& markers, int order, double cutoff_hz, Warnin
     if (skipped && warnings) {
       warnings->push_back("marker " + markers.names[m] + ": " + std::to_string(skipped) + " run(s) of at most " +
                           std::to_string(filter.padLength()) +
-                          " frames between gaps left unfiltered (too short for a " + num(cutoff_hz) + " Hz filter)");
+                          " frames between gaps left unfiltered (too short for a " + formatNumber(cutoff_hz, "%g") +
+                          " Hz filter)");
     }
   }
 }

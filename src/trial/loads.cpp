@@ -8,16 +8,14 @@
 #include <cmath>
 #include <cstdio>
 
+#include "rea/io/format.hpp"
+
 namespace rea::prep {
 namespace {
 
-constexpr double kTimeSlack = 1e-4;  // s; time columns are often rounded to 0.1 ms
+using io::formatNumber;
 
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
+constexpr double kTimeSlack = 1e-4;  // s; time columns are often rounded to 0.1 ms
 
 // Index i with from[i] <= t <= from[i + 1] (clamped to the ends).
 Eigen::Index bracket(const Eigen::VectorXd& from, double t) {
@@ -134,9 +132,9 @@ io::GroundReactions resampleGroundReactions(const io::GroundReactions& loads, co
   if (times.size() == 0) return io::GroundReactions{times, {}};
   const double t0 = loads.times[0], t1 = loads.times[S - 1];
   if (times.minCoeff() < t0 - kTimeSlack || times.maxCoeff() > t1 + kTimeSlack) {
-    throw io::InputError("resampling ground reactions: the new time grid " + num(times.minCoeff()) + " .. " +
-                         num(times.maxCoeff()) + " s extends beyond the force data " + num(t0) + " .. " + num(t1) +
-                         " s");
+    throw io::InputError("resampling ground reactions: the new time grid " + formatNumber(times.minCoeff(), "%g") +
+                         " .. " + formatNumber(times.maxCoeff(), "%g") + " s extends beyond the force data " +
+                         formatNumber(t0, "%g") + " .. " + formatNumber(t1, "%g") + " s");
   }
   io::GroundReactions source = loads;
   const double newStep = maxStep(times), oldStep = maxStep(loads.times);
@@ -151,8 +149,8 @@ io::GroundReactions resampleGroundReactions(const io::GroundReactions& loads, co
         throw io::InputError(std::string("resampling ground reactions: ") + e.what());
       }
       if (warnings)
-        warnings->push_back("ground reactions low-passed at " + num(cutoff) +
-                            " Hz before resampling to a grid with Nyquist frequency " + num(nyquist) +
+        warnings->push_back("ground reactions low-passed at " + formatNumber(cutoff, "%g") +
+                            " Hz before resampling to a grid with Nyquist frequency " + formatNumber(nyquist, "%g") +
                             " Hz (prevents aliasing)");
     }
   }

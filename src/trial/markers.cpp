@@ -3,24 +3,20 @@
 #include <algorithm>
 #include <map>
 #include <cctype>
-#include <cstdio>
 
+#include "rea/io/format.hpp"
 #include "rea/io/c3d.hpp"
 #include "rea/io/trc.hpp"
 
 namespace rea::prep {
 namespace {
 
+using io::formatNumber;
+
 std::string join(const std::vector<std::string>& names) {
   std::string out;
   for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
   return out;
-}
-
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  return buf;
 }
 
 }  // namespace
@@ -118,7 +114,8 @@ void reportGaps(const io::MarkerTable& markers, const std::string& where, Warnin
       while (end + 1 < markers.numFrames() && markers.missing(end + 1, m)) ++end;
       missing += end - f + 1;
       if (++gaps <= 3) {
-        intervals += (intervals.empty() ? "" : ", ") + num(markers.times[f]) + "-" + num(markers.times[end]) + " s";
+        intervals += (intervals.empty() ? "" : ", ") + formatNumber(markers.times[f]) + "-" +
+                     formatNumber(markers.times[end]) + " s";
       }
       f = end;
     }

@@ -11,24 +11,21 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
+
+#include "rea/io/format.hpp"
 
 namespace rea::prep {
 namespace {
+
+using io::formatNumber;
 
 using config::ConfigError;
 using config::ConfigNode;
 
 constexpr double kSlack = 1e-4;  // s; rounded time columns
 
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  return buf;
-}
-
-std::string range(double a, double b) { return num(a) + "-" + num(b) + " s"; }
+std::string range(double a, double b) { return formatNumber(a) + "-" + formatNumber(b) + " s"; }
 
 // c3d_plates: auto: every plate of the file, body "auto" until conditionTrial assigns its
 // contacts to the feet (forces.feet or the marker set's).
@@ -166,8 +163,9 @@ void filterAll(Trial& t, const TrialSettings& s, io::Warnings* warnings) {
   if (s.markersHz > 0) {
     const double rate = t.markers.rate;
     if (!(s.markersHz < rate / 2))
-      throw ConfigError(s.markersHzWhere + ": cutoff " + num(s.markersHz) + " Hz must be below the Nyquist frequency " +
-                        num(rate / 2) + " Hz of the markers (" + num(rate) + " Hz, " + s.markersFile + ")");
+      throw ConfigError(s.markersHzWhere + ": cutoff " + formatNumber(s.markersHz) +
+                        " Hz must be below the Nyquist frequency " + formatNumber(rate / 2) + " Hz of the markers (" +
+                        formatNumber(rate) + " Hz, " + s.markersFile + ")");
     filterMarkers(t.markers, s.filterOrder, s.markersHz, warnings);
   }
   if (s.forcesHz > 0 && t.hasForces()) {
@@ -178,8 +176,9 @@ void filterAll(Trial& t, const TrialSettings& s, io::Warnings* warnings) {
       throw io::InputError(std::string(e.what()) + " (cannot filter)");
     }
     if (!(s.forcesHz < rate / 2))
-      throw ConfigError(s.forcesHzWhere + ": cutoff " + num(s.forcesHz) + " Hz must be below the Nyquist frequency " +
-                        num(rate / 2) + " Hz of the forces (" + num(rate) + " Hz, " + s.forcesFile + ")");
+      throw ConfigError(s.forcesHzWhere + ": cutoff " + formatNumber(s.forcesHz) +
+                        " Hz must be below the Nyquist frequency " + formatNumber(rate / 2) + " Hz of the forces (" +
+                        formatNumber(rate) + " Hz, " + s.forcesFile + ")");
     filterGroundReactions(t.loads, s.filterOrder, s.forcesHz, t.loaded, warnings);
   }
 }
@@ -265,7 +264,7 @@ Window cycleFromLabEvents(const std::vector<io::C3dEvent>& events, const std::st
   std::vector<std::pair<double, std::string>> strikes;  // time, side
   std::string found;
   for (const io::C3dEvent& e : events) {
-    found += (found.empty() ? "" : ", ") + e.context + " " + e.label + " " + num(e.time) + " s";
+    found += (found.empty() ? "" : ", ") + e.context + " " + e.label + " " + formatNumber(e.time) + " s";
     if (isFootStrike(e.label) && sideMatches(e.context, foot)) strikes.emplace_back(e.time, e.context);
   }
   std::sort(strikes.begin(), strikes.end());

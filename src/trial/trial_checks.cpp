@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <map>
 
+#include "rea/io/format.hpp"
 #include "rea/trial/heading.hpp"
 #include "rea/trial/rigid_fit.hpp"
 
@@ -13,18 +13,14 @@ namespace rea::prep {
 
 namespace {
 
+using io::formatNumber;
+
 constexpr double kOrphanMin = 0.05;    // s: a contact's part with no stance shorter than this is timing
 constexpr double kStanceSlack = 0.05;  // s: marker stances are that accurate at their ends
 constexpr double kFootReach = 0.25;    // m, COP to the foot markers' centroid
 constexpr double kWalkingSpeed = 0.3;  // m/s: slower (treadmill, standing) gives no direction
 
-std::string num(double v, const char* format = "%.3g") {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, format, v);
-  return buf;
-}
-
-std::string interval(double a, double b) { return num(a, "%.3f") + "-" + num(b, "%.3f") + " s"; }
+std::string interval(double a, double b) { return formatNumber(a, "%.3f") + "-" + formatNumber(b, "%.3f") + " s"; }
 
 int nearestIndex(const Eigen::VectorXd& times, double t) {
   const double* begin = times.data();
@@ -51,8 +47,8 @@ std::vector<Stance> stancesOf(const Trial& trial, const std::vector<FootTrack>& 
 
 std::string unmeasuredWarning(const Trial& trial, const Stance& s) {
   std::string w = s.body + " stands on the ground " + interval(s.start, s.end) + " (foot markers; lowest marker " +
-                  num(s.floor_height, "%.3f") + " m) with no force plate under it (a load on " + s.body +
-                  " carries weight over " + num(100 * s.coverage, "%.0f") + " % of it)";
+                  formatNumber(s.floor_height, "%.3f") + " m) with no force plate under it (a load on " + s.body +
+                  " carries weight over " + formatNumber(100 * s.coverage, "%.0f") + " % of it)";
   if (trial.hasForces() && s.end > trial.window.start && s.start < trial.window.end)
     w += ", inside the window: those samples are left out of the force-plate mass";
   return w;
@@ -224,7 +220,7 @@ io::GroundReactions assignPlatesToFeet(const io::GroundReactions& loads, const i
       const std::string foot = footOverCop(markers, feet, load.point.col(nearestIndex(loads.times, mid)), mid);
       if (foot.empty())
         throw io::InputError(load.name + " contact " + interval(c.start, c.end) + ": no foot's markers within " +
-                             num(kFootReach) + " m of the centre of pressure (c3d_plates: auto)");
+                             formatNumber(kFootReach, "%.3g") + " m of the centre of pressure (c3d_plates: auto)");
       assigned.emplace_back(&c, foot);
     }
     if (assigned.empty()) continue;  // never loaded: no foot to give it to
@@ -295,7 +291,7 @@ std::string walkingDirection(const Trial& trial, const model::MarkerSet& set) {
   if (speed < kWalkingSpeed || std::abs(headingDeg(v)) <= kHeadingWarnDeg) return "";
   const Eigen::Matrix3d& lab = trial.settings.labToModel;
   return trial.settings.markersFile + ": the pelvis markers move along lab " + labAxisOf(v, lab) + " at " +
-         num(speed, "%.2f") + " m/s, not along the configured forward axis " +
+         formatNumber(speed, "%.2f") + " m/s, not along the configured forward axis " +
          labAxisOf(Eigen::Vector3d::UnitX(), lab) + "; the data suggest lab_frame.forward: " + labAxisOf(v, lab);
 }
 
@@ -313,7 +309,8 @@ std::vector<std::string> checkLabAxes(const Trial& trial, const model::MarkerSet
   Eigen::Matrix3d R;
   int frame = 0;
   if (pelvisAxes(trial.markers, set, R, frame)) {
-    const std::string what = trial.settings.markersFile + " at " + num(trial.markers.times[frame], "%.3f") + " s";
+    const std::string what =
+        trial.settings.markersFile + " at " + formatNumber(trial.markers.times[frame], "%.3f") + " s";
     add(upWarning(what + ": the pelvis superior axis (pelvis markers)", R.col(1), lab));
     add(headingWarning(what, R.col(0), lab));
   }

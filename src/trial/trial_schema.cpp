@@ -2,10 +2,10 @@
 // docs/config.md and the batch's path keys come from this table. Its structured keys (forces,
 // window, lab_frame) check their own shape; nothing here reads a file.
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
 
+#include "rea/io/format.hpp"
 #include "rea/config/schema.hpp"
 #include "rea/trial/frames.hpp"
 #include "rea/trial/markers.hpp"
@@ -15,17 +15,13 @@ namespace rea::prep {
 
 namespace {
 
+using io::formatNumber;
+
 using config::ConfigNode;
 using config::show;
 using config::showPath;
 using Ts = TrialSpec;
 using WindowKind = TrialSettings::WindowKind;
-
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  return buf;
-}
 
 void parseLabFrame(const ConfigNode& node, TrialSettings& s) {
   node.rejectUnknownKeys({"up", "forward"});
@@ -84,7 +80,8 @@ void parseWindow(const ConfigNode& node, TrialSettings& s) {
     s.windowStart = node["start"].number();
     s.windowEnd = node["end"].number();
     if (!(s.windowEnd > s.windowStart))
-      node["end"].fail("window end " + num(s.windowEnd) + " s must be after its start " + num(s.windowStart) + " s");
+      node["end"].fail("window end " + formatNumber(s.windowEnd) + " s must be after its start " +
+                       formatNumber(s.windowStart) + " s");
     return;
   }
   s.windowKind = WindowKind::GaitCycle;

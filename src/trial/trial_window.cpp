@@ -5,8 +5,12 @@
 #include <cmath>
 #include <cstdio>
 
+#include "rea/io/format.hpp"
+
 namespace rea::prep {
 namespace {
+
+using io::formatNumber;
 
 constexpr double kOverlap = 0.03;  // s: a stance must reach this far into a window to count
 constexpr double kSnap = 0.15;     // s: a plate event this near a stance's end is that end
@@ -15,13 +19,7 @@ constexpr double kSlack = 1e-4;    // s: rounded time columns
 // measured throughout (the shared trials: 16-19 %); beyond it the estimate would be the motion.
 constexpr double kMaxUnmeasuredShare = 0.35;
 
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3f", v);
-  return buf;
-}
-
-std::string range(double a, double b) { return num(a) + "-" + num(b) + " s"; }
+std::string range(double a, double b) { return formatNumber(a, "%.3f") + "-" + formatNumber(b, "%.3f") + " s"; }
 
 // The plate's event (of a load on the stance's body) within kSnap of `marker_time`, when a load
 // measures the stance: plates time contact to the sample, markers to ~50 ms.
@@ -150,7 +148,7 @@ Window autoSpan(const std::vector<Stance>& stances, const std::vector<FootEvents
                          stanceList(stances));
   if (best.end - best.start > r.max_span_s + kSlack) {  // single shooting drifts with the window's square
     best.end = best.start + r.max_span_s;
-    best.description += "; cut to its first " + num(r.max_span_s) + " s (max_s)";
+    best.description += "; cut to its first " + formatNumber(r.max_span_s, "%.3f") + " s (max_s)";
   }
   return best;
 }
