@@ -1111,6 +1111,14 @@ def quality_section(s):
         if q.get("fell_back_to_state_only"):
             out.append("<tr><td class=l>result</td><td class=l>the state-only (original REA) solution: the "
                        "enhanced solve ended above its cost</td></tr>")
+    cf = s.get("curve_fit")
+    if isinstance(cf, dict):
+        out.append(f"<tr><td class=l>Eq. 3's curves against the IK motion (RMS, worst coordinate)</td><td class=l>"
+                   f"{fmt(cf.get('rotation_rms_deg'))} deg ({esc(cf.get('rotation', ''))}), "
+                   f"{fmt(cf.get('translation_rms_mm'))} mm ({esc(cf.get('translation', ''))})</td></tr>")
+    if s.get("ik_residual_com_drift_mm") is not None:
+        out.append("<tr><td class=l>centre-of-mass drift the IK motion's residual force would cause, beyond what an "
+                   f"initial state absorbs</td><td class=l>{fmt(s.get('ik_residual_com_drift_mm'))} mm</td></tr>")
     for l in s.get("loads", []):
         if l.get("kind") == "estimated":
             out.append(f"<tr><td class=l>estimated load (unmeasured stance)</td><td class=l>{esc(l['body'])} "

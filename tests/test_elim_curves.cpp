@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "rea/elim/curves.hpp"
+#include "rea/elim/initial_motion.hpp"
 
 namespace {
 
@@ -220,6 +221,55 @@ TEST(ReaCurves, FitOfAPeriodicSignalLeavesOnlyTheFourierTail) {
   std::cout << "periodic fit: RMS residual " << rms << ", max " << worst << ", Fourier tail bound " << tail << "\n";
   EXPECT_LT(rms, tail);
   EXPECT_GT(rms, 0.0);  // the signal is not in the span: something is left
+}
+
+// Eq. 3 has 8 harmonics of its window: over one period of a gait-like signal it holds the
+// signal's first 8 harmonics, over three periods only the first 2 (the window's 3rd and 6th).
+// curveFitRms reports what is left, and agrees with the residual evaluated frame by frame.
+TEST(ReaCurves, FitRmsGrowsWhenTheWindowHoldsSeveralCycles) {
+  const double cycle = 1.1;
+  auto rmsOver = [&](int cycles) {
+    const double T = cycles * cycle;
+    const int frames = 100 * cycles + 1;
+    const Eigen::VectorXd times = Eigen::VectorXd::LinSpaced(frames, 0.0, T);
+    Eigen::MatrixXd values(frames, 1);
+    for (int f = 0; f < frames; ++f) {
+      const double th = 2.0 * kPi * times[f] / cycle;
+      values(f, 0) = 1.0 / (2.0 + std::cos(th)) + 0.3 * std::sin(th);
+    }
+    const R::TrackedCurves fit = R::fitCurves(times, values, T);
+    R::CurvePoint y(1);
+    double sum = 0;
+    for (int f = 0; f < frames; ++f) {
+      fit.evaluate(times[f], y);
+      sum += std::pow(y.q[0] - values(f, 0), 2);
+    }
+    const double rms = R::curveFitRms(fit, times, values)[0];
+    EXPECT_NEAR(rms, std::sqrt(sum / frames), 1e-12);
+    return rms;
+  };
+  const double one = rmsOver(1), three = rmsOver(3);
+  std::cout << "Eq. 3 fit RMS over one cycle " << one << ", over three " << three << "\n";
+  EXPECT_GT(three, 100.0 * one);
+}
+
+// comDriftBeyondInitialState: a constant force F on mass m over T leaves x = F t² / 2m, whose
+// least-squares line over [0, T] misses it by at most F T² / 12m (at the ends); a kick in the
+// first frames only changes the velocity, which the line absorbs; no force, no drift.
+TEST(ReaCurves, ComDriftBeyondTheInitialState) {
+  const int frames = 2001;
+  const double T = 2.0, m = 60.0;
+  const Eigen::VectorXd times = Eigen::VectorXd::LinSpaced(frames, 0.0, T).array() + 11.0;
+  Eigen::MatrixXd F = Eigen::MatrixXd::Zero(frames, 3);
+  EXPECT_EQ(R::comDriftBeyondInitialState(times, F, m), 0.0);
+  F.col(0).setConstant(6.0);
+  const double expected = 6.0 * T * T / (12.0 * m);  // the continuous fit; 2001 frames are within 0.1 %
+  EXPECT_NEAR(R::comDriftBeyondInitialState(times, F, m), expected, 1e-3 * expected);
+  F.setZero();
+  F.block(0, 1, 3, 1).setConstant(600.0);  // 1.2 N s in the first 2 ms: 20 mm/s, 40 mm over T
+  const double kick = R::comDriftBeyondInitialState(times, F, m);
+  std::cout << "drift after a kick at the start: " << kick << " m\n";
+  EXPECT_LT(kick, 1e-4);
 }
 
 TEST(ReaCurves, FitRejectsBadInput) {

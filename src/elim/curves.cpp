@@ -64,4 +64,16 @@ TrackedCurves fitCurves(const Eigen::VectorXd& times, const Eigen::MatrixXd& val
   return curves;
 }
 
+Eigen::VectorXd curveFitRms(const TrackedCurves& curves, const Eigen::VectorXd& times, const Eigen::MatrixXd& values) {
+  if (times.size() != values.rows() || values.cols() != curves.size())
+    throw std::invalid_argument("curveFitRms: times, values and curves differ in size");
+  Eigen::VectorXd sum = Eigen::VectorXd::Zero(curves.size());
+  CurvePoint point(curves.size());
+  for (Eigen::Index f = 0; f < times.size(); ++f) {
+    curves.evaluate(times[f], point);
+    sum += (point.q - values.row(f).transpose()).cwiseAbs2();
+  }
+  return times.size() ? Eigen::VectorXd((sum / double(times.size())).cwiseSqrt()) : sum;
+}
+
 }  // namespace rea::elim

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include <Eigen/QR>
+
 #include "rea/trial/trial_checks.hpp"
 
 namespace rea::elim {
@@ -46,6 +48,22 @@ std::string fmt(const char* f, double a, double b = 0, double c = 0, double d = 
 }
 
 }  // namespace
+
+double comDriftBeyondInitialState(const Eigen::VectorXd& times, const Eigen::MatrixXd& force, double mass) {
+  const Eigen::Index n = times.size();
+  if (n < 3 || force.rows() != n || force.cols() != 3 || !(mass > 0.0)) return 0.0;
+  Eigen::MatrixXd v = Eigen::MatrixXd::Zero(n, 3), x = Eigen::MatrixXd::Zero(n, 3);
+  for (Eigen::Index f = 1; f < n; ++f) {
+    const double dt = times[f] - times[f - 1];
+    v.row(f) = v.row(f - 1) + 0.5 * dt * (force.row(f) + force.row(f - 1)) / mass;
+    x.row(f) = x.row(f - 1) + 0.5 * dt * (v.row(f) + v.row(f - 1));
+  }
+  Eigen::MatrixXd line(n, 2);
+  line.col(0).setOnes();
+  line.col(1) = times.array() - times[0];
+  const Eigen::MatrixXd fitted = line * line.colPivHouseholderQr().solve(x);
+  return (x - fitted).rowwise().norm().maxCoeff();
+}
 
 /// Coordinates the initial motion leaves without values (rea_ik writes nan where no marker
 /// sees a coordinate, e.g. the arms of a lower-body marker set): the loop needs a whole-body
@@ -117,6 +135,13 @@ InitialResidualCheck checkInitialResiduals(const ClosedLoopModel& cl, const Trac
   const Eigen::Vector3d& F = out.mean_force;
   const double T = frame_times.size() ? frame_times[frame_times.size() - 1] : 0.0;
   out.predicted_drift_m = 0.5 * F.norm() / mass * T * T;
+  out.drift_beyond_initial_state_m = comDriftBeyondInitialState(frame_times, with.leftCols(3), mass);
+  if (out.drift_beyond_initial_state_m > limits.drift_m && out.predicted_drift_m <= limits.drift_m)
+    out.warnings.push_back(
+        fmt("over this %.2f s window the residual force series would move the whole-body centre of mass "
+            "up to %.0f mm away from the initial motion's, beyond what any initial state absorbs (its "
+            "mean alone: %.0f mm): a shorter window, or loads and markers that agree better, keep it small",
+            T, 1000.0 * out.drift_beyond_initial_state_m, 1000.0 * out.predicted_drift_m));
   if (out.predicted_drift_m > limits.drift_m)
     out.warnings.push_back(
         fmt("over this %.2f s window the mean residual force of %.1f N alone would move the "

@@ -216,7 +216,12 @@ std::string formatSummaryJson(const RunConfig& cfg, const RunResult& r, const Su
   const Eigen::RowVector3d mf = meanOf(r.initial_residuals, 0), mm = meanOf(r.initial_residuals, 3);
   o["ik_residual_mean_force_N"] = triple(mf.transpose());
   o["ik_residual_mean_moment_com_Nm"] = triple(mm.transpose());
+  o["ik_residual_com_drift_mm"] = number(1000.0 * r.ik_com_drift_m);
   o["initial_residuals"] = initialCheckJson(r.initial_check);
+  o["curve_fit"] = {{"rotation", r.curve_fit.rotation},
+                    {"rotation_rms_deg", number(r.curve_fit.rotation_rms_deg)},
+                    {"translation", r.curve_fit.translation},
+                    {"translation_rms_mm", number(r.curve_fit.translation_rms_mm)}};
   if (r.registration) {
     Json tracks = Json::array();
     for (const TrackRegistration& g : r.registration->tracks)
@@ -297,9 +302,16 @@ std::string formatReport(const RunConfig& cfg, const RunResult& r) {
     const Eigen::RowVector3d mf = meanOf(r.initial_residuals, 0), mm = meanOf(r.initial_residuals, 3);
     std::snprintf(line, sizeof line,
                   "the IK motion's residuals (what the REA removes): RMS |F| %.1f N, |M| %.1f N m "
-                  "(about the COM); means F (%.1f, %.1f, %.1f) N, M (%.1f, %.1f, %.1f) N m\n\n",
+                  "(about the COM); means F (%.1f, %.1f, %.1f) N, M (%.1f, %.1f, %.1f) N m; its force would move "
+                  "the centre of mass %.0f mm off the motion's path beyond what an initial state absorbs\n",
                   normRms(r.initial_residuals, 0), normRms(r.initial_residuals, 3), mf[0], mf[1], mf[2], mm[0], mm[1],
-                  mm[2]);
+                  mm[2], 1000.0 * r.ik_com_drift_m);
+    o << line;
+    std::snprintf(
+        line, sizeof line,
+        "Eq. 3's curves against the IK motion: %.2f deg RMS (%s), %.1f mm RMS (%s), the worst coordinates\n\n",
+        r.curve_fit.rotation_rms_deg, r.curve_fit.rotation.c_str(), r.curve_fit.translation_rms_mm,
+        r.curve_fit.translation.c_str());
     o << line;
   }
   if (r.registration) {

@@ -27,6 +27,7 @@ inline Json initialCheckJson(const InitialResidualCheck& c) {
           {"mean_moment_com_Nm", triple(c.mean_moment_com)},
           {"com_offset_mm", number(1000.0 * c.com_offset_m)},
           {"predicted_com_drift_mm", number(1000.0 * c.predicted_drift_m)},
+          {"com_drift_beyond_initial_state_mm", number(1000.0 * c.drift_beyond_initial_state_m)},
           {"mean_force_measured_loads_only_N", triple(c.mean_force_measured)},
           {"rms_force_N", number(c.rms_force)},
           {"rms_moment_Nm", number(c.rms_moment)}};

@@ -3,19 +3,9 @@
 #include "run_stages.hpp"
 
 #include <algorithm>
-#include <chrono>
-#include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <limits>
-#include <memory>
-#include <sstream>
-#include <thread>
 
-#include "rea/io/output_set.hpp"
 #include "rea/io/storage.hpp"
-#include "rea/model/osim_writer.hpp"
-#include "rea/model/urdf_loader.hpp"
 #include "rea/trial/trial_checks.hpp"
 #include "rea/elim/initial_motion.hpp"
 #include "rea/elim/joint_kinetics.hpp"
@@ -181,6 +171,8 @@ RunResult finishTrial(const RunConfig& cfg, TrialSetup& setup, const Eigen::Vect
   frameLoads(cl, res.final_point, frame_times, setup.t0, res.rollout, res.residuals, res.ground_reactions,
              res.accelerations, wrenches);
   res.initial_residuals = initialMotionResiduals(cl, res.initial, frame_times, setup.t0);
+  res.ik_com_drift_m = comDriftBeyondInitialState(res.initial_residuals.time, res.initial_residuals.data.leftCols(3),
+                                                  res.model.totalMass());
   model::Model calibrated = model;
   calibrated.parameters = res.final_point.params;
   res.rea = sequenceFrom(calibrated, res.markers, trial.markers, q_full);

@@ -7,10 +7,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <limits>
 #include <memory>
 #include <sstream>
-#include <thread>
 
 #include "rea/io/output_set.hpp"
 #include "rea/io/storage.hpp"
@@ -77,6 +75,37 @@ void warnIfLoadsOffGrid(const Eigen::VectorXd& load_times, const Eigen::VectorXd
 }
 
 /// The first track of `r` beyond the limits, in words ("" when none is).
+/// Above these RMS differences between Eq. 3's fit and the initial motion the window is longer
+/// than its 8 harmonics can follow. On the shared trials one gait cycle leaves at most 0.44 deg
+/// and 0.3 mm (stair descent, walking), the treadmill's 3 s (2.5 cycles) 1.68 deg and 1.0 mm.
+constexpr double kCurveFitWarnDeg = 1.0, kCurveFitWarnMm = 3.0;
+
+/// The coordinates Eq. 3 follows least closely, with a warning where they are off by more than
+/// the window should allow.
+CurveFit curveFitOf(const model::Model& model, const dynamics::CoordinateReduction& red, const TrackedCurves& curves,
+                    const Eigen::VectorXd& times, const Eigen::MatrixXd& q_r, std::vector<std::string>& warnings) {
+  CurveFit out;
+  const Eigen::VectorXd rms = curveFitRms(curves, times, q_r);
+  for (int j = 0; j < red.nReduced(); ++j) {
+    const model::Joint& joint = model.joints[red.independent()[j]];
+    if (joint.type == model::JointType::Prismatic && 1000.0 * rms[j] > out.translation_rms_mm)
+      out.translation_rms_mm = 1000.0 * rms[j], out.translation = joint.name;
+    if (joint.type == model::JointType::Revolute && rms[j] * 180.0 / M_PI > out.rotation_rms_deg)
+      out.rotation_rms_deg = rms[j] * 180.0 / M_PI, out.rotation = joint.name;
+  }
+  const double T = times.size() ? times[times.size() - 1] : 0.0;
+  char line[400];
+  if (out.rotation_rms_deg > kCurveFitWarnDeg || out.translation_rms_mm > kCurveFitWarnMm) {
+    std::snprintf(line, sizeof line,
+                  "Eq. 3's curves (8 harmonics of this %.2f s window) follow the initial motion only to %.2f deg "
+                  "RMS (%s) and %.1f mm (%s): the window is longer than they can hold; the REA tracks these "
+                  "curves, so a window of about one gait cycle tracks the markers better",
+                  T, out.rotation_rms_deg, out.rotation.c_str(), out.translation_rms_mm, out.translation.c_str());
+    warnings.push_back(line);
+  }
+  return out;
+}
+
 std::string beyondRegistrationLimits(const LoadRegistrationOptions& o, const LoadRegistration& r) {
   for (const TrackRegistration& t : r.tracks) {
     const double cop = t.cop_offset.norm(), yaw = t.yaw_moment_at_weight;
@@ -329,6 +358,9 @@ std::unique_ptr<TrialSetup> prepareTrial(const RunConfig& cfg, const TrialInput&
   Eigen::MatrixXd q_r(frames, red.nReduced());
   for (int j = 0; j < red.nReduced(); ++j) q_r.col(j) = q_ik.col(red.independent()[j]);
   res.initial.curves = fitCurves(frame_times, q_r, T);
+  notes.clear();
+  res.curve_fit = curveFitOf(model, red, res.initial.curves, frame_times, q_r, notes);
+  addWarnings(res.warnings, "curves", notes);
   res.initial.q0 = res.initial.curves.q0;
   res.initial.v0 = res.initial.curves.v0;
   res.initial.params = model.parameters;

@@ -48,4 +48,9 @@ struct TrackedCurves {
 /// (complete orthogonal decomposition): coefficients stay moderate and the fit is unique.
 TrackedCurves fitCurves(const Eigen::VectorXd& times, const Eigen::MatrixXd& values, double period);
 
+/// How closely the curves follow the sampled coordinates they were fitted to: per coordinate,
+/// the RMS of q' − q over the frames. Eq. 3 has 8 harmonics of the window, so the longer the
+/// window against a gait cycle, the less of the motion it can hold.
+Eigen::VectorXd curveFitRms(const TrackedCurves& curves, const Eigen::VectorXd& times, const Eigen::MatrixXd& values);
+
 }  // namespace rea::elim

@@ -47,12 +47,23 @@ struct InitialResidualCheck {
   /// whole-body centre of mass over the window (T) in a single-shooting rollout (m). The
   /// initial velocity absorbs a linear drift, nothing absorbs this one but the loads or the mass.
   double predicted_drift_m = 0.0;
+  /// The whole residual force series, not only its mean: the largest distance (m) by which the
+  /// loads would move the centre of mass away from the motion's over the window, after the best
+  /// initial position and velocity (comDriftBeyondInitialState).
+  double drift_beyond_initial_state_m = 0.0;
   std::vector<std::string> warnings;
 };
 
+/// How far a residual force series (frames x 3, N, at `times` s) moves a body of `mass` kg away
+/// from the motion's path, beyond what an initial position and velocity can absorb: the largest
+/// |x(t) − (a + b t)| over the frames, x the double integral of force / mass (trapezoids) and
+/// a + b t its least-squares line (m). A single-shooting rollout of the REA follows the loads,
+/// so this is the centre-of-mass error no initial state removes.
+double comDriftBeyondInitialState(const Eigen::VectorXd& times, const Eigen::MatrixXd& force, double mass);
+
 /// Thresholds of the warnings: a mean residual force above 5 % of body weight, a mean moment that
 /// would need the whole-body centre of mass 10 mm or more from where model and markers put it,
-/// a mean yaw moment above 3 N·m, a predicted drift above 50 mm.
+/// a mean yaw moment above 3 N·m, a predicted drift (either figure) above 50 mm.
 struct InitialResidualLimits {
   double force_fraction = 0.05;
   double com_offset_m = 0.010;

@@ -93,6 +93,13 @@ struct RunConfig {
 /// Parses the `rea:` node; throws config::ConfigError with file:line: key.path.
 RunConfig parseRunConfig(const config::ConfigNode& rea_node);
 
+/// How closely Eq. 3's curves follow the initial motion they were fitted to: the coordinates with
+/// the largest RMS difference over the window, a rotation (deg) and a translation (mm).
+struct CurveFit {
+  std::string rotation, translation;
+  double rotation_rms_deg = 0.0, translation_rms_mm = 0.0;
+};
+
 struct RunResult {
   std::string trial_name;  ///< the markers file's stem
   std::string label;       ///< `trials:` item's name (output stem); empty: trial_name
@@ -120,6 +127,7 @@ struct RunResult {
   std::vector<DesignVariable> variables;
   io::Storage residuals;          ///< pelvis residual force and moment at every frame
   io::Storage initial_residuals;  ///< the same for the initial (IK) motion, moment about the COM
+  double ik_com_drift_m = 0.0;    ///< its force's drift beyond the initial state (comDriftBeyondInitialState)
   io::Storage ground_reactions;   ///< the applied loads at every frame
   /// Net joint moments (N·m, N), per kg, and joint powers (W) of the REA's motion and of the
   /// initial IK motion (rea/elim/joint_kinetics.hpp); the root rows' largest |τ| of each.
@@ -131,10 +139,10 @@ struct RunResult {
   std::optional<LoadRegistration> registration;
   Eigen::Vector3d unregistered_mean_moment = Eigen::Vector3d::Zero();  ///< before it, about the COM
   Eigen::Vector3d unregistered_mean_force = Eigen::Vector3d::Zero();   ///< the IK motion's, before it
-  double unregistered_rms_moment = 0.0;
-  std::string
-      tilt_choice;  ///< whether the registration's tilt was kept, and the costs that chose, in words  ///< the IK motion's RMS |moment| before it, about the COM
+  double unregistered_rms_moment = 0.0;  ///< the IK motion's RMS |moment| before it, about the COM
+  std::string tilt_choice;  ///< whether the registration's tilt was kept, and the costs that chose, in words
   double ik_seconds = 0.0;
+  CurveFit curve_fit;                            ///< how closely Eq. 3 follows the initial motion
   InitialResidualCheck initial_check;            ///< the initial motion's mean residuals, before registration
   StopReason warm_start_stop, solve_stop;        ///< why each solve stopped, in words
   std::vector<std::string> on_bounds;            ///< design variables on a bound at the solution
