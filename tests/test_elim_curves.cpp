@@ -23,6 +23,17 @@ struct BasisAt {
   Basis phi, Phi1, Phi2;
 };
 
+/// 1/(2 + cos θ) + 0.3 sin θ, θ = 2π t / period: smooth and periodic, with every harmonic
+/// (the k-th of amplitude (2/√3) (2 − √3)^k).
+Eigen::MatrixXd gaitLikeSignal(const Eigen::VectorXd& times, double period) {
+  Eigen::MatrixXd values(times.size(), 1);
+  for (Eigen::Index f = 0; f < times.size(); ++f) {
+    const double th = 2.0 * kPi * times[f] / period;
+    values(f, 0) = 1.0 / (2.0 + std::cos(th)) + 0.3 * std::sin(th);
+  }
+  return values;
+}
+
 BasisAt basisAt(double t, double omega) {
   BasisAt b;
   R::curveBasis(t, omega, b.phi.data(), b.Phi1.data(), b.Phi2.data());
@@ -200,11 +211,7 @@ TEST(ReaCurves, FitOfAPeriodicSignalLeavesOnlyTheFourierTail) {
   const double r = 2.0 - std::sqrt(3.0);
   const double tail = (2.0 / std::sqrt(3.0)) * std::pow(r, 9) / (1.0 - r);
   const Eigen::VectorXd times = Eigen::VectorXd::LinSpaced(frames, 0.0, T);
-  Eigen::MatrixXd values(frames, 1);
-  for (int f = 0; f < frames; ++f) {
-    const double th = 2.0 * kPi * times[f] / T;
-    values(f, 0) = 1.0 / (2.0 + std::cos(th)) + 0.3 * std::sin(th);
-  }
+  const Eigen::MatrixXd values = gaitLikeSignal(times, T);
   const R::TrackedCurves fit = R::fitCurves(times, values, T);
   R::CurvePoint y;
   y.q.resize(1);
@@ -232,11 +239,7 @@ TEST(ReaCurves, FitRmsGrowsWhenTheWindowHoldsSeveralCycles) {
     const double T = cycles * cycle;
     const int frames = 100 * cycles + 1;
     const Eigen::VectorXd times = Eigen::VectorXd::LinSpaced(frames, 0.0, T);
-    Eigen::MatrixXd values(frames, 1);
-    for (int f = 0; f < frames; ++f) {
-      const double th = 2.0 * kPi * times[f] / cycle;
-      values(f, 0) = 1.0 / (2.0 + std::cos(th)) + 0.3 * std::sin(th);
-    }
+    const Eigen::MatrixXd values = gaitLikeSignal(times, cycle);
     const R::TrackedCurves fit = R::fitCurves(times, values, T);
     R::CurvePoint y(1);
     double sum = 0;

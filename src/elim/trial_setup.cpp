@@ -74,7 +74,6 @@ void warnIfLoadsOffGrid(const Eigen::VectorXd& load_times, const Eigen::VectorXd
                        "markers, or rea.integrator.substeps to a multiple of the force rate / marker rate");
 }
 
-/// The first track of `r` beyond the limits, in words ("" when none is).
 /// Above these RMS differences between Eq. 3's fit and the initial motion the window is longer
 /// than its 8 harmonics can follow. On the shared trials one gait cycle leaves at most 0.44 deg
 /// and 0.3 mm (stair descent, walking), the treadmill's 3 s (2.5 cycles) 1.68 deg and 1.0 mm.
@@ -106,6 +105,7 @@ CurveFit curveFitOf(const model::Model& model, const dynamics::CoordinateReducti
   return out;
 }
 
+/// The first track of `r` beyond the limits, in words ("" when none is).
 std::string beyondRegistrationLimits(const LoadRegistrationOptions& o, const LoadRegistration& r) {
   for (const TrackRegistration& t : r.tracks) {
     const double cop = t.cop_offset.norm(), yaw = t.yaw_moment_at_weight;
