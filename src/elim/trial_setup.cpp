@@ -27,10 +27,7 @@ namespace {
 Eigen::MatrixXd motionAt(const std::string& path, const model::Model& model, const Eigen::VectorXd& times) {
   const io::Storage s = io::readStorage(path);
   std::vector<std::string> names;
-  for (const model::Joint& j : model.joints) {
-    if (s.columnIndex(j.name) < 0) throw io::InputError(path + ": no column '" + j.name + "' (the model's coordinate)");
-    names.push_back(j.name);
-  }
+  for (const model::Joint& j : model.joints) names.push_back(j.name);  // sampleColumns names a missing one
   Eigen::MatrixXd q = io::sampleColumns(s, names, times, path);
   for (int j = 0; j < model.nv(); ++j)
     if (s.inDegrees && model.joints[j].type == model::JointType::Revolute) q.col(j) *= M_PI / 180.0;

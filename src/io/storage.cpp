@@ -227,19 +227,26 @@ Eigen::MatrixXd sampleColumns(const Storage& s, const std::vector<std::string>& 
                        " s): expected strictly increasing times");
   if (s.numRows() < 2) throw InputError(path + ": fewer than two rows (expected a motion over the window)");
   const int last = s.numRows() - 1;
+  // Each time's row and weight once, for every column.
+  std::vector<int> row(size_t(times.size()));
+  Eigen::VectorXd weight(times.size());
+  for (Eigen::Index f = 0; f < times.size(); ++f) {
+    const double t = times[f];
+    if (t < s.time[0] - 1e-6 || t > s.time[last] + 1e-6)
+      throw InputError(path + ": covers " + std::to_string(s.time[0]) + "-" + std::to_string(s.time[last]) +
+                       " s, the window needs " + std::to_string(t) + " s");
+    const int i = std::clamp(int(std::upper_bound(s.time.data(), s.time.data() + s.numRows(), t) - s.time.data()) - 1,
+                             0, last - 1);
+    row[size_t(f)] = i;
+    weight[f] = std::clamp((t - s.time[i]) / (s.time[i + 1] - s.time[i]), 0.0, 1.0);
+  }
   Eigen::MatrixXd out(times.size(), Eigen::Index(columns.size()));
   for (size_t j = 0; j < columns.size(); ++j) {
     if (s.columnIndex(columns[j]) < 0) throw InputError(path + ": no column '" + columns[j] + "'");
     const Eigen::VectorXd c = s.column(columns[j]);
-    for (int f = 0; f < times.size(); ++f) {
-      const double t = times[f];
-      if (t < s.time[0] - 1e-6 || t > s.time[last] + 1e-6)
-        throw InputError(path + ": covers " + std::to_string(s.time[0]) + "-" + std::to_string(s.time[last]) +
-                         " s, the window needs " + std::to_string(t) + " s");
-      int i = int(std::upper_bound(s.time.data(), s.time.data() + s.numRows(), t) - s.time.data()) - 1;
-      i = std::clamp(i, 0, last - 1);
-      const double w = std::clamp((t - s.time[i]) / (s.time[i + 1] - s.time[i]), 0.0, 1.0);
-      out(f, Eigen::Index(j)) = (1 - w) * c[i] + w * c[i + 1];
+    for (Eigen::Index f = 0; f < times.size(); ++f) {
+      const int i = row[size_t(f)];
+      out(f, Eigen::Index(j)) = (1 - weight[f]) * c[i] + weight[f] * c[i + 1];
     }
   }
   return out;
