@@ -81,6 +81,31 @@ TEST(ReaUnseenData, WindowsShorterThanTheCurveBasisAreRefusedNamingTheMinimum) {
   }
 }
 
+// More harmonics than the window's frames can fit (40 frames hold at most 17) is refused naming
+// the key and the frames it needs; a count beyond 40, or a word other than auto, names the line.
+TEST(ReaUnseenData, HarmonicsBeyondTheWindowAreRefusedNamingTheKey) {
+  const rea::test::ScratchDir dir("rea_unseen_harmonics");
+  const std::string window = "{start: 0.30, end: 0.69}";  // 40 frames at 100 Hz
+  const std::string base = "  mods: '0'\n  solver: {max_iterations: 1, progress: false}\n";
+  auto r = runCommand(rea::test::binary("rea_calibrate") + " --config " +
+                      config(dir.path(), base + "  curves: {harmonics: 18}\n", window));
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("rea.curves.harmonics 18 needs at least 42 marker frames; the window holds 40"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(dir.path() / "out" / "summary.json"));
+  for (const char* bad : {"41", "many"}) {
+    r = runCommand(rea::test::binary("rea_calibrate") + " --config " +
+                   config(dir.path(), base + "  curves: {harmonics: " + bad + "}\n", window));
+    EXPECT_EQ(r.status, 2) << bad << ": " << r.output;
+    EXPECT_NE(r.output.find("run.yaml:7"), std::string::npos) << bad << ": " << r.output;
+    EXPECT_NE(r.output.find("harmonics"), std::string::npos) << bad << ": " << r.output;
+  }
+  r = runCommand(rea::test::binary("rea_calibrate") + " --config " +
+                 config(dir.path(), base + "  curves: {harmonics: 17}\n", window));
+  EXPECT_EQ(r.status, 0) << r.output;
+}
+
 // A marker set none of whose markers the trial has: exit 2 naming both files' disagreement.
 TEST(ReaUnseenData, MarkerSetSharingNoMarkerWithTheTrialIsAnInputError) {
   const rea::test::ScratchDir dir("rea_unseen_markers");

@@ -175,6 +175,19 @@ InitialResidualCheck checkInitialResiduals(const ClosedLoopModel& cl, const Trac
   return out;
 }
 
+Eigen::VectorXd curveTolerances(const model::Model& model, const dynamics::CoordinateReduction& red) {
+  Eigen::VectorXd tol(red.nReduced());
+  for (int j = 0; j < red.nReduced(); ++j)
+    tol[j] = model.joints[red.independent()[j]].type == model::JointType::Prismatic ? kCurveFitMm / 1000.0
+                                                                                    : kCurveFitDeg * M_PI / 180.0;
+  return tol;
+}
+
+int autoHarmonics(const model::Model& model, const dynamics::CoordinateReduction& red,
+                  const Eigen::VectorXd& frame_times, const Eigen::MatrixXd& q_r) {
+  return harmonicsToFollow(frame_times, q_r, frame_times[frame_times.size() - 1], curveTolerances(model, red));
+}
+
 InitialResidualCheck checkIkMotion(const model::Model& model, const model::MarkerSet& markers, const prep::Trial& trial,
                                    const Eigen::MatrixXd& q, double plate_mass_kg) {
   if (!trial.hasForces() || trial.markers.numFrames() < 3 || !model.hasSixDofRoot()) return {};
@@ -188,7 +201,8 @@ InitialResidualCheck checkIkMotion(const model::Model& model, const model::Marke
   const dynamics::CoordinateReduction& red = cl.reduction;
   Eigen::MatrixXd q_r(q_full.rows(), red.nReduced());
   for (int j = 0; j < red.nReduced(); ++j) q_r.col(j) = q_full.col(red.independent()[j]);
-  const TrackedCurves curves = fitCurves(frame_times, q_r, frame_times[frame_times.size() - 1]);
+  const TrackedCurves curves =
+      fitCurves(frame_times, q_r, frame_times[frame_times.size() - 1], autoHarmonics(model, red, frame_times, q_r));
   return checkInitialResiduals(cl, curves, model.parameters, frame_times, plate_mass_kg);
 }
 

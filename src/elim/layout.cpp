@@ -68,8 +68,10 @@ DesignLayout::DesignLayout(const model::Model& model, const dynamics::Coordinate
                            const ModSwitches& mods, const GainGroups& gains, const GainOptions& gain_options,
                            const Mod4Options& mod4, const DesignPoint& initial, const Eigen::VectorXd& curve_frames)
     : model_(model), mods_(mods), gains_(gains), gain_options_(gain_options), mod4_(mod4), base_(initial) {
-  curve_basis_ = curve_frames.size() > 0 ? curveBasisChange(curve_frames, initial.curves.omega)
-                                         : Eigen::MatrixXd::Identity(kCurveTerms, kCurveTerms);
+  const int terms = initial.curves.terms();
+  curve_basis_ = curve_frames.size() > 0
+                     ? curveBasisChange(curve_frames, initial.curves.omega, initial.curves.harmonics)
+                     : Eigen::MatrixXd::Identity(terms, terms);
   const Eigen::MatrixXd c0 = curve_frames.size() > 0
                                  ? Eigen::MatrixXd(curve_basis_.partialPivLu().solve(initial.curves.a.transpose()))
                                  : Eigen::MatrixXd(initial.curves.a.transpose());  // 20 x n
@@ -89,9 +91,9 @@ DesignLayout::DesignLayout(const model::Model& model, const dynamics::Coordinate
   mark(VarGroup::Curve);
   if (mods.curves)
     for (int j = 0; j < n; ++j)
-      for (int k = 0; k < kCurveTerms; ++k)
+      for (int k = 0; k < terms; ++k)
         add(VarGroup::Curve, (curve_frames.size() ? "c" : "a") + std::to_string(k) + ":" + reduced_names[j],
-            j * kCurveTerms + k, c0(k, j), -1e300, 1e300, 1.0);
+            j * terms + k, c0(k, j), -1e300, 1e300, 1.0);
   mark(VarGroup::Gain);
   if (mods.gains)
     for (int g = 0; g < gains.size(); ++g)
@@ -161,12 +163,13 @@ DesignLayout::DesignLayout(const model::Model& model, const dynamics::Coordinate
     }
 }
 
-Eigen::MatrixXd curveBasisChange(const Eigen::VectorXd& frame_times, double omega) {
-  Eigen::MatrixXd Phi2(frame_times.size(), kCurveTerms);
-  double phi[kCurveTerms], Phi1[kCurveTerms], P2[kCurveTerms];
+Eigen::MatrixXd curveBasisChange(const Eigen::VectorXd& frame_times, double omega, int harmonics) {
+  const int terms = curveTerms(harmonics);
+  Eigen::MatrixXd Phi2(frame_times.size(), terms);
+  Eigen::VectorXd phi(terms), Phi1(terms), P2(terms);
   for (int f = 0; f < frame_times.size(); ++f) {
-    curveBasis(frame_times[f], omega, phi, Phi1, P2);
-    for (int k = 0; k < kCurveTerms; ++k) Phi2(f, k) = P2[k];
+    curveBasis(frame_times[f], omega, harmonics, phi.data(), Phi1.data(), P2.data());
+    Phi2.row(f) = P2.transpose();
   }
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Phi2, Eigen::ComputeThinV);
   const Eigen::VectorXd sigma = svd.singularValues();
@@ -188,7 +191,8 @@ void DesignLayout::scatter(const Eigen::VectorXd& p, DesignPoint& out) const {
   if (mods_.curves)
     for (int j = 0; j < n; ++j)
       out.curves.a.row(j) =
-          (curve_basis_ * p.segment(offset(VarGroup::Curve) + j * kCurveTerms, kCurveTerms)).transpose();
+          (curve_basis_ * p.segment(offset(VarGroup::Curve) + j * curve_basis_.cols(), curve_basis_.cols()))
+              .transpose();
   out.kp.resize(n);
   out.kv.resize(n);
   for (int j = 0; j < n; ++j) {

@@ -218,7 +218,8 @@ std::string formatSummaryJson(const RunConfig& cfg, const RunResult& r, const Su
   o["ik_residual_mean_moment_com_Nm"] = triple(mm.transpose());
   o["ik_residual_com_drift_mm"] = number(1000.0 * r.ik_com_drift_m);
   o["initial_residuals"] = initialCheckJson(r.initial_check);
-  o["curve_fit"] = {{"rotation", r.curve_fit.rotation},
+  o["curve_fit"] = {{"harmonics", r.curve_fit.harmonics},
+                    {"rotation", r.curve_fit.rotation},
                     {"rotation_rms_deg", number(r.curve_fit.rotation_rms_deg)},
                     {"translation", r.curve_fit.translation},
                     {"translation_rms_mm", number(r.curve_fit.translation_rms_mm)}};
@@ -307,11 +308,11 @@ std::string formatReport(const RunConfig& cfg, const RunResult& r) {
                   normRms(r.initial_residuals, 0), normRms(r.initial_residuals, 3), mf[0], mf[1], mf[2], mm[0], mm[1],
                   mm[2], 1000.0 * r.ik_com_drift_m);
     o << line;
-    std::snprintf(
-        line, sizeof line,
-        "Eq. 3's curves against the IK motion: %.2f deg RMS (%s), %.1f mm RMS (%s), the worst coordinates\n\n",
-        r.curve_fit.rotation_rms_deg, r.curve_fit.rotation.c_str(), r.curve_fit.translation_rms_mm,
-        r.curve_fit.translation.c_str());
+    std::snprintf(line, sizeof line,
+                  "Eq. 3's curves (%d harmonics) against the IK motion: %.2f deg RMS (%s), %.1f mm RMS (%s), the worst "
+                  "coordinates\n\n",
+                  r.curve_fit.harmonics, r.curve_fit.rotation_rms_deg, r.curve_fit.rotation.c_str(),
+                  r.curve_fit.translation_rms_mm, r.curve_fit.translation.c_str());
     o << line;
   }
   if (r.registration) {

@@ -94,7 +94,7 @@ struct DerivativeWork {
   RootRows<double> dA;
   Vec6<double> db, u;
   Eigen::VectorXd dstar, gain_dir;
-  Eigen::MatrixXd C0;  ///< n x 20: the curve terms in the paper's coefficients a
+  Eigen::MatrixXd C0;  ///< n x terms: the curve terms in the paper's coefficients a
   detail::InertialColumns inertial;
   std::vector<int> jet_params;  ///< parameter variables the Jet path differentiates
   /// Joint-placement parameters (Mod 4's joint positions and orientations), analytic through
@@ -127,7 +127,7 @@ struct DerivativeWork {
         dA(6, cl.n()),
         dstar(cl.n()),
         gain_dir(cl.n()),
-        C0(cl.n(), kCurveTerms),
+        C0(cl.n(), layout.curveBasis().rows()),
         inertial(cl, layout, p),
         v_full(cl.reduction.nFull()),
         qdd_full(cl.reduction.nFull()),
@@ -209,7 +209,7 @@ void stageDerivatives(const ClosedLoopModel& cl, const DesignLayout& layout, con
   // Eq. 1's projector and A⁺ (Eq. 1e's generalisation while an estimated load is active).
   rootNullProjector(w.dwork.A, w.dwork.F, d.P, w.Aplus);
   for (int j = 0; j < n; ++j)
-    for (int k = 0; k < kCurveTerms; ++k)
+    for (int k = 0; k < w.C0.cols(); ++k)
       w.C0(j, k) = w.ref.phi[k] + point.kv[j] * w.ref.Phi1[k] + point.kp[j] * w.ref.Phi2[k];
   d.C.noalias() = w.C0 * layout.curveBasis();  // the curve variables' basis (identity: the paper's a)
   d.Fg.setZero(n, G);
@@ -315,7 +315,7 @@ void parameterColumns(const DesignLayout& layout, const StageDerivatives& d, int
   for (int c = c0; c < c1; ++c) {
     auto col = Fp.col(c - c0);
     if (c >= oc && c < oc + nc) {
-      const int j = (c - oc) / kCurveTerms, k = (c - oc) % kCurveTerms;
+      const int terms = int(d.C.cols()), j = (c - oc) / terms, k = (c - oc) % terms;
       col = d.P.col(j) * d.C(j, k);
     } else if (c >= og && c < og + ng) {
       col = d.Fg.col(c - og);

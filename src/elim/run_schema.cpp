@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <thread>
 
+#include "rea/elim/curves.hpp"
 #include "rea/io/output_set.hpp"
 #include "rea/ik/ik_config.hpp"
 #include "rea/scale/scale.hpp"
@@ -72,6 +73,22 @@ void declareInputs(config::Schema<Rc>& s) {
 }
 
 void declareIntegrator(config::Schema<Rc>& s) {
+  s.structure(
+      "curves.harmonics",
+      "Eq. 3's harmonics of the window: auto (the fewest from the paper's 8 whose curves follow the initial motion "
+      "within 1 deg and 3 mm RMS: 8 for one gait cycle, about 8 per cycle for longer windows) or a whole number 1..40",
+      [](Rc& c, const ConfigNode& n) {
+        if (n.isScalar() && n.string() == "auto") {
+          c.curve_harmonics = 0;
+          return;
+        }
+        const int v = n.integer();
+        if (v < 1 || v > kMaxHarmonics)
+          n.fail("expected auto or a whole number in 1.." + std::to_string(kMaxHarmonics) + ", got " +
+                 std::to_string(v));
+        c.curve_harmonics = v;
+      },
+      [](const Rc& c) { return c.curve_harmonics ? show(c.curve_harmonics) : std::string("auto"); });
   s.text(
       "integrator.type", {"rk4", "cvodes"}, "fixed-step RK4 or CVODES (Adams)",
       [](Rc& c, const std::string& v) { c.integrator.kind = v == "rk4" ? Integrator::Rk4 : Integrator::Cvodes; },

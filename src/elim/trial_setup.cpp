@@ -71,16 +71,25 @@ void warnIfLoadsOffGrid(const Eigen::VectorXd& load_times, const Eigen::VectorXd
                        "markers, or rea.integrator.substeps to a multiple of the force rate / marker rate");
 }
 
-/// Above these RMS differences between Eq. 3's fit and the initial motion the window is longer
-/// than its 8 harmonics can follow. On the shared trials one gait cycle leaves at most 0.44 deg
-/// and 0.3 mm (stair descent, walking), the treadmill's 3 s (2.5 cycles) 1.68 deg and 1.0 mm.
-constexpr double kCurveFitWarnDeg = 1.0, kCurveFitWarnMm = 3.0;
+/// The harmonics of Eq. 3 for this window: `configured`, or (0: auto) the fewest from the
+/// paper's 8 that follow the initial motion within curveTolerances (autoHarmonics).
+int curveHarmonics(int configured, const model::Model& model, const dynamics::CoordinateReduction& red,
+                   const Eigen::VectorXd& times, const Eigen::MatrixXd& q_r, const std::string& where) {
+  const int frames = int(times.size()), most = maxHarmonicsFor(frames);
+  if (configured > most)
+    throw io::InputError(where + ": rea.curves.harmonics " + std::to_string(configured) + " needs at least " +
+                         std::to_string(curveTerms(configured) + 2) + " marker frames; the window holds " +
+                         std::to_string(frames) + " (at most " + std::to_string(most) + " harmonics)");
+  if (configured > 0) return configured;
+  return autoHarmonics(model, red, times, q_r);
+}
 
 /// The coordinates Eq. 3 follows least closely, with a warning where they are off by more than
-/// the window should allow.
+/// curveTolerances allow.
 CurveFit curveFitOf(const model::Model& model, const dynamics::CoordinateReduction& red, const TrackedCurves& curves,
                     const Eigen::VectorXd& times, const Eigen::MatrixXd& q_r, std::vector<std::string>& warnings) {
   CurveFit out;
+  out.harmonics = curves.harmonics;
   const Eigen::VectorXd rms = curveFitRms(curves, times, q_r);
   for (int j = 0; j < red.nReduced(); ++j) {
     const model::Joint& joint = model.joints[red.independent()[j]];
@@ -91,12 +100,13 @@ CurveFit curveFitOf(const model::Model& model, const dynamics::CoordinateReducti
   }
   const double T = times.size() ? times[times.size() - 1] : 0.0;
   char line[400];
-  if (out.rotation_rms_deg > kCurveFitWarnDeg || out.translation_rms_mm > kCurveFitWarnMm) {
+  if (out.rotation_rms_deg > kCurveFitDeg || out.translation_rms_mm > kCurveFitMm) {
     std::snprintf(line, sizeof line,
-                  "Eq. 3's curves (8 harmonics of this %.2f s window) follow the initial motion only to %.2f deg "
-                  "RMS (%s) and %.1f mm (%s): the window is longer than they can hold; the REA tracks these "
-                  "curves, so a window of about one gait cycle tracks the markers better",
-                  T, out.rotation_rms_deg, out.rotation.c_str(), out.translation_rms_mm, out.translation.c_str());
+                  "Eq. 3's curves (%d harmonics of this %.2f s window) follow the initial motion only to %.2f deg "
+                  "RMS (%s) and %.1f mm (%s): the REA tracks these curves, so the markers will be tracked no "
+                  "closer; more harmonics (rea.curves.harmonics) or a window of about one gait cycle follow it better",
+                  curves.harmonics, T, out.rotation_rms_deg, out.rotation.c_str(), out.translation_rms_mm,
+                  out.translation.c_str());
     warnings.push_back(line);
   }
   return out;
@@ -354,7 +364,8 @@ std::unique_ptr<TrialSetup> prepareTrial(const RunConfig& cfg, const TrialInput&
   const dynamics::CoordinateReduction& red = cl.reduction;
   Eigen::MatrixXd q_r(frames, red.nReduced());
   for (int j = 0; j < red.nReduced(); ++j) q_r.col(j) = q_ik.col(red.independent()[j]);
-  res.initial.curves = fitCurves(frame_times, q_r, T);
+  const int harmonics = curveHarmonics(cfg.curve_harmonics, model, red, frame_times, q_r, spec.windowWhere);
+  res.initial.curves = fitCurves(frame_times, q_r, T, harmonics);
   notes.clear();
   res.curve_fit = curveFitOf(model, red, res.initial.curves, frame_times, q_r, notes);
   addWarnings(res.warnings, "curves", notes);

@@ -58,7 +58,7 @@ struct Standing {
     point.curves.omega = 2.0 * kPi;
     point.curves.q0 = point.q0;
     point.curves.v0 = point.v0;
-    point.curves.a = Eigen::MatrixXd::Zero(n, ::rea::elim::kCurveTerms);
+    point.curves.a = Eigen::MatrixXd::Zero(n, ::rea::elim::curveTerms(::rea::elim::kPaperHarmonics));
     point.curves.a(index("hip_flexion_r"), 4) = 3.0;     // cos ωt
     point.curves.a(index("knee_angle_r"), 5) = -4.0;     // sin ωt
     point.curves.a(index("lumbar_extension"), 1) = 0.5;  // t

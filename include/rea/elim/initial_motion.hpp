@@ -77,8 +77,23 @@ InitialResidualCheck checkInitialResiduals(const ClosedLoopModel& cl, const Trac
                                            const model::Parameters<double>& params, const Eigen::VectorXd& frame_times,
                                            double plate_mass_kg, const InitialResidualLimits& limits = {});
 
+/// How closely Eq. 3's curves are to follow the initial motion (RMS over the window). One gait
+/// cycle with the paper's 8 harmonics leaves at most 0.44 deg and 0.3 mm on the shared trials;
+/// the treadmill's 3 s window (2.5 cycles) left 1.68 deg and 1.0 mm with 8.
+constexpr double kCurveFitDeg = 1.0, kCurveFitMm = 3.0;
+
+/// The RMS difference each reduced coordinate's curve may leave: kCurveFitDeg for a rotation,
+/// kCurveFitMm for a translation.
+Eigen::VectorXd curveTolerances(const model::Model& model, const dynamics::CoordinateReduction& red);
+
+/// curves.harmonics: auto: the fewest harmonics, from the paper's 8, whose curves follow the
+/// reduced coordinates `q_r` (frames × red.nReduced(), at `frame_times` from 0) within
+/// curveTolerances.
+int autoHarmonics(const model::Model& model, const dynamics::CoordinateReduction& red,
+                  const Eigen::VectorXd& frame_times, const Eigen::MatrixXd& q_r);
+
 /// rea_ik's check: the IK coordinates (frames × the model's coordinates, radians / m, at the
-/// trial's marker frames) fitted by Eq. 3 and checked under the trial's loads with its unmeasured
+/// trial's marker frames) fitted by Eq. 3 (autoHarmonics) and checked under the trial's loads with its unmeasured
 /// stances estimated. Without loads, nothing (an empty check).
 InitialResidualCheck checkIkMotion(const model::Model& model, const model::MarkerSet& markers, const prep::Trial& trial,
                                    const Eigen::MatrixXd& q, double plate_mass_kg);

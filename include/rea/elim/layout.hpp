@@ -4,8 +4,8 @@
 //
 // Groups, in vector order (each behind its switch):
 //   initial_q, initial_v        always (the original REA: 2n variables, 58 for 1BJM)
-//   curves                      Mod 2: 20 coefficients per coordinate (Eq. 3), in an
-//                               orthonormalized basis (see curveBasisChange)
+//   curves                      Mod 2: 4 + 2H coefficients per coordinate (Eq. 3; the paper's
+//                               H = 8: 20), in an orthonormalized basis (see curveBasisChange)
 //   gains                       Mod 3: nine position gains kp (kv = 2√kp, Eq. 4)
 //   mass, inertia, com          Mod 4: every body with mass: mass, the three principal (body
 //                               frame diagonal) moments about the COM, COM position
@@ -87,13 +87,13 @@ struct DesignPoint {
   model::Parameters<double> params;
 };
 
-/// The change of basis that makes the 20 curve variables of a coordinate orthonormal in their
+/// The change of basis that makes the curve variables of a coordinate orthonormal in their
 /// effect on q' at the frames: the Eq. 3 terms' double integrals Φ2 are nearly collinear over
 /// one window (t⁴/12 and the first harmonics, for example), which leaves Gauss–Newton with
 /// directions it can barely tell apart and Levenberg–Marquardt crawling along them. With the
 /// SVD Φ2(frames) = U Σ Vᵀ, B = V Σ⁻¹ (singular values floored at 1e-9 of the largest): the same
 /// span, the same optimum, a well-conditioned Hessian block.
-Eigen::MatrixXd curveBasisChange(const Eigen::VectorXd& frame_times, double omega);
+Eigen::MatrixXd curveBasisChange(const Eigen::VectorXd& frame_times, double omega, int harmonics);
 
 class DesignLayout {
  public:

@@ -85,6 +85,7 @@ struct RunConfig {
   UnmeasuredStanceOptions unmeasured;
   /// With Mods 2-4: solve for the initial state alone first (original-REA variables).
   bool warm_start = true;
+  int curve_harmonics = 0;          ///< Eq. 3's harmonics; 0: auto (the fewest from 8 that follow the motion)
   int warm_start_iterations = 500;  ///< a cap only: the warm start runs to its own convergence
   std::map<std::string, std::vector<std::string>> best_case;
   std::string output_dir, output_name = "rea";
@@ -96,6 +97,7 @@ RunConfig parseRunConfig(const config::ConfigNode& rea_node);
 /// How closely Eq. 3's curves follow the initial motion they were fitted to: the coordinates with
 /// the largest RMS difference over the window, a rotation (deg) and a translation (mm).
 struct CurveFit {
+  int harmonics = 0;  ///< Eq. 3's harmonics of the window (curves.harmonics)
   std::string rotation, translation;
   double rotation_rms_deg = 0.0, translation_rms_mm = 0.0;
 };
