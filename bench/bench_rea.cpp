@@ -66,7 +66,7 @@ void BM_RightHandSide(benchmark::State& state) {
   Setup& s = Setup::get();
   const int n = s.model.nv();
   R::ClosedLoopWork<S> work(*s.cl);
-  R::CurvePoint ref(n);
+  R::CurvePoint ref(n, s.point.curves.terms());
   s.point.curves.evaluate(0.3, ref);
   const model::Parameters<S> params = s.model.parameters.template cast<S>();
   VecX<S> q = s.point.q0.template cast<S>(), v = s.point.v0.template cast<S>(), qdd(n);
@@ -87,7 +87,7 @@ void BM_WholeBodyForceDerivatives(benchmark::State& state) {
   Setup& s = Setup::get();
   const int n = s.model.nv();
   R::ClosedLoopWork<double> work(*s.cl);
-  R::CurvePoint ref(n);
+  R::CurvePoint ref(n, s.point.curves.terms());
   s.point.curves.evaluate(0.3, ref);
   VecX<double> qdd(n);
   R::closedLoopAcceleration<double>(*s.cl, s.model.parameters, 0.3, s.point.q0, s.point.v0, ref, s.point.kp, s.point.kv,

@@ -252,7 +252,7 @@ double fitRmsOverCycles(int cycles, int harmonics) {
   const R::TrackedCurves fit = R::fitCurves(times, values, T, harmonics);
   EXPECT_EQ(fit.terms(), 4 + 2 * harmonics);
   EXPECT_EQ(fit.a.cols(), fit.terms());
-  R::CurvePoint y(1);
+  R::CurvePoint y(1, fit.terms());
   double sum = 0;
   for (int f = 0; f < frames; ++f) {
     fit.evaluate(times[f], y);

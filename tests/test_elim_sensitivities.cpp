@@ -874,7 +874,7 @@ TEST(ReaEstimatedLoads, EliminationKeepsTheContactConstraints) {
   const EstimatedLoop s(31, 0.15);
   ASSERT_GE(s.cl.estimated.stances[0].columns.size(), 3u);
   R::ClosedLoopWork<double> work(s.cl);
-  R::CurvePoint ref(s.cl.n());
+  R::CurvePoint ref(s.cl.n(), s.initial.curves.terms());
   Eigen::VectorXd qdd(s.cl.n());
   double worst_residual = 0.0, worst_negative = 0.0, largest_load = 0.0;
   int active = 0;

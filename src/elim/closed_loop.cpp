@@ -244,7 +244,7 @@ Eigen::MatrixXd motionResidualsAboutCom(const ClosedLoopModel& cl, const Tracked
                                         const model::Parameters<double>& params, const Eigen::VectorXd& times,
                                         bool with_estimates) {
   ClosedLoopWork<double> work(cl);
-  CurvePoint ref(cl.n());
+  CurvePoint ref(cl.n(), curves.terms());
   Eigen::MatrixXd out(times.size(), 6);
   VecX<double> qdd(cl.n());
   for (int f = 0; f < times.size(); ++f) {

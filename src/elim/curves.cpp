@@ -74,7 +74,7 @@ Eigen::VectorXd curveFitRms(const TrackedCurves& curves, const Eigen::VectorXd& 
   if (times.size() != values.rows() || values.cols() != curves.size())
     throw std::invalid_argument("curveFitRms: times, values and curves differ in size");
   Eigen::VectorXd sum = Eigen::VectorXd::Zero(curves.size());
-  CurvePoint point(curves.size());
+  CurvePoint point(curves.size(), curves.terms());
   for (Eigen::Index f = 0; f < times.size(); ++f) {
     curves.evaluate(times[f], point);
     sum += (point.q - values.row(f).transpose()).cwiseAbs2();

@@ -74,7 +74,7 @@ DesignLayout::DesignLayout(const model::Model& model, const dynamics::Coordinate
                      : Eigen::MatrixXd::Identity(terms, terms);
   const Eigen::MatrixXd c0 = curve_frames.size() > 0
                                  ? Eigen::MatrixXd(curve_basis_.partialPivLu().solve(initial.curves.a.transpose()))
-                                 : Eigen::MatrixXd(initial.curves.a.transpose());  // 20 x n
+                                 : Eigen::MatrixXd(initial.curves.a.transpose());  // terms x n
   if (!mods.parameters) mod4_.hold_total_mass = false;                             // the model is used as given
   const int n = reduction.nReduced();
   base_flat_.resize(initial.params.size());

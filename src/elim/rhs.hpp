@@ -55,7 +55,7 @@ inline void checkState(const ClosedLoopModel& cl, double t, const Eigen::VectorX
 class Rhs {
  public:
   Rhs(const ClosedLoopModel& cl, const DesignPoint& point)
-      : cl_(cl), point_(point), work_(cl), ref_(cl.n()), qdd_(cl.n()) {}
+      : cl_(cl), point_(point), work_(cl), ref_(cl.n(), point.curves.terms()), qdd_(cl.n()) {}
   const Eigen::VectorXd& operator()(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
     point_.curves.evaluate(t, ref_);
     closedLoopAcceleration<double>(cl_, point_.params, t, q, v, ref_, point_.kp, point_.kv, work_, qdd_);

@@ -117,7 +117,7 @@ struct DerivativeWork {
   DerivativeWork(const ClosedLoopModel& cl, const DesignLayout& layout, const Eigen::VectorXd& p)
       : dwork(cl),
         jwork(cl),
-        ref(cl.n()),
+        ref(cl.n(), layout.curveBasis().rows()),
         qdd(cl.n()),
         q(cl.n()),
         v(cl.n()),
@@ -364,7 +364,7 @@ EdgeSchedule edgeScheduleOf(const ClosedLoopModel& cl_in, const DesignPoint& poi
   ClosedLoopModel cl = cl_in;
   cl.estimated.schedule = EdgeSchedule();
   ClosedLoopWork<double> work(cl);
-  CurvePoint ref(cl.n());
+  CurvePoint ref(cl.n(), point.curves.terms());
   Eigen::VectorXd qdd(cl.n());
   ScheduleRecorder rec;
   rk4Loop(cl, point, frame_times, substeps, [&](double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v) {

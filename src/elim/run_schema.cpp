@@ -70,9 +70,6 @@ void declareInputs(config::Schema<Rc>& s) {
       "the paper's modifications: any of 1234 (1 weights, 2 curves, 3 gains, 4 parameters); 0: original REA",
       [](Rc& c, const std::string& v) { c.mods = ModSwitches::parse(v); },
       [](const Rc& c) { return quoted(c.mods.label() == "none" ? "0" : c.mods.label()); });
-}
-
-void declareIntegrator(config::Schema<Rc>& s) {
   s.structure(
       "curves.harmonics",
       "Eq. 3's harmonics of the window: auto (the fewest from the paper's 8 whose curves follow the initial motion "
@@ -89,6 +86,9 @@ void declareIntegrator(config::Schema<Rc>& s) {
         c.curve_harmonics = v;
       },
       [](const Rc& c) { return c.curve_harmonics ? show(c.curve_harmonics) : std::string("auto"); });
+}
+
+void declareIntegrator(config::Schema<Rc>& s) {
   s.text(
       "integrator.type", {"rk4", "cvodes"}, "fixed-step RK4 or CVODES (Adams)",
       [](Rc& c, const std::string& v) { c.integrator.kind = v == "rk4" ? Integrator::Rk4 : Integrator::Cvodes; },

@@ -22,7 +22,7 @@ void frameLoads(const ClosedLoopModel& cl, const DesignPoint& point, const Eigen
                 std::vector<dynamics::Wrenches<double>>& wrenches) {
   const int frames = int(times.size()), n = cl.n();
   ClosedLoopWork<double> work(cl);
-  CurvePoint ref(n);
+  CurvePoint ref(n, point.curves.terms());
   Eigen::VectorXd qdd(n);
   residuals = io::Storage();
   residuals.name = "pelvis residual load";
@@ -111,7 +111,7 @@ void jointKineticsOf(TrialSetup& setup, const Eigen::MatrixXd& q_full, const Eig
   const double mass = res.model.totalMass();
   Eigen::MatrixXd qd_full(frames, nv), q0(frames, nv), v0(frames, nv), a0(frames, nv);
   Eigen::VectorXd x;
-  CurvePoint ref(n);
+  CurvePoint ref(n, res.initial.curves.terms());
   dynamics::Wrenches<double> w(setup.measured_loads.tracks.size());
   std::vector<dynamics::Wrenches<double>> measured(static_cast<size_t>(frames));
   for (int f = 0; f < frames; ++f) {

@@ -29,10 +29,11 @@ void curveBasis(double t, double omega, int harmonics, double* phi, double* Phi1
 /// Reference values of all coordinates at one time: q', q̇', q̈'.
 struct CurvePoint {
   CurvePoint() = default;
-  /// Sized for n coordinates, so that evaluate() into it does not allocate.
-  explicit CurvePoint(int n) : q(n), v(n), a(n) {}
+  /// Sized for n coordinates and `terms` basis terms (TrackedCurves::terms()), so that evaluate()
+  /// into it does not allocate; a point of another size is resized by evaluate().
+  CurvePoint(int n, int terms) : q(n), v(n), a(n), phi(terms), Phi1(terms), Phi2(terms) {}
   Eigen::VectorXd q, v, a;
-  Eigen::VectorXd phi, Phi1, Phi2;  ///< the basis at that time (sized by the first evaluate())
+  Eigen::VectorXd phi, Phi1, Phi2;  ///< the basis at that time
 };
 
 /// n curves of paper Eq. 3.

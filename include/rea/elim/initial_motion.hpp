@@ -93,8 +93,8 @@ int autoHarmonics(const model::Model& model, const dynamics::CoordinateReduction
                   const Eigen::VectorXd& frame_times, const Eigen::MatrixXd& q_r);
 
 /// rea_ik's check: the IK coordinates (frames × the model's coordinates, radians / m, at the
-/// trial's marker frames) fitted by Eq. 3 (autoHarmonics) and checked under the trial's loads with its unmeasured
-/// stances estimated. Without loads, nothing (an empty check).
+/// trial's marker frames) fitted by Eq. 3 (autoHarmonics) and checked under the trial's loads
+/// with its unmeasured stances estimated. Without loads, nothing (an empty check).
 InitialResidualCheck checkIkMotion(const model::Model& model, const model::MarkerSet& markers, const prep::Trial& trial,
                                    const Eigen::MatrixXd& q, double plate_mass_kg);
 
