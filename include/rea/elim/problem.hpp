@@ -164,7 +164,7 @@ struct SolveOptions {
   /// A growing horizon (ReaProblem::setHorizon): the first stage covers `horizon_start_s` of the
   /// window, each next `horizon_growth` times more, the last all of it. 0: the whole window at once.
   double horizon_start_s = 0.25;
-  double horizon_growth = 2.0;
+  double horizon_growth = 1.25;
   int horizon_stage_iterations = 50;      ///< cap of each stage before the last
   double horizon_stage_tolerance = 1e-4;  ///< function tolerance of each stage before the last
   /// The enhanced solve (run.cpp solveMain): "both" (the whole window at once, the paper's
