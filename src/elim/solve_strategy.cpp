@@ -8,6 +8,25 @@
 #include <cstdio>
 #include <limits>
 
+namespace rea::elim {
+
+/// Growth 2 by default: finer steps were measured and not kept (docs/algorithm.md, "Growing
+/// horizon"): the long treadmill window's result moved with the stage path by 5 mm either way,
+/// and the walking cycle took 1.6 times as long at 1.25.
+std::vector<int> horizonStages(const Eigen::VectorXd& frame_times, const SolveOptions& options) {
+  const int frames = int(frame_times.size());
+  std::vector<int> out;
+  if (options.horizon_start_s > 0.0 && options.horizon_growth > 1.0)
+    for (double h = options.horizon_start_s; h < 0.75 * frame_times[frames - 1]; h *= options.horizon_growth) {
+      const int k = int(std::upper_bound(frame_times.data(), frame_times.data() + frames, h) - frame_times.data());
+      if (k >= kMinWindowFrames && (out.empty() || k > out.back())) out.push_back(k);
+    }
+  out.push_back(frames);
+  return out;
+}
+
+}  // namespace rea::elim
+
 namespace rea::elim::detail {
 
 namespace {
@@ -25,20 +44,6 @@ void accumulate(SolveSummary& total, const SolveSummary& next) {
   total.jacobian_evaluations = evals;
   total.initial_cost = initial;
   total.ridge = ridge;
-}
-
-/// The frames of each stage of a growing horizon: from `start_s` of the window, `growth` times
-/// longer each stage, the last the whole window (a stage within 25 % of it is merged into it).
-std::vector<int> horizonStages(const Eigen::VectorXd& frame_times, double start_s, double growth) {
-  const int frames = int(frame_times.size());
-  std::vector<int> out;
-  if (start_s > 0.0 && growth > 1.0)
-    for (double h = start_s; h < 0.75 * frame_times[frames - 1]; h *= growth) {
-      const int k = int(std::upper_bound(frame_times.data(), frame_times.data() + frames, h) - frame_times.data());
-      if (k >= kMinWindowFrames && (out.empty() || k > out.back())) out.push_back(k);
-    }
-  out.push_back(frames);
-  return out;
 }
 
 /// ½|r|² at p, each evaluation with its own Eq. 1e edges (no schedule frozen by a Jacobian).
@@ -62,7 +67,7 @@ double trueCost(const ReaProblem& problem, const Eigen::VectorXd& p) {
 /// where (curves fitted over a short horizon are free beyond it; stages put in halfway were
 /// tried: on the synthetic subject four of them diverged too, at twice the time).
 SolveSummary solveOverHorizon(const ReaProblem& problem, const Eigen::VectorXd& p0, const SolveOptions& options) {
-  const std::vector<int> stages = horizonStages(problem.frameTimes(), options.horizon_start_s, options.horizon_growth);
+  const std::vector<int> stages = horizonStages(problem.frameTimes(), options);
   SolveSummary total;
   Eigen::VectorXd p = p0;
   for (size_t k = 0; k < stages.size(); ++k) {
@@ -137,8 +142,7 @@ SolveSummary solveMain(TrialSetup& s, const SolveOptions& given) {
     whole.strategy = "whole window";
     return whole;
   };
-  if (options.strategy == "whole" ||
-      horizonStages(s.problem->frameTimes(), options.horizon_start_s, options.horizon_growth).size() <= 1)
+  if (options.strategy == "whole" || horizonStages(s.problem->frameTimes(), options).size() <= 1)
     return wholeWindow(inf);
   if (options.strategy == "horizon") {
     SolveSummary grown = solveOverHorizon(*s.problem, s.res.p0, options);

@@ -161,10 +161,11 @@ struct SolveOptions {
   /// it): lower final costs on the shared trials, a higher one on the noise-free synthetic
   /// subject (README, the REA's status); off by default.
   bool nonmonotonic_steps = false;
-  /// A growing horizon (ReaProblem::setHorizon): the first stage covers `horizon_start_s` of the
-  /// window, each next `horizon_growth` times more, the last all of it. 0: the whole window at once.
+  /// A growing horizon (ReaProblem::setHorizon, horizonStages): the first stage covers
+  /// `horizon_start_s` of the window, each next `horizon_growth` times more, the last all of it.
+  /// 0: the whole window at once.
   double horizon_start_s = 0.25;
-  double horizon_growth = 1.25;
+  double horizon_growth = 2.0;
   int horizon_stage_iterations = 50;      ///< cap of each stage before the last
   double horizon_stage_tolerance = 1e-4;  ///< function tolerance of each stage before the last
   /// The enhanced solve (run.cpp solveMain): "both" (the whole window at once, the paper's
@@ -258,6 +259,10 @@ class SharedParameterProblem : public LeastSquares {
 /// Levenberg–Marquardt (Ceres, dense normal Cholesky on the compressed problem, parameter
 /// bounds from the variables) from p0. Throws DivergenceError if the loop diverges at p0.
 SolveSummary solve(const LeastSquares& problem, const Eigen::VectorXd& p0, const SolveOptions& options);
+
+/// The frames each stage of a growing horizon covers (`frame_times` from 0; SolveOptions'
+/// horizon_*): the last is all of them, and a stage within 25 % of the window is merged into it.
+std::vector<int> horizonStages(const Eigen::VectorXd& frame_times, const SolveOptions& options);
 inline SolveSummary solve(const ReaProblem& problem, const Eigen::VectorXd& p0, const SolveOptions& options) {
   return solve(TrialLeastSquares(problem), p0, options);
 }
