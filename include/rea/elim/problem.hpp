@@ -260,11 +260,12 @@ class SharedParameterProblem : public LeastSquares {
 /// bounds from the variables) from p0. Throws DivergenceError if the loop diverges at p0.
 SolveSummary solve(const LeastSquares& problem, const Eigen::VectorXd& p0, const SolveOptions& options);
 
-/// The frames each stage of a growing horizon covers (`frame_times` from 0; SolveOptions'
-/// horizon_*): the last is all of them, and a stage within 25 % of the window is merged into it.
-std::vector<int> horizonStages(const Eigen::VectorXd& frame_times, const SolveOptions& options);
 inline SolveSummary solve(const ReaProblem& problem, const Eigen::VectorXd& p0, const SolveOptions& options) {
   return solve(TrialLeastSquares(problem), p0, options);
 }
+
+/// The frames each stage of a growing horizon covers (`frame_times` from 0; SolveOptions'
+/// horizon_*): the last is all of them, and a stage within 25 % of the window is merged into it.
+std::vector<int> horizonStages(const Eigen::VectorXd& frame_times, const SolveOptions& options);
 
 }  // namespace rea::elim
