@@ -90,9 +90,10 @@ TEST(ReaUnseenData, HarmonicsBeyondTheWindowAreRefusedNamingTheKey) {
   auto r = runCommand(rea::test::binary("rea_calibrate") + " --config " +
                       config(dir.path(), base + "  curves: {harmonics: 18}\n", window));
   EXPECT_EQ(r.status, 2) << r.output;
-  EXPECT_NE(r.output.find("rea.curves.harmonics 18 needs at least 42 marker frames; the window holds 40"),
+  EXPECT_NE(r.output.find("run.yaml:7: rea.curves.harmonics 18 needs at least 42 marker frames; the window holds 40"),
             std::string::npos)
       << r.output;
+  EXPECT_NE(r.output.find("harmonics; " + (dir.path() / "run.yaml").string() + ":"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir.path() / "out" / "summary.json"));
   for (const char* bad : {"41", "many"}) {
     r = runCommand(rea::test::binary("rea_calibrate") + " --config " +

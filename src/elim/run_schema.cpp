@@ -84,6 +84,7 @@ void declareInputs(config::Schema<Rc>& s) {
           n.fail("expected auto or a whole number in 1.." + std::to_string(kMaxHarmonics) + ", got " +
                  std::to_string(v));
         c.curve_harmonics = v;
+        c.curve_harmonics_where = n.where();
       },
       [](const Rc& c) { return c.curve_harmonics ? show(c.curve_harmonics) : std::string("auto"); });
 }

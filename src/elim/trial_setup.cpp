@@ -71,15 +71,18 @@ void warnIfLoadsOffGrid(const Eigen::VectorXd& load_times, const Eigen::VectorXd
                        "markers, or rea.integrator.substeps to a multiple of the force rate / marker rate");
 }
 
-/// The harmonics of Eq. 3 for this window: `configured`, or (0: auto) the fewest from the
-/// paper's 8 that follow the initial motion within curveTolerances (autoHarmonics).
-int curveHarmonics(int configured, const model::Model& model, const dynamics::CoordinateReduction& red,
-                   const Eigen::VectorXd& times, const Eigen::MatrixXd& q_r, const std::string& where) {
-  const int frames = int(times.size()), most = maxHarmonicsFor(frames);
+/// The harmonics of Eq. 3 for this window: `cfg.curve_harmonics`, or (0: auto) the fewest from
+/// the paper's 8 that follow the initial motion within curveTolerances (autoHarmonics). A count
+/// the window is too short for names the key's line and the window's.
+int curveHarmonics(const RunConfig& cfg, const model::Model& model, const dynamics::CoordinateReduction& red,
+                   const Eigen::VectorXd& times, const Eigen::MatrixXd& q_r, const std::string& window_where) {
+  const int configured = cfg.curve_harmonics, frames = int(times.size()), most = maxHarmonicsFor(frames);
   if (configured > most)
-    throw io::InputError(where + ": rea.curves.harmonics " + std::to_string(configured) + " needs at least " +
-                         std::to_string(curveTerms(configured) + 2) + " marker frames; the window holds " +
-                         std::to_string(frames) + " (at most " + std::to_string(most) + " harmonics)");
+    throw io::InputError(
+        (cfg.curve_harmonics_where.empty() ? window_where + ": rea.curves.harmonics" : cfg.curve_harmonics_where) +
+        " " + std::to_string(configured) + " needs at least " + std::to_string(curveTerms(configured) + 2) +
+        " marker frames; the window holds " + std::to_string(frames) + " (at most " + std::to_string(most) +
+        " harmonics; " + window_where + ")");
   if (configured > 0) return configured;
   return autoHarmonics(model, red, times, q_r);
 }
@@ -364,7 +367,7 @@ std::unique_ptr<TrialSetup> prepareTrial(const RunConfig& cfg, const TrialInput&
   const dynamics::CoordinateReduction& red = cl.reduction;
   Eigen::MatrixXd q_r(frames, red.nReduced());
   for (int j = 0; j < red.nReduced(); ++j) q_r.col(j) = q_ik.col(red.independent()[j]);
-  const int harmonics = curveHarmonics(cfg.curve_harmonics, model, red, frame_times, q_r, spec.windowWhere);
+  const int harmonics = curveHarmonics(cfg, model, red, frame_times, q_r, spec.windowWhere);
   res.initial.curves = fitCurves(frame_times, q_r, T, harmonics);
   notes.clear();
   res.curve_fit = curveFitOf(model, red, res.initial.curves, frame_times, q_r, notes);

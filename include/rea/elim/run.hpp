@@ -85,8 +85,9 @@ struct RunConfig {
   UnmeasuredStanceOptions unmeasured;
   /// With Mods 2-4: solve for the initial state alone first (original-REA variables).
   bool warm_start = true;
-  int curve_harmonics = 0;          ///< Eq. 3's harmonics; 0: auto (the fewest from 8 that follow the motion)
-  int warm_start_iterations = 500;  ///< a cap only: the warm start runs to its own convergence
+  int curve_harmonics = 0;            ///< Eq. 3's harmonics; 0: auto (the fewest from 8 that follow the motion)
+  std::string curve_harmonics_where;  ///< file:line of rea.curves.harmonics when configured, for messages
+  int warm_start_iterations = 500;    ///< a cap only: the warm start runs to its own convergence
   std::map<std::string, std::vector<std::string>> best_case;
   std::string output_dir, output_name = "rea";
 };
