@@ -10,9 +10,9 @@
 
 namespace rea::elim {
 
-/// Growth 2 by default: finer steps were measured and not kept (docs/algorithm.md, "Growing
-/// horizon"): the long treadmill window's result moved with the stage path by 5 mm either way,
-/// and the walking cycle took 1.6 times as long at 1.25.
+/// Geometric stages from `horizon_start_s`. The default growth of 2 is measured against finer
+/// ones in docs/algorithm.md ("Growing horizon"): those moved the long treadmill window by 5 mm
+/// with the path of stages and took the walking cycle 1.6 times as long (growth 1.25).
 std::vector<int> horizonStages(const Eigen::VectorXd& frame_times, const SolveOptions& options) {
   const int frames = int(frame_times.size());
   std::vector<int> out;
