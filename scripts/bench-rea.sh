@@ -7,23 +7,21 @@
 # time (summary.json), the process's wall time, iterations (the warm start's not included),
 # normal-equation time per iteration and its share, then the medians and the ratio
 # enhanced / original. Needs the scale and IK
-# outputs (scripts/run-shared-trials.sh; run first if missing). On a CPU with AVX2 and FMA the
-# timed rea_calibrate is built with them (REA_AVX2=ON, build-avx2/: the whole project, as
-# Eigen's layout needs); elsewhere, or with REA_AVX2=OFF in the environment, the default build/.
+# outputs (scripts/run-shared-trials.sh; run first if missing). Times build/ (BUILD_DIR=dir:
+# another), whose REA_AVX2 (CMakeLists.txt) is AUTO unless set: AVX2/FMA where this machine runs
+# them; REA_AVX2=OFF (or ON) in the environment configures it so first.
 #   scripts/bench-rea.sh [RUNS] [CONFIG]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 runs="${1:-3}"
 config="${2:-config/rea_walking_subject01.yaml}"
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build build -j "$(nproc)" --target rea_calibrate rea_scale rea_ik >/dev/null
-bin=build
-if [ "${REA_AVX2:-ON}" = ON ] && grep -qw avx2 /proc/cpuinfo && grep -qw fma /proc/cpuinfo; then
-  bin=build-avx2
-  cmake -S . -B build-avx2 -G Ninja -DCMAKE_BUILD_TYPE=Release -DREA_AVX2=ON >/dev/null
-  cmake --build build-avx2 -j "$(nproc)" --target rea_calibrate >/dev/null
-fi
-echo "timing $bin/rea_calibrate on $config"
+flags=()
+[ -z "${REA_AVX2:-}" ] || flags=(-DREA_AVX2="$REA_AVX2")
+bin="${BUILD_DIR:-build}"
+cmake -S . -B "$bin" -G Ninja -DCMAKE_BUILD_TYPE=Release "${flags[@]}" >/dev/null
+cmake --build "$bin" -j "$(nproc)" --target rea_calibrate rea_scale rea_ik >/dev/null
+avx2=$(sed -n 's/^REA_USE_AVX2:INTERNAL=//p' "$bin/CMakeCache.txt")
+echo "timing $bin/rea_calibrate (AVX2/FMA ${avx2:-OFF}) on $config"
 [ -f out/ik/subject01_walk1_ik.mot ] || scripts/run-shared-trials.sh >/dev/null
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
