@@ -14,14 +14,15 @@ option(REA_BUILD_BENCH "Build the Google Benchmark programs" ON)
 
 option(REA_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer (scripts/sanitize.sh)" OFF)
 option(REA_FUZZ "Build the libFuzzer targets in fuzz/ (clang; scripts/fuzz.sh)" OFF)
-# AVX2/FMA for the sensitivity GEMMs: the enhanced REA on a walking cycle in 0.71 of the time
+# AVX2/FMA for the sensitivity GEMMs: the enhanced REA on a walking cycle in 0.58 of the time
 # (docs/rea.md, speed). Whole project or nothing: Eigen's object layout depends on the vector
 # width, so mixing widths across modules breaks its ABI. AUTO (the default): on where the
 # machine that builds runs AVX2 and FMA code, so the programs run where they were built; OFF for
 # a build to run on any x86-64 machine.
 set(REA_AVX2 AUTO CACHE STRING "Compile everything with -mavx2 -mfma: AUTO (where this machine runs them), ON or OFF")
 set_property(CACHE REA_AVX2 PROPERTY STRINGS AUTO ON OFF)
-if(REA_AVX2 STREQUAL "AUTO")
+string(TOUPPER "${REA_AVX2}" rea_avx2)
+if(rea_avx2 STREQUAL "AUTO")
   include(CheckCXXSourceRuns)
   set(CMAKE_REQUIRED_FLAGS "-mavx2 -mfma")
   check_cxx_source_runs("
@@ -30,17 +31,15 @@ if(REA_AVX2 STREQUAL "AUTO")
       return __builtin_cpu_supports(\"avx2\") && __builtin_cpu_supports(\"fma\") ? 0 : 1;
     }" REA_MACHINE_RUNS_AVX2)
   unset(CMAKE_REQUIRED_FLAGS)
-  if(REA_MACHINE_RUNS_AVX2)
-    set(REA_USE_AVX2 ON)
-  else()
-    set(REA_USE_AVX2 OFF)
-  endif()
-elseif(REA_AVX2)
-  set(REA_USE_AVX2 ON)
-else()
-  set(REA_USE_AVX2 OFF)
+  set(rea_avx2 "${REA_MACHINE_RUNS_AVX2}")
+elseif(NOT rea_avx2 MATCHES "^(ON|OFF)$")
+  message(FATAL_ERROR "REA_AVX2 is '${REA_AVX2}': expected AUTO, ON or OFF")
 endif()
-set(REA_USE_AVX2 ${REA_USE_AVX2} CACHE INTERNAL "whether -mavx2 -mfma are on (scripts/bench-rea.sh prints it)")
+if(rea_avx2)
+  set(REA_USE_AVX2 ON CACHE INTERNAL "whether -mavx2 -mfma are on (scripts/bench-rea.sh prints it)")
+else()
+  set(REA_USE_AVX2 OFF CACHE INTERNAL "whether -mavx2 -mfma are on (scripts/bench-rea.sh prints it)")
+endif()
 message(STATUS "rea: AVX2/FMA ${REA_USE_AVX2} (REA_AVX2=${REA_AVX2})")
 
 add_compile_options(-Wall -Wextra)

@@ -2,14 +2,14 @@
 # The paper's Table 3 on one trial: all 16 combinations of the four mods (original REA, each mod
 # alone, pairs, triples, all four), per-segment marker RMS (mm), hindfoot, pelvis residuals and
 # time, as markdown on stdout and CSV in OUT/table3.csv.
-# Runs build/ (AVX2/FMA where this machine runs them: REA_AVX2 in CMakeLists.txt; REA_AVX2=OFF or
-# ON in the environment configures build/ so first).
+# Runs build/ (BUILD_DIR=dir: another; AVX2/FMA where this machine runs them: REA_AVX2 in
+# CMakeLists.txt; REA_AVX2=OFF or ON in the environment configures it so first).
 #   scripts/rea-table3.sh [CONFIG] [OUT]    (default config/rea_walking_subject01.yaml, out/table3)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 config="${1:-config/rea_walking_subject01.yaml}"
 out="${2:-out/table3}"
-bin=build
+bin="${BUILD_DIR:-build}"
 flags=()
 [ -z "${REA_AVX2:-}" ] || flags=(-DREA_AVX2="$REA_AVX2")
 cmake -S . -B "$bin" -G Ninja -DCMAKE_BUILD_TYPE=Release "${flags[@]}" >/dev/null
